@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(gesture_testbed VERSION 0.1.0 LANGUAGES CXX)
+
+# One module per folder under src/, one target each, dependencies one way:
+#   core <- text <- predictor <- (train)
+#   core <- speech, animation <- schedule
+#   core <- sim <- render <- check        (only sim/render link MuJoCo/OSMesa)
+#   cli links everything that was built.
+option(GESTURE_WITH_GL "Build the MuJoCo/OSMesa modules (sim, render, check)" ON)
+option(GESTURE_WITH_TORCH "Build the libtorch trainer (src/train)" OFF)
+option(GESTURE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GESTURE_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Designated initializers leave fields to their defaults on purpose (Location{.file = ...}).
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+
+# Absolute paths of the shipped data folders, so binaries and tests find them from any working directory.
+set(GESTURE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+
+if(GESTURE_WITH_GL)
+  find_package(mujoco REQUIRED)
+  # Debian's libmujoco-dev 2.2.2 exports a libqhull_r include directory that may not exist; drop it.
+  get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(_mj_inc_ok)
+  foreach(_d IN LISTS _mj_inc)
+    if(EXISTS "${_d}")
+      list(APPEND _mj_inc_ok "${_d}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
+
+if(GESTURE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(src)
+if(GESTURE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,24 @@
+# Each module folder adds its own library target gesture_<module>.
+# Modules are added in dependency order; a module folder that does not exist yet is skipped.
+set(GESTURE_GL_FREE_MODULES core text predictor speech animation schedule)
+set(GESTURE_GL_MODULES sim render check)
+
+foreach(module IN LISTS GESTURE_GL_FREE_MODULES)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(GESTURE_WITH_GL)
+  foreach(module IN LISTS GESTURE_GL_MODULES)
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+      add_subdirectory(${module})
+    endif()
+  endforeach()
+endif()
+
+if(GESTURE_WITH_TORCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/train/CMakeLists.txt")
+  add_subdirectory(train)
+endif()
+
+add_subdirectory(cli)

@@ -1,0 +1,16 @@
+# The gesture executable: main.cc plus one cmd_<name>.cc per subcommand (cmd_gl_<name>.cc for those that need
+# MuJoCo/OSMesa). Subcommands register themselves (see command.h); this file links every module that was built.
+file(GLOB GESTURE_CLI_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
+file(GLOB GESTURE_CLI_GL_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_gl_*.cc")
+if(NOT GESTURE_WITH_GL)
+  list(REMOVE_ITEM GESTURE_CLI_COMMANDS ${GESTURE_CLI_GL_COMMANDS})
+endif()
+
+add_executable(gesture main.cc ${GESTURE_CLI_COMMANDS})
+target_include_directories(gesture PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_link_libraries(gesture PRIVATE gesture_core CLI11::CLI11)
+foreach(module text predictor speech animation schedule sim render check train)
+  if(TARGET gesture_${module})
+    target_link_libraries(gesture PRIVATE gesture_${module})
+  endif()
+endforeach()
