@@ -1,0 +1,1 @@
+gesture_add_test(text words LIBS gesture_text)
