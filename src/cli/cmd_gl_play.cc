@@ -1,0 +1,64 @@
+// gesture play: drive the robot with a pose sequence (docs/pose-sequence-format.md) and render it.
+#include <cstdio>
+
+#include "cli/command.h"
+#include "cli/render_options.h"
+#include "core/file_util.h"
+#include "render/playback.h"
+#include "sim/pose_sequence.h"
+
+namespace gesture::cli {
+namespace {
+
+struct PlayOptions {
+  std::string poses;
+  std::string output_dir;
+  std::string audio;
+  std::vector<double> snapshots;
+  RenderOptions render;
+};
+
+void RunPlay(const PlayOptions& options) {
+  const sim::SimModel model = sim::SimModel::Load(options.render.RobotPath());
+  const sim::PoseSequence sequence = sim::PoseSequence::Load(options.poses, model);
+  EnsureDirectory(options.output_dir);
+  const std::string dir = options.output_dir + "/";
+  render::PlaybackParams params;
+  params.duration_s = sequence.duration_s();
+  params.fps = options.render.fps;
+  params.video_path = dir + "video.mp4";
+  params.audio_path = options.audio;
+  params.contact_sheet_path = dir + "contact_sheet.png";
+  params.snapshot_times = options.snapshots;
+  params.snapshot_prefix = dir + "snapshot_";
+  params.progress = true;
+  const auto result = render::Play(model, params, options.render.ToRenderParams(),
+                                   [&](double t, render::MotionCommand& command) {
+                                     sequence.TargetsAt(t, command.targets);
+                                   });
+  WriteFileAtomic(dir + "trajectory.csv", result.trajectory.ToCsv());
+  std::printf("wrote %s {video.mp4, contact_sheet.png, trajectory.csv}: %d frames, %.2f s of motion, "
+              "%.1f fps rendered+encoded\n",
+              options.output_dir.c_str(), result.frames, sequence.duration_s(),
+              result.frames / std::max(1e-9, result.render_seconds));
+}
+
+void RegisterPlay(CLI::App& app) {
+  auto options = std::make_shared<PlayOptions>();
+  CLI::App* command = app.add_subcommand(
+      "play", "Drive the simulated robot with a pose sequence (JSON joint targets over time) and render it to\n"
+              "OUT/video.mp4, OUT/contact_sheet.png and OUT/trajectory.csv.");
+  command->add_option("--poses", options->poses, "Pose sequence JSON (docs/pose-sequence-format.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", options->output_dir, "Output folder")->required();
+  command->add_option("--audio", options->audio, "WAV file to mux into the video")->check(CLI::ExistingFile);
+  command->add_option("--snapshot", options->snapshots, "Also write OUT/snapshot_<ms>.png at this time (s); repeatable");
+  options->render.AddTo(*command);
+  command->callback([options] { RunPlay(*options); });
+}
+
+const Registrar kRegistrar("play", &RegisterPlay);
+
+}  // namespace
+}  // namespace gesture::cli

@@ -1,0 +1,47 @@
+#include "cli/render_options.h"
+
+#include <filesystem>
+#include <regex>
+
+#include "core/error.h"
+#include "core/paths.h"
+
+namespace gesture::cli {
+
+void RenderOptions::AddTo(CLI::App& command) {
+  command.add_option("--robot", robot, "Robot scene (MJCF); default robots/haru/scene.xml");
+  command.add_option("--camera", camera, "Named camera of the scene (front, three_quarter) or 'free'")
+      ->capture_default_str();
+  command.add_option("--quality", quality, "draft (no shadows/MSAA, fast) or review (shadows + 4x MSAA)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"draft", "review"}));
+  command.add_option("--size", size, "Frame size WIDTHxHEIGHT (even numbers)")->capture_default_str();
+  command.add_option("--fps", fps, "Video frame rate")->capture_default_str()->check(CLI::Range(1.0, 240.0));
+}
+
+render::RenderParams RenderOptions::ToRenderParams() const {
+  static const std::regex kSize(R"((\d{1,4})x(\d{1,4}))");
+  std::smatch match;
+  if (!std::regex_match(size, match, kSize)) {
+    throw Error("cli.size", "expected WIDTHxHEIGHT such as 640x480, got '" + size + "'", {.field = "--size"});
+  }
+  render::RenderParams params;
+  params.width = std::stoi(match[1]);
+  params.height = std::stoi(match[2]);
+  if (params.width < 16 || params.height < 16 || params.width % 2 || params.height % 2) {
+    throw Error("cli.size", "width and height must be even and at least 16, got '" + size + "'", {.field = "--size"});
+  }
+  params.camera = camera;
+  params.quality = render::ParseQuality(quality);
+  return params;
+}
+
+std::string RenderOptions::RobotPath() const { return robot.empty() ? DataPath("robots/haru/scene.xml") : robot; }
+
+void EnsureDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("io.write", "cannot create output folder: " + ec.message(), {.file = dir});
+}
+
+}  // namespace gesture::cli

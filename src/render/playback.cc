@@ -1,0 +1,111 @@
+#include "render/playback.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/error.h"
+#include "render/video_writer.h"
+
+namespace gesture::render {
+
+double FrameMotion(const Image& previous, const Image& current) {
+  return CompareImages(Downscale(previous, 4), Downscale(current, 4)).mean_abs;
+}
+
+PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
+                    const MotionSource& source) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  if (!(params.duration_s > 0.0) || !(params.fps > 0.0)) {
+    throw Error("playback.params", "duration and fps must be positive");
+  }
+  sim::SimState state(model);
+  state.ResetToKeyframe(params.keyframe);
+
+  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<VideoWriter> video;
+  if (params.render) {
+    renderer = std::make_unique<Renderer>(model, render_params);
+    if (!params.video_path.empty()) {
+      video = std::make_unique<VideoWriter>(VideoParams{.path = params.video_path,
+                                                        .width = render_params.width,
+                                                        .height = render_params.height,
+                                                        .fps = params.fps,
+                                                        .audio_path = params.audio_path});
+    }
+  }
+  const bool has_eyes = model.GeomId("left_eye_screen") >= 0 && model.GeomId("right_eye_screen") >= 0;
+
+  PlaybackResult result;
+  const double dt = model.timestep();
+  const long total_steps = std::lround(params.duration_s / dt);
+  const long total_frames = static_cast<long>(std::floor(params.duration_s * params.fps + 1e-9));
+  const int sheet_every = std::max<long>(1, total_frames / std::max(1, params.contact_sheet_frames));
+  std::vector<Image> sheet_frames;
+  std::vector<double> snapshots = params.snapshot_times;
+  Image previous;
+  MotionCommand command;
+  command.targets.assign(model.joints().size(), 0.0);
+  long next_frame = 0;
+  double render_seconds = 0.0;
+
+  for (long step = 0; step <= total_steps; ++step) {
+    const double t = state.time();
+    // Frames are rendered at the start of their interval: frame k shows the state at t = k / fps.
+    if (next_frame < total_frames && t + 0.5 * dt >= static_cast<double>(next_frame) / params.fps) {
+      if (renderer) {
+        const auto r0 = Clock::now();
+        if (has_eyes && command.eye_color) {
+          renderer->SetGeomColor("left_eye_screen", *command.eye_color);
+          renderer->SetGeomColor("right_eye_screen", *command.eye_color);
+        }
+        Image frame = renderer->Render(state);
+        result.frame_motion.push_back(previous.width > 0 ? FrameMotion(previous, frame) : 0.0);
+        if (video) video->AddFrame(frame);
+        if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
+            static_cast<int>(sheet_frames.size()) < params.contact_sheet_frames) {
+          sheet_frames.push_back(frame);
+        }
+        for (auto it = snapshots.begin(); it != snapshots.end();) {
+          if (*it <= t + 0.5 / params.fps) {
+            char name[32];
+            std::snprintf(name, sizeof(name), "%06ld.png", std::lround(*it * 1000.0));
+            WritePng(params.snapshot_prefix + name, frame);
+            it = snapshots.erase(it);
+          } else {
+            ++it;
+          }
+        }
+        previous = std::move(frame);
+        render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
+      }
+      result.frame_times_s.push_back(t);
+      ++next_frame;
+      if (params.progress && (next_frame % 15 == 0 || next_frame == total_frames)) {
+        std::fprintf(stderr, "\r[render] frame %ld/%ld  (%.1f fps)", next_frame, total_frames,
+                     static_cast<double>(next_frame) / std::max(1e-9, render_seconds));
+        if (next_frame == total_frames) std::fprintf(stderr, "\n");
+      }
+    }
+    result.trajectory.Record(state);
+    if (step == total_steps) break;
+    source(t, command);
+    for (size_t j = 0; j < command.targets.size(); ++j) {
+      if (model.joints()[j].actuator_id >= 0) state.SetTargetByIndex(static_cast<int>(j), command.targets[j]);
+    }
+    state.Step();
+  }
+  state.ThrowIfWarnings();
+  const auto r0 = Clock::now();
+  if (video) video->Finish();
+  if (!sheet_frames.empty()) WritePng(params.contact_sheet_path, ContactSheet(sheet_frames));
+  render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
+  result.frames = static_cast<int>(result.frame_times_s.size());
+  result.render_seconds = render_seconds;
+  result.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+}  // namespace gesture::render

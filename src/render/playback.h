@@ -1,0 +1,57 @@
+// Plays a motion on the simulated robot: steps the physics at its fixed timestep, asks a MotionSource for joint
+// targets (and eye-screen colours) at every step, records the joint trajectory, and renders frames at the
+// video rate into an MP4 (with audio), optional PNG snapshots and a contact sheet.
+//
+//   PlaybackParams params{.duration_s = 3.0, .video_path = "out/video.mp4", .audio_path = "out/speech.wav"};
+//   PlaybackResult result = Play(model, params, render_params, source);
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/renderer.h"
+#include "sim/sim.h"
+
+namespace gesture::render {
+
+// Per-step command: targets has one entry per model joint (same order as SimModel::joints()).
+struct MotionCommand {
+  std::vector<double> targets;
+  std::optional<Rgba> eye_color;  // applied to left_eye_screen and right_eye_screen when set
+};
+using MotionSource = std::function<void(double t, MotionCommand& command)>;
+
+struct PlaybackParams {
+  double duration_s = 1.0;
+  double fps = 30.0;
+  std::string keyframe = "home";       // initial pose
+  bool render = true;                  // false: simulate and record only (no GL needed)
+  std::string video_path;              // empty: no video
+  std::string audio_path;              // WAV muxed into the video
+  std::string contact_sheet_path;      // empty: none
+  int contact_sheet_frames = 12;       // evenly spaced over the clip
+  std::vector<double> snapshot_times;  // PNGs written as <snapshot_prefix><time ms>.png
+  std::string snapshot_prefix;
+  bool progress = false;               // a progress line on stderr
+};
+
+struct PlaybackResult {
+  sim::Trajectory trajectory;            // every physics step
+  std::vector<double> frame_times_s;     // one per rendered frame
+  std::vector<double> frame_motion;      // mean abs pixel change from the previous frame (0 for the first)
+  int frames = 0;
+  double render_seconds = 0.0;           // wall time spent rendering + encoding
+  double total_seconds = 0.0;
+};
+
+// Throws on MuJoCo warnings (sim.warning), render and video errors. Outputs are written atomically.
+PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
+                    const MotionSource& source);
+
+// Mean absolute per-channel difference of two same-size frames, computed on a 4x downscale (motion energy).
+double FrameMotion(const Image& previous, const Image& current);
+
+}  // namespace gesture::render

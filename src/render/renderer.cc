@@ -1,0 +1,139 @@
+#include "render/renderer.h"
+
+#include <GL/osmesa.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+#include "sim/mujoco_error.h"
+
+namespace gesture::render {
+
+Quality ParseQuality(const std::string& name) {
+  if (name == "draft") return Quality::kDraft;
+  if (name == "review") return Quality::kReview;
+  throw Error("render.quality", "unknown quality '" + name + "'; expected draft or review");
+}
+
+OsmesaContext::OsmesaContext() {
+  // 24-bit depth, 8-bit stencil (MuJoCo's shadows and reflections need it).
+  OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (ctx == nullptr) throw Error("render.context", "OSMesaCreateContextExt failed");
+  context_ = ctx;
+  buffer_.resize(64 * 64 * 4);
+  MakeCurrent();
+}
+
+OsmesaContext::~OsmesaContext() {
+  if (context_ != nullptr) OSMesaDestroyContext(static_cast<OSMesaContext>(context_));
+}
+
+void OsmesaContext::MakeCurrent() {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(), GL_UNSIGNED_BYTE, 64, 64)) {
+    throw Error("render.context", "OSMesaMakeCurrent failed");
+  }
+}
+
+struct Renderer::Impl {
+  OsmesaContext gl;
+  mjModel* model = nullptr;  // a private copy: offscreen size and quality are render settings, not physics
+  mjvScene scene;
+  mjvCamera camera;
+  mjvOption option;
+  mjrContext context;
+  std::vector<std::pair<int, Rgba>> geom_colors;
+  std::vector<unsigned char> pixels;
+
+  ~Impl() {
+    mjr_freeContext(&context);
+    mjv_freeScene(&scene);
+    if (model != nullptr) mj_deleteModel(model);
+  }
+};
+
+Renderer::Renderer(const sim::SimModel& model, RenderParams params) : impl_(std::make_unique<Impl>()), params_(std::move(params)) {
+  if (params_.width <= 0 || params_.height <= 0 || params_.width > 4096 || params_.height > 4096) {
+    throw Error("render.size", "render size must be within 1..4096, got " + std::to_string(params_.width) + "x" +
+                                   std::to_string(params_.height));
+  }
+  sim::InstallMujocoHandlers();
+  Impl& r = *impl_;
+  mjv_defaultScene(&r.scene);
+  mjr_defaultContext(&r.context);
+  mjv_defaultCamera(&r.camera);
+  mjv_defaultOption(&r.option);
+  r.model = mj_copyModel(nullptr, model.get());
+  r.model->vis.global.offwidth = std::max(r.model->vis.global.offwidth, params_.width);
+  r.model->vis.global.offheight = std::max(r.model->vis.global.offheight, params_.height);
+  r.model->vis.quality.offsamples = params_.quality == Quality::kReview ? 4 : 0;
+  mjv_makeScene(r.model, &r.scene, 2000);
+  mjr_makeContext(r.model, &r.context, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
+  if (r.context.currentBuffer != mjFB_OFFSCREEN) {
+    throw Error("render.context", "MuJoCo could not bind its offscreen framebuffer");
+  }
+  r.scene.flags[mjRND_SHADOW] = params_.quality == Quality::kReview ? 1 : 0;
+  r.scene.flags[mjRND_SKYBOX] = 1;
+
+  if (params_.camera == "free") {
+    r.camera.type = mjCAMERA_FREE;
+    mjv_defaultFreeCamera(r.model, &r.camera);
+  } else {
+    const int id = mj_name2id(r.model, mjOBJ_CAMERA, params_.camera.c_str());
+    if (id < 0) {
+      std::string names = "free";
+      for (int i = 0; i < r.model->ncam; ++i) {
+        const char* n = mj_id2name(r.model, mjOBJ_CAMERA, i);
+        if (n != nullptr) names += std::string(", ") + n;
+      }
+      throw Error("render.camera", "unknown camera '" + params_.camera + "'; the model has: " + names,
+                  {.file = model.path()});
+    }
+    r.camera.type = mjCAMERA_FIXED;
+    r.camera.fixedcamid = id;
+  }
+  r.pixels.resize(static_cast<size_t>(params_.width) * static_cast<size_t>(params_.height) * 3);
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::SetGeomColor(const std::string& geom_name, const Rgba& rgba) {
+  const int id = mj_name2id(impl_->model, mjOBJ_GEOM, geom_name.c_str());
+  if (id < 0) throw Error("render.unknown_geom", "the model has no geom named '" + geom_name + "'");
+  for (auto& entry : impl_->geom_colors) {
+    if (entry.first == id) {
+      entry.second = rgba;
+      return;
+    }
+  }
+  impl_->geom_colors.emplace_back(id, rgba);
+}
+
+void Renderer::ClearGeomColors() { impl_->geom_colors.clear(); }
+
+Image Renderer::Render(sim::SimState& state) {
+  Impl& r = *impl_;
+  r.gl.MakeCurrent();
+  mjv_updateScene(r.model, state.data(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+  for (int g = 0; g < r.scene.ngeom; ++g) {
+    mjvGeom& geom = r.scene.geoms[g];
+    if (geom.objtype != mjOBJ_GEOM) continue;
+    for (const auto& [id, rgba] : r.geom_colors) {
+      if (geom.objid == id) std::copy(rgba.begin(), rgba.end(), geom.rgba);
+    }
+  }
+  const mjrRect viewport = {0, 0, params_.width, params_.height};
+  mjr_render(viewport, &r.scene, &r.context);
+  mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
+  // MuJoCo returns rows bottom-up.
+  Image image(params_.width, params_.height);
+  const size_t stride = static_cast<size_t>(params_.width) * 3;
+  for (int y = 0; y < params_.height; ++y) {
+    std::memcpy(image.row(y), r.pixels.data() + static_cast<size_t>(params_.height - 1 - y) * stride, stride);
+  }
+  return image;
+}
+
+}  // namespace gesture::render

@@ -1,0 +1,73 @@
+// Off-screen rendering of a SimState with OSMesa (no display needed): one OsmesaContext per Renderer, MuJoCo's
+// mjrContext on top, frames read back as top-down RGB Images.
+//
+//   gesture::render::Renderer renderer(model, {.width = 640, .height = 480, .camera = "three_quarter",
+//                                              .quality = gesture::render::Quality::kReview});
+//   renderer.SetGeomColor("left_eye_screen", {0.2f, 0.9f, 1.0f, 1.0f});   // per-frame overrides
+//   gesture::render::Image frame = renderer.Render(state);
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "sim/sim.h"
+
+namespace gesture::render {
+
+enum class Quality {
+  kDraft,   // no shadows, no MSAA: fastest, for timing checks and quick looks
+  kReview,  // shadows + 4x MSAA: for review videos
+};
+Quality ParseQuality(const std::string& name);  // "draft" | "review"; throws Error "render.quality"
+
+struct RenderParams {
+  int width = 640;
+  int height = 480;
+  std::string camera = "three_quarter";  // a named camera of the model, or "free" for the default free camera
+  Quality quality = Quality::kDraft;
+};
+
+using Rgba = std::array<float, 4>;
+
+// RAII over an OSMesa context and its (small) default framebuffer; rendering itself goes to MuJoCo's
+// offscreen framebuffer object, sized by the model's offwidth/offheight.
+class OsmesaContext {
+ public:
+  OsmesaContext();
+  ~OsmesaContext();
+  OsmesaContext(const OsmesaContext&) = delete;
+  OsmesaContext& operator=(const OsmesaContext&) = delete;
+  void MakeCurrent();
+
+ private:
+  void* context_ = nullptr;  // OSMesaContext
+  std::vector<unsigned char> buffer_;
+};
+
+class Renderer {
+ public:
+  // Throws Error "render.context" when OSMesa or MuJoCo's GL setup fails, "render.camera" for an unknown camera.
+  Renderer(const sim::SimModel& model, RenderParams params);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const RenderParams& params() const { return params_; }
+
+  // Colour override for a geom (e.g. the eye screens), applied to every following frame until cleared.
+  // Throws Error "render.unknown_geom".
+  void SetGeomColor(const std::string& geom_name, const Rgba& rgba);
+  void ClearGeomColors();
+
+  Image Render(sim::SimState& state);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  RenderParams params_;
+};
+
+}  // namespace gesture::render

@@ -1,0 +1,170 @@
+#include "render/video_writer.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "core/subprocess.h"
+
+extern char** environ;
+
+namespace gesture::render {
+namespace {
+
+std::string FormatNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", value);
+  return buffer;
+}
+
+std::string LogTail(const std::string& log_path) {
+  std::string log;
+  try {
+    log = ReadFile(log_path);
+  } catch (const Error&) {
+    return "(no ffmpeg log)";
+  }
+  if (log.size() > 1500) log = "..." + log.substr(log.size() - 1500);
+  return log;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
+  if (params_.width <= 0 || params_.height <= 0 || params_.width % 2 != 0 || params_.height % 2 != 0) {
+    throw Error("video.frame_size", "video size must be positive and even (yuv420p), got " +
+                                        std::to_string(params_.width) + "x" + std::to_string(params_.height),
+                {.file = params_.path});
+  }
+  if (!ProgramExists(params_.ffmpeg)) {
+    throw Error("video.ffmpeg_missing", "'" + params_.ffmpeg + "' not found in PATH (install the ffmpeg package)");
+  }
+  // A dead ffmpeg must surface as a write error, not kill this process.
+  signal(SIGPIPE, SIG_IGN);
+  temp_path_ = TempPathFor(params_.path);
+  log_path_ = temp_path_ + ".log";
+
+  std::vector<std::string> argv = {params_.ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
+                                   "-f", "rawvideo", "-pix_fmt", "rgb24",
+                                   "-s", std::to_string(params_.width) + "x" + std::to_string(params_.height),
+                                   "-framerate", FormatNumber(params_.fps), "-i", "pipe:0"};
+  if (!params_.audio_path.empty()) {
+    argv.insert(argv.end(), {"-i", params_.audio_path});
+  }
+  argv.insert(argv.end(), {"-map", "0:v:0"});
+  if (!params_.audio_path.empty()) argv.insert(argv.end(), {"-map", "1:a:0", "-c:a", "aac", "-b:a", "128k"});
+  argv.insert(argv.end(), {"-c:v", "libx264", "-preset", params_.preset, "-crf", std::to_string(params_.crf),
+                           "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", temp_path_});
+
+  int fds[2];
+  if (pipe(fds) != 0) throw Error("video.start", std::string("pipe failed: ") + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  const int spawn_error = posix_spawnp(&child_, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[0]);
+  if (spawn_error != 0) {
+    close(fds[1]);
+    child_ = -1;
+    throw Error("video.start", std::string("cannot start ffmpeg: ") + std::strerror(spawn_error));
+  }
+  fcntl(fds[1], F_SETFD, FD_CLOEXEC);
+  pipe_ = fdopen(fds[1], "wb");
+}
+
+VideoWriter::~VideoWriter() { Abort(); }
+
+void VideoWriter::Abort() {
+  if (pipe_ != nullptr) {
+    fclose(pipe_);
+    pipe_ = nullptr;
+  }
+  if (child_ > 0) {
+    kill(child_, SIGTERM);
+    waitpid(child_, nullptr, 0);
+    child_ = -1;
+  }
+  if (!temp_path_.empty()) {
+    std::remove(temp_path_.c_str());
+    std::remove(log_path_.c_str());
+  }
+}
+
+void VideoWriter::AddFrame(const Image& frame) {
+  if (frame.width != params_.width || frame.height != params_.height) {
+    throw Error("video.frame_size", "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                                        ", video is " + std::to_string(params_.width) + "x" +
+                                        std::to_string(params_.height),
+                {.file = params_.path});
+  }
+  if (pipe_ == nullptr || fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) {
+    const std::string tail = LogTail(log_path_);
+    Abort();
+    throw Error("video.write", "ffmpeg stopped accepting frames: " + tail, {.file = params_.path});
+  }
+  ++frames_;
+}
+
+void VideoWriter::Finish() {
+  if (pipe_ == nullptr) throw Error("video.encode", "video already finished or aborted", {.file = params_.path});
+  fclose(pipe_);
+  pipe_ = nullptr;
+  int status = 0;
+  waitpid(child_, &status, 0);
+  child_ = -1;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string tail = LogTail(log_path_);
+    Abort();
+    throw Error("video.encode", "ffmpeg failed: " + tail, {.file = params_.path});
+  }
+  std::remove(log_path_.c_str());
+  CommitTempFile(temp_path_, params_.path);
+  temp_path_.clear();
+}
+
+VideoInfo ProbeVideo(const std::string& path) {
+  const ProcessResult probe = RunProcess({"ffprobe", "-v", "error", "-count_frames", "-show_entries",
+                                          "stream=codec_type,codec_name,width,height,pix_fmt,nb_read_frames:"
+                                          "format=duration",
+                                          "-of", "json", path});
+  if (probe.exit_code != 0) throw Error("video.probe", "ffprobe could not read the file", {.file = path});
+  VideoInfo info;
+  try {
+    const auto json = nlohmann::json::parse(probe.output);
+    info.duration_s = std::stod(json.at("format").at("duration").get<std::string>());
+    for (const auto& stream : json.at("streams")) {
+      const std::string type = stream.value("codec_type", "");
+      if (type == "video" && info.video_codec.empty()) {
+        info.video_codec = stream.value("codec_name", "");
+        info.width = stream.value("width", 0);
+        info.height = stream.value("height", 0);
+        info.pixel_format = stream.value("pix_fmt", "");
+        info.frames = std::stoi(stream.value("nb_read_frames", "0"));
+      } else if (type == "audio") {
+        info.has_audio = true;
+        info.audio_codec = stream.value("codec_name", "");
+      }
+    }
+  } catch (const std::exception& e) {
+    throw Error("video.probe", std::string("unexpected ffprobe output: ") + e.what(), {.file = path});
+  }
+  return info;
+}
+
+}  // namespace gesture::render
