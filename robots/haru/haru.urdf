@@ -7,7 +7,7 @@
   <material name="trim"><color rgba="0.72 0.75 0.79 1"/></material>
   <material name="dark"><color rgba="0.13 0.14 0.16 1"/></material>
   <material name="bezel"><color rgba="0.08 0.08 0.10 1"/></material>
-  <material name="eye_screen"><color rgba="0.55 0.90 1.00 1"/></material>
+  <material name="eye_screen"><color rgba="0.30 0.78 0.95 1"/></material>
   <material name="eye_ring"><color rgba="0.35 0.65 1.00 1"/></material>
   <material name="mouth"><color rgba="0.45 0.85 1.00 1"/></material>
   <link name="base_link">
@@ -27,8 +27,8 @@
       <material name="shell"/>
     </visual>
     <collision name="base_collision">
-      <origin xyz="0 0 0.03" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.1" length="0.06"/></geometry>
+      <origin xyz="0 0 0.0225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1" length="0.045"/></geometry>
     </collision>
   </link>
   <!-- base rotation; positive turns to the robot's left -->
@@ -42,28 +42,28 @@
   </joint>
   <link name="body_link">
     <inertial>
-      <origin xyz="0 0 0.055" rpy="0 0 0"/>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <mass value="0.9"/>
-      <inertia ixx="0.0017" ixy="0" ixz="0" iyy="0.0015" iyz="0" izz="0.0015"/>
+      <inertia ixx="0.0017" ixy="0" ixz="0" iyy="0.0016" iyz="0" izz="0.001"/>
     </inertial>
     <visual name="torso">
       <origin xyz="0 0 0.055" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.13"/></geometry>
+      <geometry><cylinder radius="0.052" length="0.15"/></geometry>
       <material name="shell"/>
     </visual>
     <visual name="mouth">
-      <origin xyz="0.056 0 0.075" rpy="0 0 0"/>
-      <geometry><box size="0.008 0.04 0.009"/></geometry>
+      <origin xyz="0.05 0 0.075" rpy="0 0 0"/>
+      <geometry><box size="0.008 0.036 0.009"/></geometry>
       <material name="mouth"/>
     </visual>
     <visual name="neck_column">
-      <origin xyz="0 0 0.12" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.02" length="0.03"/></geometry>
+      <origin xyz="0 0 0.125" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.019" length="0.024"/></geometry>
       <material name="trim"/>
     </visual>
     <collision name="torso_collision">
-      <origin xyz="0 0 0.055" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.058" length="0.13"/></geometry>
+      <origin xyz="0 0 0.06" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.052" length="0.12"/></geometry>
     </collision>
   </link>
   <!-- neck lean; positive leans the head forward/down -->
@@ -83,8 +83,8 @@
     </inertial>
     <visual name="neck_hub">
       <origin xyz="0 0 0" rpy="1.5707963 0 0"/>
-      <geometry><cylinder radius="0.017" length="0.048"/></geometry>
-      <material name="dark"/>
+      <geometry><cylinder radius="0.016" length="0.04"/></geometry>
+      <material name="trim"/>
     </visual>
     <collision name="neck_collision">
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -102,7 +102,7 @@
   </joint>
   <link name="head_link">
     <inertial>
-      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <origin xyz="-0.0105 0 0.04" rpy="0 0 0"/>
       <mass value="0.8"/>
       <inertia ixx="0.00188" ixy="0" ixz="0" iyy="0.00077" iyz="0" izz="0.00197"/>
     </inertial>

@@ -24,7 +24,7 @@
     <light name="fill" pos="0.4 -0.7 0.9" dir="-0.35 0.7 -0.8" castshadow="true" diffuse="0.30 0.32 0.36" specular="0.1 0.1 0.1" cutoff="50"/>
     <light name="rim" pos="-0.8 0 0.8" dir="1 0 -0.7" castshadow="false" diffuse="0.25 0.25 0.28" specular="0.2 0.2 0.2"/>
     <geom name="floor" type="plane" size="1.5 1.5 0.05" material="table" condim="3"/>
-    <camera name="front" mode="fixed" pos="0.62 0 0.22" xyaxes="0 1 0 -0.1201 0 0.9928" fovy="45"/>
+    <camera name="front" mode="fixed" pos="0.56 0 0.21" xyaxes="0 1 0 -0.1065 0 0.9943" fovy="45"/>
     <camera name="three_quarter" mode="fixed" pos="0.46 0.40 0.36" xyaxes="-0.6562 0.7546 0 -0.2562 -0.2228 0.9406" fovy="45"/>
   </worldbody>
 </mujoco>
