@@ -10,6 +10,8 @@ option(GESTURE_WITH_GL "Build the MuJoCo/OSMesa modules (sim, render, check)" ON
 option(GESTURE_WITH_TORCH "Build the libtorch trainer (src/train)" OFF)
 option(GESTURE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GESTURE_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+# Modules to leave out (e.g. "speech;predictor"), for working on one part while another is mid-change.
+set(GESTURE_SKIP_MODULES "" CACHE STRING "Semicolon-separated src/ modules not to build")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

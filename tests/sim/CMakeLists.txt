@@ -1,0 +1,2 @@
+gesture_add_test(sim sim LIBS gesture_sim mujoco::mujoco)
+gesture_add_test(sim pose_sequence LIBS gesture_sim)
