@@ -180,7 +180,7 @@
     </visual>
     <visual name="left_eye_screen">
       <origin xyz="0.06475 0 0" rpy="0 1.5707963 0"/>
-      <geometry><cylinder radius="0.029" length="0.0015"/></geometry>
+      <geometry><cylinder radius="0.027" length="0.0015"/></geometry>
       <material name="eye_screen"/>
     </visual>
     <collision name="left_eye_collision">
@@ -252,7 +252,7 @@
     </visual>
     <visual name="right_eye_screen">
       <origin xyz="0.06475 0 0" rpy="0 1.5707963 0"/>
-      <geometry><cylinder radius="0.029" length="0.0015"/></geometry>
+      <geometry><cylinder radius="0.027" length="0.0015"/></geometry>
       <material name="eye_screen"/>
     </visual>
     <collision name="right_eye_collision">

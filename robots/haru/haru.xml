@@ -108,7 +108,7 @@
                   <geom name="left_eye_tube" class="visual" fromto="-0.015 0 0 0.058 0 0" size="0.036" material="shell"/>
                   <geom name="left_eye_ring" class="visual" fromto="0.050 0 0 0.058 0 0" size="0.0385" material="eye_ring"/>
                   <geom name="left_eye_bezel" class="visual" fromto="0.058 0 0 0.064 0 0" size="0.036" material="bezel"/>
-                  <geom name="left_eye_screen" class="visual" fromto="0.064 0 0 0.0655 0 0" size="0.029" material="left_eye_screen"/>
+                  <geom name="left_eye_screen" class="visual" fromto="0.064 0 0 0.0655 0 0" size="0.027" material="left_eye_screen"/>
                   <geom name="left_eye_glint" class="visual" type="ellipsoid" size="0.001 0.0055 0.0055" pos="0.0660 0.009 0.010" material="glint"/>
                   <geom name="left_eye_collision" class="collision" fromto="0.0 0 0 0.0655 0 0" size="0.036"/>
                 </body>
@@ -127,7 +127,7 @@
                   <geom name="right_eye_tube" class="visual" fromto="-0.015 0 0 0.058 0 0" size="0.036" material="shell"/>
                   <geom name="right_eye_ring" class="visual" fromto="0.050 0 0 0.058 0 0" size="0.0385" material="eye_ring"/>
                   <geom name="right_eye_bezel" class="visual" fromto="0.058 0 0 0.064 0 0" size="0.036" material="bezel"/>
-                  <geom name="right_eye_screen" class="visual" fromto="0.064 0 0 0.0655 0 0" size="0.029" material="right_eye_screen"/>
+                  <geom name="right_eye_screen" class="visual" fromto="0.064 0 0 0.0655 0 0" size="0.027" material="right_eye_screen"/>
                   <geom name="right_eye_glint" class="visual" type="ellipsoid" size="0.001 0.0055 0.0055" pos="0.0660 0.009 0.010" material="glint"/>
                   <geom name="right_eye_collision" class="collision" fromto="0.0 0 0 0.0655 0 0" size="0.036"/>
                 </body>
