@@ -1,0 +1,93 @@
+// gesture speak: synthesize an utterance (or import timings) and write speech.wav + words.json.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "speech/espeak_synthesizer.h"
+#include "speech/timings.h"
+#include "speech/timings_json.h"
+#include "speech/wav.h"
+
+namespace {
+
+struct SpeakOptions {
+  std::string text;
+  std::string out_dir;
+  std::string timings_file;
+  gesture::speech::SpeechParams params;
+};
+
+void PrintTable(const std::vector<gesture::WordTiming>& words, double duration_ms) {
+  std::printf("%5s  %-20s %10s %10s\n", "#", "word", "start_ms", "end_ms");
+  for (size_t i = 0; i < words.size(); ++i) {
+    std::printf("%5zu  %-20s %10.1f %10.1f\n", i, words[i].text.c_str(), words[i].start_ms, words[i].end_ms);
+  }
+  std::printf("%zu words, %.1f ms of audio\n", words.size(), duration_ms);
+}
+
+void RunSpeak(const SpeakOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) {
+    throw gesture::Error("io.write", "cannot create output folder: " + ec.message(), {.file = options.out_dir});
+  }
+  const std::string words_path = (fs::path(options.out_dir) / "words.json").string();
+  if (!options.timings_file.empty()) {
+    const auto imported = gesture::speech::ReadTimingsFile(options.timings_file);
+    const auto timed = gesture::speech::ResolveTimings(imported, options.text);
+    gesture::speech::WriteTimingsJson(words_path, {.text = timed.text,
+                                                   .words = timed.words,
+                                                   .duration_ms = timed.duration_ms,
+                                                   .source = "imported from " + options.timings_file});
+    PrintTable(timed.words, timed.duration_ms);
+    std::printf("wrote %s\n", words_path.c_str());
+    return;
+  }
+  if (options.text.empty()) {
+    throw gesture::Error("cli.speak", "give --text \"...\" to synthesize, or --timings FILE to convert timings");
+  }
+  const gesture::speech::EspeakSynthesizer synth(options.params);
+  const gesture::speech::Utterance u = synth.Synthesize(options.text);
+  const std::string wav_path = (fs::path(options.out_dir) / "speech.wav").string();
+  gesture::speech::WriteWav(wav_path, u.samples, u.sample_rate);
+  gesture::speech::WriteTimingsJson(words_path, {.text = u.text,
+                                                 .words = u.words,
+                                                 .duration_ms = u.duration_ms(),
+                                                 .source = synth.Describe()});
+  PrintTable(u.words, u.duration_ms());
+  std::printf("wrote %s (%d Hz mono PCM16) and %s\n", wav_path.c_str(), u.sample_rate, words_path.c_str());
+}
+
+void RegisterSpeak(CLI::App& app) {
+  auto options = std::make_shared<SpeakOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "speak",
+      "Synthesize speech with espeak-ng and write DIR/speech.wav and DIR/words.json (word timings, "
+      "docs/timings-format.md); or, with --timings, convert a TextGrid/JSON timings file to DIR/words.json.");
+  cmd->add_option("--text", options->text,
+                  "UTF-8 text to speak; with --timings, the text the timings must match (optional)");
+  cmd->add_option("-o,--out", options->out_dir, "output folder (created if missing)")->required();
+  cmd->add_option("--voice", options->params.voice, "espeak-ng voice, e.g. en-us, en, en-gb (espeak-ng --voices)")
+      ->capture_default_str();
+  cmd->add_option("--rate", options->params.rate_wpm, "speaking rate in words per minute (80..450)")
+      ->capture_default_str();
+  cmd->add_option("--pitch", options->params.pitch, "base pitch 0..100")->capture_default_str();
+  cmd->add_option("--pitch-range", options->params.pitch_range, "intonation range 0..100 (0 = monotone)")
+      ->capture_default_str();
+  cmd->add_option("--word-gap", options->params.word_gap_ms, "extra pause between words in ms (0..1000)")
+      ->capture_default_str();
+  cmd->add_option("--timings", options->timings_file,
+                  "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
+                  "file, detected by content")
+      ->check(CLI::ExistingFile);
+  cmd->callback([options] { RunSpeak(*options); });
+}
+
+const gesture::cli::Registrar kRegistrar("speak", &RegisterSpeak);
+
+}  // namespace

@@ -1,0 +1,50 @@
+// The espeak-ng backend of Synthesizer (libespeak-ng 1.51, Debian packages libespeak-ng-dev and espeak-ng-data;
+// voices are found in the system default data path).
+//
+// Usage:
+//   gesture::speech::EspeakSynthesizer synth({.voice = "en-us", .rate_wpm = 160});
+//   gesture::speech::Utterance u = synth.Synthesize("Hello there, it's 42 degrees.");
+//
+// Reproducibility: espeak-ng keeps global state that makes a second synthesis in the same process differ (onsets
+// shift by up to ~50 ms) and it cannot be re-initialized. So each Synthesize() call forks a child process that
+// initializes espeak-ng, synthesizes the one utterance and streams samples and word events back over a pipe; the
+// calling process never initializes espeak-ng. Every call therefore starts from the same state and gives
+// byte-identical samples and identical timings.
+// Fork caveat: the child of a multi-threaded process may only rely on what fork makes safe (glibc keeps malloc
+// and stdio usable; espeak-ng in synchronous mode starts no threads). Call Synthesize before creating GL contexts
+// or worker threads that hold locks (the CLI synthesizes before it simulates or renders). The child is killed
+// after params.timeout_s.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "speech/synthesizer.h"
+#include "speech/word_alignment.h"
+
+namespace gesture::speech {
+
+// What espeak-ng produced, before mapping onto the text's words.
+struct RawSynthesis {
+  int sample_rate = 0;
+  std::vector<int16_t> samples;
+  std::vector<SynthWordEvent> word_events;
+};
+
+class EspeakSynthesizer : public Synthesizer {
+ public:
+  explicit EspeakSynthesizer(SpeechParams params = {});
+
+  Utterance Synthesize(const std::string& text) const override;
+  std::string Describe() const override;
+
+  // One synthesis in a fresh child process (see above); no word mapping.
+  RawSynthesis SynthesizeRaw(const std::string& text) const;
+
+  const SpeechParams& params() const { return params_; }
+
+ private:
+  SpeechParams params_;
+};
+
+}  // namespace gesture::speech

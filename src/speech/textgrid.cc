@@ -1,0 +1,368 @@
+#include "speech/textgrid.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "speech/word_alignment.h"
+#include "text/words.h"
+
+namespace gesture::speech {
+namespace {
+
+void AppendUtf8(std::string& out, uint32_t cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (cp >> 18));
+    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+std::string DecodeUtf16(const std::string& b, size_t start, bool big_endian, const std::string& file) {
+  std::string out;
+  out.reserve(b.size() / 2);
+  int line = 1;
+  auto unit = [&](size_t at) -> uint32_t {
+    const auto hi = static_cast<unsigned char>(b[at + (big_endian ? 0 : 1)]);
+    const auto lo = static_cast<unsigned char>(b[at + (big_endian ? 1 : 0)]);
+    return (static_cast<uint32_t>(hi) << 8) | lo;
+  };
+  for (size_t i = start; i + 1 < b.size(); i += 2) {
+    uint32_t cp = unit(i);
+    if (cp >= 0xD800 && cp <= 0xDBFF) {
+      if (i + 3 >= b.size() || unit(i + 2) < 0xDC00 || unit(i + 2) > 0xDFFF) {
+        throw Error("textgrid.encoding", "invalid UTF-16 surrogate pair", {.file = file, .line = line});
+      }
+      cp = 0x10000 + ((cp - 0xD800) << 10) + (unit(i + 2) - 0xDC00);
+      i += 2;
+    } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
+      throw Error("textgrid.encoding", "invalid UTF-16 (lone low surrogate)", {.file = file, .line = line});
+    }
+    if (cp == '\n') ++line;
+    AppendUtf8(out, cp);
+  }
+  return out;
+}
+
+enum class TokenKind { kNumber, kString, kFlag, kEnd };
+
+struct Token {
+  TokenKind kind = TokenKind::kEnd;
+  std::string text;  // string contents (unescaped), flag name, or the number as written
+  double number = 0.0;
+  int line = 0;
+};
+
+const char* KindName(TokenKind kind) {
+  switch (kind) {
+    case TokenKind::kNumber: return "a number";
+    case TokenKind::kString: return "a quoted string";
+    case TokenKind::kFlag: return "a <flag>";
+    case TokenKind::kEnd: return "the end of the file";
+  }
+  return "?";
+}
+
+// Praat's text format is a sequence of numbers, quoted strings and <flags>; the long form adds labels
+// ("xmin =", "item [1]:") that readers skip. So one tokenizer serves both forms.
+class Tokenizer {
+ public:
+  Tokenizer(const std::string& text, std::string file) : s_(text), file_(std::move(file)) {}
+
+  Token Next() {
+    for (;;) {
+      if (i_ >= s_.size()) return {.kind = TokenKind::kEnd, .line = line_};
+      const char c = s_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+      } else if (c == '!') {  // comment to the end of the line
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+      } else if (c == '"') {
+        return ReadString();
+      } else if (c == '<') {
+        const int line = line_;
+        const size_t close = s_.find('>', i_);
+        if (close == std::string::npos) Fail(line, "unterminated <flag>");
+        Token t{.kind = TokenKind::kFlag, .text = s_.substr(i_ + 1, close - i_ - 1), .line = line};
+        i_ = close + 1;
+        return t;
+      } else if (c == '[') {  // long-form index "[1]"
+        while (i_ < s_.size() && s_[i_] != ']') {
+          if (s_[i_] == '\n') ++line_;
+          ++i_;
+        }
+        ++i_;
+      } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.') {
+        return ReadNumber();
+      } else if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+        while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_')) ++i_;
+      } else {
+        ++i_;  // whitespace, '=', ':', '?', and anything else outside values
+      }
+    }
+  }
+
+  [[noreturn]] void Fail(int line, const std::string& message) const {
+    throw Error("textgrid.syntax", message, {.file = file_, .line = line});
+  }
+
+ private:
+  Token ReadString() {
+    Token t{.kind = TokenKind::kString, .line = line_};
+    ++i_;
+    for (;;) {
+      if (i_ >= s_.size()) Fail(t.line, "unterminated string (a '\"' opened here is never closed)");
+      const char c = s_[i_++];
+      if (c == '"') {
+        if (i_ < s_.size() && s_[i_] == '"') {  // "" is an escaped quote
+          t.text += '"';
+          ++i_;
+          continue;
+        }
+        return t;
+      }
+      if (c == '\n') ++line_;
+      t.text += c;
+    }
+  }
+
+  Token ReadNumber() {
+    Token t{.kind = TokenKind::kNumber, .line = line_};
+    const size_t begin = i_;
+    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' || s_[i_] == 'e' ||
+                              s_[i_] == 'E' || s_[i_] == '-' || s_[i_] == '+')) {
+      ++i_;
+    }
+    t.text = s_.substr(begin, i_ - begin);
+    char* end = nullptr;
+    t.number = std::strtod(t.text.c_str(), &end);
+    if (end != t.text.c_str() + t.text.size()) Fail(t.line, "malformed number '" + t.text + "'");
+    return t;
+  }
+
+  const std::string& s_;
+  std::string file_;
+  size_t i_ = 0;
+  int line_ = 1;
+};
+
+struct Interval {
+  double xmin = 0.0;
+  double xmax = 0.0;
+  std::string text;
+  int line = 0;
+};
+
+struct Tier {
+  std::string tier_class;
+  std::string name;
+  int line = 0;
+  std::vector<Interval> intervals;  // points have xmin == xmax
+};
+
+struct Grid {
+  double xmin = 0.0;
+  double xmax = 0.0;
+  std::vector<Tier> tiers;
+};
+
+class Parser {
+ public:
+  Parser(const std::string& text, const std::string& file) : tokens_(text, file), file_(file) {}
+
+  Grid Parse() {
+    const Token type = Expect(TokenKind::kString, "the file type (\"ooTextFile\")");
+    if (type.text != "ooTextFile" && type.text != "ooTextFile short") {
+      tokens_.Fail(type.line, "file type is \"" + type.text + "\"; expected \"ooTextFile\" (a Praat text file)");
+    }
+    const Token object = Expect(TokenKind::kString, "the object class (\"TextGrid\")");
+    if (object.text != "TextGrid") {
+      tokens_.Fail(object.line, "object class is \"" + object.text + "\"; expected \"TextGrid\"");
+    }
+    Grid grid;
+    grid.xmin = Number("xmin of the TextGrid");
+    grid.xmax = Number("xmax of the TextGrid");
+    const Token tiers = Expect(TokenKind::kFlag, "<exists> or <absent> (tiers?)");
+    if (tiers.text == "absent") return grid;
+    if (tiers.text != "exists") tokens_.Fail(tiers.line, "expected <exists> or <absent>, found <" + tiers.text + ">");
+    const int count = Count("number of tiers (size)");
+    for (int t = 0; t < count; ++t) grid.tiers.push_back(ParseTier(t + 1));
+    return grid;
+  }
+
+ private:
+  Tier ParseTier(int index) {
+    const std::string where = "tier " + std::to_string(index);
+    Tier tier;
+    const Token cls = Expect(TokenKind::kString, "the class of " + where + " (\"IntervalTier\" or \"TextTier\")");
+    tier.tier_class = cls.text;
+    tier.line = cls.line;
+    if (cls.text != "IntervalTier" && cls.text != "TextTier") {
+      tokens_.Fail(cls.line, where + " has class \"" + cls.text + "\"; expected \"IntervalTier\" or \"TextTier\"");
+    }
+    tier.name = Expect(TokenKind::kString, "the name of " + where).text;
+    const std::string named = where + " (\"" + tier.name + "\")";
+    Number("xmin of " + named);
+    Number("xmax of " + named);
+    const int count = Count("number of " + std::string(cls.text == "IntervalTier" ? "intervals" : "points") +
+                            " of " + named);
+    for (int i = 0; i < count; ++i) {
+      const std::string item = (cls.text == "IntervalTier" ? "interval " : "point ") + std::to_string(i + 1) +
+                               " of " + named;
+      Interval interval;
+      const Token first = Expect(TokenKind::kNumber, (cls.text == "IntervalTier" ? "xmin of " : "time of ") + item);
+      interval.xmin = first.number;
+      interval.line = first.line;
+      interval.xmax = cls.text == "IntervalTier" ? Number("xmax of " + item) : interval.xmin;
+      interval.text = Expect(TokenKind::kString, "the text of " + item).text;
+      if (interval.xmax < interval.xmin) {
+        throw Error("textgrid.interval",
+                    item + " ends (" + std::to_string(interval.xmax) + " s) before it starts (" +
+                        std::to_string(interval.xmin) + " s)",
+                    {.file = file_, .line = interval.line});
+      }
+      if (!tier.intervals.empty() && interval.xmin + 1e-9 < tier.intervals.back().xmin) {
+        throw Error("textgrid.interval",
+                    item + " starts (" + std::to_string(interval.xmin) + " s) before the previous one (" +
+                        std::to_string(tier.intervals.back().xmin) + " s); intervals must be in time order",
+                    {.file = file_, .line = interval.line});
+      }
+      tier.intervals.push_back(std::move(interval));
+    }
+    return tier;
+  }
+
+  Token Expect(TokenKind kind, const std::string& what) {
+    Token t = tokens_.Next();
+    if (t.kind != kind) {
+      std::string found = KindName(t.kind);
+      if (t.kind != TokenKind::kEnd) found += " (" + t.text + ")";
+      tokens_.Fail(t.line, "expected " + std::string(KindName(kind)) + " for " + what + ", found " + found);
+    }
+    return t;
+  }
+
+  double Number(const std::string& what) { return Expect(TokenKind::kNumber, what).number; }
+
+  int Count(const std::string& what) {
+    const Token t = Expect(TokenKind::kNumber, what);
+    if (t.number < 0 || t.number != static_cast<double>(static_cast<long>(t.number)) || t.number > 1e8) {
+      tokens_.Fail(t.line, "expected a non-negative whole number for " + what + ", found " + t.text);
+    }
+    return static_cast<int>(t.number);
+  }
+
+  Tokenizer tokens_;
+  std::string file_;
+};
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+bool IsSilence(const std::string& text) {
+  static const char* const kMarkers[] = {"sil", "sp", "spn", "<sil>", "<sp>", "<p:>", "<eps>"};
+  const std::string lower = Lower(text);
+  for (const char* m : kMarkers) {
+    if (lower == m) return true;
+  }
+  return text::SplitWords(text).empty();
+}
+
+Grid ParseGrid(const std::string& bytes, const std::string& file) {
+  const std::string text = DecodeTextGridBytes(bytes, file);
+  return Parser(text, file).Parse();
+}
+
+}  // namespace
+
+std::string DecodeTextGridBytes(const std::string& b, const std::string& file) {
+  auto at = [&](size_t i) { return i < b.size() ? static_cast<unsigned char>(b[i]) : 0x100u; };
+  if (b.compare(0, 12, "ooBinaryFile") == 0) {
+    throw Error("textgrid.encoding", "binary TextGrid files are not supported; save it from Praat as a text file",
+                {.file = file, .line = 1});
+  }
+  if (at(0) == 0xFF && at(1) == 0xFE) return DecodeUtf16(b, 2, false, file);
+  if (at(0) == 0xFE && at(1) == 0xFF) return DecodeUtf16(b, 2, true, file);
+  if (at(0) == 0 && at(1) != 0 && at(1) < 0x80) return DecodeUtf16(b, 0, true, file);   // no BOM, ASCII header
+  if (at(1) == 0 && at(0) != 0 && at(0) < 0x80) return DecodeUtf16(b, 0, false, file);
+  std::string utf8 = (at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) ? b.substr(3) : b;
+  if (FirstInvalidUtf8(utf8) < 0) return utf8;
+  std::string latin1;  // Praat's older default for non-ASCII text
+  for (unsigned char c : utf8) AppendUtf8(latin1, c);
+  return latin1;
+}
+
+bool LooksLikeTextGrid(const std::string& bytes) {
+  std::string head;
+  try {
+    head = DecodeTextGridBytes(bytes.substr(0, 256), "");
+  } catch (const Error&) {
+    return bytes.compare(0, 12, "ooBinaryFile") == 0;
+  }
+  const size_t start = head.find_first_not_of(" \t\r\n");
+  return start != std::string::npos && head.compare(start, 9, "File type") == 0;
+}
+
+std::vector<std::string> TextGridTierNames(const std::string& bytes, const std::string& file) {
+  std::vector<std::string> names;
+  for (const Tier& t : ParseGrid(bytes, file).tiers) names.push_back(t.name);
+  return names;
+}
+
+ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file, const TextGridParams& params) {
+  const Grid grid = ParseGrid(bytes, file);
+  const Tier* chosen = nullptr;
+  for (const Tier& t : grid.tiers) {
+    if (t.tier_class == "IntervalTier" && Lower(t.name) == Lower(params.tier_name)) {
+      chosen = &t;
+      break;
+    }
+  }
+  for (const Tier& t : grid.tiers) {
+    if (chosen == nullptr && t.tier_class == "IntervalTier") chosen = &t;
+  }
+  if (chosen == nullptr) {
+    std::string names;
+    for (const Tier& t : grid.tiers) names += (names.empty() ? "" : ", ") + ("\"" + t.name + "\" (" + t.tier_class + ")");
+    throw Error("textgrid.tier",
+                "no IntervalTier to read words from (tiers: " + (names.empty() ? std::string("none") : names) + ")",
+                {.file = file, .line = 1});
+  }
+  ImportedTimings out;
+  out.file = file;
+  out.duration_ms = grid.xmax * 1000.0;
+  for (const Interval& iv : chosen->intervals) {
+    const std::string word = Trim(iv.text);
+    if (IsSilence(word)) continue;
+    out.words.push_back({.word = word, .start_ms = iv.xmin * 1000.0, .end_ms = iv.xmax * 1000.0, .line = iv.line});
+  }
+  return out;
+}
+
+ImportedTimings ReadTextGrid(const std::string& path, const TextGridParams& params) {
+  return ParseTextGrid(ReadFile(path), path, params);
+}
+
+}  // namespace gesture::speech

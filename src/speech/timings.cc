@@ -1,0 +1,107 @@
+#include "speech/timings.h"
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "speech/textgrid.h"
+#include "speech/timings_json.h"
+#include "text/words.h"
+
+namespace gesture::speech {
+namespace {
+
+int CodePoints(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += (static_cast<unsigned char>(c) & 0xC0) == 0x80 ? 0 : 1;
+  return n;
+}
+
+// An imported word split into text words, with its share of the interval.
+struct Piece {
+  std::string word;
+  double start_ms = 0.0;
+  double end_ms = 0.0;
+  int line = 0;
+  size_t source_index = 0;
+};
+
+std::vector<Piece> SplitImported(const std::vector<TimedWord>& words) {
+  std::vector<Piece> pieces;
+  for (size_t i = 0; i < words.size(); ++i) {
+    const TimedWord& w = words[i];
+    const auto parts = text::SplitWords(w.word);
+    double total = 0.0;
+    for (const auto& p : parts) total += CodePoints(p.text);
+    double t = w.start_ms;
+    for (const auto& p : parts) {
+      const double share = (w.end_ms - w.start_ms) * CodePoints(p.text) / total;
+      pieces.push_back({.word = p.text, .start_ms = t, .end_ms = t + share, .line = w.line, .source_index = i});
+      t += share;
+    }
+  }
+  return pieces;
+}
+
+}  // namespace
+
+std::string ComparableWord(const std::string& word) {
+  std::string out;
+  for (char c : text::NormalizeWord(word)) {
+    if (c != '\'' && c != '-') out += c;
+  }
+  return out;
+}
+
+ImportedTimings ReadTimingsFile(const std::string& path) {
+  const std::string bytes = ReadFile(path);
+  if (LooksLikeTextGrid(bytes)) return ParseTextGrid(bytes, path);
+  const size_t first = bytes.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  if (first != std::string::npos && (bytes[first] == '{' || bytes[first] == '[')) return ParseTimingsJson(bytes, path);
+  throw Error("timings.format",
+              "neither a Praat TextGrid (starting with 'File type = \"ooTextFile\"') nor JSON timings "
+              "(an object or array); see docs/timings-format.md",
+              {.file = path, .line = 1});
+}
+
+TimedText ResolveTimings(const ImportedTimings& imported, const std::string& text) {
+  const std::vector<Piece> pieces = SplitImported(imported.words);
+  TimedText out;
+  out.text = !text.empty() ? text : imported.text;
+  if (out.text.empty()) {
+    for (const Piece& p : pieces) out.text += (out.text.empty() ? "" : " ") + p.word;
+  }
+  const auto words = text::SplitWords(out.text);
+  const std::string text_origin = !text.empty() ? "the text" : "the file's \"text\"";
+  const size_t common = std::min(words.size(), pieces.size());
+  for (size_t i = 0; i < common; ++i) {
+    if (ComparableWord(words[i].text) != ComparableWord(pieces[i].word)) {
+      throw Error("timings.mismatch",
+                  "word " + std::to_string(i) + " of the timings is '" + pieces[i].word + "' but word " +
+                      std::to_string(i) + " of " + text_origin + " is '" + words[i].text +
+                      "' (words are compared ignoring case, apostrophes and hyphens)",
+                  {.file = imported.file, .line = pieces[i].line});
+    }
+  }
+  if (words.size() != pieces.size()) {
+    const bool text_longer = words.size() > pieces.size();
+    const std::string first_extra = text_longer ? "'" + words[common].text + "' of " + text_origin
+                                                : "'" + pieces[common].word + "' of the timings";
+    throw Error("timings.mismatch",
+                "the timings have " + std::to_string(pieces.size()) + " words but " + text_origin + " has " +
+                    std::to_string(words.size()) + "; the first unmatched is word " + std::to_string(common) + " " +
+                    first_extra,
+                {.file = imported.file, .line = text_longer || pieces.empty() ? 0 : pieces[common].line});
+  }
+  out.words.reserve(words.size());
+  for (size_t i = 0; i < words.size(); ++i) {
+    out.words.push_back({.text = words[i].text,
+                         .char_begin = words[i].char_begin,
+                         .char_end = words[i].char_end,
+                         .start_ms = pieces[i].start_ms,
+                         .end_ms = pieces[i].end_ms});
+  }
+  out.duration_ms = imported.duration_ms > 0.0 ? imported.duration_ms
+                                               : (out.words.empty() ? 0.0 : out.words.back().end_ms);
+  return out;
+}
+
+}  // namespace gesture::speech

@@ -1,0 +1,54 @@
+// Word timings a user already has (Praat TextGrid, JSON), and mapping them onto the words of a text.
+//
+// Usage:
+//   gesture::speech::ImportedTimings imported = gesture::speech::ReadTimingsFile("take1.TextGrid");  // or .json
+//   gesture::speech::TimedText timed = gesture::speech::ResolveTimings(imported, "So when I was young...");
+//   // timed.words[i] is text::SplitWords(timed.text)[i] with its start/end in ms.
+//
+// Formats: docs/timings-format.md (JSON, written by `gesture speak`) and docs/speech.md (TextGrid reading rules).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace gesture::speech {
+
+// One timed word as found in a file.
+struct TimedWord {
+  std::string word;
+  double start_ms = 0.0;
+  double end_ms = 0.0;
+  int line = 0;  // 1-based line in the file where the word is given (0 = unknown), for error messages
+};
+
+struct ImportedTimings {
+  std::string file;              // as given, for error messages
+  std::string text;              // the utterance text when the file carries one (JSON "text"), else empty
+  std::vector<TimedWord> words;  // silences already dropped, in file order
+  double duration_ms = 0.0;      // the recording's length when the file says (TextGrid xmax, JSON duration_ms)
+};
+
+// Reads a TextGrid (by content: starts with Praat's "File type" header, any supported encoding) or JSON timings
+// (anything else). Throws Error "timings.format" for neither.
+ImportedTimings ReadTimingsFile(const std::string& path);
+
+// A text with one timing per text::SplitWords word.
+struct TimedText {
+  std::string text;
+  std::vector<WordTiming> words;
+  double duration_ms = 0.0;  // imported duration, or the last word's end when the file gives none
+};
+
+// Maps the imported words onto the words of `text` (or of imported.text when `text` is empty; when both are
+// empty the text is the imported words joined by single spaces). An imported word that splits into several text
+// words ("3.5") shares its interval among them by code-point length; one without word characters is dropped.
+// Words are compared case-, apostrophe- and hyphen-insensitively. Throws Error "timings.mismatch" naming the
+// first differing word index, both words and the file line of the imported word.
+TimedText ResolveTimings(const ImportedTimings& imported, const std::string& text = "");
+
+// Lowercase, U+2019 -> ', then apostrophes and hyphens removed: the form ResolveTimings compares.
+std::string ComparableWord(const std::string& word);
+
+}  // namespace gesture::speech

@@ -1,0 +1,253 @@
+#include "speech/timings_json.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/file_util.h"
+
+namespace gesture::speech {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormatName = "gesture.timings";
+constexpr int kFormatVersion = 1;
+
+double RoundMs(double ms) { return std::round(ms * 1000.0) / 1000.0; }
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Byte offsets where the elements of the words array begin (the top-level array, or the array under the
+// top-level key "words"), so that errors about word i can name its line. nlohmann::json keeps no positions.
+std::vector<size_t> WordElementOffsets(const std::string& s) {
+  std::vector<size_t> offsets;
+  std::vector<char> stack;
+  bool in_string = false;
+  bool escape = false;
+  bool expect_element = false;
+  bool words_array = false;  // the open array at the words level is the one we want
+  std::string last_string;
+  std::string current;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_string) {
+      if (escape) {
+        escape = false;
+      } else if (c == '\\') {
+        escape = true;
+      } else if (c == '"') {
+        in_string = false;
+        last_string = current;
+      } else {
+        current += c;
+      }
+      continue;
+    }
+    if (std::isspace(static_cast<unsigned char>(c))) continue;
+    const bool at_words_level = words_array && !stack.empty() && stack.back() == '[' &&
+                                (stack.size() == 1 || (stack.size() == 2 && stack[0] == '{'));
+    if (expect_element && at_words_level && c != ']') offsets.push_back(i);
+    expect_element = false;
+    if (c == '"') {
+      in_string = true;
+      current.clear();
+    } else if (c == '{' || c == '[') {
+      if (c == '[' && (stack.empty() || (stack.size() == 1 && stack[0] == '{' && Lower(last_string) == "words"))) {
+        words_array = true;
+        expect_element = true;
+      }
+      stack.push_back(c);
+    } else if (c == '}' || c == ']') {
+      if (!stack.empty()) stack.pop_back();
+    } else if (c == ',' && at_words_level) {
+      expect_element = true;
+    }
+  }
+  return offsets;
+}
+
+class WordReader {
+ public:
+  WordReader(const std::string& file, const std::string& bytes) : file_(file), offsets_(WordElementOffsets(bytes)), bytes_(bytes) {}
+
+  [[noreturn]] void Fail(size_t index, const std::string& field, const std::string& message) const {
+    const int line = index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0;
+    throw Error("timings.json", message, {.file = file_, .line = line, .field = "words[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field)});
+  }
+
+  int Line(size_t index) const { return index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0; }
+
+  // Case-insensitive key lookup.
+  const json* Find(const json& object, const char* key) const {
+    const std::string want = Lower(key);
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      if (Lower(it.key()) == want) return &it.value();
+    }
+    return nullptr;
+  }
+
+  // Seconds from a number or an ISO-8601 duration "PT1.5S" / "PT1M2.5S".
+  double Seconds(size_t index, const char* key, const json& v) const {
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      if (s.rfind("PT", 0) == 0) {
+        double total = 0.0;
+        const char* p = s.c_str() + 2;
+        while (*p != '\0') {
+          char* end = nullptr;
+          const double value = std::strtod(p, &end);
+          if (end == p) break;
+          if (*end == 'H') total += 3600.0 * value;
+          else if (*end == 'M') total += 60.0 * value;
+          else if (*end == 'S') total += value;
+          else break;
+          p = end + 1;
+        }
+        if (*p == '\0') return total;
+      }
+      Fail(index, key, "expected a number or an ISO-8601 duration such as \"PT1.25S\", found \"" + s + "\"");
+    }
+    Fail(index, key, "expected a number, found " + std::string(v.type_name()));
+  }
+
+  double Number(size_t index, const char* key, const json& v) const {
+    if (!v.is_number()) Fail(index, key, "expected a number, found " + std::string(v.type_name()));
+    return v.get<double>();
+  }
+
+  TimedWord Read(size_t index, const json& w) const {
+    if (!w.is_object()) Fail(index, "", "expected an object {\"word\", \"start_ms\", \"end_ms\"}, found " + std::string(w.type_name()));
+    TimedWord out;
+    out.line = Line(index);
+    const json* word = Find(w, "word");
+    if (word == nullptr) word = Find(w, "text");
+    if (word == nullptr) Fail(index, "word", "missing \"word\" (the word as written)");
+    if (!word->is_string()) Fail(index, "word", "expected a string, found " + std::string(word->type_name()));
+    out.word = word->get<std::string>();
+    constexpr double kTicksPerMs = 10000.0;  // Azure: 100 ns ticks
+    if (const json* s = Find(w, "start_ms")) {
+      const json* e = Find(w, "end_ms");
+      if (e == nullptr) Fail(index, "end_ms", "missing \"end_ms\" (given \"start_ms\")");
+      out.start_ms = Number(index, "start_ms", *s);
+      out.end_ms = Number(index, "end_ms", *e);
+    } else if (const json* s2 = Find(w, "start")) {
+      const json* e = Find(w, "end");
+      if (e == nullptr) Fail(index, "end", "missing \"end\" (seconds; given \"start\")");
+      out.start_ms = 1000.0 * Seconds(index, "start", *s2);
+      out.end_ms = 1000.0 * Seconds(index, "end", *e);
+    } else if (const json* t = Find(w, "offsetInTicks")) {
+      const json* d = Find(w, "durationInTicks");
+      if (d == nullptr) Fail(index, "durationInTicks", "missing \"durationInTicks\" (given \"offsetInTicks\")");
+      out.start_ms = Number(index, "offsetInTicks", *t) / kTicksPerMs;
+      out.end_ms = out.start_ms + Number(index, "durationInTicks", *d) / kTicksPerMs;
+    } else if (const json* o = Find(w, "offset")) {
+      const json* d = Find(w, "duration");
+      if (d == nullptr) Fail(index, "duration", "missing \"duration\" (given \"offset\")");
+      // Azure writes ticks as numbers and ISO-8601 durations as strings.
+      out.start_ms = o->is_string() ? 1000.0 * Seconds(index, "offset", *o) : Number(index, "offset", *o) / kTicksPerMs;
+      out.end_ms = out.start_ms + (d->is_string() ? 1000.0 * Seconds(index, "duration", *d)
+                                                   : Number(index, "duration", *d) / kTicksPerMs);
+    } else {
+      Fail(index, "start_ms", "missing timing: give \"start_ms\"/\"end_ms\" (ms), \"start\"/\"end\" (s) or "
+                              "\"offsetInTicks\"/\"durationInTicks\" (100 ns)");
+    }
+    if (!std::isfinite(out.start_ms) || out.start_ms < 0.0) Fail(index, "start_ms", "start must be >= 0");
+    if (!std::isfinite(out.end_ms) || out.end_ms < out.start_ms) {
+      Fail(index, "end_ms", "word ends (" + std::to_string(out.end_ms) + " ms) before it starts (" + std::to_string(out.start_ms) + " ms)");
+    }
+    return out;
+  }
+
+ private:
+  std::string file_;
+  std::vector<size_t> offsets_;
+  const std::string& bytes_;
+};
+
+}  // namespace
+
+std::string EncodeTimingsJson(const TimingsDocument& doc) {
+  nlohmann::ordered_json words = nlohmann::ordered_json::array();
+  for (const WordTiming& w : doc.words) {
+    words.push_back({{"word", w.text},
+                     {"start_ms", RoundMs(w.start_ms)},
+                     {"end_ms", RoundMs(w.end_ms)},
+                     {"char_begin", w.char_begin},
+                     {"char_end", w.char_end}});
+  }
+  nlohmann::ordered_json out = {{"format", kFormatName}, {"version", kFormatVersion}, {"text", doc.text},
+              {"duration_ms", RoundMs(doc.duration_ms)}};
+  if (!doc.source.empty()) out["source"] = doc.source;
+  // One word per line keeps the file readable and diffable.
+  std::string body = "{\n";
+  for (auto it = out.begin(); it != out.end(); ++it) body += "  " + nlohmann::ordered_json(it.key()).dump() + ": " + it.value().dump() + ",\n";
+  body += "  \"words\": [";
+  for (size_t i = 0; i < words.size(); ++i) body += std::string(i == 0 ? "\n" : ",\n") + "    " + words[i].dump();
+  body += words.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  return body;
+}
+
+void WriteTimingsJson(const std::string& path, const TimingsDocument& doc) {
+  WriteFileAtomic(path, EncodeTimingsJson(doc));
+}
+
+ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& file) {
+  json root;
+  try {
+    root = json::parse(bytes);
+  } catch (const json::parse_error& e) {
+    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    throw Error("timings.json", std::string("invalid JSON: ") + e.what(), {.file = file, .line = LineOfOffset(bytes, at)});
+  }
+  ImportedTimings out;
+  out.file = file;
+  const WordReader reader(file, bytes);
+  const json* words = nullptr;
+  if (root.is_array()) {
+    words = &root;
+  } else if (root.is_object()) {
+    words = reader.Find(root, "words");
+    if (const json* format = reader.Find(root, "format"); format != nullptr && *format != kFormatName) {
+      throw Error("timings.json", "unknown format " + format->dump() + "; expected \"" + kFormatName + "\"",
+                  {.file = file, .field = "format"});
+    }
+    if (const json* version = reader.Find(root, "version"); version != nullptr && *version != kFormatVersion) {
+      throw Error("timings.json", "unsupported version " + version->dump() + "; this build reads version 1",
+                  {.file = file, .field = "version"});
+    }
+    if (const json* t = reader.Find(root, "text")) {
+      if (!t->is_string()) throw Error("timings.json", "expected a string", {.file = file, .field = "text"});
+      out.text = t->get<std::string>();
+    }
+    if (const json* d = reader.Find(root, "duration_ms")) {
+      if (!d->is_number() || d->get<double>() < 0) {
+        throw Error("timings.json", "expected a number >= 0", {.file = file, .field = "duration_ms"});
+      }
+      out.duration_ms = d->get<double>();
+    }
+  }
+  if (words == nullptr || !words->is_array()) {
+    throw Error("timings.json", "expected an array of words (top level, or under \"words\")",
+                {.file = file, .line = 1, .field = "words"});
+  }
+  for (size_t i = 0; i < words->size(); ++i) {
+    TimedWord w = reader.Read(i, (*words)[i]);
+    if (!out.words.empty() && w.start_ms + 1e-9 < out.words.back().start_ms) {
+      reader.Fail(i, "start_ms", "words must be in time order (starts at " + std::to_string(w.start_ms) +
+                                     " ms, before the previous word's " + std::to_string(out.words.back().start_ms) + " ms)");
+    }
+    out.words.push_back(std::move(w));
+  }
+  return out;
+}
+
+ImportedTimings ReadTimingsJson(const std::string& path) { return ParseTimingsJson(ReadFile(path), path); }
+
+}  // namespace gesture::speech
