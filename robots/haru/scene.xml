@@ -21,7 +21,7 @@
 
   <worldbody>
     <light name="key" pos="0.6 0.5 1.2" dir="-0.5 -0.4 -1" directional="false" castshadow="true" diffuse="0.65 0.63 0.60" specular="0.3 0.3 0.3" cutoff="45" exponent="2" attenuation="1 0 0"/>
-    <light name="fill" pos="0.35 -0.55 1.3" dir="-0.27 0.42 -1" castshadow="true" diffuse="0.30 0.32 0.36" specular="0.1 0.1 0.1" cutoff="50"/>
+    <light name="fill" pos="0.4 -0.7 0.9" dir="-0.35 0.7 -0.8" castshadow="true" diffuse="0.30 0.32 0.36" specular="0.1 0.1 0.1" cutoff="50"/>
     <light name="rim" pos="-0.8 0 0.8" dir="1 0 -0.7" castshadow="false" diffuse="0.25 0.25 0.28" specular="0.2 0.2 0.2"/>
     <geom name="floor" type="plane" size="1.5 1.5 0.05" material="table" condim="3"/>
     <camera name="front" mode="fixed" pos="0.56 0 0.21" xyaxes="0 1 0 -0.1065 0 0.9943" fovy="45"/>
