@@ -64,6 +64,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
         Image frame = renderer->Render(state);
         result.frame_motion.push_back(previous.width > 0 ? FrameMotion(previous, frame) : 0.0);
         if (video) video->AddFrame(frame);
+        if (params.thumbnail_factor > 0) result.thumbnails.push_back(Downscale(frame, params.thumbnail_factor));
         if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
             static_cast<int>(sheet_frames.size()) < params.contact_sheet_frames) {
           sheet_frames.push_back(frame);

@@ -36,12 +36,14 @@ struct PlaybackParams {
   std::vector<double> snapshot_times;  // PNGs written as <snapshot_prefix><time ms>.png
   std::string snapshot_prefix;
   bool progress = false;               // a progress line on stderr
+  int thumbnail_factor = 0;            // > 0: keep every frame downscaled by this factor (pixel timing checks)
 };
 
 struct PlaybackResult {
   sim::Trajectory trajectory;            // every physics step
   std::vector<double> frame_times_s;     // one per rendered frame
   std::vector<double> frame_motion;      // mean abs pixel change from the previous frame (0 for the first)
+  std::vector<Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
   int frames = 0;
   double render_seconds = 0.0;           // wall time spent rendering + encoding
   double total_seconds = 0.0;

@@ -1,0 +1,43 @@
+// When does a gesture's stroke really happen? Two independent measurements of the played motion:
+//  - from the simulation: the time of peak displacement of the clip's stroke joint (its largest distance from
+//    the value it had when the gesture started), the same definition the clips use for their stroke sync point;
+//  - from the rendered frames: the time of peak pixel displacement (mean absolute difference to the frame shown
+//    when the gesture started), refined between frames with a parabola through the peak and its neighbours.
+// Bands (docs/timing-checks.md, after ../shared/docs/timing.md): delta = stroke - word onset;
+// tight: -160 <= delta <= 0 ms, lenient: |delta| <= 500 ms, else miss.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "render/image.h"
+#include "sim/sim.h"
+
+namespace gesture::check {
+
+enum class Band { kTight, kLenient, kMiss };
+std::string_view BandName(Band band);
+
+struct BandParams {
+  double tight_min_ms = -160.0;
+  double tight_max_ms = 0.0;
+  double lenient_abs_ms = 500.0;
+};
+Band Classify(double delta_ms, const BandParams& params = {});
+
+// Search window and reference for one gesture, in seconds of playback time.
+struct StrokeWindow {
+  double reference_s = 0.0;  // gesture start: the pose the displacement is measured from
+  double begin_s = 0.0;      // search the peak in [begin_s, end_s]
+  double end_s = 0.0;
+};
+
+// Peak |q(t) - q(reference)| of one joint column of the trajectory. Throws Error "check.window" when the window
+// holds no samples.
+double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window);
+
+// Peak mean-abs pixel difference to the frame at the reference time; frames[i] was shown at frame_times_s[i].
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<render::Image>& frames,
+                       const StrokeWindow& window);
+
+}  // namespace gesture::check

@@ -1,0 +1,2 @@
+gesture_add_test(check stroke LIBS gesture_check)
+gesture_add_test(check timing_report LIBS gesture_check)

@@ -1,0 +1,56 @@
+#include "check/stroke.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace gesture::check {
+namespace {
+
+TEST(BandTest, EdgesFollowTheTimingDoc) {
+  EXPECT_EQ(Classify(-160.0), Band::kTight);
+  EXPECT_EQ(Classify(0.0), Band::kTight);
+  EXPECT_EQ(Classify(0.1), Band::kLenient);
+  EXPECT_EQ(Classify(-160.1), Band::kLenient);
+  EXPECT_EQ(Classify(500.0), Band::kLenient);
+  EXPECT_EQ(Classify(-500.0), Band::kLenient);
+  EXPECT_EQ(Classify(500.1), Band::kMiss);
+  EXPECT_EQ(BandName(Band::kTight), "tight");
+}
+
+TEST(SimStrokeTest, FindsPeakDisplacementFromTheReference) {
+  sim::Trajectory trajectory;
+  trajectory.joint_names = {"a", "b"};
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * 0.002;
+    trajectory.time_s.push_back(t);
+    // joint b rests at 0.1 and dips to -0.2 at t = 0.8 s
+    trajectory.position.push_back({0.0, 0.1 - 0.3 * std::exp(-std::pow((t - 0.8) / 0.1, 2))});
+    trajectory.velocity.push_back({0.0, 0.0});
+  }
+  EXPECT_NEAR(SimStrokeTime(trajectory, 1, {.reference_s = 0.2, .begin_s = 0.3, .end_s = 1.5}), 0.8, 1e-9);
+  // a window that stops early sees only the approach
+  EXPECT_NEAR(SimStrokeTime(trajectory, 1, {.reference_s = 0.2, .begin_s = 0.3, .end_s = 0.6}), 0.6, 1e-9);
+  EXPECT_THROW(SimStrokeTime(trajectory, 1, {.reference_s = 0, .begin_s = 5, .end_s = 6}), Error);
+}
+
+TEST(FrameStrokeTest, RefinesThePeakBetweenFrames) {
+  std::vector<double> times;
+  std::vector<render::Image> frames;
+  const double true_peak = 0.51;  // between frames at 0.5 and 0.533
+  for (int f = 0; f < 30; ++f) {
+    const double t = f / 30.0;
+    times.push_back(t);
+    render::Image image(8, 8);
+    const double level = 200.0 * std::max(0.0, 1.0 - std::abs(t - true_peak) / 0.3);
+    std::fill(image.rgb.begin(), image.rgb.end(), static_cast<uint8_t>(std::lround(level * level / 200.0)));
+    frames.push_back(image);
+  }
+  const double measured = FrameStrokeTime(times, frames, {.reference_s = 0.0, .begin_s = 0.2, .end_s = 0.9});
+  EXPECT_NEAR(measured, true_peak, 1.0 / 60.0);
+}
+
+}  // namespace
+}  // namespace gesture::check
