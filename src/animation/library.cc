@@ -1,0 +1,219 @@
+#include "animation/library.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "animation/validate.h"
+#include "core/file_util.h"
+
+namespace gesture::animation {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kLibraryFormat = "gesture-library/1";
+
+size_t Library::BinIndexFor(double intensity) const {
+  const double x = std::clamp(intensity, 0.0, 1.0);
+  for (size_t i = 0; i < bins_.size(); ++i)
+    if (x >= bins_[i].min && x < bins_[i].max) return i;
+  return bins_.size() - 1;  // x == 1.0
+}
+
+const std::vector<ClipPtr>& Library::ClipsFor(Emotion emotion, const std::string& bin) const {
+  for (size_t b = 0; b < bins_.size(); ++b)
+    if (bins_[b].name == bin) return entries_[static_cast<size_t>(emotion)][b];
+  throw Error("library.value", "unknown intensity bin '" + bin + "'", {.file = source_, .field = "bins"});
+}
+
+bool IsLibraryIndex(const std::string& json_text) {
+  json doc = json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  return doc.is_object() && doc.value("format", "") == kLibraryFormat;
+}
+
+// Reads an index, collecting issues; stops only where nothing sensible can follow.
+struct LibraryBuilder {
+  const RobotLimits& robot;
+  std::vector<Error>& issues;
+  std::string index_path;
+  Library lib;
+  std::map<std::string, ClipPtr> by_path;  // each file is read once
+  std::map<std::string, std::string> path_of_name;
+
+  void Add(const char* id, const std::string& field, const std::string& message) {
+    issues.emplace_back(id, message, Location{.file = index_path, .field = field});
+  }
+
+  ClipPtr ReadClip(const std::string& relative, const std::string& field) {
+    const fs::path path = fs::path(index_path).parent_path() / relative;
+    const std::string key = path.lexically_normal().string();
+    if (auto it = by_path.find(key); it != by_path.end()) return it->second;
+    ClipPtr clip;
+    try {
+      clip = std::make_shared<const Clip>(LoadClip(key));
+    } catch (const Error& e) {
+      issues.push_back(e);
+      by_path[key] = nullptr;
+      return nullptr;
+    }
+    auto clip_issues = ValidateClip(*clip, robot);
+    issues.insert(issues.end(), clip_issues.begin(), clip_issues.end());
+    if (auto it = path_of_name.find(clip->name()); it != path_of_name.end() && it->second != key)
+      Add("library.duplicate_clip", field,
+          "clip name '" + clip->name() + "' is used by both " + it->second + " and " + key);
+    path_of_name[clip->name()] = key;
+    by_path[key] = clip;
+    lib.all_clips_.push_back(clip);
+    return clip_issues.empty() ? clip : nullptr;
+  }
+
+  bool ReadBins(const json& doc) {
+    auto it = doc.find("bins");
+    if (it == doc.end()) return Add("library.missing_field", "bins", "required field is missing"), false;
+    if (!it->is_array() || it->empty())
+      return Add("library.type", "bins", "expected a non-empty array of {name, min, max}"), false;
+    for (size_t i = 0; i < it->size(); ++i) {
+      const json& b = (*it)[i];
+      const std::string f = "bins[" + std::to_string(i) + "]";
+      if (!b.is_object() || !b.contains("name") || !b["name"].is_string() || !b.contains("min") ||
+          !b["min"].is_number() || !b.contains("max") || !b["max"].is_number())
+        return Add("library.type", f, "expected {\"name\": string, \"min\": number, \"max\": number}"), false;
+      IntensityBin bin{b["name"].get<std::string>(), b["min"].get<double>(), b["max"].get<double>()};
+      if (!(bin.min < bin.max)) return Add("library.bins", f, "min must be below max"), false;
+      const double expected_min = lib.bins_.empty() ? 0.0 : lib.bins_.back().max;
+      if (bin.min != expected_min)
+        return Add("library.bins", f + ".min",
+                   "bins must tile [0, 1] in order; expected min " + std::to_string(expected_min).substr(0, 4)),
+               false;
+      for (const auto& other : lib.bins_)
+        if (other.name == bin.name) return Add("library.bins", f + ".name", "duplicate bin '" + bin.name + "'"), false;
+      lib.bins_.push_back(bin);
+    }
+    if (lib.bins_.back().max != 1.0) return Add("library.bins", "bins", "the last bin must end at max 1.0"), false;
+    return true;
+  }
+
+  size_t EntryCount() const {
+    size_t n = 0;
+    for (const auto& per_emotion : lib.entries_)
+      for (const auto& clips : per_emotion) n += clips.empty() ? 0 : 1;
+    return n;
+  }
+
+  void Build(const std::string& text) {
+    lib.source_ = index_path;
+    lib.robot_ = robot;
+    json doc;
+    try {
+      doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+      issues.emplace_back("library.parse", std::string("invalid JSON: ") + e.what(),
+                          Location{.file = index_path, .line = LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)});
+      return;
+    }
+    if (!doc.is_object()) return Add("library.type", "(document)", "expected an object");
+    for (auto it = doc.begin(); it != doc.end(); ++it)
+      if (it.key() != "$schema" && it.key() != "format" && it.key() != "name" && it.key() != "bins" &&
+          it.key() != "idle" && it.key() != "clips" && it.key() != "notes")
+        Add("library.unknown_field", it.key(), "unknown field (expected format, name, bins, idle, clips, notes)");
+    if (doc.value("format", "") != kLibraryFormat)
+      return Add("library.value", "format", std::string("expected \"format\": \"") + kLibraryFormat + "\"");
+    lib.name_ = doc.contains("name") && doc["name"].is_string() ? doc["name"].get<std::string>() : "";
+    if (!ReadBins(doc)) return;
+
+    if (!doc.contains("idle") || !doc["idle"].is_string()) {
+      Add("library.missing_field", "idle", "required: the file of the looping idle clip");
+    } else {
+      lib.idle_ = ReadClip(doc["idle"].get<std::string>(), "idle");
+      if (lib.idle_ && !lib.idle_->loop())
+        Add("library.value", "idle", "the idle clip '" + lib.idle_->name() + "' must have \"loop\": true");
+    }
+
+    lib.entries_.assign(kAllEmotions.size(), std::vector<std::vector<ClipPtr>>(lib.bins_.size()));
+    if (!doc.contains("clips") || !doc["clips"].is_object())
+      return Add("library.missing_field", "clips", "required: an object emotion -> bin -> clip file(s)");
+    const json& clips = doc["clips"];
+    for (auto e = clips.begin(); e != clips.end(); ++e) {
+      Emotion emotion;
+      try {
+        emotion = ParseEmotion(e.key());
+      } catch (const Error& err) {
+        Add("library.value", "clips." + e.key(), err.message());
+        continue;
+      }
+      if (!e->is_object()) {
+        Add("library.type", "clips." + e.key(), "expected an object bin -> clip file(s)");
+        continue;
+      }
+      for (auto b = e->begin(); b != e->end(); ++b) {
+        const std::string field = "clips." + e.key() + "." + b.key();
+        auto bin_it = std::find_if(lib.bins_.begin(), lib.bins_.end(), [&](const auto& x) { return x.name == b.key(); });
+        if (bin_it == lib.bins_.end()) {
+          Add("library.value", field, "unknown bin '" + b.key() + "' (not in \"bins\")");
+          continue;
+        }
+        std::vector<std::string> files;
+        if (b->is_string()) {
+          files.push_back(b->get<std::string>());
+        } else if (b->is_array() && !b->empty() && std::all_of(b->begin(), b->end(), [](const json& x) { return x.is_string(); })) {
+          for (const auto& x : *b) files.push_back(x.get<std::string>());
+        } else {
+          Add("library.type", field, "expected a clip file name or a non-empty array of them");
+          continue;
+        }
+        auto& slot = lib.entries_[static_cast<size_t>(emotion)][static_cast<size_t>(bin_it - lib.bins_.begin())];
+        for (size_t i = 0; i < files.size(); ++i) {
+          std::string f = field;
+          if (b->is_array()) f.append("[").append(std::to_string(i)).append("]");
+          ClipPtr clip = ReadClip(files[i], f);
+          if (!clip) continue;
+          const auto& meta = clip->metadata();
+          if (meta.emotion != EmotionName(emotion) || meta.intensity_bin != b.key())
+            Add("library.metadata_mismatch", f,
+                "clip '" + clip->name() + "' says emotion '" + meta.emotion + "', bin '" + meta.intensity_bin +
+                    "' but is listed under " + std::string(EmotionName(emotion)) + "/" + b.key());
+          slot.push_back(clip);
+        }
+      }
+    }
+    for (Emotion emotion : kAllEmotions)
+      for (size_t b = 0; b < lib.bins_.size(); ++b)
+        if (lib.entries_[static_cast<size_t>(emotion)][b].empty())
+          Add("library.missing_entry", "clips." + std::string(EmotionName(emotion)) + "." + lib.bins_[b].name,
+              "no valid clip for this emotion and bin (every emotion x bin needs one)");
+  }
+};
+
+static LibraryReport Collect(const std::string& index_path, const RobotLimits& robot, Library* out) {
+  LibraryReport report;
+  LibraryBuilder builder{robot, report.issues, index_path, {}, {}, {}};
+  std::string text;
+  try {
+    text = ReadFile(index_path);
+  } catch (const Error& e) {
+    report.issues.push_back(e);
+    return report;
+  }
+  builder.Build(text);
+  report.clip_count = builder.by_path.size();
+  report.entry_count = builder.EntryCount();
+  if (out) *out = std::move(builder.lib);
+  return report;
+}
+
+Library LoadLibrary(const std::string& index_path, const RobotLimits& robot) {
+  Library lib;
+  LibraryReport report = Collect(index_path, robot, &lib);
+  if (!report.issues.empty()) throw report.issues.front();
+  return lib;
+}
+
+LibraryReport LintLibrary(const std::string& index_path, const RobotLimits& robot) {
+  return Collect(index_path, robot, nullptr);
+}
+
+}  // namespace gesture::animation

@@ -1,0 +1,4 @@
+gesture_add_test(animation clip LIBS gesture_animation)
+gesture_add_test(animation robot_limits LIBS gesture_animation)
+gesture_add_test(animation validate LIBS gesture_animation)
+gesture_add_test(animation library LIBS gesture_animation)
