@@ -1,0 +1,165 @@
+#include "schedule/export.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/emotion.h"
+
+namespace gesture::schedule {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+// Times are written in ms rounded to 1 us, so goldens do not depend on the last bits of a double.
+double Ms(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+std::string Seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", s);
+  return buf;
+}
+
+// "s1:w3-0.080" / "s1:w3+0.120": a BML sync-point reference to word mark w<index> with an offset in seconds.
+std::string SyncRef(int word_index, double offset_ms) {
+  const double s = std::round(offset_ms) / 1000.0;
+  std::string out = "s1:w" + std::to_string(word_index);
+  if (std::abs(s) < 0.0005) return out;
+  return out + (s < 0 ? "-" : "+") + Seconds(std::abs(s));
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string VttEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
+  ordered_json doc;
+  doc["format"] = "gesture-timeline/1";
+  doc["emotion"] = std::string(EmotionName(tl.emotion()));
+  doc["library"] = tl.library_source();
+  doc["idle_clip"] = tl.idle_clip();
+  doc["lead_ms"] = Ms(tl.params().lead_ms);
+  doc["blend_ms"] = Ms(tl.params().blend_ms);
+  doc["audio_end_ms"] = Ms(tl.audio_end_ms());
+  std::map<int, const ScheduledGesture*> by_word;
+  for (const auto& g : tl.gestures()) by_word[g.word_index] = &g;
+  ordered_json words = ordered_json::array();
+  for (size_t i = 0; i < tl.words().size(); ++i) {
+    const WordTiming& w = tl.words()[i];
+    auto it = by_word.find(static_cast<int>(i));
+    words.push_back({{"index", i}, {"text", w.text}, {"start_ms", Ms(w.start_ms)}, {"end_ms", Ms(w.end_ms)},
+                     {"gesture", it == by_word.end() ? ordered_json(nullptr) : ordered_json(it->second->clip)}});
+  }
+  doc["words"] = words;
+  ordered_json gestures = ordered_json::array();
+  for (const auto& g : tl.gestures()) {
+    const auto& s = g.clip_ptr->sync();
+    gestures.push_back({{"word", g.word},
+                        {"word_index", g.word_index},
+                        {"word_onset_ms", Ms(g.word_onset_ms)},
+                        {"clip", g.clip},
+                        {"bin", g.bin},
+                        {"intensity", g.intensity},
+                        {"start_ms", Ms(g.start_ms)},
+                        {"planned_stroke_ms", Ms(g.planned_stroke_ms)},
+                        {"end_ms", Ms(g.end_ms)},
+                        {"fade_start_ms", Ms(g.fade_start_ms)},
+                        {"lead_ms", Ms(g.planned_stroke_ms - g.word_onset_ms)},
+                        {"adjustment", g.adjustment},
+                        {"sync_ms",
+                         {{"start", Ms(g.SyncMs(s.start))},
+                          {"ready", Ms(g.SyncMs(s.ready))},
+                          {"stroke", Ms(g.SyncMs(s.stroke))},
+                          {"relax", Ms(g.SyncMs(s.relax))},
+                          {"end", Ms(g.SyncMs(s.end))}}}});
+  }
+  doc["gestures"] = gestures;
+  ordered_json dropped = ordered_json::array();
+  for (const auto& d : tl.dropped())
+    dropped.push_back({{"word", d.word},
+                       {"word_index", d.word_index},
+                       {"word_onset_ms", Ms(d.word_onset_ms)},
+                       {"intensity", d.intensity},
+                       {"clip", d.clip},
+                       {"reason_id", d.reason_id},
+                       {"reason", d.reason}});
+  doc["dropped"] = dropped;
+  return doc;
+}
+
+std::string TimelineToJsonText(const Timeline& tl) { return TimelineToJson(tl).dump(2) + "\n"; }
+
+std::string TimelineToBml(const Timeline& tl) {
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\" characterId=\"haru\">\n";
+  out += "  <speech id=\"s1\">\n    <text>";
+  for (size_t i = 0; i < tl.words().size(); ++i) {
+    if (i) out += " ";
+    out += "<sync id=\"w" + std::to_string(i) + "\"/>" + XmlEscape(tl.words()[i].text);
+  }
+  out += "</text>\n  </speech>\n";
+  int n = 0;
+  for (const auto& g : tl.gestures()) {
+    const auto& s = g.clip_ptr->sync();
+    auto ref = [&](double clip_time_s) { return SyncRef(g.word_index, g.SyncMs(clip_time_s) - g.word_onset_ms); };
+    out += "  <gesture id=\"g" + std::to_string(++n) + "\" lexeme=\"" + XmlEscape(g.clip) + "\" start=\"" +
+           ref(s.start) + "\" ready=\"" + ref(s.ready) + "\" stroke=\"" + ref(s.stroke) + "\" relax=\"" +
+           ref(std::min(s.relax, (g.end_ms - g.start_ms) / 1000.0)) + "\" end=\"" +
+           SyncRef(g.word_index, g.end_ms - g.word_onset_ms) + "\"/>\n";
+  }
+  out += "</bml>\n";
+  return out;
+}
+
+std::string VttTimestamp(double ms) {
+  long long total = std::llround(std::max(0.0, ms));
+  const long long h = total / 3600000, m = total / 60000 % 60, s = total / 1000 % 60, f = total % 1000;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld.%03lld", h, m, s, f);
+  return buf;
+}
+
+std::string TimelineToWebVtt(const Timeline& tl) {
+  std::map<int, const ScheduledGesture*> by_word;
+  for (const auto& g : tl.gestures()) by_word[g.word_index] = &g;
+  std::string out = "WEBVTT\n";
+  for (size_t i = 0; i < tl.words().size(); ++i) {
+    const WordTiming& w = tl.words()[i];
+    out += "\nw" + std::to_string(i) + "\n" + VttTimestamp(w.start_ms) + " --> " +
+           VttTimestamp(std::max(w.end_ms, w.start_ms + 1.0)) + "\n" + VttEscape(w.text);
+    if (auto it = by_word.find(static_cast<int>(i)); it != by_word.end()) {
+      char intensity[16];
+      std::snprintf(intensity, sizeof intensity, "%.2f", it->second->intensity);
+      out += " [" + it->second->clip + ", intensity " + intensity + "]";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace gesture::schedule

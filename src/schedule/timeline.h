@@ -1,0 +1,125 @@
+// Scheduling: per-word predictions + word timings + emotion + animation library -> a Timeline of gestures whose
+// strokes land at word onset + lead, and a sampler that gives joint targets for every control step.
+// Rules (stroke alignment, overlaps, start/end of audio, idle layer): docs/scheduling.md.
+//
+// Usage:
+//   gesture::schedule::Timeline timeline =
+//       gesture::schedule::BuildTimeline(predictions, timings, gesture::Emotion::kJoy, library, {.lead_ms = -80});
+//   gesture::schedule::TimelineSample pose;
+//   for (double t = 0; t < timeline.duration_s(); t += dt) {
+//     timeline.Sample(t, pose);  // pose.positions[i] is the target of timeline.joint_names()[i]; pose.eyes
+//   }
+// Timeline is immutable once built; Sample() is const, thread-safe and allocation-free after the first call.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "animation/clip.h"
+#include "animation/library.h"
+#include "core/emotion.h"
+#include "core/types.h"
+
+namespace gesture::schedule {
+
+// The tight band of docs/timing.md: -160 ms <= stroke - onset <= 0 ms.
+inline constexpr double kTightBandMinMs = -160.0;
+inline constexpr double kTightBandMaxMs = 0.0;
+
+struct ScheduleParams {
+  double lead_ms = -80.0;   // planned stroke - word onset; must lie in the tight band [-160, 0]
+  double blend_ms = 150.0;  // shortest fade-out of a gesture that is cut (by the next one or the audio end)
+  // A fade is lengthened so that fading alone moves no joint faster than this fraction of its velocity limit.
+  double fade_speed_fraction = 0.5;
+  double idle_weight = 1.0;     // the idle clip is added to every pose with this weight
+  double audio_end_ms = -1.0;   // end of the audio; < 0 means the end of the last word
+};
+
+// Why a gesture is not in the timeline (DroppedGesture::reason_id); stable strings, see docs/scheduling.md.
+inline constexpr const char* kDropBeforeStart = "before_audio_start";  // stroke cannot reach the tight band from t=0
+inline constexpr const char* kDropOverlap = "overlap_weaker";          // lost an overlap to a stronger gesture
+inline constexpr const char* kDropAfterEnd = "after_audio_end";        // no room to stroke and settle before the end
+
+// How a kept gesture differs from its plan (ScheduledGesture::adjustment).
+inline constexpr const char* kAdjustNone = "";
+inline constexpr const char* kAdjustShifted = "shifted_to_start";  // started at 0, stroke later than planned
+inline constexpr const char* kAdjustCutByNext = "cut_by_next";     // faded out when the next gesture starts
+inline constexpr const char* kAdjustCutAtEnd = "cut_at_audio_end"; // faded out to be home at the audio end
+
+struct ScheduledGesture {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  double intensity = 0.0;
+  std::string bin;   // intensity bin name
+  std::string clip;  // clip name
+  double start_ms = 0.0;          // clip time 0 is placed here
+  double planned_stroke_ms = 0.0; // start_ms + the clip's stroke sync point
+  double end_ms = 0.0;            // the gesture contributes nothing from here on
+  double fade_start_ms = 0.0;     // weight 1 until here, smooth fade to 0 at end_ms (== end_ms when uncut)
+  std::string adjustment;         // kAdjust*
+  animation::ClipPtr clip_ptr;
+  std::vector<int> joint_of_track;  // clip track -> index into Timeline::joint_names(), -1 if unknown
+
+  // Absolute sync points (ms) of the clip as placed.
+  double SyncMs(double clip_time_s) const { return start_ms + clip_time_s * 1000.0; }
+  // 0..1 contribution at time t_ms (0 outside [start_ms, end_ms)).
+  double WeightAt(double t_ms) const;
+};
+
+struct DroppedGesture {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  double intensity = 0.0;
+  std::string clip;       // the clip it would have played
+  std::string reason_id;  // kDrop*
+  std::string reason;     // human-readable detail
+};
+
+struct TimelineSample {
+  std::vector<double> positions;  // one per Timeline::joint_names(), clamped to the joint limits
+  animation::EyeColors eyes;
+};
+
+class Timeline {
+ public:
+  const std::vector<ScheduledGesture>& gestures() const { return gestures_; }  // by start time
+  const std::vector<DroppedGesture>& dropped() const { return dropped_; }      // by word index
+  const std::vector<WordTiming>& words() const { return words_; }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }  // the robot's joints, by name
+  Emotion emotion() const { return emotion_; }
+  const ScheduleParams& params() const { return params_; }
+  double audio_end_ms() const { return audio_end_ms_; }
+  double duration_s() const { return audio_end_ms_ / 1000.0; }
+  const std::string& idle_clip() const { return idle_ ? idle_->name() : empty_; }
+  const std::string& library_source() const { return library_source_; }
+
+  // Joint targets and eye colours at time_s seconds from the start of the audio.
+  TimelineSample Sample(double time_s) const;
+  void Sample(double time_s, TimelineSample& out) const;
+
+ private:
+  friend Timeline BuildTimeline(const std::vector<WordPrediction>&, const std::vector<WordTiming>&, Emotion,
+                                const animation::Library&, const ScheduleParams&);
+  std::vector<ScheduledGesture> gestures_;
+  std::vector<DroppedGesture> dropped_;
+  std::vector<WordTiming> words_;
+  std::vector<std::string> joint_names_;
+  animation::RobotLimits robot_;
+  animation::ClipPtr idle_;
+  std::vector<int> idle_joint_of_track_;
+  Emotion emotion_ = Emotion::kNeutral;
+  ScheduleParams params_;
+  double audio_end_ms_ = 0.0;
+  std::string library_source_;
+  std::string empty_;
+};
+
+// Builds the timeline. Predictions refer to timings by word_index. Throws Error "schedule.lead_out_of_band"
+// (lead outside [-160, 0]), "schedule.word_index" (a prediction's word_index has no timing),
+// "schedule.word_mismatch" (prediction and timing name different words), "schedule.params" (other bad params).
+Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std::vector<WordTiming>& timings,
+                       Emotion emotion, const animation::Library& library, const ScheduleParams& params = {});
+
+}  // namespace gesture::schedule

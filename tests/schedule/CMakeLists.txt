@@ -1,0 +1,2 @@
+gesture_add_test(schedule timeline LIBS gesture_schedule)
+gesture_add_test(schedule export LIBS gesture_schedule)

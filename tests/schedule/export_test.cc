@@ -1,0 +1,80 @@
+#include "schedule/export.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/file_util.h"
+#include "test_library.h"
+
+namespace gesture::schedule {
+namespace {
+
+using testing::Predictions;
+using testing::ShippedLibrary;
+using testing::Timings;
+using testing::W;
+
+// A short utterance that exercises every rule: "Hello" cannot stroke before 0 (dropped), "so" loses an overlap
+// to the stronger "happy", "happy" is cut by "see", which settles before the audio end.
+Timeline Demo() {
+  const std::vector<W> words = {{"Hello", 50, 350, true, 0.3}, {"there", 350, 650},   {"I'm", 700, 900},
+                                {"so", 950, 1150, true, 0.5},  {"happy", 1150, 1600, true, 0.9},
+                                {"to", 1650, 1750},            {"see", 2300, 2550, true, 0.6}, {"you", 2550, 2900}};
+  return BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, ShippedLibrary(), {.audio_end_ms = 3200});
+}
+
+std::string Portable(std::string text) {
+  const std::string root = GESTURE_SOURCE_ROOT;
+  for (size_t p; (p = text.find(root)) != std::string::npos;) text.replace(p, root.size(), "<root>");
+  return text;
+}
+
+// Compares with tests/data/schedule/<name>; GESTURE_UPDATE_GOLDENS=1 rewrites the golden instead.
+void ExpectGolden(const std::string& name, const std::string& actual) {
+  const std::string path = std::string(GESTURE_TEST_DATA) + "/schedule/" + name;
+  if (const char* update = std::getenv("GESTURE_UPDATE_GOLDENS"); update && std::string(update) == "1") {
+    WriteFileAtomic(path, actual);
+    GTEST_SKIP() << "rewrote " << path;
+  }
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " missing; run with GESTURE_UPDATE_GOLDENS=1";
+  EXPECT_EQ(actual, ReadFile(path)) << "golden " << path << " differs";
+}
+
+TEST(ExportTest, DemoExercisesTheRules) {
+  Timeline tl = Demo();
+  ASSERT_EQ(tl.gestures().size(), 2u);
+  EXPECT_EQ(tl.gestures()[0].word, "happy");
+  EXPECT_EQ(tl.gestures()[0].adjustment, kAdjustCutByNext);
+  EXPECT_EQ(tl.gestures()[1].word, "see");
+  ASSERT_EQ(tl.dropped().size(), 2u);
+  EXPECT_EQ(tl.dropped()[0].reason_id, kDropBeforeStart);
+  EXPECT_EQ(tl.dropped()[1].reason_id, kDropOverlap);
+}
+
+TEST(ExportTest, JsonMatchesGolden) { ExpectGolden("timeline.json", Portable(TimelineToJsonText(Demo()))); }
+TEST(ExportTest, BmlMatchesGolden) { ExpectGolden("timeline.bml", TimelineToBml(Demo())); }
+TEST(ExportTest, WebVttMatchesGolden) { ExpectGolden("captions.vtt", TimelineToWebVtt(Demo())); }
+
+TEST(ExportTest, JsonFieldsAreTheDocumentedOnes) {
+  auto doc = TimelineToJson(Demo());
+  EXPECT_EQ(doc["format"], "gesture-timeline/1");
+  const auto& g = doc["gestures"][0];
+  for (const char* key : {"word", "word_index", "word_onset_ms", "clip", "bin", "intensity", "start_ms",
+                          "planned_stroke_ms", "end_ms", "fade_start_ms", "lead_ms", "adjustment", "sync_ms"})
+    EXPECT_TRUE(g.contains(key)) << key;
+  EXPECT_DOUBLE_EQ(g["planned_stroke_ms"].get<double>(), 1150.0 - 80.0);
+  EXPECT_EQ(doc["words"].size(), 8u);
+  EXPECT_EQ(doc["words"][4]["gesture"], "joy_high");
+  EXPECT_TRUE(doc["words"][0]["gesture"].is_null());
+}
+
+TEST(ExportTest, VttTimestamps) {
+  EXPECT_EQ(VttTimestamp(0), "00:00:00.000");
+  EXPECT_EQ(VttTimestamp(3723004.4), "01:02:03.004");
+  EXPECT_EQ(VttTimestamp(-5), "00:00:00.000");
+}
+
+}  // namespace
+}  // namespace gesture::schedule
