@@ -1,1 +1,5 @@
 gesture_add_test(text words LIBS gesture_text)
+gesture_add_test(text sentences LIBS gesture_text)
+gesture_add_test(text word_vectors LIBS gesture_text)
+gesture_add_test(text wink_convert LIBS gesture_text)
+gesture_add_test(text sentence_encoder LIBS gesture_text)

@@ -1,0 +1,68 @@
+// The model directory's config.json: architecture hyperparameters, embedding providers, thresholds.
+//
+// Usage:
+//   auto config = gesture::predictor::LoadModelConfig("models/untrained-tiny/config.json");
+//   config.architecture.num_latents;   // 8 for the tiny model, 128 in the paper
+//
+// Fields and an example: docs/model-format.md. Errors: "model.config" naming the file and the field.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace gesture::predictor {
+
+// Every hyperparameter of the Perceiver-style model. Defaults are the paper's selected configuration plus the
+// project's interpretation (predictor-spec.md): one input token per input number, pre-LayerNorm, FFN 4 d.
+struct ArchitectureConfig {
+  int sentence_dim = 384;          // h_s
+  int word_dim = 100;              // e_n
+  int num_latents = 128;           // N
+  int latent_dim = 256;            // d
+  int cross_heads = 1;
+  int cross_head_dim = 256;        // inner width of cross-attention = cross_heads * cross_head_dim
+  int self_heads = 8;              // head dim = latent_dim / self_heads
+  int depth = 1;                   // cross-attention layers
+  int self_blocks_per_depth = 1;   // self-attention blocks after each cross-attention
+  int fourier_bands = 32;          // K
+  double max_frequency = 484.0;    // frequencies w_k = linspace(1, max_frequency / 2, K)
+  int ffn_width = 1024;            // hidden width of every FFN (4 d)
+  double layer_norm_eps = 1e-5;    // PyTorch default
+
+  int input_tokens() const { return sentence_dim + word_dim; }   // M = 484
+  int token_dim() const { return 2 * fourier_bands + 2; }        // C: value, sin x K, cos x K, position
+  int cross_inner() const { return cross_heads * cross_head_dim; }
+  int self_head_dim() const { return latent_dim / self_heads; }
+  // Throws Error "model.config" naming the offending field.
+  void Validate(const std::string& file = {}) const;
+};
+
+struct WordEmbeddingConfig {
+  std::string format = "gwvc";                          // gwvc | word2vec-binary | text
+  std::string path = "models/cache/glove-6b-100d.bin";  // relative: to the model directory, then DataRoot()
+};
+
+struct SentenceEmbeddingConfig {
+  std::string type = "projected-word-vectors";  // projected-word-vectors | precomputed
+  uint64_t seed = 0x5EED5E27E7CE5ULL;            // projected-word-vectors only
+  std::string path;                              // precomputed only: JSON Lines file
+};
+
+struct ModelConfig {
+  std::string format = "gesture-perceiver";
+  int version = 1;
+  bool trained = false;       // false: random weights, for tests only; predictions mean nothing
+  std::string description;
+  ArchitectureConfig architecture;
+  double placement_threshold = 0.5;  // placement = probability >= threshold
+  WordEmbeddingConfig word_embeddings;
+  SentenceEmbeddingConfig sentence_embeddings;
+};
+
+ModelConfig ParseModelConfig(const nlohmann::json& json, const std::string& file);
+ModelConfig LoadModelConfig(const std::string& path);
+nlohmann::json ModelConfigToJson(const ModelConfig& config);
+
+}  // namespace gesture::predictor

@@ -1,0 +1,146 @@
+// The Perceiver-style predictor network: weights, an immutable model, a mutable workspace, the fast batched
+// forward pass and a plain reference forward of the same math.
+//
+// Usage:
+//   PerceiverModel model(config.architecture, LoadWeights(...));   // or LoadPerceiverModel(dir), model_io.h
+//   PerceiverState state(model);                                    // workspace for up to 40 words
+//   // one sentence (chunk): h_s [sentence_dim], e_n rows [num_words x word_dim]
+//   Forward(model, state, h_s, e_n_rows, num_words, placement_probability, intensity);
+//
+// Math (docs/model-format.md has the exact definitions and tensor names, PyTorch conventions):
+//   input p_n = (h_s, e_n), M = sentence_dim + word_dim numbers; token t = [p_t, sin(pi w_k x_t), cos(pi w_k x_t),
+//   x_t] with x_t = -1 + 2t/(M-1) and w_k = linspace(1, max_frequency/2, K); Linear y = x W^T + b;
+//   LayerNorm eps from the config; GELU exact (erf). Per layer: z += CrossAttn(LN(z), LN(tokens)); z += FFN(LN(z));
+//   then self_blocks_per_depth x { z += SelfAttn(LN(z)); z += FFN(LN(z)) }; finally LN, mean over latents,
+//   placement = sigmoid(placement_head), intensity = sigmoid(intensity_head).
+//
+// Speed: all words of a sentence go through one batch (latents stacked to [words*N x d] for every projection
+// and FFN). Word-independent work is hoisted: the first layer's latent queries once per model; the sentence
+// tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
+// weighted values, merged per word with the online-softmax rule), once per sentence. The workspace lives in
+// PerceiverState and is sized at construction; Forward allocates only when a sentence exceeds its capacity.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "predictor/config.h"
+
+namespace gesture::predictor {
+
+using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowVector = Eigen::Matrix<float, 1, Eigen::Dynamic>;
+using ColVector = Eigen::Matrix<float, Eigen::Dynamic, 1>;
+
+struct LinearWeights {
+  Matrix weight;   // [out, in], as nn.Linear
+  RowVector bias;  // [out]
+};
+struct LayerNormWeights {
+  RowVector weight, bias;  // [features]
+};
+struct CrossAttentionWeights {
+  LayerNormWeights norm_latents, norm_inputs;
+  LinearWeights q_proj, k_proj, v_proj, out_proj;
+};
+struct SelfAttentionWeights {
+  LayerNormWeights norm;
+  LinearWeights q_proj, k_proj, v_proj, out_proj;
+};
+struct FeedForwardWeights {
+  LayerNormWeights norm;
+  LinearWeights fc1, fc2;
+};
+struct SelfBlockWeights {
+  SelfAttentionWeights attn;
+  FeedForwardWeights ffn;
+};
+struct LayerWeights {
+  CrossAttentionWeights cross_attn;
+  FeedForwardWeights cross_ffn;
+  std::vector<SelfBlockWeights> self_blocks;
+};
+struct PerceiverWeights {
+  Matrix latents;  // [N, d]
+  std::vector<LayerWeights> layers;
+  LayerNormWeights final_norm;
+  LinearWeights placement_head, intensity_head;  // [1, d], [1]
+};
+
+// Zero-filled weights with the shapes `config` implies.
+PerceiverWeights AllocateWeights(const ArchitectureConfig& config);
+
+// Every tensor with its PyTorch state_dict name ("layers.0.cross_attn.q_proj.weight") and shape, in a fixed order.
+using TensorVisitor = std::function<void(const std::string& name, const std::vector<int64_t>& shape, float* data)>;
+void ForEachTensor(PerceiverWeights& weights, const ArchitectureConfig& config, const TensorVisitor& visit);
+
+// Deterministic random weights (untrained models, tests): Linear weights and biases uniform in
+// +-1/sqrt(in_features) (PyTorch's default bound), LayerNorm weight 1 +- 0.1 and bias +- 0.1, latents +- 0.5.
+PerceiverWeights RandomWeights(const ArchitectureConfig& config, uint64_t seed);
+
+class PerceiverModel {
+ public:
+  // Throws Error "model.shape" when a weight does not match the config.
+  PerceiverModel(ArchitectureConfig config, PerceiverWeights weights);
+
+  const ArchitectureConfig& config() const { return config_; }
+  const PerceiverWeights& weights() const { return weights_; }
+  // [M x (2K + 1)]: sin x K, cos x K, position, of each input token.
+  const Matrix& position_features() const { return positions_; }
+  // First layer's queries LN(latents) W_q^T + b_q, pre-scaled by 1/sqrt(cross_head_dim): [N x cross_inner].
+  const Matrix& first_queries() const { return first_queries_; }
+
+ private:
+  ArchitectureConfig config_;
+  PerceiverWeights weights_;
+  Matrix positions_;
+  Matrix first_queries_;
+};
+
+// The workspace of Forward. One per thread of callers; reusable for any number of sentences.
+class PerceiverState {
+ public:
+  explicit PerceiverState(const PerceiverModel& model, int max_words = 40);
+  int capacity() const { return capacity_; }
+
+ private:
+  friend void Forward(const PerceiverModel&, PerceiverState&, std::span<const float>, const float*, int,
+                      std::span<float>, std::span<float>);
+  void Reserve(const PerceiverModel& model, int words);
+
+  int capacity_ = 0;
+  // per sentence
+  Matrix sentence_tokens_, sentence_normed_;
+  std::vector<Matrix> sentence_keys_, sentence_values_;  // per layer [S x I]
+  Matrix first_max_, first_sum_;                         // [N x cross_heads]
+  Matrix first_weighted_values_;                         // [N x I]
+  // per batch of words
+  Matrix word_tokens_, word_normed_, word_keys_, word_values_;  // [W*E x C | I]
+  Matrix latents_, normed_, queries_, keys_, values_, attention_, hidden_;
+  Matrix pooled_;
+  // per thread scratch of the per-word attention loops
+  std::vector<Matrix> scores_;
+  std::vector<ColVector> row_max_, row_scale_, row_sum_;
+};
+
+// One sentence (at most 40 words in the paper, any number here): h_s = `sentence` [sentence_dim], e_n rows
+// `words` [num_words x word_dim] row-major. Writes num_words placement probabilities and intensities.
+void Forward(const PerceiverModel& model, PerceiverState& state, std::span<const float> sentence, const float* words,
+             int num_words, std::span<float> placement_probability, std::span<float> intensity);
+
+// The straightforward computation, word by word, with nothing cached or merged: inputs [W x M] rows p_n =
+// (h_s, e_n); returns [W x 2] (placement probability, intensity). For tests and the trainer's cross-check.
+Matrix ReferenceForward(const PerceiverModel& model, const Matrix& inputs);
+
+// Matrix-product FLOPs per word (2 per multiply-add; LayerNorm, softmax, GELU not counted).
+struct FlopCount {
+  double model = 0.0;     // the network as defined (what ReferenceForward computes)
+  double executed = 0.0;  // what Forward computes, sentence work shared by `words_per_sentence` words
+};
+FlopCount CountFlops(const ArchitectureConfig& config, int words_per_sentence);
+
+}  // namespace gesture::predictor

@@ -1,0 +1,49 @@
+// Reader and writer of the safetensors format (Hugging Face), so PyTorch state_dicts load directly.
+//
+// Usage:
+//   gesture::predictor::TensorMap tensors;
+//   tensors["latents"] = {.shape = {128, 256}, .values = std::vector<float>(128 * 256)};
+//   gesture::predictor::WriteSafetensors("model.safetensors", tensors, {{"format", "pt"}});
+//   auto file = gesture::predictor::ReadSafetensors("model.safetensors");   // values converted to float
+//
+// Layout: u64 little-endian header size N, N bytes of JSON {"<name>": {"dtype": "F32", "shape": [..],
+// "data_offsets": [begin, end]}, ..., "__metadata__": {"k": "v"}}, then the raw little-endian tensor bytes,
+// offsets relative to the end of the header. Read: F32, F16, BF16, F64 (converted to float). Write: F32.
+// Errors (docs/model-format.md): "safetensors.header" (too short, header size past the end, invalid JSON,
+// an entry without dtype/shape/data_offsets), "safetensors.dtype" (a dtype other than the four above),
+// "safetensors.offsets" (byte range not matching shape x dtype size, past the data, or overlapping).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gesture::predictor {
+
+struct Tensor {
+  std::string dtype = "F32";   // as stored in the file; values are always float here
+  std::vector<int64_t> shape;  // row-major (C order), as PyTorch
+  std::vector<float> values;
+};
+
+using TensorMap = std::map<std::string, Tensor>;
+
+struct SafetensorsFile {
+  TensorMap tensors;
+  std::map<std::string, std::string> metadata;
+};
+
+SafetensorsFile ReadSafetensors(const std::string& path);
+// Parses a whole file already in memory; `path` only names it in errors.
+SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& path);
+// Writes every tensor as F32 (whatever its dtype field says), atomically. Throws "safetensors.shape" when a
+// tensor's values do not match its shape.
+void WriteSafetensors(const std::string& path, const TensorMap& tensors,
+                      const std::map<std::string, std::string>& metadata = {});
+std::string SerializeSafetensors(const TensorMap& tensors, const std::map<std::string, std::string>& metadata = {});
+
+int64_t ElementCount(const std::vector<int64_t>& shape);
+std::string ShapeString(const std::vector<int64_t>& shape);  // "[128, 256]"
+
+}  // namespace gesture::predictor

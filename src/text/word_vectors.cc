@@ -1,0 +1,301 @@
+#include "text/word_vectors.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+
+#include "core/error.h"
+#include "core/file_util.h"
+
+namespace gesture::text {
+namespace {
+
+constexpr char kCacheMagic[4] = {'G', 'W', 'V', 'C'};
+constexpr uint32_t kCacheVersion = 1;
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+template <typename T>
+void AppendLe(std::string& out, T value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // the project targets little-endian hosts (x86-64, aarch64)
+  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
+}
+
+}  // namespace
+
+WordVectors::WordVectors(int dim, std::vector<std::string> words, std::vector<float> values) : dim_(dim) {
+  if (dim <= 0 || values.size() != words.size() * static_cast<size_t>(dim))
+    throw Error("embeddings.shape", "word vectors need dim > 0 and words * dim values; got dim " + std::to_string(dim) +
+                                        ", " + std::to_string(words.size()) + " words, " +
+                                        std::to_string(values.size()) + " values");
+  std::vector<size_t> order(words.size());
+  std::iota(order.begin(), order.end(), 0);
+  // stable: among equal words the first occurrence comes first and is kept
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return words[a] < words[b]; });
+  offsets_.push_back(0);
+  const size_t d = static_cast<size_t>(dim);
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
+    if (k > 0 && words[i] == words[order[k - 1]]) continue;
+    blob_ += words[i];
+    offsets_.push_back(static_cast<uint32_t>(blob_.size()));
+    values_.insert(values_.end(), values.begin() + static_cast<std::ptrdiff_t>(i * d),
+                   values.begin() + static_cast<std::ptrdiff_t>((i + 1) * d));
+  }
+}
+
+const float* WordVectors::Find(std::string_view w) const {
+  size_t lo = 0, hi = size();
+  while (lo < hi) {
+    const size_t mid = lo + (hi - lo) / 2;
+    const int c = word(mid).compare(w);
+    if (c == 0) return vector(mid);
+    if (c < 0) lo = mid + 1; else hi = mid;
+  }
+  return nullptr;
+}
+
+WordVectorFormat ParseWordVectorFormat(std::string_view name) {
+  if (name == "gwvc") return WordVectorFormat::kCache;
+  if (name == "word2vec-binary") return WordVectorFormat::kWord2VecBinary;
+  if (name == "text") return WordVectorFormat::kText;
+  throw Error("embeddings.format", "unknown word vector format '" + std::string(name) +
+                                       "'; expected one of: gwvc, word2vec-binary, text");
+}
+
+WordVectors LoadWordVectors(const std::string& path, WordVectorFormat format) {
+  switch (format) {
+    case WordVectorFormat::kCache: return LoadVectorCache(path);
+    case WordVectorFormat::kWord2VecBinary: return LoadWord2VecBinary(path);
+    case WordVectorFormat::kText: return LoadTextVectors(path);
+  }
+  return {};
+}
+
+WordVectors LoadWord2VecBinary(const std::string& path) {
+  const std::string data = ReadFile(path);
+  size_t pos = data.find('\n');
+  if (pos == std::string::npos) throw Error("embeddings.parse", "missing 'count dim' header line", {.file = path, .line = 1});
+  long long count = 0, dim = 0;
+  {
+    const char* p = data.data();
+    const char* end = data.data() + pos;
+    while (p < end && IsSpace(*p)) ++p;
+    auto r1 = std::from_chars(p, end, count);
+    p = r1.ptr;
+    while (p < end && IsSpace(*p)) ++p;
+    auto r2 = std::from_chars(p, end, dim);
+    if (r1.ec != std::errc() || r2.ec != std::errc() || count < 0 || dim <= 0)
+      throw Error("embeddings.parse", "header must be 'count dim' with dim > 0", {.file = path, .line = 1});
+  }
+  ++pos;
+  std::vector<std::string> words;
+  std::vector<float> values;
+  words.reserve(static_cast<size_t>(count));
+  values.resize(static_cast<size_t>(count * dim));
+  for (long long i = 0; i < count; ++i) {
+    while (pos < data.size() && IsSpace(data[pos])) ++pos;  // the newline some writers put after each vector
+    const size_t begin = pos;
+    while (pos < data.size() && data[pos] != ' ') ++pos;
+    const size_t bytes = static_cast<size_t>(dim) * sizeof(float);
+    if (pos >= data.size() || pos == begin || data.size() - pos - 1 < bytes)
+      throw Error("embeddings.parse",
+                  "truncated at word " + std::to_string(i + 1) + " of " + std::to_string(count) + " (byte " +
+                      std::to_string(begin) + ")",
+                  {.file = path});
+    words.emplace_back(data.substr(begin, pos - begin));
+    ++pos;
+    std::memcpy(values.data() + static_cast<size_t>(i * dim), data.data() + pos, bytes);
+    pos += bytes;
+  }
+  return WordVectors(static_cast<int>(dim), std::move(words), std::move(values));
+}
+
+WordVectors LoadTextVectors(const std::string& path) {
+  const std::string data = ReadFile(path);
+  std::vector<std::string> words;
+  std::vector<float> values;
+  int dim = -1;
+  int line_no = 0;
+  size_t pos = 0;
+  std::vector<float> row;
+  while (pos < data.size()) {
+    size_t eol = data.find('\n', pos);
+    if (eol == std::string::npos) eol = data.size();
+    ++line_no;
+    const char* line_begin = data.data() + pos;
+    const char* p = line_begin;
+    const char* end = data.data() + eol;
+    pos = eol + 1;
+    while (p < end && IsSpace(*p)) ++p;
+    if (p == end) continue;  // blank line
+    const char* word_begin = p;
+    while (p < end && !IsSpace(*p)) ++p;
+    std::string_view word(word_begin, static_cast<size_t>(p - word_begin));
+    row.clear();
+    while (true) {
+      while (p < end && IsSpace(*p)) ++p;
+      if (p == end) break;
+      float v = 0.0f;
+      auto r = std::from_chars(p, end, v);
+      if (r.ec != std::errc())
+        throw Error("embeddings.parse", "expected a number after word '" + std::string(word) + "'",
+                    {.file = path, .line = line_no, .column = static_cast<int>(p - line_begin) + 1});
+      row.push_back(v);
+      p = r.ptr;
+    }
+    // word2vec text: a first line "count dim" of two integers
+    if (line_no == 1 && row.size() == 1 && word.find_first_not_of("0123456789") == std::string_view::npos &&
+        row[0] == std::floor(row[0]) && row[0] > 0) {
+      dim = static_cast<int>(row[0]);
+      continue;
+    }
+    if (dim < 0) dim = static_cast<int>(row.size());
+    if (dim == 0 || static_cast<int>(row.size()) != dim)
+      throw Error("embeddings.shape",
+                  "word '" + std::string(word) + "' has " + std::to_string(row.size()) + " values, expected " +
+                      std::to_string(dim),
+                  {.file = path, .line = line_no});
+    words.emplace_back(word);
+    values.insert(values.end(), row.begin(), row.end());
+  }
+  if (words.empty()) throw Error("embeddings.parse", "no word vectors found", {.file = path});
+  return WordVectors(dim, std::move(words), std::move(values));
+}
+
+// GWVC layout (docs/embeddings.md): magic "GWVC", u32 version, u32 dim, u32 count, u64 blob bytes,
+// u32 offsets[count + 1], blob (sorted words, concatenated), zero padding to a multiple of 4, f32 values.
+void SaveVectorCache(const WordVectors& v, const std::string& path) {
+  std::string out;
+  out.reserve(24 + v.offsets_.size() * 4 + v.blob_.size() + 4 + v.values_.size() * 4);
+  out.append(kCacheMagic, 4);
+  AppendLe<uint32_t>(out, kCacheVersion);
+  AppendLe<uint32_t>(out, static_cast<uint32_t>(v.dim_));
+  AppendLe<uint32_t>(out, static_cast<uint32_t>(v.size()));
+  AppendLe<uint64_t>(out, v.blob_.size());
+  for (uint32_t o : v.offsets_) AppendLe<uint32_t>(out, o);
+  out += v.blob_;
+  while (out.size() % 4 != 0) out += '\0';
+  out.append(reinterpret_cast<const char*>(v.values_.data()), v.values_.size() * sizeof(float));
+  WriteFileAtomic(path, out);
+}
+
+WordVectors LoadVectorCache(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("io.read", "cannot open word vector cache", {.file = path});
+  in.seekg(0, std::ios::end);
+  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
+  in.seekg(0);
+  char header[24];
+  if (!in.read(header, 24) || std::memcmp(header, kCacheMagic, 4) != 0)
+    throw Error("embeddings.cache", "not a GWVC word vector cache (bad magic)", {.file = path});
+  uint32_t version, dim, count;
+  uint64_t blob_bytes;
+  std::memcpy(&version, header + 4, 4);
+  std::memcpy(&dim, header + 8, 4);
+  std::memcpy(&count, header + 12, 4);
+  std::memcpy(&blob_bytes, header + 16, 8);
+  if (version != kCacheVersion)
+    throw Error("embeddings.cache", "unsupported GWVC version " + std::to_string(version) + " (expected 1)", {.file = path});
+  const uint64_t offsets_bytes = (uint64_t{count} + 1) * 4;
+  uint64_t padded = 24 + offsets_bytes + blob_bytes;
+  padded = (padded + 3) / 4 * 4;
+  const uint64_t expected = padded + uint64_t{count} * dim * 4;
+  if (dim == 0 || expected != file_size)
+    throw Error("embeddings.cache", "file size " + std::to_string(file_size) + " does not match header (expected " +
+                                        std::to_string(expected) + " bytes)", {.file = path});
+  WordVectors v;
+  v.dim_ = static_cast<int>(dim);
+  v.offsets_.resize(count + 1u);
+  v.blob_.resize(blob_bytes);
+  v.values_.resize(uint64_t{count} * dim);
+  in.read(reinterpret_cast<char*>(v.offsets_.data()), static_cast<std::streamsize>(offsets_bytes));
+  in.read(v.blob_.data(), static_cast<std::streamsize>(blob_bytes));
+  in.seekg(static_cast<std::streamoff>(padded));
+  in.read(reinterpret_cast<char*>(v.values_.data()), static_cast<std::streamsize>(v.values_.size() * 4));
+  if (!in) throw Error("embeddings.cache", "truncated cache", {.file = path});
+  // offsets must be monotone and words strictly ascending, or Find's binary search would be wrong
+  if (v.offsets_[0] != 0 || v.offsets_[count] != blob_bytes)
+    throw Error("embeddings.cache", "word offsets do not cover the word blob", {.file = path});
+  for (uint32_t i = 0; i < count; ++i) {
+    if (v.offsets_[i + 1] < v.offsets_[i] || (i > 0 && !(v.word(i - 1) < v.word(i))))
+      throw Error("embeddings.cache", "words are not strictly sorted at entry " + std::to_string(i), {.file = path});
+  }
+  return v;
+}
+
+namespace {
+
+bool AddIfFound(const WordVectors& vectors, std::string_view word, std::span<float> sum) {
+  const float* v = vectors.Find(word);
+  if (v == nullptr) return false;
+  for (size_t k = 0; k < sum.size(); ++k) sum[k] += v[k];
+  return true;
+}
+
+void Fill(std::span<float> out, float value) { std::fill(out.begin(), out.end(), value); }
+
+}  // namespace
+
+WordLookup EmbedWord(const WordVectors& vectors, std::string_view w, std::span<float> out) {
+  Fill(out, 0.0f);
+  if (AddIfFound(vectors, w, out)) return WordLookup::kExact;
+  if (w == "a" && AddIfFound(vectors, "an", out)) return WordLookup::kComposed;
+  if (w == "i" && AddIfFound(vectors, "me", out)) return WordLookup::kComposed;
+
+  std::vector<std::string> parts;
+  auto ends_with = [&](std::string_view suffix) {
+    return w.size() > suffix.size() && w.substr(w.size() - suffix.size()) == suffix;
+  };
+  if (ends_with("n't")) {
+    std::string stem(w.substr(0, w.size() - 3));
+    if (stem == "ca") stem = "can";
+    if (stem == "wo") stem = "will";
+    if (stem == "sha") stem = "shall";
+    parts = {stem, "not"};
+  } else if (const size_t apo = w.rfind('\''); apo != std::string_view::npos) {
+    const std::string stem(w.substr(0, apo));
+    const std::string_view suffix = w.substr(apo);
+    if (suffix == "'re") parts = {stem, "are"};
+    else if (suffix == "'ll") parts = {stem, "will"};
+    else if (suffix == "'ve") parts = {stem, "have"};
+    else if (suffix == "'d") parts = {stem, "would"};
+    else if (suffix == "'m") parts = {stem == "i" ? "me" : stem, "am"};
+    else if (suffix == "'s" || suffix == "'") parts = {stem};
+  }
+  if (parts.empty()) {
+    // compounds: split at hyphens and apostrophes
+    size_t begin = 0;
+    for (size_t i = 0; i <= w.size(); ++i) {
+      if (i == w.size() || w[i] == '-' || w[i] == '\'') {
+        if (i > begin) parts.emplace_back(w.substr(begin, i - begin));
+        begin = i + 1;
+      }
+    }
+    if (parts.size() < 2) parts.clear();
+  }
+  int found = 0;
+  for (const auto& part : parts) {
+    if (part == "i") found += AddIfFound(vectors, "me", out);
+    else found += AddIfFound(vectors, part, out);
+  }
+  if (found == 0) {
+    Fill(out, 0.0f);
+    return WordLookup::kMissing;
+  }
+  for (float& x : out) x /= static_cast<float>(found);
+  return WordLookup::kComposed;
+}
+
+void AverageWithEmotion(std::span<const float> e_w, std::span<const float> e_emo, std::span<float> e_n) {
+  if (e_w.size() != e_emo.size() || e_w.size() != e_n.size())
+    throw Error("embeddings.shape", "emotion averaging needs equal sizes, got " + std::to_string(e_w.size()) + ", " +
+                                        std::to_string(e_emo.size()) + ", " + std::to_string(e_n.size()));
+  for (size_t k = 0; k < e_w.size(); ++k) e_n[k] = (e_w[k] + e_emo[k]) / 2.0f;
+}
+
+}  // namespace gesture::text

@@ -1,0 +1,17 @@
+gesture_add_test(predictor safetensors LIBS gesture_predictor)
+gesture_add_test(predictor perceiver LIBS gesture_predictor)
+gesture_add_test(predictor model_io LIBS gesture_predictor)
+gesture_add_test(predictor predictor LIBS gesture_predictor)
+gesture_add_test(predictor lexical_baseline LIBS gesture_predictor)
+if(TARGET gesture)
+  gesture_add_test(predictor cmd_predict LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_predictor_cmd_predict PRIVATE GESTURE_BIN="$<TARGET_FILE:gesture>")
+  add_dependencies(test_predictor_cmd_predict gesture)
+endif()
+
+# Latency benchmark (not a ctest): cmake -DGESTURE_BUILD_BENCHMARKS=ON, then run tests/predictor/predictor_bench.
+if(GESTURE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(predictor_bench predictor_bench.cc)
+  target_link_libraries(predictor_bench PRIVATE gesture_predictor benchmark::benchmark)
+endif()

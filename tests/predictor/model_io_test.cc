@@ -1,0 +1,114 @@
+#include "predictor/model_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/file_util.h"
+#include "test_util.h"
+
+namespace gesture::predictor {
+namespace {
+
+using testing::ErrorId;
+using testing::SmallArchitecture;
+using testing::TempDir;
+
+ModelConfig SmallConfig() {
+  ModelConfig c;
+  c.architecture = SmallArchitecture(2, 1);
+  c.description = "test";
+  return c;
+}
+
+TEST(ModelIoTest, SaveLoadRoundTripGivesTheSameModel) {
+  const std::string dir = TempDir() + "/model";
+  const ModelConfig config = SmallConfig();
+  const PerceiverWeights weights = RandomWeights(config.architecture, 5);
+  SaveModelDirectory(dir, config, weights);
+  const LoadedModel loaded = LoadModelDirectory(dir);
+  EXPECT_EQ(loaded.config.architecture.depth, 2);
+  EXPECT_FALSE(loaded.config.trained);
+  PerceiverModel original(config.architecture, weights);
+  Matrix inputs = Matrix::Random(3, config.architecture.input_tokens());
+  EXPECT_EQ(ReferenceForward(original, inputs), ReferenceForward(*loaded.model, inputs));
+}
+
+TEST(ModelIoTest, TensorNamesArePyTorchStyle) {
+  const ModelConfig config = SmallConfig();
+  const TensorMap tensors = WeightsToTensors(RandomWeights(config.architecture, 1), config.architecture);
+  EXPECT_EQ(tensors.at("latents").shape, (std::vector<int64_t>{6, 8}));
+  EXPECT_EQ(tensors.at("layers.1.cross_attn.k_proj.weight").shape, (std::vector<int64_t>{4, 8}));  // [I, C=2*3+2]
+  EXPECT_EQ(tensors.at("layers.0.self_blocks.0.ffn.fc1.weight").shape, (std::vector<int64_t>{16, 8}));
+  EXPECT_EQ(tensors.at("placement_head.weight").shape, (std::vector<int64_t>{1, 8}));
+  EXPECT_EQ(tensors.at("intensity_head.bias").shape, (std::vector<int64_t>{1}));
+  // latents + per layer (cross 12 + ffn 6 + blocks x 16) + final norm 2 + heads 4
+  EXPECT_EQ(tensors.size(), 1u + 2 * (12 + 6 + 16) + 2 + 4);
+}
+
+TEST(ModelIoTest, EachMalformedWeightFileGivesItsError) {
+  const ModelConfig config = SmallConfig();
+  const TensorMap good = WeightsToTensors(RandomWeights(config.architecture, 1), config.architecture);
+  auto load = [&](TensorMap tensors) { WeightsFromTensors(tensors, config.architecture, "m.safetensors"); };
+  EXPECT_EQ(ErrorId([&] { load(good); }), "(no error)");
+  TensorMap missing = good;
+  missing.erase("layers.0.cross_ffn.fc2.bias");
+  EXPECT_EQ(ErrorId([&] { load(missing); }), "model.missing_tensor");
+  TensorMap extra = good;
+  extra["layers.0.cross_attn.rotary"] = {.shape = {1}, .values = {0}};
+  EXPECT_EQ(ErrorId([&] { load(extra); }), "model.unexpected_tensor");
+  TensorMap shape = good;
+  shape["latents"] = {.shape = {8, 6}, .values = shape["latents"].values};
+  EXPECT_EQ(ErrorId([&] { load(shape); }), "model.shape");
+  TensorMap nan = good;
+  nan["final_norm.weight"].values[3] = std::nanf("");
+  EXPECT_EQ(ErrorId([&] { load(nan); }), "model.nonfinite");
+  TensorMap inf = good;
+  inf["latents"].values[0] = INFINITY;
+  EXPECT_EQ(ErrorId([&] { load(inf); }), "model.nonfinite");
+  try {
+    load(missing);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, "m.safetensors");
+    EXPECT_EQ(e.where().field, "layers.0.cross_ffn.fc2.bias");
+  }
+}
+
+TEST(ModelIoTest, ConfigErrorsNameTheField) {
+  const std::string dir = TempDir();
+  auto config_error = [&](const std::string& json) -> std::string {
+    testing::WriteBytes(dir + "/config.json", json);
+    try {
+      LoadModelConfig(dir + "/config.json");
+    } catch (const Error& e) {
+      return e.id() + " " + e.where().field;
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","version":1,"architecture":{}})"), "(no error)");
+  EXPECT_EQ(config_error("{"), "model.config ");
+  EXPECT_EQ(config_error(R"({"format":"onnx","architecture":{}})"), "model.config format");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver"})"), "model.config architecture");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{"self_heads":3}})"),
+            "model.config architecture.self_heads");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{"depth":"2"}})"),
+            "model.config architecture.depth");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"embeddings":{"sentence":{"type":"precomputed"}}})"),
+            "model.config embeddings.sentence.path");
+}
+
+TEST(ModelIoTest, ShippedUntrainedTinyModelIsTheDeterministicOne) {
+  const std::string dir = std::string(GESTURE_SOURCE_ROOT) + "/models/untrained-tiny";
+  const LoadedModel shipped = LoadModelDirectory(dir);
+  EXPECT_FALSE(shipped.config.trained);
+  const ModelConfig tiny = UntrainedModelConfig("tiny");
+  const std::string regenerated = TempDir() + "/tiny";
+  SaveModelDirectory(regenerated, tiny, RandomWeights(tiny.architecture, 1));
+  EXPECT_EQ(ReadFile(dir + "/model.safetensors"), ReadFile(regenerated + "/model.safetensors"))
+      << "regenerate with: gesture predict --init-untrained models/untrained-tiny --preset tiny --seed 1";
+  EXPECT_EQ(ErrorId([] { UntrainedModelConfig("huge"); }), "model.config");
+}
+
+}  // namespace
+}  // namespace gesture::predictor

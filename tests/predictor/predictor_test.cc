@@ -1,0 +1,97 @@
+#include "predictor/predictor.h"
+
+#include <gtest/gtest.h>
+
+#include "predictor/lexical_baseline.h"
+#include "test_util.h"
+#include "text/words.h"
+
+namespace gesture::predictor {
+namespace {
+
+using testing::ErrorId;
+using testing::TempDir;
+using testing::TestVectors;
+
+LoadedModel SmallModel(const std::string& dir, const std::string& vectors_path = "absent/vectors.bin") {
+  ModelConfig config;
+  config.architecture = testing::SmallArchitecture(2, 1);
+  config.word_embeddings.path = vectors_path;
+  SaveModelDirectory(dir, config, RandomWeights(config.architecture, 7));
+  return LoadModelDirectory(dir);
+}
+
+TEST(PerceiverPredictorTest, EveryWordGetsAPredictionFromTheDocumentedInputs) {
+  const std::string dir = TempDir() + "/m";
+  auto vectors = TestVectors();
+  auto predictor = MakePerceiverPredictor(SmallModel(dir), {.word_vectors = vectors});
+  EXPECT_FALSE(predictor->meaningful());
+  const std::string text = "The ball was huge. And it rolled down the hill!";
+  const auto predictions = predictor->Predict(text, Emotion::kJoy);
+  const auto words = text::SplitWords(text);
+  ASSERT_EQ(predictions.size(), words.size());
+
+  // Recompute the second sentence by hand: h_s from the projected encoder, e_n = (e_w + e_joy) / 2.
+  const LoadedModel model = LoadModelDirectory(dir);
+  text::ProjectedWordVectorEncoder encoder(vectors);
+  const auto& a = model.config.architecture;
+  const int first = 4, count = 6;
+  std::vector<float> h_s(384), e_w(100), e_joy(100);
+  encoder.Encode("And it rolled down the hill", h_s);
+  text::EmbedWord(*vectors, "joy", e_joy);
+  Matrix inputs(count, a.input_tokens());
+  for (int k = 0; k < count; ++k) {
+    text::EmbedWord(*vectors, words[static_cast<size_t>(first + k)].normalized, e_w);
+    for (int j = 0; j < 384; ++j) inputs(k, j) = h_s[static_cast<size_t>(j)];
+    for (int j = 0; j < 100; ++j) inputs(k, 384 + j) = (e_w[static_cast<size_t>(j)] + e_joy[static_cast<size_t>(j)]) / 2;
+  }
+  const Matrix want = ReferenceForward(*model.model, inputs);
+  for (int k = 0; k < count; ++k) {
+    const auto& p = predictions[static_cast<size_t>(first + k)];
+    EXPECT_EQ(p.word_index, first + k);
+    EXPECT_EQ(p.word, words[static_cast<size_t>(first + k)].text);
+    EXPECT_NEAR(p.placement_probability, want(k, 0), 1e-5);
+    EXPECT_NEAR(p.intensity, want(k, 1), 1e-5);
+    EXPECT_EQ(p.placement, p.placement_probability >= 0.5);
+  }
+  // the emotion changes the answer
+  const auto sad = predictor->Predict(text, Emotion::kSadness);
+  EXPECT_NE(sad[5].placement_probability, predictions[5].placement_probability);
+}
+
+TEST(PerceiverPredictorTest, LongInputIsChunkedNotTruncated) {
+  auto predictor = MakePerceiverPredictor(SmallModel(TempDir() + "/m"), {.word_vectors = TestVectors()});
+  std::string text;
+  for (int i = 0; i < 95; ++i) text += (i % 3 ? "ball " : "huge ");
+  const auto predictions = predictor->Predict(text, Emotion::kNeutral);
+  ASSERT_EQ(predictions.size(), 95u);
+  for (int i = 0; i < 95; ++i) EXPECT_EQ(predictions[static_cast<size_t>(i)].word_index, i);
+  EXPECT_TRUE(predictor->Predict("", Emotion::kNeutral).empty());
+}
+
+TEST(PerceiverPredictorTest, ProviderErrors) {
+  const std::string dir = TempDir() + "/m";
+  EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir)); }), "embeddings.missing");
+  EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir), {.word_vectors = TestVectors(50)}); }), "model.config");
+  auto no_emotions = std::make_shared<const text::WordVectors>(100, std::vector<std::string>{"ball"}, std::vector<float>(100));
+  EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir), {.word_vectors = no_emotions}); }),
+            "embeddings.emotion_missing");
+}
+
+TEST(PerceiverPredictorTest, WordVectorsFromTheConfigRelativeToTheModelDirectory) {
+  const std::string dir = TempDir() + "/m";
+  std::filesystem::create_directories(dir);
+  text::SaveVectorCache(*TestVectors(), dir + "/vectors.gwvc");
+  auto predictor = MakePerceiverPredictor(SmallModel(dir, "vectors.gwvc"));
+  EXPECT_EQ(predictor->Predict("the big house", Emotion::kAnger).size(), 3u);
+}
+
+TEST(LoadPredictorTest, SpecSelectsTheImplementation) {
+  EXPECT_EQ(LoadPredictor("baseline")->name(), "lexical-baseline");
+  EXPECT_EQ(ErrorId([] { LoadPredictor("/nonexistent/model"); }), "model.not_found");
+  const std::string spec = DefaultModelSpec();
+  EXPECT_TRUE(spec == "baseline" || std::filesystem::exists(spec + "/config.json"));
+}
+
+}  // namespace
+}  // namespace gesture::predictor

@@ -1,0 +1,71 @@
+// Helpers shared by the predictor tests: temporary directories, error ids, tiny configs and vectors.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "core/emotion.h"
+#include "core/error.h"
+#include "predictor/config.h"
+#include "text/word_vectors.h"
+
+namespace gesture::predictor::testing {
+
+inline std::string TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::temp_directory_path() /
+             ("gesture_predictor_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+              std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+inline std::string ErrorId(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    return e.id();
+  }
+  return "(no error)";
+}
+
+// A small architecture with the paper's input sizes unless told otherwise.
+inline ArchitectureConfig SmallArchitecture(int depth, int blocks, int cross_heads = 1, int self_heads = 2) {
+  ArchitectureConfig a;
+  a.num_latents = 6;
+  a.latent_dim = 8;
+  a.cross_heads = cross_heads;
+  a.cross_head_dim = 4;
+  a.self_heads = self_heads;
+  a.depth = depth;
+  a.self_blocks_per_depth = blocks;
+  a.fourier_bands = 3;
+  a.ffn_width = 16;
+  return a;
+}
+
+// Random 100-d vectors for the words of the test sentences and the eight emotion labels.
+inline std::shared_ptr<const text::WordVectors> TestVectors(int dim = 100) {
+  std::vector<std::string> words = {"the", "ball", "was", "huge", "and", "it", "rolled", "down", "hill",
+                                    "do", "not", "an", "me", "big", "small", "house"};
+  for (Emotion e : kAllEmotions) words.emplace_back(EmotionName(e));
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal(0.0f, 0.5f);
+  std::vector<float> values(words.size() * static_cast<size_t>(dim));
+  for (float& v : values) v = normal(rng);
+  return std::make_shared<const text::WordVectors>(dim, words, values);
+}
+
+}  // namespace gesture::predictor::testing
