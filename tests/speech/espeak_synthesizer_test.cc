@@ -1,0 +1,113 @@
+#include "speech/espeak_synthesizer.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "speech/wav.h"
+#include "text/words.h"
+
+namespace gesture::speech {
+namespace {
+
+void ExpectWellFormed(const Utterance& u) {
+  const auto text_words = text::SplitWords(u.text);
+  ASSERT_EQ(u.words.size(), text_words.size()) << u.text;
+  for (size_t i = 0; i < u.words.size(); ++i) {
+    EXPECT_EQ(u.words[i].text, text_words[i].text);
+    EXPECT_EQ(u.words[i].char_begin, text_words[i].char_begin);
+    EXPECT_EQ(u.words[i].char_end, text_words[i].char_end);
+    EXPECT_LT(u.words[i].start_ms, u.words[i].end_ms) << u.words[i].text;
+    EXPECT_GE(u.words[i].start_ms, 0.0);
+    EXPECT_LE(u.words[i].end_ms, u.duration_ms() + 1e-9);
+    if (i > 0) {
+      EXPECT_LE(u.words[i - 1].end_ms, u.words[i].start_ms + 1e-9) << u.words[i].text;
+    }
+  }
+}
+
+TEST(EspeakSynthesizerTest, SameTextGivesIdenticalAudioAndTimings) {
+  const EspeakSynthesizer synth;
+  const std::string text = "The quick brown fox, honestly, jumped over 12 lazy dogs.";
+  const Utterance a = synth.Synthesize(text);
+  // Another utterance in between: in one process espeak-ng's state would carry over and shift onsets.
+  synth.Synthesize("Something else entirely, to disturb any state.");
+  const Utterance b = synth.Synthesize(text);
+  EXPECT_EQ(a.sample_rate, 22050);
+  EXPECT_GT(a.samples.size(), 22050u);  // more than a second of speech
+  EXPECT_EQ(EncodeWav(a.samples, a.sample_rate), EncodeWav(b.samples, b.sample_rate));
+  ASSERT_EQ(a.words.size(), b.words.size());
+  for (size_t i = 0; i < a.words.size(); ++i) {
+    EXPECT_EQ(a.words[i].start_ms, b.words[i].start_ms);
+    EXPECT_EQ(a.words[i].end_ms, b.words[i].end_ms);
+  }
+  ExpectWellFormed(a);
+}
+
+TEST(EspeakSynthesizerTest, EveryWordOfHardSentencesGetsATiming) {
+  const EspeakSynthesizer synth;
+  for (const std::string text : {"I don't know; we're here, aren't we?", "It costs $1,234.50, about 3.5 times more.",
+                                 "Dr. Smith arrived at 10:30 -- e.g. U.S.A. time!",
+                                 "Café naïve \xE2\x80\x94 \xC3\xBC" "ber cool. \xE2\x80\x9CYes,\xE2\x80\x9D she said."}) {
+    ExpectWellFormed(synth.Synthesize(text));
+  }
+}
+
+TEST(EspeakSynthesizerTest, NumberSpansItsSpokenWordsAndUtf8WordsGetTheirOwnEvent) {
+  const EspeakSynthesizer synth;
+  const Utterance u = synth.Synthesize("I have 42 apples");
+  ASSERT_EQ(u.words.size(), 4u);
+  // "forty two" takes clearly longer than the single syllable "I".
+  EXPECT_GT(u.words[2].end_ms - u.words[2].start_ms, 2 * (u.words[0].end_ms - u.words[0].start_ms));
+
+  // Each word of a non-ASCII sentence starts exactly at one of espeak-ng's own word events: the code-point to
+  // byte conversion found the right word (with byte positions "test" would land inside "日本語").
+  const std::string text = "Ünïcödé 日本語 test";
+  const RawSynthesis raw = synth.SynthesizeRaw(text);
+  const Utterance v = synth.Synthesize(text);
+  ASSERT_EQ(v.words.size(), 3u);
+  double test_event_ms = -1.0;
+  for (const auto& e : raw.word_events) {
+    if (e.text_position == 13) test_event_ms = 1000.0 * static_cast<double>(e.sample) / raw.sample_rate;  // "test"
+  }
+  EXPECT_DOUBLE_EQ(v.words[2].start_ms, test_event_ms);
+}
+
+TEST(EspeakSynthesizerTest, PauseAtCommaEndsTheWordEarly) {
+  const Utterance u = EspeakSynthesizer().Synthesize("Hello, world.");
+  ASSERT_EQ(u.words.size(), 2u);
+  EXPECT_LT(u.words[0].end_ms + 50.0, u.words[1].start_ms);  // the comma pause lies between them
+}
+
+TEST(EspeakSynthesizerTest, RateChangesDuration) {
+  const std::string text = "This sentence is spoken at two different rates.";
+  const double slow = EspeakSynthesizer({.rate_wpm = 120}).Synthesize(text).words.back().end_ms;
+  const double fast = EspeakSynthesizer({.rate_wpm = 240}).Synthesize(text).words.back().end_ms;
+  EXPECT_GT(slow, 1.5 * fast);
+}
+
+TEST(EspeakSynthesizerTest, ErrorsAreSpecific) {
+  try {
+    EspeakSynthesizer({.voice = "no-such-voice"}).Synthesize("hello");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "speech.voice");
+    EXPECT_NE(e.message().find("no-such-voice"), std::string::npos);
+  }
+  EXPECT_THROW(EspeakSynthesizer({.rate_wpm = 10}), Error);
+  try {
+    EspeakSynthesizer().Synthesize("... !!");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "speech.text");
+  }
+  try {
+    EspeakSynthesizer().Synthesize("bad \xC3 utf8");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "speech.text");
+    EXPECT_NE(e.message().find("byte 4"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace gesture::speech

@@ -1,0 +1,131 @@
+#include "speech/textgrid.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/file_util.h"
+
+namespace gesture::speech {
+namespace {
+
+const std::string kBeat = std::string(GESTURE_TEST_DATA) + "/beat2/";
+const std::string kData = std::string(GESTURE_TEST_DATA) + "/speech/";
+
+struct BeatExpectation {
+  std::string file;
+  size_t words;  // non-empty intervals of the "words" tier, counted independently with a script
+  std::string first_word;
+  double first_start_ms, first_end_ms;
+  std::string last_word;
+  double last_start_ms, last_end_ms;
+  double duration_ms;
+};
+
+TEST(TextGridTest, RealBeatSamplesGiveTheRightWordsAndTimes) {
+  const std::vector<BeatExpectation> expected = {
+      {"2_scott_0_1_1.TextGrid", 199, "the", 1420, 1520, "better", 61890, 62420, 64097.375},
+      {"2_scott_0_2_2.TextGrid", 201, "so", 1450, 1870, "restaurants", 60100, 60810, 62000},
+      {"2_scott_0_3_3.TextGrid", 187, "well", 1470, 2360, "others", 66700, 67190, 68000},
+  };
+  for (const auto& e : expected) {
+    SCOPED_TRACE(e.file);
+    const ImportedTimings t = ReadTextGrid(kBeat + e.file);
+    ASSERT_EQ(t.words.size(), e.words);
+    EXPECT_EQ(t.words.front().word, e.first_word);
+    EXPECT_NEAR(t.words.front().start_ms, e.first_start_ms, 1e-6);
+    EXPECT_NEAR(t.words.front().end_ms, e.first_end_ms, 1e-6);
+    EXPECT_EQ(t.words.back().word, e.last_word);
+    EXPECT_NEAR(t.words.back().start_ms, e.last_start_ms, 1e-6);
+    EXPECT_NEAR(t.words.back().end_ms, e.last_end_ms, 1e-6);
+    EXPECT_NEAR(t.duration_ms, e.duration_ms, 1e-6);
+    for (size_t i = 1; i < t.words.size(); ++i) ASSERT_GE(t.words[i].start_ms, t.words[i - 1].end_ms - 1e-6);
+    EXPECT_EQ(TextGridTierNames(ReadFile(kBeat + e.file), e.file), (std::vector<std::string>{"words", "phones"}));
+  }
+  // Contractions and digits come through as written ("i'm", "5").
+  const ImportedTimings second = ReadTextGrid(kBeat + "2_scott_0_2_2.TextGrid");
+  int digits = 0;
+  for (const auto& w : second.words) digits += w.word == "5" ? 1 : 0;
+  EXPECT_EQ(digits, 1);
+  EXPECT_EQ(second.words.front().line, 20);  // line of the interval's xmin
+}
+
+void ExpectSmallFixture(const ImportedTimings& t) {
+  ASSERT_EQ(t.words.size(), 4u);
+  EXPECT_EQ(t.words[0].word, "Café");
+  EXPECT_EQ(t.words[1].word, "naïve");
+  EXPECT_EQ(t.words[2].word, "don't");
+  EXPECT_EQ(t.words[3].word, "42");
+  EXPECT_NEAR(t.words[1].start_ms, 710, 1e-9);
+  EXPECT_NEAR(t.words[3].end_ms, 1900, 1e-9);
+  EXPECT_NEAR(t.duration_ms, 2200, 1e-9);
+}
+
+TEST(TextGridTest, ShortFormAndEncodingsReadTheSame) {
+  for (const char* name : {"short_form.TextGrid", "utf8_bom.TextGrid", "utf16le_bom.TextGrid", "utf16be_bom.TextGrid"}) {
+    SCOPED_TRACE(name);
+    ExpectSmallFixture(ReadTextGrid(kData + name));  // the "words" tier is the second one in these files
+  }
+}
+
+TEST(TextGridTest, UsesFirstIntervalTierWhenNoneIsNamedWords) {
+  const ImportedTimings t = ReadTextGrid(kData + "unnamed_tier.TextGrid");
+  ASSERT_EQ(t.words.size(), 2u);
+  EXPECT_EQ(t.words[1].word, "world");
+  EXPECT_EQ(ReadTextGrid(kData + "short_form.TextGrid", {.tier_name = "phones"}).words.front().word, "K AE1 F EY1");
+}
+
+TEST(TextGridTest, SilenceMarkersAreDropped) {
+  const std::string grid =
+      "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n3\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n3\n"
+      "5\n0\n0.5\n\"sil\"\n0.5\n1\n\"say \"\"hi\"\"\"\n1\n1.5\n\"  \"\n1.5\n2\n\"<p:>\"\n2\n3\n\"#\"\n";
+  const ImportedTimings t = ParseTextGrid(grid, "inline.TextGrid");
+  ASSERT_EQ(t.words.size(), 1u);
+  EXPECT_EQ(t.words[0].word, "say \"hi\"");  // "" is Praat's escaped quote
+}
+
+std::string ErrorOf(const std::string& bytes, const std::string& file, int* line) {
+  try {
+    ParseTextGrid(bytes, file);
+  } catch (const Error& e) {
+    *line = e.where().line;
+    EXPECT_EQ(e.where().file, file);
+    return e.id() + ": " + e.message();
+  }
+  return "no error";
+}
+
+TEST(TextGridTest, MalformedFilesNameFileAndLine) {
+  int line = 0;
+  try {
+    ReadTextGrid(kData + "malformed_number.TextGrid");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "textgrid.syntax");
+    EXPECT_EQ(e.where().line, 21);
+    EXPECT_NE(std::string(e.what()).find("malformed_number.TextGrid:21"), std::string::npos);
+    EXPECT_NE(e.message().find("1.0.0"), std::string::npos);
+  }
+  const std::string head = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n3\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n3\n";
+  EXPECT_EQ(ErrorOf(head + "1\n0\n1\n\"unterminated\n", "a.TextGrid", &line).substr(0, 15), "textgrid.syntax");
+  EXPECT_EQ(line, 14);  // where the string opens
+  EXPECT_NE(ErrorOf(head + "2\n0\n1\n\"a\"\n", "b.TextGrid", &line).find("xmin of interval 2 of tier 1 (\"words\")"),
+            std::string::npos);
+  EXPECT_EQ(line, 15);  // the end of the file
+  EXPECT_EQ(ErrorOf(head + "1\n2\n1\n\"a\"\n", "c.TextGrid", &line).substr(0, 17), "textgrid.interval");
+  EXPECT_EQ(line, 12);
+  EXPECT_NE(ErrorOf("File type = \"ooTextFile\"\nObject class = \"Pitch 1\"\n", "d.TextGrid", &line).find("Pitch 1"),
+            std::string::npos);
+  EXPECT_EQ(line, 2);
+  EXPECT_EQ(ErrorOf("File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n1\n<exists>\n1\n\"TextTier\"\n\"p\"\n0\n1\n0\n",
+                    "e.TextGrid", &line).substr(0, 13), "textgrid.tier");
+  EXPECT_EQ(ErrorOf("ooBinaryFile\x08TextGrid", "f.TextGrid", &line).substr(0, 17), "textgrid.encoding");
+}
+
+TEST(TextGridTest, DetectsTextGridsByContent) {
+  EXPECT_TRUE(LooksLikeTextGrid(ReadFile(kData + "utf16le_bom.TextGrid")));
+  EXPECT_TRUE(LooksLikeTextGrid(ReadFile(kBeat + "2_scott_0_1_1.TextGrid")));
+  EXPECT_FALSE(LooksLikeTextGrid("{\"words\": []}"));
+}
+
+}  // namespace
+}  // namespace gesture::speech
