@@ -21,10 +21,18 @@ struct SpeakOptions {
   gesture::speech::SpeechParams params;
 };
 
+// Pads to `width` code points (printf pads bytes, which misaligns accented words).
+std::string PadRight(const std::string& s, size_t width) {
+  size_t points = 0;
+  for (char c : s) points += (static_cast<unsigned char>(c) & 0xC0) == 0x80 ? 0 : 1;
+  return points >= width ? s : s + std::string(width - points, ' ');
+}
+
 void PrintTable(const std::vector<gesture::WordTiming>& words, double duration_ms) {
-  std::printf("%5s  %-20s %10s %10s\n", "#", "word", "start_ms", "end_ms");
+  std::printf("%5s  %s %10s %10s\n", "#", PadRight("word", 20).c_str(), "start_ms", "end_ms");
   for (size_t i = 0; i < words.size(); ++i) {
-    std::printf("%5zu  %-20s %10.1f %10.1f\n", i, words[i].text.c_str(), words[i].start_ms, words[i].end_ms);
+    std::printf("%5zu  %s %10.1f %10.1f\n", i, PadRight(words[i].text, 20).c_str(), words[i].start_ms,
+                words[i].end_ms);
   }
   std::printf("%zu words, %.1f ms of audio\n", words.size(), duration_ms);
 }

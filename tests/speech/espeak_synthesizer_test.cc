@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include "core/error.h"
 #include "speech/wav.h"
 #include "text/words.h"
@@ -83,6 +86,24 @@ TEST(EspeakSynthesizerTest, RateChangesDuration) {
   const double slow = EspeakSynthesizer({.rate_wpm = 120}).Synthesize(text).words.back().end_ms;
   const double fast = EspeakSynthesizer({.rate_wpm = 240}).Synthesize(text).words.back().end_ms;
   EXPECT_GT(slow, 1.5 * fast);
+}
+
+TEST(EspeakSynthesizerTest, SameResultWhileAnotherThreadAllocates) {
+  // The fork happens while a worker thread keeps taking the malloc lock; glibc keeps malloc usable in the child.
+  const EspeakSynthesizer synth;
+  const std::string text = "Threads should not change a single sample.";
+  const Utterance alone = synth.Synthesize(text);
+  std::atomic<bool> stop{false};
+  std::thread worker([&stop] {
+    while (!stop.load()) {
+      std::vector<int> garbage(4096, 1);
+      std::this_thread::yield();
+    }
+  });
+  const Utterance busy = synth.Synthesize(text);
+  stop = true;
+  worker.join();
+  EXPECT_EQ(alone.samples, busy.samples);
 }
 
 TEST(EspeakSynthesizerTest, ErrorsAreSpecific) {
