@@ -315,11 +315,12 @@ std::string DecodeTextGridBytes(const std::string& b, const std::string& file) {
 }
 
 bool LooksLikeTextGrid(const std::string& bytes) {
+  if (bytes.compare(0, 12, "ooBinaryFile") == 0) return true;
+  // The header is ASCII in every supported encoding: drop BOM and UTF-16 zero bytes, then compare.
   std::string head;
-  try {
-    head = DecodeTextGridBytes(bytes.substr(0, 256), "");
-  } catch (const Error&) {
-    return bytes.compare(0, 12, "ooBinaryFile") == 0;
+  for (size_t i = 0; i < bytes.size() && i < 64; ++i) {
+    const auto c = static_cast<unsigned char>(bytes[i]);
+    if (c != 0 && c < 0x80) head += static_cast<char>(c);
   }
   const size_t start = head.find_first_not_of(" \t\r\n");
   return start != std::string::npos && head.compare(start, 9, "File type") == 0;
