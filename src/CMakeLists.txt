@@ -17,7 +17,7 @@ if(GESTURE_WITH_GL)
   endforeach()
 endif()
 
-if(GESTURE_WITH_TORCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/train/CMakeLists.txt")
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/train/CMakeLists.txt" AND NOT "train" IN_LIST GESTURE_SKIP_MODULES)
   add_subdirectory(train)
 endif()
 

@@ -13,7 +13,7 @@ function(gesture_add_test module name)
   gtest_discover_tests(${target} PROPERTIES LABELS "${module};${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(module core text predictor speech animation schedule)
+foreach(module core text predictor speech animation schedule train)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST GESTURE_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

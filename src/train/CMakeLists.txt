@@ -1,0 +1,21 @@
+# Training and evaluation. gesture_train_data (GL-free, no torch): the BEAT2 reader, the BEAT-format corpus
+# generator, model input features and metrics. gesture_train adds the libtorch trainer when GESTURE_WITH_TORCH is
+# ON; without it gesture_train is an interface target over the data part (the CLI then explains how to enable
+# training) so `gesture eval` works in every build.
+add_library(gesture_train_data STATIC beat2.cc corpus_generator.cc metrics.cc features.cc evaluation.cc)
+target_link_libraries(gesture_train_data
+  PUBLIC gesture_predictor gesture_speech gesture_text gesture_core
+  PRIVATE nlohmann_json::nlohmann_json)
+
+if(GESTURE_WITH_TORCH)
+  find_package(Torch REQUIRED)
+  # Torch code lives in these two translation units only: each takes ~30 s to compile.
+  add_library(gesture_train STATIC torch_model.cc torch_trainer.cc)
+  target_link_libraries(gesture_train PUBLIC gesture_train_data PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  # libtorch's headers are not -Wpedantic clean; keep our warnings for our code only.
+  target_include_directories(gesture_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  target_compile_definitions(gesture_train PUBLIC GESTURE_HAVE_TORCH=1)
+else()
+  add_library(gesture_train INTERFACE)
+  target_link_libraries(gesture_train INTERFACE gesture_train_data)
+endif()

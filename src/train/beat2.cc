@@ -1,0 +1,300 @@
+#include "train/beat2.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "speech/textgrid.h"
+#include "text/words.h"
+
+namespace gesture::train {
+namespace {
+
+std::vector<std::string> SplitOn(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string current;
+  for (char c : s) {
+    if (c == sep) {
+      parts.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  parts.push_back(current);
+  return parts;
+}
+
+bool ParseInt(const std::string& s, int& out) {
+  if (s.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+bool ParseDouble(std::string s, double& out) {
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.pop_back();
+  while (!s.empty() && s.front() == ' ') s.erase(s.begin());
+  if (s.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(out);
+}
+
+}  // namespace
+
+Beat2FileId ParseBeat2FileId(const std::string& id) {
+  const auto parts = SplitOn(id, '_');
+  if (parts.size() != 5)
+    throw Error("beat2.file_id",
+                "file id '" + id + "' has " + std::to_string(parts.size()) +
+                    " '_'-separated fields; expected speaker_name_type_start_end (e.g. 2_scott_0_1_1)",
+                {.file = id, .field = "id"});
+  Beat2FileId out;
+  out.name = parts[1];
+  if (!ParseInt(parts[0], out.speaker))
+    throw Error("beat2.file_id", "speaker '" + parts[0] + "' is not an integer", {.file = id, .field = "speaker"});
+  if (!ParseInt(parts[2], out.type) || (out.type != 0 && out.type != 1))
+    throw Error("beat2.file_id", "type '" + parts[2] + "' is not 0 (speech) or 1 (conversation)",
+                {.file = id, .field = "type"});
+  if (!ParseInt(parts[3], out.start))
+    throw Error("beat2.file_id", "start '" + parts[3] + "' is not an integer", {.file = id, .field = "start"});
+  if (!ParseInt(parts[4], out.end))
+    throw Error("beat2.file_id", "end '" + parts[4] + "' is not an integer", {.file = id, .field = "end"});
+  return out;
+}
+
+Emotion EmotionOfRecording(const Beat2FileId& id) {
+  if (id.type == 1) return Emotion::kNeutral;
+  const int s = id.start;
+  if (s >= 1 && s <= 64) return Emotion::kNeutral;
+  if (s <= 72 && s >= 65) return Emotion::kJoy;
+  if (s <= 80 && s >= 73) return Emotion::kAnger;
+  if (s <= 86 && s >= 81) return Emotion::kSadness;
+  if (s <= 94 && s >= 87) return Emotion::kContempt;
+  if (s <= 102 && s >= 95) return Emotion::kSurprise;
+  if (s <= 110 && s >= 103) return Emotion::kFear;
+  if (s <= 118 && s >= 111) return Emotion::kDisgust;
+  throw Error("beat2.emotion_index", "speech start index " + std::to_string(s) + " is outside 1..118",
+              {.field = "start"});
+}
+
+std::string DataIssue::Format() const {
+  // appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on chained operator+ here
+  std::string out = file;
+  if (line > 0) {
+    out += ':';
+    out.append(std::to_string(line));
+  }
+  out.append(": ").append(kind).append(": ").append(message);
+  return out;
+}
+
+std::vector<SemSegment> ParseSem(const std::string& text, const std::string& file, std::vector<DataIssue>& issues) {
+  std::vector<SemSegment> out;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  auto bad = [&](const std::string& why) { issues.push_back({"sem_line", file, number, why}); };
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto fields = SplitOn(line, '\t');
+    if (fields.size() < 5) {
+      bad("expected 5 or 6 tab-separated fields (type start end duration score [keywords]), found " +
+          std::to_string(fields.size()));
+      continue;
+    }
+    SemSegment s;
+    s.type = fields[0];
+    s.line = number;
+    const char* names[] = {"start", "end", "duration", "score"};
+    double* values[] = {&s.start_s, &s.end_s, &s.duration_s, &s.score};
+    bool ok = true;
+    for (int f = 0; f < 4 && ok; ++f) {
+      if (!ParseDouble(fields[static_cast<size_t>(f + 1)], *values[f])) {
+        bad(std::string(names[f]) + " '" + fields[static_cast<size_t>(f + 1)] + "' is not a number");
+        ok = false;
+      }
+    }
+    if (!ok) continue;
+    if (s.type.empty()) {
+      bad("empty segment type");
+      continue;
+    }
+    if (s.end_s < s.start_s) {
+      bad("end " + fields[2] + " is before start " + fields[1]);
+      continue;
+    }
+    if (s.score < 0.0 || s.score > 1.0) {
+      bad("score " + fields[4] + " is outside 0..1");
+      continue;
+    }
+    for (size_t f = 5; f < fields.size(); ++f) s.keywords += (f > 5 ? "\t" : "") + fields[f];
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>& segments) {
+  constexpr double kTieTolerance_s = 1e-6;
+  // segments sorted by (start, line) so that "earlier" is well defined for ties
+  std::vector<int> order(segments.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return segments[static_cast<size_t>(a)].start_s < segments[static_cast<size_t>(b)].start_s;
+  });
+  for (auto& w : words) {
+    double best = 0.0;
+    int best_index = -1;
+    for (int i : order) {
+      const auto& s = segments[static_cast<size_t>(i)];
+      if (s.start_s >= w.end_s) break;
+      const double overlap = std::min(w.end_s, s.end_s) - std::max(w.start_s, s.start_s);
+      if (overlap > best + kTieTolerance_s) {  // a tie (within 1 us, float noise) keeps the earlier segment
+        best = overlap;
+        best_index = i;
+      }
+    }
+    w.segment = best_index;
+    w.intensity = best_index < 0 ? 0.0 : segments[static_cast<size_t>(best_index)].score;
+  }
+}
+
+std::vector<Sentence> SegmentSentences(const std::vector<LabelledWord>& words, const std::string& recording,
+                                       Emotion emotion, int speaker, const SentenceParams& params) {
+  std::vector<std::pair<size_t, size_t>> groups;  // [begin, end)
+  size_t begin = 0;
+  for (size_t i = 1; i <= words.size(); ++i) {
+    if (i == words.size() || words[i].start_s - words[i - 1].end_s >= params.pause_s) {
+      if (i > begin) groups.emplace_back(begin, i);
+      begin = i;
+    }
+  }
+  std::vector<Sentence> out;
+  const size_t cap = static_cast<size_t>(std::max(1, params.max_words));
+  for (const auto& [b, e] : groups) {
+    const size_t n = e - b;
+    const size_t chunks = (n + cap - 1) / cap;
+    for (size_t c = 0; c < chunks; ++c) {
+      const size_t cb = b + n * c / chunks, ce = b + n * (c + 1) / chunks;
+      Sentence s;
+      s.recording = recording;
+      s.speaker = speaker;
+      s.emotion = emotion;
+      s.start_s = words[cb].start_s;
+      s.end_s = words[ce - 1].end_s;
+      for (size_t i = cb; i < ce; ++i) {
+        if (i > cb) s.text += ' ';
+        s.text += words[i].word;
+        s.words.push_back(words[i].word);
+        s.intensity.push_back(static_cast<float>(words[i].intensity));
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+uint64_t Fnv1a64(const std::string& s) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const SplitParams& params) {
+  std::string key = params.speaker_disjoint ? std::string("speaker:").append(std::to_string(id.speaker)) : recording;
+  if (params.salt) key.append("#").append(std::to_string(params.salt));
+  return static_cast<int>(Fnv1a64(key) % 100) < params.train_percent;
+}
+
+DatasetStats ComputeStats(const std::vector<Sentence>& sentences) {
+  DatasetStats st;
+  std::vector<std::string> recordings;
+  for (const auto& s : sentences) {
+    recordings.push_back(s.recording);
+    ++st.sentences;
+    st.words += static_cast<int>(s.words.size());
+    for (size_t i = 0; i < s.words.size(); ++i) st.positive_words += s.placement(i) ? 1 : 0;
+  }
+  std::sort(recordings.begin(), recordings.end());
+  st.recordings = static_cast<int>(std::unique(recordings.begin(), recordings.end()) - recordings.begin());
+  return st;
+}
+
+Beat2Dataset LoadBeat2Dataset(const std::string& root, const DatasetParams& params) {
+  namespace fs = std::filesystem;
+  const fs::path textgrid_dir = fs::path(root) / "textgrid", sem_dir = fs::path(root) / "sem";
+  for (const auto& dir : {textgrid_dir, sem_dir})
+    if (!fs::is_directory(dir))
+      throw Error("beat2.root", "folder " + dir.string() + " not found; a BEAT2 root holds textgrid/ and sem/",
+                  {.file = root});
+  Beat2Dataset data;
+  data.root = root;
+  std::map<std::string, std::string> textgrids, sems;  // id -> path
+  for (const auto& e : fs::directory_iterator(textgrid_dir))
+    if (e.is_regular_file() && e.path().extension() == ".TextGrid") textgrids[e.path().stem().string()] = e.path().string();
+  for (const auto& e : fs::directory_iterator(sem_dir))
+    if (e.is_regular_file() && e.path().extension() == ".txt") sems[e.path().stem().string()] = e.path().string();
+  for (const auto& [id, path] : textgrids)
+    if (!sems.count(id)) data.issues.push_back({"missing_sem", path, 0, "no sem/" + id + ".txt for this TextGrid"});
+  for (const auto& [id, path] : sems)
+    if (!textgrids.count(id))
+      data.issues.push_back({"missing_textgrid", path, 0, "no textgrid/" + id + ".TextGrid for this sem file"});
+
+  int used = 0, pairs = 0;
+  for (const auto& [id, tg_path] : textgrids) {
+    const auto sem_it = sems.find(id);
+    if (sem_it == sems.end()) continue;
+    ++pairs;
+    if (params.max_recordings > 0 && used >= params.max_recordings) break;
+    Beat2FileId fid;
+    Emotion emotion;
+    try {
+      fid = ParseBeat2FileId(id);
+      emotion = EmotionOfRecording(fid);
+    } catch (const Error& e) {
+      data.issues.push_back({"file_id", tg_path, 0, e.message()});
+      continue;
+    }
+    speech::ImportedTimings timings;
+    try {
+      timings = speech::ReadTextGrid(tg_path);
+    } catch (const Error& e) {
+      data.issues.push_back({"textgrid", e.where().file.empty() ? tg_path : e.where().file, e.where().line, e.message()});
+      continue;
+    }
+    const auto segments = ParseSem(ReadFile(sem_it->second), sem_it->second, data.issues);
+    std::vector<LabelledWord> words;
+    for (const auto& tw : timings.words) {
+      // a tier word may hold several SplitWords words ("3.5"): they share the interval and the label
+      for (const auto& w : text::SplitWords(tw.word))
+        words.push_back({.word = w.normalized, .start_s = tw.start_ms / 1000.0, .end_s = tw.end_ms / 1000.0});
+    }
+    if (words.empty()) {
+      data.issues.push_back({"no_words", tg_path, 0, "the word tier has no words"});
+      continue;
+    }
+    LabelWords(words, segments);
+    auto sentences = SegmentSentences(words, id, emotion, fid.speaker, params.sentences);
+    auto& target = IsTrainRecording(fid, id, params.split) ? data.train : data.test;
+    for (auto& s : sentences) target.push_back(std::move(s));
+    ++used;
+  }
+  if (pairs == 0)
+    throw Error("beat2.root", "no TextGrid/sem pair found under " + root + " (textgrid/ID.TextGrid + sem/ID.txt)",
+                {.file = root});
+  data.train_stats = ComputeStats(data.train);
+  data.test_stats = ComputeStats(data.test);
+  return data;
+}
+
+}  // namespace gesture::train

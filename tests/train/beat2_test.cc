@@ -1,0 +1,210 @@
+#include "train/beat2.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "text/words.h"
+
+namespace gesture::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Data(const std::string& p) { return std::string(GESTURE_TEST_DATA) + "/" + p; }
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_train_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Beat2FileIdTest, ParsesFields) {
+  const auto id = ParseBeat2FileId("2_scott_0_65_65");
+  EXPECT_EQ(id.speaker, 2);
+  EXPECT_EQ(id.name, "scott");
+  EXPECT_EQ(id.type, 0);
+  EXPECT_EQ(id.start, 65);
+  EXPECT_EQ(id.end, 65);
+}
+
+TEST(Beat2FileIdTest, EmotionComesFromStartOfSpeech) {
+  auto emotion = [](const std::string& id) { return EmotionOfRecording(ParseBeat2FileId(id)); };
+  EXPECT_EQ(emotion("2_scott_0_1_1"), Emotion::kNeutral);
+  EXPECT_EQ(emotion("2_scott_0_64_64"), Emotion::kNeutral);
+  EXPECT_EQ(emotion("2_scott_0_65_65"), Emotion::kJoy);
+  EXPECT_EQ(emotion("2_scott_0_72_72"), Emotion::kJoy);
+  EXPECT_EQ(emotion("2_scott_0_73_73"), Emotion::kAnger);
+  EXPECT_EQ(emotion("2_scott_0_86_86"), Emotion::kSadness);
+  EXPECT_EQ(emotion("2_scott_0_87_87"), Emotion::kContempt);
+  EXPECT_EQ(emotion("2_scott_0_95_95"), Emotion::kSurprise);
+  EXPECT_EQ(emotion("2_scott_0_110_110"), Emotion::kFear);
+  EXPECT_EQ(emotion("2_scott_0_118_118"), Emotion::kDisgust);
+  // conversation: neutral whatever the index; the emotion index is NOT the type field
+  EXPECT_EQ(emotion("2_scott_1_80_80"), Emotion::kNeutral);
+  EXPECT_EQ(emotion("2_scott_0_80_1"), Emotion::kAnger);
+}
+
+TEST(Beat2FileIdTest, RejectsMalformedIds) {
+  for (const std::string bad : {"2_scott_0_1", "x_scott_0_1_1", "2_scott_5_1_1", "2_scott_0_a_1"}) {
+    try {
+      ParseBeat2FileId(bad);
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.id(), "beat2.file_id") << bad;
+    }
+  }
+  try {
+    EmotionOfRecording(ParseBeat2FileId("2_scott_0_119_119"));
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "beat2.emotion_index");
+  }
+}
+
+TEST(SemTest, ParsesGoodLinesAndReportsMalformedOnesWithLine) {
+  std::vector<DataIssue> issues;
+  const auto segments = ParseSem(ReadFile(Data("train/malformed_sem.txt")), "malformed_sem.txt", issues);
+  ASSERT_EQ(segments.size(), 3u);
+  EXPECT_EQ(segments[0].type, "01_beat_align");
+  EXPECT_DOUBLE_EQ(segments[1].start_s, 3.119);
+  EXPECT_DOUBLE_EQ(segments[1].score, 0.7);
+  EXPECT_EQ(segments[1].keywords, "relaxing");
+  EXPECT_EQ(segments[2].keywords, "Monday through Friday");
+  EXPECT_EQ(segments[2].line, 5);
+  ASSERT_EQ(issues.size(), 4u);
+  EXPECT_EQ(issues[0].line, 4);  // "abc" end
+  EXPECT_NE(issues[0].message.find("end 'abc' is not a number"), std::string::npos);
+  EXPECT_EQ(issues[1].line, 6);  // end before start
+  EXPECT_EQ(issues[2].line, 7);  // two fields
+  EXPECT_EQ(issues[3].line, 8);  // score 1.6
+  EXPECT_EQ(issues[0].Format().rfind("malformed_sem.txt:4: sem_line: ", 0), 0u) << issues[0].Format();
+}
+
+TEST(LabelWordsTest, MaxOverlapTiesGoToEarlierSegment) {
+  std::vector<SemSegment> segments = {
+      {.type = "07_iconic_h", .start_s = 1.0, .end_s = 2.0, .score = 0.7, .line = 2},
+      {.type = "01_beat_align", .start_s = 0.0, .end_s = 1.0, .score = 0.1, .line = 1},
+      {.type = "10_metaphoric_h", .start_s = 2.0, .end_s = 3.0, .score = 1.0, .line = 3}};
+  std::vector<LabelledWord> words = {
+      {.word = "a", .start_s = 0.2, .end_s = 0.5},   // inside beat
+      {.word = "b", .start_s = 0.9, .end_s = 1.3},   // 0.1 beat, 0.3 iconic -> iconic
+      {.word = "c", .start_s = 1.8, .end_s = 2.2},   // 0.2 / 0.2 tie -> earlier (iconic)
+      {.word = "d", .start_s = 3.5, .end_s = 3.9}};  // no segment -> 0
+  LabelWords(words, segments);
+  EXPECT_DOUBLE_EQ(words[0].intensity, 0.1);
+  EXPECT_DOUBLE_EQ(words[1].intensity, 0.7);
+  EXPECT_EQ(words[2].segment, 0);
+  EXPECT_DOUBLE_EQ(words[2].intensity, 0.7);
+  EXPECT_EQ(words[3].segment, -1);
+  EXPECT_DOUBLE_EQ(words[3].intensity, 0.0);
+}
+
+TEST(SegmentSentencesTest, SplitsAtPausesAndCapsLength) {
+  std::vector<LabelledWord> words;
+  double t = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    if (i == 5) t += 0.5;  // a pause
+    std::string name = "w";
+    name.append(std::to_string(i));  // not "w" + ...: GCC 12 -Wrestrict false positive
+    words.push_back({.word = name, .start_s = t, .end_s = t + 0.2, .intensity = i == 3 ? 0.7 : 0.0});
+    t += 0.25;  // 0.05 s gaps do not split
+  }
+  const auto sentences = SegmentSentences(words, "2_scott_0_1_1", Emotion::kNeutral, 2, {.pause_s = 0.2, .max_words = 40});
+  // 5 words, then 45 words cut into 22 + 23
+  ASSERT_EQ(sentences.size(), 3u);
+  EXPECT_EQ(sentences[0].words.size(), 5u);
+  EXPECT_EQ(sentences[1].words.size(), 22u);
+  EXPECT_EQ(sentences[2].words.size(), 23u);
+  EXPECT_TRUE(sentences[0].placement(3));
+  EXPECT_FALSE(sentences[0].placement(2));
+  EXPECT_EQ(sentences[0].text, "w0 w1 w2 w3 w4");
+  size_t total = 0;
+  for (const auto& s : sentences) total += s.words.size();
+  EXPECT_EQ(total, 50u);
+}
+
+TEST(SplitTest, DeterministicAndRoughlyEightyTwenty) {
+  SplitParams params;
+  int train = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const std::string id = std::to_string(i % 30 + 1) + "_x_0_" + std::to_string(i % 118 + 1) + "_" + std::to_string(i);
+    const auto fid = ParseBeat2FileId(id);
+    const bool a = IsTrainRecording(fid, id, params);
+    EXPECT_EQ(a, IsTrainRecording(fid, id, params));
+    train += a;
+  }
+  EXPECT_GT(train, 740);
+  EXPECT_LT(train, 860);
+  // speaker-disjoint: every recording of a speaker on the same side
+  params.speaker_disjoint = true;
+  const auto a = ParseBeat2FileId("7_a_0_1_1"), b = ParseBeat2FileId("7_b_0_90_90");
+  EXPECT_EQ(IsTrainRecording(a, "7_a_0_1_1", params), IsTrainRecording(b, "7_b_0_90_90", params));
+}
+
+// The real BEAT2 TextGrids with generated sem files; one sem file has malformed lines, one TextGrid lacks its
+// sem file and one sem file lacks its TextGrid.
+TEST(LoadBeat2DatasetTest, RealTextGridsWithGeneratedSem) {
+  const fs::path root = FreshDir("real");
+  fs::create_directories(root / "textgrid");
+  fs::create_directories(root / "sem");
+  for (const std::string id : {"2_scott_0_1_1", "2_scott_0_2_2", "2_scott_0_3_3"})
+    fs::copy_file(Data("beat2/" + id + ".TextGrid"), root / "textgrid" / (id + ".TextGrid"));
+  // words of 2_scott_0_1_1: "relaxing" is 3.02..3.6 or so; label 3.119-4.785 iconic_h as the doc's example
+  WriteFileAtomic((root / "sem" / "2_scott_0_1_1.txt").string(),
+                  "01_beat_align\t0\t3.119\t3.119\t0.1\n07_iconic_h\t3.119\t4.785\t1.666\t0.7\trelaxing\n"
+                  "10_metaphoric_h\t13.494\t15.358\t1.864\t1.0\tMonday through Friday\n");
+  WriteFileAtomic((root / "sem" / "2_scott_0_2_2.txt").string(),
+                  "06_iconic_m\t0\t10\t10\t0.6\nbroken line\n05_iconic_l\t10\t20\t10\t0.5\n");
+  WriteFileAtomic((root / "sem" / "9_ghost_0_1_1.txt"), "01_beat_align\t0\t1\t1\t0.1\n");
+
+  const auto data = LoadBeat2Dataset(root.string(), {.split = {.train_percent = 100}});
+  std::vector<std::string> kinds;
+  for (const auto& i : data.issues) kinds.push_back(i.kind + "@" + fs::path(i.file).filename().string() + ":" + std::to_string(i.line));
+  ASSERT_EQ(data.issues.size(), 3u) << ::testing::PrintToString(kinds);
+  EXPECT_EQ(kinds[0], "missing_sem@2_scott_0_3_3.TextGrid:0");
+  EXPECT_EQ(kinds[1], "missing_textgrid@9_ghost_0_1_1.txt:0");
+  EXPECT_EQ(kinds[2], "sem_line@2_scott_0_2_2.txt:2");
+  EXPECT_EQ(data.test.size(), 0u);
+  EXPECT_EQ(data.train_stats.recordings, 2);
+  // every word of the word tier is kept (199 in 2_scott_0_1_1), each sentence's text re-splits into its labels
+  int words_first = 0;
+  bool relaxing_positive = false, monday_positive = false, first_negative = true;
+  for (const auto& s : data.train) {
+    EXPECT_EQ(text::SplitWords(s.text).size(), s.intensity.size());
+    EXPECT_LE(s.words.size(), 40u);
+    EXPECT_EQ(s.emotion, Emotion::kNeutral);
+    if (s.recording != "2_scott_0_1_1") continue;
+    words_first += static_cast<int>(s.words.size());
+    for (size_t i = 0; i < s.words.size(); ++i) {
+      if (s.words[i] == "relaxing") relaxing_positive = s.placement(i);
+      if (s.words[i] == "monday") monday_positive = s.placement(i);
+      if (s.words[i] == "first" && s.placement(i)) first_negative = false;
+    }
+  }
+  EXPECT_EQ(words_first, 199);
+  EXPECT_TRUE(relaxing_positive);
+  EXPECT_TRUE(monday_positive);
+  EXPECT_TRUE(first_negative);
+  // 2_scott_0_2_2 is iconic_m (0.6, positive) for its first 10 s and iconic_l (0.5, negative) after
+  EXPECT_GT(data.train_stats.sentences, 10);
+  fs::remove_all(root);
+}
+
+TEST(LoadBeat2DatasetTest, MissingFoldersAreAnError) {
+  const fs::path root = FreshDir("empty");
+  try {
+    LoadBeat2Dataset(root.string());
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "beat2.root");
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace gesture::train
