@@ -1,0 +1,7 @@
+gesture_add_test(train beat2 LIBS gesture_train_data)
+gesture_add_test(train corpus_generator LIBS gesture_train_data)
+gesture_add_test(train metrics LIBS gesture_train_data)
+gesture_add_test(train evaluation LIBS gesture_train_data)
+if(TARGET gesture_train AND GESTURE_WITH_TORCH)
+  gesture_add_test(train torch_trainer LIBS gesture_train LABELS torch)
+endif()
