@@ -200,6 +200,7 @@ static LibraryReport Collect(const std::string& index_path, const RobotLimits& r
   }
   builder.Build(text);
   report.clip_count = builder.by_path.size();
+  for (const auto& [path, clip] : builder.by_path) report.clip_files.push_back(path);
   report.entry_count = builder.EntryCount();
   if (out) *out = std::move(builder.lib);
   return report;

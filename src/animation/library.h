@@ -62,6 +62,7 @@ struct LibraryReport {
   std::vector<Error> issues;  // every problem found, in index order; empty = valid
   size_t clip_count = 0;      // distinct clips that were read
   size_t entry_count = 0;     // (emotion, bin) entries
+  std::vector<std::string> clip_files;  // every clip file the index names (normalized paths), valid or not
 };
 // Same checks as LoadLibrary, but collects every problem instead of stopping at the first (gesture lint).
 LibraryReport LintLibrary(const std::string& index_path, const RobotLimits& robot);
