@@ -2,3 +2,15 @@ gesture_add_test(animation clip LIBS gesture_animation)
 gesture_add_test(animation robot_limits LIBS gesture_animation)
 gesture_add_test(animation validate LIBS gesture_animation)
 gesture_add_test(animation library LIBS gesture_animation)
+
+# The shipped JSON Schemas checked by a real validator, when python3-jsonschema is installed (optional).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import jsonschema" RESULT_VARIABLE _jsonschema_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(_jsonschema_missing EQUAL 0)
+    add_test(NAME animation.schema_jsonschema
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema_check.py ${GESTURE_SOURCE_ROOT})
+    set_tests_properties(animation.schema_jsonschema PROPERTIES LABELS animation)
+  endif()
+endif()
