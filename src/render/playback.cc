@@ -53,6 +53,8 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
 
   for (long step = 0; step <= total_steps; ++step) {
     const double t = state.time();
+    // The command for [t, t + dt) also gives the eye colour of a frame shown at t.
+    if (step < total_steps) source(t, command);
     // Frames are rendered at the start of their interval: frame k shows the state at t = k / fps.
     if (next_frame < total_frames && t + 0.5 * dt >= static_cast<double>(next_frame) / params.fps) {
       if (renderer) {
@@ -92,7 +94,6 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
     }
     result.trajectory.Record(state);
     if (step == total_steps) break;
-    source(t, command);
     for (size_t j = 0; j < command.targets.size(); ++j) {
       if (model.joints()[j].actuator_id >= 0) state.SetTargetByIndex(static_cast<int>(j), command.targets[j]);
     }

@@ -104,6 +104,15 @@ void SimState::SetTarget(std::string_view joint_name, double target) {
   SetTargetByIndex(model_.JointIndex(joint_name), target);
 }
 
+void SimState::SetJointPosition(std::string_view joint_name, double value) {
+  const Joint& joint = model_.joint(joint_name);
+  const double clamped = std::clamp(value, joint.lower, joint.upper);
+  data_->qpos[joint.qpos_address] = clamped;
+  data_->qvel[joint.dof_address] = 0.0;
+  if (joint.actuator_id >= 0) data_->ctrl[joint.actuator_id] = clamped;
+  mj_forward(model_.get(), data_.get());
+}
+
 void SimState::Step() {
   mj_step(model_.get(), data_.get());
   for (auto& w : TakeMujocoWarnings()) handler_warnings_.push_back(std::move(w));

@@ -85,6 +85,10 @@ class SimState {
   void SetTarget(std::string_view joint_name, double target);
   void SetTargetByIndex(int joint_index, double target);
 
+  // Places a joint kinematically (clamped to its range) and its target with it, then recomputes kinematics:
+  // for posing snapshots, not for motion (use SetTarget and Step for that).
+  void SetJointPosition(std::string_view joint_name, double value);
+
   // One mj_step; StepFor runs round(seconds / timestep) steps.
   void Step();
   void StepFor(double seconds);

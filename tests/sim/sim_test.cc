@@ -116,3 +116,20 @@ TEST(TrajectoryTest, RecordsEveryJointAndWritesCsv) {
 
 }  // namespace
 }  // namespace gesture::sim
+
+namespace gesture::sim {
+namespace {
+
+TEST(SimStateTest, SetJointPositionPosesKinematicallyAndClamps) {
+  const SimModel model = SimModel::Load(std::string(GESTURE_TEST_DATA) + "/sim/two_joint.xml");
+  SimState state(model);
+  state.SetJointPosition("hinge", 0.4);
+  state.SetJointPosition("slide", 1.0);
+  EXPECT_DOUBLE_EQ(state.JointPosition("hinge"), 0.4);
+  EXPECT_DOUBLE_EQ(state.JointPosition("slide"), 0.02);
+  EXPECT_DOUBLE_EQ(state.data()->ctrl[0], 0.4);  // the actuator holds the pose
+  EXPECT_DOUBLE_EQ(state.time(), 0.0);
+}
+
+}  // namespace
+}  // namespace gesture::sim
