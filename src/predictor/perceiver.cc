@@ -246,7 +246,7 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
 
 // --- optimized forward --------------------------------------------------------------------------------------------
 
-PerceiverState::PerceiverState(const PerceiverModel& model, int max_words) {
+PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words) {
   const auto& c = model.config();
   const int n = c.num_latents, inner = c.cross_inner(), tokens = c.token_dim();
   sentence_tokens_.resize(c.sentence_dim, tokens);
@@ -263,7 +263,7 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int max_words) {
   row_max_.assign(static_cast<size_t>(threads), ColVector(n));
   row_scale_.assign(static_cast<size_t>(threads), ColVector(n));
   row_sum_.assign(static_cast<size_t>(threads), ColVector(n));
-  Reserve(model, std::max(1, max_words));
+  Reserve(model, std::max(1, tile_words));
 }
 
 void PerceiverState::Reserve(const PerceiverModel& model, int words) {
@@ -303,6 +303,9 @@ void FeedForward(const FeedForwardWeights& f, float eps, Eigen::Index rows, Matr
 
 }  // namespace
 
+void ForwardTile(const PerceiverModel& model, PerceiverState& st, const float* words, int num_words,
+                 std::span<float> placement_probability, std::span<float> intensity);
+
 void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const float> sentence, const float* words,
              int num_words, std::span<float> placement_probability, std::span<float> intensity) {
   const auto& c = model.config();
@@ -314,15 +317,9 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       static_cast<int>(intensity.size()) < num_words)
     throw Error("predictor.input", "output spans must hold num_words values");
   if (num_words == 0) return;
-  st.Reserve(model, num_words);
 
   const float eps = static_cast<float>(c.layer_norm_eps);
-  const int n = c.num_latents, d = c.latent_dim, e = c.word_dim, s = c.sentence_dim;
-  const int heads_x = c.cross_heads, dh_x = c.cross_head_dim, heads_s = c.self_heads, dh_s = c.self_head_dim();
-  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * n;
-  const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
-  const float scale_x = 1.0f / std::sqrt(static_cast<float>(dh_x));
-  const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
+  const int e = c.word_dim, s = c.sentence_dim, heads_x = c.cross_heads, dh_x = c.cross_head_dim;
 
   // Sentence part: tokens, per-layer keys/values, first layer's partial attention.
   for (int t = 0; t < s; ++t) st.sentence_tokens_(t, 0) = sentence[static_cast<size_t>(t)];
@@ -345,7 +342,28 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
         scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
   }
 
-  // Word tokens of the whole batch (position columns were filled once by the state).
+  // The words go through the network in tiles of tile_words: words are independent, and a tile's activations
+  // ([tile*N x ffn_width] at most) stay in cache where a whole 40-word batch would not.
+  for (int begin = 0; begin < num_words; begin += st.capacity_) {
+    const int count = std::min(st.capacity_, num_words - begin);
+    ForwardTile(model, st, words + static_cast<size_t>(begin) * e, count,
+                placement_probability.subspan(static_cast<size_t>(begin)), intensity.subspan(static_cast<size_t>(begin)));
+  }
+}
+
+void ForwardTile(const PerceiverModel& model, PerceiverState& st, const float* words, int num_words,
+                 std::span<float> placement_probability, std::span<float> intensity) {
+  const auto& c = model.config();
+  const auto& wt = model.weights();
+  const float eps = static_cast<float>(c.layer_norm_eps);
+  const int n = c.num_latents, d = c.latent_dim, e = c.word_dim, s = c.sentence_dim;
+  const int heads_x = c.cross_heads, dh_x = c.cross_head_dim, heads_s = c.self_heads, dh_s = c.self_head_dim();
+  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * n;
+  const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
+  const float scale_x = 1.0f / std::sqrt(static_cast<float>(dh_x));
+  const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
+
+  // Word tokens of the tile (position columns were filled once by the state).
   for (int w = 0; w < num_words; ++w) {
     for (int t = 0; t < e; ++t) st.word_tokens_(w * e + t, 0) = words[static_cast<size_t>(w) * e + t];
   }

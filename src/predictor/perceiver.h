@@ -3,7 +3,7 @@
 //
 // Usage:
 //   PerceiverModel model(config.architecture, LoadWeights(...));   // or LoadPerceiverModel(dir), model_io.h
-//   PerceiverState state(model);                                    // workspace for up to 40 words
+//   PerceiverState state(model);                                    // workspace (tiles of 4 words)
 //   // one sentence (chunk): h_s [sentence_dim], e_n rows [num_words x word_dim]
 //   Forward(model, state, h_s, e_n_rows, num_words, placement_probability, intensity);
 //
@@ -18,7 +18,7 @@
 // and FFN). Word-independent work is hoisted: the first layer's latent queries once per model; the sentence
 // tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
 // weighted values, merged per word with the online-softmax rule), once per sentence. The workspace lives in
-// PerceiverState and is sized at construction; Forward allocates only when a sentence exceeds its capacity.
+// PerceiverState and is sized at construction (one tile of words); Forward allocates nothing.
 #pragma once
 
 #include <Eigen/Core>
@@ -101,15 +101,18 @@ class PerceiverModel {
   Matrix first_queries_;
 };
 
-// The workspace of Forward. One per thread of callers; reusable for any number of sentences.
+// The workspace of Forward. One per thread of callers; reusable for any number of sentences of any length.
+// Words pass through the network in tiles of `tile_words` (the workspace holds one tile): exact, since words are
+// independent, and a tile's activations stay in cache (4 x 128 latents x FFN 1024 floats = 2 MB).
 class PerceiverState {
  public:
-  explicit PerceiverState(const PerceiverModel& model, int max_words = 40);
-  int capacity() const { return capacity_; }
+  explicit PerceiverState(const PerceiverModel& model, int tile_words = 4);
+  int tile_words() const { return capacity_; }
 
  private:
   friend void Forward(const PerceiverModel&, PerceiverState&, std::span<const float>, const float*, int,
                       std::span<float>, std::span<float>);
+  friend void ForwardTile(const PerceiverModel&, PerceiverState&, const float*, int, std::span<float>, std::span<float>);
   void Reserve(const PerceiverModel& model, int words);
 
   int capacity_ = 0;

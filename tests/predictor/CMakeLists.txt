@@ -15,3 +15,17 @@ if(GESTURE_BUILD_BENCHMARKS)
   add_executable(predictor_bench predictor_bench.cc)
   target_link_libraries(predictor_bench PRIVATE gesture_predictor benchmark::benchmark)
 endif()
+
+# The engine compiled again with Eigen's runtime allocation check (asserts on): Forward must not allocate.
+add_executable(test_predictor_perceiver_no_malloc perceiver_no_malloc_test.cc
+  "${PROJECT_SOURCE_DIR}/src/predictor/perceiver.cc" "${PROJECT_SOURCE_DIR}/src/predictor/config.cc")
+target_compile_definitions(test_predictor_perceiver_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(test_predictor_perceiver_no_malloc PRIVATE -UNDEBUG)
+target_include_directories(test_predictor_perceiver_no_malloc PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_link_libraries(test_predictor_perceiver_no_malloc PRIVATE gesture_text gesture_core Eigen3::Eigen
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(test_predictor_perceiver_no_malloc PRIVATE OpenMP::OpenMP_CXX)
+endif()
+gtest_discover_tests(test_predictor_perceiver_no_malloc PROPERTIES LABELS "predictor" DISCOVERY_TIMEOUT 60)

@@ -47,6 +47,15 @@ TEST(ModelIoTest, TensorNamesArePyTorchStyle) {
   EXPECT_EQ(tensors.size(), 1u + 2 * (12 + 6 + 16) + 2 + 4);
 }
 
+TEST(ModelIoTest, PaperConfigurationSizeAsDocumented) {
+  const ArchitectureConfig paper;
+  const TensorMap tensors = WeightsToTensors(RandomWeights(paper, 1), paper);
+  int64_t parameters = 0;
+  for (const auto& [name, t] : tensors) parameters += ElementCount(t.shape);
+  EXPECT_EQ(tensors.size(), 41u);
+  EXPECT_EQ(parameters, 1516166);  // docs/model-format.md
+}
+
 TEST(ModelIoTest, EachMalformedWeightFileGivesItsError) {
   const ModelConfig config = SmallConfig();
   const TensorMap good = WeightsToTensors(RandomWeights(config.architecture, 1), config.architecture);

@@ -46,7 +46,7 @@ TEST_P(OptimizedMatchesReference, To1e5) {
   const Case c = GetParam();
   const auto a = SmallArchitecture(c.depth, c.blocks, c.cross_heads, c.self_heads);
   PerceiverModel model(a, RandomWeights(a, 11 + static_cast<uint64_t>(c.depth * 10 + c.blocks)));
-  PerceiverState state(model, 4);  // capacity below some batches: exercises growth
+  PerceiverState state(model, 4);  // tiles of 4 words: most cases span several tiles
   const Matrix inputs = RandomInputs(c.words, a, 5);
   const Matrix want = ReferenceForward(model, inputs);
   const Matrix got = Optimized(model, state, inputs);

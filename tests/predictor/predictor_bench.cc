@@ -41,7 +41,7 @@ void BM_Utterance(benchmark::State& state) {
   Eigen::setNbThreads(threads);
   const PerceiverModel& model = ModelFor(depth, blocks);
   const auto& a = model.config();
-  gesture::predictor::PerceiverState work(model, words);
+  gesture::predictor::PerceiverState work(model, static_cast<int>(state.range(4)));
   std::mt19937 rng(1);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   std::vector<float> sentence(static_cast<size_t>(a.sentence_dim)), e_n(static_cast<size_t>(words * a.word_dim));
@@ -77,13 +77,19 @@ void UtteranceArgs(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 0}) {
     for (int depth : {1, 2}) {
       for (int blocks : {1, 2, 4, 8}) {
-        for (int words : {5, 20, 40}) b->Args({depth, blocks, words, threads});
+        for (int words : {5, 20, 40}) b->Args({depth, blocks, words, threads, 4});
       }
     }
   }
 }
 
-BENCHMARK(BM_Utterance)->Apply(UtteranceArgs)->ArgNames({"depth", "sa", "words", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
+// Tile size sweep for the selected configuration, 40 words, one thread (tile 40 = the whole batch at once).
+void TileArgs(benchmark::internal::Benchmark* b) {
+  for (int tile : {1, 2, 4, 8, 40}) b->Args({1, 1, 40, 1, tile});
+}
+
+BENCHMARK(BM_Utterance)->Name("BM_Tile")->Apply(TileArgs)->ArgNames({"depth", "sa", "words", "threads", "tile"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
+BENCHMARK(BM_Utterance)->Apply(UtteranceArgs)->ArgNames({"depth", "sa", "words", "threads", "tile"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
 BENCHMARK(BM_Reference)->Arg(5)->Arg(20)->ArgName("words")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
 
 }  // namespace
