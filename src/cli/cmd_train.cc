@@ -1,0 +1,156 @@
+// gesture train: train the Perceiver predictor on BEAT2-format data (libtorch; docs/training.md).
+// gesture corpus: write a BEAT-format corpus (planted rule, or weak labels on script texts) for training runs.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "core/file_util.h"
+#include "predictor/config.h"
+#include "train/beat2.h"
+#include "train/corpus_generator.h"
+#include "train/trainer.h"
+
+namespace {
+
+struct TrainOptions {
+  std::string data, output, config, description;
+  int epochs = 10, batch = 64, patience = 3, threads = 0, validation_percent = 10, train_percent = 80;
+  int depth = 0, self_blocks = 0, max_recordings = 0;
+  uint64_t seed = 1;
+  double learning_rate = 3e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2;
+  long max_words_per_epoch = 0;
+  bool no_class_weighting = false, speaker_disjoint = false, quiet = false;
+};
+
+void RunTrain(const TrainOptions& o) {
+  using namespace gesture;
+  if (!train::kTrainerAvailable)
+    throw Error("train.unavailable",
+                "this gesture was built without libtorch; install libtorch-dev libopenblas0-openmp and configure with "
+                "-DGESTURE_WITH_TORCH=ON (docs/training.md)");
+  predictor::ModelConfig config;
+  if (!o.config.empty()) config = predictor::LoadModelConfig(o.config);
+  if (o.depth > 0) config.architecture.depth = o.depth;
+  if (o.self_blocks > 0) config.architecture.self_blocks_per_depth = o.self_blocks;
+  config.architecture.Validate(o.config);
+  config.description = o.description.empty() ? "trained by gesture train on " + o.data : o.description;
+  train::DatasetParams dp;
+  dp.sentences.pause_s = o.pause;
+  dp.split.train_percent = o.train_percent;
+  dp.split.speaker_disjoint = o.speaker_disjoint;
+  dp.max_recordings = o.max_recordings;
+  const auto data = train::LoadBeat2Dataset(o.data, dp);
+  for (const auto& issue : data.issues) std::cerr << "warning: " << issue.Format() << "\n";
+  std::cerr << "data: " << data.train_stats.sentences << " training sentences (" << data.train_stats.words
+            << " words, " << data.train_stats.positive_words << " positive), " << data.test_stats.sentences
+            << " test sentences held out; " << data.issues.size() << " issues\n";
+  const train::FeatureExtractor features(config, o.config.empty() ? std::string() :
+                                                     std::filesystem::path(o.config).parent_path().string());
+  train::TrainParams tp;
+  tp.epochs = o.epochs;
+  tp.batch_words = o.batch;
+  tp.learning_rate = o.learning_rate;
+  tp.weight_decay = o.weight_decay;
+  tp.pos_weight = o.pos_weight;
+  tp.class_weighting = !o.no_class_weighting;
+  tp.validation_percent = o.validation_percent;
+  tp.patience = o.patience;
+  tp.seed = o.seed;
+  tp.threads = o.threads;
+  tp.progress = !o.quiet;
+  tp.max_words_per_epoch = o.max_words_per_epoch;
+  tp.max_seconds = o.max_seconds;
+#ifdef GESTURE_HAVE_TORCH
+  const auto report = train::TrainModel(data.train, config, features, o.output, tp);
+  std::cout << "wrote " << o.output << " (best epoch " << report.best_epoch << ", validation loss "
+            << report.best_validation_loss << ", " << static_cast<long>(report.words_per_second)
+            << " training words/s)\n";
+#endif
+}
+
+struct CorpusOptions {
+  std::string output, from_script;
+  int speakers = 25, recordings = 48, sentences = 15, max_scripts = 0;
+  uint64_t seed = 7;
+  bool single_format = false;
+};
+
+void RunCorpus(const CorpusOptions& o) {
+  using namespace gesture;
+  train::CorpusSummary s;
+  if (!o.from_script.empty()) {
+    train::ScriptCorpusParams p;
+    p.max_scripts = o.max_scripts;
+    s = train::GenerateScriptCorpus(o.from_script, o.output, p);
+  } else {
+    train::CorpusParams p;
+    p.speakers = o.speakers;
+    p.recordings_per_speaker = o.recordings;
+    p.sentences_per_recording = o.sentences;
+    p.seed = o.seed;
+    p.mixed_formats = !o.single_format;
+    s = train::GeneratePlantedCorpus(o.output, p);
+  }
+  std::cout << "wrote " << o.output << ": " << s.recordings << " recordings, " << s.sentences << " sentences, "
+            << s.words << " words (" << s.positive_words << " positive)\n";
+}
+
+void RegisterTrain(CLI::App& app) {
+  auto o = std::make_shared<TrainOptions>();
+  auto* cmd = app.add_subcommand("train", "Train the Perceiver predictor on BEAT2-format data (textgrid/ + sem/) "
+                                          "and write a model directory (needs a -DGESTURE_WITH_TORCH=ON build)");
+  cmd->add_option("--data", o->data, "BEAT2 root holding textgrid/ and sem/ (real BEAT2 or `gesture corpus`)")
+      ->required();
+  cmd->add_option("-o,--output", o->output, "model directory to write (config.json, model.safetensors, "
+                                            "train_report.json)")->required();
+  cmd->add_option("--config", o->config, "model config.json to start from (architecture, embeddings); default: "
+                                         "the paper's selected configuration with the offline GloVe providers");
+  cmd->add_option("--epochs", o->epochs, "maximum epochs (default 10)");
+  cmd->add_option("--seed", o->seed, "seed for weights, shuffling and the validation split (default 1)");
+  cmd->add_option("--batch", o->batch, "words per batch (default 64)");
+  cmd->add_option("--lr", o->learning_rate, "AdamW learning rate (default 3e-4)");
+  cmd->add_option("--weight-decay", o->weight_decay, "AdamW weight decay (default 0.01)");
+  cmd->add_option("--pos-weight", o->pos_weight, "BCE weight of positive words; default: negatives/positives");
+  cmd->add_flag("--no-class-weighting", o->no_class_weighting, "plain BCE (positive weight 1)");
+  cmd->add_option("--patience", o->patience, "early stopping: epochs without validation improvement (default 3)");
+  cmd->add_option("--validation-percent", o->validation_percent, "training recordings held out for validation "
+                                                                 "(default 10)");
+  cmd->add_option("--train-percent", o->train_percent, "train share of the train/test split (default 80)");
+  cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
+  cmd->add_option("--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)");
+  cmd->add_option("--depth", o->depth, "override the config's depth (cross-attention layers)");
+  cmd->add_option("--self-blocks", o->self_blocks, "override the config's self-attention blocks per layer");
+  cmd->add_option("--threads", o->threads, "torch threads (default: all cores)");
+  cmd->add_option("--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch (quick runs)");
+  cmd->add_option("--max-seconds", o->max_seconds, "stop after the epoch that passes this time budget");
+  cmd->add_option("--max-recordings", o->max_recordings, "use only the first N recordings (quick runs)");
+  cmd->add_option("--description", o->description, "description written into config.json");
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
+  cmd->callback([o] { RunTrain(*o); });
+}
+
+void RegisterCorpus(CLI::App& app) {
+  auto o = std::make_shared<CorpusOptions>();
+  auto* cmd = app.add_subcommand("corpus", "Write a BEAT-format corpus (textgrid/ + sem/): the planted-rule "
+                                           "corpus, or weakly labelled script texts (docs/training.md)");
+  cmd->add_option("-o,--output", o->output, "corpus root to write")->required();
+  cmd->add_option("--from-script", o->from_script, "script text file, one script per line (e.g. "
+                                                   "tests/data/beat2/beat_words.txt): weak labels from the lexical "
+                                                   "baseline, every script read in all 8 emotions");
+  cmd->add_option("--max-scripts", o->max_scripts, "with --from-script: only the first N scripts");
+  cmd->add_option("--speakers", o->speakers, "planted corpus: speakers (default 25)");
+  cmd->add_option("--recordings", o->recordings, "planted corpus: recordings per speaker, <= 48 (default 48)");
+  cmd->add_option("--sentences", o->sentences, "planted corpus: sentences per recording (default 15; 25 x 48 x 15 "
+                                               "= 18,000 = BEAT2's size)");
+  cmd->add_option("--seed", o->seed, "planted corpus: random seed (default 7)");
+  cmd->add_flag("--single-format", o->single_format, "planted corpus: long-form UTF-8 TextGrids only");
+  cmd->callback([o] { RunCorpus(*o); });
+}
+
+}  // namespace
+
+static const gesture::cli::Registrar kRegistrar("train", &RegisterTrain);
+static const gesture::cli::Registrar kCorpusRegistrar("corpus", &RegisterCorpus);
