@@ -64,7 +64,10 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
   const auto column = static_cast<size_t>(joint_column);
   const double reference = trajectory.position[NearestIndex(trajectory.time_s, window.reference_s)][column];
   std::vector<double> displacement(trajectory.time_s.size());
-  for (size_t i = 0; i < displacement.size(); ++i) displacement[i] = std::abs(trajectory.position[i][column] - reference);
+  for (size_t i = 0; i < displacement.size(); ++i) {
+    const double d = trajectory.position[i][column] - reference;
+    displacement[i] = window.direction == 0 ? std::abs(d) : window.direction * d;
+  }
   return PeakTime(trajectory.time_s, displacement, window, /*refine=*/false);
 }
 

@@ -1,8 +1,9 @@
 // When does a gesture's stroke really happen? Two independent measurements of the played motion:
-//  - from the simulation: the time of peak displacement of the clip's stroke joint (its largest distance from
-//    the value it had when the gesture started), the same definition the clips use for their stroke sync point;
-//  - from the rendered frames: the time of peak pixel displacement (mean absolute difference to the frame shown
-//    when the gesture started), refined between frames with a parabola through the peak and its neighbours.
+//  - from the simulation: the time of peak displacement of the clip's stroke joint from the rest pose, in the
+//    direction of the clip's stroke (a nod down peaks at its lowest point, whatever the wind-up before it), the
+//    same definition the clips use for their stroke sync point;
+//  - from the rendered frames: the time of peak pixel displacement (mean absolute difference to the frame of the
+//    rest pose), refined between frames with a parabola through the peak and its neighbours.
 // Bands (docs/timing-checks.md, after ../shared/docs/timing.md): delta = stroke - word onset;
 // tight: -160 <= delta <= 0 ms, lenient: |delta| <= 500 ms, else miss.
 #pragma once
@@ -27,12 +28,13 @@ Band Classify(double delta_ms, const BandParams& params = {});
 
 // Search window and reference for one gesture, in seconds of playback time.
 struct StrokeWindow {
-  double reference_s = 0.0;  // gesture start: the pose the displacement is measured from
+  double reference_s = 0.0;  // when the robot showed the rest pose the displacement is measured from
   double begin_s = 0.0;      // search the peak in [begin_s, end_s]
   double end_s = 0.0;
+  int direction = 0;         // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
 };
 
-// Peak |q(t) - q(reference)| of one joint column of the trajectory. Throws Error "check.window" when the window
+// Peak of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column of the trajectory. Throws Error "check.window" when the window
 // holds no samples.
 double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window);
 

@@ -22,7 +22,8 @@ TimingReport MeasureTimings(const std::vector<PlannedStroke>& planned, const ren
                                             "', which the robot does not have");
     }
     StrokeWindow window;
-    window.reference_s = p.start_ms / 1000.0;
+    window.reference_s = params.rest_time_s;
+    window.direction = p.stroke_direction;
     window.begin_s = std::max(p.start_ms, p.planned_stroke_ms - params.search_before_ms) / 1000.0;
     window.end_s = std::min(p.end_ms, p.planned_stroke_ms + params.search_after_ms) / 1000.0;
     MeasuredStroke m;

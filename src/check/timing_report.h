@@ -24,6 +24,7 @@ struct PlannedStroke {
   double word_onset_ms = 0.0;
   std::string clip;
   std::string stroke_joint;
+  int stroke_direction = 0;       // +1 / -1: the stroke is a maximum / minimum of the stroke joint; 0: unknown
   double start_ms = 0.0;          // clip start in playback time
   double planned_stroke_ms = 0.0;
   double end_ms = 0.0;            // clip end (or cut point)
@@ -64,6 +65,9 @@ struct MeasureParams {
   // the neighbouring gestures.
   double search_before_ms = 250.0;
   double search_after_ms = 300.0;
+  // When the robot is in its rest pose (the reference of every displacement): the start of playback, before
+  // any gesture, with the home keyframe and the idle layer only.
+  double rest_time_s = 0.0;
 };
 
 TimingReport MeasureTimings(const std::vector<PlannedStroke>& planned, const render::PlaybackResult& playback,

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "animation/library.h"
+#include "check/calibrate.h"
 #include "check/timing_report.h"
 #include "cli/command.h"
 #include "cli/render_options.h"
@@ -39,6 +40,7 @@ struct RenderJobOptions {
   int rate_wpm = 160;
   double lead_ms = -80.0;
   bool no_video = false;
+  bool no_lag_compensation = false;
   RenderOptions render;
 };
 
@@ -119,16 +121,17 @@ void RunRender(const RenderJobOptions& o) {
   const animation::RobotLimits limits = animation::LoadRobotLimits(o.urdf.empty() ? DefaultUrdfFor(robot_path) : o.urdf);
   const animation::Library library =
       animation::LoadLibrary(o.mapping.empty() ? DataPath("animations/library.json") : o.mapping, limits);
+  const sim::SimModel model = sim::SimModel::Load(robot_path);
   schedule::ScheduleParams schedule_params;
   schedule_params.lead_ms = o.lead_ms;
   schedule_params.audio_end_ms = speech.duration_ms;
+  if (!o.no_lag_compensation) schedule_params.stroke_lag_ms = check::CalibrateStrokeLag(model, library);
   const schedule::Timeline timeline = schedule::BuildTimeline(predictions, speech.words, emotion, library, schedule_params);
   WriteFileAtomic(dir + "timeline.json", schedule::TimelineToJsonText(timeline));
   WriteFileAtomic(dir + "timeline.bml", schedule::TimelineToBml(timeline));
   WriteFileAtomic(dir + "captions.vtt", schedule::TimelineToWebVtt(timeline));
   std::fprintf(stderr, "[schedule] %zu gestures, %zu dropped\n", timeline.gestures().size(), timeline.dropped().size());
 
-  const sim::SimModel model = sim::SimModel::Load(robot_path);
   std::vector<int> model_joint_of_timeline;
   for (const std::string& name : timeline.joint_names()) model_joint_of_timeline.push_back(model.JointIndex(name));
 
@@ -157,7 +160,8 @@ void RunRender(const RenderJobOptions& o) {
   std::vector<check::PlannedStroke> planned;
   for (const schedule::ScheduledGesture& g : timeline.gestures()) {
     planned.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms, .clip = g.clip,
-                       .stroke_joint = g.clip_ptr->stroke_joint(), .start_ms = g.start_ms,
+                       .stroke_joint = g.clip_ptr->stroke_joint(),
+                       .stroke_direction = check::StrokeDirection(*g.clip_ptr), .start_ms = g.start_ms,
                        .planned_stroke_ms = g.planned_stroke_ms, .end_ms = g.end_ms});
   }
   const check::TimingReport report = check::MeasureTimings(planned, result, o.render.fps);
@@ -203,6 +207,9 @@ void RegisterRender(CLI::App& app) {
   command->add_option("--lead-ms", o->lead_ms, "Planned stroke - word onset, inside the tight band [-160, 0]")
       ->capture_default_str();
   command->add_flag("--no-video", o->no_video, "Simulate and measure only (no frames, no video)");
+  command->add_flag("--no-lag-compensation", o->no_lag_compensation,
+                    "Start clips at onset + lead - stroke without compensating the actuators' measured tracking "
+                    "lag (docs/scheduling.md)");
   o->render.AddTo(*command);
   command->callback([o] { RunRender(*o); });
 }

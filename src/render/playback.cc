@@ -86,7 +86,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
       }
       result.frame_times_s.push_back(t);
       ++next_frame;
-      if (params.progress && (next_frame % 15 == 0 || next_frame == total_frames)) {
+      if (renderer && params.progress && (next_frame % 15 == 0 || next_frame == total_frames)) {
         std::fprintf(stderr, "\r[render] frame %ld/%ld  (%.1f fps)", next_frame, total_frames,
                      static_cast<double>(next_frame) / std::max(1e-9, render_seconds));
         if (next_frame == total_frames) std::fprintf(stderr, "\n");

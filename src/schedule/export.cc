@@ -90,6 +90,7 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
                         {"end_ms", Ms(g.end_ms)},
                         {"fade_start_ms", Ms(g.fade_start_ms)},
                         {"lead_ms", Ms(g.planned_stroke_ms - g.word_onset_ms)},
+                        {"stroke_lag_ms", Ms(g.stroke_lag_ms)},
                         {"adjustment", g.adjustment},
                         {"sync_ms",
                          {{"start", Ms(g.SyncMs(s.start))},
@@ -126,7 +127,10 @@ std::string TimelineToBml(const Timeline& tl) {
   int n = 0;
   for (const auto& g : tl.gestures()) {
     const auto& s = g.clip_ptr->sync();
-    auto ref = [&](double clip_time_s) { return SyncRef(g.word_index, g.SyncMs(clip_time_s) - g.word_onset_ms); };
+    // BML states the intended sync points (stroke = onset + lead); compensating actuator lag is the realizer's job.
+    auto ref = [&](double clip_time_s) {
+      return SyncRef(g.word_index, g.SyncMs(clip_time_s) + g.stroke_lag_ms - g.word_onset_ms);
+    };
     out += "  <gesture id=\"g" + std::to_string(++n) + "\" lexeme=\"" + XmlEscape(g.clip) + "\" start=\"" +
            ref(s.start) + "\" ready=\"" + ref(s.ready) + "\" stroke=\"" + ref(s.stroke) + "\" relax=\"" +
            ref(std::min(s.relax, (g.end_ms - g.start_ms) / 1000.0)) + "\" end=\"" +

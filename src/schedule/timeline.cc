@@ -123,7 +123,10 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
     g.clip_ptr = clip;
     g.joint_of_track = MapTracks(*clip, tl.joint_names_);
     g.planned_stroke_ms = w.start_ms + params.lead_ms;
-    g.start_ms = g.planned_stroke_ms - clip->sync().stroke * 1000.0;
+    if (const auto lag = params.stroke_lag_ms.find(clip->name()); lag != params.stroke_lag_ms.end()) {
+      g.stroke_lag_ms = lag->second;
+    }
+    g.start_ms = g.planned_stroke_ms - clip->sync().stroke * 1000.0 - g.stroke_lag_ms;
     g.end_ms = g.fade_start_ms = g.start_ms + clip->duration_s() * 1000.0;
     g.adjustment = kAdjustNone;
 
@@ -133,7 +136,8 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       const double delta = g.planned_stroke_ms + shift - g.word_onset_ms;
       if (delta > kTightBandMaxMs) {
         drop(g, kDropBeforeStart,
-             "clip '" + g.clip + "' needs " + Fmt(clip->sync().stroke * 1000.0) + " ms before its stroke; starting at 0 " +
+             "clip '" + g.clip + "' needs " + Fmt(clip->sync().stroke * 1000.0 + g.stroke_lag_ms) +
+                 " ms before its stroke; starting at 0 " +
                  "puts the stroke " + Fmt(delta) + " ms after the word onset (tight band ends at 0)");
         continue;
       }

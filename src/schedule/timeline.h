@@ -12,6 +12,7 @@
 // Timeline is immutable once built; Sample() is const, thread-safe and allocation-free after the first call.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct ScheduleParams {
   double fade_speed_fraction = 0.5;
   double idle_weight = 1.0;     // the idle clip is added to every pose with this weight
   double audio_end_ms = -1.0;   // end of the audio; < 0 means the end of the last word
+  // Clip name -> how much later than commanded the robot's stroke happens (actuator tracking lag, measured by
+  // check::CalibrateStrokeLag). Such a clip is started that much earlier, so that the stroke the robot really
+  // makes lands at onset + lead. Clips not listed get 0 (a realizer without a robot model).
+  std::map<std::string, double> stroke_lag_ms;
 };
 
 // Why a gesture is not in the timeline (DroppedGesture::reason_id); stable strings, see docs/scheduling.md.
@@ -54,7 +59,9 @@ struct ScheduledGesture {
   std::string bin;   // intensity bin name
   std::string clip;  // clip name
   double start_ms = 0.0;          // clip time 0 is placed here
-  double planned_stroke_ms = 0.0; // start_ms + the clip's stroke sync point
+  double planned_stroke_ms = 0.0; // where the robot's stroke should land: start_ms + clip stroke + stroke_lag_ms
+  double stroke_lag_ms = 0.0;     // ScheduleParams::stroke_lag_ms of the clip: the clip's own stroke sync point
+                                  // is commanded this much before planned_stroke_ms
   double end_ms = 0.0;            // the gesture contributes nothing from here on
   double fade_start_ms = 0.0;     // weight 1 until here, smooth fade to 0 at end_ms (== end_ms when uncut)
   std::string adjustment;         // kAdjust*

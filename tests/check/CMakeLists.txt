@@ -1,2 +1,3 @@
 gesture_add_test(check stroke LIBS gesture_check)
 gesture_add_test(check timing_report LIBS gesture_check)
+gesture_add_test(check calibrate LIBS gesture_check gesture_animation)

@@ -36,6 +36,27 @@ TEST(SimStrokeTest, FindsPeakDisplacementFromTheReference) {
   EXPECT_THROW(SimStrokeTime(trajectory, 1, {.reference_s = 0, .begin_s = 5, .end_s = 6}), Error);
 }
 
+TEST(SimStrokeTest, DirectionIgnoresALargerWindUpTheOtherWay) {
+  sim::Trajectory trajectory;
+  trajectory.joint_names = {"neck"};
+  for (int i = 0; i <= 500; ++i) {
+    const double t = i * 0.002;
+    // wind-up to -0.3 at 0.3 s, stroke to +0.2 at 0.6 s
+    const double q = -0.3 * std::exp(-std::pow((t - 0.3) / 0.08, 2)) + 0.2 * std::exp(-std::pow((t - 0.6) / 0.08, 2));
+    trajectory.time_s.push_back(t);
+    trajectory.position.push_back({q});
+    trajectory.velocity.push_back({0.0});
+  }
+  const StrokeWindow either{.reference_s = 0.0, .begin_s = 0.2, .end_s = 0.9, .direction = 0};
+  EXPECT_NEAR(SimStrokeTime(trajectory, 0, either), 0.3, 0.003);
+  StrokeWindow up = either;
+  up.direction = 1;
+  EXPECT_NEAR(SimStrokeTime(trajectory, 0, up), 0.6, 0.003);
+  StrokeWindow down = either;
+  down.direction = -1;
+  EXPECT_NEAR(SimStrokeTime(trajectory, 0, down), 0.3, 0.003);
+}
+
 TEST(FrameStrokeTest, RefinesThePeakBetweenFrames) {
   std::vector<double> times;
   std::vector<render::Image> frames;

@@ -43,6 +43,22 @@ TEST(TimelineTest, StrokeLandsAtOnsetPlusLeadExactly) {
   }
 }
 
+TEST(TimelineTest, StrokeLagStartsTheClipEarlierAndKeepsThePlannedStroke) {
+  const std::vector<W> words = {{"we", 500, 700}, {"won", 1000, 1300, true, 0.9}, {"cup", 3000, 3300, true, 0.5}};
+  ScheduleParams params{.lead_ms = -80.0, .audio_end_ms = 7000};
+  params.stroke_lag_ms = {{"joy_high", 82.0}};  // joy_mid not calibrated: no compensation
+  Timeline tl = Build(words, Emotion::kJoy, params);
+  ASSERT_EQ(tl.gestures().size(), 2u);
+  const ScheduledGesture& won = tl.gestures()[0];
+  const ScheduledGesture& cup = tl.gestures()[1];
+  EXPECT_EQ(won.clip, "joy_high");
+  EXPECT_DOUBLE_EQ(won.planned_stroke_ms, 920.0);
+  EXPECT_DOUBLE_EQ(won.stroke_lag_ms, 82.0);
+  EXPECT_DOUBLE_EQ(won.start_ms + won.clip_ptr->sync().stroke * 1000.0, 920.0 - 82.0);
+  EXPECT_DOUBLE_EQ(cup.stroke_lag_ms, 0.0);
+  EXPECT_DOUBLE_EQ(cup.start_ms + cup.clip_ptr->sync().stroke * 1000.0, cup.planned_stroke_ms);
+}
+
 TEST(TimelineTest, BinsChooseTheClip) {
   Timeline tl = Build({{"a", 1000, 1200, true, 0.9}, {"b", 4000, 4200, true, 0.5}, {"c", 7000, 7200, true, 0.2},
                        {"d", 10000, 10200, true, 0.4}, {"e", 13000, 13200, true, 0.7}},

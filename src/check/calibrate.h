@@ -1,0 +1,35 @@
+// Stroke-lag calibration: how much later than commanded does the robot's stroke happen, per clip?
+// Position actuators track with a lag (Haru: ~150 ms to 90% of a step), so a clip started exactly at
+// onset + lead - stroke would peak late. A realizer that knows its robot starts each clip earlier by the lag;
+// this measures it the same way timing.json measures strokes (peak displacement of the stroke joint), by playing
+// every clip of the library alone in the simulation (no rendering: ~0.2 s for the shipped library).
+//
+//   std::map<std::string, double> lag = CalibrateStrokeLag(model, library);   // clip name -> ms
+//   schedule_params.stroke_lag_ms = lag;
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "animation/library.h"
+#include "sim/sim.h"
+
+namespace gesture::check {
+
+struct CalibrationParams {
+  double lead_in_s = 0.3;  // home pose before the clip starts
+  double tail_s = 0.5;     // after the clip ends
+  // Peak search from the commanded stroke to this much after it: slow clips (a droop that holds) peak late.
+  double search_after_s = 0.8;
+};
+
+// +1 when the clip's stroke is a maximum of its stroke joint (value at the stroke above the value at the clip's
+// start), -1 when it is a minimum, 0 when they are equal.
+int StrokeDirection(const animation::Clip& clip);
+
+// Throws Error "sim.unknown_joint" when a clip moves a joint the model does not have.
+double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& clip, const CalibrationParams& params = {});
+std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, const animation::Library& library,
+                                                 const CalibrationParams& params = {});
+
+}  // namespace gesture::check

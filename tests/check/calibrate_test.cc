@@ -1,0 +1,63 @@
+#include "check/calibrate.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace gesture::check {
+namespace {
+
+const std::string kRoot = GESTURE_SOURCE_ROOT;
+
+// Every shipped clip peaks after its commanded stroke (position actuators lag), by less than the longest clip
+// lead the scheduler can afford; the fast joy/neutral nods lag less than the slow sadness droops.
+TEST(CalibrateTest, ShippedClipsLagTheirCommandedStroke) {
+  const sim::SimModel model = sim::SimModel::Load(kRoot + "/robots/haru/scene.xml");
+  const animation::Library library = animation::LoadLibrary(
+      kRoot + "/animations/library.json", animation::LoadRobotLimits(kRoot + "/robots/haru/haru.urdf"));
+  const auto lag = CalibrateStrokeLag(model, library);
+  EXPECT_EQ(lag.size(), library.all_clips().size() - 1);  // all but idle
+  for (const auto& [clip, ms] : lag) {
+    EXPECT_GT(ms, 20.0) << clip;
+    EXPECT_LT(ms, 800.0) << clip;
+  }
+  EXPECT_LT(lag.at("joy_high"), lag.at("sadness_low"));
+}
+
+TEST(CalibrateTest, ClipForAnotherRobotIsAnError) {
+  const sim::SimModel model = sim::SimModel::Load(std::string(GESTURE_TEST_DATA) + "/sim/two_joint.xml");
+  const animation::Clip clip = animation::ParseClipText(
+      R"({"format": "gesture-clip/1", "name": "bad", "duration_s": 1.0, "stroke_joint": "elbow",
+          "sync": {"start": 0, "ready": 0.2, "stroke": 0.5, "relax": 0.7, "end": 1.0},
+          "tracks": [{"joint": "elbow", "keys": [{"time_s": 0, "value": 0}, {"time_s": 0.5, "value": 0.5},
+                                                  {"time_s": 1.0, "value": 0}]}],
+          "metadata": {"emotion": "joy", "intensity_bin": "high"}})",
+      "bad.json");
+  try {
+    MeasureClipStrokeLag(model, clip);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "sim.unknown_joint");
+  }
+}
+
+TEST(CalibrateTest, SlowHingeLagsMoreThanAStiffOne) {
+  const sim::SimModel model = sim::SimModel::Load(std::string(GESTURE_TEST_DATA) + "/sim/two_joint.xml");
+  auto nod = [](const std::string& joint, double peak) {
+    return animation::ParseClipText(
+        R"({"format": "gesture-clip/1", "name": "nod", "duration_s": 1.0, "stroke_joint": ")" + joint + R"(",
+            "sync": {"start": 0, "ready": 0.2, "stroke": 0.5, "relax": 0.7, "end": 1.0},
+            "tracks": [{"joint": ")" + joint + R"(", "keys": [{"time_s": 0, "value": 0, "interpolation": "cubic"},
+                {"time_s": 0.5, "value": )" + std::to_string(peak) + R"(, "interpolation": "cubic"},
+                {"time_s": 1.0, "value": 0}]}],
+            "metadata": {"emotion": "joy", "intensity_bin": "high"}})",
+        "nod.json");
+  };
+  const double hinge_lag = MeasureClipStrokeLag(model, nod("hinge", 0.5));   // kp 2 on a 0.2 kg arm: slow
+  const double slide_lag = MeasureClipStrokeLag(model, nod("slide", 0.015)); // kp 100 on 0.05 kg: stiff
+  EXPECT_GT(hinge_lag, slide_lag);
+  EXPECT_GE(slide_lag, 0.0);
+}
+
+}  // namespace
+}  // namespace gesture::check
