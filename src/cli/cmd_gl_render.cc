@@ -143,7 +143,8 @@ void RunRender(const RenderJobOptions& o) {
   if (!o.no_video) {
     playback.video_path = dir + "video.mp4";
     playback.contact_sheet_path = dir + "contact_sheet.png";
-    playback.thumbnail_factor = 4;
+    // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
+    playback.thumbnail_factor = std::max(1, render_params.width / 160);
   }
   playback.progress = true;
   schedule::TimelineSample pose;

@@ -1,6 +1,8 @@
 // gesture snapshot: one rendered PNG of the robot in a keyframe pose (optionally with joint overrides).
 #include <cstdio>
-#include <map>
+#include <stdexcept>
+
+#include "core/error.h"
 
 #include "cli/command.h"
 #include "cli/render_options.h"
@@ -13,7 +15,7 @@ namespace {
 struct SnapshotOptions {
   std::string output;
   std::string keyframe = "home";
-  std::map<std::string, double> joints;
+  std::vector<std::string> joints;  // NAME=VALUE
   RenderOptions render;
 };
 
@@ -22,7 +24,20 @@ void RunSnapshot(const SnapshotOptions& options) {
   sim::SimState state(model);
   state.ResetToKeyframe(options.keyframe);
   // Posed kinematically: a snapshot shows the pose itself, not the actuators on their way to it.
-  for (const auto& [name, value] : options.joints) state.SetJointPosition(name, value);
+  for (const std::string& assignment : options.joints) {
+    const size_t eq = assignment.find('=');
+    double value = 0.0;
+    try {
+      if (eq == std::string::npos) throw std::invalid_argument("no '='");
+      size_t used = 0;
+      value = std::stod(assignment.substr(eq + 1), &used);
+      if (used != assignment.size() - eq - 1) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw Error("cli.joint", "expected NAME=VALUE such as neck_pitch=0.3, got '" + assignment + "'",
+                  {.field = "--joint"});
+    }
+    state.SetJointPosition(assignment.substr(0, eq), value);
+  }
   render::Renderer renderer(model, options.render.ToRenderParams());
   render::WritePng(options.output, renderer.Render(state));
   std::printf("wrote %s (%s, camera %s, %s quality)\n", options.output.c_str(), options.render.size.c_str(),
@@ -34,8 +49,7 @@ void RegisterSnapshot(CLI::App& app) {
   CLI::App* command = app.add_subcommand("snapshot", "Render one PNG of the robot in a keyframe pose.");
   command->add_option("-o,--output", options->output, "Output PNG")->required();
   command->add_option("--keyframe", options->keyframe, "Keyframe of the model to pose")->capture_default_str();
-  command->add_option("--joint", options->joints, "Joint override NAME=VALUE (rad or m); repeatable")
-      ->delimiter(',');
+  command->add_option("--joint", options->joints, "Joint override NAME=VALUE (rad or m); repeatable");
   options->render.AddTo(*command);
   command->callback([options] { RunSnapshot(*options); });
 }

@@ -1,0 +1,57 @@
+// Every subcommand answers --help, and the smaller GL subcommands work end to end.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/file_util.h"
+#include "core/subprocess.h"
+
+namespace gesture {
+namespace {
+
+namespace fs = std::filesystem;
+
+ProcessResult Gesture(std::vector<std::string> args) {
+  args.insert(args.begin(), GESTURE_BINARY);
+  return RunProcess(args, /*merge_stderr=*/true);
+}
+
+TEST(CommandsTest, EverySubcommandHasHelp) {
+  for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings"}) {
+    const ProcessResult run = Gesture({command, "--help"});
+    EXPECT_EQ(run.exit_code, 0) << command;
+    EXPECT_NE(run.output.find("Usage"), std::string::npos) << command << ": " << run.output;
+  }
+  EXPECT_NE(Gesture({}).exit_code, 0) << "a subcommand is required";
+}
+
+TEST(CommandsTest, SnapshotAndPlayWritePngAndVideo) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_commands_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  ProcessResult run = Gesture({"snapshot", "-o", (dir / "home.png").string(), "--size", "64x48", "--quality", "draft",
+                               "--joint", "neck_pitch=0.3"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(dir / "home.png"));
+
+  const std::string poses = (dir / "poses.json").string();
+  WriteFileAtomic(poses, R"({"keyframes": [{"time_s": 0}, {"time_s": 0.5, "targets": {"base_yaw": 0.5}}]})");
+  run = Gesture({"play", "--poses", poses, "-o", (dir / "play").string(), "--size", "64x48", "--quality", "draft"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* name : {"video.mp4", "contact_sheet.png", "trajectory.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / "play" / name)) << name;
+  }
+  WriteFileAtomic(poses, R"({"keyframes": [{"time_s": 0, "targets": {"base_yaw": 9}}]})");
+  run = Gesture({"play", "--poses", poses, "-o", (dir / "bad").string()});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("[gesture.pose.range]"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("keyframes[0].targets.base_yaw"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
+TEST(CommandsTest, LintPassesOnTheShippedRobotAndLibrary) {
+  const ProcessResult run = Gesture({"lint"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+}  // namespace
+}  // namespace gesture

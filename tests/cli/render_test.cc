@@ -1,0 +1,135 @@
+// gesture render, end to end: every output file, the video's streams, and the timing of every stroke.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "core/file_util.h"
+#include "core/subprocess.h"
+#include "render/video_writer.h"
+
+namespace gesture {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kText =
+    "I remember the huge waves crashing on the rocks, and the tiny boat spinning round and round while we held "
+    "on tight. Then the storm broke, the sky opened up, and everything was suddenly calm and bright.";
+
+fs::path OutDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_render_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+ProcessResult Gesture(std::vector<std::string> args) {
+  args.insert(args.begin(), GESTURE_BINARY);
+  // The shipped baseline predictor, so the test does not depend on which trained model is installed.
+  args.insert(args.end(), {"--model", "baseline"});
+  return RunProcess(args, /*merge_stderr=*/true);
+}
+
+nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadFile(path.string())); }
+
+// Every emotion's clips, played in the simulation: every measured stroke is within the lenient band and most
+// within the tight band. The counts are printed so regressions in animation timing are visible in the log.
+TEST(RenderCommandTest, EveryEmotionsStrokesLandOnTheirWords) {
+  int total = 0, tight = 0;
+  for (const std::string emotion : {"neutral", "joy", "sadness", "anger", "fear", "surprise", "disgust", "contempt"}) {
+    const fs::path dir = OutDir("sim_" + emotion);
+    const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", dir.string(), "--no-video"});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json timing = ReadJson(dir / "timing.json");
+    const auto& summary = timing["summary"];
+    EXPECT_GT(summary["gestures"].get<int>(), 0) << emotion;
+    EXPECT_EQ(summary["miss"].get<int>(), 0) << emotion;
+    EXPECT_TRUE(summary["pass"].get<bool>()) << emotion;
+    for (const auto& g : timing["gestures"]) EXPECT_NE(g["band"], "miss") << emotion << " " << g.dump();
+    total += summary["gestures"].get<int>();
+    tight += summary["tight"].get<int>();
+    std::printf("%-9s %2d gestures, %2d tight, %2d lenient\n", emotion.c_str(), summary["gestures"].get<int>(),
+                summary["tight"].get<int>(), summary["lenient"].get<int>());
+  }
+  std::printf("all       %2d gestures, %2d tight\n", total, tight);
+  EXPECT_GE(tight, total * 8 / 10) << "most strokes must be in the tight band";
+}
+
+// The strokes are measured, not copied from the plan: without lag compensation the robot's strokes land later
+// than planned by its actuators' tracking lag.
+TEST(RenderCommandTest, WithoutLagCompensationStrokesLandLate) {
+  const fs::path dir = OutDir("no_lag");
+  const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", "anger", "-o", dir.string(),
+                                     "--no-video", "--no-lag-compensation"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json timing = ReadJson(dir / "timing.json");
+  EXPECT_GT(timing["summary"]["mean_sim_lag_ms"].get<double>(), 50.0);
+  for (const auto& g : timing["gestures"]) {
+    EXPECT_GT(g["sim_stroke_ms"].get<double>(), g["planned_stroke_ms"].get<double>()) << g.dump();
+  }
+}
+
+TEST(RenderCommandTest, WritesEveryFileAndAVideoWithTheSpeech) {
+  const fs::path dir = OutDir("video");
+  const ProcessResult run = Gesture({"render", "--text", "The huge wave crashed on the tiny boat.", "--emotion",
+                                     "surprise", "-o", dir.string(), "--quality", "draft", "--size", "320x240"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* name : {"speech.wav", "words.json", "prediction.json", "timeline.json", "timeline.bml",
+                           "captions.vtt", "video.mp4", "contact_sheet.png", "timing.json", "trajectory.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+  const nlohmann::json words = ReadJson(dir / "words.json");
+  ASSERT_EQ(words["words"].size(), 8u);
+  const double duration_s = words["duration_ms"].get<double>() / 1000.0;
+  const render::VideoInfo video = render::ProbeVideo((dir / "video.mp4").string());
+  EXPECT_EQ(video.width, 320);
+  EXPECT_EQ(video.height, 240);
+  EXPECT_EQ(video.video_codec, "h264");
+  EXPECT_TRUE(video.has_audio);
+  EXPECT_NEAR(video.frames, static_cast<int>(duration_s * 30), 1);
+  EXPECT_NEAR(video.duration_s, duration_s, 0.1);
+
+  const nlohmann::json timing = ReadJson(dir / "timing.json");
+  ASSERT_FALSE(timing["gestures"].empty());
+  for (const auto& g : timing["gestures"]) {
+    ASSERT_FALSE(g["frame_stroke_ms"].is_null());
+    // the frame measurement sees the same stroke as the simulation, within one frame
+    EXPECT_LE(std::abs(g["frame_stroke_ms"].get<double>() - g["sim_stroke_ms"].get<double>()), 1000.0 / 30 + 1)
+        << g.dump();
+  }
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(RenderCommandTest, ImportedTimingsWithoutAudioGetASilentTrack) {
+  const fs::path dir = OutDir("imported");
+  fs::create_directories(dir);
+  const std::string timings = (dir / "take.json").string();
+  WriteFileAtomic(timings, R"({"words": [{"word": "a", "start_ms": 100, "end_ms": 300},
+                                          {"word": "huge", "start_ms": 900, "end_ms": 1400},
+                                          {"word": "mountain", "start_ms": 1400, "end_ms": 2100}]})");
+  const ProcessResult run = Gesture({"render", "--timings", timings, "--text", "A huge mountain!", "--emotion", "joy",
+                                     "-o", (dir / "out").string(), "--no-video"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json words = ReadJson(dir / "out" / "words.json");
+  EXPECT_EQ(words["words"][1]["start_ms"], 900.0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "speech.wav"));
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(RenderCommandTest, BadInputGetsAClearErrorAndNoOutput) {
+  const fs::path dir = OutDir("bad");
+  ProcessResult run = Gesture({"render", "--text", "hello", "--emotion", "love", "-o", dir.string()});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("[gesture.emotion.unknown]"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("contempt"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir));
+  run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--size", "641x480"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("[gesture.cli.size]"), std::string::npos) << run.output;
+  run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--lead-ms", "-300"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("schedule.lead_out_of_band"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace gesture
