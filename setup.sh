@@ -74,9 +74,12 @@ fetch_data() {
   "$BUILD_DIR/src/cli/gesture" embeddings convert --wink "$json" -o "$GLOVE_CACHE"
 }
 
+# The shipped demo: one utterance, joy, review quality; everything lands in renders/demo/.
+DEMO_TEXT="When I was young, we climbed a huge mountain, and the view from the top was absolutely wonderful."
 run_demo() {
-  log "rendering the demo clip"
-  "$BUILD_DIR/src/cli/gesture" demo -o "$ROOT/renders/demo"
+  log "rendering the demo clip into renders/demo/"
+  "$BUILD_DIR/src/cli/gesture" render --text "$DEMO_TEXT" --emotion joy -o "$ROOT/renders/demo"
+  log "done: open renders/demo/video.mp4 (and contact_sheet.png, timing.json)"
 }
 
 run_tests() {
