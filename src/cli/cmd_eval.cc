@@ -17,6 +17,7 @@ struct EvalOptions {
   std::string data, model, write_template;
   std::vector<std::string> predictions;
   int train_percent = 80;
+  int max_sentences = 0;
   double pause = 0.2;
   bool speaker_disjoint = false, json = false, no_baselines = false;
 };
@@ -27,7 +28,16 @@ void RunEval(const EvalOptions& o) {
   dp.sentences.pause_s = o.pause;
   dp.split.train_percent = o.train_percent;
   dp.split.speaker_disjoint = o.speaker_disjoint;
-  const auto data = train::LoadBeat2Dataset(o.data, dp);
+  auto data = train::LoadBeat2Dataset(o.data, dp);
+  if (o.max_sentences > 0 && static_cast<int>(data.test.size()) > o.max_sentences) {
+    // every k-th test sentence: a deterministic sample spread over all test recordings
+    std::vector<train::Sentence> sample;
+    const size_t step = data.test.size() / static_cast<size_t>(o.max_sentences);
+    for (size_t i = 0; i < data.test.size() && static_cast<int>(sample.size()) < o.max_sentences; i += step)
+      sample.push_back(data.test[i]);
+    data.test = std::move(sample);
+    data.test_stats = train::ComputeStats(data.test);
+  }
   for (const auto& issue : data.issues) std::cerr << "warning: " << issue.Format() << "\n";
   if (!o.write_template.empty()) {
     WriteFileAtomic(o.write_template, train::PredictionsTemplate(data.test).dump(1) + "\n");
@@ -76,6 +86,8 @@ void RegisterEval(CLI::App& app) {
   cmd->add_option("--train-percent", o->train_percent, "train share of the split (default 80, as training)");
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker (use what the model was trained with)");
   cmd->add_option("--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)");
+  cmd->add_option("--max-sentences", o->max_sentences, "score a deterministic sample of N test sentences (every "
+                                                     "k-th), for slow models on a small machine");
   cmd->add_flag("--no-baselines", o->no_baselines, "leave out the majority and lexical baselines");
   cmd->add_flag("--json", o->json, "JSON instead of a markdown table");
   cmd->callback([o] { RunEval(*o); });

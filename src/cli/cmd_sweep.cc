@@ -24,6 +24,7 @@ struct SweepOptions {
   int epochs = 5, threads = 0, latency_words = 20, latency_runs = 20;
   long max_words_per_epoch = 0;
   uint64_t seed = 1;
+  double learning_rate = 3e-4;
   bool speaker_disjoint = false, json = false;
 };
 
@@ -87,6 +88,7 @@ void RunSweep(const SweepOptions& o) {
       train::TrainParams tp;
       tp.epochs = o.epochs;
       tp.seed = o.seed;
+      tp.learning_rate = o.learning_rate;
       tp.threads = o.threads;
       tp.max_words_per_epoch = o.max_words_per_epoch;
 #ifdef GESTURE_HAVE_TORCH
@@ -135,6 +137,7 @@ void RegisterSweep(CLI::App& app) {
   cmd->add_option("--epochs", o->epochs, "maximum epochs per configuration (default 5)");
   cmd->add_option("--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch");
   cmd->add_option("--seed", o->seed, "training seed (default 1)");
+  cmd->add_option("--lr", o->learning_rate, "AdamW learning rate (default 3e-4)");
   cmd->add_option("--threads", o->threads, "torch threads for training (default: all cores)");
   cmd->add_option("--latency-words", o->latency_words, "words per sentence for GFLOPs and latency (default 20)");
   cmd->add_option("--latency-runs", o->latency_runs, "timed engine runs per configuration (median; default 20)");
