@@ -64,6 +64,9 @@ void RunSweep(const SweepOptions& o) {
   using namespace gesture;
   if (!train::kTrainerAvailable)
     throw Error("train.unavailable", "gesture sweep trains models: build with -DGESTURE_WITH_TORCH=ON (docs/training.md)");
+#ifndef GESTURE_HAVE_TORCH
+  (void)o;
+#else
   predictor::ModelConfig base;
   if (!o.config.empty()) base = predictor::LoadModelConfig(o.config);
   train::DatasetParams dp;
@@ -91,11 +94,7 @@ void RunSweep(const SweepOptions& o) {
       tp.learning_rate = o.learning_rate;
       tp.threads = o.threads;
       tp.max_words_per_epoch = o.max_words_per_epoch;
-#ifdef GESTURE_HAVE_TORCH
       const auto report = train::TrainModel(data.train, config, features, dir, tp);
-#else
-      const train::TrainReport report;
-#endif
       auto predictor = predictor::LoadPredictor(dir);
       const auto result = train::EvaluatePredictor(*predictor, data.test, dir);
       const auto loaded = predictor::LoadModelDirectory(dir);
@@ -123,6 +122,7 @@ void RunSweep(const SweepOptions& o) {
   WriteFileAtomic(o.output + "/sweep.md", table);
   if (o.json) std::cout << rows.dump(2) << "\n";
   else std::cout << table;
+#endif
 }
 
 void RegisterSweep(CLI::App& app) {
