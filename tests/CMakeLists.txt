@@ -1,5 +1,5 @@
 # Tests mirror sources: tests/<module>/<file>_test.cc. gesture_add_test(<module> <name> LIBS ...) builds one
-# GoogleTest executable and registers its cases with ctest (labels: the module name).
+# GoogleTest executable and registers its cases with ctest (label: the module name, or LABELS' first entry).
 include(GoogleTest)
 
 function(gesture_add_test module name)
@@ -10,7 +10,14 @@ function(gesture_add_test module name)
   target_compile_definitions(${target} PRIVATE
     GESTURE_SOURCE_ROOT="${GESTURE_SOURCE_ROOT}"
     GESTURE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")
-  gtest_discover_tests(${target} PROPERTIES LABELS "${module};${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  # One label per test: gtest_discover_tests cannot carry a list of labels through to ctest, so a test given
+  # LABELS (e.g. torch, slow) carries that label instead of its module's.
+  if(ARG_LABELS)
+    list(GET ARG_LABELS 0 label)
+  else()
+    set(label ${module})
+  endif()
+  gtest_discover_tests(${target} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 foreach(module core text predictor speech animation schedule train)

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/paths.h"
+#include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
 #include "render/playback.h"
 #include "schedule/export.h"
@@ -72,23 +73,6 @@ speech::TimedText PrepareSpeech(const RenderJobOptions& o, const std::string& wa
   return {utterance.text, utterance.words, utterance.duration_ms()};
 }
 
-nlohmann::json PredictionJson(const predictor::Predictor& predictor, Emotion emotion, const std::string& text,
-                              const std::vector<WordPrediction>& predictions) {
-  nlohmann::json words = nlohmann::json::array();
-  for (const WordPrediction& p : predictions) {
-    words.push_back({{"index", p.word_index},
-                     {"word", p.word},
-                     {"placement_probability", p.placement_probability},
-                     {"placement", p.placement},
-                     {"intensity", p.intensity}});
-  }
-  return {{"model", predictor.name()},
-          {"meaningful", predictor.meaningful()},
-          {"emotion", std::string(EmotionName(emotion))},
-          {"text", text},
-          {"words", std::move(words)}};
-}
-
 std::string DefaultUrdfFor(const std::string& scene_path) {
   const std::filesystem::path folder = std::filesystem::path(scene_path).parent_path();
   return (folder / (folder.filename().string() + ".urdf")).string();
@@ -112,7 +96,7 @@ void RunRender(const RenderJobOptions& o) {
 
   auto predictor = predictor::LoadPredictor(o.model);
   const std::vector<WordPrediction> predictions = predictor->Predict(speech.text, emotion);
-  WriteFileAtomic(dir + "prediction.json", PredictionJson(*predictor, emotion, speech.text, predictions).dump(2) + "\n");
+  WriteFileAtomic(dir + "prediction.json", predictor::PredictionsToJson(*predictor, emotion, speech.text, predictions).dump(2) + "\n");
   int placed = 0;
   for (const auto& p : predictions) placed += p.placement ? 1 : 0;
   std::fprintf(stderr, "[predict] %s: %d of %zu words get a gesture\n", predictor->name().c_str(), placed,

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "predictor/lexical_baseline.h"
 #include "predictor/model_io.h"
+#include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
 #include "text/words.h"
 
@@ -46,25 +47,9 @@ void RunPredict(const PredictOptions& o) {
   Eigen::setNbThreads(o.threads);
   auto predictor = gesture::predictor::LoadPredictor(o.baseline ? "baseline" : o.model);
   const auto predictions = predictor->Predict(o.text, emotion);
-  const auto words = gesture::text::SplitWords(o.text);
 
   if (o.json) {
-    nlohmann::json j;
-    j["model"] = predictor->name();
-    j["meaningful"] = predictor->meaningful();
-    j["emotion"] = std::string(gesture::EmotionName(emotion));
-    j["text"] = o.text;
-    j["words"] = nlohmann::json::array();
-    for (const auto& p : predictions) {
-      const auto& w = words[static_cast<size_t>(p.word_index)];
-      j["words"].push_back({{"index", p.word_index},
-                            {"word", p.word},
-                            {"char_begin", w.char_begin},
-                            {"char_end", w.char_end},
-                            {"placement_probability", p.placement_probability},
-                            {"placement", p.placement},
-                            {"intensity", p.intensity}});
-    }
+    const nlohmann::json j = gesture::predictor::PredictionsToJson(*predictor, emotion, o.text, predictions);
     std::cout << j.dump(2) << "\n";
     return;
   }

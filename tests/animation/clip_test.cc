@@ -201,7 +201,7 @@ TEST_F(SchemaAgreementTest, EveryRequiredFieldIsRequired) {
         if (field[i] == '.' && i + 1 < field.size() && isdigit(static_cast<unsigned char>(field[i + 1]))) {
           size_t j = i + 1;
           while (j < field.size() && isdigit(static_cast<unsigned char>(field[j]))) ++j;
-          dotted += "[" + field.substr(i + 1, j - i - 1) + "]";
+          dotted.append("[").append(field, i + 1, j - i - 1).append("]");
           i = j - 1;
         } else {
           dotted += field[i];

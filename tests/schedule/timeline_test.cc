@@ -209,7 +209,7 @@ TEST(TimelineTest, PredictionsMustMatchTimings) {
   preds[0].word_index = 3;
   EXPECT_THROW(BuildTimeline(preds, Timings(words), Emotion::kJoy, ShippedLibrary()), Error);
   preds[0].word_index = 0;
-  preds[0].word = "b";
+  preds[0].word.assign(1, 'b');  // (not = "b": GCC 12 -Wrestrict false positive)
   try {
     BuildTimeline(preds, Timings(words), Emotion::kJoy, ShippedLibrary());
     FAIL();

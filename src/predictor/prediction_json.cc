@@ -1,0 +1,28 @@
+#include "predictor/prediction_json.h"
+
+#include "text/words.h"
+
+namespace gesture::predictor {
+
+nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, std::string_view text,
+                                 const std::vector<WordPrediction>& predictions) {
+  const auto words = text::SplitWords(text);
+  nlohmann::json entries = nlohmann::json::array();
+  for (const WordPrediction& p : predictions) {
+    const auto& w = words.at(static_cast<size_t>(p.word_index));
+    entries.push_back({{"index", p.word_index},
+                       {"word", p.word},
+                       {"char_begin", w.char_begin},
+                       {"char_end", w.char_end},
+                       {"placement_probability", p.placement_probability},
+                       {"placement", p.placement},
+                       {"intensity", p.intensity}});
+  }
+  return {{"model", predictor.name()},
+          {"meaningful", predictor.meaningful()},
+          {"emotion", std::string(EmotionName(emotion))},
+          {"text", std::string(text)},
+          {"words", std::move(entries)}};
+}
+
+}  // namespace gesture::predictor
