@@ -28,7 +28,7 @@ struct SweepOptions {
   bool speaker_disjoint = false, json = false;
 };
 
-std::vector<int> ParseList(const std::string& s, const std::string& field) {
+[[maybe_unused]] std::vector<int> ParseList(const std::string& s, const std::string& field) {
   std::vector<int> out;
   std::stringstream in(s);
   std::string item;
@@ -43,7 +43,7 @@ std::vector<int> ParseList(const std::string& s, const std::string& field) {
 }
 
 // Median single-thread latency (ms) of the Eigen engine for one sentence of `words` words.
-double EngineLatencyMs(const gesture::predictor::PerceiverModel& model, int words, int runs) {
+[[maybe_unused]] double EngineLatencyMs(const gesture::predictor::PerceiverModel& model, int words, int runs) {
   using namespace gesture::predictor;
   const auto& a = model.config();
   PerceiverState state(model, words);
