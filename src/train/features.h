@@ -1,6 +1,6 @@
-// Model inputs for dataset sentences, computed exactly as the Perceiver predictor computes them at inference
-// (predictor/predictor.cc): h_s = the configured sentence encoder on the sentence text, e_n = (e_w + e_emo) / 2
-// with text::EmbedWord for e_w and the emotion's name for e_emo.
+// Model inputs for dataset sentences, computed by the predictor's own predictor::InputEncoder, so training sees
+// exactly the inputs inference computes: h_s = the configured sentence encoder on the sentence text,
+// e_n = (e_w + e_emo) / 2 with text::EmbedWord for e_w and the emotion's name for e_emo.
 //
 // Usage:
 //   gesture::train::FeatureExtractor features(config, model_dir);        // loads the configured providers
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "predictor/config.h"
+#include "predictor/input_encoder.h"
 #include "text/sentence_encoder.h"
 #include "text/word_vectors.h"
 #include "train/beat2.h"
@@ -34,14 +35,11 @@ class FeatureExtractor {
                    std::shared_ptr<const text::SentenceEncoder> encoder);
 
   SentenceFeatures Encode(const Sentence& sentence) const;
-  const text::WordVectors& vectors() const { return *vectors_; }
+  const text::WordVectors& vectors() const { return inputs_.vectors(); }
 
  private:
-  void Init();
   predictor::ArchitectureConfig arch_;
-  std::shared_ptr<const text::WordVectors> vectors_;
-  std::shared_ptr<const text::SentenceEncoder> encoder_;
-  std::vector<std::vector<float>> emotion_vectors_;  // kAllEmotions order
+  predictor::InputEncoder inputs_;
 };
 
 }  // namespace gesture::train
