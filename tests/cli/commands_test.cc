@@ -6,6 +6,8 @@
 #include "core/file_util.h"
 #include "core/subprocess.h"
 
+#include <nlohmann/json.hpp>
+
 namespace gesture {
 namespace {
 
@@ -46,6 +48,23 @@ TEST(CommandsTest, SnapshotAndPlayWritePngAndVideo) {
   EXPECT_NE(run.output.find("[gesture.pose.range]"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("keyframes[0].targets.base_yaw"), std::string::npos) << run.output;
   fs::remove_all(dir);
+}
+
+// The model the project ships (models/predictor, with the GloVe cache setup.sh makes) is the default and gives
+// content words a higher gesture probability than function words.
+TEST(CommandsTest, PredictUsesTheShippedTrainedModel) {
+  const ProcessResult run = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json j = nlohmann::json::parse(run.output);
+  EXPECT_NE(j["model"].get<std::string>().find("models/predictor"), std::string::npos) << j["model"];
+  EXPECT_TRUE(j["meaningful"].get<bool>());
+  ASSERT_EQ(j["words"].size(), 5u);
+  const auto p = [&](int i) { return j["words"][static_cast<size_t>(i)]["placement_probability"].get<double>(); };
+  EXPECT_GT(p(4), p(2)) << "mountain vs the";
+  EXPECT_GT(p(1), p(2)) << "climbed vs the";
+  const ProcessResult bad = Gesture({"predict", "--text", "x", "--emotion", "love"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("happiness = joy"), std::string::npos) << bad.output;
 }
 
 TEST(CommandsTest, LintPassesOnTheShippedRobotAndLibrary) {
