@@ -2,7 +2,7 @@
 // URDF limits; prints a summary and exits non-zero with the list of issues when anything is wrong.
 //
 // Structure: each check is a function that returns LintSections (what it checked + the issues it found);
-// kLintChecks lists them in order. New checks (e.g. the MuJoCo model of robots/) are one more entry.
+// kLintChecks lists them in order; the MuJoCo scene check is compiled in when sim is built (GESTURE_HAVE_SIM).
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -15,6 +15,12 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/paths.h"
+
+#ifdef GESTURE_HAVE_SIM
+#include <cmath>
+
+#include "sim/sim.h"
+#endif
 
 namespace gesture::cli {
 namespace {
@@ -61,6 +67,57 @@ std::vector<LintSection> LintRobots(const LintOptions& o) {
   }
   return out;
 }
+
+#ifdef GESTURE_HAVE_SIM
+// Every <robots>/<name>/scene.xml loads in MuJoCo, holds its home keyframe for 0.5 s without a warning, and has a
+// position actuator over the same range for every movable joint of <name>.urdf.
+std::vector<LintSection> LintScenes(const LintOptions& o) {
+  std::vector<LintSection> out;
+  if (!fs::is_directory(o.robots_dir)) return out;
+  std::set<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(o.robots_dir)) {
+    if (entry.is_directory() && fs::exists(entry.path() / "scene.xml")) folders.insert(entry.path());
+  }
+  for (const fs::path& folder : folders) {
+    const std::string scene = (folder / "scene.xml").string();
+    LintSection s{"scene " + scene, "", {}};
+    try {
+      const sim::SimModel model = sim::SimModel::Load(scene);
+      sim::SimState state(model);
+      state.ResetToKeyframe("home");
+      state.StepFor(0.5);
+      state.ThrowIfWarnings();
+      const fs::path urdf = folder / (folder.filename().string() + ".urdf");
+      if (fs::exists(urdf)) {
+        for (const auto& limit : animation::LoadRobotLimits(urdf.string()).joints) {
+          const Location where{.file = scene, .field = "joint " + limit.name};
+          int index = -1;
+          try {
+            index = model.JointIndex(limit.name);
+          } catch (const Error& e) {
+            s.issues.emplace_back("lint.mjcf_joint", "URDF joint missing from the MJCF: " + e.message(), where);
+            continue;
+          }
+          const sim::Joint& joint = model.joints()[static_cast<size_t>(index)];
+          if (joint.actuator_id < 0)
+            s.issues.emplace_back("lint.mjcf_actuator", "no position actuator drives this joint", where);
+          if (std::abs(joint.lower - limit.lower) > 1e-6 || std::abs(joint.upper - limit.upper) > 1e-6)
+            s.issues.emplace_back("lint.mjcf_range",
+                                  "MJCF range [" + std::to_string(joint.lower) + ", " + std::to_string(joint.upper) +
+                                      "] differs from the URDF's [" + std::to_string(limit.lower) + ", " +
+                                      std::to_string(limit.upper) + "]",
+                                  where);
+        }
+      }
+      s.summary = std::to_string(model.joints().size()) + " joints, 0.5 s at home without warnings";
+    } catch (const Error& e) {
+      s.issues.push_back(e);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+#endif
 
 // Library indexes (with all their clips) and any clip file no index uses.
 std::vector<LintSection> LintAnimations(const LintOptions& o) {
@@ -127,6 +184,9 @@ std::vector<LintSection> LintAnimations(const LintOptions& o) {
 
 const std::vector<std::pair<const char*, LintCheck>> kLintChecks = {
     {"robots", &LintRobots},
+#ifdef GESTURE_HAVE_SIM
+    {"scenes", &LintScenes},
+#endif
     {"animations", &LintAnimations},
 };
 
@@ -135,8 +195,10 @@ void RegisterLint(CLI::App& app) {
   options->robots_dir = DataPath("robots");
   options->animations_dir = DataPath("animations");
   CLI::App* cmd = app.add_subcommand(
-      "lint", "Validate the robot description and animation libraries (index + every clip) against the robot's "
-              "URDF joint limits; prints a summary, exits 1 listing every issue when something is wrong.");
+      "lint", "Validate the robots (URDF limits; each scene.xml loads in MuJoCo, holds its home keyframe without "
+              "warnings, and has an actuator over the URDF range for every joint) and the animation libraries "
+              "(index + every clip) against the URDF joint limits; prints a summary, exits 1 listing every issue "
+              "when something is wrong.");
   cmd->add_option("--robots", options->robots_dir, "Folder of robots (<name>/<name>.urdf); default <root>/robots")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--urdf", options->urdf,

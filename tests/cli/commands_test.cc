@@ -72,5 +72,23 @@ TEST(CommandsTest, LintPassesOnTheShippedRobotAndLibrary) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
+TEST(CommandsTest, LintFindsAnMjcfThatDisagreesWithItsUrdf) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_lint_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "robots");
+  fs::copy(fs::path(GESTURE_SOURCE_ROOT) / "robots" / "haru", dir / "robots" / "haru", fs::copy_options::recursive);
+  const std::string mjcf = (dir / "robots" / "haru" / "haru.xml").string();
+  std::string xml = ReadFile(mjcf);
+  const std::string from = R"(axis="0 1 0" range="-0.6 0.6")";
+  ASSERT_NE(xml.find(from), std::string::npos) << "fixture assumption: neck_pitch's default class";
+  xml.replace(xml.find(from), from.size(), R"(axis="0 1 0" range="-0.5 0.6")");
+  WriteFileAtomic(mjcf, xml);
+  const ProcessResult run = Gesture({"lint", "--robots", (dir / "robots").string()});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("[gesture.lint.mjcf_range]"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("joint neck_pitch"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace gesture
