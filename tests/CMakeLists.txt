@@ -7,6 +7,7 @@ function(gesture_add_test module name)
   set(target test_${module}_${name})
   add_executable(${target} ${name}_test.cc)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")  # tests/support/
   target_compile_definitions(${target} PRIVATE
     GESTURE_SOURCE_ROOT="${GESTURE_SOURCE_ROOT}"
     GESTURE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")

@@ -1,11 +1,10 @@
 // Helpers shared by the predictor tests: temporary directories, error ids, tiny configs and vectors.
 #pragma once
 
-#include <gtest/gtest.h>
-#include <unistd.h>
+#include "support/temp_dir.h"
 
-#include <filesystem>
-#include <fstream>
+#include <gtest/gtest.h>
+
 #include <functional>
 #include <random>
 #include <string>
@@ -17,20 +16,8 @@
 
 namespace gesture::predictor::testing {
 
-inline std::string TempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::temp_directory_path() /
-             ("gesture_predictor_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-              std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
-
-inline void WriteBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
+inline std::string TempDir() { return gesture::testing::TempDir("predictor"); }
+using gesture::testing::WriteBytes;
 
 inline std::string ErrorId(const std::function<void()>& fn) {
   try {
