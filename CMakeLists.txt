@@ -3,7 +3,7 @@ project(gesture_testbed VERSION 0.1.0 LANGUAGES CXX)
 
 # One module per folder under src/, one target each, dependencies one way:
 #   core <- text <- predictor <- (train)
-#   core <- speech, animation <- schedule
+#   core <- speech, animation <- schedule (schedule also uses text)
 #   core <- sim <- render <- check        (only sim/render link MuJoCo/OSMesa)
 #   cli links everything that was built.
 option(GESTURE_WITH_GL "Build the MuJoCo/OSMesa modules (sim, render, check)" ON)

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "text/words.h"
 
 namespace gesture::schedule {
 
@@ -14,21 +15,6 @@ std::string Fmt(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
-}
-
-// ASCII-lowercase with U+2019 mapped to an apostrophe, so "Don't" and "don’t" name the same word.
-std::string Fold(const std::string& word) {
-  std::string out;
-  for (size_t i = 0; i < word.size(); ++i) {
-    if (word.compare(i, 3, "\xE2\x80\x99") == 0) {
-      out += '\'';
-      i += 2;
-      continue;
-    }
-    const char c = word[i];
-    out += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
-  }
-  return out;
 }
 
 double SmoothStep(double x) {
@@ -104,7 +90,8 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
                       std::to_string(timings.size()) + " timings)",
                   {.field = field});
     const WordTiming& w = timings[static_cast<size_t>(p.word_index)];
-    if (Fold(p.word) != Fold(w.text))
+    // Same word up to case and apostrophe form ("Don't" / "don’t"), as text::NormalizeWord folds them.
+    if (text::NormalizeWord(p.word) != text::NormalizeWord(w.text))
       throw Error("schedule.word_mismatch",
                   "prediction word '" + p.word + "' but timing " + std::to_string(p.word_index) + " is '" + w.text + "'",
                   {.field = field});
