@@ -10,10 +10,6 @@
 
 namespace gesture::render {
 
-double FrameMotion(const Image& previous, const Image& current) {
-  return CompareImages(Downscale(previous, 4), Downscale(current, 4)).mean_abs;
-}
-
 PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
                     const MotionSource& source) {
   using Clock = std::chrono::steady_clock;
@@ -45,7 +41,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   const int sheet_every = std::max<long>(1, total_frames / std::max(1, params.contact_sheet_frames));
   std::vector<Image> sheet_frames;
   std::vector<double> snapshots = params.snapshot_times;
-  Image previous;
+  Image previous_small;  // the previous frame at kMotionDownscale, so each frame is downscaled once
   MotionCommand command;
   command.targets.assign(model.joints().size(), 0.0);
   long next_frame = 0;
@@ -64,7 +60,9 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
         Image frame = renderer->Render(state);
-        result.frame_motion.push_back(previous.width > 0 ? FrameMotion(previous, frame) : 0.0);
+        Image small = Downscale(frame, kMotionDownscale);
+        result.frame_motion.push_back(previous_small.width > 0 ? CompareImages(previous_small, small).mean_abs : 0.0);
+        previous_small = std::move(small);
         if (video) video->AddFrame(frame);
         if (params.thumbnail_factor > 0) result.thumbnails.push_back(Downscale(frame, params.thumbnail_factor));
         if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
@@ -81,7 +79,6 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
             ++it;
           }
         }
-        previous = std::move(frame);
         render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
       }
       result.frame_times_s.push_back(t);

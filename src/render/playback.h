@@ -42,7 +42,8 @@ struct PlaybackParams {
 struct PlaybackResult {
   sim::Trajectory trajectory;            // every physics step
   std::vector<double> frame_times_s;     // one per rendered frame
-  std::vector<double> frame_motion;      // mean abs pixel change from the previous frame (0 for the first)
+  std::vector<double> frame_motion;      // mean abs pixel change from the previous frame, at kMotionDownscale
+                                         // (0 for the first)
   std::vector<Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
   int frames = 0;
   double render_seconds = 0.0;           // wall time spent rendering + encoding
@@ -53,7 +54,7 @@ struct PlaybackResult {
 PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
                     const MotionSource& source);
 
-// Mean absolute per-channel difference of two same-size frames, computed on a 4x downscale (motion energy).
-double FrameMotion(const Image& previous, const Image& current);
+// PlaybackResult::frame_motion compares frames downscaled by this factor (motion energy, cheap and smooth).
+inline constexpr int kMotionDownscale = 4;
 
 }  // namespace gesture::render
