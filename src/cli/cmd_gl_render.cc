@@ -73,11 +73,6 @@ speech::TimedText PrepareSpeech(const RenderJobOptions& o, const std::string& wa
   return {utterance.text, utterance.words, utterance.duration_ms()};
 }
 
-std::string DefaultUrdfFor(const std::string& scene_path) {
-  const std::filesystem::path folder = std::filesystem::path(scene_path).parent_path();
-  return (folder / (folder.filename().string() + ".urdf")).string();
-}
-
 void RunRender(const RenderJobOptions& o) {
   if (o.text.empty() && o.timings.empty()) {
     throw Error("cli.usage", "give --text, or --timings (with an optional --text to check it against)", {.field = "--text"});
@@ -102,7 +97,9 @@ void RunRender(const RenderJobOptions& o) {
   std::fprintf(stderr, "[predict] %s: %d of %zu words get a gesture\n", predictor->name().c_str(), placed,
                predictions.size());
 
-  const animation::RobotLimits limits = animation::LoadRobotLimits(o.urdf.empty() ? DefaultUrdfFor(robot_path) : o.urdf);
+  const std::string urdf =
+      o.urdf.empty() ? RobotUrdfPath(std::filesystem::path(robot_path).parent_path().string()) : o.urdf;
+  const animation::RobotLimits limits = animation::LoadRobotLimits(urdf);
   const animation::Library library =
       animation::LoadLibrary(o.mapping.empty() ? DataPath("animations/library.json") : o.mapping, limits);
   const sim::SimModel model = sim::SimModel::Load(robot_path);

@@ -52,7 +52,7 @@ std::vector<LintSection> LintRobots(const LintOptions& o) {
   std::set<std::string> urdfs = {RobotUrdf(o)};
   if (fs::is_directory(o.robots_dir))
     for (const auto& entry : fs::directory_iterator(o.robots_dir)) {
-      const fs::path candidate = entry.path() / (entry.path().filename().string() + ".urdf");
+      const fs::path candidate = RobotUrdfPath(entry.path().string());
       if (entry.is_directory() && fs::exists(candidate)) urdfs.insert(candidate.string());
     }
   for (const auto& path : urdfs) {
@@ -87,7 +87,7 @@ std::vector<LintSection> LintScenes(const LintOptions& o) {
       state.ResetToKeyframe("home");
       state.StepFor(0.5);
       state.ThrowIfWarnings();
-      const fs::path urdf = folder / (folder.filename().string() + ".urdf");
+      const fs::path urdf = RobotUrdfPath(folder.string());
       if (fs::exists(urdf)) {
         for (const auto& limit : animation::LoadRobotLimits(urdf.string()).joints) {
           const Location where{.file = scene, .field = "joint " + limit.name};

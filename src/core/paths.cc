@@ -1,6 +1,7 @@
 #include "core/paths.h"
 
 #include <cstdlib>
+#include <filesystem>
 
 namespace gesture {
 
@@ -10,5 +11,11 @@ std::string DataRoot() {
 }
 
 std::string DataPath(const std::string& relative) { return DataRoot() + "/" + relative; }
+
+std::string RobotUrdfPath(const std::string& robot_folder) {
+  const std::filesystem::path folder = std::filesystem::path(robot_folder).lexically_normal();
+  const std::string name = (folder.has_filename() ? folder : folder.parent_path()).filename().string();
+  return (folder / (name + ".urdf")).lexically_normal().string();
+}
 
 }  // namespace gesture

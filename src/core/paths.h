@@ -11,4 +11,7 @@ std::string DataRoot();
 // DataRoot() + "/" + relative.
 std::string DataPath(const std::string& relative);
 
+// A robot folder's URDF, by the menagerie-style layout robots/<name>/<name>.urdf.
+std::string RobotUrdfPath(const std::string& robot_folder);
+
 }  // namespace gesture
