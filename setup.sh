@@ -23,8 +23,10 @@ PACKAGES=(
   libcli11-dev                                  # command-line parsing
   libespeak-ng-dev espeak-ng-data               # speech synthesis with word timings
   ffmpeg                                        # H.264/AAC encoding, ffprobe in tests
+  fonts-dejavu-core                             # labels drawn by ffmpeg on grid and A/B videos
   libpng-dev libstb-dev                         # PNG snapshots and contact sheets
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
+  chromium                                      # headless browser test of review.html (ctest label browser); ~105 s to install
 )
 
 install_packages() {
@@ -84,7 +86,7 @@ run_demo() {
 
 run_tests() {
   log "running the test suite"
-  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark"
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm"
 }
 
 case "${1:-}" in

@@ -71,14 +71,14 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
   return PeakTime(trajectory.time_s, displacement, window, /*refine=*/false);
 }
 
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<render::Image>& frames,
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<image::Image>& frames,
                        const StrokeWindow& window) {
   if (frames.empty() || frames.size() != frame_times_s.size()) throw Error("check.window", "no frames to measure");
-  const render::Image& reference = frames[NearestIndex(frame_times_s, window.reference_s)];
+  const image::Image& reference = frames[NearestIndex(frame_times_s, window.reference_s)];
   std::vector<double> displacement(frames.size(), 0.0);
   for (size_t i = 0; i < frames.size(); ++i) {
     if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
-    displacement[i] = render::CompareImages(reference, frames[i]).mean_abs;
+    displacement[i] = image::CompareImages(reference, frames[i]).mean_abs;
   }
   return PeakTime(frame_times_s, displacement, window, /*refine=*/true);
 }

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "render/image.h"
+#include "image/image.h"
 #include "sim/sim.h"
 
 namespace gesture::check {
@@ -39,7 +39,7 @@ struct StrokeWindow {
 double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window);
 
 // Peak mean-abs pixel difference to the frame at the reference time; frames[i] was shown at frame_times_s[i].
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<render::Image>& frames,
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<image::Image>& frames,
                        const StrokeWindow& window);
 
 }  // namespace gesture::check

@@ -39,7 +39,7 @@ void RunSnapshot(const SnapshotOptions& options) {
     state.SetJointPosition(assignment.substr(0, eq), value);
   }
   render::Renderer renderer(model, options.render.ToRenderParams());
-  render::WritePng(options.output, renderer.Render(state));
+  image::WritePng(options.output, renderer.Render(state));
   std::printf("wrote %s (%s, camera %s, %s quality)\n", options.output.c_str(), options.render.size.c_str(),
               options.render.camera.c_str(), options.render.quality.c_str());
 }

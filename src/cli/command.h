@@ -20,6 +20,13 @@ struct CommandEntry {
 
 std::vector<CommandEntry>& Commands();
 
+// Thrown by a subcommand to end the program with a given exit status (check and regress: 1 = a check failed,
+// 2 = unreadable input). main() prints `message` on stderr when it is not empty.
+struct ExitCode {
+  int code = 1;
+  std::string message;
+};
+
 struct Registrar {
   Registrar(std::string name, RegisterFn fn) { Commands().push_back({std::move(name), fn}); }
 };

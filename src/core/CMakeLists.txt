@@ -1,3 +1,3 @@
-add_library(gesture_core STATIC error.cc emotion.cc file_util.cc paths.cc subprocess.cc)
+add_library(gesture_core STATIC error.cc emotion.cc file_util.cc interrupt.cc paths.cc subprocess.cc)
 target_include_directories(gesture_core PUBLIC "${PROJECT_SOURCE_DIR}/src")
 target_compile_definitions(gesture_core PRIVATE GESTURE_SOURCE_ROOT="${GESTURE_SOURCE_ROOT}")

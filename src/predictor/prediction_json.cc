@@ -6,6 +6,11 @@ namespace gesture::predictor {
 
 nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, std::string_view text,
                                  const std::vector<WordPrediction>& predictions) {
+  return PredictionsToJson(predictor.name(), predictor.meaningful(), emotion, text, predictions);
+}
+
+nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion,
+                                 std::string_view text, const std::vector<WordPrediction>& predictions) {
   const auto words = text::SplitWords(text);
   nlohmann::json entries = nlohmann::json::array();
   for (const WordPrediction& p : predictions) {
@@ -18,8 +23,8 @@ nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, st
                        {"placement", p.placement},
                        {"intensity", p.intensity}});
   }
-  return {{"model", predictor.name()},
-          {"meaningful", predictor.meaningful()},
+  return {{"model", model_name},
+          {"meaningful", meaningful},
           {"emotion", std::string(EmotionName(emotion))},
           {"text", std::string(text)},
           {"words", std::move(entries)}};

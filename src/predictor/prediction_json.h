@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -16,5 +17,8 @@ namespace gesture::predictor {
 
 nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, std::string_view text,
                                  const std::vector<WordPrediction>& predictions);
+// Same document for predictions made earlier (or edited since) by the predictor named `model_name`.
+nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion,
+                                 std::string_view text, const std::vector<WordPrediction>& predictions);
 
 }  // namespace gesture::predictor

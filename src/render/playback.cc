@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "render/video_writer.h"
 
 namespace gesture::render {
@@ -39,9 +40,9 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   const long total_steps = std::lround(params.duration_s / dt);
   const long total_frames = static_cast<long>(std::floor(params.duration_s * params.fps + 1e-9));
   const int sheet_every = std::max<long>(1, total_frames / std::max(1, params.contact_sheet_frames));
-  std::vector<Image> sheet_frames;
+  std::vector<image::Image> sheet_frames;
   std::vector<double> snapshots = params.snapshot_times;
-  Image previous_small;  // the previous frame at kMotionDownscale, so each frame is downscaled once
+  image::Image previous_small;  // the previous frame at kMotionDownscale, so each frame is downscaled once
   MotionCommand command;
   command.targets.assign(model.joints().size(), 0.0);
   long next_frame = 0;
@@ -53,18 +54,19 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
     if (step < total_steps) source(t, command);
     // Frames are rendered at the start of their interval: frame k shows the state at t = k / fps.
     if (next_frame < total_frames && t + 0.5 * dt >= static_cast<double>(next_frame) / params.fps) {
+      ThrowIfInterrupted();  // SIGINT/SIGTERM: unwind, so the video writer kills ffmpeg and removes its temporary
       if (renderer) {
         const auto r0 = Clock::now();
         if (has_eyes && command.eye_color) {
           renderer->SetGeomColor("left_eye_screen", *command.eye_color);
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
-        Image frame = renderer->Render(state);
-        Image small = Downscale(frame, kMotionDownscale);
-        result.frame_motion.push_back(previous_small.width > 0 ? CompareImages(previous_small, small).mean_abs : 0.0);
+        image::Image frame = renderer->Render(state);
+        image::Image small = image::Downscale(frame, kMotionDownscale);
+        result.frame_motion.push_back(previous_small.width > 0 ? image::CompareImages(previous_small, small).mean_abs : 0.0);
         previous_small = std::move(small);
         if (video) video->AddFrame(frame);
-        if (params.thumbnail_factor > 0) result.thumbnails.push_back(Downscale(frame, params.thumbnail_factor));
+        if (params.thumbnail_factor > 0) result.thumbnails.push_back(image::Downscale(frame, params.thumbnail_factor));
         if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
             static_cast<int>(sheet_frames.size()) < params.contact_sheet_frames) {
           sheet_frames.push_back(frame);
@@ -73,7 +75,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           if (*it <= t + 0.5 / params.fps) {
             char name[32];
             std::snprintf(name, sizeof(name), "%06ld.png", std::lround(*it * 1000.0));
-            WritePng(params.snapshot_prefix + name, frame);
+            image::WritePng(params.snapshot_prefix + name, frame);
             it = snapshots.erase(it);
           } else {
             ++it;
@@ -99,7 +101,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   state.ThrowIfWarnings();
   const auto r0 = Clock::now();
   if (video) video->Finish();
-  if (!sheet_frames.empty()) WritePng(params.contact_sheet_path, ContactSheet(sheet_frames));
+  if (!sheet_frames.empty()) image::WritePng(params.contact_sheet_path, image::ContactSheet(sheet_frames));
   render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
   result.frames = static_cast<int>(result.frame_times_s.size());
   result.render_seconds = render_seconds;

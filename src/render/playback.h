@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
+#include "image/image.h"
 #include "render/renderer.h"
 #include "sim/sim.h"
 
@@ -44,7 +44,7 @@ struct PlaybackResult {
   std::vector<double> frame_times_s;     // one per rendered frame
   std::vector<double> frame_motion;      // mean abs pixel change from the previous frame, at kMotionDownscale
                                          // (0 for the first)
-  std::vector<Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
+  std::vector<image::Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
   int frames = 0;
   double render_seconds = 0.0;           // wall time spent rendering + encoding
   double total_seconds = 0.0;

@@ -113,7 +113,7 @@ void Renderer::SetGeomColor(const std::string& geom_name, const Rgba& rgba) {
 
 void Renderer::ClearGeomColors() { impl_->geom_colors.clear(); }
 
-Image Renderer::Render(sim::SimState& state) {
+image::Image Renderer::Render(sim::SimState& state) {
   Impl& r = *impl_;
   r.gl.MakeCurrent();
   mjv_updateScene(r.model, state.data(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
@@ -128,7 +128,7 @@ Image Renderer::Render(sim::SimState& state) {
   mjr_render(viewport, &r.scene, &r.context);
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
   // MuJoCo returns rows bottom-up.
-  Image image(params_.width, params_.height);
+  image::Image image(params_.width, params_.height);
   const size_t stride = static_cast<size_t>(params_.width) * 3;
   for (int y = 0; y < params_.height; ++y) {
     std::memcpy(image.row(y), r.pixels.data() + static_cast<size_t>(params_.height - 1 - y) * stride, stride);

@@ -4,7 +4,7 @@
 //   gesture::render::Renderer renderer(model, {.width = 640, .height = 480, .camera = "three_quarter",
 //                                              .quality = gesture::render::Quality::kReview});
 //   renderer.SetGeomColor("left_eye_screen", {0.2f, 0.9f, 1.0f, 1.0f});   // per-frame overrides
-//   gesture::render::Image frame = renderer.Render(state);
+//   gesture::image::Image frame = renderer.Render(state);
 #pragma once
 
 #include <array>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
+#include "image/image.h"
 #include "sim/sim.h"
 
 namespace gesture::render {
@@ -62,7 +62,7 @@ class Renderer {
   void SetGeomColor(const std::string& geom_name, const Rgba& rgba);
   void ClearGeomColors();
 
-  Image Render(sim::SimState& state);
+  image::Image Render(sim::SimState& state);
 
  private:
   struct Impl;

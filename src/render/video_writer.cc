@@ -76,7 +76,14 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
-  const int spawn_error = posix_spawnp(&child_, args[0], &actions, nullptr, args.data(), environ);
+  // ffmpeg gets its own process group, so a Ctrl-C at the terminal reaches only us: we stop it (Abort) and
+  // remove its temporary, instead of ffmpeg finishing a partial file on its own.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  const int spawn_error = posix_spawnp(&child_, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   close(fds[0]);
   if (spawn_error != 0) {
@@ -106,7 +113,7 @@ void VideoWriter::Abort() {
   }
 }
 
-void VideoWriter::AddFrame(const Image& frame) {
+void VideoWriter::AddFrame(const image::Image& frame) {
   if (frame.width != params_.width || frame.height != params_.height) {
     throw Error("video.frame_size", "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
                                         ", video is " + std::to_string(params_.width) + "x" +

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-#include "render/image.h"
+#include "image/image.h"
 
 namespace gesture::render {
 
@@ -34,7 +34,7 @@ class VideoWriter {
   VideoWriter& operator=(const VideoWriter&) = delete;
 
   // Throws Error "video.frame_size" on a size mismatch, "video.write" if ffmpeg died.
-  void AddFrame(const Image& frame);
+  void AddFrame(const image::Image& frame);
   // Closes the pipe, waits for ffmpeg, renames the temporary into place. Throws "video.encode" with ffmpeg's
   // log tail on failure.
   void Finish();

@@ -59,12 +59,12 @@ TEST(SimStrokeTest, DirectionIgnoresALargerWindUpTheOtherWay) {
 
 TEST(FrameStrokeTest, RefinesThePeakBetweenFrames) {
   std::vector<double> times;
-  std::vector<render::Image> frames;
+  std::vector<image::Image> frames;
   const double true_peak = 0.51;  // between frames at 0.5 and 0.533
   for (int f = 0; f < 30; ++f) {
     const double t = f / 30.0;
     times.push_back(t);
-    render::Image image(8, 8);
+    image::Image image(8, 8);
     const double level = 200.0 * std::max(0.0, 1.0 - std::abs(t - true_peak) / 0.3);
     std::fill(image.rgb.begin(), image.rgb.end(), static_cast<uint8_t>(std::lround(level * level / 200.0)));
     frames.push_back(image);

@@ -5,3 +5,18 @@ add_dependencies(test_cli_render gesture)
 gesture_add_test(cli commands LIBS gesture_core nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_commands PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_cli_commands gesture)
+# review.html in headless Chromium (Debian's chromium package): label `browser`.
+gesture_add_test(cli review_page LIBS gesture_image gesture_core nlohmann_json::nlohmann_json LABELS browser)
+target_compile_definitions(test_cli_review_page PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_review_page gesture)
+# gesture check on timing.json files (exit codes, error ids).
+gesture_add_test(cli check LIBS gesture_core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_check PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_check gesture)
+# gesture regress and check --golden on an edited copy of the library: label `regression`.
+gesture_add_test(cli regress LIBS gesture_core nlohmann_json::nlohmann_json LABELS regression)
+target_compile_definitions(test_cli_regress PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_regress gesture)
+gesture_add_test(cli interrupt LIBS gesture_core)
+target_compile_definitions(test_cli_interrupt PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_interrupt gesture)

@@ -19,12 +19,30 @@ ProcessResult Gesture(std::vector<std::string> args) {
 }
 
 TEST(CommandsTest, EverySubcommandHasHelp) {
-  for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings"}) {
+  for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings", "check",
+                                    "regress", "grid", "batch"}) {
     const ProcessResult run = Gesture({command, "--help"});
     EXPECT_EQ(run.exit_code, 0) << command;
     EXPECT_NE(run.output.find("Usage"), std::string::npos) << command << ": " << run.output;
   }
   EXPECT_NE(Gesture({}).exit_code, 0) << "a subcommand is required";
+}
+
+// The grid through the CLI: its table names every cell's clip, and the files it promises exist.
+TEST(CommandsTest, GridPrintsEveryCellAndWritesItsFiles) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_grid_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const ProcessResult run = Gesture({"grid", "--text", "Yesterday the huge wave crashed on the tiny boat near the harbour.",
+                                     "--emotions", "fear", "--model", "baseline", "--size", "160x120", "-o",
+                                     dir.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* clip : {"fear_low", "fear_mid", "fear_high"}) {
+    EXPECT_NE(run.output.find(clip), std::string::npos) << run.output;
+  }
+  for (const char* name : {"contact_sheet.png", "grid.mp4", "grid.json", "cells/fear-high/timing.json"}) {
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(CommandsTest, SnapshotAndPlayWritePngAndVideo) {

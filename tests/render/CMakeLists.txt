@@ -1,4 +1,3 @@
-gesture_add_test(render image LIBS gesture_render)
 gesture_add_test(render renderer LIBS gesture_render)
 gesture_add_test(render video_writer LIBS gesture_render)
 gesture_add_test(render playback LIBS gesture_render)

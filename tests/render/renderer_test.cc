@@ -13,7 +13,7 @@ namespace {
 const std::string kHaru = std::string(GESTURE_SOURCE_ROOT) + "/robots/haru/scene.xml";
 const std::string kGolden = std::string(GESTURE_TEST_DATA) + "/render/haru_home_front_160x120.png";
 
-Image RenderHome(const sim::SimModel& model, const RenderParams& params) {
+image::Image RenderHome(const sim::SimModel& model, const RenderParams& params) {
   sim::SimState state(model);
   state.ResetToKeyframe("home");
   Renderer renderer(model, params);
@@ -25,14 +25,14 @@ Image RenderHome(const sim::SimModel& model, const RenderParams& params) {
 // deliberate change to the robot or renderer, and look at the new image before committing it.
 TEST(RendererTest, HomePoseMatchesGolden) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
-  const Image frame = RenderHome(model, {.width = 160, .height = 120, .camera = "front", .quality = Quality::kDraft});
+  const image::Image frame = RenderHome(model, {.width = 160, .height = 120, .camera = "front", .quality = Quality::kDraft});
   if (std::getenv("GESTURE_UPDATE_GOLDENS") != nullptr) {
-    WritePng(kGolden, frame);
+    image::WritePng(kGolden, frame);
     GTEST_SKIP() << "golden rewritten: " << kGolden;
   }
   ASSERT_TRUE(std::filesystem::exists(kGolden)) << "missing golden; run with GESTURE_UPDATE_GOLDENS=1";
-  const Image golden = ReadPng(kGolden);
-  const ImageDiff diff = CompareImages(frame, golden, 24);
+  const image::Image golden = image::ReadPng(kGolden);
+  const image::ImageDiff diff = image::CompareImages(frame, golden, 24);
   EXPECT_LT(diff.mean_abs, 1.0);
   EXPECT_LT(diff.fraction_over, 0.005);
 }
@@ -40,13 +40,13 @@ TEST(RendererTest, HomePoseMatchesGolden) {
 TEST(RendererTest, FramesAreDeterministicAndReviewQualityDiffers) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const RenderParams draft{.width = 128, .height = 96, .camera = "three_quarter", .quality = Quality::kDraft};
-  const Image a = RenderHome(model, draft);
-  const Image b = RenderHome(model, draft);
+  const image::Image a = RenderHome(model, draft);
+  const image::Image b = RenderHome(model, draft);
   EXPECT_EQ(a.rgb, b.rgb);
   RenderParams review = draft;
   review.quality = Quality::kReview;
-  const Image c = RenderHome(model, review);
-  EXPECT_GT(CompareImages(a, c).mean_abs, 0.1) << "shadows/MSAA should change the frame";
+  const image::Image c = RenderHome(model, review);
+  EXPECT_GT(image::CompareImages(a, c).mean_abs, 0.1) << "shadows/MSAA should change the frame";
 }
 
 TEST(RendererTest, EyeScreenColourCanBeSetPerFrame) {
@@ -54,11 +54,11 @@ TEST(RendererTest, EyeScreenColourCanBeSetPerFrame) {
   sim::SimState state(model);
   state.ResetToKeyframe("home");
   Renderer renderer(model, {.width = 160, .height = 120, .camera = "front"});
-  const Image plain = renderer.Render(state);
+  const image::Image plain = renderer.Render(state);
   renderer.SetGeomColor("left_eye_screen", {1.0f, 0.0f, 0.0f, 1.0f});
   renderer.SetGeomColor("right_eye_screen", {1.0f, 0.0f, 0.0f, 1.0f});
-  const Image red = renderer.Render(state);
-  EXPECT_GT(CompareImages(plain, red, 16).fraction_over, 0.002);
+  const image::Image red = renderer.Render(state);
+  EXPECT_GT(image::CompareImages(plain, red, 16).fraction_over, 0.002);
   renderer.ClearGeomColors();
   EXPECT_EQ(renderer.Render(state).rgb, plain.rgb);
   EXPECT_THROW(renderer.SetGeomColor("no_such_geom", {1, 1, 1, 1}), Error);

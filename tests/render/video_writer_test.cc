@@ -41,8 +41,8 @@ void WriteSineWav(const std::string& path, double seconds, int rate = 22050) {
   for (uint32_t i = 0; i < samples; ++i) u16(static_cast<uint16_t>(static_cast<int16_t>(8000 * std::sin(i * 0.05))));
 }
 
-Image Frame(int w, int h, uint8_t shade) {
-  Image image(w, h);
+image::Image Frame(int w, int h, uint8_t shade) {
+  image::Image image(w, h);
   std::fill(image.rgb.begin(), image.rgb.end(), shade);
   return image;
 }

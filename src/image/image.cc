@@ -1,4 +1,4 @@
-#include "render/image.h"
+#include "image/image.h"
 
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 
-namespace gesture::render {
+namespace gesture::image {
 namespace {
 
 void AppendToString(void* context, void* data, int size) {
@@ -108,4 +108,4 @@ Image ContactSheet(const std::vector<Image>& frames, const ContactSheetParams& p
   return sheet;
 }
 
-}  // namespace gesture::render
+}  // namespace gesture::image

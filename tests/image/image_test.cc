@@ -1,4 +1,4 @@
-#include "render/image.h"
+#include "image/image.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 
-namespace gesture::render {
+namespace gesture::image {
 namespace {
 
 Image Gradient(int w, int h) {

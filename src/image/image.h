@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace gesture::render {
+namespace gesture::image {
 
 struct Image {
   int width = 0;
@@ -43,4 +43,4 @@ struct ContactSheetParams {
 // Lays frames out in a grid, left to right, top to bottom.
 Image ContactSheet(const std::vector<Image>& frames, const ContactSheetParams& params = {});
 
-}  // namespace gesture::render
+}  // namespace gesture::image

@@ -1,0 +1,98 @@
+#include "golden/check.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace gesture::golden {
+namespace {
+
+std::string Printf(const char* format, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, format, args...);
+  return buf;
+}
+
+// Pads to `width` code points (printf pads bytes, which misaligns accented words).
+std::string PadRight(const std::string& s, size_t width) {
+  size_t points = 0;
+  for (char c : s) points += (static_cast<unsigned char>(c) & 0xC0) == 0x80 ? 0 : 1;
+  return points >= width ? s : s + std::string(width - points, ' ');
+}
+
+std::string BandRule(const TimingFile& f, RequiredBand band) {
+  if (band == RequiredBand::kTight) return Printf("%.0f <= delta <= %.0f ms", f.bands.tight_min_ms, f.bands.tight_max_ms);
+  return Printf("|delta| <= %.0f ms", f.bands.lenient_abs_ms);
+}
+
+}  // namespace
+
+CheckResult RunCheck(const CheckParams& params) {
+  CheckResult r;
+  r.params = params;
+  std::error_code ec;
+  r.timing_path = std::filesystem::is_directory(params.input, ec)
+                      ? (std::filesystem::path(params.input) / "timing.json").string()
+                      : params.input;
+  r.report = ReadTimingFile(r.timing_path);
+  r.outside_band = GesturesOutsideBand(r.report, params.band);
+  if (!params.golden.empty()) {
+    r.golden = ReadTimingFile(params.golden);
+    r.comparison = CompareTimings(r.report, *r.golden, {.tolerance_ms = params.tolerance_ms});
+  }
+  return r;
+}
+
+std::string FormatGestureTable(const TimingFile& report) {
+  std::string out = Printf("%4s  %s %s %9s %9s %9s %9s %8s  %s\n", "#", PadRight("word", 16).c_str(),
+                           PadRight("clip", 14).c_str(), "onset", "planned", "sim", "frame", "delta", "band");
+  for (const GestureTiming& g : report.gestures) {
+    const std::string frame = g.frame_stroke_ms ? Printf("%9.1f", *g.frame_stroke_ms) : Printf("%9s", "-");
+    out += Printf("%4d  %s %s %9.1f %9.1f %9.1f %s %+8.1f  %s\n", g.word_index, PadRight(g.word, 16).c_str(),
+                  PadRight(g.clip, 14).c_str(), g.word_onset_ms, g.planned_stroke_ms, g.sim_stroke_ms, frame.c_str(),
+                  g.delta_ms, std::string(BandName(g.band)).c_str());
+  }
+  return out;
+}
+
+std::string FormatSummary(const TimingFile& report) {
+  const TimingFileSummary& s = report.summary;
+  std::string out = Printf("summary: %d gestures: %d tight, %d lenient, %d miss; mean delta %.1f ms, max |delta| %.1f ms, "
+                           "mean actuator lag %.1f ms",
+                           s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.max_abs_delta_ms,
+                           s.mean_sim_lag_ms);
+  if (s.max_sim_frame_disagreement_ms) out += Printf(", sim/frame disagreement max %.1f ms", *s.max_sim_frame_disagreement_ms);
+  return out + "\n";
+}
+
+std::string FormatCheck(const CheckResult& r) {
+  std::string out = "timing " + r.timing_path + "\n";
+  out += FormatGestureTable(r.report);
+  out += FormatSummary(r.report);
+  const std::string band(RequiredBandName(r.params.band));
+  out += Printf("band %s (%s): %s\n", band.c_str(), BandRule(r.report, r.params.band).c_str(),
+                r.outside_band.empty() ? "PASS" : Printf("FAIL, %zu outside", r.outside_band.size()).c_str());
+  if (r.comparison) {
+    out += Printf("golden %s: %d matched, %zu findings (tolerance %.1f ms): %s\n", r.params.golden.c_str(),
+                  r.comparison->matched, r.comparison->findings.size(), r.comparison->tolerance_ms,
+                  r.comparison->ok() ? "PASS" : "FAIL");
+  }
+  for (int i : r.outside_band) {
+    const GestureTiming& g = r.report.gestures[i];
+    out += Printf("FAIL '%s' (word %d, clip %s): delta %+.1f ms is %s, outside the %s band (%s)\n", g.word.c_str(),
+                  g.word_index, g.clip.c_str(), g.delta_ms, std::string(BandName(g.band)).c_str(), band.c_str(),
+                  BandRule(r.report, r.params.band).c_str());
+  }
+  if (r.comparison) {
+    for (const TimingFinding& f : r.comparison->findings) out += "FAIL " + f.Describe() + "\n";
+  }
+  if (r.pass()) return out + "result: PASS\n";
+  std::string why;
+  if (!r.outside_band.empty()) why = Printf("%zu outside the %s band", r.outside_band.size(), band.c_str());
+  if (r.comparison && !r.comparison->ok()) {
+    why += (why.empty() ? "" : ", ") + Printf("%zu golden findings", r.comparison->findings.size());
+  }
+  return out + "result: FAIL (" + why + ")\n";
+}
+
+}  // namespace gesture::golden

@@ -1,0 +1,112 @@
+#include "golden/timing_compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <utility>
+
+#include "core/error.h"
+
+namespace gesture::golden {
+namespace {
+
+std::string Fmt(double v, bool sign = false) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, sign ? "%+.1f" : "%.1f", v);
+  return buf;
+}
+
+using Key = std::pair<int, std::string>;  // (word_index, word)
+
+}  // namespace
+
+std::string TimingFinding::Describe() const {
+  const std::string who = "'" + word + "' (word " + std::to_string(word_index) + ", clip " + clip + ")";
+  switch (kind) {
+    case Kind::kMoved:
+      return who + ": " + field + " moved " + Fmt(moved_ms, true) + " ms (" + Fmt(golden_ms) + " -> " +
+             Fmt(actual_ms) + "; tolerance " + Fmt(tolerance_ms) + " ms)";
+    case Kind::kAppeared:
+      return who + ": gesture appeared (stroke at " + Fmt(actual_ms) + " ms; the golden has no gesture here)";
+    case Kind::kVanished:
+      return who + ": gesture vanished (the golden's stroke was at " + Fmt(golden_ms) + " ms)";
+    case Kind::kClipChanged:
+      return "'" + word + "' (word " + std::to_string(word_index) + "): clip changed " + golden_clip + " -> " + clip;
+  }
+  return who;
+}
+
+TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& golden, const TimingCompareParams& params) {
+  TimingComparison out;
+  out.tolerance_ms = params.tolerance_ms.value_or(golden.summary.frame_period_ms);
+  if (!std::isfinite(out.tolerance_ms) || out.tolerance_ms < 0.0) {
+    throw Error("check.params", "tolerance must be a finite number of ms >= 0, got " + Fmt(out.tolerance_ms),
+                {.field = "--tolerance-ms"});
+  }
+  // Gestures of each file by key, in file order (several on one word pair up in order).
+  std::map<Key, std::vector<const GestureTiming*>> golden_by_key, actual_by_key;
+  for (const GestureTiming& g : golden.gestures) golden_by_key[{g.word_index, g.word}].push_back(&g);
+  for (const GestureTiming& g : actual.gestures) actual_by_key[{g.word_index, g.word}].push_back(&g);
+  std::map<Key, bool> keys;
+  for (const auto& [k, v] : golden_by_key) keys[k] = true;
+  for (const auto& [k, v] : actual_by_key) keys[k] = true;
+
+  const double tol = out.tolerance_ms;
+  for (const auto& [key, unused] : keys) {
+    const auto& gs = golden_by_key[key];
+    const auto& as = actual_by_key[key];
+    const size_t n = std::max(gs.size(), as.size());
+    for (size_t i = 0; i < n; ++i) {
+      TimingFinding f;
+      f.word_index = key.first;
+      f.word = key.second;
+      f.tolerance_ms = tol;
+      if (i >= gs.size()) {
+        f.kind = TimingFinding::Kind::kAppeared;
+        f.clip = as[i]->clip;
+        f.actual_ms = as[i]->sim_stroke_ms;
+        out.findings.push_back(f);
+        continue;
+      }
+      if (i >= as.size()) {
+        f.kind = TimingFinding::Kind::kVanished;
+        f.clip = gs[i]->clip;
+        f.golden_ms = gs[i]->sim_stroke_ms;
+        out.findings.push_back(f);
+        continue;
+      }
+      const GestureTiming& g = *gs[i];
+      const GestureTiming& a = *as[i];
+      ++out.matched;
+      f.clip = a.clip;
+      if (a.clip != g.clip) {
+        TimingFinding c = f;
+        c.kind = TimingFinding::Kind::kClipChanged;
+        c.golden_clip = g.clip;
+        out.findings.push_back(c);
+      }
+      auto moved = [&](const char* field, double golden_ms, double actual_ms) {
+        // The files hold times rounded to 0.1 ms; compare with that resolution so a value exactly at the
+        // tolerance is not a finding because of binary rounding.
+        const double d = std::round((actual_ms - golden_ms) * 10.0) / 10.0;
+        if (std::abs(d) <= tol + 1e-9) return;
+        TimingFinding m = f;
+        m.kind = TimingFinding::Kind::kMoved;
+        m.field = field;
+        m.golden_ms = golden_ms;
+        m.actual_ms = actual_ms;
+        m.moved_ms = d;
+        out.findings.push_back(m);
+      };
+      moved("word_onset_ms", g.word_onset_ms, a.word_onset_ms);
+      moved("start_ms", g.start_ms, a.start_ms);
+      moved("planned_stroke_ms", g.planned_stroke_ms, a.planned_stroke_ms);
+      moved("sim_stroke_ms", g.sim_stroke_ms, a.sim_stroke_ms);
+      if (g.frame_stroke_ms && a.frame_stroke_ms) moved("frame_stroke_ms", *g.frame_stroke_ms, *a.frame_stroke_ms);
+    }
+  }
+  return out;
+}
+
+}  // namespace gesture::golden

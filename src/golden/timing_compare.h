@@ -1,0 +1,60 @@
+// A timing report compared with its golden: which gestures appeared or vanished, which changed clip, and which
+// moved (start, planned stroke, simulated stroke, frame stroke or word onset) by more than a tolerance.
+//
+//   auto actual = gesture::golden::ReadTimingFile("out/wave/timing.json");
+//   auto golden = gesture::golden::ReadTimingFile("renders/regression/wave/timing.json");
+//   gesture::golden::TimingComparison cmp = gesture::golden::CompareTimings(actual, golden);
+//   for (const auto& f : cmp.findings) std::puts(f.Describe().c_str());
+//   // 'wave' (word 3, clip joy_high): start_ms moved -200.0 ms (812.0 -> 612.0; tolerance 33.3 ms)
+//
+// Gestures are matched by (word_index, word); several gestures on one word are matched in order.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "golden/timing_file.h"
+
+namespace gesture::golden {
+
+struct TimingCompareParams {
+  // A time that differs from the golden by more than this is a finding; unset: one frame period of the golden
+  // (its summary.frame_period_ms).
+  std::optional<double> tolerance_ms;
+};
+
+struct TimingFinding {
+  enum class Kind {
+    kMoved,        // `field` differs by more than the tolerance
+    kAppeared,     // a gesture the golden does not have
+    kVanished,     // a golden gesture that is gone
+    kClipChanged,  // the word plays another clip
+  };
+  Kind kind = Kind::kMoved;
+  std::string word;
+  int word_index = 0;
+  std::string clip;         // the clip now (the golden's for kVanished)
+  std::string golden_clip;  // the golden's clip (kClipChanged)
+  std::string field;        // kMoved: start_ms, planned_stroke_ms, sim_stroke_ms, frame_stroke_ms, word_onset_ms
+  double golden_ms = 0.0;   // kMoved: the golden's value; kAppeared/kVanished: the gesture's simulated stroke
+  double actual_ms = 0.0;
+  double moved_ms = 0.0;    // actual - golden (kMoved)
+  double tolerance_ms = 0.0;
+
+  // One line naming the word, the clip and how far it moved.
+  std::string Describe() const;
+};
+
+struct TimingComparison {
+  double tolerance_ms = 0.0;  // the tolerance used
+  int matched = 0;            // gestures found in both
+  std::vector<TimingFinding> findings;  // in word order
+  bool ok() const { return findings.empty(); }
+};
+
+// Throws Error "check.params" for a negative or non-finite tolerance.
+TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& golden,
+                                const TimingCompareParams& params = {});
+
+}  // namespace gesture::golden

@@ -1,0 +1,83 @@
+// timing.json read back (the file `gesture render` writes; format: docs/timing-checks.md), and its bands
+// evaluated again for `gesture check`.
+//
+//   gesture::golden::TimingFile file = gesture::golden::ReadTimingFile("renders/wave/timing.json");
+//   auto outside = gesture::golden::GesturesOutsideBand(file, gesture::golden::RequiredBand::kLenient);
+//   outside.empty();  // == file.summary.pass for the lenient band
+//
+// The band rule is the one of check::Classify (src/check/stroke.h), applied with the limits the file itself
+// records in summary.bands, so a report is judged by the bands it was written with. Reading also checks that
+// each gesture's recorded band is the one its delta_ms falls into.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gesture::golden {
+
+enum class Band { kTight, kLenient, kMiss };
+std::string_view BandName(Band band);
+
+// summary.bands of timing.json: tight is tight_min_ms <= delta <= tight_max_ms, lenient |delta| <= lenient_abs_ms.
+struct BandLimits {
+  double tight_min_ms = -160.0;
+  double tight_max_ms = 0.0;
+  double lenient_abs_ms = 500.0;
+};
+Band Classify(double delta_ms, const BandLimits& limits = {});
+
+// One entry of timing.json's "gestures".
+struct GestureTiming {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  std::string clip;
+  std::string stroke_joint;
+  double start_ms = 0.0;
+  double planned_stroke_ms = 0.0;
+  double sim_stroke_ms = 0.0;
+  double delta_ms = 0.0;          // sim_stroke_ms - word_onset_ms
+  Band band = Band::kMiss;
+  std::optional<double> frame_stroke_ms;  // null in a --no-video render
+  std::optional<double> frame_delta_ms;
+};
+
+struct TimingFileSummary {
+  int gestures = 0;
+  int tight = 0;
+  int lenient = 0;
+  int miss = 0;
+  double mean_delta_ms = 0.0;
+  double max_abs_delta_ms = 0.0;
+  double mean_sim_lag_ms = 0.0;
+  std::optional<double> max_sim_frame_disagreement_ms;
+  double frame_period_ms = 0.0;
+  bool pass = false;
+};
+
+struct TimingFile {
+  std::string path;  // as given (for messages)
+  std::vector<GestureTiming> gestures;
+  TimingFileSummary summary;
+  BandLimits bands;
+};
+
+// Throws Error "check.read" when the file cannot be read, "check.input" (with file, line for JSON syntax errors,
+// and the field, e.g. "gestures[2].sim_stroke_ms") when it is not a valid timing.json: a required field is
+// missing or has the wrong type, a recorded band is not the band of its delta_ms, or summary.gestures is not the
+// number of gestures.
+TimingFile ReadTimingFile(const std::string& path);
+TimingFile ParseTimingFile(const std::string& text, const std::string& path);
+
+// Which band every gesture must reach: kTight, or kLenient (tight or lenient; this is summary.pass).
+enum class RequiredBand { kTight, kLenient };
+// "tight" | "lenient"; throws Error "cli.band" otherwise.
+RequiredBand ParseRequiredBand(const std::string& name);
+std::string_view RequiredBandName(RequiredBand band);
+
+// Indices into file.gestures of the gestures outside the required band.
+std::vector<int> GesturesOutsideBand(const TimingFile& file, RequiredBand required);
+
+}  // namespace gesture::golden

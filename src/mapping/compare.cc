@@ -1,0 +1,117 @@
+#include "mapping/compare.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "core/file_util.h"
+#include "mapping/tile_video.h"
+
+namespace gesture::mapping {
+namespace {
+
+nlohmann::json OptionalMs(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+std::string FormatMs(const std::optional<double>& v, bool sign = false) {
+  if (!v) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, sign ? "%+.1f" : "%.1f", *v);
+  return text;
+}
+
+}  // namespace
+
+ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::string& mapping_b,
+                                 const std::string& output_dir) {
+  // One speech and one prediction for both sides: the comparison isolates the mapping.
+  const pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(job_a);
+  pipeline::RenderJob a = job_a, b = job_a;
+  a.output_dir = output_dir + "/A";
+  b.output_dir = output_dir + "/B";
+  b.mapping = mapping_b;
+  std::fprintf(stderr, "[compare] A: %s\n", a.mapping.empty() ? "animations/library.json" : a.mapping.c_str());
+  const pipeline::RenderOutputs out_a = pipeline::RenderPrepared(a, prepared);
+  std::fprintf(stderr, "[compare] B: %s\n", b.mapping.c_str());
+  const pipeline::RenderOutputs out_b = pipeline::RenderPrepared(b, prepared);
+
+  ComparisonResult result;
+  result.mapping_a = out_a.library_name;
+  result.mapping_b = out_b.library_name;
+  result.summary_a = out_a.report.summary;
+  result.summary_b = out_b.report.summary;
+  const double frame_ms = 1000.0 / job_a.fps;
+  std::map<int, GestureChange> by_word;
+  for (const check::MeasuredStroke& g : out_a.report.gestures) {
+    GestureChange& c = by_word[g.planned.word_index];
+    c.word_index = g.planned.word_index;
+    c.word = g.planned.word;
+    c.word_onset_ms = g.planned.word_onset_ms;
+    c.clip_a = g.planned.clip;
+    c.stroke_a_ms = g.sim_stroke_ms;
+    c.band_a = std::string(check::BandName(g.band));
+  }
+  for (const check::MeasuredStroke& g : out_b.report.gestures) {
+    GestureChange& c = by_word[g.planned.word_index];
+    c.word_index = g.planned.word_index;
+    c.word = g.planned.word;
+    c.word_onset_ms = g.planned.word_onset_ms;
+    c.clip_b = g.planned.clip;
+    c.stroke_b_ms = g.sim_stroke_ms;
+    c.band_b = std::string(check::BandName(g.band));
+  }
+  for (auto& [index, c] : by_word) {
+    if (c.stroke_a_ms && c.stroke_b_ms) c.stroke_delta_ms = *c.stroke_b_ms - *c.stroke_a_ms;
+    c.changed = c.clip_a != c.clip_b || !c.stroke_delta_ms || std::abs(*c.stroke_delta_ms) > frame_ms;
+    result.changed += c.changed ? 1 : 0;
+    result.changes.push_back(c);
+  }
+
+  nlohmann::json rows = nlohmann::json::array();
+  for (const GestureChange& c : result.changes) {
+    rows.push_back({{"word_index", c.word_index}, {"word", c.word}, {"word_onset_ms", c.word_onset_ms},
+                    {"clip_a", c.clip_a}, {"clip_b", c.clip_b}, {"sim_stroke_a_ms", OptionalMs(c.stroke_a_ms)},
+                    {"sim_stroke_b_ms", OptionalMs(c.stroke_b_ms)}, {"stroke_delta_ms", OptionalMs(c.stroke_delta_ms)},
+                    {"band_a", c.band_a}, {"band_b", c.band_b}, {"changed", c.changed}});
+  }
+  const nlohmann::json doc = {{"format", "gesture-compare/1"},
+                              {"text", prepared.speech.text},
+                              {"mapping_a", result.mapping_a},
+                              {"mapping_b", result.mapping_b},
+                              {"pass_a", result.summary_a.pass},
+                              {"pass_b", result.summary_b.pass},
+                              {"changed", result.changed},
+                              {"gestures", rows}};
+  WriteFileAtomic(output_dir + "/changes.json", doc.dump(2) + "\n");
+  WriteFileAtomic(output_dir + "/changes.md", ChangesToMarkdown(result));
+  if (job_a.video) {
+    TileVideos({.inputs = {a.output_dir + "/video.mp4", b.output_dir + "/video.mp4"},
+                .labels = {"A: " + result.mapping_a, "B: " + result.mapping_b},
+                .columns = 2,
+                .tile_width = job_a.render.width,
+                .tile_height = job_a.render.height,
+                .output = output_dir + "/side_by_side.mp4"});
+  }
+  return result;
+}
+
+std::string ChangesToMarkdown(const ComparisonResult& r) {
+  std::string md = "# A/B: " + r.mapping_a + " vs " + r.mapping_b + "\n\n";
+  md += "| word | # | onset ms | clip A | clip B | stroke A ms | stroke B ms | B - A ms | band A | band B | changed |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const GestureChange& c : r.changes) {
+    md += "| " + c.word + " | " + std::to_string(c.word_index) + " | " + FormatMs(c.word_onset_ms) + " | " +
+          (c.clip_a.empty() ? "-" : c.clip_a) + " | " + (c.clip_b.empty() ? "-" : c.clip_b) + " | " +
+          FormatMs(c.stroke_a_ms) + " | " + FormatMs(c.stroke_b_ms) + " | " + FormatMs(c.stroke_delta_ms, true) +
+          " | " + (c.band_a.empty() ? "-" : c.band_a) + " | " + (c.band_b.empty() ? "-" : c.band_b) + " | " +
+          (c.changed ? "yes" : "no") + " |\n";
+  }
+  md.append("\n").append(std::to_string(r.changed)).append(" of ").append(std::to_string(r.changes.size()));
+  md.append(" gestures changed; A ").append(r.summary_a.pass ? "passes" : "FAILS");
+  md.append(", B ").append(r.summary_b.pass ? "passes" : "FAILS").append(" the lenient band.\n");
+  return md;
+}
+
+}  // namespace gesture::mapping

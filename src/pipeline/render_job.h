@@ -1,0 +1,100 @@
+// The main job as one function: a RenderJob (text or imported timings, emotion, predictor, mapping, robot,
+// quality) in, a render folder and a RenderOutputs summary out. `gesture render`, `batch`, `regress`, `grid`
+// and `render --compare` all go through it.
+//
+//   gesture::pipeline::RenderJob job;
+//   job.text = "The huge wave crashed on the tiny boat.";
+//   job.emotion = gesture::Emotion::kSurprise;
+//   job.output_dir = "renders/wave";
+//   gesture::pipeline::RenderOutputs out = gesture::pipeline::RunRenderJob(job);
+//   out.report.summary.pass;  // every stroke inside the lenient band
+//
+// It runs in two stages, because speech must come first: espeak-ng synthesizes in a forked child, and a child
+// should be forked before the process holds GL contexts or render threads.
+//   PrepareSpeechAndPrediction(job) -> PreparedInputs   speech (audio + word timings) and per-word predictions;
+//                                                         GL-free, writes nothing
+//   RenderPrepared(job, prepared)   -> RenderOutputs    schedule, simulate, render, encode, measure; writes the
+//                                                         output folder
+// Callers that render one utterance several ways (a mapping grid, an A/B comparison) prepare once, optionally
+// edit the predictions, and render each variant. Callers that render many (batch) prepare all first.
+//
+// One outcome per run: every output is written into a staging folder inside the output folder and moved into
+// place only when the whole job succeeded, so a failed run leaves the folder's previous contents as they were.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "check/timing_report.h"
+#include "core/emotion.h"
+#include "core/types.h"
+#include "image/image.h"
+#include "render/renderer.h"
+#include "speech/synthesizer.h"
+#include "speech/timings.h"
+
+namespace gesture::pipeline {
+
+struct RenderJob {
+  // What is said: a text to synthesize, or imported word timings (TextGrid/JSON) with an optional recording.
+  std::string text;          // with timings_path: checked against the timed words (may be empty)
+  std::string timings_path;  // Praat TextGrid or timings JSON (docs/timings-format.md)
+  std::string audio_path;    // WAV matching timings_path; without it the video gets a silent track
+  speech::SpeechParams speech;
+  Emotion emotion = Emotion::kNeutral;
+
+  std::string model;    // predictor: "" the default model, "baseline", or a model directory
+  std::string mapping;  // animation library index; "" animations/library.json
+  std::string robot;    // scene.xml; "" robots/haru/scene.xml
+  std::string urdf;     // clip limits; "" <robot folder>/<name>.urdf
+
+  double lead_ms = -80.0;         // planned stroke - word onset, inside the tight band
+  bool lag_compensation = true;   // start clips earlier by their calibrated actuator lag (docs/scheduling.md)
+  bool video = true;              // false: simulate and measure only (no frames, no video, no contact sheet)
+  render::RenderParams render;    // size, camera, quality
+  double fps = 30.0;
+  bool progress = true;           // progress lines on stderr
+
+  std::string output_dir;
+};
+
+// Stage 1 result: what was said and what the predictor made of it. Editable before RenderPrepared.
+struct PreparedInputs {
+  speech::TimedText speech;          // text, word timings, duration
+  std::string speech_source;         // "espeak-ng voice=...", or "timings FILE, audio FILE"
+  std::string wav_bytes;             // speech.wav as written (the synthesized, imported or silent track)
+  std::string predictor_name;        // "lexical-baseline", "perceiver models/predictor", ...
+  bool predictor_meaningful = true;
+  std::vector<WordPrediction> predictions;  // one per word of speech.text
+};
+
+// Stage 2 result: the measured timings and where everything went.
+struct RenderOutputs {
+  std::string output_dir;
+  check::TimingReport report;             // also written as timing.json
+  std::string library_name;               // the mapping that was used
+  int frames = 0;                         // rendered frames (0 with video = false)
+  double render_seconds = 0.0;            // rendering + encoding
+  double wall_seconds = 0.0;              // the whole of RenderPrepared
+  std::vector<std::string> files;         // file names written into output_dir, in writing order
+  // One low-resolution frame per gesture (report.gestures order), taken at its measured stroke (the frame
+  // stroke when frames were measured, else the simulated one); empty with video = false.
+  std::vector<image::Image> stroke_frames;
+  std::vector<double> stroke_frame_times_ms;
+};
+
+// Throws Error "cli.usage" (neither text nor timings; audio without timings), and the speech/predictor errors.
+PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job);
+
+// Throws the mapping, schedule, simulation, render and video errors; on any error the output folder keeps
+// what it held before.
+RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepared);
+
+// PrepareSpeechAndPrediction then RenderPrepared.
+RenderOutputs RunRenderJob(const RenderJob& job);
+
+// Width of the low-resolution frames kept for stroke_frames and the pixel timing measurement.
+inline constexpr int kThumbnailWidth = 160;
+
+}  // namespace gesture::pipeline

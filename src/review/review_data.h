@@ -1,0 +1,121 @@
+// What the review page and timeline.png show, read from a render folder's JSON files (words.json,
+// timeline.json, timing.json, prediction.json) or from their parsed contents. GL-free: a render folder can be
+// reviewed on any machine, and `gesture render` builds the page from the files it has just written.
+//
+//   gesture::review::ReviewData data = gesture::review::LoadRenderFolder("renders/demo");
+//   data.gestures[0].sim_stroke_ms;   // measured stroke of the first gesture (timing.json)
+//   data.gestures[0].lane;            // row of the gesture track it is drawn in
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gesture::review {
+
+struct ReviewWord {
+  int index = 0;
+  std::string text;
+  double start_ms = 0.0;
+  double end_ms = 0.0;
+};
+
+// One kept gesture: the plan (timeline.json) joined with its measurement (timing.json).
+struct ReviewGesture {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  std::string clip;
+  std::string bin;  // intensity bin ("" when the timeline does not say)
+  double intensity = 0.0;
+  std::string adjustment;  // "", "shifted_to_start", "cut_by_next", "cut_at_audio_end"
+  double start_ms = 0.0;
+  double end_ms = 0.0;
+  double planned_stroke_ms = 0.0;
+  std::optional<double> sim_stroke_ms;    // null when timing.json has no measurement for it
+  std::optional<double> delta_ms;         // sim_stroke_ms - word_onset_ms
+  std::optional<double> frame_stroke_ms;  // null without video frames
+  std::string band;                       // "tight", "lenient", "miss", or "" when not measured
+  int lane = 0;                           // gesture-track row, so that overlapping bars do not cover each other
+
+  // Where the page seeks to and the still marks as "measured": the frame stroke when frames were measured,
+  // else the simulated one, else the plan.
+  double ReviewStrokeMs() const { return frame_stroke_ms.value_or(sim_stroke_ms.value_or(planned_stroke_ms)); }
+};
+
+struct ReviewDropped {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  std::string clip;
+  std::string reason_id;
+  std::string reason;
+};
+
+struct ReviewSummary {
+  int gestures = 0;
+  int tight = 0;
+  int lenient = 0;
+  int miss = 0;
+  bool pass = false;
+  double mean_delta_ms = 0.0;
+  double max_abs_delta_ms = 0.0;
+  double mean_sim_lag_ms = 0.0;
+  std::optional<double> max_sim_frame_disagreement_ms;
+  double frame_period_ms = 0.0;
+  double tight_min_ms = -160.0;  // bands as the report used them
+  double tight_max_ms = 0.0;
+  double lenient_abs_ms = 500.0;
+};
+
+struct ReviewData {
+  std::string text;  // the utterance
+  std::string emotion;
+  std::string predictor;      // prediction.json "model" ("" when unknown)
+  std::string mapping;        // library name (or its path, when no name was given)
+  std::string speech_source;  // words.json "source"
+  double duration_ms = 0.0;   // audio length: the time axis runs from 0 to here
+  std::string video;          // file name of the video beside the page ("video.mp4"), "" when none was rendered
+  std::vector<ReviewWord> words;
+  std::vector<ReviewGesture> gestures;  // timeline order (by start)
+  std::vector<ReviewDropped> dropped;
+  ReviewSummary summary;
+  int lanes = 1;  // rows of the gesture track (max lane + 1)
+};
+
+// The parsed files of one render; `prediction` and `words` may be null (the page then says "unknown" and takes
+// text and duration from the timeline). `*_name` are the file names errors refer to.
+struct RenderJson {
+  nlohmann::json words;       // words.json
+  nlohmann::json timeline;    // timeline.json (required)
+  nlohmann::json timing;      // timing.json (required)
+  nlohmann::json prediction;  // prediction.json
+  std::string words_name = "words.json";
+  std::string timeline_name = "timeline.json";
+  std::string timing_name = "timing.json";
+  std::string prediction_name = "prediction.json";
+};
+
+struct ReviewParams {
+  std::string mapping;  // shown as the mapping; "" takes timeline.json's "library" path
+  std::string video;    // video file name beside the page; "" none
+};
+
+// Joins the files into ReviewData and assigns lanes. Throws Error "review.input" (a required field missing or of
+// the wrong type, naming file and field) and "review.mismatch" (timing.json's gestures are not the timeline's).
+ReviewData ReviewDataFromJson(const RenderJson& json, const ReviewParams& params = {});
+
+struct LoadParams {
+  std::string mapping;  // as ReviewParams::mapping
+};
+// Reads DIR/{words,timeline,timing,prediction}.json (words and prediction optional); the video is "video.mp4"
+// when DIR holds one. Throws Error "io.read" (no timeline.json/timing.json), "review.input" (JSON syntax,
+// with the line), and ReviewDataFromJson's errors.
+ReviewData LoadRenderFolder(const std::string& dir, const LoadParams& params = {});
+
+// Lane assignment: each gesture takes the lowest lane whose previous bar has ended at its start. Returns the
+// number of lanes (at least 1).
+int AssignLanes(std::vector<ReviewGesture>& gestures);
+
+}  // namespace gesture::review

@@ -1,0 +1,99 @@
+// A timing report against its golden: moved strokes, appeared/vanished gestures, changed clips, tolerance.
+#include "golden/timing_compare.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "golden/test_timing.h"
+
+namespace gesture::golden {
+namespace {
+
+using fixture::Gesture;
+using fixture::ThreeGestures;
+
+TimingFile Parse(const nlohmann::json& doc) { return ParseTimingFile(doc.dump(), "t.json"); }
+
+TEST(TimingCompareTest, IdenticalReportsMatch) {
+  const TimingComparison cmp = CompareTimings(Parse(ThreeGestures()), Parse(ThreeGestures()));
+  EXPECT_TRUE(cmp.ok());
+  EXPECT_EQ(cmp.matched, 3);
+  EXPECT_DOUBLE_EQ(cmp.tolerance_ms, 33.3);  // one frame period of the golden
+}
+
+TEST(TimingCompareTest, AStrokeThatMovedMoreThanOneFrameIsNamed) {
+  auto actual = ThreeGestures();
+  actual["gestures"][1]["sim_stroke_ms"] = 740.0;  // +40 ms
+  actual["gestures"][1]["delta_ms"] = -260.0;
+  actual["gestures"][2]["sim_stroke_ms"] = 1950.0;  // +30 ms: within one frame
+  actual["gestures"][2]["delta_ms"] = -50.0;
+  const TimingComparison cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()));
+  ASSERT_EQ(cmp.findings.size(), 1u);
+  const TimingFinding& f = cmp.findings[0];
+  EXPECT_EQ(f.kind, TimingFinding::Kind::kMoved);
+  EXPECT_EQ(f.word, "wave");
+  EXPECT_EQ(f.clip, "joy_mid");
+  EXPECT_EQ(f.field, "sim_stroke_ms");
+  EXPECT_DOUBLE_EQ(f.moved_ms, 40.0);
+  EXPECT_EQ(f.Describe(), "'wave' (word 2, clip joy_mid): sim_stroke_ms moved +40.0 ms (700.0 -> 740.0; tolerance 33.3 ms)");
+}
+
+TEST(TimingCompareTest, ToleranceCanBeSet) {
+  auto actual = ThreeGestures();
+  actual["gestures"][2]["sim_stroke_ms"] = 1930.0;  // +10 ms
+  actual["gestures"][2]["delta_ms"] = -70.0;
+  EXPECT_TRUE(CompareTimings(Parse(actual), Parse(ThreeGestures())).ok());
+  EXPECT_TRUE(CompareTimings(Parse(actual), Parse(ThreeGestures()), {.tolerance_ms = 10.0}).ok());  // inclusive
+  const auto cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()), {.tolerance_ms = 9.9});
+  ASSERT_EQ(cmp.findings.size(), 1u);
+  EXPECT_EQ(cmp.findings[0].word, "boat");
+  EXPECT_THROW(CompareTimings(Parse(actual), Parse(ThreeGestures()), {.tolerance_ms = -1.0}), Error);
+}
+
+TEST(TimingCompareTest, StartsFramesAndOnsetsAreComparedToo) {
+  auto actual = ThreeGestures();
+  actual["gestures"][0]["start_ms"] = -250.0;  // was -50: the clip now starts 200 ms earlier
+  actual["gestures"][0]["frame_stroke_ms"] = 500.0;  // was 425
+  actual["gestures"][0]["frame_delta_ms"] = 0.0;
+  const auto cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()));
+  ASSERT_EQ(cmp.findings.size(), 2u);
+  EXPECT_EQ(cmp.findings[0].field, "start_ms");
+  EXPECT_DOUBLE_EQ(cmp.findings[0].moved_ms, -200.0);
+  EXPECT_EQ(cmp.findings[0].clip, "joy_high");
+  EXPECT_EQ(cmp.findings[1].field, "frame_stroke_ms");
+  // A --no-video report has no frame strokes: nothing to compare there, no finding.
+  actual = ThreeGestures();
+  for (auto& g : actual["gestures"]) g["frame_stroke_ms"] = nullptr, g["frame_delta_ms"] = nullptr;
+  EXPECT_TRUE(CompareTimings(Parse(actual), Parse(ThreeGestures())).ok());
+}
+
+TEST(TimingCompareTest, AppearedVanishedAndChangedClip) {
+  auto actual = ThreeGestures();
+  actual["gestures"][1]["clip"] = "joy_high";
+  actual["gestures"].erase(2);  // boat vanished
+  actual["gestures"].push_back(Gesture("rocks", 9, "joy_low", 3000.0, 2950.0));
+  actual["summary"]["gestures"] = 3;
+  const auto cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()));
+  ASSERT_EQ(cmp.findings.size(), 3u);
+  EXPECT_EQ(cmp.matched, 2);
+  EXPECT_EQ(cmp.findings[0].Describe(), "'wave' (word 2): clip changed joy_mid -> joy_high");
+  EXPECT_EQ(cmp.findings[1].Describe(),
+            "'boat' (word 6, clip joy_low): gesture vanished (the golden's stroke was at 1920.0 ms)");
+  EXPECT_EQ(cmp.findings[2].Describe(),
+            "'rocks' (word 9, clip joy_low): gesture appeared (stroke at 2950.0 ms; the golden has no gesture here)");
+}
+
+TEST(TimingCompareTest, MatchesByWordIndexAndWord) {
+  // Same word at another index is another gesture.
+  auto actual = ThreeGestures();
+  actual["gestures"][0]["word_index"] = 4;
+  const auto cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()));
+  ASSERT_EQ(cmp.findings.size(), 2u);
+  EXPECT_EQ(cmp.findings[0].kind, TimingFinding::Kind::kVanished);
+  EXPECT_EQ(cmp.findings[0].word_index, 1);
+  EXPECT_EQ(cmp.findings[1].kind, TimingFinding::Kind::kAppeared);
+  EXPECT_EQ(cmp.findings[1].word_index, 4);
+}
+
+}  // namespace
+}  // namespace gesture::golden

@@ -1,0 +1,92 @@
+// A/B of two mappings on the same speech and predictions.
+#include "mapping/compare.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "core/file_util.h"
+#include "core/paths.h"
+#include "render/video_writer.h"
+#include "support/temp_dir.h"
+
+namespace gesture::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+pipeline::RenderJob SmallJob() {
+  pipeline::RenderJob job;
+  job.text = "The huge wave crashed on the tiny boat.";
+  job.emotion = Emotion::kSurprise;
+  job.model = "baseline";
+  job.render.width = 160;
+  job.render.height = 120;
+  job.render.quality = render::Quality::kDraft;
+  job.progress = false;
+  return job;
+}
+
+// B plays a recoloured copy of each surprise clip (same motion, magenta eyes, name <clip>_v2): every gesture
+// changes clip while its stroke stays where it was.
+std::string RecolouredMapping(const std::string& dir) {
+  fs::copy(DataPath("animations"), dir + "/animations", fs::copy_options::recursive);
+  nlohmann::json index = nlohmann::json::parse(ReadFile(dir + "/animations/library.json"));
+  index["name"] = "surprise-magenta";
+  for (const std::string bin : {"low", "mid", "high"}) {
+    const std::string name = "surprise_" + bin;
+    nlohmann::json clip = nlohmann::json::parse(ReadFile(dir + "/animations/" + name + ".json"));
+    clip["name"] = name + "_v2";
+    for (auto& key : clip["eyes"]) key["rgb"] = {1.0, 0.2, 0.9};
+    WriteFileAtomic(dir + "/animations/" + name + "_v2.json", clip.dump(2));
+    index["clips"]["surprise"][bin] = {name + "_v2.json"};
+  }
+  WriteFileAtomic(dir + "/animations/library.json", index.dump(2));
+  return dir + "/animations/library.json";
+}
+
+TEST(CompareTest, SameMappingChangesNothing) {
+  const std::string dir = testing::TempDir("mapping");
+  pipeline::RenderJob job = SmallJob();
+  job.video = false;
+  const ComparisonResult r = CompareMappings(job, DataPath("animations/library.json"), dir);
+  ASSERT_FALSE(r.changes.empty());
+  EXPECT_EQ(r.changed, 0);
+  for (const GestureChange& c : r.changes) {
+    EXPECT_EQ(c.clip_a, c.clip_b);
+    ASSERT_TRUE(c.stroke_delta_ms.has_value());
+    EXPECT_DOUBLE_EQ(*c.stroke_delta_ms, 0.0) << "same speech, predictions and mapping must give the same strokes";
+  }
+  // Both sides used the same speech.
+  EXPECT_EQ(ReadFile(dir + "/A/words.json"), ReadFile(dir + "/B/words.json"));
+  EXPECT_EQ(ReadFile(dir + "/A/prediction.json"), ReadFile(dir + "/B/prediction.json"));
+}
+
+TEST(CompareTest, ADifferentMappingIsReportedPerGestureWithASideBySideVideo) {
+  const std::string dir = testing::TempDir("mapping");
+  const ComparisonResult r = CompareMappings(SmallJob(), RecolouredMapping(dir), dir + "/ab");
+  EXPECT_EQ(r.mapping_a, "haru-basic");
+  EXPECT_EQ(r.mapping_b, "surprise-magenta");
+  ASSERT_FALSE(r.changes.empty());
+  EXPECT_EQ(r.changed, static_cast<int>(r.changes.size()));
+  for (const GestureChange& c : r.changes) {
+    EXPECT_EQ(c.clip_b, c.clip_a + "_v2");
+    ASSERT_TRUE(c.stroke_delta_ms.has_value());
+    EXPECT_NEAR(*c.stroke_delta_ms, 0.0, 1.0) << "the motion is the same, only the eyes differ";
+  }
+  const nlohmann::json doc = nlohmann::json::parse(ReadFile(dir + "/ab/changes.json"));
+  EXPECT_EQ(doc["changed"], r.changed);
+  const std::string md = ReadFile(dir + "/ab/changes.md");
+  EXPECT_NE(md.find("| " + r.changes[0].word + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find(r.changes[0].clip_b), std::string::npos);
+  const render::VideoInfo video = render::ProbeVideo(dir + "/ab/side_by_side.mp4");
+  EXPECT_EQ(video.width, 320);
+  EXPECT_EQ(video.height, 120);
+  EXPECT_TRUE(video.has_audio);
+  EXPECT_TRUE(fs::exists(dir + "/ab/A/timing.json"));
+  EXPECT_TRUE(fs::exists(dir + "/ab/B/timing.json"));
+}
+
+}  // namespace
+}  // namespace gesture::mapping

@@ -1,0 +1,92 @@
+// The main job as one function, on the shipped robot and library with the lexical baseline.
+#include "pipeline/render_job.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "support/temp_dir.h"
+
+namespace gesture::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+RenderJob SmallJob(const std::string& out) {
+  RenderJob job;
+  job.text = "The huge wave crashed on the tiny boat near the harbour.";
+  job.emotion = Emotion::kSurprise;
+  job.model = "baseline";
+  job.render.width = 160;
+  job.render.height = 120;
+  job.render.quality = render::Quality::kDraft;
+  job.progress = false;
+  job.output_dir = out;
+  return job;
+}
+
+TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
+  const std::string out = testing::TempDir("pipeline");
+  const RenderOutputs result = RunRenderJob(SmallJob(out));
+  for (const std::string& name : result.files) EXPECT_TRUE(fs::exists(out + "/" + name)) << name;
+  for (const char* name : {"speech.wav", "words.json", "prediction.json", "timeline.json", "video.mp4",
+                           "timing.json", "trajectory.csv", "review.html", "timeline.png"}) {
+    EXPECT_NE(std::find(result.files.begin(), result.files.end(), name), result.files.end()) << name;
+  }
+  ASSERT_GT(result.report.gestures.size(), 0u);
+  EXPECT_TRUE(result.report.summary.pass);
+  ASSERT_EQ(result.stroke_frames.size(), result.report.gestures.size());
+  EXPECT_EQ(result.stroke_frames[0].width, 160);
+  EXPECT_GT(result.frames, 30);
+  EXPECT_EQ(result.library_name, "haru-basic");
+}
+
+TEST(RenderJobTest, PreparedInputsRenderTheSameWayTwice) {
+  const std::string out = testing::TempDir("pipeline");
+  RenderJob job = SmallJob(out + "/a");
+  job.video = false;
+  const PreparedInputs prepared = PrepareSpeechAndPrediction(job);
+  const RenderOutputs a = RenderPrepared(job, prepared);
+  job.output_dir = out + "/b";
+  const RenderOutputs b = RenderPrepared(job, prepared);
+  EXPECT_EQ(ReadFile(out + "/a/timing.json"), ReadFile(out + "/b/timing.json"));
+  EXPECT_EQ(ReadFile(out + "/a/speech.wav"), ReadFile(out + "/b/speech.wav"));
+  EXPECT_EQ(ReadFile(out + "/a/review.html"), ReadFile(out + "/b/review.html"));
+  EXPECT_EQ(ReadFile(out + "/a/timeline.png"), ReadFile(out + "/b/timeline.png"));
+  EXPECT_TRUE(a.stroke_frames.empty()) << "no frames without video";
+  EXPECT_FALSE(fs::exists(out + "/a/video.mp4"));
+}
+
+// A render that fails (here on the mapping) leaves the folder with the previous run's complete output set.
+TEST(RenderJobTest, AFailedRerunLeavesThePreviousOutputsUntouched) {
+  const std::string out = testing::TempDir("pipeline");
+  RenderJob job = SmallJob(out);
+  job.video = false;
+  RunRenderJob(job);
+  const std::string timing = ReadFile(out + "/timing.json"), words = ReadFile(out + "/words.json");
+  WriteFileAtomic(out + "/broken_library.json", "{\"format\": \"gesture-library/1\"");
+  job.text = "Something else entirely, said much later.";
+  job.mapping = out + "/broken_library.json";
+  EXPECT_THROW(RunRenderJob(job), Error);
+  EXPECT_EQ(ReadFile(out + "/timing.json"), timing);
+  EXPECT_EQ(ReadFile(out + "/words.json"), words) << "the failed run's words.json must not replace the old one";
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_EQ(entry.path().filename().string().rfind(".staging-", 0), std::string::npos) << entry.path();
+  }
+}
+
+TEST(RenderJobTest, NeitherTextNorTimingsIsAUsageError) {
+  RenderJob job = SmallJob(testing::TempDir("pipeline"));
+  job.text.clear();
+  try {
+    PrepareSpeechAndPrediction(job);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "cli.usage");
+  }
+}
+
+}  // namespace
+}  // namespace gesture::pipeline
