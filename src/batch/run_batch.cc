@@ -1,0 +1,370 @@
+#include "batch/run_batch.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "check/timing_report.h"
+#include "core/emotion.h"
+#include "core/error.h"
+#include "core/file_util.h"
+#include "pipeline/render_job.h"
+#include "render/renderer.h"
+
+namespace gesture::batch {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// An item of this shard that still has to be rendered, with its stage-1 result.
+struct Pending {
+  const BatchItem* item = nullptr;
+  pipeline::RenderJob job;
+  pipeline::PreparedInputs prepared;
+  double prepare_s = 0.0;
+};
+
+pipeline::RenderJob ToJob(const BatchItem& item, const std::string& output_dir, bool verbose) {
+  pipeline::RenderJob job;
+  job.text = item.text;
+  job.timings_path = item.timings;
+  job.audio_path = item.audio;
+  job.emotion = ParseEmotion(item.emotion);
+  job.model = item.model;
+  job.mapping = item.mapping;
+  job.lead_ms = item.lead_ms;
+  job.video = item.video;
+  job.render.width = item.width;
+  job.render.height = item.height;
+  job.render.camera = item.camera;
+  job.render.quality = render::ParseQuality(item.quality);
+  job.fps = item.fps;
+  job.progress = verbose;
+  job.output_dir = (fs::path(output_dir) / item.id).string();
+  return job;
+}
+
+ItemResult ErrorResult(const BatchItem& item, const std::string& error, double wall_s) {
+  ItemResult r;
+  r.index = item.index;
+  r.id = item.id;
+  r.status = kError;
+  r.error = error;
+  r.wall_s = wall_s;
+  return r;
+}
+
+// Stage 2 of one item; every failure becomes an error result.
+ItemResult RenderOne(const Pending& p) {
+  const auto start = Clock::now();
+  ItemResult r;
+  r.index = p.item->index;
+  r.id = p.item->id;
+  try {
+    // Not complete until the render committed and the record is rewritten (a killed render leaves no record).
+    std::error_code ec;
+    fs::remove(fs::path(p.job.output_dir) / kItemRecord, ec);
+    const pipeline::RenderOutputs out = pipeline::RenderPrepared(p.job, p.prepared);
+    WriteItemRecord(*p.item, p.job.output_dir, out.files);
+    r.timing = check::TimingReportToJson(out.report)["summary"];
+    r.pass = out.report.summary.pass;
+    r.status = r.pass ? kPassed : kFailedTiming;
+  } catch (const std::exception& e) {
+    r.status = kError;
+    r.pass = false;
+    r.error = std::string("render: ") + e.what();
+  } catch (...) {
+    r.status = kError;
+    r.pass = false;
+    r.error = "render: unknown exception";
+  }
+  r.wall_s = p.prepare_s + SecondsSince(start);
+  return r;
+}
+
+// Eigen and OpenMP regions on the calling thread only (libgomp runs a one-thread region without its pool).
+void PinOneThread() {
+  Eigen::setNbThreads(1);
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+}
+
+bool WriteAll(int fd, const void* data, size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+bool ReadAll(int fd, void* data, size_t size) {
+  char* p = static_cast<char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::read(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// A forked render process: reads pending indices (int32, -1 = stop) from `commands`, renders each and writes its
+// result as one JSON line to `results`. Never returns.
+[[noreturn]] void WorkerMain(const std::vector<Pending>& pending, int commands, int results) {
+  PinOneThread();  // inherited from the parent; stated again because a worker must never start a libgomp pool
+  int32_t k = -1;
+  while (ReadAll(commands, &k, sizeof k) && k >= 0 && static_cast<size_t>(k) < pending.size()) {
+    const std::string line = ItemResultToJson(RenderOne(pending[static_cast<size_t>(k)])).dump() + "\n";
+    if (!WriteAll(results, line.data(), line.size())) break;
+  }
+  std::fflush(stderr);
+  // _exit: the parent's atexit handlers and static destructors (libgomp's pool among them) are not ours to run.
+  ::_exit(0);
+}
+
+std::string DescribeWaitStatus(int status) {
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                                  strsignal(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "ended";
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int commands = -1;  // parent writes
+  int results = -1;   // parent reads
+  int in_flight = -1; // pending index being rendered
+  std::string buffer;
+  bool alive = true;
+};
+
+// Renders `pending` in `jobs` forked processes; calls on_result for each finished item (in completion order).
+void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::function<void(ItemResult)>& on_result) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &previous);  // a dead worker's command pipe must not kill the parent
+
+  std::vector<Worker> workers(static_cast<size_t>(jobs));
+  std::vector<int> parent_fds;  // every pipe end the parent holds, closed in each child
+  for (Worker& w : workers) {
+    int cmd[2], res[2];
+    if (::pipe2(cmd, O_CLOEXEC) != 0 || ::pipe2(res, O_CLOEXEC) != 0) {
+      throw Error("batch.worker", std::string("cannot create a pipe: ") + std::strerror(errno));
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) throw Error("batch.worker", std::string("cannot fork a render process: ") + std::strerror(errno));
+    if (pid == 0) {
+      for (const int fd : parent_fds) ::close(fd);
+      ::close(cmd[1]);
+      ::close(res[0]);
+      WorkerMain(pending, cmd[0], res[1]);
+    }
+    ::close(cmd[0]);
+    ::close(res[1]);
+    w.pid = pid;
+    w.commands = cmd[1];
+    w.results = res[0];
+    parent_fds.push_back(cmd[1]);
+    parent_fds.push_back(res[0]);
+  }
+
+  std::deque<int> queue;
+  for (size_t i = 0; i < pending.size(); ++i) queue.push_back(static_cast<int>(i));
+  auto dispatch = [&](Worker& w) {
+    int32_t k = -1;
+    if (!queue.empty()) {
+      k = queue.front();
+      queue.pop_front();
+    }
+    w.in_flight = k;
+    if (!WriteAll(w.commands, &k, sizeof k) && k >= 0) {
+      queue.push_front(k);  // the worker is gone; its EOF is handled below
+      w.in_flight = -1;
+    }
+  };
+  for (Worker& w : workers) dispatch(w);
+
+  for (;;) {
+    std::vector<pollfd> fds;
+    std::vector<Worker*> of_fd;
+    for (Worker& w : workers) {
+      if (!w.alive) continue;
+      fds.push_back({w.results, POLLIN, 0});
+      of_fd.push_back(&w);
+    }
+    if (fds.empty()) break;
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw Error("batch.worker", std::string("poll failed: ") + std::strerror(errno));
+    }
+    for (size_t i = 0; i < fds.size(); ++i) {
+      if (fds[i].revents == 0) continue;
+      Worker& w = *of_fd[i];
+      char chunk[4096];
+      const ssize_t n = ::read(w.results, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n > 0) {
+        w.buffer.append(chunk, static_cast<size_t>(n));
+        size_t newline;
+        while ((newline = w.buffer.find('\n')) != std::string::npos) {
+          const std::string line = w.buffer.substr(0, newline);
+          w.buffer.erase(0, newline + 1);
+          ItemResult r;
+          try {
+            r = ItemResultFromJson(nlohmann::json::parse(line), "worker pipe");
+          } catch (const std::exception& e) {
+            const BatchItem& item = *pending[static_cast<size_t>(w.in_flight)].item;
+            r = ErrorResult(item, std::string("worker: unreadable result: ") + e.what(), 0.0);
+          }
+          w.in_flight = -1;
+          on_result(std::move(r));
+          dispatch(w);
+        }
+        continue;
+      }
+      // EOF (or a read error): the worker ended.
+      int status = 0;
+      ::waitpid(w.pid, &status, 0);
+      w.alive = false;
+      ::close(w.results);
+      ::close(w.commands);
+      if (w.in_flight >= 0) {
+        const Pending& p = pending[static_cast<size_t>(w.in_flight)];
+        on_result(ErrorResult(*p.item, "worker: render process " + std::to_string(w.pid) + " " +
+                                           DescribeWaitStatus(status) + " while rendering this item",
+                              p.prepare_s));
+        w.in_flight = -1;
+      }
+    }
+    // Items still queued when no worker is left (every worker died).
+    bool any_alive = false;
+    for (const Worker& w : workers) any_alive = any_alive || w.alive;
+    if (!any_alive) {
+      while (!queue.empty()) {
+        const Pending& p = pending[static_cast<size_t>(queue.front())];
+        queue.pop_front();
+        on_result(ErrorResult(*p.item, "worker: no render process left to render this item", p.prepare_s));
+      }
+    }
+  }
+  sigaction(SIGPIPE, &previous, nullptr);
+}
+
+}  // namespace
+
+BatchReport RunBatch(const BatchParams& params) {
+  if (params.jobs < 1) {
+    throw Error("batch.params", "--jobs must be at least 1, got " + std::to_string(params.jobs), {.field = "--jobs"});
+  }
+  if (params.output_dir.empty()) throw Error("batch.params", "no output folder given", {.field = "--output"});
+  const Manifest manifest = ReadManifest(params.manifest_path);
+  std::error_code ec;
+  fs::create_directories(params.output_dir, ec);
+  if (ec) throw Error("io.write", "cannot create output folder: " + ec.message(), {.file = params.output_dir});
+
+  BatchReport report;
+  report.manifest = manifest.path;
+  report.manifest_fingerprint = manifest.fingerprint;
+  report.manifest_items = static_cast<int>(manifest.items.size());
+  report.shard = params.shard;
+
+  std::vector<const BatchItem*> mine;
+  for (const BatchItem& item : manifest.items) {
+    if (params.shard.Owns(item.index)) mine.push_back(&item);
+  }
+  std::vector<std::optional<ItemResult>> results(manifest.items.size());
+  size_t done = 0;
+  auto record = [&](ItemResult r) {
+    ++done;
+    if (params.progress) {
+      std::fprintf(stderr, "[batch %zu/%zu] %s\n", done, mine.size(), DescribeResult(r).c_str());
+    }
+    const size_t k = static_cast<size_t>(r.index);
+    results[k] = std::move(r);
+  };
+  if (params.progress) {
+    std::fprintf(stderr, "[batch] %s: %zu of %zu items in shard %s\n", manifest.path.c_str(), mine.size(),
+                 manifest.items.size(), params.shard.Name().c_str());
+  }
+
+  // The batch runs items in parallel, not the predictor: with Eigen's default (one OpenMP thread per core) the
+  // first prediction leaves a libgomp pool thread in this process, and fork() would copy its state into every
+  // render process. One thread means libgomp never starts that pool, so the workers are forked from a process
+  // with a single thread (checked: 2 threads in the parent at fork time before this, 1 after).
+  PinOneThread();
+
+  // 1. resume, 2. prepare (speech + predictions), all before any GL context exists.
+  const auto prepare_start = Clock::now();
+  std::vector<Pending> pending;
+  for (const BatchItem* item : mine) {
+    const std::string dir = (fs::path(params.output_dir) / item->id).string();
+    if (params.resume) {
+      if (std::optional<ItemResult> complete = CompleteResult(*item, dir)) {
+        record(std::move(*complete));
+        continue;
+      }
+    }
+    const auto start = Clock::now();
+    Pending p;
+    p.item = item;
+    try {
+      p.job = ToJob(*item, params.output_dir, params.verbose);
+      p.prepared = pipeline::PrepareSpeechAndPrediction(p.job);
+    } catch (const std::exception& e) {
+      record(ErrorResult(*item, std::string("prepare: ") + e.what(), SecondsSince(start)));
+      continue;
+    }
+    p.prepare_s = SecondsSince(start);
+    pending.push_back(std::move(p));
+  }
+  const int jobs = static_cast<int>(std::min<size_t>(static_cast<size_t>(params.jobs), pending.size()));
+  if (params.progress && !pending.empty()) {
+    std::fprintf(stderr, "[batch] prepared %zu items in %.1f s; rendering with %d process%s\n", pending.size(),
+                 SecondsSince(prepare_start), jobs, jobs == 1 ? "" : "es");
+  }
+
+  // 3. render.
+  if (jobs <= 1) {
+    for (const Pending& p : pending) record(RenderOne(p));
+  } else {
+    RenderInWorkers(pending, jobs, record);
+  }
+
+  for (const BatchItem* item : mine) {
+    const size_t k = static_cast<size_t>(item->index);
+    report.items.push_back(results[k] ? std::move(*results[k]) : ErrorResult(*item, "batch: no result", 0.0));
+  }
+  WriteFileAtomic((fs::path(params.output_dir) / "batch.json").string(), ReportToJson(report).dump(2) + "\n");
+  return report;
+}
+
+}  // namespace gesture::batch

@@ -1,0 +1,37 @@
+// gesture batch: render every item of a manifest (or of one shard of it) into OUT/<id>/ and write OUT/batch.json.
+// Format and behaviour: docs/batch.md.
+//
+//   gesture::batch::BatchParams params{.manifest_path = "renders.jsonl", .output_dir = "out", .jobs = 2};
+//   gesture::batch::BatchReport report = gesture::batch::RunBatch(params);
+//   report.AllPassed();
+//
+// Order of work, because speech must be synthesized before a process holds GL contexts (espeak-ng runs in a
+// forked child, see speech/espeak_synthesizer.h):
+//   1. resume: items whose folder is complete are skipped (their timing summary is read back);
+//   2. prepare: speech + predictions of every remaining item of this shard, in this process (GL-free);
+//   3. render: with jobs = 1 in this process; with jobs > 1 in that many worker processes forked now, before any
+//      GL context exists (this process never creates one). Workers take items one at a time from the parent
+//      and send each result back over a pipe; an item's failure is recorded and the rest go on.
+#pragma once
+
+#include <string>
+
+#include "batch/report.h"
+#include "batch/shard.h"
+
+namespace gesture::batch {
+
+struct BatchParams {
+  std::string manifest_path;
+  std::string output_dir;
+  int jobs = 1;          // render processes (>= 1)
+  Shard shard;           // which items (item k belongs to shard k mod count)
+  bool resume = true;    // skip items whose outputs are complete
+  bool progress = true;  // one line per item on stderr
+  bool verbose = false;  // also the pipeline's own progress lines ([speech], [render], ...)
+};
+
+// Throws Error "batch.manifest" (bad manifest), "batch.params", "io.write"; item failures are results, not throws.
+BatchReport RunBatch(const BatchParams& params);
+
+}  // namespace gesture::batch
