@@ -7,21 +7,6 @@
 
 namespace gesture::check {
 
-std::string_view BandName(Band band) {
-  switch (band) {
-    case Band::kTight: return "tight";
-    case Band::kLenient: return "lenient";
-    case Band::kMiss: return "miss";
-  }
-  return "miss";
-}
-
-Band Classify(double delta_ms, const BandParams& params) {
-  if (delta_ms >= params.tight_min_ms && delta_ms <= params.tight_max_ms) return Band::kTight;
-  if (std::abs(delta_ms) <= params.lenient_abs_ms) return Band::kLenient;
-  return Band::kMiss;
-}
-
 namespace {
 
 size_t NearestIndex(const std::vector<double>& times, double t) {

@@ -11,20 +11,17 @@
 #include <string_view>
 #include <vector>
 
+#include "golden/bands.h"
 #include "image/image.h"
 #include "sim/sim.h"
 
 namespace gesture::check {
 
-enum class Band { kTight, kLenient, kMiss };
-std::string_view BandName(Band band);
-
-struct BandParams {
-  double tight_min_ms = -160.0;
-  double tight_max_ms = 0.0;
-  double lenient_abs_ms = 500.0;
-};
-Band Classify(double delta_ms, const BandParams& params = {});
+// The band rule itself is GL-free (golden/bands.h), so `gesture check` reads reports with the rule that wrote them.
+using golden::Band;
+using golden::BandName;
+using golden::Classify;
+using BandParams = golden::BandLimits;
 
 // Search window and reference for one gesture, in seconds of playback time.
 struct StrokeWindow {

@@ -5,7 +5,7 @@
 //   auto outside = gesture::golden::GesturesOutsideBand(file, gesture::golden::RequiredBand::kLenient);
 //   outside.empty();  // == file.summary.pass for the lenient band
 //
-// The band rule is the one of check::Classify (src/check/stroke.h), applied with the limits the file itself
+// The band rule is golden/bands.h (the one check uses when it writes the file), applied with the limits the file itself
 // records in summary.bands, so a report is judged by the bands it was written with. Reading also checks that
 // each gesture's recorded band is the one its delta_ms falls into.
 #pragma once
@@ -15,18 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include "golden/bands.h"
+
 namespace gesture::golden {
-
-enum class Band { kTight, kLenient, kMiss };
-std::string_view BandName(Band band);
-
-// summary.bands of timing.json: tight is tight_min_ms <= delta <= tight_max_ms, lenient |delta| <= lenient_abs_ms.
-struct BandLimits {
-  double tight_min_ms = -160.0;
-  double tight_max_ms = 0.0;
-  double lenient_abs_ms = 500.0;
-};
-Band Classify(double delta_ms, const BandLimits& limits = {});
 
 // One entry of timing.json's "gestures".
 struct GestureTiming {
