@@ -19,6 +19,7 @@ PACKAGES=(
   libosmesa6-dev                                # off-screen OpenGL rendering without a display
   liburdfdom-dev                                # reading the robot's URDF (joint limits)
   libeigen3-dev                                 # predictor linear algebra
+  libicu-dev                                    # Unicode properties and normalization for the BERT WordPiece tokenizer
   nlohmann-json3-dev                            # every JSON file format
   libcli11-dev                                  # command-line parsing
   libespeak-ng-dev espeak-ng-data               # speech synthesis with word timings

@@ -1,9 +1,13 @@
-// gesture embeddings convert|lookup: builds the word-vector cache the predictor loads, and inspects vectors.
+// gesture embeddings convert|lookup|encode: builds the word-vector cache the predictor loads, inspects vectors,
+// and runs the BERT sentence encoder (a Hugging Face all-MiniLM-L6-v2 folder) on texts.
 #include <chrono>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
+#include "bert/bert_encoder.h"
 #include "cli/command.h"
 #include "core/error.h"
 #include "text/wink_convert.h"
@@ -18,6 +22,12 @@ struct ConvertOptions {
 struct LookupOptions {
   std::string vectors, format = "gwvc";
   std::vector<std::string> words;
+};
+
+struct EncodeOptions {
+  std::string bert;
+  bool tokens = false;
+  std::vector<std::string> texts;
 };
 
 void RunConvert(const ConvertOptions& o) {
@@ -48,9 +58,35 @@ void RunLookup(const LookupOptions& o) {
   }
 }
 
+// One JSON object per text, {"text", ["tokens",] "embedding"}: the precomputed provider's JSON Lines format.
+void RunEncode(const EncodeOptions& o) {
+  const gesture::bert::BertSentenceEncoder encoder(o.bert);
+  std::vector<float> v(static_cast<size_t>(encoder.dim()));
+  for (const auto& text : o.texts) {
+    encoder.Encode(text, v);
+    nlohmann::ordered_json line = {{"text", text}};
+    if (o.tokens) {
+      std::vector<std::string> pieces;
+      for (int id : encoder.TokenIds(text)) pieces.push_back(encoder.tokenizer().Piece(id));
+      line["tokens"] = pieces;
+    }
+    line["embedding"] = v;
+    std::cout << line.dump() << "\n";
+  }
+}
+
 void RegisterEmbeddings(CLI::App& app) {
   auto* cmd = app.add_subcommand("embeddings", "Word vectors for the predictor: convert to the GWVC cache, look up words");
   cmd->require_subcommand(1);
+
+  auto encode_options = std::make_shared<EncodeOptions>();
+  auto* encode = cmd->add_subcommand(
+      "encode", "Sentence vectors from a BERT folder (all-MiniLM-L6-v2: config.json, model.safetensors, vocab.txt), "
+                "one JSON line per text, the precomputed provider's format (docs/embeddings.md)");
+  encode->add_option("--bert", encode_options->bert, "Hugging Face BERT / sentence-transformers folder")->required();
+  encode->add_flag("--tokens", encode_options->tokens, "also print the WordPiece tokens");
+  encode->add_option("texts", encode_options->texts, "sentences to encode")->required();
+  encode->callback([encode_options] { RunEncode(*encode_options); });
 
   auto convert_options = std::make_shared<ConvertOptions>();
   auto* convert = cmd->add_subcommand(

@@ -93,7 +93,8 @@ void RegisterRender(CLI::App& app) {
       "clips from the animation library so each stroke lands on its word, play them on the simulated robot and\n"
       "render a review video. Writes into OUT: speech.wav, words.json, prediction.json, timeline.json,\n"
       "timeline.bml, captions.vtt, video.mp4, contact_sheet.png, timing.json, trajectory.csv, review.html (open\n"
-      "it in a browser: video, timeline, offsets table) and timeline.png (the timeline as a still).");
+      "it in a browser: video, timeline, offsets table), timeline.png (the timeline as a still), and the motion\n"
+      "as trajectory.bvh (Blender, GENEA) and trajectory.json (ROS 2 JointTrajectory; docs/exports.md).");
   command->add_option("--text", o->text, "Utterance (UTF-8); with --timings, checked against the timed words");
   command->add_option("--emotion", o->emotion, "One of " + ValidEmotionList())->required();
   command->add_option("-o,--output", o->output_dir, "Output folder (created if missing)")->required();

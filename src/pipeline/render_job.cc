@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "animation/kinematics.h"
 #include "animation/library.h"
 #include "check/calibrate.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/interrupt.h"
 #include "core/paths.h"
+#include "interchange/bvh.h"
+#include "interchange/joint_trajectory_json.h"
 #include "pipeline/staging.h"
 #include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
@@ -32,8 +35,9 @@ namespace fs = std::filesystem;
 // Every file a render can write; a successful run removes those it did not write this time (a --no-video run
 // must not leave the previous run's video beside its new timing.json).
 const std::vector<std::string> kKnownOutputs = {
-    "speech.wav",   "words.json",   "prediction.json", "timeline.json",     "timeline.bml", "captions.vtt",
-    "video.mp4",    "contact_sheet.png", "timing.json", "trajectory.csv", "review.html",  "timeline.png"};
+    "speech.wav",  "words.json",     "prediction.json", "timeline.json",   "timeline.bml",   "captions.vtt",
+    "video.mp4",   "contact_sheet.png", "timing.json",  "trajectory.csv",  "trajectory.bvh", "trajectory.json",
+    "review.html", "timeline.png"};
 
 std::string RobotPathOf(const RenderJob& job) {
   return job.robot.empty() ? DataPath("robots/haru/scene.xml") : job.robot;
@@ -181,6 +185,12 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   out.report = check::MeasureTimings(planned, result, job.fps);
   write("timing.json", check::TimingReportToJson(out.report).dump(2) + "\n");
   write("trajectory.csv", result.trajectory.ToCsv());
+  // The same motion at the video rate for other tools: BVH (Blender, GENEA) and ROS 2 JointTrajectory JSON.
+  const interchange::JointMotion motion =
+      interchange::ResampleAtFps(result.trajectory.joint_names, result.trajectory.time_s, result.trajectory.position,
+                                 result.trajectory.velocity, job.fps);
+  write("trajectory.bvh", interchange::MotionToBvh(animation::LoadRobotKinematics(urdf), motion));
+  write("trajectory.json", interchange::MotionToJointTrajectory(motion).dump(1) + "\n");
   // The review page and still are built from the files just written (docs/review-page.md).
   const review::ReviewFiles review_files = review::WriteReview(staging.path(), {.mapping = library.name()});
   out.files.insert(out.files.end(), review_files.names.begin(), review_files.names.end());

@@ -1,7 +1,7 @@
 # The gesture predictor: Perceiver inference engine (Eigen), safetensors weights, lexical baseline.
-add_library(gesture_predictor STATIC config.cc safetensors.cc perceiver.cc model_io.cc predictor.cc lexical_baseline.cc
+add_library(gesture_predictor STATIC config.cc perceiver.cc model_io.cc predictor.cc lexical_baseline.cc
             prediction_json.cc input_encoder.cc)
-target_link_libraries(gesture_predictor PUBLIC gesture_text gesture_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(gesture_predictor PUBLIC gesture_bert gesture_tensor gesture_text gesture_core Eigen3::Eigen nlohmann_json::nlohmann_json)
 # Eigen's matrix products use OpenMP threads (Eigen::setNbThreads) when it is available; the per-word attention
 # loops do too.
 find_package(OpenMP COMPONENTS CXX)

@@ -121,8 +121,11 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
       ReadString(*s, "path", "embeddings.sentence.", file, c.sentence_embeddings.path);
       if (c.sentence_embeddings.type == "precomputed" && c.sentence_embeddings.path.empty())
         Fail(file, "embeddings.sentence.path", "precomputed sentence embeddings need a path");
-      if (c.sentence_embeddings.type != "precomputed" && c.sentence_embeddings.type != "projected-word-vectors")
-        Fail(file, "embeddings.sentence.type", "expected projected-word-vectors or precomputed");
+      if (c.sentence_embeddings.type == "bert" && c.sentence_embeddings.path.empty())
+        Fail(file, "embeddings.sentence.path", "bert sentence embeddings need the path of a Hugging Face folder");
+      if (c.sentence_embeddings.type != "precomputed" && c.sentence_embeddings.type != "projected-word-vectors" &&
+          c.sentence_embeddings.type != "bert")
+        Fail(file, "embeddings.sentence.type", "expected projected-word-vectors, precomputed or bert");
     }
   }
   return c;
@@ -138,7 +141,8 @@ ModelConfig LoadModelConfig(const std::string& path) {
 json ModelConfigToJson(const ModelConfig& c) {
   const auto& a = c.architecture;
   json sentence = {{"type", c.sentence_embeddings.type}};
-  if (c.sentence_embeddings.type == "precomputed") sentence["path"] = c.sentence_embeddings.path;
+  if (c.sentence_embeddings.type == "precomputed" || c.sentence_embeddings.type == "bert")
+    sentence["path"] = c.sentence_embeddings.path;
   else sentence["seed"] = c.sentence_embeddings.seed;
   return json{{"format", c.format},
               {"version", c.version},

@@ -45,9 +45,9 @@ struct WordEmbeddingConfig {
 };
 
 struct SentenceEmbeddingConfig {
-  std::string type = "projected-word-vectors";  // projected-word-vectors | precomputed
+  std::string type = "projected-word-vectors";  // projected-word-vectors | precomputed | bert
   uint64_t seed = 0x5EED5E27E7CE5ULL;            // projected-word-vectors only
-  std::string path;                              // precomputed only: JSON Lines file
+  std::string path;                              // precomputed: JSON Lines file; bert: Hugging Face folder
 };
 
 struct ModelConfig {

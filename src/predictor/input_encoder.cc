@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "bert/bert_encoder.h"
 #include "core/error.h"
 #include "predictor/predictor.h"
 
@@ -32,6 +33,9 @@ InputEncoder::InputEncoder(const ModelConfig& config, const std::string& model_d
   if (!encoder_) {
     if (config.sentence_embeddings.type == "precomputed") {
       encoder_ = std::make_shared<const text::PrecomputedSentenceEncoder>(
+          ResolveModelPath(model_directory, config.sentence_embeddings.path));
+    } else if (config.sentence_embeddings.type == "bert") {
+      encoder_ = std::make_shared<const bert::BertSentenceEncoder>(
           ResolveModelPath(model_directory, config.sentence_embeddings.path));
     } else {
       encoder_ = std::make_shared<const text::ProjectedWordVectorEncoder>(

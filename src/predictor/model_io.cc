@@ -10,6 +10,12 @@
 
 namespace gesture::predictor {
 
+using tensor::ElementCount;
+using tensor::ReadSafetensors;
+using tensor::SafetensorsFile;
+using tensor::ShapeString;
+using tensor::WriteSafetensors;
+
 TensorMap WeightsToTensors(const PerceiverWeights& weights, const ArchitectureConfig& config) {
   TensorMap out;
   // ForEachTensor visits mutable storage; copying keeps the caller's weights const.

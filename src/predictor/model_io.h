@@ -11,9 +11,12 @@
 
 #include "predictor/config.h"
 #include "predictor/perceiver.h"
-#include "predictor/safetensors.h"
+#include "tensor/safetensors.h"
 
 namespace gesture::predictor {
+
+using tensor::Tensor;      // model directories store their weights as safetensors
+using tensor::TensorMap;
 
 struct LoadedModel {
   std::string directory;

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "speech/mfa_json.h"
 
 namespace gesture::speech {
 namespace {
@@ -206,6 +207,7 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     throw Error("timings.json", std::string("invalid JSON: ") + e.what(), {.file = file, .line = LineOfOffset(bytes, at)});
   }
+  if (IsMfaJson(root)) return ParseMfaJson(root, file);
   ImportedTimings out;
   out.file = file;
   const WordReader reader(file, bytes);

@@ -41,7 +41,9 @@ void ExpectCleanStop(int signo, int expected_status) {
     _exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int early_status = 0;
   while (!Encoding(out) && std::chrono::steady_clock::now() < deadline) {
+    ASSERT_EQ(::waitpid(child, &early_status, WNOHANG), 0) << "the render ended before encoding, status " << early_status;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_TRUE(Encoding(out)) << "the render never started encoding";

@@ -3,10 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.h"
+#include "animation/kinematics.h"
 #include "core/file_util.h"
+#include "core/paths.h"
+#include "interchange/bvh.h"
 #include "support/temp_dir.h"
 
 namespace gesture::pipeline {
@@ -75,6 +83,56 @@ TEST(RenderJobTest, AFailedRerunLeavesThePreviousOutputsUntouched) {
   for (const auto& entry : fs::directory_iterator(out)) {
     EXPECT_EQ(entry.path().filename().string().rfind(".staging-", 0), std::string::npos) << entry.path();
   }
+}
+
+// trajectory.bvh and trajectory.json carry the motion of trajectory.csv at the video rate: a BVH parser round
+// trip recovers every joint of every frame from the CSV's nearest sample.
+TEST(RenderJobTest, BvhAndRosExportsMatchTheTrajectoryCsv) {
+  const std::string out = testing::TempDir("pipeline");
+  RenderJob job = SmallJob(out);
+  job.video = false;
+  RunRenderJob(job);
+  // trajectory.csv: time_s, <joint>_pos..., <joint>_vel...
+  std::istringstream csv(ReadFile(out + "/trajectory.csv"));
+  std::string header;
+  std::getline(csv, header);
+  std::vector<std::string> columns;
+  for (size_t a = 0, b; a < header.size(); a = b + 1) {
+    b = header.find(',', a);
+    if (b == std::string::npos) b = header.size();
+    columns.push_back(header.substr(a, b - a));
+  }
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  const auto kinematics = animation::LoadRobotKinematics(DataPath("robots/haru/haru.urdf"));
+  const interchange::BvhDocument bvh = interchange::ParseBvh(ReadFile(out + "/trajectory.bvh"), "trajectory.bvh");
+  const interchange::JointMotion motion = interchange::JointMotionFromBvh(kinematics, bvh);
+  ASSERT_GT(motion.time_s.size(), 30u);
+  EXPECT_NEAR(bvh.frame_time_s, 1.0 / 30.0, 1e-6);
+  double largest_motion = 0.0;
+  for (size_t f = 0; f < motion.time_s.size(); ++f) {
+    size_t nearest = 0;
+    for (size_t r = 0; r < rows.size(); ++r) {
+      if (std::abs(rows[r][0] - motion.time_s[f]) < std::abs(rows[nearest][0] - motion.time_s[f])) nearest = r;
+    }
+    for (size_t j = 0; j < motion.joint_names.size(); ++j) {
+      const auto column = std::find(columns.begin(), columns.end(), motion.joint_names[j] + "_pos");
+      ASSERT_NE(column, columns.end()) << motion.joint_names[j];
+      const double expected = rows[nearest][static_cast<size_t>(column - columns.begin())];
+      EXPECT_NEAR(motion.position[f][j], expected, 2e-5) << motion.joint_names[j] << " frame " << f;
+      largest_motion = std::max(largest_motion, std::abs(expected));
+    }
+  }
+  EXPECT_GT(largest_motion, 0.05) << "the robot moved, so the comparison means something";
+
+  const nlohmann::json ros = nlohmann::json::parse(ReadFile(out + "/trajectory.json"));
+  EXPECT_EQ(ros["points"].size(), motion.time_s.size());
+  EXPECT_EQ(ros["joint_names"].size(), motion.joint_names.size());
 }
 
 TEST(RenderJobTest, NeitherTextNorTimingsIsAUsageError) {

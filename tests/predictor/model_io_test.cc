@@ -11,6 +11,7 @@
 namespace gesture::predictor {
 namespace {
 
+using tensor::ElementCount;
 using testing::ErrorId;
 using testing::SmallArchitecture;
 using testing::TempDir;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <functional>
 
@@ -145,6 +146,41 @@ TEST(EmbedWordTest, EmotionAveragingIsThePapersTerm) {
   EXPECT_EQ(e_n, (std::vector<float>{2.0f, 0.0f, -0.25f}));
   std::vector<float> wrong(2);
   EXPECT_EQ(ErrorId([&] { AverageWithEmotion(e_w, e_emo, wrong); }), "embeddings.shape");
+}
+
+}  // namespace
+}  // namespace gesture::text
+
+// emo2vec (Xu et al. 2018, the paper's e_w) is distributed as emo2vec.txt: one "word v1 ... v100" line per word,
+// the GloVe text layout. tests/data/emo2vec/emo2vec-sample.txt is a 13-word file in that layout (value k of
+// word i = round(0.5 sin(7 i + k + 1), 6)); it loads through the text loader, with or without a word2vec
+// "count dim" first line, and survives the GWVC conversion (gesture embeddings convert --text).
+namespace gesture::text {
+namespace {
+
+TEST(WordVectorsTest, Emo2vecTextDistributionLoads) {
+  const std::string path = std::string(GESTURE_TEST_DATA) + "/emo2vec/emo2vec-sample.txt";
+  const WordVectors vectors = LoadWordVectors(path, WordVectorFormat::kText);
+  ASSERT_EQ(vectors.dim(), 100);
+  ASSERT_EQ(vectors.size(), 13u);
+  const float* joy = vectors.Find("joy");  // word 1
+  ASSERT_NE(joy, nullptr);
+  for (int k = 0; k < 100; ++k) EXPECT_NEAR(joy[k], 0.5 * std::sin(7.0 + k + 1), 1e-6) << k;
+  std::vector<float> e(100);
+  for (const char* label : {"neutral", "joy", "sadness", "anger", "fear", "surprise", "disgust", "contempt"})
+    EXPECT_EQ(EmbedWord(vectors, label, e), WordLookup::kExact) << label;
+
+  const std::string dir = testing::TempDir();
+  WriteBytes(dir + "/with-header.txt", "13 100\n" + ReadFile(path));
+  const WordVectors headed = LoadTextVectors(dir + "/with-header.txt");
+  EXPECT_EQ(headed.size(), 13u);
+  EXPECT_EQ(std::vector<float>(headed.Find("headache"), headed.Find("headache") + 100),
+            std::vector<float>(vectors.Find("headache"), vectors.Find("headache") + 100));
+
+  SaveVectorCache(vectors, dir + "/emo2vec.bin");
+  const WordVectors cached = LoadVectorCache(dir + "/emo2vec.bin");
+  EXPECT_EQ(cached.size(), 13u);
+  EXPECT_EQ(std::vector<float>(cached.Find("joy"), cached.Find("joy") + 100), std::vector<float>(joy, joy + 100));
 }
 
 }  // namespace

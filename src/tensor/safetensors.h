@@ -1,16 +1,18 @@
-// Reader and writer of the safetensors format (Hugging Face), so PyTorch state_dicts load directly.
+// Reader and writer of the safetensors format (Hugging Face), so PyTorch state_dicts load directly. Shared by the
+// predictor (model directories) and the BERT sentence encoder (Hugging Face folders), hence its own module.
 //
 // Usage:
-//   gesture::predictor::TensorMap tensors;
+//   gesture::tensor::TensorMap tensors;
 //   tensors["latents"] = {.shape = {128, 256}, .values = std::vector<float>(128 * 256)};
-//   gesture::predictor::WriteSafetensors("model.safetensors", tensors, {{"format", "pt"}});
-//   auto file = gesture::predictor::ReadSafetensors("model.safetensors");   // values converted to float
+//   gesture::tensor::WriteSafetensors("model.safetensors", tensors, {{"format", "pt"}});
+//   auto file = gesture::tensor::ReadSafetensors("model.safetensors");   // values converted to float
 //
 // Layout: u64 little-endian header size N, N bytes of JSON {"<name>": {"dtype": "F32", "shape": [..],
 // "data_offsets": [begin, end]}, ..., "__metadata__": {"k": "v"}}, then the raw little-endian tensor bytes,
-// offsets relative to the end of the header. Read: F32, F16, BF16, F64 (converted to float). Write: F32.
+// offsets relative to the end of the header. Read: F32, F16, BF16, F64 and the integer dtypes I64, I32, I16, I8,
+// U8, BOOL (converted to float; integers exact up to 2^24, e.g. BERT's position_ids buffer). Write: F32.
 // Errors (docs/model-format.md): "safetensors.header" (too short, header size past the end, invalid JSON,
-// an entry without dtype/shape/data_offsets), "safetensors.dtype" (a dtype other than the four above),
+// an entry without dtype/shape/data_offsets), "safetensors.dtype" (a dtype other than those above),
 // "safetensors.offsets" (byte range not matching shape x dtype size, past the data, or overlapping).
 #pragma once
 
@@ -19,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace gesture::predictor {
+namespace gesture::tensor {
 
 struct Tensor {
   std::string dtype = "F32";   // as stored in the file; values are always float here
@@ -46,4 +48,4 @@ std::string SerializeSafetensors(const TensorMap& tensors, const std::map<std::s
 int64_t ElementCount(const std::vector<int64_t>& shape);
 std::string ShapeString(const std::vector<int64_t>& shape);  // "[128, 256]"
 
-}  // namespace gesture::predictor
+}  // namespace gesture::tensor

@@ -1,4 +1,4 @@
-#include "predictor/safetensors.h"
+#include "tensor/safetensors.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include "core/file_util.h"
 #include "test_util.h"
 
-namespace gesture::predictor {
+namespace gesture::tensor {
 namespace {
 
 using testing::ErrorId;
@@ -61,6 +61,27 @@ TEST(SafetensorsTest, ReadsF16BF16AndF64) {
   EXPECT_EQ(file.tensors.at("d").values, (std::vector<float>{-0.125f}));
 }
 
+TEST(SafetensorsTest, ReadsIntegerDtypesAsFloat) {
+  // e.g. the I64 embeddings.position_ids buffer of Hugging Face BERT checkpoints.
+  std::string data;
+  for (int64_t v : {int64_t{0}, int64_t{511}, int64_t{-3}}) data.append(reinterpret_cast<const char*>(&v), 8);
+  const int32_t i32 = -70000;
+  data.append(reinterpret_cast<const char*>(&i32), 4);
+  data += std::string("\xff\x01", 2);  // I8 -1, U8 1
+  const auto file = ParseSafetensors(
+      WithHeader(R"({"p":{"dtype":"I64","shape":[1,3],"data_offsets":[0,24]},)"
+                 R"("i":{"dtype":"I32","shape":[1],"data_offsets":[24,28]},)"
+                 R"("s":{"dtype":"I8","shape":[1],"data_offsets":[28,29]},)"
+                 R"("u":{"dtype":"U8","shape":[1],"data_offsets":[29,30]}})",
+                 data),
+      "mem");
+  EXPECT_EQ(file.tensors.at("p").values, (std::vector<float>{0.0f, 511.0f, -3.0f}));
+  EXPECT_EQ(file.tensors.at("p").dtype, "I64");
+  EXPECT_EQ(file.tensors.at("i").values, (std::vector<float>{-70000.0f}));
+  EXPECT_EQ(file.tensors.at("s").values, (std::vector<float>{-1.0f}));
+  EXPECT_EQ(file.tensors.at("u").values, (std::vector<float>{1.0f}));
+}
+
 TEST(SafetensorsTest, MalformedFilesGiveDocumentedErrors) {
   const std::string four(16, '\0');
   EXPECT_EQ(ErrorId([] { ParseSafetensors("short", "m"); }), "safetensors.header");
@@ -70,7 +91,7 @@ TEST(SafetensorsTest, MalformedFilesGiveDocumentedErrors) {
   EXPECT_EQ(ErrorId([] { ParseSafetensors(WithHeader("[1,2]", ""), "m"); }), "safetensors.header");
   EXPECT_EQ(ErrorId([&] { ParseSafetensors(WithHeader(R"({"a":{"shape":[4],"data_offsets":[0,16]}})", four), "m"); }),
             "safetensors.header");
-  EXPECT_EQ(ErrorId([&] { ParseSafetensors(WithHeader(R"({"a":{"dtype":"I64","shape":[2],"data_offsets":[0,16]}})", four), "m"); }),
+  EXPECT_EQ(ErrorId([&] { ParseSafetensors(WithHeader(R"({"a":{"dtype":"F8_E4M3","shape":[2],"data_offsets":[0,2]}})", four), "m"); }),
             "safetensors.dtype");
   EXPECT_EQ(ErrorId([&] { ParseSafetensors(WithHeader(R"({"a":{"dtype":"F32","shape":[5],"data_offsets":[0,16]}})", four), "m"); }),
             "safetensors.offsets");
@@ -89,4 +110,4 @@ TEST(SafetensorsTest, MalformedFilesGiveDocumentedErrors) {
 }
 
 }  // namespace
-}  // namespace gesture::predictor
+}  // namespace gesture::tensor

@@ -1,4 +1,4 @@
-#include "predictor/safetensors.h"
+#include "tensor/safetensors.h"
 
 #include <algorithm>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 
-namespace gesture::predictor {
+namespace gesture::tensor {
 namespace {
 
 float HalfToFloat(uint16_t h) {
@@ -45,10 +45,18 @@ float BFloatToFloat(uint16_t b) {
 }
 
 int DtypeSize(const std::string& dtype) {
-  if (dtype == "F32") return 4;
-  if (dtype == "F16" || dtype == "BF16") return 2;
-  if (dtype == "F64") return 8;
+  if (dtype == "F32" || dtype == "I32") return 4;
+  if (dtype == "F16" || dtype == "BF16" || dtype == "I16") return 2;
+  if (dtype == "F64" || dtype == "I64") return 8;
+  if (dtype == "I8" || dtype == "U8" || dtype == "BOOL") return 1;
   return 0;
+}
+
+template <typename T>
+T Raw(const char* src, uint64_t i) {
+  T v;
+  std::memcpy(&v, src + sizeof(T) * i, sizeof(T));
+  return v;
 }
 
 }  // namespace
@@ -108,7 +116,7 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     }
     const int size = DtypeSize(t.dtype);
     if (size == 0)
-      throw Error("safetensors.dtype", "unsupported dtype " + t.dtype + " (expected F32, F16, BF16 or F64)",
+      throw Error("safetensors.dtype", "unsupported dtype " + t.dtype + " (expected F32, F16, BF16, F64, I64, I32, I16, I8, U8 or BOOL)",
                   {.file = path, .field = name + ".dtype"});
     const auto& off = entry["data_offsets"];
     if (!off[0].is_number_unsigned() || !off[1].is_number_unsigned())
@@ -124,17 +132,16 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     t.values.resize(count);
     const char* src = bytes.data() + data_begin + begin;
     for (uint64_t i = 0; i < count; ++i) {
-      if (t.dtype == "F32") {
-        std::memcpy(&t.values[i], src + 4 * i, 4);
-      } else if (t.dtype == "F64") {
-        double d;
-        std::memcpy(&d, src + 8 * i, 8);
-        t.values[i] = static_cast<float>(d);
-      } else {
-        uint16_t h;
-        std::memcpy(&h, src + 2 * i, 2);
-        t.values[i] = t.dtype == "F16" ? HalfToFloat(h) : BFloatToFloat(h);
-      }
+      float& out = t.values[i];
+      if (t.dtype == "F32") out = static_cast<float>(Raw<float>(src, i));
+      else if (t.dtype == "F64") out = static_cast<float>(Raw<double>(src, i));
+      else if (t.dtype == "F16") out = HalfToFloat(Raw<uint16_t>(src, i));
+      else if (t.dtype == "BF16") out = BFloatToFloat(Raw<uint16_t>(src, i));
+      else if (t.dtype == "I64") out = static_cast<float>(Raw<int64_t>(src, i));
+      else if (t.dtype == "I32") out = static_cast<float>(Raw<int32_t>(src, i));
+      else if (t.dtype == "I16") out = static_cast<float>(Raw<int16_t>(src, i));
+      else if (t.dtype == "I8") out = static_cast<float>(Raw<int8_t>(src, i));
+      else out = static_cast<float>(Raw<uint8_t>(src, i));  // U8, BOOL
     }
     file.tensors.emplace(name, std::move(t));
   }
@@ -172,4 +179,4 @@ void WriteSafetensors(const std::string& path, const TensorMap& tensors, const s
   WriteFileAtomic(path, SerializeSafetensors(tensors, metadata));
 }
 
-}  // namespace gesture::predictor
+}  // namespace gesture::tensor

@@ -1,0 +1,78 @@
+#include "speech/mfa_json.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace gesture::speech {
+namespace {
+
+bool IsSilence(const std::string& label) {
+  return label.empty() || label == "<eps>" || label == "sil" || label == "sp" || label == "spn";
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+bool IsMfaJson(const nlohmann::json& root) {
+  return root.is_object() && root.contains("tiers") && root["tiers"].is_object();
+}
+
+ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file) {
+  const nlohmann::json& tiers = root.at("tiers");
+  std::string tier_name;
+  if (tiers.contains("words")) {
+    tier_name = "words";
+  } else {
+    for (const auto& [name, tier] : tiers.items()) {
+      if (!EndsWith(name, " - words")) continue;
+      if (!tier_name.empty()) {
+        throw Error("timings.mfa",
+                    "several speakers' word tiers ('" + tier_name + "', '" + name +
+                        "'); give one speaker's alignment",
+                    {.file = file, .field = "tiers"});
+      }
+      tier_name = name;
+    }
+  }
+  if (tier_name.empty()) {
+    throw Error("timings.mfa", "no word tier: expected tiers.words (or one '<speaker> - words' tier)",
+                {.file = file, .field = "tiers"});
+  }
+  const std::string field = "tiers." + tier_name + ".entries";
+  const nlohmann::json& tier = tiers[tier_name];
+  if (!tier.is_object() || !tier.contains("entries") || !tier["entries"].is_array()) {
+    throw Error("timings.mfa", "expected an array of [start, end, label] entries", {.file = file, .field = field});
+  }
+  ImportedTimings out;
+  out.file = file;
+  const nlohmann::json& entries = tier["entries"];
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const nlohmann::json& e = entries[i];
+    const std::string where = field + "[" + std::to_string(i) + "]";
+    if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_string()) {
+      throw Error("timings.mfa", "expected [start_s, end_s, \"label\"], got " + e.dump(), {.file = file, .field = where});
+    }
+    const double start = e[0].get<double>(), end = e[1].get<double>();
+    if (!std::isfinite(start) || !std::isfinite(end) || start < 0.0 || end < start || end > 86400.0) {
+      throw Error("timings.mfa", "times must be finite seconds with 0 <= start <= end <= 86400, got " + e.dump(),
+                  {.file = file, .field = where});
+    }
+    const std::string label = e[2].get<std::string>();
+    if (IsSilence(label)) continue;
+    if (!out.words.empty() && start * 1000.0 + 1e-9 < out.words.back().start_ms) {
+      throw Error("timings.mfa", "entries must be in time order", {.file = file, .field = where});
+    }
+    out.words.push_back({.word = label, .start_ms = start * 1000.0, .end_ms = end * 1000.0, .line = 0});
+  }
+  if (root.contains("end") && root["end"].is_number()) {
+    const double end = root["end"].get<double>();
+    if (std::isfinite(end) && end >= 0.0 && end <= 86400.0) out.duration_ms = end * 1000.0;
+  }
+  return out;
+}
+
+}  // namespace gesture::speech

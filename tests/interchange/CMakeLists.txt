@@ -1,0 +1,2 @@
+gesture_add_test(interchange bvh LIBS gesture_interchange)
+gesture_add_test(interchange joint_trajectory_json LIBS gesture_interchange)

@@ -1,0 +1,1 @@
+gesture_add_test(tensor safetensors LIBS gesture_tensor)
