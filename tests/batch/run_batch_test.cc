@@ -9,16 +9,14 @@
 #include "core/file_util.h"
 #include "core/subprocess.h"
 #include "support/temp_dir.h"
+#include "support/gesture_cli.h"
 
 namespace gesture {
 namespace {
 
 namespace fs = std::filesystem;
 
-ProcessResult Gesture(std::vector<std::string> args) {
-  args.insert(args.begin(), GESTURE_BINARY);
-  return RunProcess(args, /*merge_stderr=*/true);
-}
+using testing::Gesture;
 
 nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadFile(path.string())); }
 

@@ -13,6 +13,6 @@ endif()
 
 if(TARGET gesture)
   gesture_add_test(bert cmd_embeddings LIBS gesture_core nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_bert_cmd_embeddings PRIVATE GESTURE_BIN="$<TARGET_FILE:gesture>")
+  target_compile_definitions(test_bert_cmd_embeddings PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
   add_dependencies(test_bert_cmd_embeddings gesture)
 endif()

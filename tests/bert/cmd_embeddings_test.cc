@@ -8,30 +8,16 @@
 #include <string>
 
 #include "core/file_util.h"
+#include "support/gesture_cli.h"
 
 namespace {
-
-struct Result {
-  int status;
-  std::string output;
-};
-
-Result RunGesture(const std::string& args) {
-  const std::string command = std::string(GESTURE_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
 
 const std::string kTiny = std::string(GESTURE_TEST_DATA) + "/bert-tiny";
 
 TEST(CmdEmbeddingsTest, EncodePrintsOneJsonLinePerTextMatchingTheReference) {
-  const Result r = RunGesture("embeddings encode --bert " + kTiny + " --tokens \"The ball was huge.\" \"Don't stop, I can't wait.\"");
-  ASSERT_EQ(r.status, 0) << r.output;
+  const gesture::ProcessResult r = gesture::testing::Gesture(
+      {"embeddings", "encode", "--bert", kTiny, "--tokens", "The ball was huge.", "Don't stop, I can't wait."});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto ref = nlohmann::json::parse(gesture::ReadFile(kTiny + "/reference.json"))["sentences"];
   std::istringstream lines(r.output);
   std::string line;
@@ -47,8 +33,8 @@ TEST(CmdEmbeddingsTest, EncodePrintsOneJsonLinePerTextMatchingTheReference) {
 }
 
 TEST(CmdEmbeddingsTest, EncodeErrorsNameTheFolder) {
-  const Result r = RunGesture("embeddings encode --bert /nonexistent/minilm \"x\"");
-  EXPECT_NE(r.status, 0);
+  const gesture::ProcessResult r = gesture::testing::Gesture({"embeddings", "encode", "--bert", "/nonexistent/minilm", "x"});
+  EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("gesture.bert.folder"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/minilm"), std::string::npos) << r.output;
 }

@@ -7,14 +7,12 @@
 #include "core/subprocess.h"
 #include "golden/test_timing.h"
 #include "support/temp_dir.h"
+#include "support/gesture_cli.h"
 
 namespace gesture {
 namespace {
 
-ProcessResult Gesture(std::vector<std::string> args) {
-  args.insert(args.begin(), GESTURE_BINARY);
-  return RunProcess(args, /*merge_stderr=*/true);
-}
+using testing::Gesture;
 
 bool Has(const ProcessResult& run, const std::string& part) { return run.output.find(part) != std::string::npos; }
 

@@ -5,6 +5,7 @@
 
 #include "core/file_util.h"
 #include "core/subprocess.h"
+#include "support/gesture_cli.h"
 
 #include <nlohmann/json.hpp>
 
@@ -13,10 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ProcessResult Gesture(std::vector<std::string> args) {
-  args.insert(args.begin(), GESTURE_BINARY);
-  return RunProcess(args, /*merge_stderr=*/true);
-}
+using testing::Gesture;
 
 TEST(CommandsTest, EverySubcommandHasHelp) {
   for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings", "check",

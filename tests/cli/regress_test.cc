@@ -10,6 +10,7 @@
 #include "core/file_util.h"
 #include "core/subprocess.h"
 #include "support/temp_dir.h"
+#include "support/gesture_cli.h"
 
 namespace gesture {
 namespace {
@@ -21,10 +22,7 @@ const std::string kSuite = std::string(GESTURE_SOURCE_ROOT) + "/renders/regressi
 const char* kClip = "anger_high";
 const char* kCase = "anger_bins";  // plays anger_low, anger_mid and anger_high
 
-ProcessResult Gesture(std::vector<std::string> args) {
-  args.insert(args.begin(), GESTURE_BINARY);
-  return RunProcess(args, /*merge_stderr=*/true);
-}
+using testing::Gesture;
 
 // Copies animations/ and delays kClip's stroke by shift_s: every sync point and key after 0 moves later.
 std::string EditedLibrary(const std::string& dir, double shift_s) {

@@ -13,6 +13,7 @@
 #include "core/file_util.h"
 #include "core/subprocess.h"
 #include "image/image.h"
+#include "support/gesture_cli.h"
 
 namespace gesture {
 namespace {
@@ -26,10 +27,10 @@ fs::path OutDir(const std::string& name) {
   return dir;
 }
 
+// The shipped baseline predictor, so the test does not depend on which trained model is installed.
 ProcessResult Gesture(std::vector<std::string> args) {
-  args.insert(args.begin(), GESTURE_BINARY);
   args.insert(args.end(), {"--model", "baseline"});
-  return RunProcess(args, /*merge_stderr=*/true);
+  return testing::Gesture(std::move(args));
 }
 
 nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadFile(path.string())); }

@@ -1,6 +1,7 @@
 // Helpers shared by the predictor tests: temporary directories, error ids, tiny configs and vectors.
 #pragma once
 
+#include "support/error_id.h"
 #include "support/temp_dir.h"
 
 #include <gtest/gtest.h>
@@ -19,14 +20,7 @@ namespace gesture::predictor::testing {
 inline std::string TempDir() { return gesture::testing::TempDir("predictor"); }
 using gesture::testing::WriteBytes;
 
-inline std::string ErrorId(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.id();
-  }
-  return "(no error)";
-}
+using gesture::testing::ErrorId;
 
 // A small architecture with the paper's input sizes unless told otherwise.
 inline ArchitectureConfig SmallArchitecture(int depth, int blocks, int cross_heads = 1, int self_heads = 2) {

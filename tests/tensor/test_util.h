@@ -1,6 +1,7 @@
 // Helpers shared by the tensor tests: temporary directories and error ids.
 #pragma once
 
+#include "support/error_id.h"
 #include "support/temp_dir.h"
 
 #include <functional>
@@ -13,13 +14,6 @@ namespace gesture::tensor::testing {
 inline std::string TempDir() { return gesture::testing::TempDir("tensor"); }
 using gesture::testing::WriteBytes;
 
-inline std::string ErrorId(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.id();
-  }
-  return "(no error)";
-}
+using gesture::testing::ErrorId;
 
 }  // namespace gesture::tensor::testing
