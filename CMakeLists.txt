@@ -50,6 +50,22 @@ if(GESTURE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+# Eigen numerics (the predictor engine, the BERT encoder): OpenMP threads for Eigen's products where available,
+# and optional architecture flags. The default build stays portable (x86-64 baseline, SSE2); set e.g.
+# -DGESTURE_PREDICTOR_ARCH_FLAGS=-march=native to let Eigen use AVX2/FMA on the machine that runs it. The flags are
+# PUBLIC: Eigen's templates must be compiled one way in every object of the program.
+set(GESTURE_PREDICTOR_ARCH_FLAGS "" CACHE STRING "Extra compiler flags for the Eigen engines, e.g. -march=native")
+find_package(OpenMP COMPONENTS CXX)
+function(gesture_eigen_target target)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${target} PUBLIC OpenMP::OpenMP_CXX)
+  endif()
+  if(GESTURE_PREDICTOR_ARCH_FLAGS)
+    separate_arguments(_arch UNIX_COMMAND "${GESTURE_PREDICTOR_ARCH_FLAGS}")
+    target_compile_options(${target} PUBLIC ${_arch})
+  endif()
+endfunction()
+
 add_subdirectory(src)
 if(GESTURE_BUILD_TESTS)
   add_subdirectory(tests)

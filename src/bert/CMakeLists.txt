@@ -6,14 +6,4 @@ add_library(gesture_bert STATIC wordpiece.cc packed_linear.cc bert_model.cc bert
 set_source_files_properties(packed_linear.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
 target_link_libraries(gesture_bert PUBLIC gesture_text gesture_tensor gesture_core Eigen3::Eigen
                       PRIVATE ICU::uc nlohmann_json::nlohmann_json)
-# The same OpenMP and architecture flags as gesture_predictor (which links this library): Eigen's templates
-# must be compiled one way in every object of the program.
-find_package(OpenMP COMPONENTS CXX)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(gesture_bert PUBLIC OpenMP::OpenMP_CXX)
-endif()
-set(GESTURE_PREDICTOR_ARCH_FLAGS "" CACHE STRING "Extra compiler flags for the predictor engine, e.g. -march=native")
-if(GESTURE_PREDICTOR_ARCH_FLAGS)
-  separate_arguments(_gesture_bert_arch UNIX_COMMAND "${GESTURE_PREDICTOR_ARCH_FLAGS}")
-  target_compile_options(gesture_bert PUBLIC ${_gesture_bert_arch})
-endif()
+gesture_eigen_target(gesture_bert)
