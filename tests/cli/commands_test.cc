@@ -18,7 +18,7 @@ using testing::Gesture;
 
 TEST(CommandsTest, EverySubcommandHasHelp) {
   for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings", "check",
-                                    "regress", "grid", "batch"}) {
+                                    "regress", "grid", "batch", "review"}) {
     const ProcessResult run = Gesture({command, "--help"});
     EXPECT_EQ(run.exit_code, 0) << command;
     EXPECT_NE(run.output.find("Usage"), std::string::npos) << command << ": " << run.output;
@@ -40,6 +40,16 @@ TEST(CommandsTest, GridPrintsEveryCellAndWritesItsFiles) {
   for (const char* name : {"contact_sheet.png", "grid.mp4", "grid.json", "cells/fear-high/timing.json"}) {
     EXPECT_TRUE(fs::exists(dir / name)) << name;
   }
+  // `gesture review` rebuilds a cell's page byte for byte from its JSON files.
+  const fs::path cell = dir / "cells/fear-high";
+  const std::string page = ReadFile((cell / "review.html").string());
+  fs::remove(cell / "review.html");
+  fs::remove(cell / "timeline.png");
+  const ProcessResult review = Gesture({"review", cell.string(), "--mapping", "haru-basic"});
+  ASSERT_EQ(review.exit_code, 0) << review.output;
+  EXPECT_EQ(ReadFile((cell / "review.html").string()), page);
+  EXPECT_TRUE(fs::exists(cell / "timeline.png"));
+  EXPECT_NE(Gesture({"review", (dir / "missing").string()}).exit_code, 0);
   fs::remove_all(dir);
 }
 

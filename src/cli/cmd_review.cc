@@ -1,0 +1,34 @@
+// gesture review: (re)writes review.html and timeline.png for an existing render folder (review/review.h), e.g.
+// one rendered before review pages existed, or one whose timing.json was produced elsewhere.
+#include <cstdio>
+
+#include "cli/command.h"
+#include "review/review.h"
+
+namespace gesture::cli {
+namespace {
+
+struct ReviewOptions {
+  std::string dir;
+  std::string mapping;
+};
+
+void RegisterReview(CLI::App& app) {
+  auto o = std::make_shared<ReviewOptions>();
+  CLI::App* command = app.add_subcommand(
+      "review",
+      "Write review.html and timeline.png into a render folder from its words.json, prediction.json,\n"
+      "timeline.json and timing.json (every `gesture render` already does this). Format: docs/review-page.md.");
+  command->add_option("DIR", o->dir, "Render folder")->required()->check(CLI::ExistingDirectory);
+  command->add_option("--mapping", o->mapping, "Mapping name shown on the page (default: timeline.json's library)");
+  command->callback([o] {
+    const review::ReviewFiles files = review::WriteReview(o->dir, {.mapping = o->mapping});
+    std::printf("wrote %s/%s (%.1f ms) and %s/%s (%.1f ms)\n", o->dir.c_str(), review::kReviewHtmlName, files.html_ms,
+                o->dir.c_str(), review::kTimelinePngName, files.png_ms);
+  });
+}
+
+const Registrar kRegistrar("review", &RegisterReview);
+
+}  // namespace
+}  // namespace gesture::cli
