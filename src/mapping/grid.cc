@@ -8,7 +8,6 @@
 #include "animation/library.h"
 #include "core/error.h"
 #include "core/file_util.h"
-#include "core/paths.h"
 #include "image/draw.h"
 #include "mapping/tile_video.h"
 #include "predictor/predictor.h"
@@ -87,10 +86,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
   pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(job);
   const size_t word_count = prepared.predictions.size();
   GridResult result;
-  const std::string robot = base.robot.empty() ? DataPath("robots/haru/scene.xml") : base.robot;
-  const std::string urdf = base.urdf.empty() ? RobotUrdfPath(fs::path(robot).parent_path().string()) : base.urdf;
-  const animation::Library library = animation::LoadLibrary(
-      base.mapping.empty() ? DataPath("animations/library.json") : base.mapping, animation::LoadRobotLimits(urdf));
+  const animation::Library library = pipeline::LoadJobLibrary(base);
   for (const auto& bin : library.bins()) result.bins.push_back(bin.name);
   // A stroke can reach a word from the rest pose when the word starts later than the slowest clip's stroke
   // plus the largest actuator lag we measured (about 420 ms, docs/scheduling.md).

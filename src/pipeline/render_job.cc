@@ -39,9 +39,6 @@ const std::vector<std::string> kKnownOutputs = {
     "video.mp4",   "contact_sheet.png", "timing.json",  "trajectory.csv",  "trajectory.bvh", "trajectory.json",
     "review.html", "timeline.png"};
 
-std::string RobotPathOf(const RenderJob& job) {
-  return job.robot.empty() ? DataPath("robots/haru/scene.xml") : job.robot;
-}
 
 size_t NearestFrame(const std::vector<double>& frame_times_s, double t_s) {
   const auto it = std::lower_bound(frame_times_s.begin(), frame_times_s.end(), t_s);
@@ -52,6 +49,19 @@ size_t NearestFrame(const std::vector<double>& frame_times_s, double t_s) {
 }
 
 }  // namespace
+
+std::string JobRobotPath(const RenderJob& job) {
+  return job.robot.empty() ? DataPath("robots/haru/scene.xml") : job.robot;
+}
+
+std::string JobUrdfPath(const RenderJob& job) {
+  return job.urdf.empty() ? RobotUrdfPath(fs::path(JobRobotPath(job)).parent_path().string()) : job.urdf;
+}
+
+animation::Library LoadJobLibrary(const RenderJob& job) {
+  return animation::LoadLibrary(job.mapping.empty() ? DataPath("animations/library.json") : job.mapping,
+                                animation::LoadRobotLimits(JobUrdfPath(job)));
+}
 
 PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
   if (job.text.empty() && job.timings_path.empty()) {
@@ -121,13 +131,10 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                                    .dump(2) +
                                "\n");
 
-  const std::string robot_path = RobotPathOf(job);
-  const std::string urdf = job.urdf.empty() ? RobotUrdfPath(fs::path(robot_path).parent_path().string()) : job.urdf;
-  const animation::RobotLimits limits = animation::LoadRobotLimits(urdf);
-  const animation::Library library =
-      animation::LoadLibrary(job.mapping.empty() ? DataPath("animations/library.json") : job.mapping, limits);
+  const std::string urdf = JobUrdfPath(job);
+  const animation::Library library = LoadJobLibrary(job);
   out.library_name = library.name();
-  const sim::SimModel model = sim::SimModel::Load(robot_path);
+  const sim::SimModel model = sim::SimModel::Load(JobRobotPath(job));
   schedule::ScheduleParams schedule_params;
   schedule_params.lead_ms = job.lead_ms;
   schedule_params.audio_end_ms = prepared.speech.duration_ms;

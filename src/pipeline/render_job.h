@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "animation/library.h"
 #include "check/timing_report.h"
 #include "core/emotion.h"
 #include "core/types.h"
@@ -90,6 +91,12 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job);
 // Throws the mapping, schedule, simulation, render and video errors; on any error the output folder keeps
 // what it held before.
 RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepared);
+
+// The job's defaults resolved: its scene (robots/haru/scene.xml), its URDF (<robot folder>/<name>.urdf) and its
+// mapping (animations/library.json), loaded and validated against that URDF. Throws the library's errors.
+std::string JobRobotPath(const RenderJob& job);
+std::string JobUrdfPath(const RenderJob& job);
+animation::Library LoadJobLibrary(const RenderJob& job);
 
 // PrepareSpeechAndPrediction then RenderPrepared.
 RenderOutputs RunRenderJob(const RenderJob& job);
