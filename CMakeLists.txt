@@ -23,6 +23,23 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Designated initializers leave fields to their defaults on purpose (Location{.file = ...}).
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 
+# Sanitizers (docs/reliability.md). GESTURE_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer in every object
+# and program (`./setup.sh asan` builds build-asan with it and runs the suite). GESTURE_FUZZ: the libFuzzer
+# targets of tests/fuzz (clang only); every object then also gets libFuzzer's coverage instrumentation.
+option(GESTURE_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(GESTURE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies the sanitizers)" OFF)
+if(GESTURE_SANITIZE OR GESTURE_FUZZ)
+  set(_gesture_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${_gesture_san})
+  add_link_options(${_gesture_san})
+endif()
+if(GESTURE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GESTURE_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Absolute paths of the shipped data folders, so binaries and tests find them from any working directory.
 set(GESTURE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -69,4 +86,8 @@ endfunction()
 add_subdirectory(src)
 if(GESTURE_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(GESTURE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

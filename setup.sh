@@ -3,6 +3,8 @@
 #   ./setup.sh demo   install missing packages, build, render the shipped demo clip into renders/demo/
 #   ./setup.sh test   install missing packages, build, run the full test suite (this is what .ci/run calls)
 #   ./setup.sh build  install missing packages and build only
+#   ./setup.sh asan   install missing packages (+ clang), build build-asan with ASan + UBSan, run the test suite in it
+#   ./setup.sh fuzz   install missing packages (+ clang), build the libFuzzer targets in build-fuzz, fuzz each briefly
 # Idempotent: packages already present are not reinstalled, the build is incremental, caches are reused.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -29,11 +31,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
   chromium                                      # headless browser test of review.html (ctest label browser); ~105 s to install
 )
+# Only for `asan` and `fuzz` (docs/reliability.md): clang 14 with its sanitizer/libFuzzer runtimes and OpenMP.
+SANITIZER_PACKAGES=(clang libclang-rt-14-dev libomp-dev)
 
 install_packages() {
   local missing=() sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -87,12 +91,44 @@ run_demo() {
 
 run_tests() {
   log "running the test suite"
-  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm"
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz"
+}
+
+# --- sanitizers and fuzzing (docs/reliability.md) ------------------------------------------------------------
+ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-$ROOT/build-asan}
+FUZZ_BUILD_DIR=${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
+CLANG_FLAGS=(-G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+             "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG")
+# Every sanitized program (tests, the gesture CLI they start, gtest discovery at build time) reads these.
+sanitizer_env() {
+  export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  export LSAN_OPTIONS="suppressions=$ROOT/tests/sanitizers/lsan.supp:print_suppressions=0"
+}
+build_asan() {
+  log "configuring and building the ASan + UBSan suite in $ASAN_BUILD_DIR"
+  sanitizer_env
+  cmake -S "$ROOT" -B "$ASAN_BUILD_DIR" "${CLANG_FLAGS[@]}" -DGESTURE_SANITIZE=ON >/dev/null
+  cmake --build "$ASAN_BUILD_DIR" -j "$JOBS"
+}
+run_asan_tests() {
+  log "running the test suite under ASan + UBSan"
+  sanitizer_env
+  ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz" --timeout 1800
+}
+build_and_run_fuzz() {
+  log "building the fuzz targets in $FUZZ_BUILD_DIR and fuzzing each for ${FUZZ_SECONDS:-10} s"
+  cmake -S "$ROOT" -B "$FUZZ_BUILD_DIR" "${CLANG_FLAGS[@]}" -DGESTURE_FUZZ=ON -DGESTURE_BUILD_TESTS=OFF \
+    -DGESTURE_FUZZ_TEST_SECONDS="${FUZZ_SECONDS:-10}" >/dev/null
+  cmake --build "$FUZZ_BUILD_DIR" -j "$JOBS" --target fuzz_all
+  ctest --test-dir "$FUZZ_BUILD_DIR" --output-on-failure -L fuzz
 }
 
 case "${1:-}" in
   demo) install_packages; build; fetch_data; run_demo ;;
   test) install_packages; build; fetch_data; run_tests ;;
   build) install_packages; build ;;
-  *) echo "usage: $0 demo|test|build" >&2; exit 2 ;;
+  asan) BUILD_DIR=$ASAN_BUILD_DIR; install_packages "${SANITIZER_PACKAGES[@]}"; build_asan; fetch_data; run_asan_tests ;;
+  fuzz) install_packages "${SANITIZER_PACKAGES[@]}"; build_and_run_fuzz ;;
+  *) echo "usage: $0 demo|test|build|asan|fuzz" >&2; exit 2 ;;
 esac

@@ -8,6 +8,6 @@ add_library(gesture_animation STATIC clip.cc kinematics.cc robot_limits.cc valid
 target_link_libraries(gesture_animation PUBLIC gesture_core nlohmann_json::nlohmann_json PRIVATE PkgConfig::URDFDOM)
 
 # Writes the shipped library (animations/*.json) from code; run by hand after changing a clip design:
-#   build/src/animation/gesture_make_animations animations
+#   build/src/animation/gesture_make_animations animations robots/haru/haru.urdf
 add_executable(gesture_make_animations make_animations.cc)
 target_link_libraries(gesture_make_animations PRIVATE gesture_animation)

@@ -9,6 +9,7 @@
 #include "core/emotion.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::animation {
 
@@ -97,7 +98,8 @@ double Track::VelocityAt(double time_s) const {
 // ---- clip ---------------------------------------------------------------------------------------------------
 
 Clip::Clip(std::string name, std::string source, double duration_s, bool loop, std::string stroke_joint,
-           SyncPoints sync, std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata)
+           SyncPoints sync, std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata,
+           std::optional<AmplitudeRange> amplitude)
     : name_(std::move(name)),
       source_(std::move(source)),
       duration_s_(duration_s),
@@ -106,8 +108,21 @@ Clip::Clip(std::string name, std::string source, double duration_s, bool loop, s
       sync_(sync),
       tracks_(std::move(tracks)),
       eye_keys_(std::move(eye_keys)),
-      metadata_(std::move(metadata)) {
+      metadata_(std::move(metadata)),
+      amplitude_(amplitude) {
   for (auto& track : tracks_) ComputeTangents(track);
+}
+
+double Clip::MaxAmplitudeScale() const {
+  return amplitude_ ? std::max(amplitude_->at_bin_min, amplitude_->at_bin_max) : 1.0;
+}
+
+Clip ScaleAmplitude(const Clip& clip, double scale) {
+  std::vector<Track> tracks = clip.tracks();
+  for (Track& track : tracks)
+    for (Key& key : track.keys) key.value *= scale;
+  return Clip(clip.name(), clip.source(), clip.duration_s(), clip.loop(), clip.stroke_joint(), clip.sync(),
+              std::move(tracks), clip.eye_keys(), clip.metadata(), std::nullopt);
 }
 
 int Clip::TrackIndex(const std::string& joint) const {
@@ -243,14 +258,16 @@ class Parser {
   Clip Parse(const json& doc) const {
     Object(doc, "(document)");
     CheckKeys(doc, "", {"$schema", "format", "name", "duration_s", "loop", "stroke_joint", "sync", "tracks",
-                        "eyes", "metadata"});
+                        "eyes", "metadata", "amplitude"});
     const std::string format = String(Require(doc, "", "format"), "format");
     if (format != kClipFormat)
       Fail("clip.value", "format", "unsupported format '" + format + "' (expected '" + kClipFormat + "')");
     const std::string name = String(Require(doc, "", "name"), "name");
     if (name.empty()) Fail("clip.value", "name", "clip name must not be empty");
     const double duration = Number(Require(doc, "", "duration_s"), "duration_s");
-    if (duration <= 0.0) Fail("clip.value", "duration_s", "duration " + Fmt(duration) + " must be > 0");
+    if (duration <= 0.0 || duration > kMaxClipDurationS)
+      Fail("clip.value", "duration_s",
+           "duration " + Fmt(duration) + " must be > 0 and at most " + Fmt(kMaxClipDurationS) + " s");
     const bool loop = doc.contains("loop") ? Bool(doc["loop"], "loop") : false;
     const std::string stroke_joint = String(Require(doc, "", "stroke_joint"), "stroke_joint");
 
@@ -358,8 +375,26 @@ class Parser {
     if (meta_json.contains("author")) meta.author = String(meta_json["author"], "metadata.author");
     if (meta_json.contains("notes")) meta.notes = String(meta_json["notes"], "metadata.notes");
 
+    // continuous intensity
+    std::optional<AmplitudeRange> amplitude;
+    if (doc.contains("amplitude")) {
+      const json& aj = Object(doc["amplitude"], "amplitude");
+      CheckKeys(aj, "amplitude", {"at_bin_min", "at_bin_max"});
+      AmplitudeRange a;
+      a.at_bin_min = Number(Require(aj, "amplitude", "at_bin_min"), "amplitude.at_bin_min");
+      a.at_bin_max = Number(Require(aj, "amplitude", "at_bin_max"), "amplitude.at_bin_max");
+      for (const auto& [value, f] : {std::pair{a.at_bin_min, "amplitude.at_bin_min"}, {a.at_bin_max, "amplitude.at_bin_max"}})
+        if (!(value > 0.0)) Fail("clip.value", f, "amplitude scale " + Fmt(value) + " must be > 0");
+      if (a.at_bin_min > a.at_bin_max)
+        Fail("clip.order", "amplitude.at_bin_max",
+             "at_bin_max " + Fmt(a.at_bin_max) + " is below at_bin_min " + Fmt(a.at_bin_min) +
+                 " (a stronger intensity must not give a smaller motion)");
+      if (loop) Fail("clip.value", "amplitude", "a looping clip (the idle layer) is not scaled; remove \"amplitude\"");
+      amplitude = a;
+    }
+
     return Clip(name, source_, duration, loop, stroke_joint, sync, std::move(tracks), std::move(eye_keys),
-                std::move(meta));
+                std::move(meta), amplitude);
   }
 
  private:
@@ -371,14 +406,8 @@ class Parser {
 Clip ParseClip(const json& document, const std::string& source) { return Parser(source).Parse(document); }
 
 Clip ParseClipText(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error("clip.parse", std::string("invalid JSON: ") + e.what(),
-                {.file = source, .line = LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)});
-  }
-  return ParseClip(doc, source);
+  // ParseJsonText also turns nlohmann's number overflow (1e999, found by tests/fuzz) into clip.parse
+  return ParseClip(ParseJsonText(text, source, "clip.parse"), source);
 }
 
 Clip LoadClip(const std::string& path) { return ParseClipText(ReadFile(path), path); }
@@ -427,6 +456,7 @@ json ClipToJson(const Clip& clip) {
   if (!m.author.empty()) meta["author"] = m.author;
   if (!m.notes.empty()) meta["notes"] = m.notes;
   doc["metadata"] = meta;
+  if (const auto& a = clip.amplitude()) doc["amplitude"] = {{"at_bin_min", a->at_bin_min}, {"at_bin_max", a->at_bin_max}};
   return doc;
 }
 

@@ -72,6 +72,14 @@ struct EyeKey {
   Interpolation interpolation = Interpolation::kLinear;  // cubic is treated as linear for colours
 };
 
+// Continuous intensity (optional, one-shot clips): the joint values are scaled around the home pose (0) by a factor
+// that goes linearly from at_bin_min (predicted intensity at the bin's min) to at_bin_max (at the bin's max); see
+// AmplitudeScale in animation/library.h. Parsing requires both finite, > 0 and at_bin_min <= at_bin_max.
+struct AmplitudeRange {
+  double at_bin_min = 1.0;
+  double at_bin_max = 1.0;
+};
+
 struct ClipMetadata {
   std::string emotion;        // canonical emotion name (core/emotion.h), or "" for clips without one (idle)
   std::string intensity_bin;  // bin name from the library index ("low", "mid", "high"), "" for idle
@@ -90,7 +98,8 @@ class Clip {
  public:
   Clip() = default;
   Clip(std::string name, std::string source, double duration_s, bool loop, std::string stroke_joint,
-       SyncPoints sync, std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata);
+       SyncPoints sync, std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata,
+       std::optional<AmplitudeRange> amplitude = std::nullopt);
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }  // file it was loaded from ("" if built in memory)
@@ -102,6 +111,10 @@ class Clip {
   const std::vector<Track>& tracks() const { return tracks_; }
   const std::vector<EyeKey>& eye_keys() const { return eye_keys_; }
   const ClipMetadata& metadata() const { return metadata_; }
+  // The "amplitude" field; nullopt = always played at scale 1.
+  const std::optional<AmplitudeRange>& amplitude() const { return amplitude_; }
+  // The largest scale the clip is played at: max(at_bin_min, at_bin_max), or 1 without "amplitude".
+  double MaxAmplitudeScale() const;
   // Index into tracks() of a joint, or -1.
   int TrackIndex(const std::string& joint) const;
 
@@ -122,7 +135,17 @@ class Clip {
   std::vector<Track> tracks_;
   std::vector<EyeKey> eye_keys_;
   ClipMetadata metadata_;
+  std::optional<AmplitudeRange> amplitude_;
 };
+
+// A copy of the clip with every joint key value (and so the whole curve and its speed) multiplied by `scale`:
+// the motion scaled around the home pose 0, as played at that scale. Eye colours, times and sync points are
+// unchanged; the copy has no "amplitude" range (it is one instance of the range).
+Clip ScaleAmplitude(const Clip& clip, double scale);
+
+// The longest clip, in seconds: duration_s must be within (0, kMaxClipDurationS]. The parser checks it, so
+// `gesture lint` and every render refuse the same clips.
+inline constexpr double kMaxClipDurationS = 60.0;
 
 // Structural parsing (required fields, types, enums, ordering). `source` names the file in errors.
 // Error ids (docs/animation-format.md): clip.parse, clip.missing_field, clip.type, clip.value, clip.order,

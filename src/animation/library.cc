@@ -3,12 +3,14 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
 
 #include "animation/validate.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::animation {
 
@@ -30,15 +32,51 @@ const std::vector<ClipPtr>& Library::ClipsFor(Emotion emotion, const std::string
   throw Error("library.value", "unknown intensity bin '" + bin + "'", {.file = source_, .field = "bins"});
 }
 
+const ClipPtr& Library::ChooseVariant(Emotion emotion, const std::string& bin, int word_index,
+                                      const std::string& previous_clip) const {
+  const std::vector<ClipPtr>& clips = ClipsFor(emotion, bin);
+  if (clips.empty())
+    throw Error("library.missing_entry", "no clip for this emotion and bin",
+                {.file = source_, .field = "clips." + std::string(EmotionName(emotion)) + "." + bin});
+  const long n = static_cast<long>(clips.size());
+  const long first = ((static_cast<long>(word_index) % n) + n) % n;  // word_index mod n, also for negative ones
+  if (n > 1 && clips[static_cast<size_t>(first)]->name() == previous_clip)
+    return clips[static_cast<size_t>((first + 1) % n)];
+  return clips[static_cast<size_t>(first)];
+}
+
+double AmplitudeScale(const Clip& clip, const IntensityBin& bin, double intensity) {
+  const auto& amplitude = clip.amplitude();
+  if (!amplitude) return 1.0;
+  const double x = std::clamp(intensity, 0.0, 1.0);
+  const double width = bin.max - bin.min;
+  const double s = width > 0.0 ? std::clamp((x - bin.min) / width, 0.0, 1.0) : 1.0;
+  return amplitude->at_bin_min + (amplitude->at_bin_max - amplitude->at_bin_min) * s;
+}
+
+namespace {
+
+// "start < ready = stroke < relax < end": how a clip's sync points follow each other (the order variants share).
+std::string SyncOrder(const SyncPoints& s) {
+  const double t[5] = {s.start, s.ready, s.stroke, s.relax, s.end};
+  const char* names[5] = {"start", "ready", "stroke", "relax", "end"};
+  std::string out = names[0];
+  for (int i = 1; i < 5; ++i) out.append(std::abs(t[i] - t[i - 1]) < 1e-9 ? " = " : " < ").append(names[i]);
+  return out;
+}
+
+}  // namespace
+
 bool IsLibraryIndex(const std::string& json_text) {
   json doc = json::parse(json_text, nullptr, /*allow_exceptions=*/false);
-  return doc.is_object() && doc.value("format", "") == kLibraryFormat;
+  return doc.is_object() && doc.contains("format") && doc["format"] == kLibraryFormat;
 }
 
 // Reads an index, collecting issues; stops only where nothing sensible can follow.
 struct LibraryBuilder {
   const RobotLimits& robot;
   std::vector<Error>& issues;
+  std::vector<Error>& notes;
   std::string index_path;
   Library lib;
   std::map<std::string, ClipPtr> by_path;  // each file is read once
@@ -104,15 +142,21 @@ struct LibraryBuilder {
     return n;
   }
 
+  size_t VariantCount() const {
+    size_t n = 0;
+    for (const auto& per_emotion : lib.entries_)
+      for (const auto& clips : per_emotion) n += clips.size();
+    return n;
+  }
+
   void Build(const std::string& text) {
     lib.source_ = index_path;
     lib.robot_ = robot;
     json doc;
     try {
-      doc = json::parse(text);
-    } catch (const json::parse_error& e) {
-      issues.emplace_back("library.parse", std::string("invalid JSON: ") + e.what(),
-                          Location{.file = index_path, .line = LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)});
+      doc = ParseJsonText(text, index_path, "library.parse");  // also number overflow (1e999; found by tests/fuzz)
+    } catch (const Error& e) {
+      issues.push_back(e);
       return;
     }
     if (!doc.is_object()) return Add("library.type", "(document)", "expected an object");
@@ -120,7 +164,8 @@ struct LibraryBuilder {
       if (it.key() != "$schema" && it.key() != "format" && it.key() != "name" && it.key() != "bins" &&
           it.key() != "idle" && it.key() != "clips" && it.key() != "notes")
         Add("library.unknown_field", it.key(), "unknown field (expected format, name, bins, idle, clips, notes)");
-    if (doc.value("format", "") != kLibraryFormat)
+    // compared as JSON, not read with value(): a number there must be this error, not a bare type_error
+    if (!doc.contains("format") || doc["format"] != kLibraryFormat)
       return Add("library.value", "format", std::string("expected \"format\": \"") + kLibraryFormat + "\"");
     lib.name_ = doc.contains("name") && doc["name"].is_string() ? doc["name"].get<std::string>() : "";
     if (!ReadBins(doc)) return;
@@ -176,34 +221,65 @@ struct LibraryBuilder {
             Add("library.metadata_mismatch", f,
                 "clip '" + clip->name() + "' says emotion '" + meta.emotion + "', bin '" + meta.intensity_bin +
                     "' but is listed under " + std::string(EmotionName(emotion)) + "/" + b.key());
+          // Variants of one bin: each clip once, and all with the same sync-point order as the first.
+          if (std::any_of(slot.begin(), slot.end(), [&](const ClipPtr& c) { return c->name() == clip->name(); })) {
+            Add("library.duplicate_variant", f,
+                "clip '" + clip->name() + "' is listed twice under " + std::string(EmotionName(emotion)) + "/" +
+                    b.key() + " (each variant once)");
+            continue;
+          }
+          if (!slot.empty() && SyncOrder(clip->sync()) != SyncOrder(slot.front()->sync()))
+            Add("library.variant_sync", f,
+                "variant '" + clip->name() + "' has sync points " + SyncOrder(clip->sync()) + " but '" +
+                    slot.front()->name() + "' has " + SyncOrder(slot.front()->sync()) +
+                    " (variants of one bin keep the same sync-point order)");
           slot.push_back(clip);
         }
       }
     }
-    for (Emotion emotion : kAllEmotions)
-      for (size_t b = 0; b < lib.bins_.size(); ++b)
-        if (lib.entries_[static_cast<size_t>(emotion)][b].empty())
-          Add("library.missing_entry", "clips." + std::string(EmotionName(emotion)) + "." + lib.bins_[b].name,
-              "no valid clip for this emotion and bin (every emotion x bin needs one)");
+    for (Emotion emotion : kAllEmotions) {
+      for (size_t b = 0; b < lib.bins_.size(); ++b) {
+        const auto& slot = lib.entries_[static_cast<size_t>(emotion)][b];
+        const std::string field = "clips." + std::string(EmotionName(emotion)) + "." + lib.bins_[b].name;
+        if (slot.empty())
+          Add("library.missing_entry", field, "no valid clip for this emotion and bin (every emotion x bin needs one)");
+        else if (slot.size() == 1)
+          notes.emplace_back("library.single_variant",
+                             "only one clip ('" + slot.front()->name() +
+                                 "'): every gesture of this bin looks the same; add a variant",
+                             Location{.file = index_path, .field = field});
+      }
+    }
   }
 };
 
-static LibraryReport Collect(const std::string& index_path, const RobotLimits& robot, Library* out) {
+static LibraryReport CollectText(const std::string& text, const std::string& index_path, const RobotLimits& robot,
+                                 Library* out) {
   LibraryReport report;
-  LibraryBuilder builder{robot, report.issues, index_path, {}, {}, {}};
-  std::string text;
-  try {
-    text = ReadFile(index_path);
-  } catch (const Error& e) {
-    report.issues.push_back(e);
-    return report;
-  }
+  LibraryBuilder builder{robot, report.issues, report.notes, index_path, {}, {}, {}};
   builder.Build(text);
   report.clip_count = builder.by_path.size();
   for (const auto& [path, clip] : builder.by_path) report.clip_files.push_back(path);
   report.entry_count = builder.EntryCount();
+  report.variant_count = builder.VariantCount();
   if (out) *out = std::move(builder.lib);
   return report;
+}
+
+static LibraryReport Collect(const std::string& index_path, const RobotLimits& robot, Library* out) {
+  std::string text;
+  try {
+    text = ReadFile(index_path);
+  } catch (const Error& e) {
+    LibraryReport report;
+    report.issues.push_back(e);
+    return report;
+  }
+  return CollectText(text, index_path, robot, out);
+}
+
+LibraryReport LintLibraryText(const std::string& index_text, const std::string& index_path, const RobotLimits& robot) {
+  return CollectText(index_text, index_path, robot, nullptr);
 }
 
 Library LoadLibrary(const std::string& index_path, const RobotLimits& robot) {

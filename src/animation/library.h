@@ -6,6 +6,9 @@
 //   auto library = gesture::animation::LoadLibrary(gesture::DataPath("animations/library.json"), robot);
 //   const auto& bin = library.BinFor(0.82);                                  // "high"
 //   const auto& clips = library.ClipsFor(gesture::Emotion::kJoy, bin.name);  // one or more, never empty
+//   // the clip for the gesture on word 7 after a gesture that played "joy_high":
+//   const auto& clip = library.ChooseVariant(gesture::Emotion::kJoy, bin.name, 7, "joy_high");
+//   double scale = gesture::animation::AmplitudeScale(*clip, bin, 0.82);  // multiply the joint values by this
 #pragma once
 
 #include <memory>
@@ -39,6 +42,14 @@ class Library {
   // Never empty for a loaded library (every emotion x bin is required). Throws Error "library.value" for an
   // unknown bin name.
   const std::vector<ClipPtr>& ClipsFor(Emotion emotion, const std::string& bin) const;
+  // The variant to play for a gesture on word `word_index` (docs/animation-format.md, "Variant choice"): the
+  // bin's clips in index order, clips[word_index mod n]; when that is the clip of the previous gesture
+  // (`previous_clip`, its name; "" for the first gesture) and the bin has another variant, the next one in the list
+  // (clips[(word_index + 1) mod n]) instead. Deterministic: same arguments, same clip; never repeats the previous
+  // gesture's clip when the bin has two or more (a loaded library has no duplicate within a bin). Throws like
+  // ClipsFor for an unknown bin.
+  const ClipPtr& ChooseVariant(Emotion emotion, const std::string& bin, int word_index,
+                               const std::string& previous_clip) const;
   const ClipPtr& idle() const { return idle_; }
   const RobotLimits& robot() const { return robot_; }
   // Every distinct clip, idle first, then in index order.
@@ -62,10 +73,21 @@ struct LibraryReport {
   std::vector<Error> issues;  // every problem found, in index order; empty = valid
   size_t clip_count = 0;      // distinct clips that were read
   size_t entry_count = 0;     // (emotion, bin) entries
+  size_t variant_count = 0;   // clips listed over all entries (each (emotion, bin, clip) once)
   std::vector<std::string> clip_files;  // every clip file the index names (normalized paths), valid or not
+  // Remarks that are not problems (LoadLibrary accepts them): "library.single_variant" for each emotion x bin with
+  // only one clip (every gesture of that bin looks the same).
+  std::vector<Error> notes;
 };
 // Same checks as LoadLibrary, but collects every problem instead of stopping at the first (gesture lint).
 LibraryReport LintLibrary(const std::string& index_path, const RobotLimits& robot);
+// The same for index text already in memory (tests, fuzzing): clip files are still read, relative to index_path.
+LibraryReport LintLibraryText(const std::string& index_text, const std::string& index_path, const RobotLimits& robot);
+
+// Continuous intensity inside a bin: the factor the clip's joint values are multiplied by (around the home pose 0)
+// for a gesture of predicted `intensity` (clamped to [0, 1], then to the bin). Linear from the clip's
+// amplitude.at_bin_min at bin.min to amplitude.at_bin_max at bin.max; 1 for a clip without "amplitude".
+double AmplitudeScale(const Clip& clip, const IntensityBin& bin, double intensity);
 
 // True when the JSON text looks like a library index ("format": "gesture-library/1").
 bool IsLibraryIndex(const std::string& json_text);

@@ -23,6 +23,63 @@ void ForSegmentSamples(double a, double b, int samples, Fn fn) {
   for (int i = 0; i < samples; ++i) fn(a + (b - a) * static_cast<double>(i) / samples);
 }
 
+// Positions (keys and the interpolated curve) and speeds of one track with every value multiplied by `scale` (1 = as
+// written; otherwise the field ends "at amplitude.at_bin_max" and the message shows "scaled (written x scale)").
+template <typename Add>
+void CheckLimits(const Clip& clip, const Track& track, const JointLimit* joint, const ValidationParams& params,
+                 double scale, Add add) {
+  const auto& keys = track.keys;
+  const std::string at = scale == 1.0 ? "" : " at amplitude.at_bin_max";
+  auto shown = [&](double written) {
+    return scale == 1.0 ? Fmt(written) : Fmt(written * scale) + " (" + Fmt(written) + " x " + Fmt(scale) + ")";
+  };
+  // Positions at the keys (the values an author wrote).
+  bool key_out_of_range = false;
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const double v = keys[k].value * scale;
+    const std::string field = Where(clip, track) + " key " + std::to_string(k) + at;
+    if (v > joint->upper) {
+      add("clip.position_limit", field,
+          "value " + shown(keys[k].value) + " exceeds upper limit " + Fmt(joint->upper) + " " + joint->Unit());
+      key_out_of_range = true;
+    } else if (v < joint->lower) {
+      add("clip.position_limit", field,
+          "value " + shown(keys[k].value) + " is below lower limit " + Fmt(joint->lower) + " " + joint->Unit());
+      key_out_of_range = true;
+    }
+  }
+  // The interpolated curve between keys (cubic segments can overshoot) and its speed.
+  for (size_t k = 0; k + 1 < keys.size(); ++k) {
+    const std::string field = Where(clip, track) + " keys " + std::to_string(k) + "-" + std::to_string(k + 1) + at;
+    if (keys[k].interpolation == Interpolation::kStep) {
+      const double jump = keys[k + 1].value - keys[k].value;
+      if (jump != 0.0)
+        add("clip.velocity_limit", field,
+            "step of " + shown(jump) + " " + joint->Unit() + " at " + Fmt(keys[k + 1].time_s) +
+                " s is an instantaneous jump (velocity limit " + Fmt(joint->velocity) + " " +
+                joint->VelocityUnit() + "); use linear or cubic");
+      continue;
+    }
+    double worst_speed = 0.0, worst_speed_t = 0.0;
+    double worst_over = 0.0, worst_over_v = 0.0, worst_over_t = 0.0;
+    ForSegmentSamples(keys[k].time_s, keys[k + 1].time_s, params.samples_per_segment, [&](double t) {
+      const double speed = std::abs(track.VelocityAt(t) * scale);
+      if (speed > worst_speed) worst_speed = speed, worst_speed_t = t;
+      const double v = track.ValueAt(t) * scale;
+      const double over = std::max(v - joint->upper, joint->lower - v);
+      if (over > worst_over) worst_over = over, worst_over_v = v, worst_over_t = t;
+    });
+    if (worst_over > 1e-12 && !key_out_of_range)
+      add("clip.position_limit", field,
+          "curve reaches " + shown(worst_over_v / scale) + " " + joint->Unit() + " at " + Fmt(worst_over_t) +
+              " s, outside the limits [" + Fmt(joint->lower) + ", " + Fmt(joint->upper) + "]");
+    if (worst_speed > joint->velocity * (1.0 + 1e-9))
+      add("clip.velocity_limit", field,
+          "speed " + shown(worst_speed / scale) + " " + joint->VelocityUnit() + " at " + Fmt(worst_speed_t) +
+              " s exceeds velocity limit " + Fmt(joint->velocity) + " " + joint->VelocityUnit());
+  }
+}
+
 }  // namespace
 
 double PeakDisplacementTime(const Track& track, int samples_per_segment) {
@@ -54,53 +111,13 @@ std::vector<Error> ValidateClip(const Clip& clip, const RobotLimits& robot, cons
           "joint '" + track.joint + "' is not a movable joint of robot '" + robot.name + "' (" + names + ")");
       continue;
     }
+    const size_t before = issues.size();
+    CheckLimits(clip, track, joint, params, 1.0, add);
+    // Continuous intensity: the clip is also played up to its largest amplitude scale (a smaller scale only moves
+    // every value and speed towards 0, which lies inside every joint range). Checked when the written clip passes.
+    if (issues.size() == before && clip.MaxAmplitudeScale() > 1.0)
+      CheckLimits(clip, track, joint, params, clip.MaxAmplitudeScale(), add);
     const auto& keys = track.keys;
-    // Positions at the keys (the values an author wrote).
-    bool key_out_of_range = false;
-    for (size_t k = 0; k < keys.size(); ++k) {
-      const double v = keys[k].value;
-      const std::string field = Where(clip, track) + " key " + std::to_string(k);
-      if (v > joint->upper) {
-        add("clip.position_limit", field,
-            "value " + Fmt(v) + " exceeds upper limit " + Fmt(joint->upper) + " " + joint->Unit());
-        key_out_of_range = true;
-      } else if (v < joint->lower) {
-        add("clip.position_limit", field,
-            "value " + Fmt(v) + " is below lower limit " + Fmt(joint->lower) + " " + joint->Unit());
-        key_out_of_range = true;
-      }
-    }
-    // The interpolated curve between keys (cubic segments can overshoot) and its speed.
-    for (size_t k = 0; k + 1 < keys.size(); ++k) {
-      const std::string field =
-          Where(clip, track) + " keys " + std::to_string(k) + "-" + std::to_string(k + 1);
-      if (keys[k].interpolation == Interpolation::kStep) {
-        const double jump = keys[k + 1].value - keys[k].value;
-        if (jump != 0.0)
-          add("clip.velocity_limit", field,
-              "step of " + Fmt(jump) + " " + joint->Unit() + " at " + Fmt(keys[k + 1].time_s) +
-                  " s is an instantaneous jump (velocity limit " + Fmt(joint->velocity) + " " +
-                  joint->VelocityUnit() + "); use linear or cubic");
-        continue;
-      }
-      double worst_speed = 0.0, worst_speed_t = 0.0;
-      double worst_over = 0.0, worst_over_v = 0.0, worst_over_t = 0.0;
-      ForSegmentSamples(keys[k].time_s, keys[k + 1].time_s, params.samples_per_segment, [&](double t) {
-        const double speed = std::abs(track.VelocityAt(t));
-        if (speed > worst_speed) worst_speed = speed, worst_speed_t = t;
-        const double v = track.ValueAt(t);
-        const double over = std::max(v - joint->upper, joint->lower - v);
-        if (over > worst_over) worst_over = over, worst_over_v = v, worst_over_t = t;
-      });
-      if (worst_over > 1e-12 && !key_out_of_range)
-        add("clip.position_limit", field,
-            "curve reaches " + Fmt(worst_over_v) + " " + joint->Unit() + " at " + Fmt(worst_over_t) +
-                " s, outside the limits [" + Fmt(joint->lower) + ", " + Fmt(joint->upper) + "]");
-      if (worst_speed > joint->velocity * (1.0 + 1e-9))
-        add("clip.velocity_limit", field,
-            "speed " + Fmt(worst_speed) + " " + joint->VelocityUnit() + " at " + Fmt(worst_speed_t) +
-                " s exceeds velocity limit " + Fmt(joint->velocity) + " " + joint->VelocityUnit());
-    }
     // Home pose: one-shot clips are layered on the idle pose and cut with fades, so they begin and end at 0.
     if (clip.loop()) {
       if (std::abs(keys.front().value - keys.back().value) > params.home_tolerance || keys.front().time_s != 0.0 ||

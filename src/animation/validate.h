@@ -23,7 +23,9 @@ struct ValidationParams {
 };
 
 // All issues of the clip, in track order (empty when valid). Ids: clip.unknown_joint, clip.position_limit,
-// clip.velocity_limit, clip.stroke_mismatch, clip.not_home, clip.loop_seam.
+// clip.velocity_limit, clip.stroke_mismatch, clip.not_home, clip.loop_seam. A clip with "amplitude" is checked as
+// written and, where that passes, at its largest scale (Clip::MaxAmplitudeScale, when > 1): those position and
+// velocity issues have fields ending " at amplitude.at_bin_max" and show "scaled (written x scale)".
 std::vector<Error> ValidateClip(const Clip& clip, const RobotLimits& robot, const ValidationParams& params = {});
 
 // Throws the first issue of ValidateClip.

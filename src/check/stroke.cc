@@ -7,8 +7,6 @@
 
 namespace gesture::check {
 
-namespace {
-
 size_t NearestIndex(const std::vector<double>& times, double t) {
   const auto it = std::lower_bound(times.begin(), times.end(), t);
   if (it == times.begin()) return 0;
@@ -16,6 +14,8 @@ size_t NearestIndex(const std::vector<double>& times, double t) {
   const size_t i = static_cast<size_t>(it - times.begin());
   return (t - times[i - 1] <= times[i] - t) ? i - 1 : i;
 }
+
+namespace {
 
 // Vertex of the parabola through (t-1, y-1), (t0, y0), (t+1, y+1) on a uniform grid, clamped to one step.
 double RefinePeak(const std::vector<double>& times, const std::vector<double>& values, size_t peak) {
@@ -60,10 +60,23 @@ double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vect
                        const StrokeWindow& window) {
   if (frames.empty() || frames.size() != frame_times_s.size()) throw Error("check.window", "no frames to measure");
   const image::Image& reference = frames[NearestIndex(frame_times_s, window.reference_s)];
-  std::vector<double> displacement(frames.size(), 0.0);
+  std::vector<double> difference(frames.size(), 0.0);
   for (size_t i = 0; i < frames.size(); ++i) {
     if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
-    displacement[i] = image::CompareImages(reference, frames[i]).mean_abs;
+    difference[i] = image::CompareImages(reference, frames[i]).mean_abs;
+  }
+  return FrameStrokeTime(frame_times_s, difference, window);
+}
+
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& rest_difference,
+                       const StrokeWindow& window) {
+  if (rest_difference.empty() || rest_difference.size() != frame_times_s.size()) {
+    throw Error("check.window", "no frames to measure");
+  }
+  std::vector<double> displacement(rest_difference.size(), 0.0);
+  for (size_t i = 0; i < rest_difference.size(); ++i) {
+    if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
+    displacement[i] = rest_difference[i];
   }
   return PeakTime(frame_times_s, displacement, window, /*refine=*/true);
 }

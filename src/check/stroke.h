@@ -38,5 +38,12 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
 // Peak mean-abs pixel difference to the frame at the reference time; frames[i] was shown at frame_times_s[i].
 double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<image::Image>& frames,
                        const StrokeWindow& window);
+// The same from each frame's mean-abs pixel difference to the reference frame (rest_difference[i] for the frame
+// shown at frame_times_s[i]), so frames can be compared as they are rendered and then dropped. Only the
+// differences within 0.1 s of the window are used.
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& rest_difference,
+                       const StrokeWindow& window);
+// Index of the time nearest t in increasing times (the earlier one on a tie); times must not be empty.
+size_t NearestIndex(const std::vector<double>& times, double t);
 
 }  // namespace gesture::check

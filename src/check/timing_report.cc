@@ -7,32 +7,40 @@
 
 namespace gesture::check {
 
-TimingReport MeasureTimings(const std::vector<PlannedStroke>& planned, const render::PlaybackResult& playback,
-                            double fps, const MeasureParams& params) {
+StrokeWindow MeasureWindow(const PlannedStroke& p, const MeasureParams& params) {
+  StrokeWindow window;
+  window.reference_s = params.rest_time_s;
+  window.direction = p.stroke_direction;
+  window.begin_s = std::max({p.start_ms, p.entry_ms, p.planned_stroke_ms - params.search_before_ms}) / 1000.0;
+  window.end_s = std::min(p.end_ms, p.planned_stroke_ms + params.search_after_ms) / 1000.0;
+  return window;
+}
+
+Error UnknownStrokeJoint(const PlannedStroke& p) {
+  return Error("check.stroke_joint", "clip '" + p.clip + "' names stroke joint '" + p.stroke_joint +
+                                         "', which the robot does not have");
+}
+
+TimingReport AssembleTimingReport(const std::vector<PlannedStroke>& planned, const std::vector<double>& sim_stroke_s,
+                                  const std::vector<double>& frame_stroke_s, double fps, const MeasureParams& params) {
+  if (sim_stroke_s.size() != planned.size() || (!frame_stroke_s.empty() && frame_stroke_s.size() != planned.size())) {
+    throw Error("check.window", "expected one measured stroke per planned stroke (" + std::to_string(planned.size()) +
+                                    "), got " + std::to_string(sim_stroke_s.size()));
+  }
   TimingReport report;
   report.bands = params.bands;
   TimingSummary& summary = report.summary;
   summary.frame_period_ms = 1000.0 / fps;
-  const bool have_frames = !playback.thumbnails.empty();
   double delta_sum = 0.0, lag_sum = 0.0;
-  for (const PlannedStroke& p : planned) {
-    const int column = playback.trajectory.JointColumn(p.stroke_joint);
-    if (column < 0) {
-      throw Error("check.stroke_joint", "clip '" + p.clip + "' names stroke joint '" + p.stroke_joint +
-                                            "', which the robot does not have");
-    }
-    StrokeWindow window;
-    window.reference_s = params.rest_time_s;
-    window.direction = p.stroke_direction;
-    window.begin_s = std::max(p.start_ms, p.planned_stroke_ms - params.search_before_ms) / 1000.0;
-    window.end_s = std::min(p.end_ms, p.planned_stroke_ms + params.search_after_ms) / 1000.0;
+  for (size_t i = 0; i < planned.size(); ++i) {
+    const PlannedStroke& p = planned[i];
     MeasuredStroke m;
     m.planned = p;
-    m.sim_stroke_ms = 1000.0 * SimStrokeTime(playback.trajectory, column, window);
+    m.sim_stroke_ms = 1000.0 * sim_stroke_s[i];
     m.delta_ms = m.sim_stroke_ms - p.word_onset_ms;
     m.band = Classify(m.delta_ms, params.bands);
-    if (have_frames) {
-      m.frame_stroke_ms = 1000.0 * FrameStrokeTime(playback.frame_times_s, playback.thumbnails, window);
+    if (!frame_stroke_s.empty()) {
+      m.frame_stroke_ms = 1000.0 * frame_stroke_s[i];
       m.frame_delta_ms = *m.frame_stroke_ms - p.word_onset_ms;
       const double disagreement = std::abs(*m.frame_stroke_ms - m.sim_stroke_ms);
       summary.max_sim_frame_disagreement_ms = std::max(summary.max_sim_frame_disagreement_ms.value_or(0.0), disagreement);
@@ -56,8 +64,25 @@ TimingReport MeasureTimings(const std::vector<PlannedStroke>& planned, const ren
   return report;
 }
 
+TimingReport MeasureTimings(const std::vector<PlannedStroke>& planned, const render::PlaybackResult& playback,
+                            double fps, const MeasureParams& params) {
+  const bool have_frames = !playback.thumbnails.empty();
+  std::vector<double> sim_s, frame_s;
+  for (const PlannedStroke& p : planned) {
+    const int column = playback.trajectory.JointColumn(p.stroke_joint);
+    if (column < 0) throw UnknownStrokeJoint(p);
+    const StrokeWindow window = MeasureWindow(p, params);
+    sim_s.push_back(SimStrokeTime(playback.trajectory, column, window));
+    if (have_frames) frame_s.push_back(FrameStrokeTime(playback.frame_times_s, playback.thumbnails, window));
+  }
+  return AssembleTimingReport(planned, sim_s, frame_s, fps, params);
+}
+
 namespace {
 double Round1(double v) { return std::round(v * 10.0) / 10.0; }
+nlohmann::json Round3OrNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(std::round(*v * 1000.0) / 1000.0) : nlohmann::json();
+}
 }  // namespace
 
 nlohmann::json TimingReportToJson(const TimingReport& report) {
@@ -97,6 +122,14 @@ nlohmann::json TimingReportToJson(const TimingReport& report) {
                               {"lenient_abs_ms", report.bands.lenient_abs_ms}}}};
   summary["max_sim_frame_disagreement_ms"] =
       s.max_sim_frame_disagreement_ms ? nlohmann::json(Round1(*s.max_sim_frame_disagreement_ms)) : nlohmann::json();
+  if (s.sync) {
+    summary["beat_consistency"] = Round3OrNull(s.sync->beat_consistency);
+    summary["beat_align"] = Round3OrNull(s.sync->beat_align);
+    summary["sync_counts"] = {{"audio_onsets", s.sync->audio_onsets},
+                              {"bc_motion_beats", s.sync->bc_motion_beats},
+                              {"beat_align_motion_beats", s.sync->beat_align_motion_beats},
+                              {"joints", s.sync->joints}};
+  }
   return {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
 }
 

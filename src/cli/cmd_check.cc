@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "golden/check.h"
 
@@ -48,9 +49,8 @@ void RegisterCheck(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"tight", "lenient"}));
   command->add_option("--golden", o->golden, "Golden timing.json to compare with");
-  command->add_option("--tolerance-ms", o->tolerance_ms,
-                      "How far a time may move from the golden (default: one frame period of the golden)")
-      ->check(CLI::NonNegativeNumber);
+  AddNumber(*command, "--tolerance-ms", o->tolerance_ms,
+            "How far a time may move from the golden (default: one frame period of the golden)", {0, 10000});
   command->callback([o] { RunCheckCommand(*o); });
 }
 

@@ -51,7 +51,10 @@ void RunLookup(const LookupOptions& o) {
   std::vector<float> v(static_cast<size_t>(vectors.dim()));
   for (const auto& w : o.words) {
     const auto how = gesture::text::EmbedWord(vectors, w, v);
-    const char* kind = how == gesture::text::WordLookup::kExact ? "exact" : how == gesture::text::WordLookup::kComposed ? "composed" : "missing (zeros)";
+    const char* kind = how == gesture::text::WordLookup::kExact      ? "exact"
+                       : how == gesture::text::WordLookup::kComposed ? "composed"
+                       : how == gesture::text::WordLookup::kFolded   ? "folded"
+                                                                     : "missing (zeros)";
     std::cout << std::left << std::setw(16) << w << " " << std::setw(16) << kind;
     for (size_t k = 0; k < std::min<size_t>(5, v.size()); ++k) std::cout << " " << std::fixed << std::setprecision(4) << v[k];
     std::cout << " ...\n";

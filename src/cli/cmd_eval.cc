@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/lexical_baseline.h"
@@ -83,11 +84,13 @@ void RegisterEval(CLI::App& app) {
   cmd->add_option("--predictions", o->predictions, "external per-word intensities (JSON, docs/evaluation.md), "
                                                    "binarized at 0.5; repeatable");
   cmd->add_option("--write-template", o->write_template, "write the test sentences as a predictions template");
-  cmd->add_option("--train-percent", o->train_percent, "train share of the split (default 80, as training)");
+  gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the split (default 80, as training)",
+                          {1, 99});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker (use what the model was trained with)");
-  cmd->add_option("--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)");
-  cmd->add_option("--max-sentences", o->max_sentences, "score a deterministic sample of N test sentences (every "
-                                                     "k-th), for slow models on a small machine");
+  gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
+  gesture::cli::AddNumber(*cmd, "--max-sentences", o->max_sentences, "score a deterministic sample of N test sentences (every "
+                                                     "k-th), for slow models on a small machine",
+                          {1, 10000000});
   cmd->add_flag("--no-baselines", o->no_baselines, "leave out the majority and lexical baselines");
   cmd->add_flag("--json", o->json, "JSON instead of a markdown table");
   cmd->callback([o] { RunEval(*o); });

@@ -8,6 +8,7 @@
 #include "batch/run_batch.h"
 #include "batch/shard.h"
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 
 namespace gesture::cli {
@@ -90,9 +91,7 @@ void RegisterBatch(CLI::App& app) {
       "(resume). Exit status: 0 every item passed, 1 an item failed its timing check or errored, 2 bad input.");
   command->add_option("manifest", o->manifest, "Manifest (JSON Lines; blank lines and # comments are skipped)");
   command->add_option("-o,--output", o->output_dir, "Output folder: OUT/<id>/ per item and OUT/batch.json");
-  command->add_option("-j,--jobs", o->jobs, "Render processes, forked after speech + prediction")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+  AddNumber(*command, "-j,--jobs", o->jobs, "Render processes, forked after speech + prediction", {1, 256});
   command->add_option("--shard", o->shard,
                       "Render only shard I of N (item k belongs to shard k mod N): I/N, or 'auto' for a Slurm job "
                       "array (SLURM_ARRAY_TASK_*) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX + "

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "cli/render_options.h"
 #include "core/emotion.h"
 #include "mapping/grid.h"
@@ -68,8 +69,9 @@ void RegisterGrid(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--model", o->model, "Predictor that picks the gesture word (default model or 'baseline')");
   command->add_option("--emotions", o->emotions, "Comma-separated rows (default: all 8 emotions)");
-  command->add_option("--word", o->word_index, "Index of the word that gets the gesture (default: the word the "
-                                               "predictor places most confidently)");
+  AddNumber(*command, "--word", o->word_index, "Index of the word that gets the gesture (default: the word the "
+                                               "predictor places most confidently)",
+            {0, 100000});
   command->add_option("-o,--output", o->output_dir, "Output folder (created if missing)")->required();
   command->add_flag("--no-video", o->no_video, "Simulate and measure only (grid.json; no sheet, no video)");
   o->render.AddTo(*command);

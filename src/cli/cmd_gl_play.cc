@@ -2,7 +2,9 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "cli/render_options.h"
+#include "core/error.h"
 #include "core/file_util.h"
 #include "render/playback.h"
 #include "sim/pose_sequence.h"
@@ -21,6 +23,15 @@ struct PlayOptions {
 void RunPlay(const PlayOptions& options) {
   const sim::SimModel model = sim::SimModel::Load(options.render.RobotPath());
   const sim::PoseSequence sequence = sim::PoseSequence::Load(options.poses, model);
+  for (const double t : options.snapshots) {
+    if (t > sequence.duration_s()) {
+      char message[160];
+      std::snprintf(message, sizeof message, "snapshot time %g s is past the end of the sequence (%g s)", t,
+                    sequence.duration_s());
+      throw Error("cli.number", message,
+                  {.field = "--snapshot"});
+    }
+  }
   EnsureDirectory(options.output_dir);
   const std::string dir = options.output_dir + "/";
   render::PlaybackParams params;
@@ -53,7 +64,9 @@ void RegisterPlay(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("-o,--output", options->output_dir, "Output folder")->required();
   command->add_option("--audio", options->audio, "WAV file to mux into the video")->check(CLI::ExistingFile);
-  command->add_option("--snapshot", options->snapshots, "Also write OUT/snapshot_<ms>.png at this time (s); repeatable");
+  AddNumber(*command, "--snapshot", options->snapshots,
+            "Also write OUT/snapshot_<ms>.png at this time (s, within the sequence); repeatable",
+            {0, sim::kMaxPoseDurationS});
   options->render.AddTo(*command);
   command->callback([options] { RunPlay(*options); });
 }

@@ -6,6 +6,7 @@
 
 #include "check/timing_report.h"
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "cli/render_options.h"
 #include "core/emotion.h"
 #include "mapping/compare.h"
@@ -28,6 +29,7 @@ struct RenderJobOptions {
   double lead_ms = -80.0;
   bool no_video = false;
   bool no_lag_compensation = false;
+  bool no_coarticulation = false;
   bool strict = false;
   std::string compare;  // a second mapping: render both on the same speech and predictions
   RenderOptions render;
@@ -46,10 +48,12 @@ struct RenderJobOptions {
     job.urdf = urdf;
     job.lead_ms = lead_ms;
     job.lag_compensation = !no_lag_compensation;
+    job.coarticulate = !no_coarticulation;
     job.video = !no_video;
     job.render = render.ToRenderParams();
     job.fps = render.fps;
     job.output_dir = output_dir;
+    job.keep_stroke_frames = false;  // only regress and grid use them; a long render stays flat in memory
     return job;
   }
 };
@@ -95,7 +99,9 @@ void RegisterRender(CLI::App& app) {
       "timeline.bml, captions.vtt, video.mp4, contact_sheet.png, timing.json, trajectory.csv, review.html (open\n"
       "it in a browser: video, timeline, offsets table), timeline.png (the timeline as a still), and the motion\n"
       "as trajectory.bvh (Blender, GENEA) and trajectory.json (ROS 2 JointTrajectory; docs/exports.md).");
-  command->add_option("--text", o->text, "Utterance (UTF-8); with --timings, checked against the timed words");
+  command->add_option("--text", o->text,
+                      "Utterance (UTF-8), may carry gesture marks (<mark name=\"gesture:force\"/>, docs/markup.md); "
+                      "with --timings, checked against the timed words");
   command->add_option("--emotion", o->emotion, "One of " + ValidEmotionList())->required();
   command->add_option("-o,--output", o->output_dir, "Output folder (created if missing)")->required();
   command->add_option("--timings", o->timings, "Word timings from your TTS/aligner: Praat TextGrid or JSON "
@@ -110,15 +116,17 @@ void RegisterRender(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--urdf", o->urdf, "Robot URDF for clip limits (default: <robot folder>/<name>.urdf)");
   command->add_option("--voice", o->voice, "espeak-ng voice")->capture_default_str();
-  command->add_option("--rate", o->rate_wpm, "Speech rate, words per minute")->capture_default_str();
-  command->add_option("--lead-ms", o->lead_ms, "Planned stroke - word onset, inside the tight band [-160, 0]")
-      ->capture_default_str();
+  AddNumber(*command, "--rate", o->rate_wpm, "Speech rate, words per minute", {80, 450});
+  AddNumber(*command, "--lead-ms", o->lead_ms, "Planned stroke - word onset, inside the tight band", {-160, 0});
   command->add_flag("--no-video", o->no_video, "Simulate and measure only (no frames, no video)");
   command->add_flag("--strict", o->strict, "Exit 1 when any stroke falls outside the lenient band "
                                            "(the timing check of `gesture check`)");
   command->add_flag("--no-lag-compensation", o->no_lag_compensation,
                     "Start clips at onset + lead - stroke without compensating the actuators' measured tracking "
                     "lag (docs/scheduling.md)");
+  command->add_flag("--no-coarticulation", o->no_coarticulation,
+                    "Drop the weaker of two overlapping gestures instead of blending one stroke into the next "
+                    "(docs/scheduling.md, rule 5)");
   command->add_option("--compare", o->compare,
                       "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "
                       "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "

@@ -5,6 +5,7 @@
 #include "core/error.h"
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "cli/render_options.h"
 #include "render/renderer.h"
 #include "sim/sim.h"
@@ -26,16 +27,12 @@ void RunSnapshot(const SnapshotOptions& options) {
   // Posed kinematically: a snapshot shows the pose itself, not the actuators on their way to it.
   for (const std::string& assignment : options.joints) {
     const size_t eq = assignment.find('=');
-    double value = 0.0;
-    try {
-      if (eq == std::string::npos) throw std::invalid_argument("no '='");
-      size_t used = 0;
-      value = std::stod(assignment.substr(eq + 1), &used);
-      if (used != assignment.size() - eq - 1) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
+    if (eq == std::string::npos) {
       throw Error("cli.joint", "expected NAME=VALUE such as neck_pitch=0.3, got '" + assignment + "'",
                   {.field = "--joint"});
     }
+    // SetJointPosition clamps to the joint's limits
+    const double value = ParseNumberArgument(assignment.substr(eq + 1), "--joint", {-1000, 1000});
     state.SetJointPosition(assignment.substr(0, eq), value);
   }
   render::Renderer renderer(model, options.render.ToRenderParams());

@@ -38,6 +38,7 @@ struct LintSection {
   std::string what;     // "robot robots/haru/haru.urdf"
   std::string summary;  // "9 movable joints"
   std::vector<Error> issues;
+  std::vector<Error> notes;  // printed, but not problems (lint still passes)
 };
 
 using LintCheck = std::function<std::vector<LintSection>(const LintOptions&)>;
@@ -160,8 +161,8 @@ std::vector<LintSection> LintAnimations(const LintOptions& o) {
     auto report = animation::LintLibrary(index, robot);
     out.push_back({"library " + index,
                    std::to_string(report.clip_count) + " clips, " + std::to_string(report.entry_count) +
-                       " (emotion, bin) entries",
-                   report.issues});
+                       " (emotion, bin) entries, " + std::to_string(report.variant_count) + " variants",
+                   report.issues, report.notes});
     // clips the index uses are not linted twice
     for (const auto& path : report.clip_files) used.insert(fs::path(path).lexically_normal().string());
   }
@@ -219,6 +220,7 @@ void RegisterLint(CLI::App& app) {
         if (!section.issues.empty()) std::cout << " (" << section.issues.size() << " issues)";
         std::cout << "\n";
         for (const auto& issue : section.issues) std::cout << "  " << issue.what() << "\n";
+        for (const auto& note : section.notes) std::cout << "  note: " << note.what() << "\n";
         issue_count += section.issues.size();
       }
     }

@@ -7,13 +7,19 @@
 
 #include <Eigen/Core>
 
+#include "animation/library.h"
+#include "animation/robot_limits.h"
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/emotion.h"
 #include "core/error.h"
+#include "core/paths.h"
 #include "predictor/lexical_baseline.h"
 #include "predictor/model_io.h"
 #include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
+#include "schedule/overrides.h"
+#include "text/markup.h"
 #include "text/words.h"
 
 namespace {
@@ -24,6 +30,7 @@ struct PredictOptions {
   std::string model;
   bool baseline = false;
   bool json = false;
+  std::string mapping;  // library for the text's clip= and bin= marks; "" animations/library.json
   int threads = 1;
   std::string init_untrained;
   std::string preset = "tiny";
@@ -45,11 +52,24 @@ void RunPredict(const PredictOptions& o) {
     throw Error("cli.usage", "--baseline and --model " + o.model + " contradict each other", {.field = "--model"});
   if (o.threads < 1) throw Error("cli.usage", "--threads must be >= 1", {.field = "--threads"});
   Eigen::setNbThreads(o.threads);
+  // Gesture marks (docs/markup.md) are removed; the words are those of the plain text, as in words.json.
+  const gesture::text::MarkedText marked = gesture::text::ParseMarkup(o.text, {.source = "--text"});
+  // as render refuses to speak it: a text without words would print an empty table and exit 0
+  if (gesture::text::SplitWords(marked.text).empty())
+    throw Error("predict.text", "text has no words to predict (a word is a run of letters or digits)", {.field = "--text"});
   auto predictor = gesture::predictor::LoadPredictor(o.baseline ? "baseline" : o.model);
-  const auto predictions = predictor->Predict(o.text, emotion);
+  auto predictions = predictor->Predict(marked.text, emotion);
+  if (!marked.overrides.empty()) {
+    // The library gives the bins' intensities and checks clip= and bin= names (as gesture render does).
+    const auto library = gesture::animation::LoadLibrary(
+        o.mapping.empty() ? gesture::DataPath("animations/library.json") : o.mapping,
+        gesture::animation::LoadRobotLimits(gesture::RobotUrdfPath(gesture::DataPath("robots/haru"))));
+    predictions = gesture::schedule::ApplyOverrides(std::move(predictions), marked.overrides, emotion, library);
+  }
 
   if (o.json) {
-    const nlohmann::json j = gesture::predictor::PredictionsToJson(*predictor, emotion, o.text, predictions);
+    const nlohmann::json j = gesture::predictor::PredictionsToJson(predictor->name(), predictor->meaningful(), emotion,
+                                                                   marked.text, predictions, marked.overrides);
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -60,12 +80,23 @@ void RunPredict(const PredictOptions& o) {
   size_t width = 4;
   for (const auto& p : predictions) width = std::max(width, p.word.size());
   std::cout << std::right << std::setw(4) << "#" << "  " << std::left << std::setw(static_cast<int>(width)) << "word"
-            << "  P(gesture)  gesture  intensity\n";
+            << "  P(gesture)  gesture  intensity" << (marked.overrides.empty() ? "" : "  mark") << "\n";
   for (const auto& p : predictions) {
     std::cout << std::right << std::setw(4) << p.word_index << "  " << std::left << std::setw(static_cast<int>(width))
               << p.word << "  " << std::right << std::fixed << std::setprecision(3) << std::setw(10)
               << p.placement_probability << "  " << std::setw(7) << (p.placement ? "yes" : "-") << "  " << std::setw(9)
-              << p.intensity << "\n";
+              << p.intensity;
+    for (const auto& m : marked.overrides) {
+      if (m.word_index != p.word_index) continue;
+      std::cout << " ";
+      if (m.action != gesture::text::GestureAction::kPredicted) {
+        std::cout << " " << gesture::text::GestureActionName(m.action);
+      }
+      if (!m.clip.empty()) std::cout << " clip=" << m.clip;
+      if (!m.bin.empty()) std::cout << " bin=" << m.bin;
+      if (m.lead_ms) std::cout << " lead=" << *m.lead_ms;
+    }
+    std::cout << "\n";
   }
 }
 
@@ -75,18 +106,23 @@ void RegisterPredict(CLI::App& app) {
       "predict",
       "Predict, for every word of a text, whether the robot makes an iconic gesture and how intensely "
       "(the paper's emotion-aware predictor, or the lexical baseline)");
-  cmd->add_option("--text", options->text, "the utterance (UTF-8); words as text::SplitWords segments them");
+  cmd->add_option("--text", options->text,
+                  "the utterance (UTF-8); words as text::SplitWords segments them; may carry gesture marks "
+                  "(<mark name=\"gesture:force\"/>, docs/markup.md)");
+  cmd->add_option("--mapping", options->mapping,
+                  "animation library that the text's clip= and bin= marks refer to (default animations/library.json)");
   cmd->add_option("--emotion", options->emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)");
   cmd->add_option("--model", options->model,
                   "model directory (config.json + model.safetensors) or 'baseline'; default: models/predictor if it "
                   "holds a trained model, else the lexical baseline");
   cmd->add_flag("--baseline", options->baseline, "use the lexical baseline (same as --model baseline)");
   cmd->add_flag("--json", options->json, "print JSON instead of a table");
-  cmd->add_option("--threads", options->threads, "threads for the Perceiver engine (default 1)");
+  gesture::cli::AddNumber(*cmd, "--threads", options->threads, "threads for the Perceiver engine (default 1)", {1, 256});
   cmd->add_option("--init-untrained", options->init_untrained,
                   "write an UNTRAINED model directory (random weights, for tests/benchmarks) and exit");
   cmd->add_option("--preset", options->preset, "architecture for --init-untrained: tiny (default) or paper");
-  cmd->add_option("--seed", options->seed, "random seed for --init-untrained (default 1)");
+  gesture::cli::AddNumber(*cmd, "--seed", options->seed, "random seed for --init-untrained (default 1)",
+                          {0, 9007199254740992.0});
   cmd->callback([options] { RunPredict(*options); });
 }
 

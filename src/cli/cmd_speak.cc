@@ -6,11 +6,13 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "speech/espeak_synthesizer.h"
 #include "speech/timings.h"
 #include "speech/timings_json.h"
 #include "speech/wav.h"
+#include "text/markup.h"
 
 namespace {
 
@@ -45,9 +47,16 @@ void RunSpeak(const SpeakOptions& options) {
     throw gesture::Error("io.write", "cannot create output folder: " + ec.message(), {.file = options.out_dir});
   }
   const std::string words_path = (fs::path(options.out_dir) / "words.json").string();
+  // Gesture marks (docs/markup.md) are not spoken: the plain text is synthesized (or checked against the timings),
+  // so words.json holds the same words and timings as for the unmarked text.
+  const gesture::text::MarkedText marked = gesture::text::ParseMarkup(options.text, {.source = "--text"});
+  if (!marked.overrides.empty()) {
+    std::printf("%zu gesture marks removed before synthesis (gesture predict/render apply them)\n",
+                marked.overrides.size());
+  }
   if (!options.timings_file.empty()) {
     const auto imported = gesture::speech::ReadTimingsFile(options.timings_file);
-    const auto timed = gesture::speech::ResolveTimings(imported, options.text);
+    const auto timed = gesture::speech::ResolveTimings(imported, marked.text);
     gesture::speech::WriteTimingsJson(words_path, {.text = timed.text,
                                                    .words = timed.words,
                                                    .duration_ms = timed.duration_ms,
@@ -60,7 +69,7 @@ void RunSpeak(const SpeakOptions& options) {
     throw gesture::Error("cli.speak", "give --text \"...\" to synthesize, or --timings FILE to convert timings");
   }
   const gesture::speech::EspeakSynthesizer synth(options.params);
-  const gesture::speech::Utterance u = synth.Synthesize(options.text);
+  const gesture::speech::Utterance u = synth.Synthesize(marked.text);
   const std::string wav_path = (fs::path(options.out_dir) / "speech.wav").string();
   gesture::speech::WriteWav(wav_path, u.samples, u.sample_rate);
   gesture::speech::WriteTimingsJson(words_path, {.text = u.text,
@@ -82,13 +91,12 @@ void RegisterSpeak(CLI::App& app) {
   cmd->add_option("-o,--out", options->out_dir, "output folder (created if missing)")->required();
   cmd->add_option("--voice", options->params.voice, "espeak-ng voice, e.g. en-us, en, en-gb (espeak-ng --voices)")
       ->capture_default_str();
-  cmd->add_option("--rate", options->params.rate_wpm, "speaking rate in words per minute (80..450)")
-      ->capture_default_str();
-  cmd->add_option("--pitch", options->params.pitch, "base pitch 0..100")->capture_default_str();
-  cmd->add_option("--pitch-range", options->params.pitch_range, "intonation range 0..100 (0 = monotone)")
-      ->capture_default_str();
-  cmd->add_option("--word-gap", options->params.word_gap_ms, "extra pause between words in ms (0..1000)")
-      ->capture_default_str();
+  gesture::cli::AddNumber(*cmd, "--rate", options->params.rate_wpm, "speaking rate in words per minute", {80, 450});
+  gesture::cli::AddNumber(*cmd, "--pitch", options->params.pitch, "base pitch", {0, 100});
+  gesture::cli::AddNumber(*cmd, "--pitch-range", options->params.pitch_range, "intonation range (0 = monotone)",
+                          {0, 100});
+  gesture::cli::AddNumber(*cmd, "--word-gap", options->params.word_gap_ms, "extra pause between words in ms",
+                          {0, 1000});
   cmd->add_option("--timings", options->timings_file,
                   "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
                   "file, detected by content")

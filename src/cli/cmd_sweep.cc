@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/model_io.h"
@@ -27,20 +28,6 @@ struct SweepOptions {
   double learning_rate = 3e-4;
   bool speaker_disjoint = false, json = false;
 };
-
-[[maybe_unused]] std::vector<int> ParseList(const std::string& s, const std::string& field) {
-  std::vector<int> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      out.push_back(std::stoi(item));
-    } catch (...) {
-      throw gesture::Error("cli.usage", "expected a comma-separated list of integers, got '" + s + "'", {.field = field});
-    }
-  }
-  return out;
-}
 
 // Median single-thread latency (ms) of the Eigen engine for one sentence of `words` words.
 [[maybe_unused]] double EngineLatencyMs(const gesture::predictor::PerceiverModel& model, int words, int runs) {
@@ -80,8 +67,8 @@ void RunSweep(const SweepOptions& o) {
       "latency ms (" + std::to_string(o.latency_words) + " words, 1 thread) | train words/s | epochs |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Eigen::setNbThreads(1);
-  for (int depth : ParseList(o.depths, "--depths")) {
-    for (int sa : ParseList(o.self_blocks, "--self-blocks")) {
+  for (int depth : gesture::cli::ParseIntegerList(o.depths, "--depths", {1, 1024})) {
+    for (int sa : gesture::cli::ParseIntegerList(o.self_blocks, "--self-blocks", {0, 1024})) {
       predictor::ModelConfig config = base;
       config.architecture.depth = depth;
       config.architecture.self_blocks_per_depth = sa;
@@ -134,13 +121,13 @@ void RegisterSweep(CLI::App& app) {
   cmd->add_option("--config", o->config, "base model config.json (default: the paper's selected configuration)");
   cmd->add_option("--depths", o->depths, "comma-separated depths (default 1,2)");
   cmd->add_option("--self-blocks", o->self_blocks, "comma-separated self-attention blocks (default 1,2,4,8)");
-  cmd->add_option("--epochs", o->epochs, "maximum epochs per configuration (default 5)");
-  cmd->add_option("--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch");
-  cmd->add_option("--seed", o->seed, "training seed (default 1)");
-  cmd->add_option("--lr", o->learning_rate, "AdamW learning rate (default 3e-4)");
-  cmd->add_option("--threads", o->threads, "torch threads for training (default: all cores)");
-  cmd->add_option("--latency-words", o->latency_words, "words per sentence for GFLOPs and latency (default 20)");
-  cmd->add_option("--latency-runs", o->latency_runs, "timed engine runs per configuration (median; default 20)");
+  gesture::cli::AddNumber(*cmd, "--epochs", o->epochs, "maximum epochs per configuration (default 5)", {1, 100000});
+  gesture::cli::AddNumber(*cmd, "--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch", {0, 1e12});
+  gesture::cli::AddNumber(*cmd, "--seed", o->seed, "training seed (default 1)", {0, 9007199254740992.0});
+  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW learning rate (default 3e-4)", {1e-12, 10});
+  gesture::cli::AddNumber(*cmd, "--threads", o->threads, "torch threads for training (default: all cores)", {0, 1024});
+  gesture::cli::AddNumber(*cmd, "--latency-words", o->latency_words, "words per sentence for GFLOPs and latency (default 20)", {1, 10000});
+  gesture::cli::AddNumber(*cmd, "--latency-runs", o->latency_runs, "timed engine runs per configuration (median; default 20)", {1, 100000});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
   cmd->add_flag("--json", o->json, "JSON instead of a markdown table");
   cmd->callback([o] { RunSweep(*o); });

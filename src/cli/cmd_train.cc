@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/config.h"
@@ -108,25 +109,25 @@ void RegisterTrain(CLI::App& app) {
                                             "train_report.json)")->required();
   cmd->add_option("--config", o->config, "model config.json to start from (architecture, embeddings); default: "
                                          "the paper's selected configuration with the offline GloVe providers");
-  cmd->add_option("--epochs", o->epochs, "maximum epochs (default 10)");
-  cmd->add_option("--seed", o->seed, "seed for weights, shuffling and the validation split (default 1)");
-  cmd->add_option("--batch", o->batch, "words per batch (default 64)");
-  cmd->add_option("--lr", o->learning_rate, "AdamW learning rate (default 3e-4)");
-  cmd->add_option("--weight-decay", o->weight_decay, "AdamW weight decay (default 0.01)");
-  cmd->add_option("--pos-weight", o->pos_weight, "BCE weight of positive words; default: negatives/positives");
+  gesture::cli::AddNumber(*cmd, "--epochs", o->epochs, "maximum epochs (default 10)", {1, 100000});
+  gesture::cli::AddNumber(*cmd, "--seed", o->seed, "seed for weights, shuffling and the validation split (default 1)", {0, 9007199254740992.0});
+  gesture::cli::AddNumber(*cmd, "--batch", o->batch, "words per batch (default 64)", {1, 1000000});
+  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW learning rate (default 3e-4)", {1e-12, 10});
+  gesture::cli::AddNumber(*cmd, "--weight-decay", o->weight_decay, "AdamW weight decay (default 0.01)", {0, 10});
+  gesture::cli::AddNumber(*cmd, "--pos-weight", o->pos_weight, "BCE weight of positive words; default: negatives/positives", {0, 1e6});
   cmd->add_flag("--no-class-weighting", o->no_class_weighting, "plain BCE (positive weight 1)");
-  cmd->add_option("--patience", o->patience, "early stopping: epochs without validation improvement (default 3)");
-  cmd->add_option("--validation-percent", o->validation_percent, "training recordings held out for validation "
-                                                                 "(default 10)");
-  cmd->add_option("--train-percent", o->train_percent, "train share of the train/test split (default 80)");
+  gesture::cli::AddNumber(*cmd, "--patience", o->patience, "early stopping: epochs without validation improvement (default 3)", {1, 100000});
+  gesture::cli::AddNumber(*cmd, "--validation-percent", o->validation_percent,
+                          "training recordings held out for validation (default 10)", {0, 99});
+  gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the train/test split (default 80)", {1, 99});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
-  cmd->add_option("--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)");
-  cmd->add_option("--depth", o->depth, "override the config's depth (cross-attention layers)");
-  cmd->add_option("--self-blocks", o->self_blocks, "override the config's self-attention blocks per layer");
-  cmd->add_option("--threads", o->threads, "torch threads (default: all cores)");
-  cmd->add_option("--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch (quick runs)");
-  cmd->add_option("--max-seconds", o->max_seconds, "stop after the epoch that passes this time budget");
-  cmd->add_option("--max-recordings", o->max_recordings, "use only the first N recordings (quick runs)");
+  gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
+  gesture::cli::AddNumber(*cmd, "--depth", o->depth, "override the config's depth (cross-attention layers)", {1, 1024});
+  gesture::cli::AddNumber(*cmd, "--self-blocks", o->self_blocks, "override the config's self-attention blocks per layer", {0, 1024});
+  gesture::cli::AddNumber(*cmd, "--threads", o->threads, "torch threads (default: all cores)", {0, 1024});
+  gesture::cli::AddNumber(*cmd, "--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch (quick runs)", {0, 1e12});
+  gesture::cli::AddNumber(*cmd, "--max-seconds", o->max_seconds, "stop after the epoch that passes this time budget", {0, 1e9});
+  gesture::cli::AddNumber(*cmd, "--max-recordings", o->max_recordings, "use only the first N recordings (quick runs)", {0, 100000000});
   cmd->add_option("--description", o->description, "description written into config.json");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
   cmd->callback([o] { RunTrain(*o); });
@@ -140,12 +141,13 @@ void RegisterCorpus(CLI::App& app) {
   cmd->add_option("--from-script", o->from_script, "script text file, one script per line (e.g. "
                                                    "tests/data/beat2/beat_words.txt): weak labels from the lexical "
                                                    "baseline, every script read in all 8 emotions");
-  cmd->add_option("--max-scripts", o->max_scripts, "with --from-script: only the first N scripts");
-  cmd->add_option("--speakers", o->speakers, "planted corpus: speakers (default 25)");
-  cmd->add_option("--recordings", o->recordings, "planted corpus: recordings per speaker, <= 48 (default 48)");
-  cmd->add_option("--sentences", o->sentences, "planted corpus: sentences per recording (default 15; 25 x 48 x 15 "
-                                               "= 18,000 = BEAT2's size)");
-  cmd->add_option("--seed", o->seed, "planted corpus: random seed (default 7)");
+  gesture::cli::AddNumber(*cmd, "--max-scripts", o->max_scripts, "with --from-script: only the first N scripts", {0, 100000000});
+  gesture::cli::AddNumber(*cmd, "--speakers", o->speakers, "planted corpus: speakers (default 25)", {1, 10000});
+  gesture::cli::AddNumber(*cmd, "--recordings", o->recordings, "planted corpus: recordings per speaker, <= 48 (default 48)", {1, 48});
+  gesture::cli::AddNumber(*cmd, "--sentences", o->sentences,
+                          "planted corpus: sentences per recording (default 15; 25 x 48 x 15 = 18,000 = BEAT2's size)",
+                          {1, 100000});
+  gesture::cli::AddNumber(*cmd, "--seed", o->seed, "planted corpus: random seed (default 7)", {0, 9007199254740992.0});
   cmd->add_flag("--single-format", o->single_format, "planted corpus: long-form UTF-8 TextGrids only");
   cmd->callback([o] { RunCorpus(*o); });
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "cli/number_option.h"
 #include "core/error.h"
 #include "core/paths.h"
 
@@ -16,7 +17,7 @@ void RenderOptions::AddTo(CLI::App& command) {
       ->capture_default_str()
       ->check(CLI::IsMember({"draft", "review"}));
   command.add_option("--size", size, "Frame size WIDTHxHEIGHT (even numbers)")->capture_default_str();
-  command.add_option("--fps", fps, "Video frame rate")->capture_default_str()->check(CLI::Range(1.0, 240.0));
+  AddNumber(command, "--fps", fps, "Video frame rate", {1, 240});
 }
 
 render::RenderParams RenderOptions::ToRenderParams() const {

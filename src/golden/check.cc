@@ -62,7 +62,16 @@ std::string FormatSummary(const TimingFile& report) {
                            s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.max_abs_delta_ms,
                            s.mean_sim_lag_ms);
   if (s.max_sim_frame_disagreement_ms) out += Printf(", sim/frame disagreement max %.1f ms", *s.max_sim_frame_disagreement_ms);
-  return out + "\n";
+  out += "\n";
+  if (s.has_sync) {
+    // Informational (docs/timing-checks.md, "Synchrony metrics"): never part of the verdict.
+    auto score = [](const std::optional<double>& v) { return v ? Printf("%.3f", *v) : std::string("n/a"); };
+    out += Printf("sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "
+                  "over %d joints, %d kinetic beats (not judged)\n",
+                  score(s.beat_consistency).c_str(), score(s.beat_align).c_str(), s.audio_onsets, s.bc_motion_beats,
+                  s.sync_joints, s.beat_align_motion_beats);
+  }
+  return out;
 }
 
 std::string FormatCheck(const CheckResult& r) {

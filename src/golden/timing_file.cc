@@ -115,6 +115,20 @@ TimingFile ParseTimingFile(const std::string& text, const std::string& path) {
   s.frame_period_ms = r.Number(summary, "frame_period_ms", "summary.");
   if (!(s.frame_period_ms > 0.0)) r.Fail("summary.frame_period_ms", "expected a positive frame period");
   s.pass = r.Bool(summary, "pass", "summary.");
+  s.has_sync = summary.contains("beat_consistency") || summary.contains("beat_align");
+  for (auto [key, score] : {std::pair{"beat_consistency", &s.beat_consistency}, std::pair{"beat_align", &s.beat_align}}) {
+    *score = r.OptionalNumber(summary, key, "summary.");
+    if (*score && !(**score >= 0.0 && **score <= 1.0)) r.Fail(std::string("summary.") + key, "expected a score in [0, 1]");
+  }
+  if (summary.contains("sync_counts")) {
+    const json& counts = r.Object(summary, "sync_counts", "summary.sync_counts");
+    for (auto [key, count] : {std::pair{"audio_onsets", &s.audio_onsets}, std::pair{"bc_motion_beats", &s.bc_motion_beats},
+                              std::pair{"beat_align_motion_beats", &s.beat_align_motion_beats},
+                              std::pair{"joints", &s.sync_joints}}) {
+      *count = r.Integer(counts, key, "summary.sync_counts.");
+      if (*count < 0) r.Fail(std::string("summary.sync_counts.") + key, "expected a count >= 0");
+    }
+  }
 
   const json& gestures = r.Get(doc, "gestures", "gestures");
   if (!gestures.is_array()) r.Fail("gestures", "expected an array, got " + std::string(gestures.type_name()));

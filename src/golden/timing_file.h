@@ -46,6 +46,15 @@ struct TimingFileSummary {
   std::optional<double> max_sim_frame_disagreement_ms;
   double frame_period_ms = 0.0;
   bool pass = false;
+  // Synchrony scores (docs/timing-checks.md, "Synchrony metrics"); informational, never judged. Absent in
+  // files written before they existed (has_sync false); a score is nullopt when it was undefined (null).
+  bool has_sync = false;
+  std::optional<double> beat_consistency;
+  std::optional<double> beat_align;
+  int audio_onsets = 0;             // summary.sync_counts, 0 when absent
+  int bc_motion_beats = 0;
+  int beat_align_motion_beats = 0;
+  int sync_joints = 0;
 };
 
 struct TimingFile {
@@ -57,8 +66,8 @@ struct TimingFile {
 
 // Throws Error "check.read" when the file cannot be read, "check.input" (with file, line for JSON syntax errors,
 // and the field, e.g. "gestures[2].sim_stroke_ms") when it is not a valid timing.json: a required field is
-// missing or has the wrong type, a recorded band is not the band of its delta_ms, or summary.gestures is not the
-// number of gestures.
+// missing or has the wrong type, a recorded band is not the band of its delta_ms, summary.gestures is not the
+// number of gestures, or a synchrony score is outside [0, 1]. The synchrony fields are optional.
 TimingFile ReadTimingFile(const std::string& path);
 TimingFile ParseTimingFile(const std::string& text, const std::string& path);
 

@@ -19,27 +19,52 @@ JointMotion ResampleAtFps(const std::vector<std::string>& joint_names, const std
   if (time_s.empty() || position.size() != time_s.size() || velocity.size() != time_s.size()) {
     throw Error("export.motion", "a recording needs one position and velocity row per sample time");
   }
-  JointMotion motion;
-  motion.joint_names = joint_names;
-  motion.fps = fps;
-  const double duration = time_s.back();
-  const auto frames = static_cast<long>(std::floor(duration * fps + 1e-9)) + 1;
-  for (long k = 0; k < frames; ++k) {
-    const double t = static_cast<double>(k) / fps;
-    auto it = std::lower_bound(time_s.begin(), time_s.end(), t);
-    size_t i = it == time_s.end() ? time_s.size() - 1 : static_cast<size_t>(it - time_s.begin());
-    if (i > 0 && t - time_s[i - 1] < time_s[i] - t) --i;
-    if (position[i].size() != joint_names.size() || velocity[i].size() != joint_names.size()) {
-      std::string what = "sample ";
-      what.append(std::to_string(i)).append(" has ").append(std::to_string(position[i].size()));
-      what.append(" positions for ").append(std::to_string(joint_names.size())).append(" joints");
-      throw Error("export.motion", what);
-    }
-    motion.time_s.push_back(t);
-    motion.position.push_back(position[i]);
-    motion.velocity.push_back(velocity[i]);
+  JointMotionResampler resampler(joint_names, fps);
+  for (size_t i = 0; i < time_s.size(); ++i) resampler.Add(time_s[i], position[i], velocity[i]);
+  return std::move(resampler).Finish();
+}
+
+JointMotionResampler::JointMotionResampler(std::vector<std::string> joint_names, double fps) {
+  if (!(fps > 0.0 && std::isfinite(fps))) throw Error("export.motion", "fps must be positive", {.field = "fps"});
+  motion_.joint_names = std::move(joint_names);
+  motion_.fps = fps;
+}
+
+void JointMotionResampler::Take(const std::vector<double>& q, const std::vector<double>& v) {
+  motion_.time_s.push_back(static_cast<double>(next_frame_) / motion_.fps);
+  motion_.position.push_back(q);
+  motion_.velocity.push_back(v);
+  ++next_frame_;
+}
+
+void JointMotionResampler::Add(double t, const std::vector<double>& q, const std::vector<double>& v) {
+  if (q.size() != motion_.joint_names.size() || v.size() != motion_.joint_names.size()) {
+    std::string what = "sample ";
+    what.append(std::to_string(samples_)).append(" has ").append(std::to_string(q.size()));
+    what.append(" positions for ").append(std::to_string(motion_.joint_names.size())).append(" joints");
+    throw Error("export.motion", what);
   }
-  return motion;
+  // Frame k takes the first sample at or after k / fps, or the one before it when that is strictly nearer.
+  for (double frame_t = static_cast<double>(next_frame_) / motion_.fps; frame_t <= t;
+       frame_t = static_cast<double>(next_frame_) / motion_.fps) {
+    if (samples_ > 0 && frame_t - previous_t_ < t - frame_t) {
+      Take(previous_q_, previous_v_);
+    } else {
+      Take(q, v);
+    }
+  }
+  previous_t_ = t;
+  previous_q_ = q;
+  previous_v_ = v;
+  ++samples_;
+}
+
+JointMotion JointMotionResampler::Finish() && {
+  if (samples_ == 0) throw Error("export.motion", "a recording needs one position and velocity row per sample time");
+  // Frames up to the last sample's time (within 1e-9 of a frame) take the last sample.
+  const auto frames = static_cast<long>(std::floor(previous_t_ * motion_.fps + 1e-9)) + 1;
+  while (next_frame_ < frames) Take(previous_q_, previous_v_);
+  return std::move(motion_);
 }
 
 }  // namespace gesture::interchange

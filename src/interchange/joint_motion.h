@@ -22,4 +22,27 @@ JointMotion ResampleAtFps(const std::vector<std::string>& joint_names, const std
                           const std::vector<std::vector<double>>& position,
                           const std::vector<std::vector<double>>& velocity, double fps);
 
+// ResampleAtFps fed one sample at a time, so a recording need not be kept to be exported: keeps only the
+// previous sample and the frames taken so far (docs/rendering.md, "Memory"). Same result as ResampleAtFps.
+//   JointMotionResampler r(names, 30.0);
+//   for (each recorded sample) r.Add(t, q, v);
+//   JointMotion motion = std::move(r).Finish();
+class JointMotionResampler {
+ public:
+  // Throws Error "export.motion" for a non-positive fps.
+  JointMotionResampler(std::vector<std::string> joint_names, double fps);
+  // Sample times must increase. Throws Error "export.motion" when q or v does not hold one value per joint.
+  void Add(double t, const std::vector<double>& q, const std::vector<double>& v);
+  // Throws Error "export.motion" when no sample was added.
+  JointMotion Finish() &&;
+
+ private:
+  void Take(const std::vector<double>& q, const std::vector<double>& v);
+  JointMotion motion_;
+  long next_frame_ = 0;
+  long samples_ = 0;
+  double previous_t_ = 0.0;
+  std::vector<double> previous_q_, previous_v_;
+};
+
 }  // namespace gesture::interchange

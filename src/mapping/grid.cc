@@ -148,6 +148,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
         p.placement_probability = chosen ? 1.0 : 0.0;
         p.intensity = chosen ? cell.intensity : 0.0;
       }
+      cell_inputs.overrides.clear();  // the cell's one gesture replaces the text's marks (docs/markup.md)
       cell_inputs.predictor_name = "grid: one gesture on word " + std::to_string(result.word_index) + " at intensity " +
                                    std::to_string(cell.intensity);
       pipeline::RenderJob cell_job = base;

@@ -1,5 +1,7 @@
 #include "pipeline/render_job.h"
 
+#include "pipeline/verified_timeline.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include "animation/kinematics.h"
 #include "animation/library.h"
 #include "check/calibrate.h"
+#include "check/stroke_meter.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/interrupt.h"
@@ -18,14 +21,18 @@
 #include "interchange/bvh.h"
 #include "interchange/joint_trajectory_json.h"
 #include "pipeline/staging.h"
+#include "pipeline/trajectory_streams.h"
+#include "pipeline/verified_timeline.h"
 #include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
 #include "review/review.h"
 #include "render/playback.h"
 #include "schedule/export.h"
+#include "schedule/overrides.h"
 #include "schedule/timeline.h"
 #include "speech/timings_json.h"
 #include "speech/wav.h"
+#include "sync_metrics/scores.h"
 
 namespace gesture::pipeline {
 namespace {
@@ -40,12 +47,42 @@ const std::vector<std::string> kKnownOutputs = {
     "review.html", "timeline.png"};
 
 
-size_t NearestFrame(const std::vector<double>& frame_times_s, double t_s) {
-  const auto it = std::lower_bound(frame_times_s.begin(), frame_times_s.end(), t_s);
-  if (it == frame_times_s.end()) return frame_times_s.size() - 1;
-  const size_t i = static_cast<size_t>(it - frame_times_s.begin());
-  if (i > 0 && t_s - frame_times_s[i - 1] < *it - t_s) return i - 1;
-  return i;
+// BEAT/EMAGE Beat Consistency and AIST++ BeatAlign of the speech against the simulated motion of the revolute
+// joints (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the revolute joints at
+// 60 fps (TrajectoryStreams), which the scores resample at their 30 and 60 fps as they would every step.
+check::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositions& motion, bool progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<float> mono;
+  int sample_rate = 0;
+  {  // the 16-bit samples are released before the onset detection allocates its spectrogram
+    const speech::WavAudio wav = speech::DecodeWav(wav_bytes, "speech.wav");
+    const int channels = std::max(1, wav.info.channels);
+    sample_rate = wav.info.sample_rate;
+    mono.resize(wav.samples.size() / static_cast<size_t>(channels));
+    for (size_t i = 0; i < mono.size(); ++i) {
+      double sum = 0.0;
+      for (int c = 0; c < channels; ++c) sum += wav.samples[i * static_cast<size_t>(channels) + static_cast<size_t>(c)];
+      mono[i] = static_cast<float>(sum / channels / 32768.0);
+    }
+  }
+  const sync::SyncScores scores = sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
+  check::SyncSummary out{.beat_consistency = scores.beat_consistency,
+                         .beat_align = scores.beat_align,
+                         .audio_onsets = static_cast<int>(scores.audio_onsets_s.size()),
+                         .bc_motion_beats = scores.bc_motion_beats,
+                         .beat_align_motion_beats = static_cast<int>(scores.kinetic_beats_s.size()),
+                         .joints = static_cast<int>(scores.joints.size())};
+  if (progress) {
+    auto fmt = [](const std::optional<double>& v) {
+      char buf[16] = "n/a";
+      if (v) std::snprintf(buf, sizeof buf, "%.3f", *v);
+      return std::string(buf);
+    };
+    std::fprintf(stderr, "[sync] BC %s, BeatAlign %s (%d onsets, %d joints) %.1f ms\n", fmt(out.beat_consistency).c_str(),
+                 fmt(out.beat_align).c_str(), out.audio_onsets, out.joints,
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  return out;
 }
 
 }  // namespace
@@ -69,8 +106,11 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
                 {.field = "--text"});
   }
   PreparedInputs prepared;
+  // Marks are removed before anything else reads the text: speech, the predictor and words.json get the plain
+  // text (so its timings are those of the unmarked text), and the overrides refer to its words.
+  const text::MarkedText marked = text::ParseMarkup(job.text);
   if (!job.timings_path.empty()) {
-    prepared.speech = speech::ResolveTimings(speech::ReadTimingsFile(job.timings_path), job.text);
+    prepared.speech = speech::ResolveTimings(speech::ReadTimingsFile(job.timings_path), marked.text);
     if (!job.audio_path.empty()) {
       const speech::WavInfo info = speech::ReadWavInfo(job.audio_path);
       prepared.speech.duration_ms = std::max(prepared.speech.duration_ms, info.duration_ms());
@@ -85,7 +125,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
       throw Error("cli.usage", "--audio needs --timings (the word timings of that recording)", {.field = "--audio"});
     }
     const auto synthesizer = speech::MakeEspeakSynthesizer(job.speech);
-    const speech::Utterance utterance = synthesizer->Synthesize(job.text);
+    const speech::Utterance utterance = synthesizer->Synthesize(marked.text);
     prepared.wav_bytes = speech::EncodeWav(utterance.samples, utterance.sample_rate);
     prepared.speech_source = synthesizer->Describe();
     prepared.speech = {utterance.text, utterance.words, utterance.duration_ms()};
@@ -99,6 +139,22 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
   prepared.predictions = predictor->Predict(prepared.speech.text, job.emotion);
   prepared.predictor_name = predictor->name();
   prepared.predictor_meaningful = predictor->meaningful();
+  if (!marked.overrides.empty()) {
+    prepared.overrides = marked.overrides;
+    prepared.predictions =
+        schedule::ApplyOverrides(std::move(prepared.predictions), prepared.overrides, job.emotion, LoadJobLibrary(job));
+    if (job.progress) {
+      std::string line;
+      for (const text::WordOverride& o : prepared.overrides) {
+        line += (line.empty() ? " " : ", ") + std::to_string(o.word_index) + " '" + o.word + "'";
+        if (o.action != text::GestureAction::kPredicted) line += std::string(" ") + text::GestureActionName(o.action);
+        if (!o.clip.empty()) line += " clip=" + o.clip;
+        if (!o.bin.empty()) line += " bin=" + o.bin;
+        if (o.lead_ms) line += " lead=" + std::to_string(*o.lead_ms);
+      }
+      std::fprintf(stderr, "[markup] %zu marked words:%s\n", prepared.overrides.size(), line.c_str());
+    }
+  }
   if (job.progress) {
     int placed = 0;
     for (const auto& p : prepared.predictions) placed += p.placement ? 1 : 0;
@@ -127,7 +183,8 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   write("words.json", speech::EncodeTimingsJson({prepared.speech.text, prepared.speech.words,
                                                  prepared.speech.duration_ms, prepared.speech_source}));
   write("prediction.json", predictor::PredictionsToJson(prepared.predictor_name, prepared.predictor_meaningful,
-                                                        job.emotion, prepared.speech.text, prepared.predictions)
+                                                        job.emotion, prepared.speech.text, prepared.predictions,
+                                                        prepared.overrides)
                                    .dump(2) +
                                "\n");
 
@@ -137,16 +194,20 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   const sim::SimModel model = sim::SimModel::Load(JobRobotPath(job));
   schedule::ScheduleParams schedule_params;
   schedule_params.lead_ms = job.lead_ms;
+  schedule_params.coarticulate = job.coarticulate;
   schedule_params.audio_end_ms = prepared.speech.duration_ms;
+  schedule_params.overrides = prepared.overrides;
   if (job.lag_compensation) schedule_params.stroke_lag_ms = check::CalibrateStrokeLag(model, library);
-  const schedule::Timeline timeline =
-      schedule::BuildTimeline(prepared.predictions, prepared.speech.words, job.emotion, library, schedule_params);
+  const VerifiedTimeline verified = BuildVerifiedTimeline(model, prepared.predictions, prepared.speech.words,
+                                                         job.emotion, library, schedule_params);
+  const schedule::Timeline& timeline = verified.timeline;
   write("timeline.json", schedule::TimelineToJsonText(timeline));
   write("timeline.bml", schedule::TimelineToBml(timeline));
   write("captions.vtt", schedule::TimelineToWebVtt(timeline));
   if (job.progress) {
-    std::fprintf(stderr, "[schedule] %zu gestures, %zu dropped\n", timeline.gestures().size(),
-                 timeline.dropped().size());
+    std::fprintf(stderr, "[schedule] %zu gestures, %zu dropped (%zu after %d blend check%s in the simulation)\n",
+                 timeline.gestures().size(), timeline.dropped().size(), verified.unreachable.size(), verified.rounds,
+                 verified.rounds == 1 ? "" : "s");
   }
 
   std::vector<int> model_joint_of_timeline;
@@ -160,13 +221,21 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   if (job.video) {
     playback.video_path = dir + "video.mp4";
     playback.contact_sheet_path = dir + "contact_sheet.png";
-    // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
-    playback.thumbnail_factor = std::max(1, job.render.width / kThumbnailWidth);
   }
   playback.progress = job.progress;
+  // Nothing that grows with the clip is kept (docs/rendering.md, "Memory"): the strokes are measured as the
+  // playback runs, and the trajectory is written and resampled step by step.
+  playback.record_trajectory = false;
+  const std::vector<check::PlannedStroke> planned = PlannedStrokes(timeline);
+  // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
+  check::StrokeMeter meter(planned, model,
+                           {.thumbnail_factor = job.video ? std::max(1, job.render.width / kThumbnailWidth) : 0,
+                            .keep_stroke_frames = job.keep_stroke_frames});
+  TrajectoryStreams streams(model, dir + "trajectory.csv", job.fps);
   schedule::TimelineSample pose;
-  const render::PlaybackResult result =
-      render::Play(model, playback, job.render, [&](double t, render::MotionCommand& command) {
+  const render::PlaybackResult result = render::Play(
+      model, playback, job.render,
+      [&](double t, render::MotionCommand& command) {
         timeline.Sample(t, pose);
         for (size_t i = 0; i < pose.positions.size(); ++i) {
           command.targets[static_cast<size_t>(model_joint_of_timeline[i])] = pose.positions[i];
@@ -174,7 +243,8 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
         // Both eyes show one colour per frame (the renderer colours both screens); take the left eye's.
         command.eye_color = render::Rgba{static_cast<float>(pose.eyes.left.r), static_cast<float>(pose.eyes.left.g),
                                          static_cast<float>(pose.eyes.left.b), 1.0f};
-      });
+      },
+      {&meter, &streams});
   if (job.video) {
     out.files.push_back("video.mp4");
     out.files.push_back("contact_sheet.png");
@@ -182,20 +252,12 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   out.frames = result.frames;
   out.render_seconds = result.render_seconds;
 
-  std::vector<check::PlannedStroke> planned;
-  for (const schedule::ScheduledGesture& g : timeline.gestures()) {
-    planned.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms, .clip = g.clip,
-                       .stroke_joint = g.clip_ptr->stroke_joint(),
-                       .stroke_direction = check::StrokeDirection(*g.clip_ptr), .start_ms = g.start_ms,
-                       .planned_stroke_ms = g.planned_stroke_ms, .end_ms = g.end_ms});
-  }
-  out.report = check::MeasureTimings(planned, result, job.fps);
+  out.report = meter.Report(job.fps);
+  out.report.summary.sync = MeasureSync(prepared.wav_bytes, streams.sync_positions(), job.progress);
   write("timing.json", check::TimingReportToJson(out.report).dump(2) + "\n");
-  write("trajectory.csv", result.trajectory.ToCsv());
+  out.files.push_back("trajectory.csv");  // written by `streams` as the simulation ran
   // The same motion at the video rate for other tools: BVH (Blender, GENEA) and ROS 2 JointTrajectory JSON.
-  const interchange::JointMotion motion =
-      interchange::ResampleAtFps(result.trajectory.joint_names, result.trajectory.time_s, result.trajectory.position,
-                                 result.trajectory.velocity, job.fps);
+  const interchange::JointMotion motion = streams.TakeVideoMotion();
   write("trajectory.bvh", interchange::MotionToBvh(animation::LoadRobotKinematics(urdf), motion));
   write("trajectory.json", interchange::MotionToJointTrajectory(motion).dump(1) + "\n");
   // The review page and still are built from the files just written (docs/review-page.md).
@@ -206,12 +268,10 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                  review_files.png_ms);
   }
 
-  if (!result.thumbnails.empty()) {
-    for (const check::MeasuredStroke& g : out.report.gestures) {
-      const double t_ms = g.frame_stroke_ms.value_or(g.sim_stroke_ms);
-      const size_t i = NearestFrame(result.frame_times_s, t_ms / 1000.0);
-      out.stroke_frames.push_back(result.thumbnails[i]);
-      out.stroke_frame_times_ms.push_back(result.frame_times_s[i] * 1000.0);
+  for (size_t i = 0; i < out.report.gestures.size(); ++i) {
+    if (const image::Image* frame = meter.stroke_frame(i)) {
+      out.stroke_frames.push_back(*frame);
+      out.stroke_frame_times_ms.push_back(meter.stroke_frame_time_s(i) * 1000.0);
     }
   }
 

@@ -34,11 +34,13 @@
 #include "render/renderer.h"
 #include "speech/synthesizer.h"
 #include "speech/timings.h"
+#include "text/markup.h"
 
 namespace gesture::pipeline {
 
 struct RenderJob {
   // What is said: a text to synthesize, or imported word timings (TextGrid/JSON) with an optional recording.
+  // The text may carry gesture marks (docs/markup.md); they are removed before speech and prediction.
   std::string text;          // with timings_path: checked against the timed words (may be empty)
   std::string timings_path;  // Praat TextGrid or timings JSON (docs/timings-format.md)
   std::string audio_path;    // WAV matching timings_path; without it the video gets a silent track
@@ -52,10 +54,14 @@ struct RenderJob {
 
   double lead_ms = -80.0;         // planned stroke - word onset, inside the tight band
   bool lag_compensation = true;   // start clips earlier by their calibrated actuator lag (docs/scheduling.md)
+  bool coarticulate = true;       // blend close gestures instead of dropping one (docs/scheduling.md, rule 5)
   bool video = true;              // false: simulate and measure only (no frames, no video, no contact sheet)
   render::RenderParams render;    // size, camera, quality
   double fps = 30.0;
   bool progress = true;           // progress lines on stderr
+  // Keep RenderOutputs::stroke_frames (one thumbnail per gesture, for regress and grid); false for long renders
+  // that do not need them, so memory stays flat with the clip's length (docs/rendering.md, "Memory").
+  bool keep_stroke_frames = true;
 
   std::string output_dir;
 };
@@ -67,7 +73,11 @@ struct PreparedInputs {
   std::string wav_bytes;             // speech.wav as written (the synthesized, imported or silent track)
   std::string predictor_name;        // "lexical-baseline", "perceiver models/predictor", ...
   bool predictor_meaningful = true;
-  std::vector<WordPrediction> predictions;  // one per word of speech.text
+  std::vector<WordPrediction> predictions;  // one per word of speech.text, with the overrides applied
+  // The text's marks (text::ParseMarkup), by word of speech.text; RenderPrepared hands them to the scheduler
+  // (forced clip or bin, per-word lead, forced gestures win overlaps). A caller that replaces the predictions
+  // wholesale (the mapping grid) clears them.
+  std::vector<text::WordOverride> overrides;
 };
 
 // Stage 2 result: the measured timings and where everything went.
@@ -85,7 +95,8 @@ struct RenderOutputs {
   std::vector<double> stroke_frame_times_ms;
 };
 
-// Throws Error "cli.usage" (neither text nor timings; audio without timings), and the speech/predictor errors.
+// Throws Error "cli.usage" (neither text nor timings; audio without timings), the markup errors (markup.*, with
+// "text:LINE:COLUMN"; the mapping is loaded to check clip= and bin= names), and the speech/predictor errors.
 PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job);
 
 // Throws the mapping, schedule, simulation, render and video errors; on any error the output folder keeps

@@ -1,9 +1,11 @@
 #include "predictor/config.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::predictor {
 namespace {
@@ -19,17 +21,17 @@ const json* Member(const json& object, const char* key) {
   return it == object.end() ? nullptr : &*it;
 }
 
-void ReadInt(const json& object, const char* key, const std::string& prefix, const std::string& file, int& out) {
-  if (const json* v = Member(object, key)) {
-    if (!v->is_number_integer()) Fail(file, prefix + key, "expected an integer");
-    out = v->get<int>();
-  }
+// An integer within [min, max]; larger values (4294967304) are refused, never wrapped into an int.
+void ReadInt(const json& object, const char* key, const std::string& prefix, const std::string& file, int& out,
+             int min, int max) {
+  if (const json* v = Member(object, key)) out = JsonInt(*v, min, max, "model.config", {.file = file, .field = prefix + key});
 }
 
 void ReadDouble(const json& object, const char* key, const std::string& prefix, const std::string& file, double& out) {
   if (const json* v = Member(object, key)) {
     if (!v->is_number()) Fail(file, prefix + key, "expected a number");
     out = v->get<double>();
+    if (!std::isfinite(out)) Fail(file, prefix + key, "expected a finite number");
   }
 }
 
@@ -57,11 +59,15 @@ void ArchitectureConfig::Validate(const std::string& file) const {
   if (self_blocks_per_depth < 0) Fail(file, "architecture.self_blocks_per_depth", "must be >= 0");
   positive(fourier_bands, "fourier_bands");
   positive(ffn_width, "ffn_width");
+  if (static_cast<int64_t>(cross_heads) * cross_head_dim > kMaxDim)
+    Fail(file, "architecture.cross_head_dim",
+         "cross_heads x cross_head_dim = " + std::to_string(static_cast<int64_t>(cross_heads) * cross_head_dim) +
+             " exceeds " + std::to_string(kMaxDim));
   if (latent_dim % self_heads != 0)
     Fail(file, "architecture.self_heads",
          "latent_dim " + std::to_string(latent_dim) + " is not divisible by self_heads " + std::to_string(self_heads));
-  if (!(max_frequency >= 2.0)) Fail(file, "architecture.max_frequency", "must be >= 2");
-  if (!(layer_norm_eps > 0.0)) Fail(file, "architecture.layer_norm_eps", "must be > 0");
+  if (!(max_frequency >= 2.0 && max_frequency <= 1e6)) Fail(file, "architecture.max_frequency", "must be within [2, 1e6]");
+  if (!(layer_norm_eps > 0.0 && layer_norm_eps <= 1.0)) Fail(file, "architecture.layer_norm_eps", "must be within (0, 1]");
 }
 
 ModelConfig ParseModelConfig(const json& j, const std::string& file) {
@@ -69,7 +75,7 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
   ModelConfig c;
   ReadString(j, "format", "", file, c.format);
   if (c.format != "gesture-perceiver") Fail(file, "format", "expected \"gesture-perceiver\", got \"" + c.format + "\"");
-  ReadInt(j, "version", "", file, c.version);
+  ReadInt(j, "version", "", file, c.version, 0, 1000000);
   if (c.version != 1) Fail(file, "version", "unsupported version " + std::to_string(c.version) + " (expected 1)");
   if (const json* v = Member(j, "trained")) {
     if (!v->is_boolean()) Fail(file, "trained", "expected true or false");
@@ -84,20 +90,21 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
   if (arch == nullptr || !arch->is_object()) Fail(file, "architecture", "missing object");
   auto& a = c.architecture;
   const std::string p = "architecture.";
-  ReadInt(*arch, "sentence_dim", p, file, a.sentence_dim);
-  ReadInt(*arch, "word_dim", p, file, a.word_dim);
-  ReadInt(*arch, "num_latents", p, file, a.num_latents);
-  ReadInt(*arch, "latent_dim", p, file, a.latent_dim);
-  ReadInt(*arch, "cross_heads", p, file, a.cross_heads);
+  const int dim = ArchitectureConfig::kMaxDim;
+  ReadInt(*arch, "sentence_dim", p, file, a.sentence_dim, 1, dim);
+  ReadInt(*arch, "word_dim", p, file, a.word_dim, 1, dim);
+  ReadInt(*arch, "num_latents", p, file, a.num_latents, 1, dim);
+  ReadInt(*arch, "latent_dim", p, file, a.latent_dim, 1, dim);
+  ReadInt(*arch, "cross_heads", p, file, a.cross_heads, 1, dim);
   a.cross_head_dim = 0;
-  ReadInt(*arch, "cross_head_dim", p, file, a.cross_head_dim);
+  ReadInt(*arch, "cross_head_dim", p, file, a.cross_head_dim, 0, dim);
   if (a.cross_head_dim == 0 && a.cross_heads > 0) a.cross_head_dim = a.latent_dim / a.cross_heads;
-  ReadInt(*arch, "self_heads", p, file, a.self_heads);
-  ReadInt(*arch, "depth", p, file, a.depth);
-  ReadInt(*arch, "self_blocks_per_depth", p, file, a.self_blocks_per_depth);
-  ReadInt(*arch, "fourier_bands", p, file, a.fourier_bands);
+  ReadInt(*arch, "self_heads", p, file, a.self_heads, 1, dim);
+  ReadInt(*arch, "depth", p, file, a.depth, 1, ArchitectureConfig::kMaxLayers);
+  ReadInt(*arch, "self_blocks_per_depth", p, file, a.self_blocks_per_depth, 0, ArchitectureConfig::kMaxLayers);
+  ReadInt(*arch, "fourier_bands", p, file, a.fourier_bands, 1, ArchitectureConfig::kMaxFourierBands);
   ReadDouble(*arch, "max_frequency", p, file, a.max_frequency);
-  ReadInt(*arch, "ffn_width", p, file, a.ffn_width);
+  ReadInt(*arch, "ffn_width", p, file, a.ffn_width, 1, dim);
   ReadDouble(*arch, "layer_norm_eps", p, file, a.layer_norm_eps);
   a.Validate(file);
 
@@ -131,11 +138,10 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
   return c;
 }
 
-ModelConfig LoadModelConfig(const std::string& path) {
-  const std::string text = ReadFile(path);
-  json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) Fail(path, "", "not valid JSON");
-  return ParseModelConfig(j, path);
+ModelConfig LoadModelConfig(const std::string& path) { return ParseModelConfigText(ReadFile(path), path); }
+
+ModelConfig ParseModelConfigText(const std::string& text, const std::string& path) {
+  return ParseModelConfig(ParseJsonText(text, path, "model.config"), path);
 }
 
 json ModelConfigToJson(const ModelConfig& c) {

@@ -31,6 +31,14 @@ struct ArchitectureConfig {
   int ffn_width = 1024;            // hidden width of every FFN (4 d)
   double layer_norm_eps = 1e-5;    // PyTorch default
 
+  // Documented limits (docs/model-format.md): every width (dims, heads, latents, ffn_width, cross_heads x
+  // cross_head_dim) within [1, kMaxDim]; depth within [1, kMaxLayers], self_blocks_per_depth within
+  // [0, kMaxLayers]; fourier_bands within [1, kMaxFourierBands]. The weights must also be in model.safetensors
+  // (WeightCount), so no config allocates more than its file holds.
+  static constexpr int kMaxDim = 65536;
+  static constexpr int kMaxLayers = 1024;
+  static constexpr int kMaxFourierBands = 4096;
+
   int input_tokens() const { return sentence_dim + word_dim; }   // M = 484
   int token_dim() const { return 2 * fourier_bands + 2; }        // C: value, sin x K, cos x K, position
   int cross_inner() const { return cross_heads * cross_head_dim; }
@@ -63,6 +71,8 @@ struct ModelConfig {
 
 ModelConfig ParseModelConfig(const nlohmann::json& json, const std::string& file);
 ModelConfig LoadModelConfig(const std::string& path);
+// The same for a config.json already in memory (tests, fuzzing); `file` only names it in errors.
+ModelConfig ParseModelConfigText(const std::string& text, const std::string& file);
 nlohmann::json ModelConfigToJson(const ModelConfig& config);
 
 }  // namespace gesture::predictor

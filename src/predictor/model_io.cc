@@ -67,6 +67,15 @@ LoadedModel LoadModelDirectory(const std::string& directory) {
   out.config = LoadModelConfig(directory + "/config.json");
   const std::string weights_path = directory + "/model.safetensors";
   const SafetensorsFile file = ReadSafetensors(weights_path);
+  // The config's shapes are only allocated when the file holds that many weights (a config cannot claim more).
+  double held = 0.0;
+  for (const auto& [name, t] : file.tensors) held += static_cast<double>(t.values.size());
+  const double needed = WeightCount(out.config.architecture);
+  if (needed > held)
+    throw Error("model.shape",
+                "config.json's architecture needs " + std::to_string(static_cast<uint64_t>(needed)) +
+                    " weights but the file holds " + std::to_string(static_cast<uint64_t>(held)),
+                {.file = weights_path});
   out.model = std::make_shared<const PerceiverModel>(out.config.architecture,
                                                      WeightsFromTensors(file.tensors, out.config.architecture, weights_path));
   return out;

@@ -146,6 +146,18 @@ PerceiverWeights AllocateWeights(const ArchitectureConfig& c) {
   return w;
 }
 
+double WeightCount(const ArchitectureConfig& c) {
+  const double d = c.latent_dim, inner = static_cast<double>(c.cross_heads) * c.cross_head_dim, tokens = c.token_dim();
+  auto linear = [](double out, double in) { return out * in + out; };
+  auto norm = [](double features) { return 2.0 * features; };
+  auto ffn = [&](double hidden) { return norm(d) + linear(hidden, d) + linear(d, hidden); };
+  const double cross = norm(d) + norm(tokens) + linear(inner, d) + 2.0 * linear(inner, tokens) + linear(d, inner) +
+                       ffn(c.ffn_width);
+  const double self = norm(d) + 4.0 * linear(d, d) + ffn(c.ffn_width);
+  return static_cast<double>(c.num_latents) * d + c.depth * (cross + c.self_blocks_per_depth * self) + norm(d) +
+         2.0 * linear(1, d);
+}
+
 void ForEachTensor(PerceiverWeights& w, const ArchitectureConfig& c, const TensorVisitor& visit) {
   auto matrix = [&](const std::string& name, Matrix& m) { visit(name, {m.rows(), m.cols()}, m.data()); };
   auto vector = [&](const std::string& name, RowVector& v) { visit(name, {v.cols()}, v.data()); };

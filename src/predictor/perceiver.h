@@ -73,6 +73,9 @@ struct PerceiverWeights {
 
 // Zero-filled weights with the shapes `config` implies.
 PerceiverWeights AllocateWeights(const ArchitectureConfig& config);
+// How many floats AllocateWeights(config) holds, computed without allocating (a double: exact below 2^53, and
+// no int overflow for any config within the documented limits). Loaders compare it with the weight file first.
+double WeightCount(const ArchitectureConfig& config);
 
 // Every tensor with its PyTorch state_dict name ("layers.0.cross_attn.q_proj.weight") and shape, in a fixed order.
 using TensorVisitor = std::function<void(const std::string& name, const std::vector<int64_t>& shape, float* data)>;

@@ -1,5 +1,6 @@
 #include "predictor/predictor.h"
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -41,6 +42,20 @@ class PerceiverPredictor : public Predictor {
       placement_.resize(static_cast<size_t>(chunk.word_count));
       intensity_.resize(static_cast<size_t>(chunk.word_count));
       Forward(*loaded_.model, state_, sentence_, inputs_.data(), chunk.word_count, placement_, intensity_);
+      for (int k = 0; k < chunk.word_count; ++k) {
+        const float values[2] = {placement_[static_cast<size_t>(k)], intensity_[static_cast<size_t>(k)]};
+        for (int v = 0; v < 2; ++v) {
+          if (std::isfinite(values[v])) continue;
+          // finite weights can still overflow in the forward pass: refuse the model rather than place nan
+          const int index = chunk.first_word + k;
+          throw Error("model.nonfinite_output",
+                      std::string("the model's ") + (v == 0 ? "placement probability" : "intensity") + " for word " +
+                          std::to_string(index) + " ('" + words[static_cast<size_t>(index)].text + "') is " +
+                          (std::isnan(values[v]) ? "nan" : "infinite") +
+                          ": its weights overflow in the forward pass; this model cannot be used",
+                      {.file = loaded_.directory + "/model.safetensors"});
+        }
+      }
       for (int k = 0; k < chunk.word_count; ++k) {
         const int index = chunk.first_word + k;
         auto& p = out[static_cast<size_t>(index)];
@@ -84,7 +99,7 @@ std::string DefaultModelSpec() {
   const std::string config = dir + "/config.json";
   if (!std::filesystem::exists(config)) return "baseline";
   const auto j = nlohmann::json::parse(ReadFile(config), nullptr, false);
-  if (j.is_object() && j.value("trained", false)) return dir;
+  if (j.is_object() && j.contains("trained") && j["trained"] == true) return dir;  // no bare type_error
   return "baseline";
 }
 

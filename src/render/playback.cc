@@ -12,7 +12,7 @@
 namespace gesture::render {
 
 PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
-                    const MotionSource& source) {
+                    const MotionSource& source, const std::vector<PlaybackObserver*>& observers) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   if (!(params.duration_s > 0.0) || !(params.fps > 0.0)) {
@@ -67,6 +67,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
         previous_small = std::move(small);
         if (video) video->AddFrame(frame);
         if (params.thumbnail_factor > 0) result.thumbnails.push_back(image::Downscale(frame, params.thumbnail_factor));
+        for (PlaybackObserver* o : observers) o->OnFrame(t, frame);
         if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
             static_cast<int>(sheet_frames.size()) < params.contact_sheet_frames) {
           sheet_frames.push_back(frame);
@@ -91,7 +92,8 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
         if (next_frame == total_frames) std::fprintf(stderr, "\n");
       }
     }
-    result.trajectory.Record(state);
+    if (params.record_trajectory) result.trajectory.Record(state);
+    for (PlaybackObserver* o : observers) o->OnStep(state);
     if (step == total_steps) break;
     for (size_t j = 0; j < command.targets.size(); ++j) {
       if (model.joints()[j].actuator_id >= 0) state.SetTargetByIndex(static_cast<int>(j), command.targets[j]);
@@ -99,6 +101,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
     state.Step();
   }
   state.ThrowIfWarnings();
+  for (PlaybackObserver* o : observers) o->OnEnd();
   const auto r0 = Clock::now();
   if (video) video->Finish();
   if (!sheet_frames.empty()) image::WritePng(params.contact_sheet_path, image::ContactSheet(sheet_frames));

@@ -24,6 +24,16 @@ struct MotionCommand {
 };
 using MotionSource = std::function<void(double t, MotionCommand& command)>;
 
+// Sees the playback while it runs, so that what measures or records it need not keep every step and frame
+// (docs/rendering.md, "Memory"). Calls come in time order; at one time the frame comes before the step.
+class PlaybackObserver {
+ public:
+  virtual ~PlaybackObserver() = default;
+  virtual void OnStep(const sim::SimState& /*state*/) {}                       // the initial state, then each step
+  virtual void OnFrame(double /*t*/, const image::Image& /*frame*/) {}         // each rendered frame, shown at t
+  virtual void OnEnd() {}                                                      // after the last step
+};
+
 struct PlaybackParams {
   double duration_s = 1.0;
   double fps = 30.0;
@@ -36,11 +46,13 @@ struct PlaybackParams {
   std::vector<double> snapshot_times;  // PNGs written as <snapshot_prefix><time ms>.png
   std::string snapshot_prefix;
   bool progress = false;               // a progress line on stderr
-  int thumbnail_factor = 0;            // > 0: keep every frame downscaled by this factor (pixel timing checks)
+  int thumbnail_factor = 0;            // > 0: keep every frame downscaled by this factor (grows with the clip:
+                                       // for long clips measure through a PlaybackObserver, check::StrokeMeter)
+  bool record_trajectory = true;       // false: PlaybackResult::trajectory stays empty (observers see each step)
 };
 
 struct PlaybackResult {
-  sim::Trajectory trajectory;            // every physics step
+  sim::Trajectory trajectory;            // every physics step (when PlaybackParams::record_trajectory)
   std::vector<double> frame_times_s;     // one per rendered frame
   std::vector<double> frame_motion;      // mean abs pixel change from the previous frame, at kMotionDownscale
                                          // (0 for the first)
@@ -51,8 +63,9 @@ struct PlaybackResult {
 };
 
 // Throws on MuJoCo warnings (sim.warning), render and video errors. Outputs are written atomically.
+// `observers` (not owned, may be empty) see every step and frame as it happens.
 PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
-                    const MotionSource& source);
+                    const MotionSource& source, const std::vector<PlaybackObserver*>& observers = {});
 
 // PlaybackResult::frame_motion compares frames downscaled by this factor (motion energy, cheap and smooth).
 inline constexpr int kMotionDownscale = 4;

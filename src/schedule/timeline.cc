@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/error.h"
+#include "schedule/overrides.h"
 #include "text/words.h"
 
 namespace gesture::schedule {
@@ -16,6 +18,18 @@ std::string Fmt(double v) {
   std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
 }
+
+std::string Fmt3(double v) {  // speeds: the eye joints' limits are 0.15 m/s
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+constexpr double kBlendStepMs = 2.0;
+constexpr double kHandoffStepMs = 10.0;  // hand-over times tried, from the earliest possible on  // sampling of the blend check (the control step of the simulation)
+// The timing check's stroke search window around the stroke (check::TimingParams search_before/after_ms).
+constexpr double kStrokeSearchBeforeMs = 250.0;
+constexpr double kStrokeSearchAfterMs = 300.0;
 
 double SmoothStep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -39,19 +53,108 @@ double FadeMs(const ScheduledGesture& g, double t_ms, const animation::RobotLimi
   const auto& tracks = g.clip_ptr->tracks();
   for (size_t k = 0; k < tracks.size(); ++k) {
     if (g.joint_of_track[k] < 0) continue;
-    const double v = std::abs(tracks[k].ValueAt(local_s));
+    const double v = std::abs(g.amplitude * tracks[k].ValueAt(local_s));
     const double vmax = robot.joints[static_cast<size_t>(g.joint_of_track[k])].velocity * p.fade_speed_fraction;
     fade = std::max(fade, 1000.0 * 1.5 * v / vmax);
   }
   return fade;
 }
 
+
+// Commanded targets (no idle layer, no clamping) of a few gestures at t_ms, added into q (one per joint).
+void AddGestures(const std::vector<const ScheduledGesture*>& gestures, double t_ms, std::vector<double>& q) {
+  for (const ScheduledGesture* g : gestures) {
+    const double w = g->WeightAt(t_ms);
+    if (w <= 0.0) continue;
+    const double local_s = (t_ms - g->start_ms) / 1000.0;
+    const auto& tracks = g->clip_ptr->tracks();
+    for (size_t k = 0; k < tracks.size(); ++k) {
+      const int j = g->joint_of_track[k];
+      if (j >= 0) q[static_cast<size_t>(j)] += w * g->amplitude * tracks[k].ValueAt(local_s);
+    }
+  }
+}
+
+int StrokeSign(const animation::Clip& clip) {
+  const int track = clip.TrackIndex(clip.stroke_joint());
+  if (track < 0) return 0;
+  const animation::Track& t = clip.tracks()[static_cast<size_t>(track)];
+  const double rise = t.ValueAt(clip.sync().stroke) - t.ValueAt(0.0);
+  return rise > 0.0 ? 1 : (rise < 0.0 ? -1 : 0);
+}
+
+// Can `next` be reached as blended (with `prev` fading out, or alone entering late)? Samples the commanded
+// targets every 2 ms from the blend's start to next's stroke: no joint may move faster than
+// velocity_fraction x its limit, and next's stroke joint must peak (in its stroke direction, measured from home
+// over the window the timing check searches) within stroke_visible_ms of next's commanded stroke.
+// Returns "" when reachable, else why not.
+// Time (ms, 1 ms steps) of the peak of g's stroke joint, in its stroke direction and measured from home, over the
+// window the timing check searches around g's commanded stroke, with `active` blended; nullopt if g has no
+// stroke direction.
+std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGesture*>& active,
+                                          const ScheduledGesture& g, const animation::RobotLimits& robot) {
+  const int sign = StrokeSign(*g.clip_ptr);
+  const auto joint = std::find_if(robot.joints.begin(), robot.joints.end(),
+                                  [&](const auto& jl) { return jl.name == g.clip_ptr->stroke_joint(); });
+  if (sign == 0 || joint == robot.joints.end()) return std::nullopt;
+  const size_t sj = static_cast<size_t>(joint - robot.joints.begin());
+  const double stroke_ms = g.CommandedStrokeMs();
+  const double from = std::max(g.entry_ms, stroke_ms - kStrokeSearchBeforeMs);
+  const double to = std::min(g.end_ms, stroke_ms + kStrokeSearchAfterMs);
+  std::vector<double> q(robot.joints.size(), 0.0);
+  double best = -1e300, best_t = stroke_ms;
+  for (double t = from; t <= to + 1e-9; t += 1.0) {
+    std::fill(q.begin(), q.end(), 0.0);
+    AddGestures(active, t, q);
+    if (sign * q[sj] > best) best = sign * q[sj], best_t = t;
+  }
+  return best_t;
+}
+
+std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGesture* prev,
+                       const ScheduledGesture& next, double blend_start_ms, const animation::RobotLimits& robot,
+                       const ScheduleParams& p) {
+  std::vector<const ScheduledGesture*> active{&next};
+  if (prev) active.push_back(prev);
+  if (before_prev) active.push_back(before_prev);
+  const double stroke_ms = next.CommandedStrokeMs();
+  if (stroke_ms - blend_start_ms < 2.0 * kBlendStepMs)
+    return "only " + Fmt(stroke_ms - blend_start_ms) + " ms between the blend start and the stroke";
+  const size_t n = robot.joints.size();
+  std::vector<double> q(n, 0.0), q_prev(n, 0.0);
+  AddGestures(active, blend_start_ms, q_prev);
+  for (double t = blend_start_ms + kBlendStepMs; t <= stroke_ms + 1e-9; t += kBlendStepMs) {
+    std::fill(q.begin(), q.end(), 0.0);
+    AddGestures(active, t, q);
+    for (size_t j = 0; j < n; ++j) {
+      const double speed = std::abs(q[j] - q_prev[j]) / (kBlendStepMs / 1000.0);
+      const double limit = robot.joints[j].velocity * p.velocity_fraction;
+      if (speed > limit)
+        return "the blend moves " + robot.joints[j].name + " at " + Fmt3(speed) + " " +
+               robot.joints[j].VelocityUnit() + " at " + Fmt(t) + " ms, above " + Fmt3(limit) + " " +
+               robot.joints[j].VelocityUnit() + " (" + Fmt(p.velocity_fraction * 100) + "% of its limit)";
+    }
+    std::swap(q, q_prev);
+  }
+  // Both strokes must stay visible: each the peak of its stroke joint over the window the timing check searches.
+  for (const ScheduledGesture* g : {prev, &next}) {
+    if (!g) continue;
+    const auto peak = BlendedStrokePeakMs(active, *g, robot);
+    if (peak && std::abs(*peak - g->CommandedStrokeMs()) > p.stroke_visible_ms)
+      return "blending '" + (prev ? prev->word : std::string("(home)")) + "' into '" + next.word + "' moves the " +
+             g->clip_ptr->stroke_joint() + " peak of '" + g->word + "' to " + Fmt(*peak) +
+             " ms, away from its stroke at " + Fmt(g->CommandedStrokeMs()) + " ms";
+  }
+  return "";
+}
 }  // namespace
 
 double ScheduledGesture::WeightAt(double t_ms) const {
-  if (t_ms < start_ms || t_ms >= end_ms) return 0.0;
-  if (t_ms < fade_start_ms) return 1.0;
-  return 1.0 - SmoothStep((t_ms - fade_start_ms) / (end_ms - fade_start_ms));
+  if (t_ms < start_ms || t_ms < entry_ms || t_ms >= end_ms) return 0.0;
+  double w = 1.0;
+  if (t_ms < full_weight_ms) w = SmoothStep((t_ms - entry_ms) / (full_weight_ms - entry_ms));
+  if (t_ms >= fade_start_ms) w *= 1.0 - SmoothStep((t_ms - fade_start_ms) / (end_ms - fade_start_ms));
+  return w;
 }
 
 Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std::vector<WordTiming>& timings,
@@ -64,138 +167,264 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
   if (!(params.fade_speed_fraction > 0.0))
     throw Error("schedule.params", "fade_speed_fraction must be > 0", {.field = "fade_speed_fraction"});
 
-  Timeline tl;
-  tl.words_ = timings;
-  tl.emotion_ = emotion;
-  tl.params_ = params;
-  tl.robot_ = library.robot();
-  tl.library_source_ = library.source();
-  for (const auto& j : tl.robot_.joints) tl.joint_names_.push_back(j.name);
-  tl.idle_ = library.idle();
-  if (tl.idle_) tl.idle_joint_of_track_ = MapTracks(*tl.idle_, tl.joint_names_);
-  tl.audio_end_ms_ = params.audio_end_ms;
-  if (tl.audio_end_ms_ < 0.0) tl.audio_end_ms_ = timings.empty() ? 0.0 : timings.back().end_ms;
+  // One pass of rules 1-7. kept_previous (word index -> clip of the kept gesture before that word) replaces the
+  // previous placed word's clip in the variant choice.
+  auto build = [&](const std::vector<std::string>* kept_previous) -> Timeline {
+    Timeline tl;
+    tl.words_ = timings;
+    tl.emotion_ = emotion;
+    tl.params_ = params;
+    tl.robot_ = library.robot();
+    tl.library_source_ = library.source();
+    for (const auto& j : tl.robot_.joints) tl.joint_names_.push_back(j.name);
+    tl.idle_ = library.idle();
+    if (tl.idle_) tl.idle_joint_of_track_ = MapTracks(*tl.idle_, tl.joint_names_);
+    tl.audio_end_ms_ = params.audio_end_ms;
+    if (tl.audio_end_ms_ < 0.0) tl.audio_end_ms_ = timings.empty() ? 0.0 : timings.back().end_ms;
 
-  // 1. One candidate per placed word: clip for (emotion, bin), stroke at onset + lead.
-  std::vector<ScheduledGesture> candidates;
-  auto drop = [&](const ScheduledGesture& g, const char* id, const std::string& why) {
-    tl.dropped_.push_back({g.word, g.word_index, g.word_onset_ms, g.intensity, g.clip, id, why});
+    // 1. One candidate per placed word: clip for (emotion, bin), stroke at onset + lead.
+    std::vector<ScheduledGesture> candidates;
+    auto drop = [&](const ScheduledGesture& g, const char* id, const std::string& why) {
+      tl.dropped_.push_back({g.word, g.word_index, g.word_onset_ms, g.intensity, g.clip, id, why});
+    };
+    // Markup overrides by word index (docs/markup.md), and which words a "force" mark placed.
+    const std::vector<const text::WordOverride*> override_of = OverridesByWord(params.overrides, timings.size());
+    std::string previous_clip;  // clip of the previous placed word, so that variants do not repeat
+    for (size_t i = 0; i < predictions.size(); ++i) {
+      const WordPrediction& p = predictions[i];
+      const std::string field = "predictions[" + std::to_string(i) + "]";
+      if (p.word_index < 0 || static_cast<size_t>(p.word_index) >= timings.size())
+        throw Error("schedule.word_index",
+                    "word_index " + std::to_string(p.word_index) + " has no word timing (" +
+                        std::to_string(timings.size()) + " timings)",
+                    {.field = field});
+      const WordTiming& w = timings[static_cast<size_t>(p.word_index)];
+      // Same word up to case and apostrophe form ("Don't" / "don’t"), as text::NormalizeWord folds them.
+      if (text::NormalizeWord(p.word) != text::NormalizeWord(w.text))
+        throw Error("schedule.word_mismatch",
+                    "prediction word '" + p.word + "' but timing " + std::to_string(p.word_index) + " is '" + w.text + "'",
+                    {.field = field});
+      // The prediction's placement and intensity, or what the word's mark makes of them (force/none, clip=, bin=,
+      // lead=; overrides.h).
+      const ResolvedWord r =
+          ResolveWord(p, override_of[static_cast<size_t>(p.word_index)], emotion, library, params.lead_ms);
+      if (!r.placed) continue;
+      // Deterministic choice among the bin's variants (animation::Library::ChooseVariant): by word index, never
+      // the clip of the gesture placed just before when the bin has another.
+      if (kept_previous) previous_clip = (*kept_previous)[static_cast<size_t>(p.word_index)];
+      const animation::ClipPtr& clip =
+          r.clip ? r.clip : library.ChooseVariant(emotion, r.bin, p.word_index, previous_clip);
+      ScheduledGesture g;
+      g.word = w.text;
+      g.word_index = p.word_index;
+      g.word_onset_ms = w.start_ms;
+      g.intensity = r.intensity;
+      g.bin = r.bin;
+      g.clip = clip->name();
+      g.clip_ptr = clip;
+      // The bin the gesture plays (a mark may name another than the intensity's); the scale follows the intensity
+      // inside it.
+      const auto bin_it = std::find_if(library.bins().begin(), library.bins().end(),
+                                       [&](const animation::IntensityBin& b) { return b.name == r.bin; });
+      g.amplitude = animation::AmplitudeScale(*clip, bin_it != library.bins().end() ? *bin_it : library.BinFor(g.intensity),
+                                              g.intensity);
+      previous_clip = clip->name();
+      g.joint_of_track = MapTracks(*clip, tl.joint_names_);
+      g.planned_stroke_ms = w.start_ms + r.lead_ms;
+      if (const auto lag = params.stroke_lag_ms.find(clip->name()); lag != params.stroke_lag_ms.end()) {
+        g.stroke_lag_ms = lag->second;
+      }
+      g.start_ms = g.planned_stroke_ms - clip->sync().stroke * 1000.0 - g.stroke_lag_ms;
+      g.end_ms = g.fade_start_ms = g.start_ms + clip->duration_s() * 1000.0;
+      g.adjustment = kAdjustNone;
+      g.entry_ms = g.full_weight_ms = g.start_ms;
+      if (const auto u = params.unreachable_words.find(g.word_index); u != params.unreachable_words.end()) {
+        drop(g, kDropUnreachable, u->second);
+        continue;
+      }
+
+      // 2. Never before t = 0: shift to start at 0 while the stroke stays in the tight band; else enter the clip
+      //    part-way through its preparation, faded in from home at 0 (co-articulation), if that is reachable;
+      //    else drop.
+      if (g.start_ms < 0.0) {
+        const double shift = -g.start_ms;
+        const double delta = g.planned_stroke_ms + shift - g.word_onset_ms;
+        if (delta <= kTightBandMaxMs) {
+          g.start_ms = g.entry_ms = g.full_weight_ms = 0.0;
+          g.planned_stroke_ms += shift;
+          g.end_ms = g.fade_start_ms = g.end_ms + shift;
+          g.adjustment = kAdjustShifted;
+        } else {
+          std::string why = "co-articulation is off";
+          if (params.coarticulate) {
+            g.entry_ms = 0.0;
+            g.full_weight_ms = g.CommandedStrokeMs();
+            why = g.full_weight_ms > 0.0 ? CheckBlend(nullptr, nullptr, g, 0.0, tl.robot_, params)
+                                         : "its stroke is commanded before the audio start";
+          }
+          if (!why.empty()) {
+            drop(g, kDropBeforeStart,
+                 "clip '" + g.clip + "' needs " + Fmt(clip->sync().stroke * 1000.0 + g.stroke_lag_ms) +
+                     " ms before its stroke; starting at 0 puts the stroke " + Fmt(delta) +
+                     " ms after the word onset (tight band ends at 0), and entering it late fails: " + why);
+            continue;
+          }
+          g.adjustment = kAdjustEnteredLate;
+        }
+      }
+      // 3. Room to stroke and settle before the audio ends.
+      if (g.planned_stroke_ms + params.blend_ms > tl.audio_end_ms_) {
+        drop(g, kDropAfterEnd,
+             "stroke at " + Fmt(g.planned_stroke_ms) + " ms leaves less than " + Fmt(params.blend_ms) +
+                 " ms to settle before the audio end at " + Fmt(tl.audio_end_ms_) + " ms");
+        continue;
+      }
+      g.forced = r.forced;
+      candidates.push_back(std::move(g));
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+      return a.planned_stroke_ms != b.planned_stroke_ms ? a.planned_stroke_ms < b.planned_stroke_ms
+                                                        : a.word_index < b.word_index;
+    });
+
+    // 4. Overlaps. A gesture that starts before the kept previous one reaches its relax point conflicts with it.
+    //    With co-articulation it is blended from the previous stroke when the blend is reachable (CheckBlend);
+    //    otherwise the higher intensity wins (ties: the earlier one stays). One that starts after the relax point
+    //    cuts it (5).
+    std::vector<ScheduledGesture> kept;
+    std::vector<ScheduledGesture> unblended;  // kept[i] as it was before a later gesture blended out of it
+    auto pop_kept = [&] {
+      kept.pop_back();
+      unblended.pop_back();
+      if (!kept.empty()) kept.back() = unblended.back();
+    };
+    for (auto& g : candidates) {
+      bool g_dropped = false;
+      std::string unreachable;
+      while (!kept.empty()) {
+        ScheduledGesture& prev = kept.back();
+        const double prev_relax = prev.SyncMs(prev.clip_ptr->sync().relax);
+        if (g.start_ms >= prev_relax) break;
+        if (params.coarticulate) {
+          // Hand over once the robot has made the previous stroke: the previous gesture fades out while this
+          // one's preparation fades in (or plays in full, when it starts after the hand-over), both done at this
+          // gesture's commanded stroke.
+          // The earliest hand-over that works: a later one lets the previous gesture retract further before the
+          // blend (so its stroke stays a peak) but leaves less time to reach this stroke.
+          const double earliest = std::max({g.start_ms, g.entry_ms, prev.planned_stroke_ms, prev.full_weight_ms});
+          ScheduledGesture blended_prev = prev;
+          ScheduledGesture blended = g;
+          std::string why = "the previous stroke ('" + prev.word + "', " + Fmt(prev.planned_stroke_ms) +
+                            " ms) leaves no time before this stroke is commanded at " + Fmt(g.CommandedStrokeMs()) +
+                            " ms";
+          for (double handoff = earliest; handoff < g.CommandedStrokeMs() - 2.0 * kBlendStepMs;
+               handoff += kHandoffStepMs) {
+            blended = g;
+            blended_prev = prev;
+            blended.entry_ms = handoff;
+            blended.full_weight_ms = handoff > g.start_ms ? g.CommandedStrokeMs() : handoff;
+            blended_prev.fade_start_ms = std::min(prev.fade_start_ms, handoff);
+            blended_prev.end_ms = std::min(prev.end_ms, std::max(handoff + 1.0, g.CommandedStrokeMs()));
+            const std::string at = CheckBlend(kept.size() >= 2 ? &kept[kept.size() - 2] : nullptr, &blended_prev,
+                                              blended, handoff, tl.robot_, params);
+            if (at.empty()) {
+              why.clear();
+              break;
+            }
+            // Report the earliest and the latest hand-over tried: one usually hides a stroke, the other is too fast.
+            why = handoff == earliest ? "hand-over at " + Fmt(handoff) + " ms: " + at
+                                      : why.substr(0, why.find("; latest")) + "; latest hand-over at " + Fmt(handoff) +
+                                            " ms: " + at;
+          }
+          if (why.empty()) {
+            blended_prev.adjustment = kAdjustBlendedIntoNext;
+            blended.adjustment = kAdjustCoarticulated;
+            blended.coarticulated_from = prev.word_index;
+            prev = std::move(blended_prev);
+            g = std::move(blended);
+            break;
+          }
+          unreachable = why;
+        }
+        const char* reason_id = unreachable.empty() ? kDropOverlap : kDropUnreachable;
+        const std::string detail = unreachable.empty() ? "" : " (co-articulation: " + unreachable + ")";
+        // A gesture a 'force' mark placed wins against an unforced one; otherwise the stronger one stays.
+        if (g.forced != prev.forced) {
+          const ScheduledGesture& winner = g.forced ? g : prev;
+          drop(g.forced ? prev : g, reason_id,
+               "overlaps the gesture that a 'force' mark puts on '" + winner.word + "' (stroke at " +
+                   Fmt(winner.planned_stroke_ms) + " ms, relax at " +
+                   Fmt(winner.SyncMs(winner.clip_ptr->sync().relax)) + " ms); a forced gesture wins" + detail);
+          if (g.forced) {
+            pop_kept();
+            unreachable.clear();
+            continue;
+          }
+          g_dropped = true;
+          break;
+        }
+        if (g.intensity > prev.intensity) {
+          drop(prev, reason_id,
+               "'" + g.word + "' (intensity " + Fmt(g.intensity * 100) + "%) starts at " + Fmt(g.start_ms) +
+                   " ms, before this gesture's relax point at " + Fmt(prev_relax) + " ms, and is stronger" + detail);
+          pop_kept();
+          unreachable.clear();
+          continue;
+        }
+        drop(g, reason_id,
+             "starts at " + Fmt(g.start_ms) + " ms, before the relax point (" + Fmt(prev_relax) + " ms) of '" +
+                 prev.word + "' (intensity " + Fmt(prev.intensity * 100) + "%), which is at least as strong" + detail);
+        g_dropped = true;
+        break;
+      }
+      if (!g_dropped) {
+        unblended.push_back(g);
+        kept.push_back(std::move(g));
+      }
+    }
+
+    // 5. Cuts: the earlier gesture fades out from the later one's start (blended pairs already fade, in 4).
+    for (size_t i = 0; i + 1 < kept.size(); ++i) {
+      ScheduledGesture& prev = kept[i];
+      if (kept[i + 1].coarticulated_from == prev.word_index) continue;
+      const double next_start = kept[i + 1].start_ms;
+      if (next_start >= prev.end_ms) continue;
+      const double fade = FadeMs(prev, next_start, tl.robot_, params);
+      prev.fade_start_ms = next_start;
+      prev.end_ms = std::min(prev.end_ms, next_start + fade);
+      prev.adjustment = kAdjustCutByNext;
+    }
+
+    // 6. Audio end: everything is back home (weight 0) at audio_end_ms; the fade never starts before the stroke.
+    for (auto& g : kept) {
+      if (g.end_ms <= tl.audio_end_ms_) continue;
+      double fade = FadeMs(g, tl.audio_end_ms_ - params.blend_ms, tl.robot_, params);
+      g.fade_start_ms = std::max({g.planned_stroke_ms, std::min(g.fade_start_ms, tl.audio_end_ms_ - fade)});
+      g.end_ms = tl.audio_end_ms_;
+      g.adjustment = kAdjustCutAtEnd;
+    }
+
+    std::sort(tl.dropped_.begin(), tl.dropped_.end(),
+              [](const auto& a, const auto& b) { return a.word_index < b.word_index; });
+    tl.gestures_ = std::move(kept);
+    return tl;
   };
-  for (size_t i = 0; i < predictions.size(); ++i) {
-    const WordPrediction& p = predictions[i];
-    const std::string field = "predictions[" + std::to_string(i) + "]";
-    if (p.word_index < 0 || static_cast<size_t>(p.word_index) >= timings.size())
-      throw Error("schedule.word_index",
-                  "word_index " + std::to_string(p.word_index) + " has no word timing (" +
-                      std::to_string(timings.size()) + " timings)",
-                  {.field = field});
-    const WordTiming& w = timings[static_cast<size_t>(p.word_index)];
-    // Same word up to case and apostrophe form ("Don't" / "don’t"), as text::NormalizeWord folds them.
-    if (text::NormalizeWord(p.word) != text::NormalizeWord(w.text))
-      throw Error("schedule.word_mismatch",
-                  "prediction word '" + p.word + "' but timing " + std::to_string(p.word_index) + " is '" + w.text + "'",
-                  {.field = field});
-    if (!p.placement) continue;
-    const auto& bin = library.BinFor(p.intensity);
-    const auto& clips = library.ClipsFor(emotion, bin.name);
-    // Deterministic choice among several clips: by word index, so the same input always gives the same clip.
-    const animation::ClipPtr& clip = clips[static_cast<size_t>(p.word_index) % clips.size()];
-    ScheduledGesture g;
-    g.word = w.text;
-    g.word_index = p.word_index;
-    g.word_onset_ms = w.start_ms;
-    g.intensity = p.intensity;
-    g.bin = bin.name;
-    g.clip = clip->name();
-    g.clip_ptr = clip;
-    g.joint_of_track = MapTracks(*clip, tl.joint_names_);
-    g.planned_stroke_ms = w.start_ms + params.lead_ms;
-    if (const auto lag = params.stroke_lag_ms.find(clip->name()); lag != params.stroke_lag_ms.end()) {
-      g.stroke_lag_ms = lag->second;
-    }
-    g.start_ms = g.planned_stroke_ms - clip->sync().stroke * 1000.0 - g.stroke_lag_ms;
-    g.end_ms = g.fade_start_ms = g.start_ms + clip->duration_s() * 1000.0;
-    g.adjustment = kAdjustNone;
-
-    // 2. Never before t = 0: shift to start at 0 while the stroke stays in the tight band, else drop.
-    if (g.start_ms < 0.0) {
-      const double shift = -g.start_ms;
-      const double delta = g.planned_stroke_ms + shift - g.word_onset_ms;
-      if (delta > kTightBandMaxMs) {
-        drop(g, kDropBeforeStart,
-             "clip '" + g.clip + "' needs " + Fmt(clip->sync().stroke * 1000.0 + g.stroke_lag_ms) +
-                 " ms before its stroke; starting at 0 " +
-                 "puts the stroke " + Fmt(delta) + " ms after the word onset (tight band ends at 0)");
-        continue;
-      }
-      g.start_ms = 0.0;
-      g.planned_stroke_ms += shift;
-      g.end_ms = g.fade_start_ms = g.end_ms + shift;
-      g.adjustment = kAdjustShifted;
-    }
-    // 3. Room to stroke and settle before the audio ends.
-    if (g.planned_stroke_ms + params.blend_ms > tl.audio_end_ms_) {
-      drop(g, kDropAfterEnd,
-           "stroke at " + Fmt(g.planned_stroke_ms) + " ms leaves less than " + Fmt(params.blend_ms) +
-               " ms to settle before the audio end at " + Fmt(tl.audio_end_ms_) + " ms");
-      continue;
-    }
-    candidates.push_back(std::move(g));
+  Timeline first = build(nullptr);
+  // A gesture dropped between two kept ones can leave them on the same variant: choose once more, against the
+  // clip of the kept gesture before each word (docs/animation-format.md, "Variant choice").
+  std::vector<const ScheduledGesture*> by_word;
+  for (const ScheduledGesture& g : first.gestures_) by_word.push_back(&g);
+  std::sort(by_word.begin(), by_word.end(), [](auto* x, auto* y) { return x->word_index < y->word_index; });
+  std::vector<std::string> kept_previous(timings.size());
+  bool repeats = false;
+  for (size_t k = 0, w = 0; w < timings.size(); ++w) {
+    while (k < by_word.size() && by_word[k]->word_index < static_cast<int>(w)) ++k;
+    if (k > 0) kept_previous[w] = by_word[k - 1]->clip;
+    if (k > 0 && k < by_word.size() && by_word[k]->word_index == static_cast<int>(w) &&
+        by_word[k]->clip == by_word[k - 1]->clip)
+      repeats = true;
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-    return a.planned_stroke_ms != b.planned_stroke_ms ? a.planned_stroke_ms < b.planned_stroke_ms
-                                                      : a.word_index < b.word_index;
-  });
-
-  // 4. Overlaps. A gesture that starts before the kept previous one reaches its relax point conflicts with it:
-  //    the higher intensity wins (ties: the earlier one stays). One that starts after the relax point cuts it (5).
-  std::vector<ScheduledGesture> kept;
-  for (auto& g : candidates) {
-    bool g_dropped = false;
-    while (!kept.empty()) {
-      ScheduledGesture& prev = kept.back();
-      const double prev_relax = prev.SyncMs(prev.clip_ptr->sync().relax);
-      if (g.start_ms >= prev_relax) break;
-      if (g.intensity > prev.intensity) {
-        drop(prev, kDropOverlap,
-             "'" + g.word + "' (intensity " + Fmt(g.intensity * 100) + "%) starts at " + Fmt(g.start_ms) +
-                 " ms, before this gesture's relax point at " + Fmt(prev_relax) + " ms, and is stronger");
-        kept.pop_back();
-        continue;
-      }
-      drop(g, kDropOverlap,
-           "starts at " + Fmt(g.start_ms) + " ms, before the relax point (" + Fmt(prev_relax) + " ms) of '" +
-               prev.word + "' (intensity " + Fmt(prev.intensity * 100) + "%), which is at least as strong");
-      g_dropped = true;
-      break;
-    }
-    if (!g_dropped) kept.push_back(std::move(g));
-  }
-
-  // 5. Cuts: the earlier gesture fades out from the later one's start.
-  for (size_t i = 0; i + 1 < kept.size(); ++i) {
-    ScheduledGesture& prev = kept[i];
-    const double next_start = kept[i + 1].start_ms;
-    if (next_start >= prev.end_ms) continue;
-    const double fade = FadeMs(prev, next_start, tl.robot_, params);
-    prev.fade_start_ms = next_start;
-    prev.end_ms = std::min(prev.end_ms, next_start + fade);
-    prev.adjustment = kAdjustCutByNext;
-  }
-
-  // 6. Audio end: everything is back home (weight 0) at audio_end_ms; the fade never starts before the stroke.
-  for (auto& g : kept) {
-    if (g.end_ms <= tl.audio_end_ms_) continue;
-    double fade = FadeMs(g, tl.audio_end_ms_ - params.blend_ms, tl.robot_, params);
-    g.fade_start_ms = std::max({g.planned_stroke_ms, std::min(g.fade_start_ms, tl.audio_end_ms_ - fade)});
-    g.end_ms = tl.audio_end_ms_;
-    g.adjustment = kAdjustCutAtEnd;
-  }
-
-  std::sort(tl.dropped_.begin(), tl.dropped_.end(),
-            [](const auto& a, const auto& b) { return a.word_index < b.word_index; });
-  tl.gestures_ = std::move(kept);
-  return tl;
+  return repeats ? build(&kept_previous) : first;
 }
 
 TimelineSample Timeline::Sample(double time_s) const {
@@ -214,7 +443,7 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
     if (g.start_ms > t_ms) break;  // sorted by start
     const double w = g.WeightAt(t_ms);
     if (w <= 0.0) continue;
-    const double ramp_in = SmoothStep((t_ms - g.start_ms) / params_.blend_ms);
+    const double ramp_in = SmoothStep((t_ms - g.entry_ms) / params_.blend_ms);
     const double ramp_out = SmoothStep((g.end_ms - t_ms) / params_.blend_ms);
     gesture_envelope = std::max(gesture_envelope, std::min({ramp_in, ramp_out, w}));
   }
@@ -240,7 +469,7 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
     const auto& tracks = g.clip_ptr->tracks();
     for (size_t k = 0; k < tracks.size(); ++k) {
       const int j = g.joint_of_track[k];
-      if (j >= 0) out.positions[static_cast<size_t>(j)] += w * tracks[k].ValueAt(local_s);
+      if (j >= 0) out.positions[static_cast<size_t>(j)] += w * g.amplitude * tracks[k].ValueAt(local_s);
     }
     if (auto e = g.clip_ptr->EyesAt(local_s)) {
       eyes.left = lerp(eyes.left, e->left, w);

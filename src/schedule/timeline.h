@@ -20,6 +20,7 @@
 #include "animation/library.h"
 #include "core/emotion.h"
 #include "core/types.h"
+#include "text/markup.h"
 
 namespace gesture::schedule {
 
@@ -38,18 +39,38 @@ struct ScheduleParams {
   // check::CalibrateStrokeLag). Such a clip is started that much earlier, so that the stroke the robot really
   // makes lands at onset + lead. Clips not listed get 0 (a realizer without a robot model).
   std::map<std::string, double> stroke_lag_ms;
+  // Author overrides from the text's marks (text::ParseMarkup, docs/markup.md), at most one per word: force or
+  // suppress a gesture, pick its clip or bin, or give the word its own lead. A forced gesture wins every overlap
+  // with an unforced one (docs/scheduling.md "Markup overrides").
+  std::vector<text::WordOverride> overrides;
+  // Co-articulation (docs/scheduling.md, rules 3 and 5): a gesture whose preparation overlaps the previous
+  // gesture goes from that gesture's stroke straight into its own stroke instead of being dropped; a gesture
+  // too close to the audio start enters part-way through its preparation. Either is kept only when the blended
+  // targets stay within velocity_fraction x each joint's velocity limit and its stroke is still the peak of
+  // its stroke joint; otherwise the old rules apply (drop the weaker, or drop before the start).
+  bool coarticulate = true;
+  double velocity_fraction = 1.0;    // share of the URDF velocity limit a blended transition may use
+  double stroke_visible_ms = 20.0;   // the blended stroke joint must peak within this of the commanded stroke
+  // Word index -> why its gesture cannot be played: it is dropped (stroke_unreachable) with that reason. The
+  // pipeline fills it when the simulated robot misses the tight band on a blend (pipeline::BuildVerifiedTimeline).
+  std::map<int, std::string> unreachable_words;
 };
 
 // Why a gesture is not in the timeline (DroppedGesture::reason_id); stable strings, see docs/scheduling.md.
 inline constexpr const char* kDropBeforeStart = "before_audio_start";  // stroke cannot reach the tight band from t=0
 inline constexpr const char* kDropOverlap = "overlap_weaker";          // lost an overlap to a stronger gesture
 inline constexpr const char* kDropAfterEnd = "after_audio_end";        // no room to stroke and settle before the end
+// Co-articulation was tried and the blend would exceed a velocity limit or hide the stroke.
+inline constexpr const char* kDropUnreachable = "stroke_unreachable";
 
 // How a kept gesture differs from its plan (ScheduledGesture::adjustment).
 inline constexpr const char* kAdjustNone = "";
 inline constexpr const char* kAdjustShifted = "shifted_to_start";  // started at 0, stroke later than planned
 inline constexpr const char* kAdjustCutByNext = "cut_by_next";     // faded out when the next gesture starts
 inline constexpr const char* kAdjustCutAtEnd = "cut_at_audio_end"; // faded out to be home at the audio end
+inline constexpr const char* kAdjustCoarticulated = "coarticulated";  // entered from the previous gesture's stroke
+inline constexpr const char* kAdjustBlendedIntoNext = "blended_into_next";  // faded into the next gesture's stroke
+inline constexpr const char* kAdjustEnteredLate = "entered_late";  // started at 0 part-way into its preparation
 
 struct ScheduledGesture {
   std::string word;
@@ -58,19 +79,30 @@ struct ScheduledGesture {
   double intensity = 0.0;
   std::string bin;   // intensity bin name
   std::string clip;  // clip name
+  // Joint values of the clip are multiplied by this (animation::AmplitudeScale: follows the intensity inside its
+  // bin; 1 for a clip without "amplitude").
+  double amplitude = 1.0;
   double start_ms = 0.0;          // clip time 0 is placed here
   double planned_stroke_ms = 0.0; // where the robot's stroke should land: start_ms + clip stroke + stroke_lag_ms
   double stroke_lag_ms = 0.0;     // ScheduleParams::stroke_lag_ms of the clip: the clip's own stroke sync point
                                   // is commanded this much before planned_stroke_ms
   double end_ms = 0.0;            // the gesture contributes nothing from here on
   double fade_start_ms = 0.0;     // weight 1 until here, smooth fade to 0 at end_ms (== end_ms when uncut)
+  // Weight 0 before entry_ms, smooth rise to 1 at full_weight_ms (both == start_ms unless co-articulated or
+  // entered late: then the clip's preparation plays faded in, from the previous stroke or the audio start).
+  double entry_ms = 0.0;
+  double full_weight_ms = 0.0;
+  int coarticulated_from = -1;    // word_index of the gesture this one was blended from, -1 if none
+  bool forced = false;            // placed by a 'force' mark (docs/markup.md): wins overlaps with unforced ones
   std::string adjustment;         // kAdjust*
   animation::ClipPtr clip_ptr;
   std::vector<int> joint_of_track;  // clip track -> index into Timeline::joint_names(), -1 if unknown
 
   // Absolute sync points (ms) of the clip as placed.
   double SyncMs(double clip_time_s) const { return start_ms + clip_time_s * 1000.0; }
-  // 0..1 contribution at time t_ms (0 outside [start_ms, end_ms)).
+  // Where the clip commands its stroke (planned_stroke_ms - stroke_lag_ms).
+  double CommandedStrokeMs() const { return planned_stroke_ms - stroke_lag_ms; }
+  // 0..1 contribution at time t_ms (0 outside [entry_ms, end_ms)).
   double WeightAt(double t_ms) const;
 };
 

@@ -4,20 +4,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::sim {
+namespace {
+
+std::string Fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
 
 PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string& source, const SimModel& model) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error("pose.parse", std::string("invalid JSON: ") + e.what(),
-                {.file = source, .line = LineOfOffset(json_text, e.byte)});
-  }
+  const nlohmann::json doc = ParseJsonText(json_text, source, "pose.parse");
   if (!doc.is_object() || !doc.contains("keyframes") || !doc["keyframes"].is_array() || doc["keyframes"].empty()) {
     throw Error("pose.field", "expected an object with a non-empty array 'keyframes'", {.file = source, .field = "keyframes"});
   }
@@ -33,6 +38,11 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     const double t = key["time_s"].get<double>();
     if (!std::isfinite(t) || t < 0.0 || t <= last_time) {
       throw Error("pose.order", "keyframe times must be finite, >= 0 and increasing; got " + std::to_string(t),
+                  {.file = source, .field = field + ".time_s"});
+    }
+    if (t > kMaxPoseDurationS) {
+      throw Error("pose.duration", "keyframe time " + Fmt(t) + " s is past the longest sequence, " +
+                                       Fmt(kMaxPoseDurationS) + " s",
                   {.file = source, .field = field + ".time_s"});
     }
     last_time = t;
@@ -61,7 +71,19 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     }
     seq.keyframes_.push_back({t, current});
   }
-  seq.duration_s_ = doc.value("duration_s", last_time);
+  seq.duration_s_ = last_time;
+  if (doc.contains("duration_s")) {
+    const nlohmann::json& d = doc["duration_s"];
+    if (!d.is_number()) {
+      throw Error("pose.field", std::string("expected a number, got ") + d.type_name(), {.file = source, .field = "duration_s"});
+    }
+    seq.duration_s_ = d.get<double>();
+    if (!std::isfinite(seq.duration_s_) || seq.duration_s_ > kMaxPoseDurationS) {
+      throw Error("pose.duration", "duration_s " + Fmt(seq.duration_s_) + " s is past the longest sequence, " +
+                                       Fmt(kMaxPoseDurationS) + " s (10 minutes)",
+                  {.file = source, .field = "duration_s"});
+    }
+  }
   if (!(seq.duration_s_ >= last_time)) {
     throw Error("pose.field", "duration_s must be at least the last keyframe time", {.file = source, .field = "duration_s"});
   }

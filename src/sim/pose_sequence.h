@@ -13,6 +13,9 @@
 
 namespace gesture::sim {
 
+// The longest sequence `gesture play` renders, in seconds (keyframe times and duration_s; 10 minutes).
+inline constexpr double kMaxPoseDurationS = 600.0;
+
 struct PoseKeyframe {
   double time_s = 0.0;
   std::vector<double> targets;  // one per model joint, already filled from earlier keyframes
@@ -21,8 +24,8 @@ struct PoseKeyframe {
 class PoseSequence {
  public:
   // Parses JSON text; `source` names the file in errors. Joint names are checked against the model and values
-  // against the joint ranges. Throws Error "pose.parse", "pose.field", "pose.order", "pose.unknown_joint",
-  // "pose.range".
+  // against the joint ranges; times and duration_s within [0, kMaxPoseDurationS]. Throws Error "pose.parse",
+  // "pose.field", "pose.order", "pose.unknown_joint", "pose.range", "pose.duration".
   static PoseSequence Parse(const std::string& json_text, const std::string& source, const SimModel& model);
   static PoseSequence Load(const std::string& path, const SimModel& model);
 

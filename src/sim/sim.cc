@@ -183,27 +183,33 @@ int Trajectory::JointColumn(std::string_view name) const {
   return -1;
 }
 
-std::string Trajectory::ToCsv() const {
-  std::ostringstream out;
-  out << "time_s";
-  for (const auto& n : joint_names) out << "," << n << "_pos";
-  for (const auto& n : joint_names) out << "," << n << "_vel";
-  out << "\n";
+std::string TrajectoryCsvHeader(const std::vector<std::string>& joint_names) {
+  std::string out = "time_s";
+  for (const auto& n : joint_names) out.append(",").append(n).append("_pos");
+  for (const auto& n : joint_names) out.append(",").append(n).append("_vel");
+  out += "\n";
+  return out;
+}
+
+void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q, const std::vector<double>& v) {
   char buffer[32];
-  for (size_t s = 0; s < time_s.size(); ++s) {
-    std::snprintf(buffer, sizeof(buffer), "%.4f", time_s[s]);
-    out << buffer;
-    for (double q : position[s]) {
-      std::snprintf(buffer, sizeof(buffer), ",%.6f", q);
-      out << buffer;
-    }
-    for (double v : velocity[s]) {
-      std::snprintf(buffer, sizeof(buffer), ",%.6f", v);
-      out << buffer;
-    }
-    out << "\n";
+  std::snprintf(buffer, sizeof(buffer), "%.4f", time_s);
+  out += buffer;
+  for (double x : q) {
+    std::snprintf(buffer, sizeof(buffer), ",%.6f", x);
+    out += buffer;
   }
-  return out.str();
+  for (double x : v) {
+    std::snprintf(buffer, sizeof(buffer), ",%.6f", x);
+    out += buffer;
+  }
+  out += "\n";
+}
+
+std::string Trajectory::ToCsv() const {
+  std::string out = TrajectoryCsvHeader(joint_names);
+  for (size_t s = 0; s < time_s.size(); ++s) AppendTrajectoryCsvRow(out, time_s[s], position[s], velocity[s]);
+  return out;
 }
 
 }  // namespace gesture::sim

@@ -57,7 +57,7 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
       throw Error("timings.mfa", "expected [start_s, end_s, \"label\"], got " + e.dump(), {.file = file, .field = where});
     }
     const double start = e[0].get<double>(), end = e[1].get<double>();
-    if (!std::isfinite(start) || !std::isfinite(end) || start < 0.0 || end < start || end > 86400.0) {
+    if (!std::isfinite(start) || !std::isfinite(end) || start < 0.0 || end < start || end > kMaxTimingSeconds) {
       throw Error("timings.mfa", "times must be finite seconds with 0 <= start <= end <= 86400, got " + e.dump(),
                   {.file = file, .field = where});
     }
@@ -68,9 +68,13 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
     }
     out.words.push_back({.word = label, .start_ms = start * 1000.0, .end_ms = end * 1000.0, .line = 0});
   }
-  if (root.contains("end") && root["end"].is_number()) {
-    const double end = root["end"].get<double>();
-    if (std::isfinite(end) && end >= 0.0 && end <= 86400.0) out.duration_ms = end * 1000.0;
+  if (root.contains("end")) {
+    const nlohmann::json& e = root["end"];
+    if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0.0 || e.get<double>() > kMaxTimingSeconds)
+      throw Error("timings.mfa", "expected the recording's end in seconds within [0, 86400], got " + e.dump(),
+                  {.file = file, .field = "end"});
+    out.duration_ms = e.get<double>() * 1000.0;
+    out.duration_field = "end";
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -85,11 +86,11 @@ class Tokenizer {
     for (;;) {
       if (i_ >= s_.size()) return {.kind = TokenKind::kEnd, .line = line_};
       const char c = s_[i_];
-      if (c == '\n') {
+      if (c == '\n' || (c == '\r' && (i_ + 1 >= s_.size() || s_[i_ + 1] != '\n'))) {  // LF, CRLF or CR alone
         ++line_;
         ++i_;
       } else if (c == '!') {  // comment to the end of the line
-        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+        while (i_ < s_.size() && s_[i_] != '\n' && s_[i_] != '\r') ++i_;
       } else if (c == '"') {
         return ReadString();
       } else if (c == '<') {
@@ -193,8 +194,8 @@ class Parser {
       tokens_.Fail(object.line, "object class is \"" + object.text + "\"; expected \"TextGrid\"");
     }
     Grid grid;
-    grid.xmin = Number("xmin of the TextGrid");
-    grid.xmax = Number("xmax of the TextGrid");
+    grid.xmin = Time("xmin of the TextGrid", "xmin");
+    grid.xmax = Time("xmax of the TextGrid", "xmax");
     const Token tiers = Expect(TokenKind::kFlag, "<exists> or <absent> (tiers?)");
     if (tiers.text == "absent") return grid;
     if (tiers.text != "exists") tokens_.Fail(tiers.line, "expected <exists> or <absent>, found <" + tiers.text + ">");
@@ -215,18 +216,23 @@ class Parser {
     }
     tier.name = Expect(TokenKind::kString, "the name of " + where).text;
     const std::string named = where + " (\"" + tier.name + "\")";
-    Number("xmin of " + named);
-    Number("xmax of " + named);
+    const std::string tier_field = "item[" + std::to_string(index) + "].";
+    Time("xmin of " + named, tier_field + "xmin");
+    Time("xmax of " + named, tier_field + "xmax");
     const int count = Count("number of " + std::string(cls.text == "IntervalTier" ? "intervals" : "points") +
                             " of " + named);
     for (int i = 0; i < count; ++i) {
       const std::string item = (cls.text == "IntervalTier" ? "interval " : "point ") + std::to_string(i + 1) +
                                " of " + named;
       Interval interval;
+      const std::string item_field =
+          tier_field + (cls.text == "IntervalTier" ? "intervals[" : "points[") + std::to_string(i + 1) + "].";
       const Token first = Expect(TokenKind::kNumber, (cls.text == "IntervalTier" ? "xmin of " : "time of ") + item);
+      CheckTime(first, (cls.text == "IntervalTier" ? "xmin of " : "time of ") + item,
+                item_field + (cls.text == "IntervalTier" ? "xmin" : "number"));
       interval.xmin = first.number;
       interval.line = first.line;
-      interval.xmax = cls.text == "IntervalTier" ? Number("xmax of " + item) : interval.xmin;
+      interval.xmax = cls.text == "IntervalTier" ? Time("xmax of " + item, item_field + "xmax") : interval.xmin;
       interval.text = Expect(TokenKind::kString, "the text of " + item).text;
       if (interval.xmax < interval.xmin) {
         throw Error("textgrid.interval",
@@ -255,11 +261,32 @@ class Parser {
     return t;
   }
 
-  double Number(const std::string& what) { return Expect(TokenKind::kNumber, what).number; }
+  // A time in seconds: finite (the tokenizer's check) and within [0, kMaxTimingSeconds].
+  double Time(const std::string& what, const std::string& field) {
+    const Token t = Expect(TokenKind::kNumber, what);
+    CheckTime(t, what, field);
+    return t.number;
+  }
+
+  void CheckTime(const Token& t, const std::string& what, const std::string& field) const {
+    if (!(t.number >= 0.0 && t.number <= kMaxTimingSeconds)) {  // also inf (1e999) and nan
+      throw Error("textgrid.time",
+                  what + " is " + t.text + " s; expected a time within [0, " + FormatSeconds(kMaxTimingSeconds) +
+                      "] s",
+                  {.file = file_, .line = t.line, .field = field});
+    }
+  }
+
+  static std::string FormatSeconds(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", s);
+    return buf;
+  }
 
   int Count(const std::string& what) {
     const Token t = Expect(TokenKind::kNumber, what);
-    if (t.number < 0 || t.number != static_cast<double>(static_cast<long>(t.number)) || t.number > 1e8) {
+    // Range first: converting a count of 2e34 (or nan) to an integer is undefined (found by tests/fuzz).
+    if (!(t.number >= 0 && t.number <= 1e8) || t.number != static_cast<double>(static_cast<long>(t.number))) {
       tokens_.Fail(t.line, "expected a non-negative whole number for " + what + ", found " + t.text);
     }
     return static_cast<int>(t.number);
@@ -354,6 +381,7 @@ ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file,
   ImportedTimings out;
   out.file = file;
   out.duration_ms = grid.xmax * 1000.0;
+  out.duration_field = "xmax";
   for (const Interval& iv : chosen->intervals) {
     const std::string word = Trim(iv.text);
     if (IsSilence(word)) continue;

@@ -8,7 +8,8 @@
 // The tier is the IntervalTier named params.tier_name (case-insensitive; default "words"), else the first
 // IntervalTier. Silences are dropped: intervals whose text is empty or blank, has no word characters, or is a
 // silence marker (sil, sp, spn, <sil>, <sp>, <p:>, <eps>). Errors ("textgrid.syntax", "textgrid.interval",
-// "textgrid.tier", "textgrid.encoding") name the file and line.
+// "textgrid.time" (a time outside [0, kMaxTimingSeconds]), "textgrid.tier", "textgrid.encoding") name the file
+// and line.
 #pragma once
 
 #include <string>

@@ -1,5 +1,7 @@
 #include "speech/timings.h"
 
+#include <cstdio>
+
 #include "core/error.h"
 #include "core/file_util.h"
 #include "speech/textgrid.h"
@@ -8,6 +10,12 @@
 
 namespace gesture::speech {
 namespace {
+
+std::string FormatMs(double ms) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", ms);
+  return buf;
+}
 
 int CodePoints(const std::string& s) {
   int n = 0;
@@ -51,8 +59,9 @@ std::string ComparableWord(const std::string& word) {
   return out;
 }
 
-ImportedTimings ReadTimingsFile(const std::string& path) {
-  const std::string bytes = ReadFile(path);
+ImportedTimings ReadTimingsFile(const std::string& path) { return ParseTimingsFile(ReadFile(path), path); }
+
+ImportedTimings ParseTimingsFile(const std::string& bytes, const std::string& path) {
   if (LooksLikeTextGrid(bytes)) return ParseTextGrid(bytes, path);
   const size_t first = bytes.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
   if (first != std::string::npos && (bytes[first] == '{' || bytes[first] == '[')) return ParseTimingsJson(bytes, path);
@@ -63,6 +72,14 @@ ImportedTimings ReadTimingsFile(const std::string& path) {
 }
 
 TimedText ResolveTimings(const ImportedTimings& imported, const std::string& text) {
+  for (const TimedWord& w : imported.words) {
+    if (!(w.end_ms > w.start_ms) && !text::SplitWords(w.word).empty()) {
+      throw Error("timings.word_duration",
+                  "word '" + w.word + "' has no duration (it starts and ends at " + FormatMs(w.start_ms) +
+                      " ms); every word needs end > start",
+                  {.file = imported.file, .line = w.line});
+    }
+  }
   const std::vector<Piece> pieces = SplitImported(imported.words);
   TimedText out;
   out.text = !text.empty() ? text : imported.text;
@@ -99,8 +116,16 @@ TimedText ResolveTimings(const ImportedTimings& imported, const std::string& tex
                          .start_ms = pieces[i].start_ms,
                          .end_ms = pieces[i].end_ms});
   }
-  out.duration_ms = imported.duration_ms > 0.0 ? imported.duration_ms
-                                               : (out.words.empty() ? 0.0 : out.words.back().end_ms);
+  const double last_end_ms = out.words.empty() ? 0.0 : out.words.back().end_ms;
+  if (imported.duration_ms > last_end_ms + kMaxTrailingSilenceMs) {
+    throw Error("timings.duration",
+                "the file's duration (" + FormatMs(imported.duration_ms) + " ms) runs " +
+                    FormatMs(imported.duration_ms - last_end_ms) + " ms past its last word (ending at " +
+                    FormatMs(last_end_ms) + " ms); at most " + FormatMs(kMaxTrailingSilenceMs) +
+                    " ms of trailing silence are rendered",
+                {.file = imported.file, .field = imported.duration_field});
+  }
+  out.duration_ms = imported.duration_ms > 0.0 ? imported.duration_ms : last_end_ms;
   return out;
 }
 

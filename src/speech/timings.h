@@ -15,6 +15,14 @@
 
 namespace gesture::speech {
 
+// Every time read from a timings file (TextGrid, JSON, MFA JSON) is finite and within [0, kMaxTimingSeconds]
+// (24 hours); readers reject anything else where they parse it, naming file, line and field.
+inline constexpr double kMaxTimingSeconds = 86400.0;
+// A file's duration (TextGrid xmax, JSON duration_ms, MFA end) may run at most this far past its last word:
+// the render's length (silent track, frames) follows the duration, so a file that claims hours after two words
+// is refused instead of being rendered (Error "timings.duration").
+inline constexpr double kMaxTrailingSilenceMs = 60000.0;
+
 // One timed word as found in a file.
 struct TimedWord {
   std::string word;
@@ -28,11 +36,14 @@ struct ImportedTimings {
   std::string text;              // the utterance text when the file carries one (JSON "text"), else empty
   std::vector<TimedWord> words;  // silences already dropped, in file order
   double duration_ms = 0.0;      // the recording's length when the file says (TextGrid xmax, JSON duration_ms)
+  std::string duration_field;    // where the file says it ("xmax", "duration_ms", "end"), for errors
 };
 
 // Reads a TextGrid (by content: starts with Praat's "File type" header, any supported encoding) or JSON timings
 // (anything else). Throws Error "timings.format" for neither.
 ImportedTimings ReadTimingsFile(const std::string& path);
+// The same for a file's bytes already in memory (tests, fuzzing); `path` only names it in errors.
+ImportedTimings ParseTimingsFile(const std::string& bytes, const std::string& path);
 
 // A text with one timing per text::SplitWords word.
 struct TimedText {

@@ -2,11 +2,13 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "speech/mfa_json.h"
 
 namespace gesture::speech {
@@ -18,6 +20,12 @@ constexpr const char* kFormatName = "gesture.timings";
 constexpr int kFormatVersion = 1;
 
 double RoundMs(double ms) { return std::round(ms * 1000.0) / 1000.0; }
+
+std::string FormatMs(double ms) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", ms);
+  return buf;
+}
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -159,8 +167,12 @@ class WordReader {
       Fail(index, "start_ms", "missing timing: give \"start_ms\"/\"end_ms\" (ms), \"start\"/\"end\" (s) or "
                               "\"offsetInTicks\"/\"durationInTicks\" (100 ns)");
     }
-    if (!std::isfinite(out.start_ms) || out.start_ms < 0.0) Fail(index, "start_ms", "start must be >= 0");
-    if (!std::isfinite(out.end_ms) || out.end_ms < out.start_ms) {
+    constexpr double kMaxMs = kMaxTimingSeconds * 1000.0;
+    if (!std::isfinite(out.start_ms) || out.start_ms < 0.0 || out.start_ms > kMaxMs)
+      Fail(index, "start_ms", "start " + FormatMs(out.start_ms) + " ms is outside [0, 86400000] ms (24 h)");
+    if (!std::isfinite(out.end_ms) || out.end_ms > kMaxMs)
+      Fail(index, "end_ms", "end " + FormatMs(out.end_ms) + " ms is outside [0, 86400000] ms (24 h)");
+    if (out.end_ms < out.start_ms) {
       Fail(index, "end_ms", "word ends (" + std::to_string(out.end_ms) + " ms) before it starts (" + std::to_string(out.start_ms) + " ms)");
     }
     return out;
@@ -200,13 +212,7 @@ void WriteTimingsJson(const std::string& path, const TimingsDocument& doc) {
 }
 
 ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& file) {
-  json root;
-  try {
-    root = json::parse(bytes);
-  } catch (const json::parse_error& e) {
-    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    throw Error("timings.json", std::string("invalid JSON: ") + e.what(), {.file = file, .line = LineOfOffset(bytes, at)});
-  }
+  const json root = ParseJsonText(bytes, file, "timings.json");
   if (IsMfaJson(root)) return ParseMfaJson(root, file);
   ImportedTimings out;
   out.file = file;
@@ -229,10 +235,12 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
       out.text = t->get<std::string>();
     }
     if (const json* d = reader.Find(root, "duration_ms")) {
-      if (!d->is_number() || d->get<double>() < 0) {
-        throw Error("timings.json", "expected a number >= 0", {.file = file, .field = "duration_ms"});
+      if (!d->is_number() || !(d->get<double>() >= 0) || d->get<double>() > kMaxTimingSeconds * 1000.0) {
+        throw Error("timings.json", "expected a number in [0, 86400000] (ms, 24 h), got " + d->dump(),
+                    {.file = file, .field = "duration_ms"});
       }
       out.duration_ms = d->get<double>();
+      out.duration_field = "duration_ms";
     }
   }
   if (words == nullptr || !words->is_array()) {

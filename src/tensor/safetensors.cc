@@ -1,6 +1,7 @@
 #include "tensor/safetensors.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -63,7 +64,11 @@ T Raw(const char* src, uint64_t i) {
 
 int64_t ElementCount(const std::vector<int64_t>& shape) {
   int64_t n = 1;
-  for (int64_t s : shape) n *= s;
+  for (int64_t s : shape) {
+    if (s < 0 || (s != 0 && n > INT64_MAX / s))
+      throw Error("safetensors.shape", "shape " + ShapeString(shape) + " has more elements than an int64 holds");
+    n *= s;
+  }
   return n;
 }
 
@@ -109,11 +114,19 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
                   {.file = path, .field = name});
     Tensor t;
     t.dtype = entry["dtype"].get<std::string>();
+    // The byte count is formed with checked multiplication (a claimed shape of 2^62 must not wrap around), and
+    // the offsets check below bounds it by the bytes the file really holds before anything is allocated.
+    uint64_t count = 1;
+    bool overflow = false;
     for (const auto& s : entry["shape"]) {
       if (!s.is_number_unsigned())
         throw Error("safetensors.header", "shape entries must be non-negative integers", {.file = path, .field = name + ".shape"});
-      t.shape.push_back(s.get<int64_t>());
+      const uint64_t extent = s.get<uint64_t>();
+      if (extent > static_cast<uint64_t>(INT64_MAX) || (extent != 0 && count > UINT64_MAX / extent)) overflow = true;
+      else count *= extent;
+      t.shape.push_back(static_cast<int64_t>(std::min<uint64_t>(extent, INT64_MAX)));
     }
+    if (overflow) count = 0;
     const int size = DtypeSize(t.dtype);
     if (size == 0)
       throw Error("safetensors.dtype", "unsupported dtype " + t.dtype + " (expected F32, F16, BF16, F64, I64, I32, I16, I8, U8 or BOOL)",
@@ -122,7 +135,11 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     if (!off[0].is_number_unsigned() || !off[1].is_number_unsigned())
       throw Error("safetensors.header", "data_offsets must be non-negative integers", {.file = path, .field = name + ".data_offsets"});
     const uint64_t begin = off[0].get<uint64_t>(), end = off[1].get<uint64_t>();
-    const uint64_t count = static_cast<uint64_t>(ElementCount(t.shape));
+    if (overflow || count > UINT64_MAX / static_cast<uint64_t>(size))
+      throw Error("safetensors.shape",
+                  "shape " + ShapeString(t.shape) + " x " + t.dtype + " overflows a 64-bit byte count (the file has " +
+                      std::to_string(data_size) + " data bytes)",
+                  {.file = path, .field = name + ".shape"});
     if (end < begin || end > data_size || end - begin != count * static_cast<uint64_t>(size))
       throw Error("safetensors.offsets",
                   "data_offsets [" + std::to_string(begin) + ", " + std::to_string(end) + ") do not hold " +
@@ -150,6 +167,21 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     if (ranges[i].first < ranges[i - 1].second && ranges[i].second > ranges[i].first)
       throw Error("safetensors.offsets", "tensor byte ranges overlap", {.file = path});
   }
+  // The format indexes the whole data buffer: bytes no tensor claims (junk appended, holes) mean the file is not
+  // what its header describes.
+  uint64_t covered = 0;
+  for (const auto& [begin, end] : ranges) {
+    if (begin > covered)
+      throw Error("safetensors.offsets",
+                  "data bytes [" + std::to_string(covered) + ", " + std::to_string(begin) + ") belong to no tensor",
+                  {.file = path});
+    covered = std::max(covered, end);
+  }
+  if (covered != data_size)
+    throw Error("safetensors.trailing",
+                std::to_string(data_size - covered) + " bytes after the last tensor's data (the header indexes " +
+                    std::to_string(covered) + " of " + std::to_string(data_size) + " data bytes)",
+                {.file = path});
   return file;
 }
 

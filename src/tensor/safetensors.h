@@ -13,7 +13,9 @@
 // U8, BOOL (converted to float; integers exact up to 2^24, e.g. BERT's position_ids buffer). Write: F32.
 // Errors (docs/model-format.md): "safetensors.header" (too short, header size past the end, invalid JSON,
 // an entry without dtype/shape/data_offsets), "safetensors.dtype" (a dtype other than those above),
-// "safetensors.offsets" (byte range not matching shape x dtype size, past the data, or overlapping).
+// "safetensors.offsets" (byte range not matching shape x dtype size, past the data, overlapping, or data bytes
+// no tensor claims), "safetensors.shape" (a shape whose element count overflows or exceeds the file's data),
+// "safetensors.trailing" (bytes after the last tensor's data: the data buffer must be indexed entirely).
 #pragma once
 
 #include <cstdint>

@@ -9,12 +9,14 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "text/word_fold.h"
 
 namespace gesture::text {
 namespace {
 
 constexpr char kCacheMagic[4] = {'G', 'W', 'V', 'C'};
 constexpr uint32_t kCacheVersion = 1;
+constexpr uint32_t kMaxCacheDim = 65536;  // GloVe/word2vec use 50..300, BERT-size models up to 4096
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
@@ -184,6 +186,61 @@ void SaveVectorCache(const WordVectors& v, const std::string& path) {
   WriteFileAtomic(path, out);
 }
 
+namespace {
+
+// The fixed 24-byte GWVC header and the layout it implies (docs/embeddings.md).
+struct CacheLayout {
+  uint32_t dim = 0, count = 0;
+  uint64_t blob_bytes = 0, offsets_bytes = 0, padded = 0;
+};
+
+CacheLayout ParseCacheHeader(const char* header, size_t available, uint64_t file_size, const std::string& path) {
+  if (available < 24 || std::memcmp(header, kCacheMagic, 4) != 0)
+    throw Error("embeddings.cache", "not a GWVC word vector cache (bad magic)", {.file = path});
+  uint32_t version;
+  CacheLayout c;
+  std::memcpy(&version, header + 4, 4);
+  std::memcpy(&c.dim, header + 8, 4);
+  std::memcpy(&c.count, header + 12, 4);
+  std::memcpy(&c.blob_bytes, header + 16, 8);
+  if (version != kCacheVersion)
+    throw Error("embeddings.cache", "unsupported GWVC version " + std::to_string(version) + " (expected 1)", {.file = path});
+  // The caller sizes its buffers from dim (EmbedWord's output), so it is bounded even for a cache without words.
+  if (c.dim == 0 || c.dim > kMaxCacheDim)
+    throw Error("embeddings.cache", "dimension " + std::to_string(c.dim) + " outside 1.." + std::to_string(kMaxCacheDim),
+                {.file = path, .field = "dim"});
+  c.offsets_bytes = (uint64_t{c.count} + 1) * 4;
+  // Every part must fit in the file before the sum is formed, so no size can wrap around.
+  if (c.blob_bytes > file_size || c.offsets_bytes > file_size)
+    throw Error("embeddings.cache", "file size " + std::to_string(file_size) + " is smaller than the header says",
+                {.file = path});
+  c.padded = (24 + c.offsets_bytes + c.blob_bytes + 3) / 4 * 4;
+  const uint64_t expected = c.padded + uint64_t{c.count} * c.dim * 4;
+  if (c.dim == 0 || expected != file_size)
+    throw Error("embeddings.cache", "file size " + std::to_string(file_size) + " does not match header (expected " +
+                                        std::to_string(expected) + " bytes)", {.file = path});
+  return c;
+}
+
+// offsets must start at 0, end at the blob size and be monotone, and words strictly ascending, or Find's binary
+// search would be wrong. Monotonicity is checked for the whole table first: only then does every offset lie inside
+// the blob (a fuzzed cache with one offset past the blob used to throw std::out_of_range from the word compare).
+void CheckCacheTable(const std::vector<uint32_t>& offsets, const std::string& blob, uint32_t count,
+                     const std::string& path) {
+  if (offsets[0] != 0 || offsets[count] != blob.size())
+    throw Error("embeddings.cache", "word offsets do not cover the word blob", {.file = path});
+  for (uint32_t i = 0; i < count; ++i)
+    if (offsets[i + 1] < offsets[i])
+      throw Error("embeddings.cache", "word offsets decrease at entry " + std::to_string(i + 1), {.file = path});
+  const std::string_view all(blob);
+  for (uint32_t i = 1; i < count; ++i) {
+    if (!(all.substr(offsets[i - 1], offsets[i] - offsets[i - 1]) < all.substr(offsets[i], offsets[i + 1] - offsets[i])))
+      throw Error("embeddings.cache", "words are not strictly sorted at entry " + std::to_string(i), {.file = path});
+  }
+}
+
+}  // namespace
+
 WordVectors LoadVectorCache(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("io.read", "cannot open word vector cache", {.file = path});
@@ -191,40 +248,32 @@ WordVectors LoadVectorCache(const std::string& path) {
   const uint64_t file_size = static_cast<uint64_t>(in.tellg());
   in.seekg(0);
   char header[24];
-  if (!in.read(header, 24) || std::memcmp(header, kCacheMagic, 4) != 0)
-    throw Error("embeddings.cache", "not a GWVC word vector cache (bad magic)", {.file = path});
-  uint32_t version, dim, count;
-  uint64_t blob_bytes;
-  std::memcpy(&version, header + 4, 4);
-  std::memcpy(&dim, header + 8, 4);
-  std::memcpy(&count, header + 12, 4);
-  std::memcpy(&blob_bytes, header + 16, 8);
-  if (version != kCacheVersion)
-    throw Error("embeddings.cache", "unsupported GWVC version " + std::to_string(version) + " (expected 1)", {.file = path});
-  const uint64_t offsets_bytes = (uint64_t{count} + 1) * 4;
-  uint64_t padded = 24 + offsets_bytes + blob_bytes;
-  padded = (padded + 3) / 4 * 4;
-  const uint64_t expected = padded + uint64_t{count} * dim * 4;
-  if (dim == 0 || expected != file_size)
-    throw Error("embeddings.cache", "file size " + std::to_string(file_size) + " does not match header (expected " +
-                                        std::to_string(expected) + " bytes)", {.file = path});
+  const bool got_header = static_cast<bool>(in.read(header, 24));
+  const CacheLayout c = ParseCacheHeader(header, got_header ? 24 : 0, file_size, path);
   WordVectors v;
-  v.dim_ = static_cast<int>(dim);
-  v.offsets_.resize(count + 1u);
-  v.blob_.resize(blob_bytes);
-  v.values_.resize(uint64_t{count} * dim);
-  in.read(reinterpret_cast<char*>(v.offsets_.data()), static_cast<std::streamsize>(offsets_bytes));
-  in.read(v.blob_.data(), static_cast<std::streamsize>(blob_bytes));
-  in.seekg(static_cast<std::streamoff>(padded));
+  v.dim_ = static_cast<int>(c.dim);
+  v.offsets_.resize(c.count + 1u);
+  v.blob_.resize(c.blob_bytes);
+  v.values_.resize(uint64_t{c.count} * c.dim);
+  in.read(reinterpret_cast<char*>(v.offsets_.data()), static_cast<std::streamsize>(c.offsets_bytes));
+  in.read(v.blob_.data(), static_cast<std::streamsize>(c.blob_bytes));
+  in.seekg(static_cast<std::streamoff>(c.padded));
   in.read(reinterpret_cast<char*>(v.values_.data()), static_cast<std::streamsize>(v.values_.size() * 4));
   if (!in) throw Error("embeddings.cache", "truncated cache", {.file = path});
-  // offsets must be monotone and words strictly ascending, or Find's binary search would be wrong
-  if (v.offsets_[0] != 0 || v.offsets_[count] != blob_bytes)
-    throw Error("embeddings.cache", "word offsets do not cover the word blob", {.file = path});
-  for (uint32_t i = 0; i < count; ++i) {
-    if (v.offsets_[i + 1] < v.offsets_[i] || (i > 0 && !(v.word(i - 1) < v.word(i))))
-      throw Error("embeddings.cache", "words are not strictly sorted at entry " + std::to_string(i), {.file = path});
-  }
+  CheckCacheTable(v.offsets_, v.blob_, c.count, path);
+  return v;
+}
+
+WordVectors ParseVectorCache(std::string_view bytes, const std::string& path) {
+  const CacheLayout c = ParseCacheHeader(bytes.data(), bytes.size(), bytes.size(), path);
+  WordVectors v;
+  v.dim_ = static_cast<int>(c.dim);
+  v.offsets_.resize(c.count + 1u);
+  std::memcpy(v.offsets_.data(), bytes.data() + 24, c.offsets_bytes);
+  v.blob_.assign(bytes.substr(24 + c.offsets_bytes, c.blob_bytes));
+  v.values_.resize(uint64_t{c.count} * c.dim);
+  if (!v.values_.empty()) std::memcpy(v.values_.data(), bytes.data() + c.padded, v.values_.size() * 4);
+  CheckCacheTable(v.offsets_, v.blob_, c.count, path);
   return v;
 }
 
@@ -239,9 +288,8 @@ bool AddIfFound(const WordVectors& vectors, std::string_view word, std::span<flo
 
 void Fill(std::span<float> out, float value) { std::fill(out.begin(), out.end(), value); }
 
-}  // namespace
-
-WordLookup EmbedWord(const WordVectors& vectors, std::string_view w, std::span<float> out) {
+// Steps 1-4 of the policy (word_vectors.h) for one form of the word.
+WordLookup EmbedForm(const WordVectors& vectors, std::string_view w, std::span<float> out) {
   Fill(out, 0.0f);
   if (AddIfFound(vectors, w, out)) return WordLookup::kExact;
   if (w == "a" && AddIfFound(vectors, "an", out)) return WordLookup::kComposed;
@@ -289,6 +337,22 @@ WordLookup EmbedWord(const WordVectors& vectors, std::string_view w, std::span<f
   }
   for (float& x : out) x /= static_cast<float>(found);
   return WordLookup::kComposed;
+}
+
+}  // namespace
+
+WordLookup EmbedWord(const WordVectors& vectors, std::string_view w, std::span<float> out) {
+  const WordLookup as_written = EmbedForm(vectors, w, out);
+  if (as_written != WordLookup::kMissing || IsAscii(w)) return as_written;
+  // step 5: Unicode forms, accents kept first ("café"), then without them ("cafe")
+  const std::string lower = LowerWord(w), folded = FoldWord(w);
+  const std::string forms[] = {lower, folded, StripAccents(lower), StripAccents(folded)};
+  for (size_t i = 0; i < std::size(forms); ++i) {
+    if (forms[i] == w || std::find(forms, forms + i, forms[i]) != forms + i) continue;  // tried already
+    if (EmbedForm(vectors, forms[i], out) != WordLookup::kMissing) return WordLookup::kFolded;
+  }
+  Fill(out, 0.0f);
+  return WordLookup::kMissing;
 }
 
 void AverageWithEmotion(std::span<const float> e_w, std::span<const float> e_emo, std::span<float> e_n) {

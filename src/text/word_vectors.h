@@ -36,6 +36,7 @@ class WordVectors {
 
  private:
   friend WordVectors LoadVectorCache(const std::string& path);
+  friend WordVectors ParseVectorCache(std::string_view bytes, const std::string& path);
   friend void SaveVectorCache(const WordVectors& vectors, const std::string& path);
   int dim_ = 0;
   std::vector<uint32_t> offsets_;  // size()+1 byte offsets into blob_
@@ -58,11 +59,13 @@ WordVectors LoadWordVectors(const std::string& path, WordVectorFormat format);
 WordVectors LoadWord2VecBinary(const std::string& path);
 WordVectors LoadTextVectors(const std::string& path);
 WordVectors LoadVectorCache(const std::string& path);
+// The same for a whole GWVC file already in memory (tests, fuzzing); `path` only names it in errors.
+WordVectors ParseVectorCache(std::string_view bytes, const std::string& path);
 // Writes GWVC atomically.
 void SaveVectorCache(const WordVectors& vectors, const std::string& path);
 
-// How EmbedWord found a vector.
-enum class WordLookup { kExact, kComposed, kMissing };
+// How EmbedWord found a vector. kFolded: only after Unicode folding (NFC + case folding, then without accents).
+enum class WordLookup { kExact, kComposed, kMissing, kFolded };
 
 // The missing-word policy (docs/embeddings.md), for a normalized word (lowercase, ' apostrophes):
 //  1. the word itself;
@@ -70,7 +73,10 @@ enum class WordLookup { kExact, kComposed, kMissing };
 //  3. contractions: stem + expansion averaged ("don't" -> do, not; "can't" -> can, not; "won't" -> will, not;
 //     "'re" are, "'ll" will, "'ve" have, "'d" would, "'m" am); "'s" and a bare trailing "'" -> the stem alone;
 //  4. hyphenated or apostrophe compounds: mean of the parts that are found ("well-known" -> well, known);
-//  5. otherwise zeros (kMissing).
+//  5. steps 1-4 again for the word's Unicode forms (word_fold.h): NFC + lowercase, then NFC + full case folding
+//     (so "CAFÉ" and the decomposed "Cafe\u0301" become "café", "Straße" stays "straße" before "strasse"), then
+//     the same without accents ("cafe"): accents are tried as written first. A vector found this way is kFolded;
+//  6. otherwise zeros (kMissing).
 // `out` must have vectors.dim() elements.
 WordLookup EmbedWord(const WordVectors& vectors, std::string_view normalized, std::span<float> out);
 

@@ -30,6 +30,25 @@ std::vector<std::string> SplitOn(const std::string& s, char sep) {
   return parts;
 }
 
+// Lines ended by LF, CRLF or a lone CR (classic Mac OS line endings, which some BEAT2 sem files have): each
+// is its own line, so a CR-only file is not read as one line.
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n' || c == '\r') {
+      lines.push_back(std::move(line));
+      line.clear();
+      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+    } else {
+      line += c;
+    }
+  }
+  if (!line.empty()) lines.push_back(std::move(line));
+  return lines;
+}
+
 bool ParseInt(const std::string& s, int& out) {
   if (s.empty()) return false;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
@@ -95,13 +114,10 @@ std::string DataIssue::Format() const {
 
 std::vector<SemSegment> ParseSem(const std::string& text, const std::string& file, std::vector<DataIssue>& issues) {
   std::vector<SemSegment> out;
-  std::istringstream in(text);
-  std::string line;
   int number = 0;
   auto bad = [&](const std::string& why) { issues.push_back({"sem_line", file, number, why}); };
-  while (std::getline(in, line)) {
+  for (std::string line : SplitLines(text)) {
     ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     const auto fields = SplitOn(line, '\t');
@@ -129,6 +145,10 @@ std::vector<SemSegment> ParseSem(const std::string& text, const std::string& fil
     }
     if (s.end_s < s.start_s) {
       bad("end " + fields[2] + " is before start " + fields[1]);
+      continue;
+    }
+    if (s.start_s < 0.0 || s.end_s > speech::kMaxTimingSeconds) {
+      bad("times " + fields[1] + ".." + fields[2] + " are outside [0, 86400] s");
       continue;
     }
     if (s.score < 0.0 || s.score > 1.0) {

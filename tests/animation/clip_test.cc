@@ -161,6 +161,41 @@ TEST(ClipTest, StructureErrorsNameTheField) {
             "sadness, anger, fear, surprise, disgust, contempt (happiness = joy)");
 }
 
+TEST(ClipTest, AmplitudeParsesRoundTripsAndIsChecked) {
+  json d = GoodClip();
+  d["amplitude"] = {{"at_bin_min", 0.85}, {"at_bin_max", 1.15}};
+  const Clip clip = ParseClip(d, "c.json");
+  ASSERT_TRUE(clip.amplitude());
+  EXPECT_DOUBLE_EQ(clip.amplitude()->at_bin_min, 0.85);
+  EXPECT_DOUBLE_EQ(clip.MaxAmplitudeScale(), 1.15);
+  EXPECT_EQ(ClipToJson(clip)["amplitude"], d["amplitude"]);
+  EXPECT_FALSE(ParseClip(GoodClip(), "c.json").amplitude());
+  EXPECT_DOUBLE_EQ(ParseClip(GoodClip(), "c.json").MaxAmplitudeScale(), 1.0);
+  EXPECT_FALSE(ClipToJson(ParseClip(GoodClip(), "c.json")).contains("amplitude"));
+
+  d["amplitude"]["at_bin_min"] = 0.0;
+  EXPECT_EQ(ErrorOf(d), "[gesture.clip.value] c.json: amplitude.at_bin_min: amplitude scale 0 must be > 0");
+  d["amplitude"]["at_bin_min"] = 1.2;
+  EXPECT_EQ(ErrorOf(d),
+            "[gesture.clip.order] c.json: amplitude.at_bin_max: at_bin_max 1.15 is below at_bin_min 1.2 (a stronger "
+            "intensity must not give a smaller motion)");
+  d["amplitude"] = {{"at_bin_min", 0.9}};
+  EXPECT_EQ(ErrorOf(d), "[gesture.clip.missing_field] c.json: amplitude.at_bin_max: required field is missing");
+  d["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", "big"}};
+  EXPECT_EQ(ErrorOf(d), "[gesture.clip.type] c.json: amplitude.at_bin_max: expected a number, got string");
+  d["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.1}, {"at_bin_mid", 1.0}};
+  EXPECT_EQ(ErrorOf(d),
+            "[gesture.clip.unknown_field] c.json: amplitude.at_bin_mid: unknown field (expected one of: at_bin_min, "
+            "at_bin_max)");
+  d["amplitude"] = 1.1;
+  EXPECT_EQ(ErrorOf(d), "[gesture.clip.type] c.json: amplitude: expected an object, got number");
+  d["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.1}};
+  d["loop"] = true;
+  EXPECT_EQ(ErrorOf(d),
+            "[gesture.clip.value] c.json: amplitude: a looping clip (the idle layer) is not scaled; remove "
+            "\"amplitude\"");
+}
+
 TEST(ClipTest, InvalidJsonReportsLine) {
   try {
     ParseClipText("{\n  \"name\": \"x\",\n  oops\n}", "bad.json");
@@ -169,6 +204,19 @@ TEST(ClipTest, InvalidJsonReportsLine) {
     EXPECT_EQ(e.id(), "clip.parse");
     EXPECT_EQ(e.where().file, "bad.json");
     EXPECT_EQ(e.where().line, 3);
+  }
+}
+
+// Found by tests/fuzz/clip_fuzz.cc: a number too large for a double escaped as nlohmann's out_of_range.406.
+TEST(ClipTest, NumberOverflowIsAParseErrorWithLine) {
+  try {
+    ParseClipText("{\n  \"name\": \"x\",\n  \"duration_s\": 7E7777\n}", "big.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "clip.parse");
+    EXPECT_EQ(e.where().file, "big.json");
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_NE(e.message().find("7E7777"), std::string::npos) << e.what();
   }
 }
 
@@ -226,8 +274,9 @@ TEST_F(SchemaAgreementTest, InterpolationEnumMatches) {
 
 TEST_F(SchemaAgreementTest, UnknownFieldsAreRejectedWhereTheSchemaForbidsThem) {
   EXPECT_EQ(schema["additionalProperties"], false);
-  for (const char* path : {"", "/sync", "/tracks/0", "/tracks/0/keys/0", "/eyes/0", "/metadata"}) {
+  for (const char* path : {"", "/sync", "/tracks/0", "/tracks/0/keys/0", "/eyes/0", "/metadata", "/amplitude"}) {
     json d = GoodClip();
+    d["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.1}};
     d[json::json_pointer(path)]["extra"] = 1;
     EXPECT_NE(ErrorOf(d).find("[gesture.clip.unknown_field]"), std::string::npos) << path << ": " << ErrorOf(d);
   }
@@ -235,9 +284,20 @@ TEST_F(SchemaAgreementTest, UnknownFieldsAreRejectedWhereTheSchemaForbidsThem) {
   json d = GoodClip();
   d["$schema"] = "clip.schema.json";
   d["loop"] = false;
+  d["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.1}};
   EXPECT_NO_THROW(ParseClip(d, "c.json"));
   for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it)
     EXPECT_TRUE(d.contains(it.key()) || it.key() == "loop") << it.key();
+}
+
+// Issue 10: a duration_s of 1e308 passed `gesture lint` but failed `render`; the parser, which both use, now
+// refuses clips longer than kMaxClipDurationS.
+TEST(ClipTest, DurationAboveTheMaximumIsRefusedByTheParser) {
+  json d = GoodClip();
+  d["duration_s"] = 1e308;
+  EXPECT_EQ(ErrorOf(d), "[gesture.clip.value] c.json: duration_s: duration 1e+308 must be > 0 and at most 60 s");
+  d["duration_s"] = 60.0;
+  EXPECT_DOUBLE_EQ(ParseClip(d, "c.json").duration_s(), 60.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "animation/validate.h"
@@ -32,15 +33,142 @@ TEST_F(ShippedLibraryTest, HasEveryEmotionTimesThreeBinsPlusIdle) {
   const Library& lib = *library_;
   ASSERT_EQ(lib.bins().size(), 3u);
   EXPECT_EQ(lib.bins()[0].name, "low");
-  EXPECT_EQ(lib.all_clips().size(), 25u);
+  EXPECT_EQ(lib.all_clips().size(), 49u);  // idle + 8 emotions x 3 bins x 2 variants
   ASSERT_TRUE(lib.idle());
   EXPECT_TRUE(lib.idle()->loop());
   for (Emotion e : kAllEmotions)
     for (const auto& bin : lib.bins()) {
       const auto& clips = lib.ClipsFor(e, bin.name);
-      ASSERT_EQ(clips.size(), 1u);
+      ASSERT_EQ(clips.size(), 2u);
       EXPECT_EQ(clips[0]->name(), std::string(EmotionName(e)) + "_" + bin.name);
+      EXPECT_EQ(clips[1]->name(), std::string(EmotionName(e)) + "_" + bin.name + "_b");
     }
+  EXPECT_TRUE(LintLibrary(kShippedIndex, LoadRobotLimits(kFixture)).notes.empty());  // no single-variant bin
+}
+
+// Pose at the clip's stroke over the robot's joints, each normalised by its range (eye strokes in mm count as much
+// as head angles).
+std::vector<double> StrokePose(const Clip& clip, const RobotLimits& robot) {
+  std::vector<double> pose(robot.joints.size(), 0.0);
+  for (size_t j = 0; j < robot.joints.size(); ++j) {
+    const int k = clip.TrackIndex(robot.joints[j].name);
+    if (k >= 0) pose[j] = clip.tracks()[static_cast<size_t>(k)].ValueAt(clip.sync().stroke) / robot.joints[j].upper;
+  }
+  return pose;
+}
+
+double Distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d2 = 0;
+  for (size_t j = 0; j < a.size(); ++j) d2 += (a[j] - b[j]) * (a[j] - b[j]);
+  return std::sqrt(d2);
+}
+
+std::string SyncPattern(const Clip& c) {
+  const SyncPoints& s = c.sync();
+  const double t[5] = {s.start, s.ready, s.stroke, s.relax, s.end};
+  std::string out;
+  for (int i = 1; i < 5; ++i) out += t[i] == t[i - 1] ? '=' : '<';
+  return out;
+}
+
+// Variant b of every bin is another motion than variant a, but the same gesture: emotion, bin, stroke joint,
+// sync-point order and stroke-joint peak (equal: a gesture blended after the other variant still peaks at its own
+// stroke).
+TEST_F(ShippedLibraryTest, VariantsDifferButKeepTheCharacter) {
+  const RobotLimits robot = LoadRobotLimits(kFixture);
+  for (Emotion e : kAllEmotions)
+    for (const auto& bin : library_->bins()) {
+      const auto& clips = library_->ClipsFor(e, bin.name);
+      ASSERT_EQ(clips.size(), 2u);
+      const Clip& a = *clips[0];
+      const Clip& b = *clips[1];
+      const std::string what = a.name() + " vs " + b.name();
+      const std::vector<double> pose_a = StrokePose(a, robot), pose_b = StrokePose(b, robot);
+      const std::vector<double> home(pose_a.size(), 0.0);
+      // at least 25 % of variant a's own displacement from home apart (bins differ in amplitude)
+      EXPECT_GT(Distance(pose_a, pose_b), 0.25 * Distance(pose_a, home)) << what;
+      EXPECT_EQ(a.metadata().emotion, b.metadata().emotion) << what;
+      EXPECT_EQ(a.metadata().intensity_bin, b.metadata().intensity_bin) << what;
+      EXPECT_EQ(a.stroke_joint(), b.stroke_joint()) << what;
+      EXPECT_EQ(SyncPattern(a), SyncPattern(b)) << what;
+      EXPECT_EQ(SyncPattern(a), "<<<<") << what;
+      const Track& ta = a.tracks()[static_cast<size_t>(a.TrackIndex(a.stroke_joint()))];
+      const Track& tb = b.tracks()[static_cast<size_t>(b.TrackIndex(b.stroke_joint()))];
+      const double pa = std::abs(ta.ValueAt(a.sync().stroke)), pb = std::abs(tb.ValueAt(b.sync().stroke));
+      EXPECT_NEAR(pb, pa, 1e-9) << what;
+    }
+}
+
+// Every shipped clip has an amplitude range, low bins scale more than high ones, and the clip at its largest scale
+// stays within the shipped robot's limits (ValidateClip checks the largest scale; this pins that it is > 1).
+TEST_F(ShippedLibraryTest, ClipsHaveAmplitudeRangesWithinTheLimits) {
+  if (!fs::exists(kShippedRobot)) GTEST_SKIP() << "robots/haru/haru.urdf not present";
+  const RobotLimits robot = LoadRobotLimits(kShippedRobot);
+  for (Emotion e : kAllEmotions)
+    for (const auto& bin : library_->bins())
+      for (const auto& clip : library_->ClipsFor(e, bin.name)) {
+        ASSERT_TRUE(clip->amplitude()) << clip->name();
+        const AmplitudeRange& a = *clip->amplitude();
+        EXPECT_GT(a.at_bin_min, 0.5) << clip->name();
+        EXPECT_LT(a.at_bin_min, 1.0) << clip->name();
+        EXPECT_GT(a.at_bin_max, 1.0) << clip->name();
+        EXPECT_LE(a.at_bin_max, 1.2) << clip->name();
+        EXPECT_TRUE(ValidateClip(ScaleAmplitude(*clip, a.at_bin_max), robot).empty()) << clip->name();
+      }
+  EXPECT_FALSE(library_->idle()->amplitude());
+}
+
+TEST_F(ShippedLibraryTest, ChooseVariantAlternatesDeterministically) {
+  const Library& lib = *library_;
+  auto choose = [&](int word, const std::string& previous) {
+    return lib.ChooseVariant(Emotion::kJoy, "high", word, previous)->name();
+  };
+  // word index mod 2 ...
+  EXPECT_EQ(choose(0, ""), "joy_high");
+  EXPECT_EQ(choose(1, ""), "joy_high_b");
+  EXPECT_EQ(choose(6, "anger_high"), "joy_high");
+  EXPECT_EQ(choose(-1, ""), "joy_high_b");  // mod for negative indexes too
+  // ... unless that repeats the previous gesture's clip
+  EXPECT_EQ(choose(0, "joy_high"), "joy_high_b");
+  EXPECT_EQ(choose(1, "joy_high_b"), "joy_high");
+  EXPECT_EQ(choose(1, "joy_high"), "joy_high_b");
+  // A run of gestures in one bin on irregular words: never the same clip twice in a row, both variants used,
+  // and the same run again gives the same clips.
+  const std::vector<int> words = {2, 4, 5, 9, 11, 12, 14, 20, 21, 30};
+  auto run = [&] {
+    std::vector<std::string> out;
+    std::string previous;
+    for (int w : words) out.push_back(previous = choose(w, previous));
+    return out;
+  };
+  const auto clips = run();
+  for (size_t i = 1; i < clips.size(); ++i) EXPECT_NE(clips[i], clips[i - 1]) << i;
+  EXPECT_EQ(clips, run());
+  EXPECT_EQ(clips.front(), "joy_high");  // word 2: 2 mod 2 = 0, no previous
+  EXPECT_THROW(lib.ChooseVariant(Emotion::kJoy, "extreme", 0, ""), Error);
+}
+
+TEST(AmplitudeScaleTest, LinearInsideTheBinAndClamped) {
+  auto clip = [](std::optional<AmplitudeRange> a) {
+    Track t{"neck_pitch", {{0.0, 0.0, Interpolation::kCubic}, {0.5, 0.3, Interpolation::kCubic}, {1.0, 0.0}}, {}};
+    return Clip("c", "c.json", 1.0, false, "neck_pitch", {0, 0.2, 0.5, 0.7, 1.0}, {t}, {}, {}, a);
+  };
+  const Clip scaled = clip(AmplitudeRange{0.8, 1.2});
+  const IntensityBin mid{"mid", 0.4, 0.7};
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.4), 0.8);
+  EXPECT_NEAR(AmplitudeScale(scaled, mid, 0.55), 1.0, 1e-12);
+  EXPECT_NEAR(AmplitudeScale(scaled, mid, 0.475), 0.9, 1e-12);
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.7), 1.2);
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.1), 0.8);   // below the bin: its min
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.95), 1.2);  // above: its max
+  const IntensityBin high{"high", 0.7, 1.0};
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, high, 3.0), 1.2);  // intensity clamped to 1 first
+  EXPECT_DOUBLE_EQ(AmplitudeScale(clip(std::nullopt), mid, 0.69), 1.0);  // no "amplitude": never scaled
+  // ScaleAmplitude scales the curve and its speed around 0, not the times.
+  const Clip big = ScaleAmplitude(scaled, 1.2);
+  EXPECT_NEAR(big.tracks()[0].ValueAt(0.3), 1.2 * scaled.tracks()[0].ValueAt(0.3), 1e-12);
+  EXPECT_NEAR(big.tracks()[0].VelocityAt(0.2), 1.2 * scaled.tracks()[0].VelocityAt(0.2), 1e-12);
+  EXPECT_DOUBLE_EQ(big.sync().stroke, 0.5);
 }
 
 TEST_F(ShippedLibraryTest, EveryClipPassesValidationAgainstTheShippedRobot) {
@@ -88,22 +216,10 @@ TEST_F(ShippedLibraryTest, EmotionsAreDistinct) {
   // Pose at the stroke of each "high" clip, as a vector over the robot's joints; every pair differs clearly.
   RobotLimits robot = LoadRobotLimits(kFixture);
   std::vector<std::vector<double>> poses;
-  for (Emotion e : kAllEmotions) {
-    const Clip& clip = *library_->ClipsFor(e, "high")[0];
-    std::vector<double> pose(robot.joints.size(), 0.0);
-    for (size_t j = 0; j < robot.joints.size(); ++j) {
-      const int k = clip.TrackIndex(robot.joints[j].name);
-      // normalise by the joint range so eye strokes (mm) count as much as head angles
-      if (k >= 0) pose[j] = clip.tracks()[static_cast<size_t>(k)].ValueAt(clip.sync().stroke) / robot.joints[j].upper;
-    }
-    poses.push_back(pose);
-  }
+  for (Emotion e : kAllEmotions) poses.push_back(StrokePose(*library_->ClipsFor(e, "high")[0], robot));
   for (size_t a = 0; a < poses.size(); ++a)
-    for (size_t b = a + 1; b < poses.size(); ++b) {
-      double d2 = 0;
-      for (size_t j = 0; j < poses[a].size(); ++j) d2 += (poses[a][j] - poses[b][j]) * (poses[a][j] - poses[b][j]);
-      EXPECT_GT(std::sqrt(d2), 0.3) << EmotionName(kAllEmotions[a]) << " vs " << EmotionName(kAllEmotions[b]);
-    }
+    for (size_t b = a + 1; b < poses.size(); ++b)
+      EXPECT_GT(Distance(poses[a], poses[b]), 0.3) << EmotionName(kAllEmotions[a]) << " vs " << EmotionName(kAllEmotions[b]);
 }
 
 TEST_F(ShippedLibraryTest, DesignedDirections) {
@@ -196,17 +312,87 @@ TEST_F(BrokenLibraryTest, ClipErrorsNameTheClipFileAndLintCollectsThemAll) {
 }
 
 TEST_F(BrokenLibraryTest, SeveralClipsPerEntryAndIdleMustLoop) {
-  index_["clips"]["joy"]["high"] = json::array({"joy_high.json", "joy_high.json"});
+  index_["clips"]["joy"]["high"] = json::array({"joy_high_b.json", "joy_high.json"});
   EXPECT_EQ(FirstError(), "(none)");
   index_["idle"] = "neutral_low.json";
   EXPECT_EQ(FirstError(), "[gesture.library.value] " + Index() +
                               ": idle: the idle clip 'neutral_low' must have \"loop\": true");
 }
 
+TEST_F(BrokenLibraryTest, AClipListedTwiceInABin) {
+  index_["clips"]["joy"]["high"] = json::array({"joy_high.json", "joy_high_b.json", "joy_high.json"});
+  EXPECT_EQ(FirstError(), "[gesture.library.duplicate_variant] " + Index() +
+                              ": clips.joy.high[2]: clip 'joy_high' is listed twice under joy/high (each variant once)");
+  EXPECT_THROW(LoadLibrary(Index(), LoadRobotLimits(kFixture)), Error);
+}
+
+TEST_F(BrokenLibraryTest, VariantsOfABinShareTheSyncPointOrder) {
+  json clip = json::parse(ReadFile((dir_ / "joy_high_b.json").string()));
+  clip["sync"]["ready"] = clip["sync"]["stroke"];  // no preparation phase: ready = stroke
+  WriteFileAtomic((dir_ / "joy_high_b.json").string(), clip.dump(2));
+  EXPECT_EQ(FirstError(), "[gesture.library.variant_sync] " + Index() +
+                              ": clips.joy.high[1]: variant 'joy_high_b' has sync points start < ready = stroke < "
+                              "relax < end but 'joy_high' has start < ready < stroke < relax < end (variants of one "
+                              "bin keep the same sync-point order)");
+}
+
+TEST_F(BrokenLibraryTest, ASingleVariantIsANoteNotAnIssue) {
+  index_["clips"]["fear"]["mid"] = "fear_mid.json";
+  const LibraryReport report = Lint();
+  EXPECT_TRUE(report.issues.empty());
+  ASSERT_EQ(report.notes.size(), 1u);
+  EXPECT_EQ(std::string(report.notes[0].what()),
+            "[gesture.library.single_variant] " + Index() +
+                ": clips.fear.mid: only one clip ('fear_mid'): every gesture of this bin looks the same; add a variant");
+  EXPECT_EQ(report.variant_count, 47u);
+  // With one variant the choice has nothing to alternate with: the same clip again.
+  const Library lib = LoadLibrary(Index(), LoadRobotLimits(kFixture));
+  EXPECT_EQ(lib.ChooseVariant(Emotion::kFear, "mid", 4, "fear_mid")->name(), "fear_mid");
+}
+
+TEST_F(BrokenLibraryTest, ChooseVariantAmongThree) {
+  json clip = json::parse(ReadFile((dir_ / "joy_high_b.json").string()));
+  clip["name"] = "joy_high_c";
+  WriteFileAtomic((dir_ / "joy_high_c.json").string(), clip.dump(2));
+  index_["clips"]["joy"]["high"] = json::array({"joy_high.json", "joy_high_b.json", "joy_high_c.json"});
+  ASSERT_EQ(FirstError(), "(none)");
+  const Library lib = LoadLibrary(Index(), LoadRobotLimits(kFixture));
+  auto choose = [&](int word, const std::string& previous) {
+    return lib.ChooseVariant(Emotion::kJoy, "high", word, previous)->name();
+  };
+  EXPECT_EQ(choose(4, ""), "joy_high_b");            // 4 mod 3 = 1
+  EXPECT_EQ(choose(4, "joy_high_b"), "joy_high_c");  // the next one
+  EXPECT_EQ(choose(5, "joy_high_c"), "joy_high");    // wraps around
+  EXPECT_EQ(choose(3, "joy_high_c"), "joy_high");    // not the previous one: unchanged
+}
+
+TEST_F(BrokenLibraryTest, AmplitudeBeyondTheLimitsNamesFileAndField) {
+  json clip = json::parse(ReadFile((dir_ / "anger_high.json").string()));
+  clip["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.4}};  // 0.4 rad neck pitch x 1.4 = 0.56 (< 0.6) but
+  WriteFileAtomic((dir_ / "anger_high.json").string(), clip.dump(2));  // 2.25 rad/s x 1.4 > 2.5 rad/s
+  const LibraryReport report = Lint();
+  ASSERT_FALSE(report.issues.empty());
+  EXPECT_EQ(report.issues.front().id(), "clip.velocity_limit");
+  EXPECT_EQ(report.issues.front().where().file, (dir_ / "anger_high.json").string());
+  EXPECT_EQ(report.issues.front().where().field, "clip 'anger_high' track 'neck_pitch' keys 1-2 at amplitude.at_bin_max");
+}
+
 TEST(LibraryIndexTest, Recognised) {
   EXPECT_TRUE(IsLibraryIndex(R"({"format": "gesture-library/1"})"));
   EXPECT_FALSE(IsLibraryIndex(R"({"format": "gesture-clip/1"})"));
   EXPECT_FALSE(IsLibraryIndex("not json"));
+}
+
+// LintLibraryText reads the index from memory (the fuzz target's entry point) and clips relative to index_path;
+// a number too large for a double (found by tests/fuzz) is library.parse with its line, not a library exception.
+TEST(LibraryTextTest, LintsTextAndReportsNumberOverflowWithLine) {
+  const auto robot = LoadRobotLimits(kFixture);
+  EXPECT_TRUE(LintLibraryText(ReadFile(kShippedIndex), kShippedIndex, robot).issues.empty());
+  const auto report = LintLibraryText("{\"format\": \"gesture-library/1\",\n \"bins\": 1e999}", kShippedIndex, robot);
+  ASSERT_EQ(report.issues.size(), 1u);
+  EXPECT_EQ(report.issues[0].id(), "library.parse");
+  EXPECT_EQ(report.issues[0].where().line, 2);
+  EXPECT_NE(report.issues[0].message().find("1e999"), std::string::npos) << report.issues[0].what();
 }
 
 }  // namespace

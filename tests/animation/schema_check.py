@@ -37,6 +37,11 @@ bad_cases = {
     "rgb and left": lambda d: d["eyes"][0].__setitem__("left", [0, 0, 0]),
     "empty tracks": lambda d: d.__setitem__("tracks", []),
     "zero duration": lambda d: d.__setitem__("duration_s", 0),
+    "duration above 60 s": lambda d: d.__setitem__("duration_s", 1e308),
+    "amplitude scale 0": lambda d: d["amplitude"].__setitem__("at_bin_min", 0),
+    "amplitude without at_bin_max": lambda d: d["amplitude"].pop("at_bin_max"),
+    "amplitude unknown field": lambda d: d["amplitude"].__setitem__("at_bin_mid", 1.0),
+    "amplitude is a number": lambda d: d.__setitem__("amplitude", 1.1),
 }
 for name, mutate in bad_cases.items():
     doc = copy.deepcopy(good)
@@ -47,6 +52,17 @@ for name, mutate in bad_cases.items():
         failures += 1
     except jsonschema.ValidationError:
         pass
+
+# The index: a bin may not list one clip twice.
+index = json.load(open(os.path.join(anim, "library.json")))
+bad_index = copy.deepcopy(index)
+bad_index["clips"]["joy"]["high"] = ["joy_high.json", "joy_high.json"]
+try:
+    jsonschema.validate(bad_index, library_schema)
+    print("schema accepted a bad index: a clip listed twice in a bin")
+    failures += 1
+except jsonschema.ValidationError:
+    pass
 
 print("ok" if failures == 0 else f"{failures} failure(s)")
 sys.exit(1 if failures else 0)

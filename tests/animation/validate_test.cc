@@ -117,6 +117,40 @@ TEST(ValidateTest, UnknownJointHomeAndStroke) {
                "peak displacement of 'neck_pitch' (0.5 s; tolerance 0.02 s)");
 }
 
+// With "amplitude" the clip is also checked at its largest scale (at_bin_max): position and velocity limits.
+Clip WithAmplitude(const Clip& clip, double at_bin_min, double at_bin_max) {
+  json doc = ClipToJson(clip);
+  doc["amplitude"] = {{"at_bin_min", at_bin_min}, {"at_bin_max", at_bin_max}};
+  return ParseClip(doc, clip.source());
+}
+
+TEST(ValidateTest, LargestAmplitudeScaleMustStayWithinPositionLimits) {
+  // 0.5 rad neck pitch: fine as written, x1.1 = 0.55 fine, x1.3 = 0.65 beyond the 0.6 limit.
+  const Clip clip = OneTrack("tall", "neck_pitch", json::array({K(0, 0), K(0.5, 0.5), K(1.0, 0)}));
+  EXPECT_TRUE(Messages(WithAmplitude(clip, 0.9, 1.1)).empty());
+  const auto m = Messages(WithAmplitude(clip, 0.9, 1.3));
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0],
+            "[gesture.clip.position_limit] animations/tall.json: clip 'tall' track 'neck_pitch' key 1 at "
+            "amplitude.at_bin_max: value 0.65 (0.5 x 1.3) exceeds upper limit 0.6 rad");
+  // Scales below 1 only shrink the motion: nothing more to check.
+  EXPECT_TRUE(Messages(WithAmplitude(clip, 0.5, 0.8)).empty());
+}
+
+TEST(ValidateTest, LargestAmplitudeScaleMustStayWithinVelocityLimits) {
+  // 0 -> 0.4 rad in 0.2 s linear is 2 rad/s: x1.2 = 2.4 passes, x1.3 = 2.6 exceeds 2.5 (positions stay < 0.6).
+  const Clip clip = OneTrack("quick", "neck_pitch", json::array({K(0, 0), K(0.2, 0.4), K(1.0, 0)}));
+  EXPECT_TRUE(Messages(WithAmplitude(clip, 1.0, 1.2)).empty());
+  const auto m = Messages(WithAmplitude(clip, 1.0, 1.3));
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0],
+            "[gesture.clip.velocity_limit] animations/quick.json: clip 'quick' track 'neck_pitch' keys 0-1 at "
+            "amplitude.at_bin_max: speed 2.6 (2 x 1.3) rad/s at 0 s exceeds velocity limit 2.5 rad/s");
+  // An issue of the clip as written is reported once, not again at the larger scale.
+  const Clip fast = OneTrack("fast", "neck_pitch", json::array({K(0, 0), K(0.1, 0.5), K(0.5, 0)}));
+  EXPECT_EQ(Messages(WithAmplitude(fast, 1.0, 1.1)).size(), 1u);
+}
+
 TEST(ValidateTest, RequireValidThrowsTheFirstIssue) {
   Clip clip = OneTrack("fast", "neck_pitch", json::array({K(0, 0), K(0.1, 0.5), K(0.5, 0)}));
   try {

@@ -57,5 +57,19 @@ TEST(TimingReportTest, MeasuresSimulatedAndRenderedStrokes) {
   EXPECT_EQ(json["summary"]["gestures"], 2);
 }
 
+// The synchrony scores are written only when set: rounded to 3 decimals, null when undefined.
+TEST(TimingReportTest, SyncScoresInTheSummary) {
+  TimingReport report;
+  report.summary.frame_period_ms = 1000.0 / 30.0;
+  EXPECT_FALSE(TimingReportToJson(report)["summary"].contains("beat_consistency"));
+  report.summary.sync = SyncSummary{.beat_consistency = 0.51249, .beat_align = std::nullopt, .audio_onsets = 9,
+                                    .bc_motion_beats = 14, .beat_align_motion_beats = 6, .joints = 3};
+  const nlohmann::json summary = TimingReportToJson(report)["summary"];
+  EXPECT_DOUBLE_EQ(summary["beat_consistency"].get<double>(), 0.512);
+  EXPECT_TRUE(summary["beat_align"].is_null());
+  EXPECT_EQ(summary["sync_counts"],
+            nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
+}
+
 }  // namespace
 }  // namespace gesture::check

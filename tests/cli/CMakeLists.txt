@@ -20,3 +20,13 @@ add_dependencies(test_cli_regress gesture)
 gesture_add_test(cli interrupt LIBS gesture_core)
 target_compile_definitions(test_cli_interrupt PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_cli_interrupt gesture)
+# Gesture marks in the text (docs/markup.md) through speak, predict and render.
+gesture_add_test(cli markup LIBS gesture_core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_markup PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_markup gesture)
+# The checked parser of numeric flags (src/cli/number_option.cc, compiled in) and the issue-10 flag cases.
+gesture_add_test(cli number_option LIBS gesture_core CLI11::CLI11)
+target_sources(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/number_option.cc")
+target_include_directories(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_compile_definitions(test_cli_number_option PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_number_option gesture)

@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::string kSuite = std::string(GESTURE_SOURCE_ROOT) + "/renders/regression";
-const char* kClip = "anger_high";
-const char* kCase = "anger_bins";  // plays anger_low, anger_mid and anger_high
+const char* kClip = "anger_high_b";
+const char* kCase = "anger_bins";  // plays anger_low_b, anger_mid and anger_high_b (words 13, 18, 23: variant = word mod 2)
 
 using testing::Gesture;
 
@@ -60,7 +60,7 @@ TEST(RegressCommandTest, AClipWhoseStrokeIs200msLaterFailsRegressAndCheck) {
   EXPECT_NE(run.output.find(moved), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("FAIL " + std::string(kCase)), std::string::npos) << run.output;
   // Only the edited clip moved.
-  for (const char* other : {"anger_low", "anger_mid"}) {
+  for (const char* other : {"anger_low_b", "anger_mid"}) {
     EXPECT_EQ(run.output.find(std::string("clip ") + other + "): "), std::string::npos) << other << "\n" << run.output;
   }
 

@@ -59,13 +59,35 @@ TEST(RenderCommandTest, EveryEmotionsStrokesLandOnTheirWords) {
 // than planned by its actuators' tracking lag.
 TEST(RenderCommandTest, WithoutLagCompensationStrokesLandLate) {
   const fs::path dir = OutDir("no_lag");
+  // Co-articulation plans its blends on the calibrated lag, so it is off here too: this measures the lag alone.
   const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", "anger", "-o", dir.string(),
-                                     "--no-video", "--no-lag-compensation"});
+                                     "--no-video", "--no-lag-compensation", "--no-coarticulation"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json timing = ReadJson(dir / "timing.json");
   EXPECT_GT(timing["summary"]["mean_sim_lag_ms"].get<double>(), 50.0);
   for (const auto& g : timing["gestures"]) {
     EXPECT_GT(g["sim_stroke_ms"].get<double>(), g["planned_stroke_ms"].get<double>()) << g.dump();
+  }
+}
+
+TEST(RenderCommandTest, CoarticulationPlaysMoreGesturesAndKeepsTheBands) {
+  for (const char* emotion : {"joy", "surprise"}) {
+    const fs::path with = OutDir(std::string("coart_") + emotion);
+    const fs::path without = OutDir(std::string("nocoart_") + emotion);
+    ProcessResult run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", with.string(), "--no-video"});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", without.string(), "--no-video",
+                   "--no-coarticulation"});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json a = ReadJson(with / "timing.json"), b = ReadJson(without / "timing.json");
+    const nlohmann::json tl = ReadJson(with / "timeline.json");
+    EXPECT_GT(a["gestures"].size(), b["gestures"].size()) << emotion;
+    EXPECT_EQ(a["summary"]["miss"].get<int>(), 0) << emotion;
+    EXPECT_TRUE(a["summary"]["pass"].get<bool>()) << emotion;
+    int blended = 0;
+    for (const auto& g : tl["gestures"]) blended += g["adjustment"] == "coarticulated";
+    EXPECT_GT(blended, 0) << emotion;
+    for (const auto& d : tl["dropped"]) EXPECT_NE(d["reason_id"], "overlap_weaker") << d.dump();
   }
 }
 
@@ -90,10 +112,19 @@ TEST(RenderCommandTest, WritesEveryFileAndAVideoWithTheSpeech) {
   EXPECT_NEAR(video.duration_s, duration_s, 0.1);
 
   const nlohmann::json timing = ReadJson(dir / "timing.json");
+  const nlohmann::json timeline = ReadJson(dir / "timeline.json");
   ASSERT_FALSE(timing["gestures"].empty());
+  int compared = 0;
   for (const auto& g : timing["gestures"]) {
     ASSERT_FALSE(g["frame_stroke_ms"].is_null());
-    // the frame measurement sees the same stroke as the simulation, within one frame
+    // The frame measurement sees the same stroke as the simulation, within one frame, for a gesture played on its
+    // own. (A blended one shares the picture with its neighbour's fade: docs/timing-checks.md.)
+    bool blended = false;
+    for (const auto& t : timeline["gestures"])
+      if (t["word_index"] == g["word_index"])
+        blended = t["coarticulated_from"].get<int>() >= 0 || t["adjustment"] == "blended_into_next";
+    if (blended) continue;
+    ++compared;
     EXPECT_LE(std::abs(g["frame_stroke_ms"].get<double>() - g["sim_stroke_ms"].get<double>()), 1000.0 / 30 + 1)
         << g.dump();
   }
@@ -128,7 +159,9 @@ TEST(RenderCommandTest, BadInputGetsAClearErrorAndNoOutput) {
   EXPECT_NE(run.output.find("[gesture.cli.size]"), std::string::npos) << run.output;
   run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--lead-ms", "-300"});
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.output.find("schedule.lead_out_of_band"), std::string::npos) << run.output;
+  // checked where the flag is parsed (src/cli/number_option.h), before any speech is made
+  EXPECT_EQ(run.output, "error: [gesture.cli.number] --lead-ms: expected a number in [-160, 0], got '-300'\n");
+  EXPECT_FALSE(fs::exists(dir));
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // timing.json read back: every field, the bands re-evaluated, and clear errors for broken files.
 #include "golden/timing_file.h"
 
+#include "golden/check.h"
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -136,6 +138,49 @@ TEST(TimingFileTest, UnreadableFileIsAReadError) {
   }
   gesture::testing::WriteBytes(dir + "/timing.json", ThreeGestures().dump());
   EXPECT_EQ(ReadTimingFile(dir + "/timing.json").gestures.size(), 3u);
+}
+
+// Synchrony scores are optional: files written before them read with has_sync false; present ones are read,
+// range-checked and printed by `gesture check` without affecting the verdict.
+TEST(TimingFileTest, SyncScoresAreOptional) {
+  const TimingFile old = ParseTimingFile(ThreeGestures().dump(2), "t.json");
+  EXPECT_FALSE(old.summary.has_sync);
+  EXPECT_FALSE(old.summary.beat_consistency.has_value());
+  EXPECT_EQ(FormatSummary(old).find("sync:"), std::string::npos);
+
+  nlohmann::json doc = ThreeGestures();
+  doc["summary"]["beat_consistency"] = 0.512;
+  doc["summary"]["beat_align"] = nullptr;
+  doc["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6},
+                                   {"joints", 3}};
+  const TimingFile f = ParseTimingFile(doc.dump(2), "t.json");
+  EXPECT_TRUE(f.summary.has_sync);
+  ASSERT_TRUE(f.summary.beat_consistency.has_value());
+  EXPECT_DOUBLE_EQ(*f.summary.beat_consistency, 0.512);
+  EXPECT_FALSE(f.summary.beat_align.has_value());
+  EXPECT_EQ(f.summary.audio_onsets, 9);
+  EXPECT_EQ(f.summary.bc_motion_beats, 14);
+  EXPECT_EQ(f.summary.beat_align_motion_beats, 6);
+  EXPECT_EQ(f.summary.sync_joints, 3);
+  EXPECT_NE(FormatSummary(f).find("sync: beat consistency (BEAT/EMAGE BC) 0.512, BeatAlign (AIST++) n/a; 9 audio "
+                                  "onsets, 14 joint beats over 3 joints, 6 kinetic beats (not judged)\n"),
+            std::string::npos)
+      << FormatSummary(f);
+}
+
+TEST(TimingFileTest, SyncScoreOutsideUnitRangeIsAnError) {
+  nlohmann::json doc = ThreeGestures();
+  doc["summary"]["beat_align"] = 1.5;
+  try {
+    ParseTimingFile(doc.dump(2), "t.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "check.input");
+    EXPECT_EQ(e.where().field, "summary.beat_align");
+  }
+  doc = ThreeGestures();
+  doc["summary"]["sync_counts"] = {{"audio_onsets", "nine"}};
+  EXPECT_THROW(ParseTimingFile(doc.dump(2), "t.json"), Error);
 }
 
 }  // namespace

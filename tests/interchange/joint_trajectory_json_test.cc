@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 namespace gesture::interchange {
 namespace {
 
@@ -13,7 +15,8 @@ TEST(JointTrajectoryJsonTest, HasTheRos2MessageLayout) {
   m.position = {{0.0, 0.1}, {0.05, 0.1}, {0.2, -0.3}};
   m.velocity = {{0.0, 0.0}, {1.5, 0.0}, {0.0, -2.0}};
   const auto doc = MotionToJointTrajectory(m);
-  EXPECT_EQ(doc["joint_names"], nlohmann::json({"neck_pitch", "base_yaw"}));
+  // compared as the document's own JSON type: clang finds ordered_json == json ambiguous
+  EXPECT_EQ(doc["joint_names"], std::decay_t<decltype(doc)>({"neck_pitch", "base_yaw"}));
   EXPECT_EQ(doc["header"]["frame_id"], "");
   ASSERT_EQ(doc["points"].size(), 3u);
   EXPECT_EQ(doc["points"][1]["time_from_start"]["sec"], 0);

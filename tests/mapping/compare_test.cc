@@ -28,19 +28,23 @@ pipeline::RenderJob SmallJob() {
   return job;
 }
 
-// B plays a recoloured copy of each surprise clip (same motion, magenta eyes, name <clip>_v2): every gesture
+// B plays a recoloured copy of each surprise clip, every variant (same motion, magenta eyes, name <clip>_v2): every gesture
 // changes clip while its stroke stays where it was.
 std::string RecolouredMapping(const std::string& dir) {
   fs::copy(DataPath("animations"), dir + "/animations", fs::copy_options::recursive);
   nlohmann::json index = nlohmann::json::parse(ReadFile(dir + "/animations/library.json"));
   index["name"] = "surprise-magenta";
   for (const std::string bin : {"low", "mid", "high"}) {
-    const std::string name = "surprise_" + bin;
-    nlohmann::json clip = nlohmann::json::parse(ReadFile(dir + "/animations/" + name + ".json"));
-    clip["name"] = name + "_v2";
-    for (auto& key : clip["eyes"]) key["rgb"] = {1.0, 0.2, 0.9};
-    WriteFileAtomic(dir + "/animations/" + name + "_v2.json", clip.dump(2));
-    index["clips"]["surprise"][bin] = {name + "_v2.json"};
+    nlohmann::json files = nlohmann::json::array();  // every variant of the bin, in the same order
+    for (const auto& file : index["clips"]["surprise"][bin]) {
+      nlohmann::json clip = nlohmann::json::parse(ReadFile(dir + "/animations/" + file.get<std::string>()));
+      const std::string name = clip["name"].get<std::string>() + "_v2";
+      clip["name"] = name;
+      for (auto& key : clip["eyes"]) key["rgb"] = {1.0, 0.2, 0.9};
+      WriteFileAtomic(dir + "/animations/" + name + ".json", clip.dump(2));
+      files.push_back(name + ".json");
+    }
+    index["clips"]["surprise"][bin] = files;
   }
   WriteFileAtomic(dir + "/animations/library.json", index.dump(2));
   return dir + "/animations/library.json";

@@ -94,10 +94,10 @@ TEST(GridTest, AUsersMappingWithAnExtraBinAndVariantsGetsAColumnPerBin) {
   ASSERT_EQ(grid.bins.size(), 4u);
   ASSERT_EQ(grid.cells.size(), 4u);
   EXPECT_EQ(grid.word, "wave");
-  // Word 3 picks variant 3 % 2 = 1 of the peak bin.
+  // Word 3 picks variant 3 % 2 = 1 of the peak bin, and of the high bin (anger_high, anger_high_b).
   EXPECT_EQ(grid.cells[3].bin, "peak");
   EXPECT_EQ(grid.cells[3].clip, "anger_peak_mid");
-  EXPECT_EQ(grid.cells[2].clip, "anger_high");
+  EXPECT_EQ(grid.cells[2].clip, "anger_high_b");
   EXPECT_FALSE(fs::exists(dir + "/grid/grid.mp4"));
 }
 

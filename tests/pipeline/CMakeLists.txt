@@ -1,2 +1,4 @@
 gesture_add_test(pipeline staging LIBS gesture_pipeline)
 gesture_add_test(pipeline render_job LIBS gesture_pipeline gesture_interchange)
+gesture_add_test(pipeline trajectory_streams LIBS gesture_pipeline)
+gesture_add_test(pipeline verified_timeline LIBS gesture_pipeline)

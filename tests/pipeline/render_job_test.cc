@@ -45,6 +45,17 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   }
   ASSERT_GT(result.report.gestures.size(), 0u);
   EXPECT_TRUE(result.report.summary.pass);
+  // The synchrony scores of the speech against the simulated motion (informational; docs/timing-checks.md).
+  ASSERT_TRUE(result.report.summary.sync.has_value());
+  const check::SyncSummary& sync = *result.report.summary.sync;
+  EXPECT_GT(sync.audio_onsets, 0);
+  EXPECT_GT(sync.joints, 0);
+  ASSERT_TRUE(sync.beat_consistency.has_value());
+  EXPECT_GT(*sync.beat_consistency, 0.0);
+  EXPECT_LE(*sync.beat_consistency, 1.0);
+  ASSERT_TRUE(sync.beat_align.has_value());
+  EXPECT_GE(*sync.beat_align, 0.0);
+  EXPECT_LE(*sync.beat_align, 1.0);
   ASSERT_EQ(result.stroke_frames.size(), result.report.gestures.size());
   EXPECT_EQ(result.stroke_frames[0].width, 160);
   EXPECT_GT(result.frames, 30);

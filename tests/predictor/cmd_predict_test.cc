@@ -63,4 +63,15 @@ TEST(CmdPredictTest, UntrainedTinyModelRunsWhenTheGloveCacheExists) {
   EXPECT_EQ(j["words"].size(), 4u);
 }
 
+// Issue 10: predict on a text without words printed an empty table and exited 0 while render refused it.
+TEST(CmdPredictTest, TextWithoutWordsIsAnError) {
+  for (const char* text : {"\"... !!\"", "\" \""}) {
+    const Result r = RunGesture(std::string("predict --baseline --text ") + text);
+    EXPECT_EQ(r.status, 1) << text;
+    EXPECT_EQ(r.output,
+              "error: [gesture.predict.text] --text: text has no words to predict (a word is a run of letters or "
+              "digits)\n");
+  }
+}
+
 }  // namespace

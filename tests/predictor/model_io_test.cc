@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "core/file_util.h"
 #include "test_util.h"
@@ -118,6 +119,57 @@ TEST(ModelIoTest, ShippedUntrainedTinyModelIsTheDeterministicOne) {
   EXPECT_EQ(ReadFile(dir + "/model.safetensors"), ReadFile(regenerated + "/model.safetensors"))
       << "regenerate with: gesture predict --init-untrained models/untrained-tiny --preset tiny --seed 1";
   EXPECT_EQ(ErrorId([] { UntrainedModelConfig("huge"); }), "model.config");
+}
+
+// Issue 10: config integers above 2^31 are refused, not wrapped (4294967304 used to become 8).
+TEST(ModelIoTest, ConfigNumbersAreRangeCheckedNotWrapped) {
+  using gesture::testing::ErrorWhat;
+  const std::string dir = TempDir();
+  const std::string path = dir + "/config.json";
+  auto error = [&](const std::string& json) {
+    testing::WriteBytes(path, json);
+    return ErrorWhat([&] { LoadModelConfig(path); });
+  };
+  EXPECT_EQ(error(R"({"format":"gesture-perceiver","version":1,"architecture":{"num_latents":4294967304}})"),
+            "[gesture.model.config] " + path + ": architecture.num_latents: expected an integer in [1, 65536], got "
+            "4294967304");
+  EXPECT_EQ(error(R"({"format":"gesture-perceiver","version":4294967297,"architecture":{}})"),
+            "[gesture.model.config] " + path + ": version: expected an integer in [0, 1000000], got 4294967297");
+  EXPECT_EQ(error(R"({"format":"gesture-perceiver","architecture":{"depth":-1}})"),
+            "[gesture.model.config] " + path + ": architecture.depth: expected an integer in [1, 1024], got -1");
+  EXPECT_EQ(error(R"({"format":"gesture-perceiver","architecture":{"cross_heads":65536,"cross_head_dim":65536}})"),
+            "[gesture.model.config] " + path + ": architecture.cross_head_dim: cross_heads x cross_head_dim = "
+            "4294967296 exceeds 65536");
+  EXPECT_EQ(error("{\"format\":\"gesture-perceiver\",\n\"placement_threshold\": 1e999}"),
+            "[gesture.model.config] " + path + ":2:24: number 1e999 is out of range (it does not fit a double)");
+}
+
+TEST(ModelIoTest, WeightCountIsWhatAllocateWeightsHolds) {
+  ArchitectureConfig paper;
+  for (ArchitectureConfig a : {paper, SmallArchitecture(2, 1), SmallArchitecture(3, 2, 2, 4)}) {
+    PerceiverWeights w = AllocateWeights(a);
+    double sum = 0;
+    ForEachTensor(w, a, [&](const std::string&, const std::vector<int64_t>& shape, float*) {
+      sum += static_cast<double>(ElementCount(shape));
+    });
+    EXPECT_EQ(WeightCount(a), sum);
+  }
+  EXPECT_EQ(WeightCount(paper), 1516166);  // docs/model-format.md
+}
+
+// A config.json that claims a huge architecture is refused before its weights are allocated.
+TEST(ModelIoTest, AConfigNeedingMoreWeightsThanTheFileHoldsIsRefused) {
+  const std::string dir = TempDir() + "/claims";
+  const ModelConfig small = SmallConfig();
+  SaveModelDirectory(dir, small, RandomWeights(small.architecture, 3));
+  ModelConfig big = small;
+  big.architecture.ffn_width = 60000;
+  big.architecture.depth = 1000;
+  testing::WriteBytes(dir + "/config.json", ModelConfigToJson(big).dump());
+  EXPECT_EQ(gesture::testing::ErrorWhat([&] { LoadModelDirectory(dir); }),
+            "[gesture.model.shape] " + dir + "/model.safetensors: config.json's architecture needs " +
+                std::to_string(static_cast<uint64_t>(WeightCount(big.architecture))) + " weights but the file holds " +
+                std::to_string(static_cast<uint64_t>(WeightCount(small.architecture))));
 }
 
 }  // namespace

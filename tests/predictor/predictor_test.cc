@@ -93,5 +93,25 @@ TEST(LoadPredictorTest, SpecSelectsTheImplementation) {
   EXPECT_TRUE(spec == "baseline" || std::filesystem::exists(spec + "/config.json"));
 }
 
+// Issue 10: finite weights whose forward pass overflows gave nan placements with exit 0; now the model is refused.
+TEST(PerceiverPredictorTest, FiniteWeightsWhoseOutputsOverflowAreRefused) {
+  const std::string dir = TempDir() + "/overflow";
+  ModelConfig config;
+  config.architecture = testing::SmallArchitecture(2, 1);
+  config.word_embeddings.path = "absent/vectors.bin";
+  PerceiverWeights weights = RandomWeights(config.architecture, 7);
+  ForEachTensor(weights, config.architecture, [](const std::string&, const std::vector<int64_t>& shape, float* data) {
+    if (shape.size() != 2) return;
+    for (int64_t i = 0; i < shape[0] * shape[1]; ++i) data[i] = data[i] < 0 ? -3e38f : 3e38f;  // large but finite
+  });
+  SaveModelDirectory(dir, config, weights);
+  auto predictor = MakePerceiverPredictor(LoadModelDirectory(dir), {.word_vectors = TestVectors()});
+  const std::string error = gesture::testing::ErrorWhat([&] { predictor->Predict("The ball was huge", Emotion::kJoy); });
+  EXPECT_EQ(error.substr(0, error.find(" is ")),
+            "[gesture.model.nonfinite_output] " + dir + "/model.safetensors: the model's placement probability for "
+            "word 0 ('The')");
+  EXPECT_NE(error.find("its weights overflow in the forward pass; this model cannot be used"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace gesture::predictor

@@ -96,7 +96,7 @@ TEST(SuiteTest, ShippedGoldensCoverEveryClip) {
       }
     }
   }
-  ASSERT_EQ(library_clips.size(), 24u);
+  ASSERT_EQ(library_clips.size(), 48u);  // 8 emotions x 3 bins x 2 variants
   std::set<std::string> played;
   bool textgrid = false, long_utterance = false;
   for (const SuiteCase& c : suite.cases) {

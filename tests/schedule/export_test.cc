@@ -50,7 +50,8 @@ TEST(ExportTest, DemoExercisesTheRules) {
   EXPECT_EQ(tl.gestures()[1].word, "see");
   ASSERT_EQ(tl.dropped().size(), 2u);
   EXPECT_EQ(tl.dropped()[0].reason_id, kDropBeforeStart);
-  EXPECT_EQ(tl.dropped()[1].reason_id, kDropOverlap);
+  // "so" cannot be blended into the stronger "happy" (docs/scheduling.md rule 5): its stroke would vanish.
+  EXPECT_EQ(tl.dropped()[1].reason_id, kDropUnreachable);
 }
 
 TEST(ExportTest, JsonMatchesGolden) { ExpectGolden("timeline.json", Portable(TimelineToJsonText(Demo()))); }
@@ -62,7 +63,8 @@ TEST(ExportTest, JsonFieldsAreTheDocumentedOnes) {
   EXPECT_EQ(doc["format"], "gesture-timeline/1");
   const auto& g = doc["gestures"][0];
   for (const char* key : {"word", "word_index", "word_onset_ms", "clip", "bin", "intensity", "start_ms",
-                          "planned_stroke_ms", "end_ms", "fade_start_ms", "lead_ms", "adjustment", "sync_ms"})
+                          "planned_stroke_ms", "end_ms", "fade_start_ms", "entry_ms", "full_weight_ms",
+                          "coarticulated_from", "amplitude", "lead_ms", "adjustment", "sync_ms"})
     EXPECT_TRUE(g.contains(key)) << key;
   EXPECT_DOUBLE_EQ(g["planned_stroke_ms"].get<double>(), 1150.0 - 80.0);
   EXPECT_EQ(doc["words"].size(), 8u);

@@ -46,12 +46,12 @@ TEST(TimelineTest, StrokeLandsAtOnsetPlusLeadExactly) {
 TEST(TimelineTest, StrokeLagStartsTheClipEarlierAndKeepsThePlannedStroke) {
   const std::vector<W> words = {{"we", 500, 700}, {"won", 1000, 1300, true, 0.9}, {"cup", 3000, 3300, true, 0.5}};
   ScheduleParams params{.lead_ms = -80.0, .audio_end_ms = 7000};
-  params.stroke_lag_ms = {{"joy_high", 82.0}};  // joy_mid not calibrated: no compensation
+  params.stroke_lag_ms = {{"joy_high", 82.0}, {"joy_high_b", 82.0}};  // joy_mid* not calibrated: no compensation
   Timeline tl = Build(words, Emotion::kJoy, params);
   ASSERT_EQ(tl.gestures().size(), 2u);
   const ScheduledGesture& won = tl.gestures()[0];
   const ScheduledGesture& cup = tl.gestures()[1];
-  EXPECT_EQ(won.clip, "joy_high");
+  EXPECT_EQ(won.clip.rfind("joy_high", 0), 0u) << won.clip;
   EXPECT_DOUBLE_EQ(won.planned_stroke_ms, 920.0);
   EXPECT_DOUBLE_EQ(won.stroke_lag_ms, 82.0);
   EXPECT_DOUBLE_EQ(won.start_ms + won.clip_ptr->sync().stroke * 1000.0, 920.0 - 82.0);
@@ -64,11 +64,13 @@ TEST(TimelineTest, BinsChooseTheClip) {
                        {"d", 10000, 10200, true, 0.4}, {"e", 13000, 13200, true, 0.7}},
                       Emotion::kSadness, {.audio_end_ms = 16000});
   ASSERT_EQ(tl.gestures().size(), 5u);
-  EXPECT_EQ(tl.gestures()[0].clip, "sadness_high");
-  EXPECT_EQ(tl.gestures()[1].clip, "sadness_mid");
-  EXPECT_EQ(tl.gestures()[2].clip, "sadness_low");
-  EXPECT_EQ(tl.gestures()[3].clip, "sadness_mid");   // 0.4 starts "mid"
-  EXPECT_EQ(tl.gestures()[4].clip, "sadness_high");  // 0.7 starts "high"
+  // The clip is one of the bin's variants (sadness_high, sadness_high_b, ...).
+  auto variant_of = [](const ScheduledGesture& g, const std::string& base) { return g.clip.rfind(base, 0) == 0; };
+  EXPECT_TRUE(variant_of(tl.gestures()[0], "sadness_high")) << tl.gestures()[0].clip;
+  EXPECT_TRUE(variant_of(tl.gestures()[1], "sadness_mid")) << tl.gestures()[1].clip;
+  EXPECT_TRUE(variant_of(tl.gestures()[2], "sadness_low")) << tl.gestures()[2].clip;
+  EXPECT_TRUE(variant_of(tl.gestures()[3], "sadness_mid")) << tl.gestures()[3].clip;   // 0.4 starts "mid"
+  EXPECT_TRUE(variant_of(tl.gestures()[4], "sadness_high")) << tl.gestures()[4].clip;  // 0.7 starts "high"
   EXPECT_EQ(tl.gestures()[0].bin, "high");
 }
 
@@ -83,7 +85,8 @@ TEST(TimelineTest, SamplerPlaysTheClipAtItsPlacedTime) {
     return idle.tracks()[static_cast<size_t>(idle.TrackIndex("neck_pitch"))].ValueAt(std::fmod(t_ms / 1000.0, idle.duration_s()));
   };
   auto clip_pitch = [&](double t_ms) {
-    return clip.tracks()[static_cast<size_t>(clip.TrackIndex("neck_pitch"))].ValueAt((t_ms - g.start_ms) / 1000.0);
+    return g.amplitude *
+           clip.tracks()[static_cast<size_t>(clip.TrackIndex("neck_pitch"))].ValueAt((t_ms - g.start_ms) / 1000.0);
   };
   // Before the gesture: idle only. At its start: still the idle pose (the clip starts at home, idle fades out).
   EXPECT_NEAR(tl.Sample(0.3).positions[static_cast<size_t>(pitch)], idle_pitch(300), 1e-12);
@@ -122,9 +125,10 @@ TEST(TimelineTest, LeadOutsideTheTightBandIsRejected) {
 }
 
 // joy_high: stroke 0.4 s, relax 0.8 s, 1.2 s long; joy_mid: stroke 0.471 s, relax 0.941 s.
+// Without co-articulation, the stronger of two overlapping gestures stays.
 TEST(TimelineTest, OverlapLaterStrongerWins) {
   Timeline tl = Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1300, 1600, true, 0.9}}, Emotion::kJoy,
-                      {.audio_end_ms = 4000});
+                      {.audio_end_ms = 4000, .coarticulate = false});
   ASSERT_EQ(tl.gestures().size(), 1u);
   EXPECT_EQ(tl.gestures()[0].word, "happy");
   ASSERT_EQ(tl.dropped().size(), 1u);
@@ -135,7 +139,7 @@ TEST(TimelineTest, OverlapLaterStrongerWins) {
 
 TEST(TimelineTest, OverlapEarlierStrongerWins) {
   Timeline tl = Build({{"so", 1000, 1200, true, 0.9}, {"happy", 1300, 1600, true, 0.5}}, Emotion::kJoy,
-                      {.audio_end_ms = 4000});
+                      {.audio_end_ms = 4000, .coarticulate = false});
   ASSERT_EQ(tl.gestures().size(), 1u);
   EXPECT_EQ(tl.gestures()[0].word, "so");
   ASSERT_EQ(tl.dropped().size(), 1u);
@@ -146,7 +150,7 @@ TEST(TimelineTest, OverlapEarlierStrongerWins) {
             "as strong");
   // equal intensity: the earlier one stays
   Timeline tie = Build({{"so", 1000, 1200, true, 0.8}, {"happy", 1300, 1600, true, 0.8}}, Emotion::kJoy,
-                       {.audio_end_ms = 4000});
+                       {.audio_end_ms = 4000, .coarticulate = false});
   ASSERT_EQ(tie.gestures().size(), 1u);
   EXPECT_EQ(tie.gestures()[0].word, "so");
 }
@@ -176,13 +180,13 @@ TEST(TimelineTest, NeverBeforeZero) {
   EXPECT_DOUBLE_EQ(shifted.gestures()[0].start_ms, 0.0);
   EXPECT_DOUBLE_EQ(shifted.gestures()[0].planned_stroke_ms, 400.0);
   EXPECT_EQ(shifted.gestures()[0].adjustment, kAdjustShifted);
-  Timeline dropped = Build({{"oh", 100, 300, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 3000});
+  Timeline dropped = Build({{"oh", 100, 300, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 3000, .coarticulate = false});
   EXPECT_TRUE(dropped.gestures().empty());
   ASSERT_EQ(dropped.dropped().size(), 1u);
   EXPECT_EQ(dropped.dropped()[0].reason_id, kDropBeforeStart);
   EXPECT_EQ(dropped.dropped()[0].reason,
             "clip 'joy_high' needs 400.0 ms before its stroke; starting at 0 puts the stroke 300.0 ms after the "
-            "word onset (tight band ends at 0)");
+            "word onset (tight band ends at 0), and entering it late fails: co-articulation is off");
 }
 
 TEST(TimelineTest, SettlesHomeByTheAudioEnd) {
@@ -303,6 +307,119 @@ TEST(TimelineTest, CutsKeepTheFadeWithinTheVelocityBudget) {
   }
   RecordProperty("worst_speed_fraction_with_cuts", std::to_string(worst_all));
   std::printf("worst joint speed / limit with cuts: %.3f\n", worst_all);
+}
+
+// Peak time (ms, 1 ms sampling) of direction * target of a joint over [from, to].
+double PeakMs(const Timeline& tl, const std::string& joint, int direction, double from, double to) {
+  const int j = JointIndex(tl, joint);
+  double best = -1e300, best_t = from;
+  for (double t = from; t <= to; t += 1.0) {
+    const double v = direction * tl.Sample(t / 1000.0).positions[static_cast<size_t>(j)];
+    if (v > best) best = v, best_t = t;
+  }
+  return best_t;
+}
+
+int Direction(const animation::Clip& clip) {
+  const auto& track = clip.tracks()[static_cast<size_t>(clip.TrackIndex(clip.stroke_joint()))];
+  return track.ValueAt(clip.sync().stroke) > track.ValueAt(0.0) ? 1 : -1;
+}
+
+TEST(TimelineTest, CoarticulationKeepsCloseGesturesAndTheirStrokes) {
+  // 450 ms apart: the second preparation starts before the first relax point; both are kept.
+  Timeline tl = Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1450, 1650, true, 0.9}}, Emotion::kJoy,
+                      {.audio_end_ms = 4000});
+  ASSERT_EQ(tl.gestures().size(), 2u) << (tl.dropped().empty() ? "" : tl.dropped()[0].reason);
+  // The same pair without co-articulation loses the weaker gesture.
+  Timeline without = Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1450, 1650, true, 0.9}}, Emotion::kJoy,
+                           {.audio_end_ms = 4000, .coarticulate = false});
+  EXPECT_EQ(without.gestures().size(), 1u);
+  EXPECT_TRUE(tl.dropped().empty());
+  const auto& so = tl.gestures()[0];
+  const auto& happy = tl.gestures()[1];
+  EXPECT_EQ(so.adjustment, kAdjustBlendedIntoNext);
+  EXPECT_EQ(happy.adjustment, kAdjustCoarticulated);
+  EXPECT_EQ(happy.coarticulated_from, 0);
+  // The hand-over waits for the first stroke; the first is gone when the second strokes.
+  EXPECT_GE(happy.entry_ms, so.planned_stroke_ms);
+  EXPECT_DOUBLE_EQ(so.fade_start_ms, happy.entry_ms);
+  EXPECT_LE(so.end_ms, happy.CommandedStrokeMs());
+  EXPECT_DOUBLE_EQ(so.WeightAt(happy.CommandedStrokeMs()), 0.0);
+  EXPECT_DOUBLE_EQ(happy.WeightAt(happy.CommandedStrokeMs()), 1.0);
+  EXPECT_DOUBLE_EQ(happy.WeightAt(happy.entry_ms - 1.0), 0.0);
+  // Both strokes stay the peaks of their stroke joint, near where they are commanded.
+  for (const auto* g : {&so, &happy}) {
+    const double from = std::max(g->entry_ms, g->CommandedStrokeMs() - 250.0);
+    const double peak = PeakMs(tl, g->clip_ptr->stroke_joint(), Direction(*g->clip_ptr), from,
+                               std::min(g->end_ms, g->CommandedStrokeMs() + 300.0));
+    EXPECT_NEAR(peak, g->CommandedStrokeMs(), 20.0) << g->word;
+  }
+  // And no joint is commanded faster than its limit (idle layer included: 5% slack as for single clips).
+  std::string joint;
+  EXPECT_LE(WorstSpeedFraction(tl, ShippedLibrary().robot(), &joint), 1.05) << joint;
+}
+
+TEST(TimelineTest, CoarticulationDropsWhatTheJointsCannotReach) {
+  // 60 ms apart: no time to go from one stroke to the next.
+  Timeline tl = Build({{"so", 1000, 1060, true, 0.9}, {"big", 1060, 1300, true, 0.5}}, Emotion::kJoy,
+                      {.audio_end_ms = 4000});
+  ASSERT_EQ(tl.gestures().size(), 1u);
+  EXPECT_EQ(tl.gestures()[0].word, "so");
+  ASSERT_EQ(tl.dropped().size(), 1u);
+  EXPECT_EQ(tl.dropped()[0].word, "big");
+  EXPECT_EQ(tl.dropped()[0].reason_id, kDropUnreachable);
+  EXPECT_NE(tl.dropped()[0].reason.find("co-articulation: "), std::string::npos) << tl.dropped()[0].reason;
+}
+
+TEST(TimelineTest, DroppingABlendedGestureRestoresTheOneBefore) {
+  // "b" blends from "a"; "c", 60 ms after "b" and stronger, cannot blend from "b": "b" goes, "a" gets its own
+  // fade back and then blends into "c" or is cut by it, never left fading towards the dropped "b".
+  Timeline tl = Build({{"a", 1000, 1200, true, 0.5}, {"b", 1300, 1360, true, 0.5}, {"c", 1360, 1600, true, 0.9}},
+                      Emotion::kJoy, {.audio_end_ms = 4000});
+  bool b_dropped = false;
+  for (const auto& d : tl.dropped()) b_dropped |= d.word == "b";
+  EXPECT_TRUE(b_dropped);
+  ASSERT_FALSE(tl.gestures().empty());
+  const auto& a = tl.gestures()[0];
+  ASSERT_EQ(a.word, "a");
+  for (const auto& g : tl.gestures()) EXPECT_NE(g.word, "b");
+  if (tl.gestures().size() == 2) {
+    const auto& c = tl.gestures()[1];
+    EXPECT_EQ(c.word, "c");
+    if (c.adjustment == kAdjustCoarticulated) {
+      EXPECT_EQ(c.coarticulated_from, a.word_index);
+      EXPECT_DOUBLE_EQ(a.fade_start_ms, c.entry_ms);
+    }
+  }
+}
+
+TEST(TimelineTest, EntersLateAtTheAudioStartWhenReachable) {
+  // joy_high needs 400 ms before its stroke; onset 300 cannot be shifted into the band, so the clip is entered
+  // part-way, faded in from home at 0. Onset 60: the stroke would be commanded at -20 ms: dropped.
+  Timeline late = Build({{"oh", 300, 500, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 3000});
+  ASSERT_EQ(late.gestures().size(), 1u);
+  const auto& g = late.gestures()[0];
+  EXPECT_EQ(g.adjustment, kAdjustEnteredLate);
+  EXPECT_DOUBLE_EQ(g.entry_ms, 0.0);
+  EXPECT_DOUBLE_EQ(g.planned_stroke_ms, 220.0);
+  EXPECT_DOUBLE_EQ(g.full_weight_ms, g.CommandedStrokeMs());
+  EXPECT_NEAR(PeakMs(late, g.clip_ptr->stroke_joint(), Direction(*g.clip_ptr), 0.0, 500.0), 220.0, 20.0);
+  Timeline too_early = Build({{"oh", 60, 300, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 3000});
+  EXPECT_TRUE(too_early.gestures().empty());
+  ASSERT_EQ(too_early.dropped().size(), 1u);
+  EXPECT_EQ(too_early.dropped()[0].reason_id, kDropBeforeStart);
+}
+
+TEST(TimelineTest, KeptNeighboursNeverShareAVariantAfterADrop) {
+  // Words 0 and 2 would both get variant [0] (by word index); word 1, 60 ms after word 0 and no stronger, is
+  // dropped, so the choice is made again against the kept neighbour.
+  Timeline tl = Build({{"a", 1000, 1060, true, 0.9}, {"b", 1060, 1300, true, 0.9}, {"c", 3000, 3300, true, 0.9}},
+                      Emotion::kAnger, {.audio_end_ms = 5000});
+  ASSERT_EQ(tl.dropped().size(), 1u);
+  EXPECT_EQ(tl.dropped()[0].word, "b");
+  ASSERT_EQ(tl.gestures().size(), 2u);
+  EXPECT_NE(tl.gestures()[0].clip, tl.gestures()[1].clip);
+  EXPECT_EQ(tl.gestures()[0].bin, tl.gestures()[1].bin);
 }
 
 }  // namespace

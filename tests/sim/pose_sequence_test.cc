@@ -63,5 +63,35 @@ TEST(PoseSequenceTest, ParseErrorCarriesLine) {
   }
 }
 
+// Issue 10: a duration_s of 1e9 rendered until killed and 1e308 gave a video with no streams; the longest
+// sequence is now 10 minutes (kMaxPoseDurationS), checked where the file is parsed.
+TEST(PoseSequenceTest, DurationsPastTheDocumentedMaximumAreRefused) {
+  const SimModel model = SimModel::Load(kFixture);
+  auto what = [&](const std::string& json) {
+    try {
+      PoseSequence::Parse(json, "poses.json", model);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    } catch (const std::exception& e) {
+      return std::string("(not a gesture::Error) ") + e.what();
+    }
+    return std::string("no error");
+  };
+  EXPECT_DOUBLE_EQ(PoseSequence::Parse(R"({"keyframes": [{"time_s": 0}], "duration_s": 600})", "p", model).duration_s(), 600);
+  EXPECT_EQ(what(R"({"keyframes": [{"time_s": 0}], "duration_s": 1e9})"),
+            "[gesture.pose.duration] poses.json: duration_s: duration_s 1e+09 s is past the longest sequence, 600 s "
+            "(10 minutes)");
+  EXPECT_EQ(what(R"({"keyframes": [{"time_s": 0}], "duration_s": 1e308})"),
+            "[gesture.pose.duration] poses.json: duration_s: duration_s 1e+308 s is past the longest sequence, 600 s "
+            "(10 minutes)");
+  EXPECT_EQ(what(R"({"keyframes": [{"time_s": 0}, {"time_s": 700}]})"),
+            "[gesture.pose.duration] poses.json: keyframes[1].time_s: keyframe time 700 s is past the longest "
+            "sequence, 600 s");
+  EXPECT_EQ(what(R"({"keyframes": [{"time_s": 0}], "duration_s": "long"})"),
+            "[gesture.pose.field] poses.json: duration_s: expected a number, got string");
+  EXPECT_EQ(what("{\"keyframes\": [{\"time_s\": 0}],\n \"duration_s\": 1e999}"),
+            "[gesture.pose.parse] poses.json:2:16: number 1e999 is out of range (it does not fit a double)");
+}
+
 }  // namespace
 }  // namespace gesture::sim

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_id.h"
+
 #include "core/error.h"
 #include "speech/timings.h"
 #include "speech/timings_json.h"
@@ -61,6 +63,15 @@ TEST(MfaJsonTest, BadEntriesNameTheTierAndIndex) {
   EXPECT_THROW(ParseMfaJson(no_words, "p.json"), Error);
   const auto huge = nlohmann::json::parse(R"({"tiers": {"words": {"entries": [[0.1, 1e300, "a"]]}}})");
   EXPECT_THROW(ParseMfaJson(huge, "h.json"), Error);
+}
+
+TEST(MfaJsonTest, TheRecordingsEndIsCheckedNotIgnored) {
+  for (const char* end : {"-1", "1e300", "\"2.3\""}) {
+    const auto doc = nlohmann::json::parse(std::string(R"({"end": )") + end + R"(, "tiers": {"words": {"entries": []}}})");
+    EXPECT_EQ(testing::ErrorWhat([&] { ParseMfaJson(doc, "m.json"); }),
+              "[gesture.timings.mfa] m.json: end: expected the recording's end in seconds within [0, 86400], got " +
+                  doc["end"].dump());
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_id.h"
+
 #include "core/error.h"
 #include "core/file_util.h"
 
@@ -121,10 +123,72 @@ TEST(TextGridTest, MalformedFilesNameFileAndLine) {
   EXPECT_EQ(ErrorOf("ooBinaryFile\x08TextGrid", "f.TextGrid", &line).substr(0, 17), "textgrid.encoding");
 }
 
+// Found by tests/fuzz/textgrid_fuzz.cc: a count far outside any integer type was converted before it was range
+// checked (undefined behaviour; the ASan + UBSan suite fails on it). Now every such count is a syntax error.
+TEST(TextGridTest, HugeOrNonNumericCountsAreSyntaxErrors) {
+  int line = 0;
+  const std::string head = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n3\n<exists>\n";
+  for (const std::string count : {"2.22222e+34", "1e999", "-1e300", "3.5"}) {
+    const std::string error = ErrorOf(head + count + "\n", "count.TextGrid", &line);
+    EXPECT_EQ(error.substr(0, 15), "textgrid.syntax") << count << ": " << error;
+    EXPECT_NE(error.find("expected a non-negative whole number for number of tiers (size), found " + count),
+              std::string::npos) << error;
+    EXPECT_EQ(line, 6) << count;
+  }
+}
+
 TEST(TextGridTest, DetectsTextGridsByContent) {
   EXPECT_TRUE(LooksLikeTextGrid(ReadFile(kData + "utf16le_bom.TextGrid")));
   EXPECT_TRUE(LooksLikeTextGrid(ReadFile(kBeat + "2_scott_0_1_1.TextGrid")));
   EXPECT_FALSE(LooksLikeTextGrid("{\"words\": []}"));
+}
+
+// Issue 10: values that parse but are wrong are refused where they are parsed, with file, line and field.
+std::string TwoWords(const std::string& xmax, const std::string& first_xmin, const std::string& last_xmax) {
+  return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = " + xmax +
+         "\ntiers? <exists>\nsize = 1\nitem []:\n    item [1]:\n        class = \"IntervalTier\"\n"
+         "        name = \"words\"\n        xmin = 0\n        xmax = " + xmax +
+         "\n        intervals: size = 2\n        intervals [1]:\n            xmin = " + first_xmin +
+         "\n            xmax = 0.5\n            text = \"hello\"\n        intervals [2]:\n"
+         "            xmin = 0.5\n            xmax = " + last_xmax + "\n            text = \"world\"\n";
+}
+
+TEST(TextGridTest, NonFiniteNegativeOrHugeTimesAreRefusedWithLineAndField) {
+  EXPECT_EQ(ParseTextGrid(TwoWords("1.2", "0", "1.0"), "ok.TextGrid").words.size(), 2u);
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(TwoWords("1.2", "0", "1e999"), "inf.TextGrid"); }),
+            "[gesture.textgrid.time] inf.TextGrid:21: item[1].intervals[2].xmax: xmax of interval 2 of tier 1 "
+            "(\"words\") is 1e999 s; expected a time within [0, 86400] s");
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(TwoWords("1.2", "-1e999", "1.0"), "ninf.TextGrid"); }),
+            "[gesture.textgrid.time] ninf.TextGrid:16: item[1].intervals[1].xmin: xmin of interval 1 of tier 1 "
+            "(\"words\") is -1e999 s; expected a time within [0, 86400] s");
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(TwoWords("1.2", "-0.5", "1.0"), "neg.TextGrid"); }),
+            "[gesture.textgrid.time] neg.TextGrid:16: item[1].intervals[1].xmin: xmin of interval 1 of tier 1 "
+            "(\"words\") is -0.5 s; expected a time within [0, 86400] s");
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(TwoWords("1e5", "0", "1.0"), "big.TextGrid"); }),
+            "[gesture.textgrid.time] big.TextGrid:5: xmax: xmax of the TextGrid is 1e5 s; expected a time within "
+            "[0, 86400] s");
+}
+
+// A 2-word TextGrid whose xmax claims 50000 s (within the 24 h limit) no longer sizes a silent track or a render
+// from that claim: ResolveTimings refuses more than a minute of trailing silence (before anything is allocated).
+TEST(TextGridTest, ClaimedDurationFarPastTheWordsIsRefused) {
+  const ImportedTimings t = ParseTextGrid(TwoWords("50000", "0", "1.0"), "long.TextGrid");
+  EXPECT_EQ(t.duration_field, "xmax");
+  EXPECT_EQ(testing::ErrorWhat([&] { ResolveTimings(t); }),
+            "[gesture.timings.duration] long.TextGrid: xmax: the file's duration (50000000 ms) runs 49999000 ms past "
+            "its last word (ending at 1000 ms); at most 60000 ms of trailing silence are rendered");
+  EXPECT_DOUBLE_EQ(ResolveTimings(ParseTextGrid(TwoWords("61", "0", "1.0"), "ok.TextGrid")).duration_ms, 61000.0);
+}
+
+// Old Mac OS line endings (CR only) are lines too, so errors name the right line.
+TEST(TextGridTest, CarriageReturnOnlyLineEndsCountAsLines) {
+  std::string cr = TwoWords("1.2", "-0.5", "1.0");
+  for (char& c : cr) c = c == '\n' ? '\r' : c;
+  EXPECT_EQ(testing::ErrorWhat([&] { ParseTextGrid(cr, "cr.TextGrid"); }).substr(0, 40),
+            "[gesture.textgrid.time] cr.TextGrid:16: ");
+  std::string good = TwoWords("1.2", "0", "1.0");
+  for (char& c : good) c = c == '\n' ? '\r' : c;
+  EXPECT_EQ(ParseTextGrid(good, "cr.TextGrid").words.at(1).line, 20);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "speech/timings_json.h"
 
 #include <gtest/gtest.h>
+
+#include "support/error_id.h"
 #include <unistd.h>
 
 #include <cstdio>
@@ -97,6 +99,21 @@ TEST(TimingsJsonTest, ErrorsNameFileLineAndField) {
   // Strings containing brackets and escaped quotes do not confuse the line finder.
   Error tricky = ParseError("{\"text\": \"[a, \\\"b\\\"]\", \"words\": [\n{\"word\": \"x]\", \"start_ms\": 0, \"end_ms\": 1},\n{\"word\": \"y\"}]}");
   EXPECT_EQ(tricky.where().line, 3);
+}
+
+// Issue 10: library exception text never reaches the user; times are finite and within 24 h.
+TEST(TimingsJsonTest, OverflowingAndOutOfRangeNumbersNameTheField) {
+  using testing::ErrorWhat;
+  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("{\"words\": [\n {\"word\": \"a\", \"start_ms\": 1e999, \"end_ms\": 5}]}", "t.json"); }),
+            "[gesture.timings.json] t.json:2:28: number 1e999 is out of range (it does not fit a double)");
+  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("[\n {\"word\": \"a\", \"start_ms\": -5, \"end_ms\": 5}]", "t.json"); }),
+            "[gesture.timings.json] t.json:2: words[0].start_ms: start -5 ms is outside [0, 86400000] ms (24 h)");
+  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("[\n {\"word\": \"a\", \"start\": 0, \"end\": 1e300}]", "t.json"); }),
+            "[gesture.timings.json] t.json:2: words[0].end_ms: end 1e+303 ms is outside [0, 86400000] ms (24 h)");
+  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("{\"duration_ms\": 1e300, \"words\": []}", "t.json"); }),
+            "[gesture.timings.json] t.json: duration_ms: expected a number in [0, 86400000] (ms, 24 h), got 1e+300");
+  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("{\"duration_ms\": \"long\", \"words\": []}", "t.json"); }),
+            "[gesture.timings.json] t.json: duration_ms: expected a number in [0, 86400000] (ms, 24 h), got \"long\"");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_id.h"
+
 #include "core/error.h"
 #include "core/file_util.h"
 #include "text/words.h"
@@ -91,6 +93,29 @@ TEST(TimingsTest, DetectsFormatByContent) {
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "timings.format");
   }
+}
+
+// Issue 10: a word with no duration fails at import, naming the file and line (it used to fail late, in
+// playback, naming no file).
+TEST(TimingsTest, WordsWithoutDurationFailEarlyNamingTheFile) {
+  ImportedTimings t = Imported({{.word = "hello", .start_ms = 0, .end_ms = 400, .line = 2},
+                                {.word = "world", .start_ms = 500, .end_ms = 500, .line = 3}});
+  EXPECT_EQ(testing::ErrorWhat([&] { ResolveTimings(t); }),
+            "[gesture.timings.word_duration] take.json:3: word 'world' has no duration (it starts and ends at 500 ms); "
+            "every word needs end > start");
+  t.words[1].word = "...";  // no word characters: dropped, so its interval does not matter
+  EXPECT_EQ(ResolveTimings(t).words.size(), 1u);
+}
+
+TEST(TimingsTest, DurationMayRunAMinutePastTheLastWordAtMost) {
+  ImportedTimings t = Imported({{.word = "hello", .start_ms = 0, .end_ms = 400, .line = 2}});
+  t.duration_ms = 60400;
+  t.duration_field = "duration_ms";
+  EXPECT_DOUBLE_EQ(ResolveTimings(t).duration_ms, 60400);
+  t.duration_ms = 60401;
+  EXPECT_EQ(testing::ErrorWhat([&] { ResolveTimings(t); }),
+            "[gesture.timings.duration] take.json: duration_ms: the file's duration (60401 ms) runs 60001 ms past its "
+            "last word (ending at 400 ms); at most 60000 ms of trailing silence are rendered");
 }
 
 }  // namespace

@@ -109,5 +109,39 @@ TEST(SafetensorsTest, MalformedFilesGiveDocumentedErrors) {
   EXPECT_EQ(ErrorId([&] { SerializeSafetensors(bad); }), "safetensors.shape");
 }
 
+// Issue 10: sizes come from what the file holds. A claimed shape is multiplied with overflow checks and must
+// match bytes that exist; bytes no tensor claims (junk appended, holes) are refused.
+TEST(SafetensorsTest, ClaimedSizesAreCheckedAndTheDataIsIndexedEntirely) {
+  using gesture::testing::ErrorWhat;
+  const std::string four(16, '\0');
+  const std::string good = WithHeader(R"({"a":{"dtype":"F32","shape":[4],"data_offsets":[0,16]}})", four);
+  EXPECT_EQ(ParseSafetensors(good, "m").tensors.at("a").values.size(), 4u);
+  EXPECT_EQ(ErrorWhat([&] { ParseSafetensors(good + "JUNK", "m"); }),
+            "[gesture.safetensors.trailing] m: 4 bytes after the last tensor's data (the header indexes 16 of 20 data "
+            "bytes)");
+  EXPECT_EQ(ErrorWhat([&] {
+              ParseSafetensors(WithHeader(R"({"a":{"dtype":"F32","shape":[4611686018427387904],"data_offsets":[0,16]}})", four), "m");
+            }),
+            "[gesture.safetensors.shape] m: a.shape: shape [4611686018427387904] x F32 overflows a 64-bit byte count "
+            "(the file has 16 data bytes)");
+  EXPECT_EQ(ErrorWhat([&] {
+              ParseSafetensors(WithHeader(R"({"a":{"dtype":"F32","shape":[4294967296,4294967296,16],"data_offsets":[0,16]}})", four), "m");
+            }),
+            "[gesture.safetensors.shape] m: a.shape: shape [4294967296, 4294967296, 16] x F32 overflows a 64-bit byte "
+            "count (the file has 16 data bytes)");
+  EXPECT_EQ(ErrorWhat([&] {
+              ParseSafetensors(WithHeader(R"({"a":{"dtype":"F32","shape":[1099511627776],"data_offsets":[0,16]}})", four), "m");
+            }),
+            "[gesture.safetensors.offsets] m: a.data_offsets: data_offsets [0, 16) do not hold [1099511627776] x F32 "
+            "within the 16 data bytes");
+  EXPECT_EQ(ErrorWhat([&] {
+              ParseSafetensors(WithHeader(R"({"a":{"dtype":"F32","shape":[2],"data_offsets":[0,8]},)"
+                                          R"("b":{"dtype":"F32","shape":[1],"data_offsets":[12,16]}})", four), "m");
+            }),
+            "[gesture.safetensors.offsets] m: data bytes [8, 12) belong to no tensor");
+  EXPECT_EQ(ErrorWhat([] { ElementCount({int64_t{1} << 40, int64_t{1} << 40}); }),
+            "[gesture.safetensors.shape] shape [1099511627776, 1099511627776] has more elements than an int64 holds");
+}
+
 }  // namespace
 }  // namespace gesture::tensor

@@ -112,6 +112,50 @@ TEST(WordVectorsTest, CacheRoundTripAndCorruption) {
   EXPECT_EQ(ErrorId([] { ParseWordVectorFormat("fasttext"); }), "embeddings.format");
 }
 
+// A GWVC header followed by its tables, laid out as docs/embeddings.md says (no size checks: tests corrupt it).
+std::string CacheBytes(uint32_t dim, const std::vector<uint32_t>& offsets, const std::string& blob, size_t floats) {
+  std::string out = "GWVC";
+  const uint32_t version = 1, count = static_cast<uint32_t>(offsets.size() - 1);
+  const uint64_t blob_bytes = blob.size();
+  out.append(reinterpret_cast<const char*>(&version), 4).append(reinterpret_cast<const char*>(&dim), 4);
+  out.append(reinterpret_cast<const char*>(&count), 4).append(reinterpret_cast<const char*>(&blob_bytes), 8);
+  for (uint32_t o : offsets) out.append(reinterpret_cast<const char*>(&o), 4);
+  out += blob;
+  while (out.size() % 4 != 0) out += '\0';
+  return out + std::string(floats * 4, '\0');
+}
+
+// Both cases were found by tests/fuzz/vector_cache_fuzz.cc (docs/reliability.md).
+TEST(WordVectorsTest, CacheFromBytesRejectsFuzzFindings) {
+  // Sanity: the helper's layout is one ParseVectorCache reads, in memory as from a file.
+  const auto ok = ParseVectorCache(CacheBytes(2, {0, 4, 7}, "ballthe", 4), "ok.bin");
+  EXPECT_EQ(ok.size(), 2u);
+  EXPECT_EQ(ok.word(1), "the");
+  // An offset past the blob that later offsets come back from used to throw std::out_of_range while comparing
+  // words; now it is a decreasing offset.
+  const std::string past = CacheBytes(2, {0, 517, 600, 7}, "ballthe", 6);
+  EXPECT_EQ(ErrorId([&] { ParseVectorCache(past, "past.bin"); }), "embeddings.cache");
+  const std::string dir = TempDir();
+  WriteBytes(dir + "/past.bin", past);
+  try {
+    LoadVectorCache(dir + "/past.bin");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("word offsets decrease at entry 3"), std::string::npos) << e.what();
+  }
+  // A cache without words may not claim a dimension its users then allocate (here 1.34e9 floats).
+  const std::string huge_dim = CacheBytes(0x50000007u, {0}, "", 0);
+  try {
+    ParseVectorCache(huge_dim, "huge.bin");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "embeddings.cache");
+    EXPECT_NE(e.message().find("dimension 1342177287 outside 1..65536"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ErrorId([&] { ParseVectorCache(CacheBytes(65536, {0}, "", 0), "max.bin"); }), "(no error)");
+  EXPECT_EQ(ErrorId([&] { ParseVectorCache("GWVC", "short.bin"); }), "embeddings.cache");
+}
+
 TEST(EmbedWordTest, MissingWordPolicy) {
   WordVectors v(2, {"do", "not", "can", "an", "me", "well", "known", "they", "are", "john"},
                 {1, 1, 3, 3, 5, 0, 2, 2, 4, 4, 6, 6, 8, 8, 1, 0, 3, 0, 7, 7});
@@ -181,6 +225,28 @@ TEST(WordVectorsTest, Emo2vecTextDistributionLoads) {
   const WordVectors cached = LoadVectorCache(dir + "/emo2vec.bin");
   EXPECT_EQ(cached.size(), 13u);
   EXPECT_EQ(std::vector<float>(cached.Find("joy"), cached.Find("joy") + 100), std::vector<float>(joy, joy + 100));
+}
+
+// Issue 10: the lookup folds Unicode. The word as written first; then NFC + case folding ("Café", "CAFÉ" and the
+// decomposed "Cafe\u0301" become "café"); then without accents ("cafe").
+TEST(EmbedWordTest, UnicodeFormsOfAWordFindItsVector) {
+  const WordVectors with_accent(2, {"café", "cafe", "straße"}, {1, 1, 2, 2, 3, 3});
+  std::vector<float> out(2);
+  EXPECT_EQ(EmbedWord(with_accent, "café", out), WordLookup::kExact);
+  for (const std::string form : {"Café", "CAFÉ", "Cafe\xCC\x81", "cafe\xCC\x81"}) {
+    EXPECT_EQ(EmbedWord(with_accent, form, out), WordLookup::kFolded) << form;
+    EXPECT_EQ(out[0], 1.0f) << form << " must find café, not cafe";
+  }
+  EXPECT_EQ(EmbedWord(with_accent, "STRASSE", out), WordLookup::kMissing);  // ASCII: only NormalizeWord lowercases
+  EXPECT_EQ(EmbedWord(with_accent, "Straße", out), WordLookup::kFolded);
+  EXPECT_EQ(out[0], 3.0f);
+  const WordVectors without_accent(2, {"cafe"}, {2, 2});
+  for (const std::string form : {"café", "CAFÉ", "Cafe\xCC\x81"}) {
+    EXPECT_EQ(EmbedWord(without_accent, form, out), WordLookup::kFolded) << form;
+    EXPECT_EQ(out[0], 2.0f);
+  }
+  EXPECT_EQ(EmbedWord(without_accent, "thé", out), WordLookup::kMissing);
+  EXPECT_EQ(out[0], 0.0f);
 }
 
 }  // namespace

@@ -206,5 +206,26 @@ TEST(LoadBeat2DatasetTest, MissingFoldersAreAnError) {
   fs::remove_all(root);
 }
 
+// Issue 10: sem files with CR-only line endings read as one segment per file (49 positives became 1).
+TEST(SemTest, CarriageReturnOnlyLineEndsAreLines) {
+  const std::string lf = "beat\t0.5\t1.0\t0.5\t0.8\tbig\nbeat\t2.0\t2.5\t0.5\t0.9\nbeat\t3.0\t3.2\t0.2\t0.7\n";
+  for (const std::string& ending : {std::string("\n"), std::string("\r\n"), std::string("\r")}) {
+    std::string text;
+    for (char c : lf) text += c == '\n' ? ending : std::string(1, c);
+    std::vector<DataIssue> issues;
+    const auto segments = ParseSem(text, "s.txt", issues);
+    EXPECT_TRUE(issues.empty()) << ending.size();
+    ASSERT_EQ(segments.size(), 3u) << "ending of " << ending.size() << " bytes";
+    EXPECT_EQ(segments[1].line, 2);
+    EXPECT_DOUBLE_EQ(segments[2].start_s, 3.0);
+    EXPECT_EQ(segments[0].keywords, "big");
+  }
+  std::vector<DataIssue> issues;
+  ParseSem("beat\t-1\t1.0\t2\t0.8\rbeat\t0\t1e6\t1e6\t0.8\r", "s.txt", issues);
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0].Format(), "s.txt:1: sem_line: times -1..1.0 are outside [0, 86400] s");
+  EXPECT_EQ(issues[1].Format(), "s.txt:2: sem_line: times 0..1e6 are outside [0, 86400] s");
+}
+
 }  // namespace
 }  // namespace gesture::train

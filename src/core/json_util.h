@@ -1,0 +1,32 @@
+// JSON parsing with this project's errors: every reader of a user's JSON file parses through ParseJsonText, so
+// no nlohmann exception text ("[json.exception.out_of_range.406] number overflow") reaches the user bare.
+//
+// Usage:
+//   const nlohmann::json doc = gesture::ParseJsonText(text, "take1.json", "timings.json");
+//   // invalid JSON -> Error "timings.json": "take1.json:3: invalid JSON: ..." (file, line and column)
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "core/error.h"
+
+namespace gesture {
+
+// Parses `text`; syntax errors and numbers outside the range of a double (1e999) become Error `id` with the
+// file, the line and column and what was wrong. `file` names the source in errors.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file, const std::string& id);
+
+// Field path helpers for messages: JsonField("words", 3) = "words[3]", JsonField("a", "b") = "a.b".
+std::string JsonField(const std::string& path, size_t index);
+std::string JsonField(const std::string& path, const std::string& key);
+
+// A JSON value as an int in [min, max]: Error `id` naming the field when it is not an integer or out of range
+// (a number above 2^31 is refused, not wrapped).
+int JsonInt(const nlohmann::json& value, int min, int max, const std::string& id, const Location& where);
+
+// A JSON value as a finite double in [min, max]; Error `id` naming the field otherwise.
+double JsonNumber(const nlohmann::json& value, double min, double max, const std::string& id, const Location& where);
+
+}  // namespace gesture

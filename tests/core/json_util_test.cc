@@ -1,0 +1,55 @@
+#include "core/json_util.h"
+
+#include <gtest/gtest.h>
+
+#include "support/error_id.h"
+
+namespace gesture {
+namespace {
+
+using testing::ErrorWhat;
+
+TEST(JsonUtilTest, SyntaxErrorsNameFileLineAndColumn) {
+  EXPECT_EQ(ErrorWhat([] { ParseJsonText("{\n  \"a\": 1,\n  \"b\": x\n}", "f.json", "x.json"); }),
+            "[gesture.x.json] f.json:3:8: invalid JSON: syntax error while parsing value - invalid literal; "
+            "last read: '\"b\": x'");
+  EXPECT_EQ(ErrorWhat([] { ParseJsonText("", "f.json", "x.json"); }),
+            "[gesture.x.json] f.json:1:1: invalid JSON: syntax error while parsing value - unexpected end of input; "
+            "expected '[', '{', or a literal");
+}
+
+// nlohmann throws out_of_range.406 (not a parse_error) for 1e999: it must come out as our error with its line.
+TEST(JsonUtilTest, NumberOverflowIsAnErrorWithTheLine) {
+  EXPECT_EQ(ErrorWhat([] { ParseJsonText("{\n \"start_ms\": 1e999}", "t.json", "timings.json"); }),
+            "[gesture.timings.json] t.json:2:14: number 1e999 is out of range (it does not fit a double)");
+  EXPECT_EQ(ErrorWhat([] { ParseJsonText("[-1e400]", "t.json", "timings.json"); }),
+            "[gesture.timings.json] t.json:1:2: number -1e400 is out of range (it does not fit a double)");
+  EXPECT_EQ(ParseJsonText("{\"a\": 1e308}", "t.json", "x")["a"].get<double>(), 1e308);
+}
+
+TEST(JsonUtilTest, IntegersAreRangeCheckedNotWrapped) {
+  const Location at{.file = "c.json", .field = "n"};
+  EXPECT_EQ(JsonInt(nlohmann::json(8), 1, 65536, "model.config", at), 8);
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json::parse("4294967304"), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 4294967304");
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json::parse("18446744073709551615"), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 18446744073709551615");
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json(-3), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got -3");
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json(2.5), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 2.5");
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json("8"), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got string");
+}
+
+TEST(JsonUtilTest, NumbersAreFiniteAndInRange) {
+  const Location at{.file = "p.json", .field = "d"};
+  EXPECT_EQ(JsonNumber(nlohmann::json(2.5), 0, 600, "pose.duration", at), 2.5);
+  EXPECT_EQ(ErrorWhat([&] { JsonNumber(nlohmann::json(1e9), 0, 600, "pose.duration", at); }),
+            "[gesture.pose.duration] p.json: d: expected a number in [0, 600], got 1e+09");
+  EXPECT_EQ(ErrorWhat([&] { JsonNumber(nlohmann::json(true), 0, 600, "pose.duration", at); }),
+            "[gesture.pose.duration] p.json: d: expected a number in [0, 600], got boolean");
+}
+
+}  // namespace
+}  // namespace gesture

@@ -1,0 +1,3 @@
+gesture_add_test(sync_metrics onsets LIBS gesture_sync_metrics)
+gesture_add_test(sync_metrics motion_beats LIBS gesture_sync_metrics)
+gesture_add_test(sync_metrics scores LIBS gesture_sync_metrics)
