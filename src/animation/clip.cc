@@ -131,6 +131,14 @@ int Clip::TrackIndex(const std::string& joint) const {
   return -1;
 }
 
+int Clip::StrokeDirection() const {
+  const int track = TrackIndex(stroke_joint_);
+  if (track < 0) return 0;
+  const Track& t = tracks_[static_cast<size_t>(track)];
+  const double rise = t.ValueAt(sync_.stroke) - t.ValueAt(0.0);
+  return rise > 0.0 ? 1 : (rise < 0.0 ? -1 : 0);
+}
+
 double Clip::LocalTime(double time_s) const {
   if (loop_ && duration_s_ > 0.0) {
     double t = std::fmod(time_s, duration_s_);

@@ -117,6 +117,9 @@ class Clip {
   double MaxAmplitudeScale() const;
   // Index into tracks() of a joint, or -1.
   int TrackIndex(const std::string& joint) const;
+  // +1 when the stroke is a maximum of the stroke joint (value at the stroke above the value at the clip's start),
+  // -1 when it is a minimum, 0 when they are equal or the clip has no track for its stroke joint.
+  int StrokeDirection() const;
 
   // Samples at time_s seconds from clip start. Looping clips wrap time_s into [0, duration_s); others clamp.
   ClipSample Sample(double time_s) const;

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/json_util.h"
 #include "core/file_util.h"
 
 namespace gesture::batch {
@@ -138,14 +139,7 @@ BatchReport ReportFromJson(const nlohmann::json& j, const std::string& file) {
 BatchReport ReadReport(const std::string& path) {
   const std::string file = fs::is_directory(path) ? (fs::path(path) / "batch.json").string() : path;
   const std::string text = ReadFile(file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error("batch.report", std::string("not valid JSON: ") + e.what(),
-                {.file = file, .line = LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)});
-  }
-  return ReportFromJson(j, file);
+  return ReportFromJson(ParseJsonText(text, file, "batch.report"), file);
 }
 
 BatchReport MergeReports(const std::vector<BatchReport>& shards, const std::vector<std::string>& sources) {

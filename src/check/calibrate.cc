@@ -5,14 +5,6 @@
 
 namespace gesture::check {
 
-int StrokeDirection(const animation::Clip& clip) {
-  const int track = clip.TrackIndex(clip.stroke_joint());
-  if (track < 0) return 0;
-  const animation::Track& t = clip.tracks()[static_cast<size_t>(track)];
-  const double rise = t.ValueAt(clip.sync().stroke) - t.ValueAt(0.0);
-  return rise > 0.0 ? 1 : (rise < 0.0 ? -1 : 0);
-}
-
 double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& clip, const CalibrationParams& params) {
   std::vector<int> joint_of_track;
   for (const animation::Track& track : clip.tracks()) joint_of_track.push_back(model.JointIndex(track.joint));

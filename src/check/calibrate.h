@@ -23,9 +23,8 @@ struct CalibrationParams {
   double search_after_s = 0.8;
 };
 
-// +1 when the clip's stroke is a maximum of its stroke joint (value at the stroke above the value at the clip's
-// start), -1 when it is a minimum, 0 when they are equal.
-int StrokeDirection(const animation::Clip& clip);
+// animation::Clip::StrokeDirection (+1 maximum, -1 minimum, 0 neither), as the stroke window wants it.
+inline int StrokeDirection(const animation::Clip& clip) { return clip.StrokeDirection(); }
 
 // Throws Error "sim.unknown_joint" when a clip moves a joint the model does not have.
 double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& clip, const CalibrationParams& params = {});

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_util.h"
 #include "core/file_util.h"
 
 namespace gesture::golden {
@@ -81,13 +82,7 @@ std::string Fmt(double v) {
 
 TimingFile ParseTimingFile(const std::string& text, const std::string& path) {
   const Reader r{path};
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error("check.input", std::string("not valid JSON: ") + e.what(),
-                {.file = path, .line = LineOfOffset(text, e.byte == 0 ? 0 : e.byte - 1)});
-  }
+  const json doc = ParseJsonText(text, path, "check.input");  // syntax and 1e999 alike: file, line, column
   if (!doc.is_object()) r.Fail("", "expected a timing.json object with \"gestures\" and \"summary\"");
   TimingFile file;
   file.path = path;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_util.h"
 #include "core/file_util.h"
 
 namespace gesture::regress {
@@ -51,13 +52,7 @@ Suite LoadSuite(const std::string& dir) {
   suite.manifest_path = (fs::path(dir) / kManifestName).string();
   const Reader r{suite.manifest_path};
   const std::string text = ReadFile(suite.manifest_path);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error("regress.manifest", std::string("not valid JSON: ") + e.what(),
-                {.file = suite.manifest_path, .line = LineOfOffset(text, e.byte == 0 ? 0 : e.byte - 1)});
-  }
+  const json doc = ParseJsonText(text, suite.manifest_path, "regress.manifest");
   if (!doc.is_object()) r.Fail("", "expected an object");
   r.Allow(doc, {"format", "name", "notes", "render", "tolerance_ms", "frames", "cases"}, "");
   if (r.String(doc, "format", "format", true) != kSuiteFormat) {

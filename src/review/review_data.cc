@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/json_util.h"
 #include "core/file_util.h"
 
 namespace gesture::review {
@@ -80,12 +81,7 @@ std::string Index(const std::string& array, size_t i) { return array + "[" + std
 json ParseFile(const std::string& path, bool required) {
   if (!required && !std::filesystem::exists(path)) return nullptr;
   const std::string text = ReadFile(path);
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error("review.input", std::string("not valid JSON: ") + e.what(),
-                {.file = path, .line = LineOfOffset(text, e.byte == 0 ? 0 : e.byte - 1)});
-  }
+  return ParseJsonText(text, path, "review.input");
 }
 
 }  // namespace

@@ -75,14 +75,6 @@ void AddGestures(const std::vector<const ScheduledGesture*>& gestures, double t_
   }
 }
 
-int StrokeSign(const animation::Clip& clip) {
-  const int track = clip.TrackIndex(clip.stroke_joint());
-  if (track < 0) return 0;
-  const animation::Track& t = clip.tracks()[static_cast<size_t>(track)];
-  const double rise = t.ValueAt(clip.sync().stroke) - t.ValueAt(0.0);
-  return rise > 0.0 ? 1 : (rise < 0.0 ? -1 : 0);
-}
-
 // Can `next` be reached as blended (with `prev` fading out, or alone entering late)? Samples the commanded
 // targets every 2 ms from the blend's start to next's stroke: no joint may move faster than
 // velocity_fraction x its limit, and next's stroke joint must peak (in its stroke direction, measured from home
@@ -93,7 +85,7 @@ int StrokeSign(const animation::Clip& clip) {
 // stroke direction.
 std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGesture*>& active,
                                           const ScheduledGesture& g, const animation::RobotLimits& robot) {
-  const int sign = StrokeSign(*g.clip_ptr);
+  const int sign = g.clip_ptr->StrokeDirection();
   const auto joint = std::find_if(robot.joints.begin(), robot.joints.end(),
                                   [&](const auto& jl) { return jl.name == g.clip_ptr->stroke_joint(); });
   if (sign == 0 || joint == robot.joints.end()) return std::nullopt;

@@ -121,7 +121,12 @@ TEST(TimingFileTest, ErrorsNameFileAndField) {
 
   EXPECT_EQ(ErrorOf("[1, 2]"),
             "[gesture.check.input] out/timing.json: expected a timing.json object with \"gestures\" and \"summary\"");
-  EXPECT_NE(ErrorOf("{\n\"gestures\": [\n,]}").find("out/timing.json:3: not valid JSON"), std::string::npos);
+  EXPECT_NE(ErrorOf("{\n\"gestures\": [\n,]}").find("out/timing.json:3:"), std::string::npos);
+  // A number too large for a double names file and line, not the JSON library's exception text.
+  const std::string overflow = ErrorOf("{\n\"gestures\": [],\n\"summary\": 1e999}");
+  EXPECT_NE(overflow.find("out/timing.json:3:"), std::string::npos) << overflow;
+  EXPECT_NE(overflow.find("1e999 is out of range"), std::string::npos) << overflow;
+  EXPECT_EQ(overflow.find("json.exception"), std::string::npos) << overflow;
 }
 
 TEST(TimingFileTest, UnreadableFileIsAReadError) {
