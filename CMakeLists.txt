@@ -68,18 +68,44 @@ if(GESTURE_BUILD_TESTS)
 endif()
 
 # Eigen numerics (the predictor engine, the BERT encoder): OpenMP threads for Eigen's products where available,
-# and optional architecture flags. The default build stays portable (x86-64 baseline, SSE2); set e.g.
-# -DGESTURE_PREDICTOR_ARCH_FLAGS=-march=native to let Eigen use AVX2/FMA on the machine that runs it. The flags are
-# PUBLIC: Eigen's templates must be compiled one way in every object of the program.
-set(GESTURE_PREDICTOR_ARCH_FLAGS "" CACHE STRING "Extra compiler flags for the Eigen engines, e.g. -march=native")
+# and architecture flags. By default the engines are compiled for the machine that builds them (-march=native:
+# AVX2/FMA/AVX-512 where the CPU has them; Eigen's GEMM is 3-5x faster than with the x86-64 SSE2 baseline), so the
+# README's plain `cmake -DCMAKE_BUILD_TYPE=Release` gives the fast engine. Packagers building binaries for other
+# machines pass -DGESTURE_PORTABLE=ON (x86-64 baseline, runs anywhere, slower). An explicit
+# -DGESTURE_PREDICTOR_ARCH_FLAGS="..." (e.g. -march=x86-64-v3) overrides both. The flags are PUBLIC: Eigen's
+# templates must be compiled one way in every object that links an engine. Only the Eigen engine targets get them
+# (gesture_eigen_target), so the rest of the program's float results do not depend on the build machine.
+option(GESTURE_PORTABLE "Compile the Eigen engines for the x86-64 baseline instead of -march=native" OFF)
+set(GESTURE_PREDICTOR_ARCH_FLAGS "" CACHE STRING "Compiler flags for the Eigen engines; overrides the -march=native default")
+set(_gesture_arch_flags "${GESTURE_PREDICTOR_ARCH_FLAGS}")
+if(NOT _gesture_arch_flags AND NOT GESTURE_PORTABLE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GESTURE_HAVE_MARCH_NATIVE)
+  if(GESTURE_HAVE_MARCH_NATIVE)
+    set(_gesture_arch_flags -march=native)
+  endif()
+endif()
+if(_gesture_arch_flags)
+  message(STATUS "Eigen engines: ${_gesture_arch_flags}")
+else()
+  message(STATUS "Eigen engines: portable (compiler's default target)")
+endif()
 find_package(OpenMP COMPONENTS CXX)
 function(gesture_eigen_target target)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(${target} PUBLIC OpenMP::OpenMP_CXX)
   endif()
-  if(GESTURE_PREDICTOR_ARCH_FLAGS)
-    separate_arguments(_arch UNIX_COMMAND "${GESTURE_PREDICTOR_ARCH_FLAGS}")
-    target_compile_options(${target} PUBLIC ${_arch})
+  if(_gesture_arch_flags)
+    separate_arguments(_arch UNIX_COMMAND "${_gesture_arch_flags}")
+    # -ffp-contract=off: the compiler may not fuse a*b+c into one FMA on its own (GCC does by default once FMA
+    # exists), so scalar float code rounds as in the portable build (e.g. RandomWeights, which generated the
+    # shipped untrained models bit for bit); Eigen's kernels still use FMA explicitly.
+    target_compile_options(${target} PUBLIC ${_arch} -ffp-contract=off)
+    # GCC 12's AVX-512 intrinsics (_mm512_undefined_ps: `__m512 __Y = __Y;`) trip -Wmaybe-uninitialized in every
+    # Eigen product (GCC bug 105593, fixed in 13): hundreds of false warnings per file otherwise.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(${target} PUBLIC -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()
 

@@ -91,7 +91,7 @@ run_demo() {
 
 run_tests() {
   log "running the test suite"
-  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz"
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz|torch"
 }
 
 # --- sanitizers and fuzzing (docs/reliability.md) ------------------------------------------------------------
@@ -114,7 +114,7 @@ build_asan() {
 run_asan_tests() {
   log "running the test suite under ASan + UBSan"
   sanitizer_env
-  ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz" --timeout 1800
+  ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz|torch" --timeout 1800
 }
 build_and_run_fuzz() {
   log "building the fuzz targets in $FUZZ_BUILD_DIR and fuzzing each for ${FUZZ_SECONDS:-10} s"

@@ -326,9 +326,12 @@ void BertModel::Encode(std::span<const int> ids, std::span<float> out) const {
     throw Error("bert.input", "output has " + std::to_string(out.size()) + " numbers, the model gives " +
                                   std::to_string(config_.hidden_size));
   const Eigen::MatrixXf x = HiddenStates(ids);
-  Eigen::Map<Eigen::VectorXf> v(out.data(), static_cast<Eigen::Index>(out.size()));
-  v = x.rowwise().mean();
+  // The norm is taken on Eigen's own (aligned) storage: on a Map of the caller's buffer, vectorized reductions
+  // peel a different number of leading elements depending on its address mod 64 (AVX-512), so two buffers with
+  // the same input could get results differing in the last bit.
+  Eigen::VectorXf v = x.rowwise().mean();
   v /= std::max(v.norm(), 1e-12f);
+  std::copy(v.data(), v.data() + v.size(), out.begin());
 }
 
 }  // namespace gesture::bert

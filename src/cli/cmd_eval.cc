@@ -1,4 +1,5 @@
 // gesture eval: score a model and the baselines on the test split of BEAT2-format data (docs/evaluation.md).
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,7 @@
 namespace {
 
 struct EvalOptions {
-  std::string data, model, write_template;
+  std::string data, model, write_template, positive_classes = "iconic+metaphoric";
   std::vector<std::string> predictions;
   int train_percent = 80;
   int max_sentences = 0;
@@ -29,6 +30,7 @@ void RunEval(const EvalOptions& o) {
   dp.sentences.pause_s = o.pause;
   dp.split.train_percent = o.train_percent;
   dp.split.speaker_disjoint = o.speaker_disjoint;
+  dp.positive_classes = train::ParsePositiveClasses(o.positive_classes);
   auto data = train::LoadBeat2Dataset(o.data, dp);
   if (o.max_sentences > 0 && static_cast<int>(data.test.size()) > o.max_sentences) {
     // every k-th test sentence: a deterministic sample spread over all test recordings
@@ -50,7 +52,16 @@ void RunEval(const EvalOptions& o) {
   if (!o.model.empty()) {
     auto predictor = predictor::LoadPredictor(o.model);
     if (!predictor->meaningful()) std::cerr << "warning: " << predictor->name() << " is an UNTRAINED model\n";
-    rows.push_back(train::EvaluatePredictor(*predictor, data.test, predictor->name()));
+    // At its stored (calibrated) threshold, and at 0.5 when that differs, so calibration's effect is visible.
+    const auto threshold = predictor->placement_threshold();
+    if (threshold && *threshold != 0.5) {
+      char label[64];
+      std::snprintf(label, sizeof label, " @ %.3g (stored)", *threshold);
+      rows.push_back(train::EvaluatePredictor(*predictor, data.test, predictor->name() + label));
+      rows.push_back(train::EvaluatePredictor(*predictor, data.test, predictor->name() + " @ 0.5", 0.5));
+    } else {
+      rows.push_back(train::EvaluatePredictor(*predictor, data.test, predictor->name()));
+    }
   }
   if (!o.no_baselines) {
     rows.push_back(train::EvaluateMajority(data.train, data.test));
@@ -71,7 +82,8 @@ void RunEval(const EvalOptions& o) {
   }
   std::cout << "Test split of " << o.data << ": " << data.test_stats.recordings << " recordings, "
             << data.test_stats.sentences << " sentences, " << data.test_stats.words << " words ("
-            << data.test_stats.positive_words << " positive). Placement in %, intensity raw.\n\n"
+            << data.test_stats.positive_words << " positive, " << o.positive_classes
+            << "). Placement in %, intensity raw; predicted + / labels + = share of words placed.\n\n"
             << train::MarkdownTable(rows);
 }
 
@@ -86,6 +98,10 @@ void RegisterEval(CLI::App& app) {
   cmd->add_option("--write-template", o->write_template, "write the test sentences as a predictions template");
   gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the split (default 80, as training)",
                           {1, 99});
+  cmd->add_option("--positive-classes", o->positive_classes,
+                  "which sem classes label a word: iconic+metaphoric (default: the paper's score > 0.5 rule) or "
+                  "iconic (docs/beat2-reader.md); use what the model was trained with")
+      ->check(CLI::IsMember({"iconic+metaphoric", "iconic"}));
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker (use what the model was trained with)");
   gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
   gesture::cli::AddNumber(*cmd, "--max-sentences", o->max_sentences, "score a deterministic sample of N test sentences (every "

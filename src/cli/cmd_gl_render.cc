@@ -2,6 +2,7 @@
 // per-word predictions, a timeline of gestures from the animation library, the simulated robot playing it,
 // a review video with the speech audio, and timing.json measuring every stroke against its word.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "check/timing_report.h"
@@ -11,6 +12,7 @@
 #include "core/emotion.h"
 #include "mapping/compare.h"
 #include "pipeline/render_job.h"
+#include "pipeline/render_stats.h"
 
 namespace gesture::cli {
 namespace {
@@ -32,6 +34,7 @@ struct RenderJobOptions {
   bool no_coarticulation = false;
   bool strict = false;
   std::string compare;  // a second mapping: render both on the same speech and predictions
+  std::string stats_json;  // speed figures (docs/rendering.md, "Stage times")
   RenderOptions render;
 
   pipeline::RenderJob ToJob() const {
@@ -70,9 +73,19 @@ void RunCompare(const RenderJobOptions& o, const pipeline::RenderJob& job) {
 }
 
 void RunRender(const RenderJobOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
   const pipeline::RenderJob job = o.ToJob();
-  if (!o.compare.empty()) return RunCompare(o, job);
+  if (!o.compare.empty()) {
+    if (!o.stats_json.empty()) {
+      throw ExitCode{2, "--stats-json times one render; it cannot be combined with --compare"};
+    }
+    return RunCompare(o, job);
+  }
   const pipeline::RenderOutputs out = pipeline::RunRenderJob(job);
+  const pipeline::RenderStats stats = pipeline::StatsOf(
+      job, out, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::fprintf(stderr, "%s\n", pipeline::StagesLine(stats).c_str());
+  if (!o.stats_json.empty()) pipeline::WriteRenderStats(o.stats_json, stats);
   std::printf("wrote %s:", o.output_dir.c_str());
   for (const std::string& name : out.files) std::printf(" %s", name.c_str());
   std::printf("\n");
@@ -110,8 +123,8 @@ void RegisterRender(CLI::App& app) {
   command->add_option("--audio", o->audio, "The recording that matches --timings (WAV); without it the video "
                                            "gets a silent track of the timings' length")
       ->check(CLI::ExistingFile);
-  command->add_option("--model", o->model, "Predictor: a model directory or 'baseline' (default: the shipped "
-                                           "model, else the lexical baseline)");
+  command->add_option("--model", o->model, "Predictor: a model directory or 'baseline' (default: what "
+                                           "models/default.json names, the lexical baseline)");
   command->add_option("--mapping", o->mapping, "Animation library index (default animations/library.json)")
       ->check(CLI::ExistingFile);
   command->add_option("--urdf", o->urdf, "Robot URDF for clip limits (default: <robot folder>/<name>.urdf)");
@@ -132,6 +145,9 @@ void RegisterRender(CLI::App& app) {
                       "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "
                       "per gesture)")
       ->check(CLI::ExistingFile);
+  command->add_option("--stats-json", o->stats_json,
+                      "Write the speed figures to FILE: audio and wall seconds, frames, wall/audio and the seconds "
+                      "of each stage (docs/rendering.md, \"Stage times\")");
   o->render.AddTo(*command);
   command->callback([o] { RunRender(*o); });
 }

@@ -113,8 +113,8 @@ void RegisterPredict(CLI::App& app) {
                   "animation library that the text's clip= and bin= marks refer to (default animations/library.json)");
   cmd->add_option("--emotion", options->emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)");
   cmd->add_option("--model", options->model,
-                  "model directory (config.json + model.safetensors) or 'baseline'; default: models/predictor if it "
-                  "holds a trained model, else the lexical baseline");
+                  "model directory (config.json + model.safetensors) or 'baseline'; default: the predictor "
+                  "models/default.json names (the lexical baseline; models/README.md says why)");
   cmd->add_flag("--baseline", options->baseline, "use the lexical baseline (same as --model baseline)");
   cmd->add_flag("--json", options->json, "print JSON instead of a table");
   gesture::cli::AddNumber(*cmd, "--threads", options->threads, "threads for the Perceiver engine (default 1)", {1, 256});

@@ -25,7 +25,7 @@ struct SweepOptions {
   int epochs = 5, threads = 0, latency_words = 20, latency_runs = 20;
   long max_words_per_epoch = 0;
   uint64_t seed = 1;
-  double learning_rate = 3e-4;
+  double learning_rate = 5e-4;
   bool speaker_disjoint = false, json = false;
 };
 
@@ -124,7 +124,7 @@ void RegisterSweep(CLI::App& app) {
   gesture::cli::AddNumber(*cmd, "--epochs", o->epochs, "maximum epochs per configuration (default 5)", {1, 100000});
   gesture::cli::AddNumber(*cmd, "--max-words-per-epoch", o->max_words_per_epoch, "cap on training words per epoch", {0, 1e12});
   gesture::cli::AddNumber(*cmd, "--seed", o->seed, "training seed (default 1)", {0, 9007199254740992.0});
-  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW learning rate (default 3e-4)", {1e-12, 10});
+  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW peak learning rate (default 5e-4)", {1e-12, 10});
   gesture::cli::AddNumber(*cmd, "--threads", o->threads, "torch threads for training (default: all cores)", {0, 1024});
   gesture::cli::AddNumber(*cmd, "--latency-words", o->latency_words, "words per sentence for GFLOPs and latency (default 20)", {1, 10000});
   gesture::cli::AddNumber(*cmd, "--latency-runs", o->latency_runs, "timed engine runs per configuration (median; default 20)", {1, 100000});

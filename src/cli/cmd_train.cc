@@ -21,9 +21,11 @@ struct TrainOptions {
   int epochs = 10, batch = 64, patience = 3, threads = 0, validation_percent = 10, train_percent = 80;
   int depth = 0, self_blocks = 0, max_recordings = 0;
   uint64_t seed = 1;
-  double learning_rate = 3e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2;
+  double learning_rate = 5e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2, clip = 1.0;
+  int warmup = 100;
+  std::string schedule = "cosine", init = "attend", device = "cpu";
   long max_words_per_epoch = 0;
-  bool no_class_weighting = false, speaker_disjoint = false, quiet = false;
+  bool class_weighting = false, no_class_weighting = false, speaker_disjoint = false, quiet = false;
 };
 
 void RunTrain(const TrainOptions& o) {
@@ -56,7 +58,15 @@ void RunTrain(const TrainOptions& o) {
   tp.learning_rate = o.learning_rate;
   tp.weight_decay = o.weight_decay;
   tp.pos_weight = o.pos_weight;
-  tp.class_weighting = !o.no_class_weighting;
+  tp.class_weighting = o.class_weighting && !o.no_class_weighting;
+  tp.warmup_steps = o.warmup;
+  tp.schedule = o.schedule;
+  tp.gradient_clip = o.clip;
+  tp.device = o.device;
+  if (o.init == "random") {  // predictor::RandomWeights as they are (the engine's test initialisation)
+    tp.init_attention_logit = 0.0;
+    tp.init_value_gain = 1.0;
+  }
   tp.validation_percent = o.validation_percent;
   tp.patience = o.patience;
   tp.seed = o.seed;
@@ -67,13 +77,15 @@ void RunTrain(const TrainOptions& o) {
 #ifdef GESTURE_HAVE_TORCH
   const auto report = train::TrainModel(data.train, config, features, o.output, tp);
   std::cout << "wrote " << o.output << " (best epoch " << report.best_epoch << ", validation loss "
-            << report.best_validation_loss << ", " << static_cast<long>(report.words_per_second)
-            << " training words/s)\n";
+            << report.best_validation_loss << ", validation F1 " << report.validation_f1_at_threshold
+            << " at placement threshold " << report.placement_threshold << ", "
+            << static_cast<long>(report.words_per_second) << " training words/s)\n";
 #endif
 }
 
 struct CorpusOptions {
-  std::string output, from_script;
+  std::string output, from_script, rule = "gated";
+  double planted_rate = 0.2;
   int speakers = 25, recordings = 48, sentences = 15, max_scripts = 0;
   uint64_t seed = 7;
   bool single_format = false;
@@ -93,6 +105,8 @@ void RunCorpus(const CorpusOptions& o) {
     p.sentences_per_recording = o.sentences;
     p.seed = o.seed;
     p.mixed_formats = !o.single_format;
+    p.planted_rate = o.planted_rate;
+    p.rule = o.rule == "arousal" ? train::PlantedRuleKind::kArousal : train::PlantedRuleKind::kGated;
     s = train::GeneratePlantedCorpus(o.output, p);
   }
   std::cout << "wrote " << o.output << ": " << s.recordings << " recordings, " << s.sentences << " sentences, "
@@ -112,10 +126,21 @@ void RegisterTrain(CLI::App& app) {
   gesture::cli::AddNumber(*cmd, "--epochs", o->epochs, "maximum epochs (default 10)", {1, 100000});
   gesture::cli::AddNumber(*cmd, "--seed", o->seed, "seed for weights, shuffling and the validation split (default 1)", {0, 9007199254740992.0});
   gesture::cli::AddNumber(*cmd, "--batch", o->batch, "words per batch (default 64)", {1, 1000000});
-  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW learning rate (default 3e-4)", {1e-12, 10});
+  gesture::cli::AddNumber(*cmd, "--lr", o->learning_rate, "AdamW peak learning rate (default 5e-4)", {1e-12, 10});
+  gesture::cli::AddNumber(*cmd, "--warmup", o->warmup, "linear learning-rate warm-up steps (default 100, at most a tenth of all steps)", {0, 1e9});
+  cmd->add_option("--schedule", o->schedule, "learning rate after warm-up: cosine (decay to 5 % at the last step; default) or constant")
+      ->check(CLI::IsMember({"cosine", "constant"}));
+  gesture::cli::AddNumber(*cmd, "--clip", o->clip, "max global gradient norm (default 1; 0: no clipping)", {0, 1e9});
+  cmd->add_option("--init", o->init, "initial weights: attend (default: first cross-attention reads positions spread "
+                                     "over the input; docs/training.md) or random (predictor::RandomWeights)")
+      ->check(CLI::IsMember({"attend", "random"}));
+  cmd->add_option("--device", o->device, "cpu (default) or cuda (needs a CUDA build of libtorch)")
+      ->check(CLI::IsMember({"cpu", "cuda"}));
   gesture::cli::AddNumber(*cmd, "--weight-decay", o->weight_decay, "AdamW weight decay (default 0.01)", {0, 10});
-  gesture::cli::AddNumber(*cmd, "--pos-weight", o->pos_weight, "BCE weight of positive words; default: negatives/positives", {0, 1e6});
-  cmd->add_flag("--no-class-weighting", o->no_class_weighting, "plain BCE (positive weight 1)");
+  cmd->add_flag("--class-weighting", o->class_weighting, "weigh positive words in the BCE (default off: plain BCE, "
+                                                          "and the placement threshold is chosen on validation)");
+  gesture::cli::AddNumber(*cmd, "--pos-weight", o->pos_weight, "with --class-weighting: BCE weight of positive words; default: negatives/positives (capped at 20)", {0, 1e6});
+  cmd->add_flag("--no-class-weighting", o->no_class_weighting, "plain BCE (positive weight 1; the default)");
   gesture::cli::AddNumber(*cmd, "--patience", o->patience, "early stopping: epochs without validation improvement (default 3)", {1, 100000});
   gesture::cli::AddNumber(*cmd, "--validation-percent", o->validation_percent,
                           "training recordings held out for validation (default 10)", {0, 99});
@@ -149,6 +174,11 @@ void RegisterCorpus(CLI::App& app) {
                           {1, 100000});
   gesture::cli::AddNumber(*cmd, "--seed", o->seed, "planted corpus: random seed (default 7)", {0, 9007199254740992.0});
   cmd->add_flag("--single-format", o->single_format, "planted corpus: long-form UTF-8 TextGrids only");
+  cmd->add_option("--rule", o->rule, "planted corpus: gated (default: planted words placed only in high-arousal "
+                                     "emotions) or arousal (a third of them placed in every emotion, the rest only in "
+                                     "high arousal; intensity scales with arousal; docs/training.md)")
+      ->check(CLI::IsMember({"gated", "arousal"}));
+  gesture::cli::AddNumber(*cmd, "--planted-rate", o->planted_rate, "planted corpus: share of words drawn from the planted words (default 0.2)", {0, 1});
   cmd->callback([o] { RunCorpus(*o); });
 }
 

@@ -78,7 +78,10 @@ int JsonInt(const nlohmann::json& value, int min, int max, const std::string& id
   // unsigned values above INT64_MAX and signed ones outside [min, max] are refused before any narrowing
   const bool too_big = value.is_number_unsigned() ? value.get<uint64_t>() > static_cast<uint64_t>(max)
                                                   : value.get<int64_t>() > max;
-  const bool too_small = !value.is_number_unsigned() && value.get<int64_t>() < min;
+  // nlohmann stores every non-negative integer as unsigned: 0 must still meet a positive minimum
+  const bool too_small = value.is_number_unsigned()
+                             ? min > 0 && value.get<uint64_t>() < static_cast<uint64_t>(min)
+                             : value.get<int64_t>() < min;
   if (too_big || too_small) {
     const std::string shown = value.is_number_unsigned() ? std::to_string(value.get<uint64_t>())
                                                          : std::to_string(value.get<int64_t>());

@@ -111,7 +111,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
                                       [&](const WordTiming& w) { return w.start_ms >= earliest_ms; });
     double best = -1.0;
     for (Emotion e : emotions) {
-      const auto predictions = predictor->Predict(prepared.speech.text, e);
+      const auto predictions = predictor->Predict(prepared.speech.text, e, prepared.speech.words);
       for (const WordPrediction& p : predictions) {
         const bool late = words.at(static_cast<size_t>(p.word_index)).start_ms >= earliest_ms;
         // Without a late enough word, the latest one comes closest.

@@ -20,6 +20,7 @@
 #include "core/paths.h"
 #include "interchange/bvh.h"
 #include "interchange/joint_trajectory_json.h"
+#include "pipeline/lag_calibration.h"
 #include "pipeline/staging.h"
 #include "pipeline/trajectory_streams.h"
 #include "pipeline/verified_timeline.h"
@@ -38,6 +39,21 @@ namespace gesture::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Seconds since the previous Lap (or construction), for adding each part of a job to its stage.
+class LapTimer {
+ public:
+  double Lap() {
+    const Clock::time_point now = Clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return seconds;
+  }
+
+ private:
+  Clock::time_point last_ = Clock::now();
+};
 
 // Every file a render can write; a successful run removes those it did not write this time (a --no-video run
 // must not leave the previous run's video beside its new timing.json).
@@ -106,6 +122,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
                 {.field = "--text"});
   }
   PreparedInputs prepared;
+  LapTimer lap;
   // Marks are removed before anything else reads the text: speech, the predictor and words.json get the plain
   // text (so its timings are those of the unmarked text), and the overrides refer to its words.
   const text::MarkedText marked = text::ParseMarkup(job.text);
@@ -130,13 +147,15 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
     prepared.speech_source = synthesizer->Describe();
     prepared.speech = {utterance.text, utterance.words, utterance.duration_ms()};
   }
+  prepared.speech_seconds = lap.Lap();
   if (job.progress) {
     std::fprintf(stderr, "[speech] %zu words, %.0f ms (%s)\n", prepared.speech.words.size(),
                  prepared.speech.duration_ms, prepared.speech_source.c_str());
   }
+  lap.Lap();
 
   auto predictor = predictor::LoadPredictor(job.model);
-  prepared.predictions = predictor->Predict(prepared.speech.text, job.emotion);
+  prepared.predictions = predictor->Predict(prepared.speech.text, job.emotion, prepared.speech.words);
   prepared.predictor_name = predictor->name();
   prepared.predictor_meaningful = predictor->meaningful();
   if (!marked.overrides.empty()) {
@@ -155,6 +174,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
       std::fprintf(stderr, "[markup] %zu marked words:%s\n", prepared.overrides.size(), line.c_str());
     }
   }
+  prepared.predict_seconds = lap.Lap();
   if (job.progress) {
     int placed = 0;
     for (const auto& p : prepared.predictions) placed += p.placement ? 1 : 0;
@@ -165,7 +185,8 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
 }
 
 RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepared) {
-  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wall_start = Clock::now();
+  LapTimer lap;
   if (job.output_dir.empty()) throw Error("cli.usage", "no output folder given", {.field = "--output"});
   if (!(job.fps >= 1.0 && job.fps <= 240.0)) {
     throw Error("render.params", "fps must be in [1, 240], got " + std::to_string(job.fps), {.field = "fps"});
@@ -174,6 +195,10 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   const std::string dir = staging.path() + "/";
   RenderOutputs out;
   out.output_dir = job.output_dir;
+  StageSeconds& stages = out.stages;
+  stages.speech = prepared.speech_seconds;
+  stages.predict = prepared.predict_seconds;
+  out.audio_seconds = prepared.speech.duration_ms / 1000.0;
   auto write = [&](const std::string& name, const std::string& contents) {
     WriteFileAtomic(dir + name, contents);
     out.files.push_back(name);
@@ -187,6 +212,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                                                         prepared.overrides)
                                    .dump(2) +
                                "\n");
+  stages.output += lap.Lap();
 
   const std::string urdf = JobUrdfPath(job);
   const animation::Library library = LoadJobLibrary(job);
@@ -197,7 +223,12 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   schedule_params.coarticulate = job.coarticulate;
   schedule_params.audio_end_ms = prepared.speech.duration_ms;
   schedule_params.overrides = prepared.overrides;
-  if (job.lag_compensation) schedule_params.stroke_lag_ms = check::CalibrateStrokeLag(model, library);
+  stages.setup += lap.Lap();
+  // The lags of the clips this emotion and these marks can play (the timeline is that of the whole library's).
+  if (job.lag_compensation) {
+    schedule_params.stroke_lag_ms = CalibrateJobClips(model, library, job.emotion, prepared.overrides);
+  }
+  stages.calibrate += lap.Lap();
   const VerifiedTimeline verified = BuildVerifiedTimeline(model, prepared.predictions, prepared.speech.words,
                                                          job.emotion, library, schedule_params);
   const schedule::Timeline& timeline = verified.timeline;
@@ -209,6 +240,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                  timeline.gestures().size(), timeline.dropped().size(), verified.unreachable.size(), verified.rounds,
                  verified.rounds == 1 ? "" : "s");
   }
+  stages.schedule += lap.Lap();
 
   std::vector<int> model_joint_of_timeline;
   for (const std::string& name : timeline.joint_names()) model_joint_of_timeline.push_back(model.JointIndex(name));
@@ -251,11 +283,24 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   }
   out.frames = result.frames;
   out.render_seconds = result.render_seconds;
+  const render::PlaybackTimes& played = result.times;
+  stages.setup += played.setup_s;
+  stages.simulate += played.simulate_s;
+  stages.render += played.render_s;
+  stages.readback += played.readback_s;
+  stages.measure += played.observe_s;
+  stages.output += played.write_s;
+  stages.encode_wait += played.encode_wait_s;
+  stages.encode += played.encode_cpu_s;
+  // The rest of the playback (the loop itself, progress lines) stays in `other`.
+  lap.Lap();
 
   out.report = meter.Report(job.fps);
   out.report.summary.sync = MeasureSync(prepared.wav_bytes, streams.sync_positions(), job.progress);
+  stages.measure += lap.Lap();
   write("timing.json", check::TimingReportToJson(out.report).dump(2) + "\n");
   out.files.push_back("trajectory.csv");  // written by `streams` as the simulation ran
+  stages.output += lap.Lap();
   // The same motion at the video rate for other tools: BVH (Blender, GENEA) and ROS 2 JointTrajectory JSON.
   const interchange::JointMotion motion = streams.TakeVideoMotion();
   write("trajectory.bvh", interchange::MotionToBvh(animation::LoadRobotKinematics(urdf), motion));
@@ -263,6 +308,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // The review page and still are built from the files just written (docs/review-page.md).
   const review::ReviewFiles review_files = review::WriteReview(staging.path(), {.mapping = library.name()});
   out.files.insert(out.files.end(), review_files.names.begin(), review_files.names.end());
+  stages.measure += lap.Lap();
   if (job.progress) {
     std::fprintf(stderr, "[review] review.html %.1f ms, timeline.png %.1f ms\n", review_files.html_ms,
                  review_files.png_ms);
@@ -277,7 +323,13 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
 
   ThrowIfInterrupted();  // a signal during the last steps still means "discard this run"
   staging.Commit(out.files, kKnownOutputs);
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  stages.output += lap.Lap();
+  out.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  out.total_seconds = out.wall_seconds + stages.speech + stages.predict;
+  stages.other = std::max(0.0, out.total_seconds - (stages.speech + stages.predict + stages.setup + stages.calibrate +
+                                                    stages.schedule + stages.simulate + stages.render +
+                                                    stages.readback + stages.encode_wait + stages.measure +
+                                                    stages.output));
   return out;
 }
 

@@ -78,6 +78,28 @@ struct PreparedInputs {
   // (forced clip or bin, per-word lead, forced gestures win overlaps). A caller that replaces the predictions
   // wholesale (the mapping grid) clears them.
   std::vector<text::WordOverride> overrides;
+  double speech_seconds = 0.0;   // synthesis (or reading the imported timings and audio)
+  double predict_seconds = 0.0;  // loading the predictor and predicting (overrides included)
+};
+
+// Where a job's time went, in seconds of the steady clock (docs/rendering.md, "Stage times"). All but encode
+// are spent one after another on the job's thread, so they add up to its wall time (`other` is the rest);
+// encode is the ffmpeg process's CPU time, which runs in parallel with simulate/render/readback/measure.
+struct StageSeconds {
+  double speech = 0.0;       // PreparedInputs::speech_seconds
+  double predict = 0.0;      // PreparedInputs::predict_seconds
+  double setup = 0.0;        // mapping, scene, GL context and ffmpeg start
+  double calibrate = 0.0;    // the actuator lag calibration (check::CalibrateStrokeLag)
+  double schedule = 0.0;     // the timeline, its verification playbacks and the timeline exports
+  double simulate = 0.0;     // motion source + physics steps of the main playback
+  double render = 0.0;       // drawing the frames (render::Renderer::Times::draw_s)
+  double readback = 0.0;     // reading them back (render::Renderer::Times::readback_s)
+  double encode_wait = 0.0;  // blocked on the encoder (a full frame queue, the final flush)
+  double measure = 0.0;      // stroke meter and trajectory streams during the playback, the report, synchrony
+                             // scores, motion exports, review page
+  double output = 0.0;       // writing the input files, timing.json, the contact sheet, committing the folder
+  double other = 0.0;        // the job's wall time not in the stages above
+  double encode = 0.0;       // ffmpeg's CPU time (user + system), in parallel
 };
 
 // Stage 2 result: the measured timings and where everything went.
@@ -88,6 +110,9 @@ struct RenderOutputs {
   int frames = 0;                         // rendered frames (0 with video = false)
   double render_seconds = 0.0;            // rendering + encoding
   double wall_seconds = 0.0;              // the whole of RenderPrepared
+  double total_seconds = 0.0;             // wall_seconds + the speech and predict stages
+  double audio_seconds = 0.0;             // the speech's duration
+  StageSeconds stages;
   std::vector<std::string> files;         // file names written into output_dir, in writing order
   // One low-resolution frame per gesture (report.gestures order), taken at its measured stroke (the frame
   // stroke when frames were measured, else the simulated one); empty with video = false.

@@ -86,6 +86,14 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
   if (!(c.placement_threshold >= 0.0 && c.placement_threshold <= 1.0))
     Fail(file, "placement_threshold", "must be within [0, 1]");
 
+  if (const json* split = Member(j, "sentences")) {
+    if (!split->is_object()) Fail(file, "sentences", "expected an object");
+    ReadInt(*split, "max_words", "sentences.", file, c.sentences.max_words, 1, 100000);
+    ReadDouble(*split, "pause_ms", "sentences.", file, c.sentences.pause_ms);
+    if (!(c.sentences.pause_ms >= 0.0 && c.sentences.pause_ms <= 1e6))
+      Fail(file, "sentences.pause_ms", "must be within [0, 1e6] milliseconds");
+  }
+
   const json* arch = Member(j, "architecture");
   if (arch == nullptr || !arch->is_object()) Fail(file, "architecture", "missing object");
   auto& a = c.architecture;
@@ -169,6 +177,7 @@ json ModelConfigToJson(const ModelConfig& c) {
                 {"ffn_width", a.ffn_width},
                 {"layer_norm_eps", a.layer_norm_eps}}},
               {"placement_threshold", c.placement_threshold},
+              {"sentences", {{"max_words", c.sentences.max_words}, {"pause_ms", c.sentences.pause_ms}}},
               {"embeddings",
                {{"word", {{"format", c.word_embeddings.format}, {"path", c.word_embeddings.path}}},
                 {"sentence", sentence}}}};

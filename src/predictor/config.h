@@ -58,13 +58,21 @@ struct SentenceEmbeddingConfig {
   std::string path;                              // precomputed: JSON Lines file; bert: Hugging Face folder
 };
 
+// How utterances are cut into model inputs (text::SplitSentences): the trainer stores what its data used, so
+// inference cuts sentences the same way.
+struct SentenceSplitConfig {
+  int max_words = 40;       // the paper's cap; longer sentences become near-equal chunks
+  double pause_ms = 200.0;  // with word timings, a gap this long ends a sentence (0: pauses ignored)
+};
+
 struct ModelConfig {
   std::string format = "gesture-perceiver";
   int version = 1;
   bool trained = false;       // false: random weights, for tests only; predictions mean nothing
   std::string description;
   ArchitectureConfig architecture;
-  double placement_threshold = 0.5;  // placement = probability >= threshold
+  double placement_threshold = 0.5;  // placement = probability >= threshold (the trainer calibrates it)
+  SentenceSplitConfig sentences;
   WordEmbeddingConfig word_embeddings;
   SentenceEmbeddingConfig sentence_embeddings;
 };

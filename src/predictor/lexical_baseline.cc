@@ -150,7 +150,9 @@ class LexicalBaseline : public Predictor {
     return letters >= 3 ? WordClass::kContent : WordClass::kFunction;
   }
 
-  std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion) override {
+  // Word by word: sentence boundaries (and so the timings) do not change its rules.
+  std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion,
+                                      std::span<const WordTiming> = {}) override {
     const double arousal = EmotionArousal(emotion);
     std::vector<WordPrediction> out;
     const auto words = text::SplitWords(text);

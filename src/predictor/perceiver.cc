@@ -1,5 +1,6 @@
 #include "predictor/perceiver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <unsupported/Eigen/SpecialFunctions>
@@ -8,21 +9,10 @@
 
 #ifdef _OPENMP
 #include <omp.h>
-#define GESTURE_OMP_PARALLEL_FOR _Pragma("omp parallel for schedule(static) num_threads(Eigen::nbThreads())")
-#else
-#define GESTURE_OMP_PARALLEL_FOR
 #endif
 
 namespace gesture::predictor {
 namespace {
-
-int ThreadIndex() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
 
 int MaxThreads() {
 #ifdef _OPENMP
@@ -254,69 +244,223 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
   first_queries_.resize(config_.num_latents, config_.cross_inner());
   LinearRows(normed, x.q_proj, first_queries_);
   first_queries_ *= 1.0f / std::sqrt(static_cast<float>(config_.cross_head_dim));
+  if (config_.cross_heads == 1) {
+    first_query_keys_ = first_queries_ * x.k_proj.weight;                       // [N x C]
+    first_query_bias_ = first_queries_ * x.k_proj.bias.transpose();             // [N]
+    first_value_out_ = x.out_proj.weight * x.v_proj.weight;                     // [d x C]
+    first_value_out_bias_ = x.v_proj.bias * x.out_proj.weight.transpose();      // [d]
+  }
 }
 
 // --- optimized forward --------------------------------------------------------------------------------------------
 
-PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words) {
+PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int threads) {
   const auto& c = model.config();
-  const int n = c.num_latents, inner = c.cross_inner(), tokens = c.token_dim();
+  const int n = c.num_latents, d = c.latent_dim, inner = c.cross_inner(), tokens = c.token_dim();
+  const int e = c.word_dim, words = std::max(1, tile_words);
+  tile_words_ = words;
   sentence_tokens_.resize(c.sentence_dim, tokens);
   sentence_tokens_.rightCols(tokens - 1) = model.position_features().topRows(c.sentence_dim);
-  sentence_normed_.resize(c.sentence_dim, tokens);
+  sentence_normed_.assign(static_cast<size_t>(2 * c.depth), Matrix(c.sentence_dim, tokens));
   sentence_keys_.assign(static_cast<size_t>(c.depth), Matrix(c.sentence_dim, inner));
   sentence_values_.assign(static_cast<size_t>(c.depth), Matrix(c.sentence_dim, inner));
   first_max_.resize(n, c.cross_heads);
   first_sum_.resize(n, c.cross_heads);
   first_weighted_values_.resize(n, inner);
-  const int threads = MaxThreads();
+  if (c.cross_heads == 1) first_weighted_out_.resize(n, d);
   const int widest = std::max({c.input_tokens(), n, c.sentence_dim});
-  scores_.assign(static_cast<size_t>(threads), Matrix(n, widest));
-  row_max_.assign(static_cast<size_t>(threads), ColVector(n));
-  row_scale_.assign(static_cast<size_t>(threads), ColVector(n));
-  row_sum_.assign(static_cast<size_t>(threads), ColVector(n));
-  Reserve(model, std::max(1, tile_words));
-}
-
-void PerceiverState::Reserve(const PerceiverModel& model, int words) {
-  if (words <= capacity_) return;
-  const auto& c = model.config();
-  const int n = c.num_latents, d = c.latent_dim, inner = c.cross_inner(), tokens = c.token_dim();
-  const int e = c.word_dim;
-  capacity_ = words;
-  word_tokens_.resize(words * e, tokens);
-  for (int w = 0; w < words; ++w)
-    word_tokens_.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
-  word_normed_.resize(words * e, tokens);
-  word_keys_.resize(words * e, inner);
-  word_values_.resize(words * e, inner);
-  latents_.resize(words * n, d);
-  normed_.resize(words * n, d);
-  queries_.resize(words * n, std::max(d, inner));
-  keys_.resize(words * n, d);
-  values_.resize(words * n, d);
-  attention_.resize(words * n, std::max(d, inner));
-  hidden_.resize(words * n, c.ffn_width);
-  pooled_.resize(words, d);
+  tiles_.resize(static_cast<size_t>(threads > 0 ? threads : MaxThreads()));
+  for (Tile& t : tiles_) {
+    t.word_tokens.resize(words * e, tokens);
+    for (int w = 0; w < words; ++w) t.word_tokens.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
+    t.word_normed.resize(words * e, tokens);
+    t.word_keys.resize(words * e, inner);
+    t.word_values.resize(words * e, std::max(inner, d));
+    t.latents.resize(words * n, d);
+    t.normed.resize(words * n, d);
+    t.queries.resize(words * n, std::max(d, inner));
+    t.keys.resize(words * n, d);
+    t.values.resize(words * n, d);
+    t.attention.resize(words * n, std::max(d, inner));
+    t.hidden.resize(words * n, c.ffn_width);
+    t.pooled.resize(words, d);
+    t.scores.resize(n, widest);
+    t.row_max.resize(n);
+    t.row_scale.resize(n);
+    t.row_sum.resize(n);
+  }
 }
 
 namespace {
 
-void FeedForward(const FeedForwardWeights& f, float eps, Eigen::Index rows, Matrix& z, Matrix& normed, Matrix& hidden) {
-  auto zr = z.topRows(rows);
-  auto nr = normed.topRows(rows);
-  auto hr = hidden.topRows(rows);
+struct LinearWeightsView {
+  const Matrix& weight;
+  const RowVector& bias;
+};
+
+// y = x W^T + b, with the bias written first so the product accumulates into it (no zero fill, no second pass).
+template <typename In, typename L, typename Out>
+void LinearInto(const In& x, const L& l, Out&& out) {
+  out.rowwise() = l.bias;
+  out.noalias() += x * l.weight.transpose();
+}
+
+void FeedForward(const FeedForwardWeights& f, float eps, Eigen::Index rows, PerceiverState::Tile& t) {
+  auto zr = t.latents.topRows(rows);
+  auto nr = t.normed.topRows(rows);
+  auto hr = t.hidden.topRows(rows);
   LayerNormRows(zr, f.norm, eps, nr);
-  LinearRows(nr, f.fc1, hr);
+  LinearInto(nr, f.fc1, hr);
   GeluInPlace(hr);
-  zr.noalias() += hr * f.fc2.weight.transpose();
   zr.rowwise() += f.fc2.bias;
+  zr.noalias() += hr * f.fc2.weight.transpose();
+}
+
+// The words of one tile (the sentence part is in `st`): num_words <= tile capacity.
+void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Matrix& first_sum,
+                 const Matrix& first_weighted_values, const Matrix& first_weighted_out,
+                 const std::vector<Matrix>& sentence_keys,
+                 const std::vector<Matrix>& sentence_values, PerceiverState::Tile& t, const float* words,
+                 int num_words, float* placement_probability, float* intensity) {
+  const auto& c = model.config();
+  const auto& wt = model.weights();
+  const float eps = static_cast<float>(c.layer_norm_eps);
+  const int n = c.num_latents, d = c.latent_dim, e = c.word_dim, s = c.sentence_dim;
+  const int heads_x = c.cross_heads, dh_x = c.cross_head_dim, heads_s = c.self_heads, dh_s = c.self_head_dim();
+  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * n;
+  const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
+  const float scale_x = 1.0f / std::sqrt(static_cast<float>(dh_x));
+  const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
+
+  // Word tokens of the tile (position columns were filled once by the state).
+  for (int w = 0; w < num_words; ++w) {
+    for (int k = 0; k < e; ++k) t.word_tokens(w * e + k, 0) = words[static_cast<size_t>(w) * e + k];
+  }
+
+  auto z = t.latents.topRows(rows);
+  for (int l = 0; l < c.depth; ++l) {
+    const auto& layer = wt.layers[static_cast<size_t>(l)];
+    const auto& x = layer.cross_attn;
+    auto word_tokens = t.word_tokens.topRows(word_rows);
+    auto word_normed = t.word_normed.topRows(word_rows);
+    LayerNormRows(word_tokens, x.norm_inputs, eps, word_normed);
+    auto attention = t.attention.topRows(rows).leftCols(c.cross_inner());
+
+    if (l == 0 && heads_x == 1) {
+      // One cross head: scores and values folded through the projections (PerceiverModel), merged with the
+      // cached sentence part by the online-softmax rule; the result is already through out_proj.
+      auto values_out = t.word_values.topRows(word_rows).leftCols(d);
+      LinearInto(word_normed, LinearWeightsView{model.first_value_out(), model.first_value_out_bias()}, values_out);
+      auto scores = t.scores.leftCols(e);
+      for (int w = 0; w < num_words; ++w) {
+        scores.noalias() = model.first_query_keys() * word_normed.middleRows(w * e, e).transpose();
+        scores.colwise() += model.first_query_bias();
+        t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(0));
+        scores.array().colwise() -= t.row_max.array();
+        scores.array() = scores.array().exp();
+        t.row_scale = (first_max.col(0) - t.row_max).array().exp().matrix();
+        t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(0));
+        auto zw = z.middleRows(w * n, n);
+        zw = t.row_scale.asDiagonal() * first_weighted_out;
+        zw.noalias() += scores * values_out.middleRows(w * e, e);
+        zw.array().colwise() /= t.row_sum.array();
+        zw += wt.latents;
+        zw.rowwise() += x.out_proj.bias;
+      }
+    } else if (l == 0) {
+      LinearInto(word_normed, x.k_proj, t.word_keys.topRows(word_rows));
+      LinearInto(word_normed, x.v_proj, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+      // Merge the cached sentence part with each word's part: softmax over [sentence | word] tokens computed
+      // as two blocks sharing one row maximum.
+      auto scores = t.scores.leftCols(e);
+      for (int w = 0; w < num_words; ++w) {
+        for (int h = 0; h < heads_x; ++h) {
+          scores.noalias() = model.first_queries().middleCols(h * dh_x, dh_x) *
+                             t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
+          t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(h));
+          scores.array().colwise() -= t.row_max.array();
+          scores.array() = scores.array().exp();
+          t.row_scale = (first_max.col(h) - t.row_max).array().exp().matrix();
+          t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(h));
+          auto out = attention.block(w * n, h * dh_x, n, dh_x);
+          out = t.row_scale.asDiagonal() * first_weighted_values.middleCols(h * dh_x, dh_x);
+          out.noalias() += scores * t.word_values.block(w * e, h * dh_x, e, dh_x);
+          out.array().colwise() /= t.row_sum.array();
+        }
+      }
+      for (int w = 0; w < num_words; ++w) z.middleRows(w * n, n) = wt.latents;
+      z.rowwise() += x.out_proj.bias;
+      z.noalias() += attention * x.out_proj.weight.transpose();
+    } else {
+      LinearInto(word_normed, x.k_proj, t.word_keys.topRows(word_rows));
+      LinearInto(word_normed, x.v_proj, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+      auto normed = t.normed.topRows(rows);
+      auto queries = t.queries.topRows(rows).leftCols(c.cross_inner());
+      LayerNormRows(z, x.norm_latents, eps, normed);
+      LinearInto(normed, x.q_proj, queries);
+      queries *= scale_x;
+      const auto& sk = sentence_keys[static_cast<size_t>(l)];
+      const auto& sv = sentence_values[static_cast<size_t>(l)];
+      auto scores = t.scores.leftCols(s + e);
+      for (int w = 0; w < num_words; ++w) {
+        for (int h = 0; h < heads_x; ++h) {
+          auto q = queries.block(w * n, h * dh_x, n, dh_x);
+          scores.leftCols(s).noalias() = q * sk.middleCols(h * dh_x, dh_x).transpose();
+          scores.rightCols(e).noalias() = q * t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
+          SoftmaxRowsInPlace(scores, t.row_max, t.row_sum);
+          auto out = attention.block(w * n, h * dh_x, n, dh_x);
+          out.noalias() = scores.leftCols(s) * sv.middleCols(h * dh_x, dh_x);
+          out.noalias() += scores.rightCols(e) * t.word_values.block(w * e, h * dh_x, e, dh_x);
+        }
+      }
+      z.rowwise() += x.out_proj.bias;
+      z.noalias() += attention * x.out_proj.weight.transpose();
+    }
+    FeedForward(layer.cross_ffn, eps, rows, t);
+
+    for (const auto& block : layer.self_blocks) {
+      auto normed = t.normed.topRows(rows);
+      auto queries = t.queries.topRows(rows).leftCols(d);
+      auto keys = t.keys.topRows(rows);
+      auto values = t.values.topRows(rows);
+      auto attention_s = t.attention.topRows(rows).leftCols(d);
+      LayerNormRows(z, block.attn.norm, eps, normed);
+      LinearInto(normed, block.attn.q_proj, queries);
+      queries *= scale_s;
+      LinearInto(normed, block.attn.k_proj, keys);
+      LinearInto(normed, block.attn.v_proj, values);
+      auto scores = t.scores.leftCols(n);
+      for (int w = 0; w < num_words; ++w) {
+        for (int h = 0; h < heads_s; ++h) {
+          scores.noalias() = queries.block(w * n, h * dh_s, n, dh_s) * keys.block(w * n, h * dh_s, n, dh_s).transpose();
+          SoftmaxRowsInPlace(scores, t.row_max, t.row_sum);
+          attention_s.block(w * n, h * dh_s, n, dh_s).noalias() = scores * values.block(w * n, h * dh_s, n, dh_s);
+        }
+      }
+      z.rowwise() += block.attn.out_proj.bias;
+      z.noalias() += attention_s * block.attn.out_proj.weight.transpose();
+      FeedForward(block.ffn, eps, rows, t);
+    }
+  }
+
+  auto normed = t.normed.topRows(rows);
+  LayerNormRows(z, wt.final_norm, eps, normed);
+  for (int w = 0; w < num_words; ++w) t.pooled.row(w) = normed.middleRows(w * n, n).colwise().mean();
+  for (int w = 0; w < num_words; ++w) {
+    const float p = t.pooled.row(w).dot(wt.placement_head.weight.row(0)) + wt.placement_head.bias(0);
+    const float i = t.pooled.row(w).dot(wt.intensity_head.weight.row(0)) + wt.intensity_head.bias(0);
+    placement_probability[w] = 1.0f / (1.0f + std::exp(-p));
+    intensity[w] = 1.0f / (1.0f + std::exp(-i));
+  }
+}
+
+// Splits [0, total) into `parts` contiguous near-equal ranges; returns range `index`.
+std::pair<int, int> Share(int total, int parts, int index) {
+  const int64_t begin = static_cast<int64_t>(total) * index / parts, end = static_cast<int64_t>(total) * (index + 1) / parts;
+  return {static_cast<int>(begin), static_cast<int>(end)};
 }
 
 }  // namespace
-
-void ForwardTile(const PerceiverModel& model, PerceiverState& st, const float* words, int num_words,
-                 std::span<float> placement_probability, std::span<float> intensity);
 
 void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const float> sentence, const float* words,
              int num_words, std::span<float> placement_probability, std::span<float> intensity) {
@@ -331,155 +475,76 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
   if (num_words == 0) return;
 
   const float eps = static_cast<float>(c.layer_norm_eps);
-  const int e = c.word_dim, s = c.sentence_dim, heads_x = c.cross_heads, dh_x = c.cross_head_dim;
-
-  // Sentence part: tokens, per-layer keys/values, first layer's partial attention.
+  const int n = c.num_latents, e = c.word_dim, s = c.sentence_dim, heads_x = c.cross_heads, dh_x = c.cross_head_dim;
   for (int t = 0; t < s; ++t) st.sentence_tokens_(t, 0) = sentence[static_cast<size_t>(t)];
-  for (int l = 0; l < c.depth; ++l) {
-    const auto& x = wt.layers[static_cast<size_t>(l)].cross_attn;
-    LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, st.sentence_normed_);
-    LinearRows(st.sentence_normed_, x.k_proj, st.sentence_keys_[static_cast<size_t>(l)]);
-    LinearRows(st.sentence_normed_, x.v_proj, st.sentence_values_[static_cast<size_t>(l)]);
-  }
-  for (int h = 0; h < heads_x; ++h) {
-    auto scores = st.scores_[0].leftCols(s);
-    scores.noalias() = model.first_queries().middleCols(h * dh_x, dh_x) *
-                       st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
-    st.row_max_[0] = scores.rowwise().maxCoeff();
-    scores.array().colwise() -= st.row_max_[0].array();
-    scores.array() = scores.array().exp();
-    st.first_max_.col(h) = st.row_max_[0];
-    st.first_sum_.col(h) = scores.rowwise().sum();
-    st.first_weighted_values_.middleCols(h * dh_x, dh_x).noalias() =
-        scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
-  }
 
-  // The words go through the network in tiles of tile_words: words are independent, and a tile's activations
-  // ([tile*N x ffn_width] at most) stay in cache where a whole 40-word batch would not.
-  for (int begin = 0; begin < num_words; begin += st.capacity_) {
-    const int count = std::min(st.capacity_, num_words - begin);
-    ForwardTile(model, st, words + static_cast<size_t>(begin) * e, count,
-                placement_probability.subspan(static_cast<size_t>(begin)), intensity.subspan(static_cast<size_t>(begin)));
-  }
-}
-
-void ForwardTile(const PerceiverModel& model, PerceiverState& st, const float* words, int num_words,
-                 std::span<float> placement_probability, std::span<float> intensity) {
-  const auto& c = model.config();
-  const auto& wt = model.weights();
-  const float eps = static_cast<float>(c.layer_norm_eps);
-  const int n = c.num_latents, d = c.latent_dim, e = c.word_dim, s = c.sentence_dim;
-  const int heads_x = c.cross_heads, dh_x = c.cross_head_dim, heads_s = c.self_heads, dh_s = c.self_head_dim();
-  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * n;
-  const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
-  const float scale_x = 1.0f / std::sqrt(static_cast<float>(dh_x));
-  const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
-
-  // Word tokens of the tile (position columns were filled once by the state).
-  for (int w = 0; w < num_words; ++w) {
-    for (int t = 0; t < e; ++t) st.word_tokens_(w * e + t, 0) = words[static_cast<size_t>(w) * e + t];
-  }
-
-  auto z = st.latents_.topRows(rows);
-  for (int l = 0; l < c.depth; ++l) {
-    const auto& layer = wt.layers[static_cast<size_t>(l)];
-    const auto& x = layer.cross_attn;
-    auto word_tokens = st.word_tokens_.topRows(word_rows);
-    auto word_normed = st.word_normed_.topRows(word_rows);
-    LayerNormRows(word_tokens, x.norm_inputs, eps, word_normed);
-    LinearRows(word_normed, x.k_proj, st.word_keys_.topRows(word_rows));
-    LinearRows(word_normed, x.v_proj, st.word_values_.topRows(word_rows));
-    auto attention = st.attention_.topRows(rows).leftCols(c.cross_inner());
-
-    if (l == 0) {
-      // Merge the cached sentence part with each word's part: softmax over [sentence | word] tokens computed
-      // as two blocks sharing one row maximum.
-      GESTURE_OMP_PARALLEL_FOR
-      for (int w = 0; w < num_words; ++w) {
-        const int tid = ThreadIndex();
-        auto scores = st.scores_[static_cast<size_t>(tid)].leftCols(e);
-        auto& row_max = st.row_max_[static_cast<size_t>(tid)];
-        auto& row_scale = st.row_scale_[static_cast<size_t>(tid)];
-        auto& row_sum = st.row_sum_[static_cast<size_t>(tid)];
-        for (int h = 0; h < heads_x; ++h) {
-          scores.noalias() = model.first_queries().middleCols(h * dh_x, dh_x) *
-                             st.word_keys_.block(w * e, h * dh_x, e, dh_x).transpose();
-          row_max = scores.rowwise().maxCoeff().cwiseMax(st.first_max_.col(h));
-          scores.array().colwise() -= row_max.array();
-          scores.array() = scores.array().exp();
-          row_scale = (st.first_max_.col(h) - row_max).array().exp().matrix();
-          row_sum = scores.rowwise().sum() + row_scale.cwiseProduct(st.first_sum_.col(h));
-          auto out = attention.block(w * n, h * dh_x, n, dh_x);
-          out.noalias() = scores * st.word_values_.block(w * e, h * dh_x, e, dh_x);
-          out += row_scale.asDiagonal() * st.first_weighted_values_.middleCols(h * dh_x, dh_x);
-          out.array().colwise() /= row_sum.array();
-        }
-      }
-      LinearRows(attention, x.out_proj, z);
-      for (int w = 0; w < num_words; ++w) z.middleRows(w * n, n) += wt.latents;
-    } else {
-      auto normed = st.normed_.topRows(rows);
-      auto queries = st.queries_.topRows(rows).leftCols(c.cross_inner());
-      LayerNormRows(z, x.norm_latents, eps, normed);
-      LinearRows(normed, x.q_proj, queries);
-      queries *= scale_x;
-      const auto& sk = st.sentence_keys_[static_cast<size_t>(l)];
-      const auto& sv = st.sentence_values_[static_cast<size_t>(l)];
-      GESTURE_OMP_PARALLEL_FOR
-      for (int w = 0; w < num_words; ++w) {
-        const int tid = ThreadIndex();
-        auto scores = st.scores_[static_cast<size_t>(tid)].leftCols(s + e);
-        for (int h = 0; h < heads_x; ++h) {
-          auto q = queries.block(w * n, h * dh_x, n, dh_x);
-          scores.leftCols(s).noalias() = q * sk.middleCols(h * dh_x, dh_x).transpose();
-          scores.rightCols(e).noalias() = q * st.word_keys_.block(w * e, h * dh_x, e, dh_x).transpose();
-          SoftmaxRowsInPlace(scores, st.row_max_[static_cast<size_t>(tid)], st.row_sum_[static_cast<size_t>(tid)]);
-          auto out = attention.block(w * n, h * dh_x, n, dh_x);
-          out.noalias() = scores.leftCols(s) * sv.middleCols(h * dh_x, dh_x);
-          out.noalias() += scores.rightCols(e) * st.word_values_.block(w * e, h * dh_x, e, dh_x);
-        }
-      }
-      z.noalias() += attention * x.out_proj.weight.transpose();
-      z.rowwise() += x.out_proj.bias;
+  // One parallel region: (1) the sentence keys/values, one (layer, K|V) job per thread in turn; (2) the first
+  // layer's sentence attention, latent rows split across threads; (3) each thread's share of the words, in tiles.
+  // Work items are taken dynamically (a thread that the OS deschedules on a busy machine does not hold the
+  // other back), but how the work is cut depends only on the sizes and the thread count, so a call's results
+  // do not depend on which thread ran what.
+  auto body = [&](int tid, int nt) {
+    PerceiverState::Tile& t = st.tiles_[static_cast<size_t>(tid)];
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (int job = 0; job < 2 * c.depth; ++job) {
+      const int l = job / 2;
+      const auto& x = wt.layers[static_cast<size_t>(l)].cross_attn;
+      Matrix& normed = st.sentence_normed_[static_cast<size_t>(job)];
+      LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
+      if (job % 2 == 0) LinearInto(normed, x.k_proj, st.sentence_keys_[static_cast<size_t>(l)]);
+      else LinearInto(normed, x.v_proj, st.sentence_values_[static_cast<size_t>(l)]);
     }
-    FeedForward(layer.cross_ffn, eps, rows, st.latents_, st.normed_, st.hidden_);
-
-    for (const auto& block : layer.self_blocks) {
-      auto normed = st.normed_.topRows(rows);
-      auto queries = st.queries_.topRows(rows).leftCols(d);
-      auto keys = st.keys_.topRows(rows);
-      auto values = st.values_.topRows(rows);
-      auto attention_s = st.attention_.topRows(rows).leftCols(d);
-      LayerNormRows(z, block.attn.norm, eps, normed);
-      LinearRows(normed, block.attn.q_proj, queries);
-      queries *= scale_s;
-      LinearRows(normed, block.attn.k_proj, keys);
-      LinearRows(normed, block.attn.v_proj, values);
-      GESTURE_OMP_PARALLEL_FOR
-      for (int w = 0; w < num_words; ++w) {
-        const int tid = ThreadIndex();
-        auto scores = st.scores_[static_cast<size_t>(tid)].leftCols(n);
-        for (int h = 0; h < heads_s; ++h) {
-          scores.noalias() = queries.block(w * n, h * dh_s, n, dh_s) * keys.block(w * n, h * dh_s, n, dh_s).transpose();
-          SoftmaxRowsInPlace(scores, st.row_max_[static_cast<size_t>(tid)], st.row_sum_[static_cast<size_t>(tid)]);
-          attention_s.block(w * n, h * dh_s, n, dh_s).noalias() = scores * values.block(w * n, h * dh_s, n, dh_s);
-        }
+    // (implicit barrier) the first layer's sentence attention, in blocks of latent rows
+    const int row_blocks = nt == 1 ? 1 : std::min(n, 4 * nt);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (int block = 0; block < row_blocks; ++block) {
+      const auto [r0, r1] = Share(n, row_blocks, block);
+      const Eigen::Index nr = r1 - r0;
+      if (nr == 0) continue;
+      auto scores = t.scores.topRows(nr).leftCols(s);
+      auto row_max = t.row_max.head(nr);
+      for (int h = 0; h < heads_x; ++h) {
+        scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
+                           st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
+        row_max = scores.rowwise().maxCoeff();
+        scores.array().colwise() -= row_max.array();
+        scores.array() = scores.array().exp();
+        st.first_max_.col(h).segment(r0, nr) = row_max;
+        st.first_sum_.col(h).segment(r0, nr) = scores.rowwise().sum();
+        st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
+            scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
-      z.noalias() += attention_s * block.attn.out_proj.weight.transpose();
-      z.rowwise() += block.attn.out_proj.bias;
-      FeedForward(block.ffn, eps, rows, st.latents_, st.normed_, st.hidden_);
+      if (heads_x == 1)
+        st.first_weighted_out_.middleRows(r0, nr).noalias() =
+            st.first_weighted_values_.middleRows(r0, nr) * wt.layers[0].cross_attn.out_proj.weight.transpose();
     }
+    // (implicit barrier) the words, in tiles of at most tile_words; with several threads the tile count is a
+    // multiple of the thread count, so the shares are even when every thread runs
+    int tiles = (num_words + st.tile_words_ - 1) / st.tile_words_;
+    if (nt > 1) tiles = std::min(num_words, (tiles + nt - 1) / nt * nt);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1) nowait
+#endif
+    for (int k = 0; k < tiles; ++k) {
+      const auto [first, end] = Share(num_words, tiles, k);
+      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.first_weighted_out_,
+                  st.sentence_keys_, st.sentence_values_, t, words + static_cast<size_t>(first) * e, end - first,
+                  placement_probability.data() + first, intensity.data() + first);
+    }
+  };
+  const int threads = std::clamp(Eigen::nbThreads(), 1, static_cast<int>(st.tiles_.size()));
+#ifdef _OPENMP
+  if (threads > 1 && !omp_in_parallel()) {
+#pragma omp parallel num_threads(threads)
+    body(omp_get_thread_num(), omp_get_num_threads());
+    return;
   }
-
-  auto normed = st.normed_.topRows(rows);
-  LayerNormRows(z, wt.final_norm, eps, normed);
-  for (int w = 0; w < num_words; ++w) st.pooled_.row(w) = normed.middleRows(w * n, n).colwise().mean();
-  for (int w = 0; w < num_words; ++w) {
-    const float p = st.pooled_.row(w).dot(wt.placement_head.weight.row(0)) + wt.placement_head.bias(0);
-    const float i = st.pooled_.row(w).dot(wt.intensity_head.weight.row(0)) + wt.intensity_head.bias(0);
-    placement_probability[static_cast<size_t>(w)] = 1.0f / (1.0f + std::exp(-p));
-    intensity[static_cast<size_t>(w)] = 1.0f / (1.0f + std::exp(-i));
-  }
+#endif
+  body(0, 1);
 }
 
 // --- reference forward ----------------------------------------------------------------------------------------------
@@ -599,8 +664,13 @@ FlopCount CountFlops(const ArchitectureConfig& c, int words_per_sentence) {
   out.model = c.depth * (cross + ffn + blocks * self_block) + 2.0 * 2.0 * d;
   // executed: sentence keys/values (all layers) and first-layer sentence attention shared by w words;
   // first-layer queries once per model (not counted)
-  const double shared = c.depth * 2.0 * 2.0 * s * tokens * inner + 2.0 * 2.0 * n * s * inner;
-  const double first = 2.0 * 2.0 * e * tokens * inner + 2.0 * 2.0 * n * e * inner + 2.0 * n * inner * d;
+  double shared = c.depth * 2.0 * 2.0 * s * tokens * inner + 2.0 * 2.0 * n * s * inner;
+  double first = 2.0 * 2.0 * e * tokens * inner + 2.0 * 2.0 * n * e * inner + 2.0 * n * inner * d;
+  if (c.cross_heads == 1) {
+    // folded first layer: scores (Q W_k) LN(T)^T, values through W_o W_v, merge; A_s W_o^T once per sentence
+    shared += 2.0 * n * inner * d;
+    first = 2.0 * n * tokens * e + 2.0 * e * tokens * d + 2.0 * n * e * d;
+  }
   const double later = 2.0 * 2.0 * e * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner + 2.0 * n * inner * d;
   out.executed = shared / w + first + (c.depth - 1) * later + c.depth * (ffn + blocks * self_block) + 2.0 * 2.0 * d;
   return out;

@@ -3,7 +3,7 @@
 //
 // Usage:
 //   PerceiverModel model(config.architecture, LoadWeights(...));   // or LoadPerceiverModel(dir), model_io.h
-//   PerceiverState state(model);                                    // workspace (tiles of 4 words)
+//   PerceiverState state(model);                                    // workspace (tiles of 4 words per thread)
 //   // one sentence (chunk): h_s [sentence_dim], e_n rows [num_words x word_dim]
 //   Forward(model, state, h_s, e_n_rows, num_words, placement_probability, intensity);
 //
@@ -14,11 +14,12 @@
 //   then self_blocks_per_depth x { z += SelfAttn(LN(z)); z += FFN(LN(z)) }; finally LN, mean over latents,
 //   placement = sigmoid(placement_head), intensity = sigmoid(intensity_head).
 //
-// Speed: all words of a sentence go through one batch (latents stacked to [words*N x d] for every projection
-// and FFN). Word-independent work is hoisted: the first layer's latent queries once per model; the sentence
+// Speed: the words of a tile go through the network as one batch (latents stacked to [tile*N x d] for every
+// projection and FFN). Word-independent work is hoisted: the first layer's latent queries once per model; the sentence
 // tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
-// weighted values, merged per word with the online-softmax rule), once per sentence. The workspace lives in
-// PerceiverState and is sized at construction (one tile of words); Forward allocates nothing.
+// weighted values, merged per word with the online-softmax rule), once per sentence. Threads split the words
+// (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
+// thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products).
 #pragma once
 
 #include <Eigen/Core>
@@ -96,41 +97,60 @@ class PerceiverModel {
   const Matrix& position_features() const { return positions_; }
   // First layer's queries LN(latents) W_q^T + b_q, pre-scaled by 1/sqrt(cross_head_dim): [N x cross_inner].
   const Matrix& first_queries() const { return first_queries_; }
+  // With one cross head, the first layer's word attention folded through the projections (exact algebra, other
+  // rounding): scores = first_query_keys LN(tokens)^T + first_query_bias, values already through out_proj:
+  // (first_queries W_k) [N x C], (first_queries b_k) [N], (W_o W_v) [d x C], W_o b_v [d]. Empty otherwise.
+  const Matrix& first_query_keys() const { return first_query_keys_; }
+  const ColVector& first_query_bias() const { return first_query_bias_; }
+  const Matrix& first_value_out() const { return first_value_out_; }
+  const RowVector& first_value_out_bias() const { return first_value_out_bias_; }
 
  private:
   ArchitectureConfig config_;
   PerceiverWeights weights_;
   Matrix positions_;
   Matrix first_queries_;
+  Matrix first_query_keys_;
+  ColVector first_query_bias_;
+  Matrix first_value_out_;
+  RowVector first_value_out_bias_;
 };
 
-// The workspace of Forward. One per thread of callers; reusable for any number of sentences of any length.
-// Words pass through the network in tiles of `tile_words` (the workspace holds one tile): exact, since words are
-// independent, and a tile's activations stay in cache (4 x 128 latents x FFN 1024 floats = 2 MB).
+// The workspace of Forward. One per caller (Forward is not re-entrant on one state); reusable for any number of
+// sentences of any length. Forward runs on min(Eigen::nbThreads(), threads()) threads: the sentence part is split
+// across them, then each thread takes a contiguous share of the words and passes it through the network in tiles
+// of at most `tile_words` words on its own tile workspace (one parallel region, two barriers per call; the
+// matrix products inside run single-threaded). Exact, since words are independent; a tile's activations stay in
+// cache (4 words x 128 latents x FFN 1024 floats = 2 MB; tiles of 1-8 words measured within 7% of each other).
 class PerceiverState {
  public:
-  explicit PerceiverState(const PerceiverModel& model, int tile_words = 4);
-  int tile_words() const { return capacity_; }
+  // threads 0: as many tile workspaces as OpenMP/Eigen may use (max(omp_get_max_threads(), Eigen::nbThreads())).
+  explicit PerceiverState(const PerceiverModel& model, int tile_words = 4, int threads = 0);
+  int tile_words() const { return tile_words_; }
+  int threads() const { return static_cast<int>(tiles_.size()); }
+
+  // One thread's activations for a tile of words ([tile*N x ...] rows) and its attention scratch.
+  struct Tile {
+    Matrix word_tokens, word_normed, word_keys, word_values;  // [T*E x C | I]
+    Matrix latents, normed, queries, keys, values, attention, hidden;
+    Matrix pooled;
+    Matrix scores;
+    ColVector row_max, row_scale, row_sum;
+  };
 
  private:
   friend void Forward(const PerceiverModel&, PerceiverState&, std::span<const float>, const float*, int,
                       std::span<float>, std::span<float>);
-  friend void ForwardTile(const PerceiverModel&, PerceiverState&, const float*, int, std::span<float>, std::span<float>);
-  void Reserve(const PerceiverModel& model, int words);
 
-  int capacity_ = 0;
+  int tile_words_ = 0;
   // per sentence
-  Matrix sentence_tokens_, sentence_normed_;
+  Matrix sentence_tokens_;
+  std::vector<Matrix> sentence_normed_;                  // per (layer, K|V) job [S x C]
   std::vector<Matrix> sentence_keys_, sentence_values_;  // per layer [S x I]
   Matrix first_max_, first_sum_;                         // [N x cross_heads]
   Matrix first_weighted_values_;                         // [N x I]
-  // per batch of words
-  Matrix word_tokens_, word_normed_, word_keys_, word_values_;  // [W*E x C | I]
-  Matrix latents_, normed_, queries_, keys_, values_, attention_, hidden_;
-  Matrix pooled_;
-  // per thread scratch of the per-word attention loops
-  std::vector<Matrix> scores_;
-  std::vector<ColVector> row_max_, row_scale_, row_sum_;
+  Matrix first_weighted_out_;                            // one cross head: first_weighted_values_ W_o^T [N x d]
+  std::vector<Tile> tiles_;                              // one per thread
 };
 
 // One sentence (at most 40 words in the paper, any number here): h_s = `sentence` [sentence_dim], e_n rows
@@ -145,7 +165,8 @@ Matrix ReferenceForward(const PerceiverModel& model, const Matrix& inputs);
 // Matrix-product FLOPs per word (2 per multiply-add; LayerNorm, softmax, GELU not counted).
 struct FlopCount {
   double model = 0.0;     // the network as defined (what ReferenceForward computes)
-  double executed = 0.0;  // what Forward computes, sentence work shared by `words_per_sentence` words
+  double executed = 0.0;  // what Forward computes: sentence work shared by `words_per_sentence` words, the first
+                          // layer folded when it has one cross head (per-model precomputation not counted)
 };
 FlopCount CountFlops(const ArchitectureConfig& config, int words_per_sentence);
 

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "core/paths.h"
 #include "predictor/input_encoder.h"
 #include "predictor/lexical_baseline.h"
@@ -26,13 +27,17 @@ class PerceiverPredictor : public Predictor {
 
   std::string name() const override { return "perceiver " + loaded_.directory; }
   bool meaningful() const override { return loaded_.config.trained; }
+  std::optional<double> placement_threshold() const override { return loaded_.config.placement_threshold; }
 
-  std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion) override {
+  std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion,
+                                      std::span<const WordTiming> timings = {}) override {
     const auto& arch = loaded_.config.architecture;
     const auto words = text::SplitWords(text);
     std::vector<WordPrediction> out(words.size());
     const size_t dim = static_cast<size_t>(arch.word_dim);
-    for (const auto& chunk : text::SplitSentences(text, words, options_.sentences)) {
+    const text::SentenceParams split{.max_words = loaded_.config.sentences.max_words,
+                                     .pause_ms = loaded_.config.sentences.pause_ms};
+    for (const auto& chunk : text::SplitSentences(text, words, split, timings)) {
       inputs_.resize(static_cast<size_t>(chunk.word_count) * dim);
       inputs_encoder_.Encode(
           text.substr(static_cast<size_t>(chunk.char_begin), static_cast<size_t>(chunk.char_end - chunk.char_begin)),
@@ -94,14 +99,36 @@ std::unique_ptr<Predictor> LoadPerceiverPredictor(const std::string& directory, 
   return MakePerceiverPredictor(LoadModelDirectory(directory), std::move(options));
 }
 
-std::string DefaultModelSpec() {
-  const std::string dir = DataPath("models/predictor");
+namespace {
+
+bool IsTrainedModelDirectory(const std::string& dir) {
   const std::string config = dir + "/config.json";
-  if (!std::filesystem::exists(config)) return "baseline";
+  if (!std::filesystem::exists(config)) return false;
   const auto j = nlohmann::json::parse(ReadFile(config), nullptr, false);
-  if (j.is_object() && j.contains("trained") && j["trained"] == true) return dir;  // no bare type_error
-  return "baseline";
+  return j.is_object() && j.contains("trained") && j["trained"] == true;  // no bare type_error
 }
+
+}  // namespace
+
+std::string DefaultModelSpecFrom(const std::string& default_file) {
+  if (!std::filesystem::exists(default_file)) {
+    const std::string dir = DataPath("models/predictor");
+    return IsTrainedModelDirectory(dir) ? dir : "baseline";
+  }
+  const auto j = ParseJsonText(ReadFile(default_file), default_file, "model.default");
+  if (!j.is_object() || !j.contains("predictor") || !j["predictor"].is_string())
+    throw Error("model.default", "expected an object with a \"predictor\" string (\"baseline\" or a model directory)",
+                {.file = default_file, .field = "predictor"});
+  const std::string spec = j["predictor"].get<std::string>();
+  if (spec == "baseline" || spec == "lexical") return "baseline";
+  const std::string dir = std::filesystem::path(spec).is_absolute() ? spec : DataPath(spec);
+  if (!IsTrainedModelDirectory(dir))
+    throw Error("model.default", "'" + spec + "' is not a trained model directory (config.json with \"trained\": true)",
+                {.file = default_file, .field = "predictor"});
+  return dir;
+}
+
+std::string DefaultModelSpec() { return DefaultModelSpecFrom(DataPath("models/default.json")); }
 
 std::unique_ptr<Predictor> LoadPredictor(const std::string& spec) {
   const std::string resolved = spec.empty() ? DefaultModelSpec() : spec;

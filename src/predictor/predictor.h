@@ -10,6 +10,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,15 +32,20 @@ class Predictor {
   virtual std::string name() const = 0;
   // Whether the predictions come from trained weights or documented rules (false: an untrained test model).
   virtual bool meaningful() const = 0;
-  // One prediction per word of text::SplitWords(text). Not thread-safe (uses an internal workspace).
-  virtual std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion) = 0;
+  // The probability threshold behind `placement` (a model's config.json "placement_threshold"); none when
+  // placement follows rules of its own (the lexical baseline).
+  virtual std::optional<double> placement_threshold() const { return std::nullopt; }
+  // One prediction per word of text::SplitWords(text). `timings`, when given, are the words' times (one per
+  // word, as speech::Utterance and speech::TimedText hold them): pauses then end sentences as in training
+  // (text::SplitSentences). Not thread-safe (uses an internal workspace).
+  virtual std::vector<WordPrediction> Predict(std::string_view text, Emotion emotion,
+                                              std::span<const WordTiming> timings = {}) = 0;
 };
 
 struct PerceiverPredictorOptions {
   // Replace the providers named by the config (tests, callers that already hold the vectors).
   std::shared_ptr<const text::WordVectors> word_vectors;
   std::shared_ptr<const text::SentenceEncoder> sentence_encoder;
-  text::SentenceParams sentences;  // the 40-word cap
 };
 
 // Errors: those of LoadModelDirectory; "embeddings.missing" when the configured word vector file does not exist
@@ -50,8 +57,14 @@ std::unique_ptr<Predictor> LoadPerceiverPredictor(const std::string& directory, 
 // "baseline" (or "lexical") -> the lexical baseline; "" -> DefaultModelSpec(); anything else -> a model directory.
 std::unique_ptr<Predictor> LoadPredictor(const std::string& spec);
 
-// DataPath("models/predictor") when it holds a config.json with "trained": true, else "baseline".
+// The predictor `render` and `predict` use when given none: the "predictor" of DataPath("models/default.json")
+// ("baseline", or a model directory relative to DataRoot()), chosen on the project's most honest held-out
+// evaluation and recorded there with its evidence (models/README.md, "Which predictor is the default").
+// Without that file: DataPath("models/predictor") when it holds a trained model, else "baseline".
+// Throws Error "model.default" (file, field) for a malformed file or one naming a missing or untrained model.
 std::string DefaultModelSpec();
+// The same for a given default file (tests).
+std::string DefaultModelSpecFrom(const std::string& default_file);
 
 // Resolves a path from a model config: absolute as is; relative to the model directory if that exists; else
 // relative to DataRoot().

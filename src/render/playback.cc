@@ -15,9 +15,12 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
                     const MotionSource& source, const std::vector<PlaybackObserver*>& observers) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
+  auto since = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   if (!(params.duration_s > 0.0) || !(params.fps > 0.0)) {
     throw Error("playback.params", "duration and fps must be positive");
   }
+  PlaybackResult result;
+  PlaybackTimes& times = result.times;
   sim::SimState state(model);
   state.ResetToKeyframe(params.keyframe);
 
@@ -30,12 +33,16 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
                                                         .width = render_params.width,
                                                         .height = render_params.height,
                                                         .fps = params.fps,
-                                                        .audio_path = params.audio_path});
+                                                        .audio_path = params.audio_path,
+                                                        .crf = params.encoding.crf,
+                                                        .preset = params.encoding.preset,
+                                                        .threads = params.encoding.threads,
+                                                        .queue_frames = params.encoding.queue_frames});
     }
   }
   const bool has_eyes = model.GeomId("left_eye_screen") >= 0 && model.GeomId("right_eye_screen") >= 0;
+  times.setup_s = since(t_start);
 
-  PlaybackResult result;
   const double dt = model.timestep();
   const long total_steps = std::lround(params.duration_s / dt);
   const long total_frames = static_cast<long>(std::floor(params.duration_s * params.fps + 1e-9));
@@ -50,8 +57,10 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
 
   for (long step = 0; step <= total_steps; ++step) {
     const double t = state.time();
+    auto mark = Clock::now();
     // The command for [t, t + dt) also gives the eye colour of a frame shown at t.
     if (step < total_steps) source(t, command);
+    times.simulate_s += since(mark);
     // Frames are rendered at the start of their interval: frame k shows the state at t = k / fps.
     if (next_frame < total_frames && t + 0.5 * dt >= static_cast<double>(next_frame) / params.fps) {
       ThrowIfInterrupted();  // SIGINT/SIGTERM: unwind, so the video writer kills ffmpeg and removes its temporary
@@ -62,12 +71,17 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
         image::Image frame = renderer->Render(state);
-        image::Image small = image::Downscale(frame, kMotionDownscale);
-        result.frame_motion.push_back(previous_small.width > 0 ? image::CompareImages(previous_small, small).mean_abs : 0.0);
-        previous_small = std::move(small);
-        if (video) video->AddFrame(frame);
+        mark = Clock::now();
+        if (params.frame_motion) {
+          image::Image small = image::Downscale(frame, kMotionDownscale);
+          result.frame_motion.push_back(previous_small.width > 0 ? image::CompareImages(previous_small, small).mean_abs
+                                                                 : 0.0);
+          previous_small = std::move(small);
+        }
         if (params.thumbnail_factor > 0) result.thumbnails.push_back(image::Downscale(frame, params.thumbnail_factor));
         for (PlaybackObserver* o : observers) o->OnFrame(t, frame);
+        times.observe_s += since(mark);
+        mark = Clock::now();
         if (!params.contact_sheet_path.empty() && next_frame % sheet_every == 0 &&
             static_cast<int>(sheet_frames.size()) < params.contact_sheet_frames) {
           sheet_frames.push_back(frame);
@@ -82,7 +96,10 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
             ++it;
           }
         }
-        render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
+        times.write_s += since(mark);
+        // Last, so the frame moves into the writer's queue instead of being copied.
+        if (video) video->AddFrame(std::move(frame));
+        render_seconds += since(r0);
       }
       result.frame_times_s.push_back(t);
       ++next_frame;
@@ -92,23 +109,39 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
         if (next_frame == total_frames) std::fprintf(stderr, "\n");
       }
     }
+    mark = Clock::now();
     if (params.record_trajectory) result.trajectory.Record(state);
     for (PlaybackObserver* o : observers) o->OnStep(state);
+    times.observe_s += since(mark);
     if (step == total_steps) break;
+    mark = Clock::now();
     for (size_t j = 0; j < command.targets.size(); ++j) {
       if (model.joints()[j].actuator_id >= 0) state.SetTargetByIndex(static_cast<int>(j), command.targets[j]);
     }
     state.Step();
+    times.simulate_s += since(mark);
   }
   state.ThrowIfWarnings();
+  auto mark = Clock::now();
   for (PlaybackObserver* o : observers) o->OnEnd();
+  times.observe_s += since(mark);
   const auto r0 = Clock::now();
   if (video) video->Finish();
+  mark = Clock::now();
   if (!sheet_frames.empty()) image::WritePng(params.contact_sheet_path, image::ContactSheet(sheet_frames));
-  render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
+  times.write_s += since(mark);
+  render_seconds += since(r0);
+  if (renderer) {
+    times.render_s = renderer->times().draw_s;
+    times.readback_s = renderer->times().readback_s;
+  }
+  if (video) {
+    times.encode_wait_s = video->wait_seconds();
+    times.encode_cpu_s = video->encoder_cpu_seconds();
+  }
   result.frames = static_cast<int>(result.frame_times_s.size());
   result.render_seconds = render_seconds;
-  result.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  result.total_seconds = since(t_start);
   return result;
 }
 

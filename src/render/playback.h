@@ -34,6 +34,14 @@ class PlaybackObserver {
   virtual void OnEnd() {}                                                      // after the last step
 };
 
+// How video_path is encoded (render::VideoParams without the per-video fields).
+struct VideoEncoding {
+  std::string preset = "veryfast";  // x264 preset
+  int crf = 23;
+  int threads = 0;                  // x264 threads; 0: x264's default
+  int queue_frames = 4;             // frames waiting for the writer thread; 0: write from the render loop
+};
+
 struct PlaybackParams {
   double duration_s = 1.0;
   double fps = 30.0;
@@ -49,17 +57,33 @@ struct PlaybackParams {
   int thumbnail_factor = 0;            // > 0: keep every frame downscaled by this factor (grows with the clip:
                                        // for long clips measure through a PlaybackObserver, check::StrokeMeter)
   bool record_trajectory = true;       // false: PlaybackResult::trajectory stays empty (observers see each step)
+  bool frame_motion = false;           // fill PlaybackResult::frame_motion (one more downscale per frame)
+  VideoEncoding encoding;              // x264 settings and the writer queue for video_path
+};
+
+// Where a playback's time went (steady clock). All but encode_cpu_s are spent on the calling thread, one after
+// another; encode_cpu_s is the ffmpeg process's own CPU time, spent in parallel with them.
+struct PlaybackTimes {
+  double setup_s = 0.0;        // the GL context and scene, starting ffmpeg
+  double simulate_s = 0.0;     // the motion source and the physics steps
+  double render_s = 0.0;       // Renderer::Times::draw_s
+  double readback_s = 0.0;     // Renderer::Times::readback_s
+  double observe_s = 0.0;      // the observers' OnStep/OnFrame/OnEnd, trajectory, frame_motion, thumbnails
+  double write_s = 0.0;        // snapshots, the contact sheet's frames and PNG
+  double encode_wait_s = 0.0;  // blocked on the encoder: a full frame queue, and its final flush (Finish)
+  double encode_cpu_s = 0.0;   // ffmpeg's user + system CPU time
 };
 
 struct PlaybackResult {
   sim::Trajectory trajectory;            // every physics step (when PlaybackParams::record_trajectory)
   std::vector<double> frame_times_s;     // one per rendered frame
-  std::vector<double> frame_motion;      // mean abs pixel change from the previous frame, at kMotionDownscale
-                                         // (0 for the first)
+  std::vector<double> frame_motion;      // with PlaybackParams::frame_motion: mean abs pixel change from the
+                                         // previous frame, at kMotionDownscale (0 for the first)
   std::vector<image::Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
   int frames = 0;
   double render_seconds = 0.0;           // wall time spent rendering + encoding
   double total_seconds = 0.0;
+  PlaybackTimes times;
 };
 
 // Throws on MuJoCo warnings (sim.warning), render and video errors. Outputs are written atomically.

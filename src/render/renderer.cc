@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 #include "core/error.h"
@@ -14,7 +15,28 @@ namespace gesture::render {
 Quality ParseQuality(const std::string& name) {
   if (name == "draft") return Quality::kDraft;
   if (name == "review") return Quality::kReview;
-  throw Error("render.quality", "unknown quality '" + name + "'; expected draft or review");
+  if (name == "final") return Quality::kFinal;
+  throw Error("render.quality", "unknown quality '" + name + "'; expected draft, review or final");
+}
+
+const char* QualityName(Quality quality) {
+  switch (quality) {
+    case Quality::kDraft: return "draft";
+    case Quality::kReview: return "review";
+    case Quality::kFinal: return "final";
+  }
+  return "unknown";
+}
+
+QualityLook LookOf(Quality quality) {
+  switch (quality) {
+    // The look of the goldens: changing it moves pixel-measured strokes (docs/rendering.md, "Quality presets").
+    case Quality::kDraft: return {};
+    // The key light's shadow at 1024, no MSAA: a third of final's cost per light, and MSAA triples llvmpipe's.
+    case Quality::kReview: return {.shadows = true, .shadow_size = 1024, .shadow_lights = 1};
+    case Quality::kFinal: return {.shadows = true, .shadow_size = 0, .samples = 4};
+  }
+  return {};
 }
 
 OsmesaContext::OsmesaContext() {
@@ -35,6 +57,8 @@ void OsmesaContext::MakeCurrent() {
     throw Error("render.context", "OSMesaMakeCurrent failed");
   }
 }
+
+constexpr int kUnusedShadowSize = 64;
 
 struct Renderer::Impl {
   OsmesaContext gl;
@@ -65,16 +89,30 @@ Renderer::Renderer(const sim::SimModel& model, RenderParams params) : impl_(std:
   mjv_defaultCamera(&r.camera);
   mjv_defaultOption(&r.option);
   r.model = mj_copyModel(nullptr, model.get());
-  r.model->vis.global.offwidth = std::max(r.model->vis.global.offwidth, params_.width);
-  r.model->vis.global.offheight = std::max(r.model->vis.global.offheight, params_.height);
-  r.model->vis.quality.offsamples = params_.quality == Quality::kReview ? 4 : 0;
+  // The offscreen buffer is the frame's size (not the scene's offwidth x offheight, 1920x1080 for Haru): the
+  // same pixels, and less to allocate, clear and resolve.
+  r.model->vis.global.offwidth = params_.width;
+  r.model->vis.global.offheight = params_.height;
+  const QualityLook look = LookOf(params_.quality);
+  r.model->vis.quality.offsamples = look.samples;
+  if (look.shadow_size > 0) r.model->vis.quality.shadowsize = look.shadow_size;
+  // mjr_makeContext allocates the shadow map even when no shadow is drawn; without shadows keep it tiny.
+  if (!look.shadows) r.model->vis.quality.shadowsize = kUnusedShadowSize;
+  // Each shadow-casting light costs a depth pass and a lit pass of the scene.
+  if (look.shadows && look.shadow_lights > 0) {
+    int casting = 0;
+    for (int i = 0; i < r.model->nlight; ++i) {
+      if (r.model->light_castshadow[i] && ++casting > look.shadow_lights) r.model->light_castshadow[i] = 0;
+    }
+  }
   mjv_makeScene(r.model, &r.scene, 2000);
   mjr_makeContext(r.model, &r.context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   if (r.context.currentBuffer != mjFB_OFFSCREEN) {
     throw Error("render.context", "MuJoCo could not bind its offscreen framebuffer");
   }
-  r.scene.flags[mjRND_SHADOW] = params_.quality == Quality::kReview ? 1 : 0;
+  r.scene.flags[mjRND_SHADOW] = look.shadows ? 1 : 0;
+  r.scene.flags[mjRND_REFLECTION] = look.reflection ? 1 : 0;
   r.scene.flags[mjRND_SKYBOX] = 1;
 
   if (params_.camera == "free") {
@@ -114,6 +152,8 @@ void Renderer::SetGeomColor(const std::string& geom_name, const Rgba& rgba) {
 void Renderer::ClearGeomColors() { impl_->geom_colors.clear(); }
 
 image::Image Renderer::Render(sim::SimState& state) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   Impl& r = *impl_;
   r.gl.MakeCurrent();
   mjv_updateScene(r.model, state.data(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
@@ -126,6 +166,8 @@ image::Image Renderer::Render(sim::SimState& state) {
   }
   const mjrRect viewport = {0, 0, params_.width, params_.height};
   mjr_render(viewport, &r.scene, &r.context);
+  glFinish();  // the drawing completes here, so that the read-back below times only the read-back
+  const auto t1 = Clock::now();
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
   // MuJoCo returns rows bottom-up.
   image::Image image(params_.width, params_.height);
@@ -133,6 +175,10 @@ image::Image Renderer::Render(sim::SimState& state) {
   for (int y = 0; y < params_.height; ++y) {
     std::memcpy(image.row(y), r.pixels.data() + static_cast<size_t>(params_.height - 1 - y) * stride, stride);
   }
+  const auto t2 = Clock::now();
+  times_.draw_s += std::chrono::duration<double>(t1 - t0).count();
+  times_.readback_s += std::chrono::duration<double>(t2 - t1).count();
+  ++times_.frames;
   return image;
 }
 

@@ -18,10 +18,22 @@
 namespace gesture::render {
 
 enum class Quality {
-  kDraft,   // no shadows, no MSAA: fastest, for timing checks and quick looks
-  kReview,  // shadows + 4x MSAA: for review videos
+  kDraft,   // no shadows, no MSAA: fastest, for timing checks, quick looks and goldens
+  kReview,  // the key light's shadow (1024 map), reflection, no MSAA: the best look faster than real time
+  kFinal,   // every light's shadow at the scene's map size, reflection, 4x MSAA: the slowest, for videos to show
 };
-Quality ParseQuality(const std::string& name);  // "draft" | "review"; throws Error "render.quality"
+Quality ParseQuality(const std::string& name);  // "draft" | "review" | "final"; throws Error "render.quality"
+const char* QualityName(Quality quality);
+
+// What a quality turns on (docs/rendering.md, "Quality presets").
+struct QualityLook {
+  bool shadows = false;
+  int shadow_size = 0;   // shadow map size; 0: the scene's <quality shadowsize>
+  int shadow_lights = 0;  // with shadows: only the scene's first N shadow-casting lights cast them; 0: all
+  int samples = 0;       // MSAA samples of the offscreen buffer (0: none)
+  bool reflection = true;
+};
+QualityLook LookOf(Quality quality);
 
 struct RenderParams {
   int width = 640;
@@ -57,6 +69,15 @@ class Renderer {
 
   const RenderParams& params() const { return params_; }
 
+  // Where Render's time went, summed over the frames rendered so far (steady clock, this thread).
+  struct Times {
+    double draw_s = 0.0;      // mjv_updateScene, the colour overrides, mjr_render and glFinish (llvmpipe's
+                              // rasterizer threads work during it)
+    double readback_s = 0.0;  // mjr_readPixels (the MSAA resolve with samples) and the flip to top-down rows
+    long frames = 0;
+  };
+  const Times& times() const { return times_; }
+
   // Colour override for a geom (e.g. the eye screens), applied to every following frame until cleared.
   // Throws Error "render.unknown_geom".
   void SetGeomColor(const std::string& geom_name, const Rgba& rgba);
@@ -68,6 +89,7 @@ class Renderer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RenderParams params_;
+  Times times_;
 };
 
 }  // namespace gesture::render

@@ -3,11 +3,14 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 
@@ -62,8 +65,9 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   }
   argv.insert(argv.end(), {"-map", "0:v:0"});
   if (!params_.audio_path.empty()) argv.insert(argv.end(), {"-map", "1:a:0", "-c:a", "aac", "-b:a", "128k"});
-  argv.insert(argv.end(), {"-c:v", "libx264", "-preset", params_.preset, "-crf", std::to_string(params_.crf),
-                           "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", temp_path_});
+  argv.insert(argv.end(), {"-c:v", "libx264", "-preset", params_.preset, "-crf", std::to_string(params_.crf)});
+  if (params_.threads > 0) argv.insert(argv.end(), {"-threads", std::to_string(params_.threads)});
+  argv.insert(argv.end(), {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", temp_path_});
 
   int fds[2];
   if (pipe(fds) != 0) throw Error("video.start", std::string("pipe failed: ") + std::strerror(errno));
@@ -92,18 +96,23 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
     throw Error("video.start", std::string("cannot start ffmpeg: ") + std::strerror(spawn_error));
   }
   fcntl(fds[1], F_SETFD, FD_CLOEXEC);
-  pipe_ = fdopen(fds[1], "wb");
+  fd_ = fds[1];
+  if (params_.queue_frames > 0) {
+    queue_ = std::make_unique<FrameQueue>(params_.queue_frames, [this](const image::Image& frame) { Write(frame); });
+  }
 }
 
 VideoWriter::~VideoWriter() { Abort(); }
 
 void VideoWriter::Abort() {
-  if (pipe_ != nullptr) {
-    fclose(pipe_);
-    pipe_ = nullptr;
+  // ffmpeg goes first: a writer thread blocked on the full pipe then fails with EPIPE and can be joined.
+  if (child_ > 0) kill(child_, SIGTERM);
+  queue_.reset();
+  if (fd_ >= 0) {
+    close(fd_);
+    fd_ = -1;
   }
   if (child_ > 0) {
-    kill(child_, SIGTERM);
     waitpid(child_, nullptr, 0);
     child_ = -1;
   }
@@ -113,28 +122,65 @@ void VideoWriter::Abort() {
   }
 }
 
-void VideoWriter::AddFrame(const image::Image& frame) {
+void VideoWriter::Write(const image::Image& frame) {
+  const uint8_t* data = frame.rgb.data();
+  size_t left = frame.rgb.size();
+  while (left > 0) {
+    const ssize_t n = fd_ >= 0 ? ::write(fd_, data, left) : -1;
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Error("video.write", "ffmpeg stopped accepting frames: " + LogTail(log_path_), {.file = params_.path});
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+}
+
+void VideoWriter::AddFrame(const image::Image& frame) { AddFrame(image::Image(frame)); }
+
+void VideoWriter::AddFrame(image::Image&& frame) {
   if (frame.width != params_.width || frame.height != params_.height) {
     throw Error("video.frame_size", "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
                                         ", video is " + std::to_string(params_.width) + "x" +
                                         std::to_string(params_.height),
                 {.file = params_.path});
   }
-  if (pipe_ == nullptr || fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) {
-    const std::string tail = LogTail(log_path_);
+  if (fd_ < 0) throw Error("video.write", "video already finished or aborted", {.file = params_.path});
+  try {
+    if (queue_) {
+      queue_->Push(std::move(frame));
+    } else {
+      const auto start = std::chrono::steady_clock::now();
+      Write(frame);
+      sync_wait_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  } catch (...) {
     Abort();
-    throw Error("video.write", "ffmpeg stopped accepting frames: " + tail, {.file = params_.path});
+    throw;
   }
   ++frames_;
 }
 
+double VideoWriter::wait_seconds() const { return sync_wait_s_ + (queue_ ? queue_->push_wait_seconds() : 0.0); }
+
 void VideoWriter::Finish() {
-  if (pipe_ == nullptr) throw Error("video.encode", "video already finished or aborted", {.file = params_.path});
-  fclose(pipe_);
-  pipe_ = nullptr;
+  if (fd_ < 0) throw Error("video.encode", "video already finished or aborted", {.file = params_.path});
+  const auto start = std::chrono::steady_clock::now();
+  if (queue_) {
+    try {
+      queue_->Close();
+    } catch (...) {
+      Abort();
+      throw;
+    }
+  }
+  close(fd_);
+  fd_ = -1;
   int status = 0;
-  waitpid(child_, &status, 0);
+  struct rusage usage {};
+  wait4(child_, &status, 0, &usage);
   child_ = -1;
+  encoder_cpu_s_ = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                   1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  sync_wait_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string tail = LogTail(log_path_);
     Abort();

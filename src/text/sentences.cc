@@ -1,6 +1,7 @@
 #include "text/sentences.h"
 
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -40,10 +41,16 @@ bool EndsSentence(std::string_view gap, std::string_view previous_normalized) {
 }  // namespace
 
 std::vector<SentenceSpan> SplitSentences(std::string_view utf8, const std::vector<TextWord>& words,
-                                         const SentenceParams& params) {
+                                         const SentenceParams& params, std::span<const WordTiming> timings) {
   if (params.max_words < 1)
     throw Error("text.sentence_params", "max_words must be >= 1, got " + std::to_string(params.max_words),
                 {.field = "max_words"});
+  if (!std::isfinite(params.pause_ms))
+    throw Error("text.sentence_params", "pause_ms must be a finite number of milliseconds", {.field = "pause_ms"});
+  if (!timings.empty() && timings.size() != words.size())
+    throw Error("text.sentence_timings", "got timings for " + std::to_string(timings.size()) + " words, the text has " +
+                                             std::to_string(words.size()));
+  const bool pauses = !timings.empty() && params.pause_ms > 0.0;
   std::vector<SentenceSpan> chunks;
   const int n = static_cast<int>(words.size());
   int sentence_start = 0, sentence_index = 0;
@@ -72,7 +79,9 @@ std::vector<SentenceSpan> SplitSentences(std::string_view utf8, const std::vecto
       const auto& a = words[static_cast<size_t>(i)];
       const auto& b = words[static_cast<size_t>(i + 1)];
       const auto gap = utf8.substr(static_cast<size_t>(a.char_end), static_cast<size_t>(b.char_begin - a.char_end));
-      boundary = EndsSentence(gap, a.normalized);
+      boundary = EndsSentence(gap, a.normalized) ||
+                 (pauses && timings[static_cast<size_t>(i + 1)].start_ms - timings[static_cast<size_t>(i)].end_ms >=
+                                params.pause_ms);
     }
     if (boundary) {
       emit_sentence(sentence_start, i + 1);

@@ -4,6 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <numeric>
 
@@ -29,6 +34,27 @@ void AppendLe(std::string& out, T value) {
 
 }  // namespace
 
+namespace {
+struct OwnedTable {
+  std::vector<uint32_t> offsets;
+  std::string blob;
+  std::vector<float> values;
+};
+
+// A read-only private mapping of a whole file; unmapped with the last WordVectors sharing it.
+struct FileMapping {
+  void* address = MAP_FAILED;
+  size_t length = 0;
+  FileMapping() = default;
+  FileMapping(const FileMapping&) = delete;
+  FileMapping& operator=(const FileMapping&) = delete;
+  ~FileMapping() {
+    if (address != MAP_FAILED) munmap(address, length);
+  }
+  const char* data() const { return static_cast<const char*>(address); }
+};
+}  // namespace
+
 WordVectors::WordVectors(int dim, std::vector<std::string> words, std::vector<float> values) : dim_(dim) {
   if (dim <= 0 || values.size() != words.size() * static_cast<size_t>(dim))
     throw Error("embeddings.shape", "word vectors need dim > 0 and words * dim values; got dim " + std::to_string(dim) +
@@ -38,16 +64,22 @@ WordVectors::WordVectors(int dim, std::vector<std::string> words, std::vector<fl
   std::iota(order.begin(), order.end(), 0);
   // stable: among equal words the first occurrence comes first and is kept
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return words[a] < words[b]; });
-  offsets_.push_back(0);
+  auto table = std::make_shared<OwnedTable>();
+  table->offsets.push_back(0);
   const size_t d = static_cast<size_t>(dim);
   for (size_t k = 0; k < order.size(); ++k) {
     const size_t i = order[k];
     if (k > 0 && words[i] == words[order[k - 1]]) continue;
-    blob_ += words[i];
-    offsets_.push_back(static_cast<uint32_t>(blob_.size()));
-    values_.insert(values_.end(), values.begin() + static_cast<std::ptrdiff_t>(i * d),
-                   values.begin() + static_cast<std::ptrdiff_t>((i + 1) * d));
+    table->blob += words[i];
+    table->offsets.push_back(static_cast<uint32_t>(table->blob.size()));
+    table->values.insert(table->values.end(), values.begin() + static_cast<std::ptrdiff_t>(i * d),
+                         values.begin() + static_cast<std::ptrdiff_t>((i + 1) * d));
   }
+  count_ = table->offsets.size() - 1;
+  offsets_ = table->offsets.data();
+  blob_ = table->blob;
+  values_ = table->values.data();
+  storage_ = std::move(table);
 }
 
 const float* WordVectors::Find(std::string_view w) const {
@@ -173,16 +205,18 @@ WordVectors LoadTextVectors(const std::string& path) {
 // u32 offsets[count + 1], blob (sorted words, concatenated), zero padding to a multiple of 4, f32 values.
 void SaveVectorCache(const WordVectors& v, const std::string& path) {
   std::string out;
-  out.reserve(24 + v.offsets_.size() * 4 + v.blob_.size() + 4 + v.values_.size() * 4);
+  const size_t value_count = v.size() * static_cast<size_t>(v.dim_);
+  out.reserve(24 + (v.size() + 1) * 4 + v.blob_.size() + 4 + value_count * 4);
   out.append(kCacheMagic, 4);
   AppendLe<uint32_t>(out, kCacheVersion);
   AppendLe<uint32_t>(out, static_cast<uint32_t>(v.dim_));
   AppendLe<uint32_t>(out, static_cast<uint32_t>(v.size()));
   AppendLe<uint64_t>(out, v.blob_.size());
-  for (uint32_t o : v.offsets_) AppendLe<uint32_t>(out, o);
+  for (size_t i = 0; i <= v.size() && v.offsets_ != nullptr; ++i) AppendLe<uint32_t>(out, v.offsets_[i]);
+  if (v.offsets_ == nullptr) AppendLe<uint32_t>(out, 0);
   out += v.blob_;
   while (out.size() % 4 != 0) out += '\0';
-  out.append(reinterpret_cast<const char*>(v.values_.data()), v.values_.size() * sizeof(float));
+  if (value_count > 0) out.append(reinterpret_cast<const char*>(v.values_), value_count * sizeof(float));
   WriteFileAtomic(path, out);
 }
 
@@ -225,8 +259,7 @@ CacheLayout ParseCacheHeader(const char* header, size_t available, uint64_t file
 // offsets must start at 0, end at the blob size and be monotone, and words strictly ascending, or Find's binary
 // search would be wrong. Monotonicity is checked for the whole table first: only then does every offset lie inside
 // the blob (a fuzzed cache with one offset past the blob used to throw std::out_of_range from the word compare).
-void CheckCacheTable(const std::vector<uint32_t>& offsets, const std::string& blob, uint32_t count,
-                     const std::string& path) {
+void CheckCacheTable(const uint32_t* offsets, std::string_view blob, uint32_t count, const std::string& path) {
   if (offsets[0] != 0 || offsets[count] != blob.size())
     throw Error("embeddings.cache", "word offsets do not cover the word blob", {.file = path});
   for (uint32_t i = 0; i < count; ++i)
@@ -241,39 +274,60 @@ void CheckCacheTable(const std::vector<uint32_t>& offsets, const std::string& bl
 
 }  // namespace
 
+// Maps the file instead of reading it: a 400k-word 100-d cache (140 MB) would otherwise cost about a second of
+// copying at every start-up. The header and the word table are validated as before (CheckCacheTable reads the
+// offsets and words, a few MB); vector pages are read on first use.
 WordVectors LoadVectorCache(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("io.read", "cannot open word vector cache", {.file = path});
-  in.seekg(0, std::ios::end);
-  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
-  in.seekg(0);
-  char header[24];
-  const bool got_header = static_cast<bool>(in.read(header, 24));
-  const CacheLayout c = ParseCacheHeader(header, got_header ? 24 : 0, file_size, path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error("io.read", "cannot open word vector cache", {.file = path});
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    throw Error("io.read", "cannot read word vector cache (not a regular file)", {.file = path});
+  }
+  const uint64_t file_size = static_cast<uint64_t>(info.st_size);
+  auto mapping = std::make_shared<FileMapping>();
+  if (file_size > 0) {
+    mapping->length = static_cast<size_t>(file_size);
+    mapping->address = ::mmap(nullptr, mapping->length, PROT_READ, MAP_PRIVATE, fd, 0);
+  }
+  ::close(fd);
+  if (file_size > 0 && mapping->address == MAP_FAILED)
+    throw Error("io.read", "cannot map word vector cache", {.file = path});
+  const char* bytes = file_size > 0 ? mapping->data() : "";
+  const CacheLayout c = ParseCacheHeader(bytes, static_cast<size_t>(file_size), file_size, path);
   WordVectors v;
   v.dim_ = static_cast<int>(c.dim);
-  v.offsets_.resize(c.count + 1u);
-  v.blob_.resize(c.blob_bytes);
-  v.values_.resize(uint64_t{c.count} * c.dim);
-  in.read(reinterpret_cast<char*>(v.offsets_.data()), static_cast<std::streamsize>(c.offsets_bytes));
-  in.read(v.blob_.data(), static_cast<std::streamsize>(c.blob_bytes));
-  in.seekg(static_cast<std::streamoff>(c.padded));
-  in.read(reinterpret_cast<char*>(v.values_.data()), static_cast<std::streamsize>(v.values_.size() * 4));
-  if (!in) throw Error("embeddings.cache", "truncated cache", {.file = path});
+  v.count_ = c.count;
+  v.offsets_ = reinterpret_cast<const uint32_t*>(bytes + 24);  // 4-aligned: the mapping is page-aligned
+  v.blob_ = std::string_view(bytes + 24 + c.offsets_bytes, c.blob_bytes);
+  v.values_ = reinterpret_cast<const float*>(bytes + c.padded);
   CheckCacheTable(v.offsets_, v.blob_, c.count, path);
+  // look-ups touch a few vectors: no read-ahead of the whole matrix
+  const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(v.values_) / page * page;
+  const uintptr_t end = reinterpret_cast<uintptr_t>(bytes) + static_cast<uintptr_t>(file_size);
+  if (file_size > 0 && end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_RANDOM);
+  v.storage_ = std::move(mapping);
   return v;
 }
 
 WordVectors ParseVectorCache(std::string_view bytes, const std::string& path) {
   const CacheLayout c = ParseCacheHeader(bytes.data(), bytes.size(), bytes.size(), path);
+  auto table = std::make_shared<OwnedTable>();
+  table->offsets.resize(c.count + 1u);
+  std::memcpy(table->offsets.data(), bytes.data() + 24, c.offsets_bytes);
+  table->blob.assign(bytes.substr(24 + c.offsets_bytes, c.blob_bytes));
+  table->values.resize(uint64_t{c.count} * c.dim);
+  if (!table->values.empty()) std::memcpy(table->values.data(), bytes.data() + c.padded, table->values.size() * 4);
+  CheckCacheTable(table->offsets.data(), table->blob, c.count, path);
   WordVectors v;
   v.dim_ = static_cast<int>(c.dim);
-  v.offsets_.resize(c.count + 1u);
-  std::memcpy(v.offsets_.data(), bytes.data() + 24, c.offsets_bytes);
-  v.blob_.assign(bytes.substr(24 + c.offsets_bytes, c.blob_bytes));
-  v.values_.resize(uint64_t{c.count} * c.dim);
-  if (!v.values_.empty()) std::memcpy(v.values_.data(), bytes.data() + c.padded, v.values_.size() * 4);
-  CheckCacheTable(v.offsets_, v.blob_, c.count, path);
+  v.count_ = c.count;
+  v.offsets_ = table->offsets.data();
+  v.blob_ = table->blob;
+  v.values_ = table->values.data();
+  v.storage_ = std::move(table);
   return v;
 }
 

@@ -8,10 +8,12 @@
 //
 // Formats (docs/embeddings.md): word2vec binary ("count dim\n" then per word "word " + dim LE float32),
 // GloVe text (one "word v1 .. vdim" per line) and word2vec text (the same with a "count dim" first line),
-// and this project's compact cache GWVC (sorted words + float32 matrix, loads without parsing).
+// and this project's compact cache GWVC (sorted words + float32 matrix, loads without parsing: the file is
+// memory-mapped and only the word table is read at load, so start-up does not depend on the vocabulary size).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,21 +29,25 @@ class WordVectors {
   WordVectors(int dim, std::vector<std::string> words, std::vector<float> values);
 
   int dim() const { return dim_; }
-  size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  size_t size() const { return count_; }
   // The vector of exactly this word (no normalization), or nullptr.
   const float* Find(std::string_view word) const;
   // Words are kept in bytewise ascending order.
-  std::string_view word(size_t i) const { return std::string_view(blob_).substr(offsets_[i], offsets_[i + 1] - offsets_[i]); }
-  const float* vector(size_t i) const { return values_.data() + i * static_cast<size_t>(dim_); }
+  std::string_view word(size_t i) const { return blob_.substr(offsets_[i], offsets_[i + 1] - offsets_[i]); }
+  const float* vector(size_t i) const { return values_ + i * static_cast<size_t>(dim_); }
 
  private:
   friend WordVectors LoadVectorCache(const std::string& path);
   friend WordVectors ParseVectorCache(std::string_view bytes, const std::string& path);
   friend void SaveVectorCache(const WordVectors& vectors, const std::string& path);
+  // The table is immutable, so copies share one storage: vectors built in memory, or (LoadVectorCache) a
+  // read-only mapping of the GWVC file, whose pages are read only when a word's vector is first used.
+  std::shared_ptr<const void> storage_;
   int dim_ = 0;
-  std::vector<uint32_t> offsets_;  // size()+1 byte offsets into blob_
-  std::string blob_;
-  std::vector<float> values_;
+  size_t count_ = 0;
+  const uint32_t* offsets_ = nullptr;  // count_+1 byte offsets into blob_
+  std::string_view blob_;
+  const float* values_ = nullptr;      // count_ x dim_
 };
 
 enum class WordVectorFormat {

@@ -9,8 +9,9 @@ target_link_libraries(gesture_train_data
 
 if(GESTURE_WITH_TORCH)
   find_package(Torch REQUIRED)
-  # Torch code lives in these two translation units only: each takes ~30 s to compile.
-  add_library(gesture_train STATIC torch_model.cc torch_trainer.cc)
+  # Torch code lives in these translation units only: each takes ~30 s to compile. torch_bench.cc: the libtorch
+  # forward timing of `gesture bench`.
+  add_library(gesture_train STATIC torch_model.cc torch_trainer.cc torch_bench.cc)
   target_link_libraries(gesture_train PUBLIC gesture_train_data PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
   # libtorch's headers are not -Wpedantic clean; keep our warnings for our code only.
   target_include_directories(gesture_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

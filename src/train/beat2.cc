@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "speech/textgrid.h"
+#include "text/sentences.h"
 #include "text/words.h"
 
 namespace gesture::train {
@@ -161,7 +162,18 @@ std::vector<SemSegment> ParseSem(const std::string& text, const std::string& fil
   return out;
 }
 
-void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>& segments) {
+PositiveClasses ParsePositiveClasses(const std::string& name) {
+  if (name == "iconic+metaphoric") return PositiveClasses::kIconicAndMetaphoric;
+  if (name == "iconic") return PositiveClasses::kIconic;
+  throw Error("beat2.positive_classes", "unknown positive classes '" + name + "': expected iconic+metaphoric or iconic",
+              {.field = "--positive-classes"});
+}
+
+const char* PositiveClassesName(PositiveClasses classes) {
+  return classes == PositiveClasses::kIconic ? "iconic" : "iconic+metaphoric";
+}
+
+void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>& segments, PositiveClasses classes) {
   constexpr double kTieTolerance_s = 1e-6;
   // segments sorted by (start, line) so that "earlier" is well defined for ties
   std::vector<int> order(segments.size());
@@ -183,40 +195,49 @@ void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>&
     }
     w.segment = best_index;
     w.intensity = best_index < 0 ? 0.0 : segments[static_cast<size_t>(best_index)].score;
+    if (classes == PositiveClasses::kIconic && best_index >= 0 &&
+        segments[static_cast<size_t>(best_index)].type.find("iconic") == std::string::npos)
+      w.intensity = 0.0;
   }
 }
 
 std::vector<Sentence> SegmentSentences(const std::vector<LabelledWord>& words, const std::string& recording,
                                        Emotion emotion, int speaker, const SentenceParams& params) {
-  std::vector<std::pair<size_t, size_t>> groups;  // [begin, end)
-  size_t begin = 0;
-  for (size_t i = 1; i <= words.size(); ++i) {
-    if (i == words.size() || words[i].start_s - words[i - 1].end_s >= params.pause_s) {
-      if (i > begin) groups.emplace_back(begin, i);
-      begin = i;
-    }
+  // The inference splitter (text::SplitSentences) with the words' timings: training sentences are cut exactly as
+  // the predictor cuts a timed utterance (pauses, punctuation, the 40-word cap in near-equal chunks).
+  std::string text;
+  std::vector<WordTiming> timings;
+  for (const auto& w : words) {
+    if (!text.empty()) text += ' ';
+    timings.push_back({.text = w.word,
+                       .char_begin = static_cast<int>(text.size()),
+                       .char_end = static_cast<int>(text.size() + w.word.size()),
+                       .start_ms = w.start_s * 1000.0,
+                       .end_ms = w.end_s * 1000.0});
+    text += w.word;
   }
+  const auto text_words = text::SplitWords(text);
+  if (text_words.size() != words.size())
+    throw Error("beat2.words", recording + ": " + std::to_string(words.size()) + " labelled words split into " +
+                                   std::to_string(text_words.size()) + " text words (each must be one SplitWords word)",
+                {.file = recording});
   std::vector<Sentence> out;
-  const size_t cap = static_cast<size_t>(std::max(1, params.max_words));
-  for (const auto& [b, e] : groups) {
-    const size_t n = e - b;
-    const size_t chunks = (n + cap - 1) / cap;
-    for (size_t c = 0; c < chunks; ++c) {
-      const size_t cb = b + n * c / chunks, ce = b + n * (c + 1) / chunks;
-      Sentence s;
-      s.recording = recording;
-      s.speaker = speaker;
-      s.emotion = emotion;
-      s.start_s = words[cb].start_s;
-      s.end_s = words[ce - 1].end_s;
-      for (size_t i = cb; i < ce; ++i) {
-        if (i > cb) s.text += ' ';
-        s.text += words[i].word;
-        s.words.push_back(words[i].word);
-        s.intensity.push_back(static_cast<float>(words[i].intensity));
-      }
-      out.push_back(std::move(s));
+  const text::SentenceParams split{.max_words = std::max(1, params.max_words), .pause_ms = params.pause_s * 1000.0};
+  for (const auto& chunk : text::SplitSentences(text, text_words, split, timings)) {
+    const size_t cb = static_cast<size_t>(chunk.first_word), ce = cb + static_cast<size_t>(chunk.word_count);
+    Sentence s;
+    s.recording = recording;
+    s.speaker = speaker;
+    s.emotion = emotion;
+    s.start_s = words[cb].start_s;
+    s.end_s = words[ce - 1].end_s;
+    for (size_t i = cb; i < ce; ++i) {
+      if (i > cb) s.text += ' ';
+      s.text += words[i].word;
+      s.words.push_back(words[i].word);
+      s.intensity.push_back(static_cast<float>(words[i].intensity));
     }
+    out.push_back(std::move(s));
   }
   return out;
 }
@@ -303,7 +324,7 @@ Beat2Dataset LoadBeat2Dataset(const std::string& root, const DatasetParams& para
       data.issues.push_back({"no_words", tg_path, 0, "the word tier has no words"});
       continue;
     }
-    LabelWords(words, segments);
+    LabelWords(words, segments, params.positive_classes);
     auto sentences = SegmentSentences(words, id, emotion, fid.speaker, params.sentences);
     auto& target = IsTrainRecording(fid, id, params.split) ? data.train : data.test;
     for (auto& s : sentences) target.push_back(std::move(s));

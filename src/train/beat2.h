@@ -13,7 +13,8 @@
 //  - a word's intensity is the score of the sem segment with the largest time overlap with the word; ties (within
 //    1 us) go to the segment that starts earlier (then the earlier line); no overlapping segment: 0. placement = score > 0.5.
 //  - sentences end at a pause >= params.pause_s between consecutive words of the word tier (silences are the
-//    gaps), and are cut at params.max_words (near-equal chunks, as text::SplitSentences).
+//    gaps), and are cut at params.max_words (near-equal chunks): text::SplitSentences with the word timings, the
+//    splitter inference uses, so training and inference segment alike.
 //  - split by recording: FNV-1a 64 of the recording id (or the speaker, speaker_disjoint) mod 100 < train_percent.
 #pragma once
 
@@ -68,8 +69,18 @@ struct LabelledWord {
   int segment = -1;        // index into the segments, -1 = none overlaps
 };
 
+// Which sem classes give a word its label (docs/beat2-reader.md, "Positive classes"). The paper binarizes
+// BEAT2's per-word score at 0.5, and the score is the class number / 10, so its rule counts iconic_m/h (0.6,
+// 0.7) and metaphoric_l/m/h (0.8-1.0): kIconicAndMetaphoric, the default. kIconic keeps only iconic_* segments:
+// a word whose max-overlap segment is of another class gets intensity 0.
+enum class PositiveClasses { kIconicAndMetaphoric, kIconic };
+// "iconic+metaphoric" | "iconic"; throws Error "beat2.positive_classes" naming the expected values.
+PositiveClasses ParsePositiveClasses(const std::string& name);
+const char* PositiveClassesName(PositiveClasses classes);
+
 // Labels each word (given with its interval) by the max-overlap rule above.
-void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>& segments);
+void LabelWords(std::vector<LabelledWord>& words, const std::vector<SemSegment>& segments,
+                PositiveClasses classes = PositiveClasses::kIconicAndMetaphoric);
 
 struct Sentence {
   std::string recording;  // file id
@@ -101,6 +112,7 @@ bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const
 
 struct DatasetParams {
   SentenceParams sentences;
+  PositiveClasses positive_classes = PositiveClasses::kIconicAndMetaphoric;
   SplitParams split;
   int max_recordings = 0;  // 0 = all (sorted by id); for quick runs
 };

@@ -1,5 +1,6 @@
 #include "train/corpus_generator.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -63,6 +64,29 @@ PlantedLabel PlantedRule(bool planted_word, Emotion emotion) {
     case Emotion::kSurprise: return {"06_iconic_m", 0.6};
     default: return {"05_iconic_l", 0.5};
   }
+}
+
+double EmotionArousal(Emotion emotion) {
+  switch (emotion) {
+    case Emotion::kAnger: return 0.9;
+    case Emotion::kFear: return 0.85;
+    case Emotion::kSurprise: return 0.8;
+    case Emotion::kJoy: return 0.75;
+    case Emotion::kDisgust: return 0.5;
+    case Emotion::kContempt: return 0.4;
+    case Emotion::kSadness: return 0.3;
+    case Emotion::kNeutral: return 0.2;
+  }
+  return 0.2;
+}
+
+bool IsAlwaysPlantedWord(size_t index) { return index % 3 == 0; }
+
+PlantedLabel ArousalRule(size_t index, Emotion emotion) {
+  const double arousal = EmotionArousal(emotion);
+  if (!IsAlwaysPlantedWord(index) && arousal <= 0.6) return {"05_iconic_l", 0.5};
+  const double score = std::round((0.55 + 0.3 * arousal) * 1000.0) / 1000.0;
+  return {score >= 0.75 ? "07_iconic_h" : "06_iconic_m", score};
 }
 
 std::string FormatTextGrid(const std::vector<TierInterval>& words, double xmax, TextGridForm form) {
@@ -146,10 +170,11 @@ CorpusSummary GeneratePlantedCorpus(const std::string& root, const CorpusParams&
             t += gap;
           }
           const bool is_planted = unit(rng) < p.planted_rate;
-          const std::string& word =
-              is_planted ? planted[static_cast<size_t>(unit(rng) * planted.size()) % planted.size()]
-                         : filler[static_cast<size_t>(unit(rng) * filler.size()) % filler.size()];
-          PlantedLabel label = PlantedRule(is_planted, range.emotion);
+          const size_t index = is_planted ? static_cast<size_t>(unit(rng) * planted.size()) % planted.size()
+                                          : static_cast<size_t>(unit(rng) * filler.size()) % filler.size();
+          const std::string& word = is_planted ? planted[index] : filler[index];
+          PlantedLabel label = is_planted && p.rule == PlantedRuleKind::kArousal ? ArousalRule(index, range.emotion)
+                                                                                 : PlantedRule(is_planted, range.emotion);
           if (!is_planted && unit(rng) < 0.5) label = {"00_nogesture", 0.0};
           const double duration = 0.2 + 0.25 * unit(rng);
           tier.push_back({t, t + duration, word});

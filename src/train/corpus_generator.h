@@ -10,7 +10,14 @@
 // surprise -> 06_iconic_m (0.6), in neutral, sadness, contempt or disgust -> 05_iconic_l (0.5, NOT a placement);
 // any other word -> 01_beat_align (0.1) or 00_nogesture (0.0), at random. So placement = planted word AND a
 // high-arousal emotion: a model must use both the word and the emotion input to beat the majority class.
-// Consecutive words of one class share one sem segment. TextGrids alternate long form, short form and (every
+// Consecutive words of one class share one sem segment.
+//
+// Rule kArousal (CorpusParams::rule; `gesture corpus --rule arousal`): two classes of planted words and an
+// intensity that scales with the emotion's arousal (EmotionArousal): a word of PlantedWords() whose index is a
+// multiple of 3 (10 "always" words) is placed in every emotion with score 0.55 + 0.3 arousal; the other 20
+// ("arousal-gated") are placed with that score only in the four high-arousal emotions (anger, fear, surprise,
+// joy) and are 05_iconic_l (0.5, not a placement) otherwise; sem type by score (>= 0.75 07_iconic_h, else
+// 06_iconic_m). Filler words as above. So a model has to tell the two word classes apart and read the emotion. TextGrids alternate long form, short form and (every
 // fifth) UTF-16 LE so that every reader path is exercised.
 #pragma once
 
@@ -22,6 +29,11 @@
 
 namespace gesture::train {
 
+enum class PlantedRuleKind {
+  kGated,    // every planted word placed only in high-arousal emotions (the original rule)
+  kArousal,  // "always" words placed everywhere, "arousal-gated" words only in high arousal; intensity by arousal
+};
+
 struct CorpusParams {
   int speakers = 25;
   int recordings_per_speaker = 48;  // at most 48 (8 emotions x 6 distinct start indices)
@@ -30,6 +42,7 @@ struct CorpusParams {
   double planted_rate = 0.2;  // probability that a word is drawn from PlantedWords()
   uint64_t seed = 7;
   bool mixed_formats = true;  // long/short/UTF-16 TextGrids; false: long form UTF-8 only
+  PlantedRuleKind rule = PlantedRuleKind::kGated;
 };
 
 struct CorpusSummary {
@@ -47,6 +60,14 @@ struct PlantedLabel {
   double score = 0.0;
 };
 PlantedLabel PlantedRule(bool planted_word, Emotion emotion);
+
+// Rule kArousal. Arousal per emotion in [0, 1]: anger 0.9, fear 0.85, surprise 0.8, joy 0.75 (high: > 0.6),
+// disgust 0.5, contempt 0.4, sadness 0.3, neutral 0.2.
+double EmotionArousal(Emotion emotion);
+// Whether PlantedWords()[index] is an "always" word (index % 3 == 0) under kArousal.
+bool IsAlwaysPlantedWord(size_t index);
+// The kArousal label of planted word PlantedWords()[index] in `emotion` (filler words: as PlantedRule).
+PlantedLabel ArousalRule(size_t index, Emotion emotion);
 
 // Writes root/textgrid/{id}.TextGrid and root/sem/{id}.txt (creating the folders; files atomically).
 CorpusSummary GeneratePlantedCorpus(const std::string& root, const CorpusParams& params = {});

@@ -23,7 +23,20 @@ EvalResult WordScores::Score(std::string name) const {
           RegressionMetrics::Compute(truth_intensity, predicted_intensity)};
 }
 
-EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<Sentence>& test, std::string name) {
+double EvalResult::predicted_positive_rate() const {
+  return placement.count == 0 ? 0.0
+                              : static_cast<double>(placement.true_positive + placement.false_positive) /
+                                    static_cast<double>(placement.count);
+}
+
+double EvalResult::label_positive_rate() const {
+  return placement.count == 0 ? 0.0
+                              : static_cast<double>(placement.true_positive + placement.false_negative) /
+                                    static_cast<double>(placement.count);
+}
+
+EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<Sentence>& test, std::string name,
+                             std::optional<double> threshold) {
   WordScores scores;
   std::vector<double> intensity;
   std::vector<int> placement;
@@ -36,7 +49,7 @@ EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<
     placement.clear();
     for (const auto& p : out) {
       intensity.push_back(p.intensity);
-      placement.push_back(p.placement ? 1 : 0);
+      placement.push_back((threshold ? p.placement_probability >= *threshold : p.placement) ? 1 : 0);
     }
     scores.Add(s, intensity, placement);
   }
@@ -131,8 +144,8 @@ EvalResult EvaluatePredictionsFile(const std::string& path, const std::vector<Se
 std::string MarkdownTable(const std::vector<EvalResult>& rows) {
   std::string out =
       "| predictor | acc | macro P | macro R | macro F1 | weighted P | weighted R | weighted F1 | pos P | pos R | "
-      "pos F1 | MAE | MSE | RMSE | R2 | Pearson | Spearman |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "pos F1 | predicted + | labels + | MAE | MSE | RMSE | R2 | Pearson | Spearman |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[64];
   auto pct = [&](double v) {
     std::snprintf(buf, sizeof buf, " %.2f |", 100.0 * v);
@@ -146,14 +159,19 @@ std::string MarkdownTable(const std::vector<EvalResult>& rows) {
     const auto& p = r.placement;
     out += "| " + r.name + " |" + pct(p.accuracy) + pct(p.macro.precision) + pct(p.macro.recall) + pct(p.macro.f1) +
            pct(p.weighted.precision) + pct(p.weighted.recall) + pct(p.weighted.f1) + pct(p.positive.precision) +
-           pct(p.positive.recall) + pct(p.positive.f1) + num(r.intensity.mae) + num(r.intensity.mse) +
+           pct(p.positive.recall) + pct(p.positive.f1) + pct(r.predicted_positive_rate()) +
+           pct(r.label_positive_rate()) + num(r.intensity.mae) + num(r.intensity.mse) +
            num(r.intensity.rmse) + num(r.intensity.r2) + num(r.intensity.pearson) + num(r.intensity.spearman) + "\n";
   }
   return out;
 }
 
 nlohmann::json ToJson(const EvalResult& r) {
-  return {{"name", r.name}, {"placement", ToJson(r.placement)}, {"intensity", ToJson(r.intensity)}};
+  return {{"name", r.name},
+          {"placement", ToJson(r.placement)},
+          {"predicted_positive_rate", r.predicted_positive_rate()},
+          {"label_positive_rate", r.label_positive_rate()},
+          {"intensity", ToJson(r.intensity)}};
 }
 
 }  // namespace gesture::train

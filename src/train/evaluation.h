@@ -10,6 +10,7 @@
 //   std::cout << gesture::train::MarkdownTable(rows);
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct EvalResult {
   std::string name;
   ClassificationMetrics placement;
   RegressionMetrics intensity;
+  // Shares of words placed by the predictor and by the labels: a predictor that gestures four times as often
+  // as people do shows it here even when its F1 looks fine.
+  double predicted_positive_rate() const;
+  double label_positive_rate() const;
 };
 
 // Per-word truth and predictions, pooled over sentences.
@@ -35,9 +40,11 @@ struct WordScores {
   EvalResult Score(std::string name) const;
 };
 
-// Predictor placement = its own placement (probability >= its threshold); intensity = its intensity.
+// Predictor placement = its own placement (probability >= its stored threshold), or, with `threshold`,
+// probability >= threshold; intensity = its intensity.
 // Throws Error "eval.words" if the predictor returns a different number of words than a sentence has.
-EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<Sentence>& test, std::string name);
+EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<Sentence>& test, std::string name,
+                             std::optional<double> threshold = std::nullopt);
 
 // The training split's majority placement for every word, and its mean intensity.
 EvalResult EvaluateMajority(const std::vector<Sentence>& train, const std::vector<Sentence>& test);
@@ -50,7 +57,8 @@ EvalResult EvaluatePredictionsFile(const std::string& path, const std::vector<Se
 // The test sentences in the external-predictions format with every intensity null: a template to fill in.
 nlohmann::json PredictionsTemplate(const std::vector<Sentence>& test);
 
-// | name | acc | P | R | F1 (macro) | P | R | F1 (weighted) | P | R | F1 (positive) | MAE | MSE | RMSE | R2 | r | rho |
+// | name | acc | P | R | F1 (macro) | P | R | F1 (weighted) | P | R | F1 (positive) | predicted + | labels + |
+// MAE | MSE | RMSE | R2 | r | rho |
 std::string MarkdownTable(const std::vector<EvalResult>& rows);
 nlohmann::json ToJson(const EvalResult& r);
 

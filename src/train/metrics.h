@@ -40,6 +40,19 @@ struct RegressionMetrics {
   static RegressionMetrics Compute(const std::vector<double>& truth, const std::vector<double>& predicted);
 };
 
+// The placement threshold t (placement = probability >= t) that maximises positive-class F1 on a validation
+// split: every midpoint between consecutive distinct probabilities is a candidate (plus one above the largest).
+// Ties go to the higher threshold (fewer predicted positives). No positive in `truth`, or no words: 0.5, the
+// uncalibrated default. Throws Error "metrics.size" when the sizes differ.
+struct ThresholdChoice {
+  double threshold = 0.5;
+  double f1 = 0.0;              // positive F1 at `threshold`
+  double f1_at_half = 0.0;      // positive F1 at 0.5, for comparison
+  double predicted_rate = 0.0;  // share of words predicted positive at `threshold`
+  double label_rate = 0.0;      // share of words positive in `truth`
+};
+ThresholdChoice ChoosePlacementThreshold(const std::vector<double>& probability, const std::vector<int>& truth);
+
 // 1-based average ranks (ties get the mean of the ranks they span).
 std::vector<double> AverageRanks(const std::vector<double>& values);
 double Pearson(const std::vector<double>& x, const std::vector<double>& y);

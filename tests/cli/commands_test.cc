@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/file_util.h"
+#include "core/paths.h"
 #include "core/subprocess.h"
 #include "support/gesture_cli.h"
 
@@ -76,10 +77,15 @@ TEST(CommandsTest, SnapshotAndPlayWritePngAndVideo) {
   fs::remove_all(dir);
 }
 
-// The model the project ships (models/predictor, with the GloVe cache setup.sh makes) is the default and gives
-// content words a higher gesture probability than function words.
+// models/default.json names the default predictor (the lexical baseline, chosen on real annotation); the trained
+// model the project ships (models/predictor, with the GloVe cache setup.sh makes) loads by name and gives content
+// words a higher gesture probability than function words.
 TEST(CommandsTest, PredictUsesTheShippedTrainedModel) {
-  const ProcessResult run = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json"});
+  const ProcessResult by_default = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json"});
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.output;
+  EXPECT_EQ(nlohmann::json::parse(by_default.output)["model"], "lexical-baseline") << by_default.output;
+  const ProcessResult run = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json",
+                                     "--model", gesture::DataPath("models/predictor")});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json j = nlohmann::json::parse(run.output);
   EXPECT_NE(j["model"].get<std::string>().find("models/predictor"), std::string::npos) << j["model"];

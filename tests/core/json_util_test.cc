@@ -36,6 +36,10 @@ TEST(JsonUtilTest, IntegersAreRangeCheckedNotWrapped) {
             "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 18446744073709551615");
   EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json(-3), 1, 65536, "model.config", at); }),
             "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got -3");
+  // parsed text "0" is an unsigned JSON integer: the minimum still applies
+  EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json::parse("0"), 1, 65536, "model.config", at); }),
+            "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 0");
+  EXPECT_EQ(JsonInt(nlohmann::json::parse("0"), 0, 65536, "model.config", at), 0);
   EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json(2.5), 1, 65536, "model.config", at); }),
             "[gesture.model.config] c.json: n: expected an integer in [1, 65536], got 2.5");
   EXPECT_EQ(ErrorWhat([&] { JsonInt(nlohmann::json("8"), 1, 65536, "model.config", at); }),

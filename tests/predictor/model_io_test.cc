@@ -107,6 +107,23 @@ TEST(ModelIoTest, ConfigErrorsNameTheField) {
             "model.config architecture.depth");
   EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"embeddings":{"sentence":{"type":"precomputed"}}})"),
             "model.config embeddings.sentence.path");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"sentences":{"pause_ms":-1}})"),
+            "model.config sentences.pause_ms");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"sentences":{"max_words":0}})"),
+            "model.config sentences.max_words");
+  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"sentences":[]})"),
+            "model.config sentences");
+  // the split the trainer stores round-trips, and an older config without it gets the defaults
+  testing::WriteBytes(dir + "/config.json",
+                      R"({"format":"gesture-perceiver","architecture":{},"sentences":{"max_words":12,"pause_ms":350}})");
+  const auto c = LoadModelConfig(dir + "/config.json");
+  EXPECT_EQ(c.sentences.max_words, 12);
+  EXPECT_EQ(c.sentences.pause_ms, 350.0);
+  const auto back = ParseModelConfig(ModelConfigToJson(c), "round-trip");
+  EXPECT_EQ(back.sentences.max_words, 12);
+  EXPECT_EQ(back.sentences.pause_ms, 350.0);
+  testing::WriteBytes(dir + "/config.json", R"({"format":"gesture-perceiver","architecture":{}})");
+  EXPECT_EQ(LoadModelConfig(dir + "/config.json").sentences.pause_ms, 200.0);
 }
 
 TEST(ModelIoTest, ShippedUntrainedTinyModelIsTheDeterministicOne) {

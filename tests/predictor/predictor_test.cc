@@ -69,6 +69,28 @@ TEST(PerceiverPredictorTest, LongInputIsChunkedNotTruncated) {
   EXPECT_TRUE(predictor->Predict("", Emotion::kNeutral).empty());
 }
 
+TEST(PerceiverPredictorTest, TimedPausesSplitSentencesAsInTraining) {
+  auto predictor = MakePerceiverPredictor(SmallModel(TempDir() + "/m"), {.word_vectors = TestVectors()});
+  // 300 ms of silence after the third word: with timings the model sees two sentences, exactly as if the two
+  // halves had been given alone; without timings one sentence.
+  const std::string text = "the huge ball was huge";
+  std::vector<WordTiming> timings;
+  for (int i = 0; i < 5; ++i) {
+    const double start = i * 250.0 + (i >= 3 ? 300.0 : 0.0);
+    timings.push_back({.start_ms = start, .end_ms = start + 200.0});
+  }
+  const auto timed = predictor->Predict(text, Emotion::kJoy, timings);
+  const auto first = predictor->Predict("the huge ball", Emotion::kJoy);
+  const auto second = predictor->Predict("was huge", Emotion::kJoy);
+  const auto untimed = predictor->Predict(text, Emotion::kJoy);
+  ASSERT_EQ(timed.size(), 5u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(timed[i].placement_probability, first[i].placement_probability);
+  for (size_t i = 0; i < 2; ++i) EXPECT_EQ(timed[3 + i].placement_probability, second[i].placement_probability);
+  EXPECT_NE(timed[0].placement_probability, untimed[0].placement_probability);
+  EXPECT_EQ(ErrorId([&] { predictor->Predict(text, Emotion::kJoy, std::span(timings).first(4)); }),
+            "text.sentence_timings");
+}
+
 TEST(PerceiverPredictorTest, ProviderErrors) {
   const std::string dir = TempDir() + "/m";
   EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir)); }), "embeddings.missing");
@@ -91,6 +113,25 @@ TEST(LoadPredictorTest, SpecSelectsTheImplementation) {
   EXPECT_EQ(ErrorId([] { LoadPredictor("/nonexistent/model"); }), "model.not_found");
   const std::string spec = DefaultModelSpec();
   EXPECT_TRUE(spec == "baseline" || std::filesystem::exists(spec + "/config.json"));
+}
+
+TEST(LoadPredictorTest, TheDefaultFileNamesTheDefaultPredictor) {
+  const std::string dir = TempDir() + "/default";
+  std::filesystem::create_directories(dir + "/trained");
+  std::filesystem::create_directories(dir + "/untrained");
+  testing::WriteBytes(dir + "/trained/config.json", R"({"trained": true})");
+  testing::WriteBytes(dir + "/untrained/config.json", R"({"trained": false})");
+  const std::string file = dir + "/default.json";
+  testing::WriteBytes(file, R"({"predictor": "baseline", "why": "best on real annotation"})");
+  EXPECT_EQ(DefaultModelSpecFrom(file), "baseline");
+  testing::WriteBytes(file, "{\"predictor\": \"" + dir + "/trained\"}");
+  EXPECT_EQ(DefaultModelSpecFrom(file), dir + "/trained");
+  testing::WriteBytes(file, "{\"predictor\": \"" + dir + "/untrained\"}");
+  EXPECT_EQ(ErrorId([&] { DefaultModelSpecFrom(file); }), "model.default");
+  testing::WriteBytes(file, R"({"predictor": 3})");
+  EXPECT_EQ(ErrorId([&] { DefaultModelSpecFrom(file); }), "model.default");
+  testing::WriteBytes(file, "{");
+  EXPECT_EQ(ErrorId([&] { DefaultModelSpecFrom(file); }), "model.default");
 }
 
 // Issue 10: finite weights whose forward pass overflows gave nan placements with exit 0; now the model is refused.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -81,6 +82,60 @@ TEST(VideoWriterTest, MuxesTheAudioTrack) {
   EXPECT_EQ(info.audio_codec, "aac");
   EXPECT_EQ(info.frames, 25);
   EXPECT_NEAR(info.duration_s, 1.0, 0.1);
+  fs::remove_all(dir);
+}
+
+// A stand-in for ffmpeg, found through PATH as ffmpeg is: copies its stdin to its last argument (the temporary
+// the writer renames), or fails without reading.
+std::string FakeEncoder(const std::string& name, bool fail) {
+  const fs::path bin = fs::temp_directory_path() / ("gesture_video_test_bin_" + std::to_string(::getpid()));
+  fs::create_directories(bin);
+  std::ofstream(bin / name) << (fail ? "#!/bin/sh\nexit 3\n"
+                                     : "#!/bin/sh\nfor last; do :; done\nexec cat > \"$last\"\n");
+  fs::permissions(bin / name, fs::perms::owner_all);
+  const std::string path = std::getenv("PATH") != nullptr ? std::getenv("PATH") : "";
+  if (path.find(bin.string()) == std::string::npos) setenv("PATH", (bin.string() + ":" + path).c_str(), 1);
+  return name;
+}
+
+TEST(VideoWriterTest, TheWriterThreadDeliversEveryFrameInOrder) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "raw.mp4").string();
+  for (int queue : {0, 1, 4}) {
+    VideoWriter video({.path = path, .width = 16, .height = 8, .queue_frames = queue,
+                       .ffmpeg = FakeEncoder("gesture_cat_encoder", false)});
+    for (int i = 0; i < 200; ++i) video.AddFrame(Frame(16, 8, static_cast<uint8_t>(i)));
+    video.Finish();
+    EXPECT_EQ(video.frames_written(), 200);
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(bytes.size(), 200u * 16 * 8 * 3) << "queue " << queue;
+    for (int i = 0; i < 200; ++i) {
+      ASSERT_EQ(static_cast<uint8_t>(bytes[static_cast<size_t>(i) * 16 * 8 * 3]), static_cast<uint8_t>(i))
+          << "frame " << i << ", queue " << queue;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(VideoWriterTest, AnEncoderThatDiesFailsTheVideoAndLeavesNothing) {
+  const fs::path dir = TempDir();
+  const std::string encoder = FakeEncoder("gesture_failing_encoder", true);
+  const std::string path = (dir / "never.mp4").string();
+  for (int queue : {0, 4}) {
+    VideoWriter video({.path = path, .width = 64, .height = 64, .queue_frames = queue, .ffmpeg = encoder});
+    std::string id;
+    try {
+      // 12 kB a frame: the 64 kB pipe fills within a few frames once nobody reads it.
+      for (int i = 0; i < 2000; ++i) video.AddFrame(Frame(64, 64, 7));
+      video.Finish();
+    } catch (const Error& e) {
+      id = e.id();
+    }
+    EXPECT_TRUE(id == "video.write" || id == "video.encode") << "queue " << queue << ": got '" << id << "'";
+    EXPECT_FALSE(fs::exists(path));
+  }
+  EXPECT_TRUE(fs::is_empty(dir)) << "no partial output may remain";
   fs::remove_all(dir);
 }
 

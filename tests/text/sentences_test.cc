@@ -99,5 +99,36 @@ TEST(SplitSentencesTest, EmptyTextAndBadCap) {
   }
 }
 
+std::vector<WordTiming> Timed(const std::vector<std::pair<double, double>>& intervals_ms) {
+  std::vector<WordTiming> out;
+  for (const auto& [start, end] : intervals_ms) out.push_back({.start_ms = start, .end_ms = end});
+  return out;
+}
+
+TEST(SplitSentencesTest, PausesInTheTimingsEndSentencesToo) {
+  // No punctuation (as in BEAT2's word tier): only the 250 ms gap after "went" ends a sentence; the 199 ms gap
+  // after "we" does not.
+  const std::string text = "we went home then we slept";
+  const auto words = SplitWords(text);
+  const auto timings = Timed({{0, 100}, {299, 400}, {650, 800}, {800, 900}, {900, 1000}, {1000, 1100}});
+  const auto wait = Timed({{0, 100}, {299, 400}, {400, 800}, {800, 900}, {900, 1000}, {1000, 1100}});
+  EXPECT_EQ(Counts(SplitSentences(text, words, {}, timings)), (std::vector<int>{2, 4}));
+  EXPECT_EQ(Counts(SplitSentences(text, words, {}, wait)), (std::vector<int>{6}));
+  EXPECT_EQ(Counts(SplitSentences(text, words, {.pause_ms = 0}, timings)), (std::vector<int>{6}));
+  EXPECT_EQ(Counts(SplitSentences(text, words)), (std::vector<int>{6}));
+  // punctuation and pauses both count
+  const std::string punctuated = "we went. home then we slept";
+  EXPECT_EQ(Counts(SplitSentences(punctuated, SplitWords(punctuated), {}, wait)), (std::vector<int>{2, 4}));
+}
+
+TEST(SplitSentencesTest, TimingsForTheWrongNumberOfWordsAreRefused) {
+  try {
+    SplitSentences("a b c", SplitWords("a b c"), {}, Timed({{0, 1}, {2, 3}}));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "text.sentence_timings");
+  }
+}
+
 }  // namespace
 }  // namespace gesture::text

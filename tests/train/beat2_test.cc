@@ -104,6 +104,24 @@ TEST(LabelWordsTest, MaxOverlapTiesGoToEarlierSegment) {
   EXPECT_DOUBLE_EQ(words[3].intensity, 0.0);
 }
 
+TEST(LabelWordsTest, IconicOnlyZeroesWordsOfOtherClasses) {
+  std::vector<SemSegment> segments = {
+      {.type = "07_iconic_h", .start_s = 0.0, .end_s = 1.0, .score = 0.7, .line = 1},
+      {.type = "09_metaphoric_m", .start_s = 1.0, .end_s = 2.0, .score = 0.9, .line = 2}};
+  auto words = std::vector<LabelledWord>{{.word = "a", .start_s = 0.2, .end_s = 0.5},
+                                         {.word = "b", .start_s = 1.2, .end_s = 1.5}};
+  auto both = words;
+  LabelWords(both, segments);  // the paper's rule: score > 0.5 counts either class
+  EXPECT_DOUBLE_EQ(both[1].intensity, 0.9);
+  LabelWords(words, segments, PositiveClasses::kIconic);
+  EXPECT_DOUBLE_EQ(words[0].intensity, 0.7);
+  EXPECT_DOUBLE_EQ(words[1].intensity, 0.0);
+  EXPECT_EQ(words[1].segment, 1);  // still the max-overlap segment, only not counted
+  EXPECT_EQ(ParsePositiveClasses("iconic"), PositiveClasses::kIconic);
+  EXPECT_EQ(ParsePositiveClasses("iconic+metaphoric"), PositiveClasses::kIconicAndMetaphoric);
+  EXPECT_THROW(ParsePositiveClasses("metaphoric"), Error);
+}
+
 TEST(SegmentSentencesTest, SplitsAtPausesAndCapsLength) {
   std::vector<LabelledWord> words;
   double t = 0.0;
@@ -115,11 +133,11 @@ TEST(SegmentSentencesTest, SplitsAtPausesAndCapsLength) {
     t += 0.25;  // 0.05 s gaps do not split
   }
   const auto sentences = SegmentSentences(words, "2_scott_0_1_1", Emotion::kNeutral, 2, {.pause_s = 0.2, .max_words = 40});
-  // 5 words, then 45 words cut into 22 + 23
+  // 5 words, then 45 words cut into 23 + 22, as text::SplitSentences cuts them at inference
   ASSERT_EQ(sentences.size(), 3u);
   EXPECT_EQ(sentences[0].words.size(), 5u);
-  EXPECT_EQ(sentences[1].words.size(), 22u);
-  EXPECT_EQ(sentences[2].words.size(), 23u);
+  EXPECT_EQ(sentences[1].words.size(), 23u);
+  EXPECT_EQ(sentences[2].words.size(), 22u);
   EXPECT_TRUE(sentences[0].placement(3));
   EXPECT_FALSE(sentences[0].placement(2));
   EXPECT_EQ(sentences[0].text, "w0 w1 w2 w3 w4");

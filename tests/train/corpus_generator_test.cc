@@ -42,6 +42,48 @@ TEST(CorpusGeneratorTest, RoundTripsThroughTheReaderWithThePlantedRule) {
   fs::remove_all(root);
 }
 
+// Rule kArousal: "always" words placed in every emotion, the other planted words only in high arousal, filler
+// never; a placed word's intensity is 0.55 + 0.3 arousal, so it rises with the emotion's arousal.
+TEST(CorpusGeneratorTest, ArousalRuleDependsOnTheWordClassAndTheEmotion) {
+  const fs::path root = fs::temp_directory_path() / ("gesture_corpus_arousal_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  CorpusParams params;
+  params.speakers = 2;
+  params.recordings_per_speaker = 16;
+  params.sentences_per_recording = 6;
+  params.planted_rate = 0.4;
+  params.rule = PlantedRuleKind::kArousal;
+  const auto summary = GeneratePlantedCorpus(root.string(), params);
+  const auto data = LoadBeat2Dataset(root.string());
+  EXPECT_TRUE(data.issues.empty());
+  EXPECT_EQ(data.train_stats.positive_words + data.test_stats.positive_words, summary.positive_words);
+  const auto& planted = PlantedWords();
+  int always_low = 0, gated_high = 0, gated_low = 0;
+  for (const auto* split : {&data.train, &data.test})
+    for (const auto& s : *split)
+      for (size_t i = 0; i < s.words.size(); ++i) {
+        const auto at = std::find(planted.begin(), planted.end(), s.words[i]);
+        const bool high = EmotionArousal(s.emotion) > 0.6;
+        if (at == planted.end()) {
+          EXPECT_FALSE(s.placement(i)) << s.words[i];
+          continue;
+        }
+        const bool always = IsAlwaysPlantedWord(static_cast<size_t>(at - planted.begin()));
+        EXPECT_EQ(s.placement(i), always || high) << s.recording << " " << s.words[i];
+        if (s.placement(i)) EXPECT_NEAR(s.intensity[i], 0.55 + 0.3 * EmotionArousal(s.emotion), 1e-3);
+        always_low += always && !high;
+        gated_high += !always && high;
+        gated_low += !always && !high;
+      }
+  EXPECT_GT(always_low, 0);
+  EXPECT_GT(gated_high, 0);
+  EXPECT_GT(gated_low, 0);
+  EXPECT_GT(EmotionArousal(Emotion::kAnger), EmotionArousal(Emotion::kJoy));
+  EXPECT_GT(ArousalRule(0, Emotion::kAnger).score, ArousalRule(0, Emotion::kNeutral).score);
+  EXPECT_EQ(ArousalRule(1, Emotion::kSadness).type, "05_iconic_l");
+  fs::remove_all(root);
+}
+
 TEST(CorpusGeneratorTest, ShortLongAndUtf16FormsReadTheSame) {
   const std::vector<TierInterval> tier = {{0, 0.5, ""}, {0.5, 0.8, "huge"}, {0.8, 1.0, "ball"}, {1.0, 1.5, ""}};
   for (const std::string& text : {FormatTextGrid(tier, 1.5, TextGridForm::kLong), FormatTextGrid(tier, 1.5, TextGridForm::kShort),

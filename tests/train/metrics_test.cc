@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/error.h"
+
 namespace gesture::train {
 namespace {
 
@@ -81,3 +83,34 @@ TEST(RegressionMetricsTest, ConstantSidesAreDefined) {
 
 }  // namespace
 }  // namespace gesture::train
+
+TEST(ChoosePlacementThresholdTest, PicksTheF1MaximisingMidpoint) {
+  // Sorted by probability: 0.9 (+), 0.8 (+), 0.35 (-), 0.3 (+), 0.1 (-), 0.05 (-).
+  // Cutting after 0.8 gives P 1, R 2/3, F1 0.8; after 0.3 gives P 3/4, R 1, F1 6/7 = 0.857 (the best);
+  // at 0.5 the F1 is 0.8.
+  const std::vector<double> p = {0.1, 0.9, 0.3, 0.8, 0.35, 0.05};
+  const std::vector<int> t = {0, 1, 1, 1, 0, 0};
+  const auto c = gesture::train::ChoosePlacementThreshold(p, t);
+  EXPECT_NEAR(c.threshold, 0.2, 1e-12);  // midway between 0.3 and 0.1
+  EXPECT_NEAR(c.f1, 6.0 / 7.0, 1e-12);
+  EXPECT_NEAR(c.f1_at_half, 0.8, 1e-12);
+  EXPECT_NEAR(c.predicted_rate, 4.0 / 6.0, 1e-12);
+  EXPECT_NEAR(c.label_rate, 0.5, 1e-12);
+}
+
+TEST(ChoosePlacementThresholdTest, TiesKeepTheHigherThresholdAndGroupsMoveTogether) {
+  // Both cuts give F1 2/3: {0.9} -> P 1, R 1/2; {0.9, 0.6, 0.6, 0.6} -> P 2/4, R 1. The higher one wins.
+  const std::vector<double> p = {0.9, 0.6, 0.6, 0.6};
+  const std::vector<int> t = {1, 1, 0, 0};
+  const auto c = gesture::train::ChoosePlacementThreshold(p, t);
+  EXPECT_NEAR(c.threshold, 0.75, 1e-12);
+  EXPECT_NEAR(c.f1, 2.0 / 3.0, 1e-12);
+}
+
+TEST(ChoosePlacementThresholdTest, NoPositivesKeepsTheDefaultAndSizesAreChecked) {
+  const auto c = gesture::train::ChoosePlacementThreshold({0.2, 0.7}, {0, 0});
+  EXPECT_EQ(c.threshold, 0.5);
+  EXPECT_EQ(c.f1, 0.0);
+  EXPECT_NEAR(c.predicted_rate, 0.5, 1e-12);
+  EXPECT_THROW(gesture::train::ChoosePlacementThreshold({0.2}, {0, 1}), gesture::Error);
+}
