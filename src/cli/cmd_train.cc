@@ -21,6 +21,7 @@ struct TrainOptions {
   int epochs = 10, batch = 64, patience = 3, threads = 0, validation_percent = 10, train_percent = 80;
   int depth = 0, self_blocks = 0, max_recordings = 0;
   uint64_t seed = 1;
+  std::string positive_classes = "iconic+metaphoric";
   double learning_rate = 5e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2, clip = 1.0;
   int warmup = 100;
   std::string schedule = "cosine", init = "attend", device = "cpu";
@@ -42,6 +43,10 @@ void RunTrain(const TrainOptions& o) {
   config.description = o.description.empty() ? "trained by gesture train on " + o.data : o.description;
   train::DatasetParams dp;
   dp.sentences.pause_s = o.pause;
+  dp.positive_classes = train::ParsePositiveClasses(o.positive_classes);
+  // inference cuts sentences as this data was cut (config.json "sentences")
+  config.sentences.pause_ms = o.pause * 1000.0;
+  config.sentences.max_words = dp.sentences.max_words;
   dp.split.train_percent = o.train_percent;
   dp.split.speaker_disjoint = o.speaker_disjoint;
   dp.max_recordings = o.max_recordings;
@@ -54,6 +59,7 @@ void RunTrain(const TrainOptions& o) {
                                                      std::filesystem::path(o.config).parent_path().string());
   train::TrainParams tp;
   tp.epochs = o.epochs;
+  tp.positive_classes = o.positive_classes;
   tp.batch_words = o.batch;
   tp.learning_rate = o.learning_rate;
   tp.weight_decay = o.weight_decay;
@@ -146,6 +152,10 @@ void RegisterTrain(CLI::App& app) {
                           "training recordings held out for validation (default 10)", {0, 99});
   gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the train/test split (default 80)", {1, 99});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
+  cmd->add_option("--positive-classes", o->positive_classes,
+                  "which sem classes label a word: iconic+metaphoric (default: the paper's score > 0.5 rule) or "
+                  "iconic (docs/beat2-reader.md); recorded in train_report.json")
+      ->check(CLI::IsMember({"iconic+metaphoric", "iconic"}));
   gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
   gesture::cli::AddNumber(*cmd, "--depth", o->depth, "override the config's depth (cross-attention layers)", {1, 1024});
   gesture::cli::AddNumber(*cmd, "--self-blocks", o->self_blocks, "override the config's self-attention blocks per layer", {0, 1024});

@@ -173,7 +173,8 @@ nlohmann::json TrainReport::ToJson() const {
                  {"learning_rate", e.learning_rate},
                  {"seconds", e.seconds},
                  {"words_per_second", e.words_per_second}});
-  return {{"best_epoch", best_epoch},
+  return {{"positive_classes", positive_classes},
+          {"best_epoch", best_epoch},
           {"best_validation_loss", best_validation_loss},
           {"pos_weight", pos_weight},
           {"train_words", train_words},
@@ -300,6 +301,7 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
     pos_weight = std::min(pos_weight, params.max_pos_weight);
   }
   report.pos_weight = pos_weight;
+  report.positive_classes = params.positive_classes;
   const auto pos_weight_t = torch::full({1}, static_cast<float>(pos_weight)).to(device);
 
   TorchPerceiver model(arch,

@@ -40,6 +40,7 @@ inline constexpr bool kTrainerAvailable = false;
 #endif
 
 struct TrainParams {
+  std::string positive_classes = "iconic+metaphoric";  // recorded in train_report.json (the data is labelled already)
   int epochs = 10;
   int batch_words = 64;           // a batch is whole sentences, closed once it holds this many words
   double learning_rate = 5e-4;    // peak, after warm-up
@@ -73,6 +74,7 @@ struct EpochRecord {
 };
 
 struct TrainReport {
+  std::string positive_classes = "iconic+metaphoric";  // which sem classes labelled the data (beat2.h), as given
   std::vector<EpochRecord> history;
   int best_epoch = 0;
   double best_validation_loss = 0.0;
