@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/positive_classes_option.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/lexical_baseline.h"
@@ -98,10 +99,7 @@ void RegisterEval(CLI::App& app) {
   cmd->add_option("--write-template", o->write_template, "write the test sentences as a predictions template");
   gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the split (default 80, as training)",
                           {1, 99});
-  cmd->add_option("--positive-classes", o->positive_classes,
-                  "which sem classes label a word: iconic+metaphoric (default: the paper's score > 0.5 rule) or "
-                  "iconic (docs/beat2-reader.md); use what the model was trained with")
-      ->check(CLI::IsMember({"iconic+metaphoric", "iconic"}));
+  gesture::cli::AddPositiveClassesOption(*cmd, o->positive_classes, "use what the model was trained with");
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker (use what the model was trained with)");
   gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
   gesture::cli::AddNumber(*cmd, "--max-sentences", o->max_sentences, "score a deterministic sample of N test sentences (every "

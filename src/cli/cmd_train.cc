@@ -7,6 +7,7 @@
 
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/positive_classes_option.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/config.h"
@@ -152,10 +153,7 @@ void RegisterTrain(CLI::App& app) {
                           "training recordings held out for validation (default 10)", {0, 99});
   gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the train/test split (default 80)", {1, 99});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
-  cmd->add_option("--positive-classes", o->positive_classes,
-                  "which sem classes label a word: iconic+metaphoric (default: the paper's score > 0.5 rule) or "
-                  "iconic (docs/beat2-reader.md); recorded in train_report.json")
-      ->check(CLI::IsMember({"iconic+metaphoric", "iconic"}));
+  gesture::cli::AddPositiveClassesOption(*cmd, o->positive_classes, "recorded in train_report.json");
   gesture::cli::AddNumber(*cmd, "--pause", o->pause, "pause in seconds that ends a sentence (default 0.2)", {0, 10});
   gesture::cli::AddNumber(*cmd, "--depth", o->depth, "override the config's depth (cross-attention layers)", {1, 1024});
   gesture::cli::AddNumber(*cmd, "--self-blocks", o->self_blocks, "override the config's self-attention blocks per layer", {0, 1024});

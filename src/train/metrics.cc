@@ -55,29 +55,17 @@ ThresholdChoice ChoosePlacementThreshold(const std::vector<double>& probability,
                                     std::to_string(probability.size()));
   ThresholdChoice best;
   const size_t n = truth.size();
+  if (n == 0) return best;
   const long positives = std::count_if(truth.begin(), truth.end(), [](int t) { return t != 0; });
-  auto f1_at = [&](double t) {
-    long tp = 0, fp = 0;
-    for (size_t i = 0; i < n; ++i)
-      if (probability[i] >= t) (truth[i] != 0 ? tp : fp)++;
+  auto f1_of = [&](long tp, long fp) {
     return Prf(static_cast<double>(tp), static_cast<double>(fp), static_cast<double>(positives - tp)).f1;
   };
-  if (n == 0) return best;
-  best.label_rate = static_cast<double>(positives) / static_cast<double>(n);
-  best.f1_at_half = f1_at(0.5);
-  best.f1 = best.f1_at_half;
-  auto rate_at = [&](double t) {
-    return static_cast<double>(std::count_if(probability.begin(), probability.end(), [t](double p) { return p >= t; })) /
-           static_cast<double>(n);
-  };
-  best.predicted_rate = rate_at(0.5);
-  if (positives == 0) return best;
-  // Walk the words from the highest probability down: lowering the threshold past a group of equal
-  // probabilities turns that whole group positive.
+  // One sorted sweep from the highest probability down: lowering the threshold past a group of equal
+  // probabilities turns that whole group positive. The counts at 0.5 are read off the same sweep.
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return probability[a] > probability[b]; });
-  long tp = 0, fp = 0;
+  long tp = 0, fp = 0, tp_half = 0, fp_half = 0, best_predicted = 0;
   double best_f1 = -1.0, best_t = 0.5;
   for (size_t i = 0; i < n;) {
     size_t j = i;
@@ -85,19 +73,29 @@ ThresholdChoice ChoosePlacementThreshold(const std::vector<double>& probability,
       (truth[order[j]] != 0 ? tp : fp)++;
       ++j;
     }
-    // threshold between this group and the next lower probability (or just below this group at the end)
     const double here = probability[order[i]];
+    if (here >= 0.5) tp_half = tp, fp_half = fp;
+    // threshold between this group and the next lower probability (or just below this group at the end)
     const double t = j < n ? (here + probability[order[j]]) / 2.0 : here;
-    const double f1 = Prf(static_cast<double>(tp), static_cast<double>(fp), static_cast<double>(positives - tp)).f1;
+    const double f1 = f1_of(tp, fp);
     if (f1 > best_f1) {  // strict: on ties the earlier (higher) threshold stays
       best_f1 = f1;
       best_t = t;
+      best_predicted = tp + fp;
     }
     i = j;
   }
+  const double words = static_cast<double>(n);
+  best.label_rate = static_cast<double>(positives) / words;
+  best.f1_at_half = f1_of(tp_half, fp_half);
+  if (positives == 0) {  // no threshold is better than another: keep 0.5
+    best.f1 = best.f1_at_half;
+    best.predicted_rate = static_cast<double>(tp_half + fp_half) / words;
+    return best;
+  }
   best.threshold = best_t;
   best.f1 = best_f1;
-  best.predicted_rate = rate_at(best_t);
+  best.predicted_rate = static_cast<double>(best_predicted) / words;
   return best;
 }
 

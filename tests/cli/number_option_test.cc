@@ -76,6 +76,8 @@ TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
        "[gesture.cli.number] --lead-ms: expected a number in [-160, 0], got '-1e9'"},
       {{"check", "unused", "--tolerance-ms", "-1"},
        "[gesture.cli.number] --tolerance-ms: expected a number in [0, 10000], got '-1'"},
+      {{"eval", "--data", data, "--positive-classes", "metaphoric"},
+       "[gesture.beat2.positive_classes] --positive-classes: unknown positive classes 'metaphoric': expected iconic+metaphoric or iconic"},
   };
   for (const auto& [args, message] : cases) {
     const ProcessResult run = Gesture(args);

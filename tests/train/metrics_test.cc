@@ -107,6 +107,18 @@ TEST(ChoosePlacementThresholdTest, TiesKeepTheHigherThresholdAndGroupsMoveTogeth
   EXPECT_NEAR(c.f1, 2.0 / 3.0, 1e-12);
 }
 
+TEST(ChoosePlacementThresholdTest, AProbabilityOfExactlyHalfCountsAsPlacedAtHalf) {
+  // At 0.5 the words {0.7 (+), 0.5 (+), 0.5 (-)} are placed: P 2/3, R 2/3, F1 2/3. The best cut takes every
+  // word: P 3/4, R 1, F1 6/7, at the lowest probability itself.
+  const std::vector<double> p = {0.7, 0.5, 0.5, 0.2};
+  const std::vector<int> t = {1, 1, 0, 1};
+  const auto c = gesture::train::ChoosePlacementThreshold(p, t);
+  EXPECT_NEAR(c.f1_at_half, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(c.threshold, 0.2, 1e-12);
+  EXPECT_NEAR(c.f1, 6.0 / 7.0, 1e-12);
+  EXPECT_NEAR(c.predicted_rate, 1.0, 1e-12);
+}
+
 TEST(ChoosePlacementThresholdTest, NoPositivesKeepsTheDefaultAndSizesAreChecked) {
   const auto c = gesture::train::ChoosePlacementThreshold({0.2, 0.7}, {0, 0});
   EXPECT_EQ(c.threshold, 0.5);
