@@ -24,6 +24,7 @@ struct TrainOptions {
   uint64_t seed = 1;
   std::string positive_classes = "iconic+metaphoric";
   double learning_rate = 5e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2, clip = 1.0;
+  double init_word_share = gesture::train::TrainParams{}.init_word_share;
   int warmup = 100;
   std::string schedule = "cosine", init = "attend", device = "cpu";
   long max_words_per_epoch = 0;
@@ -74,6 +75,7 @@ void RunTrain(const TrainOptions& o) {
     tp.init_attention_logit = 0.0;
     tp.init_value_gain = 1.0;
   }
+  tp.init_word_share = o.init_word_share;
   tp.validation_percent = o.validation_percent;
   tp.patience = o.patience;
   tp.seed = o.seed;
@@ -141,6 +143,9 @@ void RegisterTrain(CLI::App& app) {
   cmd->add_option("--init", o->init, "initial weights: attend (default: first cross-attention reads positions spread "
                                      "over the input; docs/training.md) or random (predictor::RandomWeights)")
       ->check(CLI::IsMember({"attend", "random"}));
+  gesture::cli::AddNumber(*cmd, "--init-word-share", o->init_word_share,
+                          "with --init attend: share of the first cross-attention's latents that start on word "
+                          "positions (the rest on sentence positions)", {0, 1});
   cmd->add_option("--device", o->device, "cpu (default) or cuda (needs a CUDA build of libtorch)")
       ->check(CLI::IsMember({"cpu", "cuda"}));
   gesture::cli::AddNumber(*cmd, "--weight-decay", o->weight_decay, "AdamW weight decay (default 0.01)", {0, 10});
