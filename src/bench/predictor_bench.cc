@@ -9,10 +9,14 @@
 #include <random>
 
 #include "core/error.h"
+#include "gemm/gemm.h"
 #include "train/torch_bench.h"
 
 #ifdef GESTURE_HAVE_OPENBLAS
 #include <cblas.h>
+#endif
+#ifdef _OPENMP
+#include <omp.h>
 #endif
 
 namespace gesture::bench {
@@ -103,6 +107,45 @@ SgemmPeak MeasureEigenSgemm(int size, int threads, int repeats) {
   Matrix c(size, size);
   const auto samples = TimeCalls([&] { c.noalias() = a * b.transpose(); }, 1, repeats);
   Eigen::setNbThreads(previous);
+  p.median_ms = Median(samples);
+  p.gflops = 2.0 * size * size * static_cast<double>(size) / (p.median_ms * 1e-3) / 1e9;
+  return p;
+}
+
+SgemmPeak MeasureGemmSgemm(int size, int threads, int repeats) {
+  SgemmPeak p;
+  p.library = "gesture_gemm";
+  p.available = true;
+  p.kernel = gemm::kHaveKernel ? "AVX-512 " + std::to_string(gemm::kRows) + "x" + std::to_string(gemm::kCols)
+                               : std::string("Eigen fallback");
+  p.size = size;
+  p.threads = threads;
+  const Matrix a = Matrix::Random(size, size), b = Matrix::Random(size, size);
+  const gemm::PackedWeights packed(b.data(), size, size, size);
+  Matrix c(size, size);
+  auto share = [&](int part, int parts) {  // row range of one thread, cut at multiples of the register tile
+    const int tiles = (size + gemm::kRows - 1) / gemm::kRows;
+    const int t0 = static_cast<int>(static_cast<int64_t>(tiles) * part / parts);
+    const int t1 = static_cast<int>(static_cast<int64_t>(tiles) * (part + 1) / parts);
+    return std::pair<int, int>{std::min(size, t0 * gemm::kRows), std::min(size, t1 * gemm::kRows)};
+  };
+  auto rows = [&](int part, int parts) {
+    const auto [r0, r1] = share(part, parts);
+    gemm::LinearForward({a.data() + static_cast<ptrdiff_t>(r0) * size, r1 - r0, size}, packed, nullptr,
+                        {c.data() + static_cast<ptrdiff_t>(r0) * size, size}, false);
+  };
+  const auto samples = TimeCalls(
+      [&] {
+#ifdef _OPENMP
+        if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+          rows(omp_get_thread_num(), omp_get_num_threads());
+          return;
+        }
+#endif
+        rows(0, 1);
+      },
+      1, repeats);
   p.median_ms = Median(samples);
   p.gflops = 2.0 * size * size * static_cast<double>(size) / (p.median_ms * 1e-3) / 1e9;
   return p;
@@ -225,21 +268,24 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
   nlohmann::json peaks = nlohmann::json::array();
   double peak = 0.0;
   std::string peak_name;
-  double openblas_peak = 0.0, eigen_peak = 0.0;
+  double openblas_peak = 0.0, eigen_peak = 0.0, gemm_peak = 0.0;
   std::vector<int> gemm_threads = {1};
   if (rt != 1) gemm_threads.push_back(rt);
   for (int threads : gemm_threads) {
-    for (bool blas : {true, false}) {
-      const SgemmPeak p = blas ? MeasureOpenBlasSgemm(params.gemm_size, threads, 5) : MeasureEigenSgemm(params.gemm_size, threads, 5);
+    for (int library = 0; library < 3; ++library) {
+      const SgemmPeak p = library == 0   ? MeasureOpenBlasSgemm(params.gemm_size, threads, 5)
+                          : library == 1 ? MeasureEigenSgemm(params.gemm_size, threads, 5)
+                                         : MeasureGemmSgemm(params.gemm_size, threads, 5);
       peaks.push_back(PeakJson(p));
       if (!p.available) {
         if (threads == 1) out << "  OpenBLAS: not in this build (install libopenblas-openmp-dev and reconfigure)\n";
         continue;
       }
-      out << "  " << std::setw(8) << (blas ? "OpenBLAS" : "Eigen") << " (" << p.kernel << " kernels), " << threads
+      static const char* const kNames[] = {"OpenBLAS", "Eigen", "gemm"};
+      out << "  " << std::setw(8) << kNames[library] << " (" << p.kernel << " kernels), " << threads
           << " thread(s): " << Fixed(p.gflops, 1) << " GFLOP/s\n";
       if (threads != rt) continue;
-      (blas ? openblas_peak : eigen_peak) = p.gflops;
+      (library == 0 ? openblas_peak : library == 1 ? eigen_peak : gemm_peak) = p.gflops;
       if (p.gflops > peak) {
         peak = p.gflops;
         peak_name = p.library;
@@ -254,13 +300,15 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
   nlohmann::json pct = {{"words", params.reference_words}, {"threads", rt}, {"forward_model_gflops_per_s", ref.model_gflops},
                         {"peak_gflops_per_s", peak}, {"peak_library", peak_name},
                         {"percent_of_peak", 100.0 * ref.model_gflops / peak},
-                        {"percent_of_eigen", 100.0 * ref.model_gflops / eigen_peak}};
+                        {"percent_of_eigen", 100.0 * ref.model_gflops / eigen_peak},
+                        {"percent_of_gesture_gemm", 100.0 * ref.model_gflops / gemm_peak}};
   if (openblas_peak > 0.0) pct["percent_of_openblas"] = 100.0 * ref.model_gflops / openblas_peak;
   j["percent_of_peak"] = pct;
   out << "  Forward, " << params.reference_words << " words, " << rt << " threads: " << Fixed(ref.model_gflops, 1)
       << " GFLOP/s = " << Fixed(100.0 * ref.model_gflops / peak, 1) << "% of the peak (" << peak_name << ")";
   if (openblas_peak > 0.0) out << "; " << Fixed(100.0 * ref.model_gflops / openblas_peak, 1) << "% of OpenBLAS";
-  out << "; " << Fixed(100.0 * ref.model_gflops / eigen_peak, 1) << "% of Eigen\n";
+  out << "; " << Fixed(100.0 * ref.model_gflops / eigen_peak, 1) << "% of Eigen; "
+      << Fixed(100.0 * ref.model_gflops / gemm_peak, 1) << "% of gemm\n";
 
   // libtorch, same weights and inputs
   nlohmann::json torch = {{"available", train::kTorchBenchAvailable}};
@@ -359,9 +407,10 @@ Section PredictorSection() {
           "  thread scaling       median at the lowest thread count / median at each higher one.\n"
           "  sgemm                C = A B^T, 2048^3 single precision, median of 5: OpenBLAS (cblas_sgemm, the\n"
           "                       kernels its runtime dispatch chose, e.g. Haswell = AVX2) when the build found\n"
-          "                       it, and Eigen's own GEMM as compiled here. The peak is the faster of the two at\n"
-          "                       the reference thread count; % of peak = Forward GFLOP/s (reference words and\n"
-          "                       threads) / peak.\n"
+          "                       it, Eigen's own GEMM as compiled here, and the engine's kernel (gemm::LinearForward,\n"
+          "                       src/gemm/gemm.h: B packed once outside the timing, rows split across threads).\n"
+          "                       The peak is the fastest of the three at the reference thread count; % of peak =\n"
+          "                       Forward GFLOP/s (reference words and threads) / peak.\n"
           "  libtorch             train::TorchPerceiver forward (torch::InferenceMode, at::set_num_threads) on the\n"
           "                       same weights and inputs, median of --repeats; speed-up = torch median / engine\n"
           "                       median at the same thread count; outputs agree = max |sigmoid difference|.\n"

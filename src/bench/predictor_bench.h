@@ -1,7 +1,7 @@
 // The "predictor" section of `gesture bench`: the Perceiver engine's Forward (random weights: the cost does not
 // depend on their values) for the paper's selected configuration at several sentence lengths and thread counts,
 // the Table I grid next to the paper's GFLOPs, the machine's sgemm peak measured in the same run (OpenBLAS when
-// the build found it, and Eigen's own GEMM), and libtorch's forward of the same weights when the build has torch.
+// the build found it, Eigen's own GEMM and the engine's gemm kernel), and libtorch's forward of the same weights when the build has torch.
 //
 // FLOPs are those of predictor::CountFlops(config, words).model: the network as defined (what ReferenceForward
 // computes per word; matrix products only, 2 per multiply-add), not what Forward executes (less: it shares the
@@ -24,8 +24,9 @@ struct PaperTableRow {
 const std::vector<PaperTableRow>& PaperTableI();
 
 struct SgemmPeak {
-  std::string library;    // "openblas" or "eigen"
-  std::string kernel;     // OpenBLAS: openblas_get_corename() (the kernels its dispatch chose); Eigen: SIMD set
+  std::string library;    // "openblas", "eigen" or "gesture_gemm"
+  std::string kernel;     // OpenBLAS: openblas_get_corename() (the kernels its dispatch chose); Eigen: SIMD set;
+                          // gesture_gemm: "AVX-512 12x32" or "Eigen fallback" (src/gemm/gemm.h)
   bool available = false; // false: not built in (OpenBLAS not found by CMake)
   int size = 0, threads = 0;
   double median_ms = 0.0, gflops = 0.0;  // 2 size^3 / median
@@ -33,6 +34,9 @@ struct SgemmPeak {
 // C = A B^T for random single-precision size x size matrices, row-major, warm-up then `repeats` timed calls.
 SgemmPeak MeasureOpenBlasSgemm(int size, int threads, int repeats);
 SgemmPeak MeasureEigenSgemm(int size, int threads, int repeats);
+// The engine's own kernel (gemm::LinearForward): B packed once before timing (as the engine's weights are), the
+// rows of A split across `threads` OpenMP threads, one single-threaded call each.
+SgemmPeak MeasureGemmSgemm(int size, int threads, int repeats);
 
 struct ForwardTiming {
   int words = 0, threads = 0;

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <memory>
 
 #include "animation/kinematics.h"
 #include "animation/library.h"
@@ -223,6 +225,17 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   schedule_params.coarticulate = job.coarticulate;
   schedule_params.audio_end_ms = prepared.speech.duration_ms;
   schedule_params.overrides = prepared.overrides;
+  // The GL context, MuJoCo's render context, the static background and llvmpipe's shaders (the first frame) are
+  // made on another thread while this one calibrates and schedules (espeak-ng forked in stage 1, before any GL
+  // thread exists). The job waits for it before the playback; that wait counts in `setup`.
+  std::future<std::unique_ptr<render::Renderer>> renderer_ready;
+  if (job.video) {
+    renderer_ready = std::async(std::launch::async, [&model, &job] {
+      auto renderer = std::make_unique<render::Renderer>(model, job.render);
+      renderer->WarmUpAndRelease();
+      return renderer;
+    });
+  }
   stages.setup += lap.Lap();
   // The lags of the clips this emotion and these marks can play (the timeline is that of the whole library's).
   if (job.lag_compensation) {
@@ -255,6 +268,14 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
     playback.contact_sheet_path = dir + "contact_sheet.png";
   }
   playback.progress = job.progress;
+  playback.encoding = render::EncodingOf(job.render.quality);
+  std::unique_ptr<render::Renderer> renderer;
+  if (renderer_ready.valid()) {
+    stages.schedule += lap.Lap();
+    renderer = renderer_ready.get();
+    playback.renderer = renderer.get();
+    stages.setup += lap.Lap();
+  }
   // Nothing that grows with the clip is kept (docs/rendering.md, "Memory"): the strokes are measured as the
   // playback runs, and the trajectory is written and resampled step by step.
   playback.record_trajectory = false;

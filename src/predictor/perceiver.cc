@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <unsupported/Eigen/SpecialFunctions>
 
@@ -250,6 +251,20 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
     first_value_out_ = x.out_proj.weight * x.v_proj.weight;                     // [d x C]
     first_value_out_bias_ = x.v_proj.bias * x.out_proj.weight.transpose();      // [d]
   }
+  auto pack = [](const Matrix& w) {
+    return gemm::PackedWeights(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()), static_cast<int>(w.cols()));
+  };
+  auto pack_ffn = [&](const FeedForwardWeights& f) { return PackedFeedForward{pack(f.fc1.weight), pack(f.fc2.weight)}; };
+  for (const auto& layer : weights_.layers) {
+    const auto& a = layer.cross_attn;
+    PackedLayer& p = packed_.layers.emplace_back(PackedLayer{pack(a.q_proj.weight), pack(a.k_proj.weight),
+                                                             pack(a.v_proj.weight), pack(a.out_proj.weight),
+                                                             pack_ffn(layer.cross_ffn), {}});
+    for (const auto& block : layer.self_blocks)
+      p.self_blocks.push_back({pack(block.attn.q_proj.weight), pack(block.attn.k_proj.weight),
+                               pack(block.attn.v_proj.weight), pack(block.attn.out_proj.weight), pack_ffn(block.ffn)});
+  }
+  if (config_.cross_heads == 1) packed_.first_value_out = pack(first_value_out_);
 }
 
 // --- optimized forward --------------------------------------------------------------------------------------------
@@ -288,32 +303,55 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
     t.row_max.resize(n);
     t.row_scale.resize(n);
     t.row_sum.resize(n);
+    const int dh = c.self_head_dim();
+    t.operand.resize(std::max({gemm::PackedSize(n, dh), gemm::PackedSize(dh, n), gemm::PackedSize(e, tokens),
+                               gemm::PackedSize(d, e)}) +
+                     16);
   }
 }
 
 namespace {
 
-struct LinearWeightsView {
-  const Matrix& weight;
-  const RowVector& bias;
-};
-
-// y = x W^T + b, with the bias written first so the product accumulates into it (no zero fill, no second pass).
-template <typename In, typename L, typename Out>
-void LinearInto(const In& x, const L& l, Out&& out) {
-  out.rowwise() = l.bias;
-  out.noalias() += x * l.weight.transpose();
+// out = x W^T + b (accumulate: out += x W^T + b) on the packed kernel; x and out are row-major blocks (rows
+// contiguous, any row stride) of matching shapes.
+template <typename In, typename Out>
+void Linear(const In& x, const gemm::PackedWeights& w, const RowVector& bias, Out&& out, bool accumulate = false) {
+  eigen_assert(x.cols() == w.in() && out.cols() == w.out() && out.rows() == x.rows());
+  gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w,
+                      bias.size() ? bias.data() : nullptr, {out.data(), static_cast<int>(out.outerStride())}, accumulate);
 }
 
-void FeedForward(const FeedForwardWeights& f, float eps, Eigen::Index rows, PerceiverState::Tile& t) {
+// out = x W^T (accumulate: out += x W^T) for an operand packed per call.
+template <typename In, typename Out>
+void Product(const In& x, const gemm::PackedView& w, Out&& out, bool accumulate = false) {
+  eigen_assert(x.cols() == w.in && out.cols() == w.out && out.rows() == x.rows());
+  gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w, nullptr,
+                      {out.data(), static_cast<int>(out.outerStride())}, accumulate);
+}
+
+// The tile's operand buffer, 64-byte aligned.
+float* Operand(PerceiverState::Tile& t) {
+  const auto p = reinterpret_cast<uintptr_t>(t.operand.data());
+  return reinterpret_cast<float*>((p + 63) / 64 * 64);
+}
+
+// Packs a row-major block (transposed: as its transpose) for Product.
+template <typename B>
+gemm::PackedView PackBlock(const B& b, bool transposed, float* buffer) {
+  const int rows = static_cast<int>(b.rows()), cols = static_cast<int>(b.cols());
+  return transposed ? gemm::Pack(b.data(), cols, rows, static_cast<int>(b.outerStride()), true, buffer)
+                    : gemm::Pack(b.data(), rows, cols, static_cast<int>(b.outerStride()), false, buffer);
+}
+
+void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float eps, Eigen::Index rows,
+                 PerceiverState::Tile& t) {
   auto zr = t.latents.topRows(rows);
   auto nr = t.normed.topRows(rows);
   auto hr = t.hidden.topRows(rows);
   LayerNormRows(zr, f.norm, eps, nr);
-  LinearInto(nr, f.fc1, hr);
+  Linear(nr, p.fc1, f.fc1.bias, hr);
   GeluInPlace(hr);
-  zr.rowwise() += f.fc2.bias;
-  zr.noalias() += hr * f.fc2.weight.transpose();
+  Linear(hr, p.fc2, f.fc2.bias, zr, true);
 }
 
 // The words of one tile (the sentence part is in `st`): num_words <= tile capacity.
@@ -341,6 +379,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
   for (int l = 0; l < c.depth; ++l) {
     const auto& layer = wt.layers[static_cast<size_t>(l)];
     const auto& x = layer.cross_attn;
+    const auto& pl = model.packed().layers[static_cast<size_t>(l)];
     auto word_tokens = t.word_tokens.topRows(word_rows);
     auto word_normed = t.word_normed.topRows(word_rows);
     LayerNormRows(word_tokens, x.norm_inputs, eps, word_normed);
@@ -350,10 +389,11 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
       // One cross head: scores and values folded through the projections (PerceiverModel), merged with the
       // cached sentence part by the online-softmax rule; the result is already through out_proj.
       auto values_out = t.word_values.topRows(word_rows).leftCols(d);
-      LinearInto(word_normed, LinearWeightsView{model.first_value_out(), model.first_value_out_bias()}, values_out);
+      Linear(word_normed, model.packed().first_value_out, model.first_value_out_bias(), values_out);
       auto scores = t.scores.leftCols(e);
+      float* operand = Operand(t);
       for (int w = 0; w < num_words; ++w) {
-        scores.noalias() = model.first_query_keys() * word_normed.middleRows(w * e, e).transpose();
+        Product(model.first_query_keys(), PackBlock(word_normed.middleRows(w * e, e), false, operand), scores);
         scores.colwise() += model.first_query_bias();
         t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(0));
         scores.array().colwise() -= t.row_max.array();
@@ -362,14 +402,14 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(0));
         auto zw = z.middleRows(w * n, n);
         zw = t.row_scale.asDiagonal() * first_weighted_out;
-        zw.noalias() += scores * values_out.middleRows(w * e, e);
+        Product(scores, PackBlock(values_out.middleRows(w * e, e), true, operand), zw, true);
         zw.array().colwise() /= t.row_sum.array();
         zw += wt.latents;
         zw.rowwise() += x.out_proj.bias;
       }
     } else if (l == 0) {
-      LinearInto(word_normed, x.k_proj, t.word_keys.topRows(word_rows));
-      LinearInto(word_normed, x.v_proj, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+      Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
+      Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
       // Merge the cached sentence part with each word's part: softmax over [sentence | word] tokens computed
       // as two blocks sharing one row maximum.
       auto scores = t.scores.leftCols(e);
@@ -389,15 +429,14 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         }
       }
       for (int w = 0; w < num_words; ++w) z.middleRows(w * n, n) = wt.latents;
-      z.rowwise() += x.out_proj.bias;
-      z.noalias() += attention * x.out_proj.weight.transpose();
+      Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
     } else {
-      LinearInto(word_normed, x.k_proj, t.word_keys.topRows(word_rows));
-      LinearInto(word_normed, x.v_proj, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+      Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
+      Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
       auto normed = t.normed.topRows(rows);
       auto queries = t.queries.topRows(rows).leftCols(c.cross_inner());
       LayerNormRows(z, x.norm_latents, eps, normed);
-      LinearInto(normed, x.q_proj, queries);
+      Linear(normed, pl.q_proj, x.q_proj.bias, queries);
       queries *= scale_x;
       const auto& sk = sentence_keys[static_cast<size_t>(l)];
       const auto& sv = sentence_values[static_cast<size_t>(l)];
@@ -413,33 +452,36 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
           out.noalias() += scores.rightCols(e) * t.word_values.block(w * e, h * dh_x, e, dh_x);
         }
       }
-      z.rowwise() += x.out_proj.bias;
-      z.noalias() += attention * x.out_proj.weight.transpose();
+      Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
     }
-    FeedForward(layer.cross_ffn, eps, rows, t);
+    FeedForward(layer.cross_ffn, pl.cross_ffn, eps, rows, t);
 
-    for (const auto& block : layer.self_blocks) {
+    for (size_t b = 0; b < layer.self_blocks.size(); ++b) {
+      const auto& block = layer.self_blocks[b];
+      const auto& pb = pl.self_blocks[b];
       auto normed = t.normed.topRows(rows);
       auto queries = t.queries.topRows(rows).leftCols(d);
       auto keys = t.keys.topRows(rows);
       auto values = t.values.topRows(rows);
       auto attention_s = t.attention.topRows(rows).leftCols(d);
       LayerNormRows(z, block.attn.norm, eps, normed);
-      LinearInto(normed, block.attn.q_proj, queries);
+      Linear(normed, pb.q_proj, block.attn.q_proj.bias, queries);
       queries *= scale_s;
-      LinearInto(normed, block.attn.k_proj, keys);
-      LinearInto(normed, block.attn.v_proj, values);
+      Linear(normed, pb.k_proj, block.attn.k_proj.bias, keys);
+      Linear(normed, pb.v_proj, block.attn.v_proj.bias, values);
       auto scores = t.scores.leftCols(n);
+      float* operand = Operand(t);
       for (int w = 0; w < num_words; ++w) {
         for (int h = 0; h < heads_s; ++h) {
-          scores.noalias() = queries.block(w * n, h * dh_s, n, dh_s) * keys.block(w * n, h * dh_s, n, dh_s).transpose();
+          Product(queries.block(w * n, h * dh_s, n, dh_s), PackBlock(keys.block(w * n, h * dh_s, n, dh_s), false, operand),
+                  scores);
           SoftmaxRowsInPlace(scores, t.row_max, t.row_sum);
-          attention_s.block(w * n, h * dh_s, n, dh_s).noalias() = scores * values.block(w * n, h * dh_s, n, dh_s);
+          Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand),
+                  attention_s.block(w * n, h * dh_s, n, dh_s));
         }
       }
-      z.rowwise() += block.attn.out_proj.bias;
-      z.noalias() += attention_s * block.attn.out_proj.weight.transpose();
-      FeedForward(block.ffn, eps, rows, t);
+      Linear(attention_s, pb.out_proj, block.attn.out_proj.bias, z, true);
+      FeedForward(block.ffn, pb.ffn, eps, rows, t);
     }
   }
 
@@ -493,8 +535,9 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       const auto& x = wt.layers[static_cast<size_t>(l)].cross_attn;
       Matrix& normed = st.sentence_normed_[static_cast<size_t>(job)];
       LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
-      if (job % 2 == 0) LinearInto(normed, x.k_proj, st.sentence_keys_[static_cast<size_t>(l)]);
-      else LinearInto(normed, x.v_proj, st.sentence_values_[static_cast<size_t>(l)]);
+      const auto& pl = model.packed().layers[static_cast<size_t>(l)];
+      if (job % 2 == 0) Linear(normed, pl.k_proj, x.k_proj.bias, st.sentence_keys_[static_cast<size_t>(l)]);
+      else Linear(normed, pl.v_proj, x.v_proj.bias, st.sentence_values_[static_cast<size_t>(l)]);
     }
     // (implicit barrier) the first layer's sentence attention, in blocks of latent rows
     const int row_blocks = nt == 1 ? 1 : std::min(n, 4 * nt);
@@ -519,8 +562,8 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
             scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
       if (heads_x == 1)
-        st.first_weighted_out_.middleRows(r0, nr).noalias() =
-            st.first_weighted_values_.middleRows(r0, nr) * wt.layers[0].cross_attn.out_proj.weight.transpose();
+        Linear(st.first_weighted_values_.middleRows(r0, nr), model.packed().layers[0].out_proj, RowVector(),
+               st.first_weighted_out_.middleRows(r0, nr));
     }
     // (implicit barrier) the words, in tiles of at most tile_words; with several threads the tile count is a
     // multiple of the thread count, so the shares are even when every thread runs

@@ -19,7 +19,10 @@
 // tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
 // weighted values, merged per word with the online-softmax rule), once per sentence. Threads split the words
 // (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
-// thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products).
+// thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products). Every Linear
+// layer runs on src/gemm's kernel with weights packed at model construction (PerceiverModel::packed()), and so do
+// the self-attention and folded first-layer products (their keys/values packed per word into the tile); the
+// remaining attention products (deeper or multi-head cross-attention) stay on Eigen.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "gemm/gemm.h"
 #include "predictor/config.h"
 
 namespace gesture::predictor {
@@ -86,6 +90,25 @@ void ForEachTensor(PerceiverWeights& weights, const ArchitectureConfig& config, 
 // +-1/sqrt(in_features) (PyTorch's default bound), LayerNorm weight 1 +- 0.1 and bias +- 0.1, latents +- 0.5.
 PerceiverWeights RandomWeights(const ArchitectureConfig& config, uint64_t seed);
 
+// Every Linear weight of Forward's path packed once for gemm::LinearForward (src/gemm/gemm.h), mirroring
+// PerceiverWeights; biases stay in PerceiverWeights. first_value_out packs PerceiverModel::first_value_out().
+struct PackedFeedForward {
+  gemm::PackedWeights fc1, fc2;
+};
+struct PackedSelfBlock {
+  gemm::PackedWeights q_proj, k_proj, v_proj, out_proj;
+  PackedFeedForward ffn;
+};
+struct PackedLayer {
+  gemm::PackedWeights q_proj, k_proj, v_proj, out_proj;
+  PackedFeedForward cross_ffn;
+  std::vector<PackedSelfBlock> self_blocks;
+};
+struct PackedPerceiver {
+  std::vector<PackedLayer> layers;
+  gemm::PackedWeights first_value_out;  // one cross head only
+};
+
 class PerceiverModel {
  public:
   // Throws Error "model.shape" when a weight does not match the config.
@@ -104,6 +127,8 @@ class PerceiverModel {
   const ColVector& first_query_bias() const { return first_query_bias_; }
   const Matrix& first_value_out() const { return first_value_out_; }
   const RowVector& first_value_out_bias() const { return first_value_out_bias_; }
+  // The weights above packed for the GEMM kernel (what Forward multiplies with).
+  const PackedPerceiver& packed() const { return packed_; }
 
  private:
   ArchitectureConfig config_;
@@ -114,6 +139,7 @@ class PerceiverModel {
   ColVector first_query_bias_;
   Matrix first_value_out_;
   RowVector first_value_out_bias_;
+  PackedPerceiver packed_;
 };
 
 // The workspace of Forward. One per caller (Forward is not re-entrant on one state); reusable for any number of
@@ -136,6 +162,7 @@ class PerceiverState {
     Matrix pooled;
     Matrix scores;
     ColVector row_max, row_scale, row_sum;
+    std::vector<float> operand;  // one attention operand (keys, values) packed for gemm (gemm::Pack), +64 B slack
   };
 
  private:

@@ -11,6 +11,15 @@
 
 namespace gesture::render {
 
+VideoEncoding EncodingOf(Quality quality) {
+  VideoEncoding encoding;
+  if (quality == Quality::kDraft) {
+    encoding.preset = "ultrafast";
+    encoding.threads = 1;
+  }
+  return encoding;
+}
+
 PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, const RenderParams& render_params,
                     const MotionSource& source, const std::vector<PlaybackObserver*>& observers) {
   using Clock = std::chrono::steady_clock;
@@ -24,10 +33,20 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   sim::SimState state(model);
   state.ResetToKeyframe(params.keyframe);
 
-  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<Renderer> own_renderer;
+  Renderer* renderer = nullptr;
   std::unique_ptr<VideoWriter> video;
   if (params.render) {
-    renderer = std::make_unique<Renderer>(model, render_params);
+    if (params.renderer != nullptr) {
+      if (params.renderer->params().width != render_params.width ||
+          params.renderer->params().height != render_params.height) {
+        throw Error("playback.params", "the given renderer's size differs from the render parameters'");
+      }
+      renderer = params.renderer;
+    } else {
+      own_renderer = std::make_unique<Renderer>(model, render_params);
+      renderer = own_renderer.get();
+    }
     if (!params.video_path.empty()) {
       video = std::make_unique<VideoWriter>(VideoParams{.path = params.video_path,
                                                         .width = render_params.width,
@@ -40,6 +59,8 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
                                                         .queue_frames = params.encoding.queue_frames});
     }
   }
+  const double draw_before = renderer ? renderer->times().draw_s : 0.0;
+  const double readback_before = renderer ? renderer->times().readback_s : 0.0;
   const bool has_eyes = model.GeomId("left_eye_screen") >= 0 && model.GeomId("right_eye_screen") >= 0;
   times.setup_s = since(t_start);
 
@@ -131,9 +152,9 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   if (!sheet_frames.empty()) image::WritePng(params.contact_sheet_path, image::ContactSheet(sheet_frames));
   times.write_s += since(mark);
   render_seconds += since(r0);
-  if (renderer) {
-    times.render_s = renderer->times().draw_s;
-    times.readback_s = renderer->times().readback_s;
+  if (renderer) {  // a given renderer may have rendered before: count this playback's frames only
+    times.render_s = renderer->times().draw_s - draw_before;
+    times.readback_s = renderer->times().readback_s - readback_before;
   }
   if (video) {
     times.encode_wait_s = video->wait_seconds();

@@ -42,6 +42,10 @@ struct VideoEncoding {
   int queue_frames = 4;             // frames waiting for the writer thread; 0: write from the render loop
 };
 
+// The x264 settings of a quality: draft (timing checks, quick looks) encodes with `ultrafast` on one thread, about
+// half veryfast's CPU time for a file about 5x the size (docs/rendering.md, "Video"); review and final `veryfast`.
+VideoEncoding EncodingOf(Quality quality);
+
 struct PlaybackParams {
   double duration_s = 1.0;
   double fps = 30.0;
@@ -59,6 +63,9 @@ struct PlaybackParams {
   bool record_trajectory = true;       // false: PlaybackResult::trajectory stays empty (observers see each step)
   bool frame_motion = false;           // fill PlaybackResult::frame_motion (one more downscale per frame)
   VideoEncoding encoding;              // x264 settings and the writer queue for video_path
+  // A renderer made beforehand (e.g. on another thread while the job schedules, Renderer::WarmUpAndRelease),
+  // used instead of making one from render_params; not owned. Its size must be render_params' size.
+  Renderer* renderer = nullptr;
 };
 
 // Where a playback's time went (steady clock). All but encode_cpu_s are spent on the calling thread, one after

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,8 @@
 namespace gesture::render {
 
 enum class Quality {
-  kDraft,   // no shadows, no MSAA: fastest, for timing checks, quick looks and goldens
+  kDraft,   // no shadows, no reflection, no MSAA, the static background drawn once: fastest, for timing checks,
+            // quick looks and goldens
   kReview,  // the key light's shadow (1024 map), reflection, no MSAA: the best look faster than real time
   kFinal,   // every light's shadow at the scene's map size, reflection, 4x MSAA: the slowest, for videos to show
 };
@@ -31,7 +33,16 @@ struct QualityLook {
   int shadow_size = 0;   // shadow map size; 0: the scene's <quality shadowsize>
   int shadow_lights = 0;  // with shadows: only the scene's first N shadow-casting lights cast them; 0: all
   int samples = 0;       // MSAA samples of the offscreen buffer (0: none)
-  bool reflection = true;
+  bool reflection = true;  // the floor's mirror image of the robot (MuJoCo draws the scene twice for it)
+  bool skybox = true;
+  int slices = 0;  // tessellation of spheres, ellipsoids, capsules, cylinders (mjVisual numslices); 0: the scene's
+  int stacks = 0;  // and their numstacks; 0: the scene's
+  // Draw the static part of the picture (the world body's geoms and the skybox) once, and each frame only the
+  // moving geoms, composited over it by depth: the same pixels as drawing everything every frame (tested byte
+  // for byte), at a third of the cost. Only where nothing moving changes the static part: no shadows, no
+  // reflection, no MSAA, a fixed world camera and fixed world lights; otherwise ignored (every frame is drawn
+  // whole, Renderer::static_background() says which).
+  bool static_background = false;
 };
 QualityLook LookOf(Quality quality);
 
@@ -40,6 +51,7 @@ struct RenderParams {
   int height = 480;
   std::string camera = "three_quarter";  // a named camera of the model, or "free" for the default free camera
   Quality quality = Quality::kDraft;
+  std::optional<QualityLook> look;  // replaces LookOf(quality) when set (comparisons of looks, tests)
 };
 
 using Rgba = std::array<float, 4>;
@@ -53,6 +65,7 @@ class OsmesaContext {
   OsmesaContext(const OsmesaContext&) = delete;
   OsmesaContext& operator=(const OsmesaContext&) = delete;
   void MakeCurrent();
+  void Release();  // no context current on this thread (another thread may then make this one current)
 
  private:
   void* context_ = nullptr;  // OSMesaContext
@@ -68,6 +81,14 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   const RenderParams& params() const { return params_; }
+  // Whether frames are composited over a static background drawn once (QualityLook::static_background).
+  bool static_background() const;
+
+  // Draws one frame of the scene's home keyframe (or its initial state) and throws it away, so that llvmpipe
+  // compiles its shaders now (the first frame costs several frames' time) and the static background is drawn;
+  // not counted in times(). Then releases the GL context from this thread: a renderer made and warmed on one
+  // thread (while the job does other work) renders on another (Render makes its context current).
+  void WarmUpAndRelease();
 
   // Where Render's time went, summed over the frames rendered so far (steady clock, this thread).
   struct Times {

@@ -31,7 +31,8 @@ TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, c
   TorchForwardTiming out;
   {
     c10::InferenceMode inference;
-    const TorchPerceiver model(arch, weights);
+    TorchPerceiver model(arch, weights);
+    model.UseReferenceOps(params.libtorch_ops);
     const torch::Tensor x =
         torch::from_blob(const_cast<float*>(inputs.data()), {inputs.rows(), inputs.cols()}, torch::kFloat32).clone();
     std::pair<torch::Tensor, torch::Tensor> y;

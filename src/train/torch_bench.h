@@ -26,6 +26,9 @@ struct TorchForwardParams {
   int threads = 2;    // at::set_num_threads (libtorch's intra-op pool; the Debian build's is OpenMP)
   int warmup = 3;     // untimed calls first (allocator, OpenBLAS buffers, thread start)
   int repeats = 11;   // timed calls; the median is reported
+  // libtorch's own linear/matmul (nn.Linear's addmm through Debian's OpenBLAS), as a PyTorch user runs the
+  // network; false: the trainer's oneDNN sgemm kernels (TorchPerceiver::UseReferenceOps(false)).
+  bool libtorch_ops = true;
 };
 
 struct TorchForwardTiming {

@@ -4,7 +4,198 @@
 #include <algorithm>
 #include <cstring>
 
+#ifdef GESTURE_HAVE_DNNL
+#include <oneapi/dnnl/dnnl.h>
+#endif
+
 namespace gesture::train {
+namespace {
+
+#ifdef GESTURE_HAVE_DNNL
+// Row-major C [m x n] = op(A) op(B) (+ C when accumulate), through oneDNN's sgemm (its AVX-512 kernels; libtorch's
+// matmul goes through OpenBLAS, which runs its Haswell AVX2 kernels on this machine's Zen 5: about half the rate,
+// docs/training.md#throughput). dnnl_sgemm is deterministic for a given thread count (OpenMP, at::set_num_threads).
+void Sgemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b,
+           int64_t ldb, float* c, int64_t ldc, bool accumulate, float alpha = 1.0f) {
+  const dnnl_status_t status = dnnl_sgemm(trans_a ? 'T' : 'N', trans_b ? 'T' : 'N', m, n, k, alpha, a, lda, b, ldb,
+                                          accumulate ? 1.0f : 0.0f, c, ldc);
+  TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
+}
+
+// y = x W^T + b over the last dimension of x, with its backward, on oneDNN's sgemm.
+struct DnnlLinear : torch::autograd::Function<DnnlLinear> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w,
+                               const torch::Tensor& b) {
+    const auto xc = x.contiguous(), wc = w.contiguous();
+    const int64_t in = wc.size(1), out = wc.size(0), rows = xc.numel() / in;
+    auto sizes = xc.sizes().vec();
+    sizes.back() = out;
+    auto y = b.expand(sizes).contiguous();  // the bias in every row, then y += x W^T
+    Sgemm(false, true, rows, out, in, xc.data_ptr<float>(), in, wc.data_ptr<float>(), in, y.data_ptr<float>(), out, true);
+    ctx->save_for_backward({xc, wc});
+    return y;
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx,
+                                               torch::autograd::tensor_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto& x = saved[0];
+    const auto& w = saved[1];
+    const auto dy = grads[0].contiguous();
+    const int64_t in = w.size(1), out = w.size(0), rows = x.numel() / in;
+    torch::Tensor dx, dw, db;
+    if (ctx->needs_input_grad(0)) {
+      dx = torch::empty_like(x);
+      Sgemm(false, false, rows, in, out, dy.data_ptr<float>(), out, w.data_ptr<float>(), in, dx.data_ptr<float>(), in, false);
+    }
+    if (ctx->needs_input_grad(1)) {
+      dw = torch::empty_like(w);
+      Sgemm(true, false, out, in, rows, dy.data_ptr<float>(), out, x.data_ptr<float>(), in, dw.data_ptr<float>(), in, false);
+    }
+    if (ctx->needs_input_grad(2)) db = dy.view({rows, out}).sum(0);
+    return {dx, dw, db};
+  }
+};
+
+// The heads' matrices without transposing copies: head h of a [B x T x I] tensor (heads concatenated in I) is
+// the [T x dh] matrix at column h dh with leading dimension I. One small sgemm per (batch, head), spread over
+// the threads (each one runs single-threaded inside the parallel region); every output block is written by one
+// call, so the result does not depend on the thread count.
+template <typename F>
+void ForEachBatchHead(int64_t batches, int64_t heads, const F& f) {
+  at::parallel_for(0, batches * heads, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) f(i / heads, i % heads);
+  });
+}
+
+// scores [B x h x N x T] = scale Q_h K_h^T; q [B|1 x N x I] (batch 1: the same queries for every batch), k [B x T x I].
+struct HeadScoresFn : torch::autograd::Function<HeadScoresFn> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& q_in,
+                               const torch::Tensor& k_in, int64_t heads, double scale) {
+    const auto q = q_in.contiguous(), k = k_in.contiguous();
+    const int64_t b = k.size(0), n = q.size(1), t = k.size(1), inner = q.size(2), dh = inner / heads;
+    const bool shared = q.size(0) == 1 && b != 1;
+    auto s = torch::empty({b, heads, n, t}, q.options());
+    const float *qp = q.data_ptr<float>(), *kp = k.data_ptr<float>();
+    float* sp = s.data_ptr<float>();
+    ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+      Sgemm(false, true, n, t, dh, qp + (shared ? 0 : i) * n * inner + h * dh, inner, kp + i * t * inner + h * dh, inner,
+            sp + (i * heads + h) * n * t, t, false, static_cast<float>(scale));
+    });
+    ctx->save_for_backward({q, k});
+    ctx->saved_data["heads"] = heads;
+    ctx->saved_data["scale"] = scale;
+    return s;
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx,
+                                               torch::autograd::tensor_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &q = saved[0], &k = saved[1];
+    const int64_t heads = ctx->saved_data["heads"].toInt();
+    const float scale = static_cast<float>(ctx->saved_data["scale"].toDouble());
+    const auto ds = grads[0].contiguous();
+    const int64_t b = k.size(0), n = q.size(1), t = k.size(1), inner = q.size(2), dh = inner / heads;
+    const bool shared = q.size(0) == 1 && b != 1;
+    const float *qp = q.data_ptr<float>(), *kp = k.data_ptr<float>(), *dsp = ds.data_ptr<float>();
+    torch::Tensor dq, dk;
+    if (ctx->needs_input_grad(0)) {  // dQ_h = scale dS K_h (summed over the batch when shared)
+      dq = torch::empty_like(q);
+      float* dqp = dq.data_ptr<float>();
+      if (shared) {
+        for (int64_t h = 0; h < heads; ++h)
+          for (int64_t i = 0; i < b; ++i)
+            Sgemm(false, false, n, dh, t, dsp + (i * heads + h) * n * t, t, kp + i * t * inner + h * dh, inner,
+                  dqp + h * dh, inner, i > 0, scale);
+      } else {
+        ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+          Sgemm(false, false, n, dh, t, dsp + (i * heads + h) * n * t, t, kp + i * t * inner + h * dh, inner,
+                dqp + i * n * inner + h * dh, inner, false, scale);
+        });
+      }
+    }
+    if (ctx->needs_input_grad(1)) {  // dK_h = scale dS^T Q_h
+      dk = torch::empty_like(k);
+      float* dkp = dk.data_ptr<float>();
+      ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+        Sgemm(true, false, t, dh, n, dsp + (i * heads + h) * n * t, t, qp + (shared ? 0 : i) * n * inner + h * dh, inner,
+              dkp + i * t * inner + h * dh, inner, false, scale);
+      });
+    }
+    return {dq, dk, torch::Tensor(), torch::Tensor()};
+  }
+};
+
+// out [B x N x I] (heads concatenated) = P_h V_h; p [B x h x N x T], v [B x T x I].
+struct HeadWeightedSumFn : torch::autograd::Function<HeadWeightedSumFn> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& p_in,
+                               const torch::Tensor& v_in) {
+    const auto p = p_in.contiguous(), v = v_in.contiguous();
+    const int64_t b = p.size(0), heads = p.size(1), n = p.size(2), t = p.size(3), inner = v.size(2), dh = inner / heads;
+    auto out = torch::empty({b, n, inner}, v.options());
+    const float *pp = p.data_ptr<float>(), *vp = v.data_ptr<float>();
+    float* op = out.data_ptr<float>();
+    ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+      Sgemm(false, false, n, dh, t, pp + (i * heads + h) * n * t, t, vp + i * t * inner + h * dh, inner,
+            op + i * n * inner + h * dh, inner, false);
+    });
+    ctx->save_for_backward({p, v});
+    return out;
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx,
+                                               torch::autograd::tensor_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &p = saved[0], &v = saved[1];
+    const auto dout = grads[0].contiguous();
+    const int64_t b = p.size(0), heads = p.size(1), n = p.size(2), t = p.size(3), inner = v.size(2), dh = inner / heads;
+    const float *pp = p.data_ptr<float>(), *vp = v.data_ptr<float>(), *dop = dout.data_ptr<float>();
+    torch::Tensor dp, dv;
+    if (ctx->needs_input_grad(0)) {  // dP_h = dO_h V_h^T
+      dp = torch::empty_like(p);
+      float* dpp = dp.data_ptr<float>();
+      ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+        Sgemm(false, true, n, t, dh, dop + i * n * inner + h * dh, inner, vp + i * t * inner + h * dh, inner,
+              dpp + (i * heads + h) * n * t, t, false);
+      });
+    }
+    if (ctx->needs_input_grad(1)) {  // dV_h = P_h^T dO_h
+      dv = torch::empty_like(v);
+      float* dvp = dv.data_ptr<float>();
+      ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
+        Sgemm(true, false, t, dh, n, pp + (i * heads + h) * n * t, t, dop + i * n * inner + h * dh, inner,
+              dvp + i * t * inner + h * dh, inner, false);
+      });
+    }
+    return {dp, dv};
+  }
+};
+#endif
+
+// Heads of [B x T x I] as [B x h x T x dh].
+torch::Tensor SplitHeads(const torch::Tensor& t, int64_t heads) {
+  return t.view({t.size(0), t.size(1), heads, t.size(2) / heads}).transpose(1, 2);
+}
+
+// scale Q_h K_h^T per head: q [B|1 x N x I], k [B x T x I] -> [B x h x N x T].
+torch::Tensor HeadScores(const torch::Tensor& q, const torch::Tensor& k, int64_t heads, double scale, bool reference) {
+#ifdef GESTURE_HAVE_DNNL
+  if (!reference && q.device().is_cpu() && q.scalar_type() == torch::kFloat32) return HeadScoresFn::apply(q, k, heads, scale);
+#else
+  (void)reference;
+#endif
+  return torch::matmul(SplitHeads(q, heads), SplitHeads(k, heads).transpose(-2, -1)) * scale;
+}
+
+// P_h V_h per head, heads concatenated: p [B x h x N x T], v [B x T x I] -> [B x N x I].
+torch::Tensor HeadWeightedSum(const torch::Tensor& p, const torch::Tensor& v, bool reference) {
+#ifdef GESTURE_HAVE_DNNL
+  if (!reference && p.device().is_cpu() && p.scalar_type() == torch::kFloat32) return HeadWeightedSumFn::apply(p, v);
+#else
+  (void)reference;
+#endif
+  const int64_t b = p.size(0), n = p.size(2);
+  return torch::matmul(p, SplitHeads(v, p.size(1))).transpose(1, 2).reshape({b, n, v.size(2)});
+}
+
+}  // namespace
 
 TorchPerceiver::TorchPerceiver(const predictor::ArchitectureConfig& arch, const predictor::PerceiverWeights& init,
                                torch::Device device)
@@ -24,12 +215,26 @@ TorchPerceiver::TorchPerceiver(const predictor::ArchitectureConfig& arch, const 
       torch::from_blob(const_cast<float*>(pf.data()), {pf.rows(), pf.cols()}, torch::kFloat32).clone().to(device_);
 }
 
+bool TorchPerceiver::HasDnnlKernels() {
+#ifdef GESTURE_HAVE_DNNL
+  return true;
+#else
+  return false;
+#endif
+}
+
 torch::Tensor TorchPerceiver::LayerNorm(const torch::Tensor& x, const std::string& name) const {
   return torch::layer_norm(x, {x.size(-1)}, P(name + ".weight"), P(name + ".bias"), arch_.layer_norm_eps);
 }
 
 torch::Tensor TorchPerceiver::Linear(const torch::Tensor& x, const std::string& name) const {
-  return torch::linear(x, P(name + ".weight"), P(name + ".bias"));
+  const auto& w = P(name + ".weight");
+  const auto& b = P(name + ".bias");
+#ifdef GESTURE_HAVE_DNNL
+  if (!reference_ops_ && x.device().is_cpu() && x.scalar_type() == torch::kFloat32 && x.numel() > 0)
+    return DnnlLinear::apply(x, w, b);
+#endif
+  return torch::linear(x, w, b);
 }
 
 torch::Tensor TorchPerceiver::Ffn(const torch::Tensor& z, const std::string& name) const {
@@ -39,13 +244,9 @@ torch::Tensor TorchPerceiver::Ffn(const torch::Tensor& z, const std::string& nam
 // softmax(Q_h K_h^T / sqrt(dh)) V_h per head, heads concatenated: q [B x N x I], k, v [B x T x I].
 torch::Tensor TorchPerceiver::Attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
                                         int heads) const {
-  const int64_t b = q.size(0), n = q.size(1), t = k.size(1), inner = q.size(2), dh = inner / heads;
-  auto qh = q.view({b, n, heads, dh}).transpose(1, 2);
-  auto kh = k.view({b, t, heads, dh}).transpose(1, 2);
-  auto vh = v.view({b, t, heads, dh}).transpose(1, 2);
-  auto scores = torch::matmul(qh, kh.transpose(-2, -1)) / std::sqrt(static_cast<double>(dh));
-  auto out = torch::matmul(torch::softmax(scores, -1), vh);  // [B x h x N x dh]
-  return out.transpose(1, 2).reshape({b, n, inner});
+  const int64_t dh = q.size(2) / heads;
+  auto scores = HeadScores(q, k, heads, 1.0 / std::sqrt(static_cast<double>(dh)), reference_ops_);
+  return HeadWeightedSum(torch::softmax(scores, -1), v, reference_ops_);
 }
 
 torch::Tensor TorchPerceiver::SelfBlocks(torch::Tensor z, int l) const {
@@ -85,26 +286,26 @@ std::pair<torch::Tensor, torch::Tensor> TorchPerceiver::Forward(const torch::Ten
 
 namespace {
 
-// Heads of [B x T x I] as [B x h x T x dh].
-torch::Tensor SplitHeads(const torch::Tensor& t, int64_t heads) {
-  return t.view({t.size(0), t.size(1), heads, t.size(2) / heads}).transpose(1, 2);
-}
-
 // The first layer's cross-attention with queries shared by every word (they come from the latents only): the
 // sentence tokens' part (scores, row max, exp-sum, exp-weighted values) once per sentence, the word tokens' part
 // per word, merged per word as softmax over the union: out = (V_s e^{m_s - m} + V_w e^{m_w - m}) /
 // (L_s e^{m_s - m} + L_w e^{m_w - m}), m = max(m_s, m_w). The maxima are constants for the gradient (the result
-// does not depend on them). q [N x I]; ks, vs [S x sd x I]; kw, vw [W x wd x I] -> [W x N x I].
+// does not depend on them). q [N x I]; ks, vs [S x sd x I]; kw, vw [W x wd x I] -> [W x N x I]. The parts are kept
+// as [B x N x h x ...], the layout of the heads-concatenated output, so the merge needs no transposing copy.
 torch::Tensor SharedQueryAttention(const torch::Tensor& q, const torch::Tensor& ks, const torch::Tensor& vs,
                                    const torch::Tensor& kw, const torch::Tensor& vw, const torch::Tensor& sentence_of,
-                                   int64_t heads) {
+                                   int64_t heads, bool reference) {
   const int64_t n = q.size(0), inner = q.size(1), dh = inner / heads, w = kw.size(0);
-  auto qh = (q / std::sqrt(static_cast<double>(dh))).view({n, heads, dh}).transpose(0, 1).unsqueeze(0);  // [1 h N dh]
+  const auto q1 = q.unsqueeze(0);  // [1 N I]: the same queries for every sentence and word
+  const double scale = 1.0 / std::sqrt(static_cast<double>(dh));
+  // (max, exp-sum) as [B N h 1] and the exp-weighted values as [B N h dh]
   auto part = [&](const torch::Tensor& k, const torch::Tensor& v) {
-    auto scores = torch::matmul(qh, SplitHeads(k, heads).transpose(-2, -1));  // [B h N T]
+    auto scores = HeadScores(q1, k, heads, scale, reference);  // [B h N T]
     auto max = std::get<0>(scores.max(-1, true)).detach();
     auto e = torch::exp(scores - max);
-    return std::make_tuple(max, e.sum(-1, true), torch::matmul(e, SplitHeads(v, heads)));  // [B h N 1|1|dh]
+    const int64_t b = k.size(0);
+    return std::make_tuple(max.transpose(1, 2), e.sum(-1, true).transpose(1, 2),
+                           HeadWeightedSum(e, v, reference).view({b, n, heads, dh}));
   };
   auto [ms, ls, vs_sum] = part(ks, vs);
   auto [mw, lw, vw_sum] = part(kw, vw);
@@ -113,8 +314,8 @@ torch::Tensor SharedQueryAttention(const torch::Tensor& q, const torch::Tensor& 
   vs_sum = vs_sum.index_select(0, sentence_of);
   auto m = torch::maximum(ms, mw);
   auto a = torch::exp(ms - m), b = torch::exp(mw - m);
-  auto out = (vs_sum * a + vw_sum * b) / (ls * a + lw * b);  // [W h N dh]
-  return out.transpose(1, 2).reshape({w, n, inner});
+  auto out = (vs_sum * a + vw_sum * b) / (ls * a + lw * b);  // [W N h dh]
+  return out.reshape({w, n, inner});
 }
 
 }  // namespace
@@ -137,7 +338,7 @@ std::pair<torch::Tensor, torch::Tensor> TorchPerceiver::ForwardSentences(const t
     auto kw = Linear(wn, x + "k_proj"), vw = Linear(wn, x + "v_proj");
     if (l == 0) {
       auto q = Linear(LayerNorm(P("latents"), x + "norm_latents"), x + "q_proj");  // [N x I], once
-      auto attn = SharedQueryAttention(q, ks, vs, kw, vw, sentence_of, arch_.cross_heads);
+      auto attn = SharedQueryAttention(q, ks, vs, kw, vw, sentence_of, arch_.cross_heads, reference_ops_);
       z = P("latents").unsqueeze(0) + Linear(attn, x + "out_proj");
     } else {
       auto q = Linear(LayerNorm(z, x + "norm_latents"), x + "q_proj");

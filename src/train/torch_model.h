@@ -11,6 +11,11 @@
 //                                                 part of the attention once per sentence, merged per word with
 //                                                 the online-softmax rule (exact: the result is the softmax over
 //                                                 all M tokens; the training path, docs/training.md#throughput).
+//
+// Kernels (CPU, float): with oneDNN (GESTURE_HAVE_DNNL) every linear layer and every per-head attention product is
+// a dnnl_sgemm with a hand-written backward (the heads read in place from the heads-concatenated [B x T x I]
+// tensors, no transposing copies); the softmax, LayerNorm, GELU and the rest are libtorch's ops and autograd.
+// UseReferenceOps(true) switches to libtorch's linear/matmul (the test compares the gradients of both).
 #pragma once
 
 #include <torch/torch.h>
@@ -36,6 +41,11 @@ class TorchPerceiver {
   std::pair<torch::Tensor, torch::Tensor> ForwardSentences(const torch::Tensor& sentences, const torch::Tensor& words,
                                                            const torch::Tensor& sentence_of) const;
 
+  // true: libtorch's own linear/matmul for every product (the reference the oneDNN kernels are tested against);
+  // false (default): the oneDNN kernels where the build has them (GESTURE_HAVE_DNNL) and the tensors are CPU float.
+  void UseReferenceOps(bool reference) { reference_ops_ = reference; }
+  static bool HasDnnlKernels();
+
   std::vector<torch::Tensor> parameters() const { return parameters_; }
   torch::Device device() const { return device_; }
   predictor::PerceiverWeights ExportWeights() const;
@@ -59,6 +69,7 @@ class TorchPerceiver {
   std::vector<std::string> names_;
   std::vector<torch::Tensor> parameters_;
   std::unordered_map<std::string, torch::Tensor> by_name_;
+  bool reference_ops_ = false;
 };
 
 }  // namespace gesture::train

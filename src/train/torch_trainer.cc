@@ -14,6 +14,7 @@
 #include "core/file_util.h"
 #include "predictor/model_io.h"
 #include "train/metrics.h"
+#include "train/torch_allocator.h"
 #include "train/torch_model.h"
 #include "train/trainer.h"
 
@@ -226,10 +227,44 @@ predictor::Matrix TorchForwardSentences(const predictor::ArchitectureConfig& arc
   return out;
 }
 
+GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConfig& arch,
+                                               const predictor::PerceiverWeights& weights,
+                                               const predictor::Matrix& sentences, const predictor::Matrix& words,
+                                               const std::vector<int64_t>& sentence_of,
+                                               const std::vector<float>& placement, const std::vector<float>& intensity) {
+  Examples::Batch b;
+  b.sentences = torch::from_blob(const_cast<float*>(sentences.data()), {sentences.rows(), sentences.cols()}, torch::kFloat32).clone();
+  b.words = torch::from_blob(const_cast<float*>(words.data()), {words.rows(), words.cols()}, torch::kFloat32).clone();
+  b.sentence_of = torch::tensor(sentence_of, torch::kInt64);
+  b.placement = torch::tensor(placement, torch::kFloat32);
+  b.intensity = torch::tensor(intensity, torch::kFloat32);
+  b.word_count = words.rows();
+  const auto pos_weight = torch::full({1}, 2.0f);
+  auto gradients = [&](bool reference) {
+    TorchPerceiver model(arch, weights);
+    model.UseReferenceOps(reference);
+    Loss(model, b, pos_weight, 1.0).first.backward();
+    std::vector<torch::Tensor> out;
+    for (const auto& p : model.parameters()) out.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+    return out;
+  };
+  const auto fast = gradients(false), reference = gradients(true);
+  GradientComparison c;
+  c.has_dnnl = TorchPerceiver::HasDnnlKernels();
+  double diff = 0.0;
+  for (size_t i = 0; i < fast.size(); ++i) {
+    c.max_gradient = std::max(c.max_gradient, reference[i].abs().max().item<double>());
+    diff = std::max(diff, (fast[i] - reference[i]).abs().max().item<double>());
+  }
+  c.relative_max_difference = c.max_gradient > 0.0 ? diff / c.max_gradient : diff;
+  return c;
+}
+
 bool TorchCudaAvailable() { return torch::cuda::is_available(); }
 
 double MeasureTrainingThroughput(const predictor::ArchitectureConfig& arch, int batch_words, int batches, int threads,
                                  int words_per_sentence) {
+  const ScopedCachingCpuAllocator caching;  // as TrainModel trains
   SetThreads(threads);
   torch::manual_seed(1);
   TorchPerceiver model(arch, TrainingInitialWeights(arch, 1));
@@ -263,6 +298,8 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
     throw Error("train.params", "unknown learning-rate schedule '" + params.schedule + "': expected cosine or constant",
                 {.field = "schedule"});
   const torch::Device device = ParseDevice(params.device);
+  // keeps each step's ~0.3 GB of activations mapped between steps (without it: half the CPU time in page faults)
+  const ScopedCachingCpuAllocator caching;
   SetThreads(params.threads);
   torch::manual_seed(params.seed);
 

@@ -107,6 +107,22 @@ predictor::Matrix TorchForwardSentences(const predictor::ArchitectureConfig& arc
                                         const predictor::PerceiverWeights& weights, const predictor::Matrix& sentences,
                                         const predictor::Matrix& words, const std::vector<int64_t>& sentence_of);
 
+// The gradients of the training loss (placement BCE + intensity MSE against the given labels) with respect to
+// every parameter, through the trainer's sentence-grouped forward, once with the trainer's kernels (oneDNN's sgemm
+// where the build has it, train/torch_model.cc) and once with libtorch's own linear/matmul: the largest absolute
+// difference over all gradient entries divided by the largest gradient magnitude (0: identical). For the
+// kernels' test; `has_dnnl` tells whether the first pass used oneDNN at all.
+struct GradientComparison {
+  double relative_max_difference = 0.0;
+  double max_gradient = 0.0;
+  bool has_dnnl = false;
+};
+GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConfig& arch,
+                                               const predictor::PerceiverWeights& weights,
+                                               const predictor::Matrix& sentences, const predictor::Matrix& words,
+                                               const std::vector<int64_t>& sentence_of,
+                                               const std::vector<float>& placement, const std::vector<float>& intensity);
+
 // The trainer's initial weights (docs/training.md#why-the-paper-configuration-did-not-learn). Starting from
 // predictor::RandomWeights(arch, seed), which leaves the first cross-attention uniform (every latent averages
 // all M tokens, so the input reaches the latents as one weighted sum and words of a sentence get the same

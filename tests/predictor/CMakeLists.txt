@@ -24,7 +24,7 @@ target_compile_definitions(test_predictor_perceiver_no_malloc PRIVATE EIGEN_RUNT
 target_compile_options(test_predictor_perceiver_no_malloc PRIVATE -UNDEBUG)
 target_include_directories(test_predictor_perceiver_no_malloc PRIVATE "${PROJECT_SOURCE_DIR}/src" "${PROJECT_SOURCE_DIR}/tests")
 gesture_eigen_target(test_predictor_perceiver_no_malloc)  # the engine's architecture flags
-target_link_libraries(test_predictor_perceiver_no_malloc PRIVATE gesture_text gesture_core Eigen3::Eigen
+target_link_libraries(test_predictor_perceiver_no_malloc PRIVATE gesture_gemm gesture_text gesture_core Eigen3::Eigen
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include "core/error.h"
 
@@ -16,6 +18,11 @@ const std::string kGolden = std::string(GESTURE_TEST_DATA) + "/render/haru_home_
 image::Image RenderHome(const sim::SimModel& model, const RenderParams& params) {
   sim::SimState state(model);
   state.ResetToKeyframe("home");
+  Renderer renderer(model, params);
+  return renderer.Render(state);
+}
+
+image::Image RenderState(const sim::SimModel& model, const RenderParams& params, sim::SimState& state) {
   Renderer renderer(model, params);
   return renderer.Render(state);
 }
@@ -47,6 +54,76 @@ TEST(RendererTest, FramesAreDeterministicAndReviewQualityDiffers) {
   review.quality = Quality::kReview;
   const image::Image c = RenderHome(model, review);
   EXPECT_GT(image::CompareImages(a, c).mean_abs, 0.1) << "shadows/MSAA should change the frame";
+}
+
+// Draft draws the sky and the floor once and composites the moving robot over them by depth: every frame must be
+// byte-identical to drawing the whole scene (the same look with static_background off), over poses that swing
+// every joint through its range, from both cameras.
+TEST(RendererTest, StaticBackgroundGivesTheSamePixelsAsTheWholeScene) {
+  const sim::SimModel model = sim::SimModel::Load(kHaru);
+  for (const std::string camera : {"three_quarter", "front"}) {
+    RenderParams composited{.width = 160, .height = 120, .camera = camera, .quality = Quality::kDraft};
+    RenderParams whole = composited;
+    whole.look = LookOf(Quality::kDraft);
+    whole.look->static_background = false;
+    Renderer a(model, composited);
+    Renderer b(model, whole);
+    ASSERT_TRUE(a.static_background());
+    ASSERT_FALSE(b.static_background());
+    sim::SimState state(model);
+    state.ResetToKeyframe("home");
+    for (int pose = 0; pose < 12; ++pose) {
+      for (size_t j = 0; j < model.joints().size(); ++j) {
+        state.SetJointPosition(model.joints()[j].name, 1.2 * std::sin(0.9 * pose + 1.7 * static_cast<double>(j)));
+      }
+      const image::Image fa = a.Render(state);
+      const image::Image fb = b.Render(state);
+      ASSERT_EQ(fa.rgb, fb.rgb) << camera << " pose " << pose;
+      if (pose == 0) {
+        sim::SimState home(model);
+        home.ResetToKeyframe("home");
+        EXPECT_GT(image::CompareImages(fa, b.Render(home)).mean_abs, 0.05) << "the pose should move the robot";
+      }
+    }
+  }
+  // Shadows and the reflection change the floor with the robot: review draws every frame whole.
+  EXPECT_FALSE(Renderer(model, {.width = 64, .height = 48, .quality = Quality::kReview}).static_background());
+}
+
+// A static geom's colour override redraws the background.
+TEST(RendererTest, StaticGeomColourRedrawsTheBackground) {
+  const sim::SimModel model = sim::SimModel::Load(kHaru);
+  sim::SimState state(model);
+  state.ResetToKeyframe("home");
+  Renderer renderer(model, {.width = 160, .height = 120, .camera = "three_quarter"});
+  ASSERT_TRUE(renderer.static_background());
+  const image::Image plain = renderer.Render(state);
+  renderer.SetGeomColor("floor", {0.1f, 0.8f, 0.1f, 1.0f});
+  const image::Image green = renderer.Render(state);
+  EXPECT_GT(image::CompareImages(plain, green, 24).fraction_over, 0.2);
+  renderer.ClearGeomColors();
+  EXPECT_EQ(renderer.Render(state).rgb, plain.rgb);
+}
+
+// Made and warmed up on one thread, rendering on another: the same frame as a renderer that never moved.
+TEST(RendererTest, WarmedUpOnAnotherThreadRendersTheSameFrames) {
+  const sim::SimModel model = sim::SimModel::Load(kHaru);
+  for (const Quality quality : {Quality::kDraft, Quality::kReview}) {
+    const RenderParams params{.width = 128, .height = 96, .quality = quality};
+    std::unique_ptr<Renderer> moved;
+    std::thread maker([&] {
+      moved = std::make_unique<Renderer>(model, params);
+      moved->WarmUpAndRelease();
+    });
+    maker.join();
+    EXPECT_EQ(moved->times().frames, 0) << "the warm-up frame is not counted";
+    sim::SimState state(model);
+    state.ResetToKeyframe("home");
+    state.SetJointPosition(model.joints()[0].name, 0.3);
+    const image::Image frame = moved->Render(state);
+    moved.reset();  // freed on this thread
+    EXPECT_EQ(frame.rgb, RenderState(model, params, state).rgb) << QualityName(quality);
+  }
 }
 
 TEST(RendererTest, EyeScreenColourCanBeSetPerFrame) {

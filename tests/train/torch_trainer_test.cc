@@ -14,6 +14,7 @@
 #include "text/word_vectors.h"
 #include "train/corpus_generator.h"
 #include "train/evaluation.h"
+#include "train/torch_allocator.h"
 
 namespace gesture::train {
 namespace {
@@ -98,6 +99,52 @@ TEST(TorchTrainerTest, SentenceGroupedForwardMatchesEigenForward) {
     EXPECT_NEAR(t(r, 0), e(r, 0), 1e-4) << r;
     EXPECT_NEAR(t(r, 1), e(r, 1), 1e-4) << r;
   }
+}
+
+// The trainer's own kernels (oneDNN sgemm for the linears and the per-head products, with hand-written backward
+// passes, where the build has oneDNN) give the same loss gradients as libtorch's linear/matmul autograd: depth 2
+// (later layers use the plain attention), one and two cross heads, and the paper's configuration.
+TEST(TorchTrainerTest, KernelGradientsMatchLibtorchGradients) {
+  const std::vector<int64_t> sentence_of = {0, 1, 1, 2, 2, 2, 2};
+  const std::vector<float> placement = {1, 0, 1, 0, 0, 1, 0}, intensity = {0.9f, 0.1f, 0.5f, 0.2f, 0.3f, 0.8f, 0.0f};
+  for (int cross_heads : {1, 2}) {
+    auto arch = SmallArch();
+    arch.cross_heads = cross_heads;
+    arch.cross_head_dim = 32 / cross_heads;
+    const auto weights = TrainingInitialWeightsForTest(arch, 7);
+    const predictor::Matrix sentences = predictor::Matrix::Random(3, arch.sentence_dim) * 0.5f;
+    const predictor::Matrix words = predictor::Matrix::Random(7, arch.word_dim) * 0.5f;
+    const auto c = CompareTorchKernelGradients(arch, weights, sentences, words, sentence_of, placement, intensity);
+    EXPECT_GT(c.max_gradient, 1e-3) << cross_heads;
+    EXPECT_LT(c.relative_max_difference, 1e-4) << cross_heads << " (oneDNN kernels: " << c.has_dnnl << ")";
+  }
+  const predictor::ArchitectureConfig paper;
+  const auto pw = TrainingInitialWeightsForTest(paper, 3);
+  const predictor::Matrix sentences = predictor::Matrix::Random(3, paper.sentence_dim) * 0.05f;
+  const predictor::Matrix words = predictor::Matrix::Random(7, paper.word_dim) * 0.3f;
+  const auto c = CompareTorchKernelGradients(paper, pw, sentences, words, sentence_of, placement, intensity);
+  EXPECT_GT(c.max_gradient, 1e-3);
+  EXPECT_LT(c.relative_max_difference, 1e-4) << "oneDNN kernels: " << c.has_dnnl;
+}
+
+// Training steps inside a caching-allocator scope take their activation blocks from the cache after the first
+// step (the trainer's own scope nests in the outer one); a new scope starts with fresh counters.
+TEST(TorchTrainerTest, CachingAllocatorReusesTrainingBlocks) {
+  predictor::ArchitectureConfig arch = SmallArch();
+  arch.num_latents = 32;
+  arch.latent_dim = 64;
+  arch.cross_head_dim = 64;
+  arch.ffn_width = 256;  // FFN hidden blocks of 16 x 32 x 256 floats (512 KiB), above the cached size
+  {
+    const ScopedCachingCpuAllocator scope;
+    EXPECT_EQ(ScopedCachingCpuAllocator::cache_hits(), 0u);
+    MeasureTrainingThroughput(arch, 16, 3, 1, 4);
+    EXPECT_GT(ScopedCachingCpuAllocator::cache_misses(), 0u);
+    EXPECT_GT(ScopedCachingCpuAllocator::cache_hits(), ScopedCachingCpuAllocator::cache_misses());
+  }
+  const ScopedCachingCpuAllocator again;
+  EXPECT_EQ(ScopedCachingCpuAllocator::cache_hits(), 0u);
+  EXPECT_EQ(ScopedCachingCpuAllocator::cache_misses(), 0u);
 }
 
 // The training initialisation makes the first cross-attention position-selective: latent n's highest score is

@@ -1,0 +1,1 @@
+gesture_add_test(gemm gemm LIBS gesture_gemm)
