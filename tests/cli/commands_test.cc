@@ -99,6 +99,32 @@ TEST(CommandsTest, PredictUsesTheShippedTrainedModel) {
   EXPECT_NE(bad.output.find("happiness = joy"), std::string::npos) << bad.output;
 }
 
+// models/paper-arousal (the paper's configuration trained on the planted arousal corpus, its model card) has
+// learnt the word x emotion rule: an arousal-gated word is placed under anger and not under sadness, a word of
+// the always-placed class under both (at the threshold its config.json stores).
+TEST(CommandsTest, ShippedPaperConfigurationModelSeparatesTheEmotions) {
+  const std::string model = gesture::DataPath("models/paper-arousal");
+  const double threshold = nlohmann::json::parse(gesture::ReadFile(model + "/config.json"))["placement_threshold"];
+  auto probabilities = [&](const std::string& emotion) {
+    const ProcessResult run = Gesture({"predict", "--text", "the huge mountain and a tiny circle", "--emotion", emotion,
+                                       "--json", "--model", model});
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json prediction = nlohmann::json::parse(run.output);
+    std::vector<double> p;
+    for (const auto& w : prediction["words"]) p.push_back(w["placement_probability"]);
+    return p;
+  };
+  const std::vector<double> anger = probabilities("anger"), sadness = probabilities("sadness");
+  ASSERT_EQ(anger.size(), 7u);
+  ASSERT_EQ(sadness.size(), 7u);
+  EXPECT_GT(anger[2], threshold) << "mountain (arousal-gated), anger";
+  EXPECT_LT(sadness[2], threshold) << "mountain (arousal-gated), sadness";
+  EXPECT_GT(anger[1], threshold) << "huge (always placed), anger";
+  EXPECT_GT(sadness[1], threshold) << "huge (always placed), sadness";
+  EXPECT_LT(anger[0], threshold) << "the (filler)";
+  EXPECT_LT(sadness[3], threshold) << "and (filler)";
+}
+
 TEST(CommandsTest, LintPassesOnTheShippedRobotAndLibrary) {
   const ProcessResult run = Gesture({"lint"});
   EXPECT_EQ(run.exit_code, 0) << run.output;
