@@ -67,7 +67,7 @@ void RegisterPipelineSection() {
                << gesture::bench::Fixed(st.wall_seconds, 2) << " | "
                << gesture::bench::Fixed(st.audio_seconds > 0 ? st.wall_seconds / st.audio_seconds : 0.0, 3) << " | "
                << st.frames << " | " << stages << " |\n";
-           runs.push_back(nlohmann::json::parse(gesture::pipeline::RenderStatsToJson(st).dump()));
+           runs.push_back(nlohmann::json(gesture::pipeline::RenderStatsToJson(st)));  // keys sorted, as the bench JSON
          }
          return nlohmann::json{{"text", p.text}, {"runs", runs}};
        }});
