@@ -33,8 +33,7 @@ TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, c
     c10::InferenceMode inference;
     TorchPerceiver model(arch, weights);
     model.UseReferenceOps(params.libtorch_ops);
-    const torch::Tensor x =
-        torch::from_blob(const_cast<float*>(inputs.data()), {inputs.rows(), inputs.cols()}, torch::kFloat32).clone();
+    const torch::Tensor x = TensorFromMatrix(inputs);
     std::pair<torch::Tensor, torch::Tensor> y;
     for (int i = 0; i < params.warmup; ++i) y = model.Forward(x);
     out.threads = at::get_num_threads();
@@ -47,12 +46,7 @@ TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, c
       // the outputs exist once Forward returns (CPU tensors are computed eagerly)
       out.samples_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     }
-    const torch::Tensor p = torch::sigmoid(y.first).contiguous(), q = torch::sigmoid(y.second).contiguous();
-    out.outputs.resize(inputs.rows(), 2);
-    for (Eigen::Index w = 0; w < inputs.rows(); ++w) {
-      out.outputs(w, 0) = p.data_ptr<float>()[w];
-      out.outputs(w, 1) = q.data_ptr<float>()[w];
-    }
+    out.outputs = ProbabilityRows(y);
   }
   std::vector<double> sorted = out.samples_ms;
   std::sort(sorted.begin(), sorted.end());

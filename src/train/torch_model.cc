@@ -210,9 +210,7 @@ TorchPerceiver::TorchPerceiver(const predictor::ArchitectureConfig& arch, const 
   });
   // the engine's own position features, so both sides use bit-identical numbers
   const predictor::PerceiverModel model(arch_, init);
-  const auto& pf = model.position_features();
-  positions_ =
-      torch::from_blob(const_cast<float*>(pf.data()), {pf.rows(), pf.cols()}, torch::kFloat32).clone().to(device_);
+  positions_ = TensorFromMatrix(model.position_features()).to(device_);
 }
 
 bool TorchPerceiver::HasDnnlKernels() {
@@ -375,6 +373,21 @@ void TorchPerceiver::Restore(const std::vector<torch::Tensor>& snapshot) {
   for (size_t i = 0; i < parameters_.size(); ++i) parameters_[i].copy_(snapshot[i]);
 }
 
+torch::Tensor TensorFromMatrix(const predictor::Matrix& m) {
+  return torch::from_blob(const_cast<float*>(m.data()), {m.rows(), m.cols()}, torch::kFloat32).clone();
+}
+
+predictor::Matrix ProbabilityRows(const std::pair<torch::Tensor, torch::Tensor>& logits) {
+  const torch::Tensor p = torch::sigmoid(logits.first).contiguous().cpu();
+  const torch::Tensor q = torch::sigmoid(logits.second).contiguous().cpu();
+  predictor::Matrix out(p.numel(), 2);
+  for (Eigen::Index r = 0; r < out.rows(); ++r) {
+    out(r, 0) = p.data_ptr<float>()[r];
+    out(r, 1) = q.data_ptr<float>()[r];
+  }
+  return out;
+}
+
 predictor::PerceiverWeights TrainingInitialWeights(const predictor::ArchitectureConfig& arch, uint64_t seed,
                                                    const TrainingInit& init) {
   predictor::PerceiverWeights w = predictor::RandomWeights(arch, seed);
@@ -382,9 +395,6 @@ predictor::PerceiverWeights TrainingInitialWeights(const predictor::Architecture
     for (auto& layer : w.layers) layer.cross_attn.v_proj.weight.col(0) *= static_cast<float>(init.value_gain);
   if (init.attention_logit <= 0.0) return w;
   torch::NoGradGuard no_grad;
-  auto matrix = [](const predictor::Matrix& x) {
-    return torch::from_blob(const_cast<float*>(x.data()), {x.rows(), x.cols()}, torch::kFloat32).clone();
-  };
   auto row = [](const predictor::RowVector& v) {
     return torch::from_blob(const_cast<float*>(v.data()), {v.cols()}, torch::kFloat32).clone();
   };
@@ -393,9 +403,9 @@ predictor::PerceiverWeights TrainingInitialWeights(const predictor::Architecture
                 n = arch.num_latents, d = arch.latent_dim;
   // keys of the M positions with input number 0, centred over positions (a common part cancels in the softmax)
   const predictor::PerceiverModel model(arch, w);
-  auto tokens = torch::cat({torch::zeros({m, 1}), matrix(model.position_features())}, 1);
+  auto tokens = torch::cat({torch::zeros({m, 1}), TensorFromMatrix(model.position_features())}, 1);
   auto normed = torch::layer_norm(tokens, {c}, row(x.norm_inputs.weight), row(x.norm_inputs.bias), arch.layer_norm_eps);
-  auto keys = torch::linear(normed, matrix(x.k_proj.weight), row(x.k_proj.bias));
+  auto keys = torch::linear(normed, TensorFromMatrix(x.k_proj.weight), row(x.k_proj.bias));
   keys = keys - keys.mean(0, true);
   // wanted queries: head h of latent n scores its position's key at attention_logit (after 1/sqrt(dh))
   auto target = torch::zeros({n, heads * dh});
@@ -412,7 +422,7 @@ predictor::PerceiverWeights TrainingInitialWeights(const predictor::Architecture
     if (norm2 > 0.0)
       target[j / heads].narrow(0, (j % heads) * dh, dh).copy_(key * (init.attention_logit * std::sqrt(double(dh)) / norm2));
   }
-  auto latents = torch::layer_norm(matrix(w.latents), {d}, row(x.norm_latents.weight), row(x.norm_latents.bias),
+  auto latents = torch::layer_norm(TensorFromMatrix(w.latents), {d}, row(x.norm_latents.weight), row(x.norm_latents.bias),
                                    arch.layer_norm_eps);                                    // [N x d]
   auto wq = torch::matmul(torch::linalg::pinv(latents, 1e-6, false), target).t().contiguous();  // [I x d]
   std::memcpy(x.q_proj.weight.data(), wq.data_ptr<float>(), static_cast<size_t>(wq.numel()) * sizeof(float));

@@ -72,4 +72,9 @@ class TorchPerceiver {
   bool reference_ops_ = false;
 };
 
+// A copy of a row-major predictor matrix as a [rows x cols] float tensor.
+torch::Tensor TensorFromMatrix(const predictor::Matrix& m);
+// sigmoid(placement), sigmoid(intensity) of a forward's logits as rows [B x 2], the engine's output layout.
+predictor::Matrix ProbabilityRows(const std::pair<torch::Tensor, torch::Tensor>& logits);
+
 }  // namespace gesture::train

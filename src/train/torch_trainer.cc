@@ -196,16 +196,7 @@ predictor::Matrix TorchForward(const predictor::ArchitectureConfig& arch, const 
                                const predictor::Matrix& inputs) {
   torch::NoGradGuard no_grad;
   TorchPerceiver model(arch, weights);
-  auto x = torch::from_blob(const_cast<float*>(inputs.data()), {inputs.rows(), inputs.cols()}, torch::kFloat32).clone();
-  auto [p, i] = model.Forward(x);
-  p = torch::sigmoid(p).contiguous();
-  i = torch::sigmoid(i).contiguous();
-  predictor::Matrix out(inputs.rows(), 2);
-  for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
-    out(r, 0) = p.data_ptr<float>()[r];
-    out(r, 1) = i.data_ptr<float>()[r];
-  }
-  return out;
+  return ProbabilityRows(model.Forward(TensorFromMatrix(inputs)));
 }
 
 predictor::Matrix TorchForwardSentences(const predictor::ArchitectureConfig& arch,
@@ -213,18 +204,8 @@ predictor::Matrix TorchForwardSentences(const predictor::ArchitectureConfig& arc
                                         const predictor::Matrix& words, const std::vector<int64_t>& sentence_of) {
   torch::NoGradGuard no_grad;
   TorchPerceiver model(arch, weights);
-  auto s = torch::from_blob(const_cast<float*>(sentences.data()), {sentences.rows(), sentences.cols()}, torch::kFloat32).clone();
-  auto w = torch::from_blob(const_cast<float*>(words.data()), {words.rows(), words.cols()}, torch::kFloat32).clone();
-  auto of = torch::tensor(sentence_of, torch::kInt64);
-  auto [p, i] = model.ForwardSentences(s, w, of);
-  p = torch::sigmoid(p).contiguous();
-  i = torch::sigmoid(i).contiguous();
-  predictor::Matrix out(words.rows(), 2);
-  for (Eigen::Index r = 0; r < words.rows(); ++r) {
-    out(r, 0) = p.data_ptr<float>()[r];
-    out(r, 1) = i.data_ptr<float>()[r];
-  }
-  return out;
+  return ProbabilityRows(model.ForwardSentences(TensorFromMatrix(sentences), TensorFromMatrix(words),
+                                                torch::tensor(sentence_of, torch::kInt64)));
 }
 
 GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConfig& arch,
@@ -233,8 +214,8 @@ GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConf
                                                const std::vector<int64_t>& sentence_of,
                                                const std::vector<float>& placement, const std::vector<float>& intensity) {
   Examples::Batch b;
-  b.sentences = torch::from_blob(const_cast<float*>(sentences.data()), {sentences.rows(), sentences.cols()}, torch::kFloat32).clone();
-  b.words = torch::from_blob(const_cast<float*>(words.data()), {words.rows(), words.cols()}, torch::kFloat32).clone();
+  b.sentences = TensorFromMatrix(sentences);
+  b.words = TensorFromMatrix(words);
   b.sentence_of = torch::tensor(sentence_of, torch::kInt64);
   b.placement = torch::tensor(placement, torch::kFloat32);
   b.intensity = torch::tensor(intensity, torch::kFloat32);

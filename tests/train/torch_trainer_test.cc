@@ -251,16 +251,29 @@ std::shared_ptr<const text::WordVectors> CorpusVectors(int dim) {
   return std::make_shared<const text::WordVectors>(dim, words, values);
 }
 
-TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
-  const fs::path root = fs::temp_directory_path() / ("gesture_torch_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+// A planted corpus of `speakers` x 16 recordings x 6 sentences (30% planted words) under `root`/corpus, loaded.
+Beat2Dataset PlantedDataset(const fs::path& root, int speakers, PlantedRuleKind rule) {
   CorpusParams cp;
-  cp.speakers = 3;
+  cp.speakers = speakers;
   cp.recordings_per_speaker = 16;
   cp.sentences_per_recording = 6;
   cp.planted_rate = 0.3;
+  cp.rule = rule;
   GeneratePlantedCorpus((root / "corpus").string(), cp);
-  const auto data = LoadBeat2Dataset((root / "corpus").string());
+  return LoadBeat2Dataset((root / "corpus").string());
+}
+
+// The test word vectors (CorpusVectors) saved into `model_dir` and named by `config`.
+void UseCorpusVectors(predictor::ModelConfig& config, const fs::path& model_dir) {
+  fs::create_directories(model_dir);
+  text::SaveVectorCache(*CorpusVectors(config.architecture.word_dim), (model_dir / "vectors.gwvc").string());
+  config.word_embeddings = {.format = "gwvc", .path = "vectors.gwvc"};
+}
+
+TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
+  const fs::path root = fs::temp_directory_path() / ("gesture_torch_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const auto data = PlantedDataset(root, 3, PlantedRuleKind::kGated);
   ASSERT_TRUE(data.issues.empty());
 
   // A small model whose word tokens are most of the input (sentence_dim 4): with the paper's 384 sentence
@@ -274,11 +287,8 @@ TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
   config.architecture.max_frequency = 32.0;
   config.architecture.depth = 1;
   config.architecture.self_blocks_per_depth = 1;
-  const auto vectors = CorpusVectors(config.architecture.word_dim);
   const fs::path model_dir = root / "model";
-  fs::create_directories(model_dir);
-  text::SaveVectorCache(*vectors, (model_dir / "vectors.gwvc").string());
-  config.word_embeddings = {.format = "gwvc", .path = "vectors.gwvc"};
+  UseCorpusVectors(config, model_dir);
   const FeatureExtractor features(config, model_dir.string());
 
   TrainParams tp;
@@ -318,22 +328,12 @@ TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
 TEST(TorchTrainerTest, PaperConfigurationLearnsTheArousalRule) {
   const fs::path root = fs::temp_directory_path() / ("gesture_torch_paper_" + std::to_string(::getpid()));
   fs::remove_all(root);
-  CorpusParams cp;
-  cp.speakers = 2;
-  cp.recordings_per_speaker = 16;
-  cp.sentences_per_recording = 6;
-  cp.planted_rate = 0.3;
-  cp.rule = PlantedRuleKind::kArousal;
-  GeneratePlantedCorpus((root / "corpus").string(), cp);
-  const auto data = LoadBeat2Dataset((root / "corpus").string());
+  const auto data = PlantedDataset(root, 2, PlantedRuleKind::kArousal);
   ASSERT_TRUE(data.issues.empty());
 
   predictor::ModelConfig config;  // the paper's selected configuration
-  const auto vectors = CorpusVectors(config.architecture.word_dim);
   const fs::path model_dir = root / "model";
-  fs::create_directories(model_dir);
-  text::SaveVectorCache(*vectors, (model_dir / "vectors.gwvc").string());
-  config.word_embeddings = {.format = "gwvc", .path = "vectors.gwvc"};
+  UseCorpusVectors(config, model_dir);
   const FeatureExtractor features(config, model_dir.string());
   TrainParams tp;
   tp.epochs = kPaperTestEpochs;
