@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "animation/clip.h"
 #include "check/stroke.h"
 #include "core/error.h"
 #include "render/playback.h"
@@ -76,10 +77,9 @@ struct TimingReport {
 struct MeasureParams {
   BandParams bands;
   // The peak is searched from the planned stroke minus this to the planned stroke plus `search_after_ms`,
-  // clipped to the clip's [start, end]: wide enough for the actuators' tracking lag, narrow enough to stay off
-  // the neighbouring gestures.
-  double search_before_ms = 250.0;
-  double search_after_ms = 300.0;
+  // clipped to the clip's [start, end]; the defaults are the scheduler's window (animation/clip.h).
+  double search_before_ms = animation::kStrokeSearchBeforeMs;
+  double search_after_ms = animation::kStrokeSearchAfterMs;
   // When the robot is in its rest pose (the reference of every displacement): the start of playback, before
   // any gesture, with the home keyframe and the idle layer only.
   double rest_time_s = 0.0;

@@ -26,7 +26,7 @@ struct TrainOptions {
   double learning_rate = 5e-4, weight_decay = 0.01, pos_weight = 0.0, max_seconds = 0.0, pause = 0.2, clip = 1.0;
   double init_word_share = gesture::train::TrainParams{}.init_word_share;
   int warmup = 100;
-  std::string schedule = "cosine", init = "attend", device = "cpu";
+  std::string schedule = "cosine", init = "attend", device = "cpu", validation_split = "stratified";
   long max_words_per_epoch = 0;
   bool class_weighting = false, no_class_weighting = false, speaker_disjoint = false, quiet = false;
 };
@@ -77,6 +77,7 @@ void RunTrain(const TrainOptions& o) {
   }
   tp.init_word_share = o.init_word_share;
   tp.validation_percent = o.validation_percent;
+  tp.validation_split = o.validation_split;
   tp.patience = o.patience;
   tp.seed = o.seed;
   tp.threads = o.threads;
@@ -156,6 +157,10 @@ void RegisterTrain(CLI::App& app) {
   gesture::cli::AddNumber(*cmd, "--patience", o->patience, "early stopping: epochs without validation improvement (default 3)", {1, 100000});
   gesture::cli::AddNumber(*cmd, "--validation-percent", o->validation_percent,
                           "training recordings held out for validation (default 10)", {0, 99});
+  cmd->add_option("--validation-split", o->validation_split,
+                  "how validation recordings are chosen: stratified (default: the same share of every emotion's "
+                  "recordings) or hash (one hash over all recordings, as before 2026-12-16; reproduces older models)")
+      ->check(CLI::IsMember({"stratified", "hash"}));
   gesture::cli::AddNumber(*cmd, "--train-percent", o->train_percent, "train share of the train/test split (default 80)", {1, 99});
   cmd->add_flag("--speaker-disjoint", o->speaker_disjoint, "split by speaker instead of by recording");
   gesture::cli::AddPositiveClassesOption(*cmd, o->positive_classes, "recorded in train_report.json");

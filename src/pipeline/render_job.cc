@@ -255,9 +255,6 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   }
   stages.schedule += lap.Lap();
 
-  std::vector<int> model_joint_of_timeline;
-  for (const std::string& name : timeline.joint_names()) model_joint_of_timeline.push_back(model.JointIndex(name));
-
   render::PlaybackParams playback;
   playback.duration_s = timeline.duration_s();
   playback.fps = job.fps;
@@ -285,19 +282,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                            {.thumbnail_factor = job.video ? std::max(1, job.render.width / kThumbnailWidth) : 0,
                             .keep_stroke_frames = job.keep_stroke_frames});
   TrajectoryStreams streams(model, dir + "trajectory.csv", job.fps);
-  schedule::TimelineSample pose;
-  const render::PlaybackResult result = render::Play(
-      model, playback, job.render,
-      [&](double t, render::MotionCommand& command) {
-        timeline.Sample(t, pose);
-        for (size_t i = 0; i < pose.positions.size(); ++i) {
-          command.targets[static_cast<size_t>(model_joint_of_timeline[i])] = pose.positions[i];
-        }
-        // Both eyes show one colour per frame (the renderer colours both screens); take the left eye's.
-        command.eye_color = render::Rgba{static_cast<float>(pose.eyes.left.r), static_cast<float>(pose.eyes.left.g),
-                                         static_cast<float>(pose.eyes.left.b), 1.0f};
-      },
-      {&meter, &streams});
+  const render::PlaybackResult result = PlayTimeline(model, timeline, playback, job.render, {&meter, &streams});
   if (job.video) {
     out.files.push_back("video.mp4");
     out.files.push_back("contact_sheet.png");

@@ -18,23 +18,32 @@ bool Blended(const schedule::ScheduledGesture& g) {
 
 // Plays the timeline in the simulation and measures every stroke.
 check::TimingReport Simulate(const sim::SimModel& model, const schedule::Timeline& timeline) {
+  check::StrokeMeter meter(PlannedStrokes(timeline), model);
+  PlayTimeline(model, timeline, {.duration_s = timeline.duration_s(), .render = false, .record_trajectory = false}, {},
+               {&meter});
+  return meter.Report(30.0);
+}
+
+}  // namespace
+
+render::PlaybackResult PlayTimeline(const sim::SimModel& model, const schedule::Timeline& timeline,
+                                    const render::PlaybackParams& playback, const render::RenderParams& render_params,
+                                    const std::vector<render::PlaybackObserver*>& observers) {
   std::vector<int> model_joint;
   for (const std::string& name : timeline.joint_names()) model_joint.push_back(model.JointIndex(name));
-  check::StrokeMeter meter(PlannedStrokes(timeline), model);
   schedule::TimelineSample pose;
-  render::Play(
-      model, {.duration_s = timeline.duration_s(), .render = false, .record_trajectory = false}, {},
+  return render::Play(
+      model, playback, render_params,
       [&](double t, render::MotionCommand& command) {
         timeline.Sample(t, pose);
         for (size_t i = 0; i < pose.positions.size(); ++i) {
           if (model_joint[i] >= 0) command.targets[static_cast<size_t>(model_joint[i])] = pose.positions[i];
         }
+        command.eye_color = render::Rgba{static_cast<float>(pose.eyes.left.r), static_cast<float>(pose.eyes.left.g),
+                                         static_cast<float>(pose.eyes.left.b), 1.0f};
       },
-      {&meter});
-  return meter.Report(30.0);
+      observers);
 }
-
-}  // namespace
 
 std::vector<check::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline) {
   std::vector<check::PlannedStroke> planned;

@@ -15,6 +15,7 @@
 #include "check/timing_report.h"
 #include "core/emotion.h"
 #include "core/types.h"
+#include "render/playback.h"
 #include "schedule/timeline.h"
 #include "sim/sim.h"
 
@@ -32,6 +33,13 @@ struct VerifyParams {
 
 // The planned strokes of a timeline, as the timing check measures them.
 std::vector<check::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline);
+
+// Plays `timeline` on `model` through render::Play: at every step the timeline's pose becomes the targets of the
+// joints the model has (timeline joints it lacks are left out) and its left eye's colour both screens' colour
+// (the renderer colours both alike). The one playback of a timeline: rendering, verification and tests.
+render::PlaybackResult PlayTimeline(const sim::SimModel& model, const schedule::Timeline& timeline,
+                                    const render::PlaybackParams& playback, const render::RenderParams& render_params,
+                                    const std::vector<render::PlaybackObserver*>& observers = {});
 
 VerifiedTimeline BuildVerifiedTimeline(const sim::SimModel& model, const std::vector<WordPrediction>& predictions,
                                        const std::vector<WordTiming>& words, Emotion emotion,

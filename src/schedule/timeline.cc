@@ -25,11 +25,8 @@ std::string Fmt3(double v) {  // speeds: the eye joints' limits are 0.15 m/s
   return buf;
 }
 
-constexpr double kBlendStepMs = 2.0;
-constexpr double kHandoffStepMs = 10.0;  // hand-over times tried, from the earliest possible on  // sampling of the blend check (the control step of the simulation)
-// The timing check's stroke search window around the stroke (check::TimingParams search_before/after_ms).
-constexpr double kStrokeSearchBeforeMs = 250.0;
-constexpr double kStrokeSearchAfterMs = 300.0;
+constexpr double kBlendStepMs = 2.0;      // sampling of the blend check (the control step of the simulation)
+constexpr double kHandoffStepMs = 10.0;  // hand-over times tried, from the earliest possible on
 
 double SmoothStep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -91,8 +88,8 @@ std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGestu
   if (sign == 0 || joint == robot.joints.end()) return std::nullopt;
   const size_t sj = static_cast<size_t>(joint - robot.joints.begin());
   const double stroke_ms = g.CommandedStrokeMs();
-  const double from = std::max(g.entry_ms, stroke_ms - kStrokeSearchBeforeMs);
-  const double to = std::min(g.end_ms, stroke_ms + kStrokeSearchAfterMs);
+  const double from = std::max(g.entry_ms, stroke_ms - animation::kStrokeSearchBeforeMs);
+  const double to = std::min(g.end_ms, stroke_ms + animation::kStrokeSearchAfterMs);
   std::vector<double> q(robot.joints.size(), 0.0);
   double best = -1e300, best_t = stroke_ms;
   for (double t = from; t <= to + 1e-9; t += 1.0) {

@@ -257,6 +257,27 @@ bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const
   return static_cast<int>(Fnv1a64(key) % 100) < params.train_percent;
 }
 
+std::vector<std::string> StratifiedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
+                                                        uint64_t seed) {
+  std::vector<std::string> chosen;
+  if (percent <= 0) return chosen;
+  std::map<Emotion, std::vector<std::pair<uint64_t, std::string>>> by_emotion;
+  {
+    std::map<std::string, Emotion> recordings;
+    for (const auto& s : sentences) recordings.emplace(s.recording, s.emotion);
+    const std::string prefix = "validation:" + std::to_string(seed) + ":";
+    for (const auto& [recording, emotion] : recordings) by_emotion[emotion].emplace_back(Fnv1a64(prefix + recording), recording);
+  }
+  for (auto& [emotion, list] : by_emotion) {
+    if (list.size() < 2) continue;  // its only recording trains
+    std::sort(list.begin(), list.end());
+    const auto take = std::clamp<size_t>(static_cast<size_t>(std::lround(list.size() * percent / 100.0)), 1, list.size() - 1);
+    for (size_t i = 0; i < take; ++i) chosen.push_back(list[i].second);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 DatasetStats ComputeStats(const std::vector<Sentence>& sentences) {
   DatasetStats st;
   std::vector<std::string> recordings;

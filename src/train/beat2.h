@@ -110,6 +110,16 @@ struct SplitParams {
 uint64_t Fnv1a64(const std::string& s);
 bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const SplitParams& params);
 
+// The recordings of `sentences` (the training split) held out for validation, stratified by emotion: within each
+// emotion, its recordings in the order of FNV-1a 64 of "validation:<seed>:<recording>", the first
+// round(count x percent / 100) of them, at least one where the emotion has two or more. So the validation
+// split has every emotion that has recordings to spare, in about its training share (a plain hash split of
+// ~100 recordings gave the planted corpus a validation split of 6.9 % positives against 13.9 % in the test split,
+// and BEAT2's emotions are per recording too). Empty when percent <= 0 or no emotion has two recordings
+// (the trainer then holds out sentences instead). Sorted.
+std::vector<std::string> StratifiedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
+                                                        uint64_t seed);
+
 struct DatasetParams {
   SentenceParams sentences;
   PositiveClasses positive_classes = PositiveClasses::kIconicAndMetaphoric;

@@ -175,6 +175,7 @@ nlohmann::json TrainReport::ToJson() const {
                  {"seconds", e.seconds},
                  {"words_per_second", e.words_per_second}});
   return {{"positive_classes", positive_classes},
+          {"validation_split", validation_split},
           {"best_epoch", best_epoch},
           {"best_validation_loss", best_validation_loss},
           {"pos_weight", pos_weight},
@@ -284,24 +285,39 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   SetThreads(params.threads);
   torch::manual_seed(params.seed);
 
-  // validation split: by recording (hash with a salt distinct from the train/test split)
-  auto is_validation = [&](const std::string& key) {
+  // validation split: whole recordings, stratified by emotion (StratifiedValidationRecordings) or by one hash;
+  // with too few recordings for either, sentences by hash (a salt distinct from the train/test split)
+  if (params.validation_split != "stratified" && params.validation_split != "hash")
+    throw Error("train.params", "unknown validation split '" + params.validation_split + "': expected stratified or hash",
+                {.field = "validation_split"});
+  auto hashed = [&](const std::string& key) {
     return static_cast<int>(Fnv1a64("validation:" + std::to_string(params.seed) + ":" + key) % 100) <
            params.validation_percent;
   };
+  std::vector<std::string> validation_recordings;
+  if (params.validation_split == "stratified") {
+    validation_recordings = StratifiedValidationRecordings(train, params.validation_percent, params.seed);
+  } else {
+    for (const auto& s : train)
+      if (hashed(s.recording)) validation_recordings.push_back(s.recording);
+    std::sort(validation_recordings.begin(), validation_recordings.end());
+    validation_recordings.erase(std::unique(validation_recordings.begin(), validation_recordings.end()),
+                                validation_recordings.end());
+    bool any_train = false;
+    for (const auto& s : train) any_train |= !std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
+    if (!any_train) validation_recordings.clear();
+  }
+  const bool by_sentence = validation_recordings.empty();
+  auto is_validation = [&](const Sentence& s, size_t i) {
+    if (params.validation_percent <= 0) return false;
+    if (!by_sentence) return std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
+    return hashed(s.recording + "#" + std::to_string(i));
+  };
   Examples train_set{arch.sentence_dim, arch.word_dim, {}, {}, {0}, {}, {}};
   Examples val_set{arch.sentence_dim, arch.word_dim, {}, {}, {0}, {}, {}};
-  bool by_sentence = false;
-  {
-    bool any_val = false, any_train = false;
-    for (const auto& s : train) (is_validation(s.recording) ? any_val : any_train) = true;
-    by_sentence = !(any_val && any_train);  // too few recordings: hold out sentences instead
-  }
   for (size_t i = 0; i < train.size(); ++i) {
     const auto& s = train[i];
-    const bool val = params.validation_percent > 0 &&
-                     is_validation(by_sentence ? s.recording + "#" + std::to_string(i) : s.recording);
-    (val ? val_set : train_set).Add(features.Encode(s), s);
+    (is_validation(s, i) ? val_set : train_set).Add(features.Encode(s), s);
   }
   if (train_set.size() == 0) throw Error("train.data", "no training words");
   if (val_set.size() == 0 && params.validation_percent > 0) throw Error("train.data", "no validation words");
@@ -320,6 +336,7 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   }
   report.pos_weight = pos_weight;
   report.positive_classes = params.positive_classes;
+  report.validation_split = by_sentence ? "sentences" : params.validation_split;
   const auto pos_weight_t = torch::full({1}, static_cast<float>(pos_weight)).to(device);
 
   TorchPerceiver model(arch,

@@ -57,6 +57,9 @@ struct TrainParams {
   double init_value_gain = 8.0;
   double init_word_share = 0.5;
   int validation_percent = 10;    // of the training recordings
+  // stratified: StratifiedValidationRecordings (every emotion in its share); hash: recordings whose hash of
+  // "validation:<seed>:<id>" mod 100 < validation_percent (the split before 2026-12-16)
+  std::string validation_split = "stratified";
   int patience = 3;               // epochs without validation improvement before stopping
   uint64_t seed = 1;
   int threads = 0;                // 0: all hardware threads
@@ -75,6 +78,7 @@ struct EpochRecord {
 
 struct TrainReport {
   std::string positive_classes = "iconic+metaphoric";  // which sem classes labelled the data (beat2.h), as given
+  std::string validation_split = "stratified";  // TrainParams::validation_split, or "sentences" (too few recordings)
   std::vector<EpochRecord> history;
   int best_epoch = 0;
   double best_validation_loss = 0.0;

@@ -20,16 +20,7 @@ bool Blended(const schedule::ScheduledGesture& g) {
 
 check::TimingReport Measure(const sim::SimModel& model, const schedule::Timeline& tl) {
   check::StrokeMeter meter(PlannedStrokes(tl), model);
-  std::vector<int> joint;
-  for (const auto& name : tl.joint_names()) joint.push_back(model.JointIndex(name));
-  schedule::TimelineSample pose;
-  render::Play(
-      model, {.duration_s = tl.duration_s(), .render = false, .record_trajectory = false}, {},
-      [&](double t, render::MotionCommand& c) {
-        tl.Sample(t, pose);
-        for (size_t i = 0; i < joint.size(); ++i) c.targets[static_cast<size_t>(joint[i])] = pose.positions[i];
-      },
-      {&meter});
+  PlayTimeline(model, tl, {.duration_s = tl.duration_s(), .render = false, .record_trajectory = false}, {}, {&meter});
   return meter.Report(30.0);
 }
 

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <algorithm>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -162,6 +164,45 @@ TEST(SplitTest, DeterministicAndRoughlyEightyTwenty) {
   params.speaker_disjoint = true;
   const auto a = ParseBeat2FileId("7_a_0_1_1"), b = ParseBeat2FileId("7_b_0_90_90");
   EXPECT_EQ(IsTrainRecording(a, "7_a_0_1_1", params), IsTrainRecording(b, "7_b_0_90_90", params));
+}
+
+// Recordings with emotions in unequal numbers (neutral 40, anger 10, sadness 3, fear 1), two sentences each.
+std::vector<Sentence> SentencesByEmotion() {
+  std::vector<Sentence> out;
+  const std::pair<Emotion, int> counts[] = {{Emotion::kNeutral, 40}, {Emotion::kAnger, 10}, {Emotion::kSadness, 3},
+                                            {Emotion::kFear, 1}};
+  for (const auto& [emotion, count] : counts)
+    for (int r = 0; r < count; ++r)
+      for (int k = 0; k < 2; ++k) {
+        Sentence s;
+        s.recording = "1_x_0_" + std::to_string(static_cast<int>(emotion)) + "_" + std::to_string(r);
+        s.emotion = emotion;
+        out.push_back(s);
+      }
+  return out;
+}
+
+TEST(StratifiedValidationTest, EveryEmotionWithRecordingsToSpareInItsShare) {
+  const auto sentences = SentencesByEmotion();
+  const auto chosen = StratifiedValidationRecordings(sentences, 10, 1);
+  std::map<Emotion, int> per_emotion;
+  for (const auto& recording : chosen)
+    for (const auto& s : sentences)
+      if (s.recording == recording) {
+        ++per_emotion[s.emotion];
+        break;
+      }
+  EXPECT_EQ(per_emotion[Emotion::kNeutral], 4);  // 10 % of 40
+  EXPECT_EQ(per_emotion[Emotion::kAnger], 1);
+  EXPECT_EQ(per_emotion[Emotion::kSadness], 1);  // at least one where there are two or more
+  EXPECT_EQ(per_emotion.count(Emotion::kFear), 0u);  // its only recording trains
+  EXPECT_EQ(chosen.size(), 6u);
+  EXPECT_TRUE(std::is_sorted(chosen.begin(), chosen.end()));
+  EXPECT_EQ(chosen, StratifiedValidationRecordings(sentences, 10, 1));  // deterministic
+  EXPECT_NE(chosen, StratifiedValidationRecordings(sentences, 10, 2));  // the seed picks others
+  EXPECT_TRUE(StratifiedValidationRecordings(sentences, 0, 1).empty());
+  // never the whole of an emotion, even at 99 %
+  EXPECT_EQ(StratifiedValidationRecordings(sentences, 99, 1).size(), 39u + 9u + 2u);
 }
 
 // The real BEAT2 TextGrids with generated sem files; one sem file has malformed lines, one TextGrid lacks its
