@@ -197,8 +197,6 @@ Renderer::Renderer(const sim::SimModel& model, RenderParams params) : impl_(std:
       if (r.model->light_castshadow[i] && ++casting > look.shadow_lights) r.model->light_castshadow[i] = 0;
     }
   }
-  if (look.slices > 0) r.model->vis.quality.numslices = look.slices;
-  if (look.stacks > 0) r.model->vis.quality.numstacks = look.stacks;
   mjv_makeScene(r.model, &r.scene, 2000);
   mjr_makeContext(r.model, &r.context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &r.context);

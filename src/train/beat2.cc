@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -257,6 +258,21 @@ bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const
   return static_cast<int>(Fnv1a64(key) % 100) < params.train_percent;
 }
 
+uint64_t ValidationDraw(uint64_t seed, const std::string& key) {
+  return Fnv1a64("validation:" + std::to_string(seed) + ":" + key);
+}
+
+std::vector<std::string> HashedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
+                                                    uint64_t seed) {
+  std::set<std::string> recordings, chosen;
+  for (const auto& s : sentences) {
+    recordings.insert(s.recording);
+    if (static_cast<int>(ValidationDraw(seed, s.recording) % 100) < percent) chosen.insert(s.recording);
+  }
+  if (chosen.size() == recordings.size()) return {};
+  return {chosen.begin(), chosen.end()};
+}
+
 std::vector<std::string> StratifiedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
                                                         uint64_t seed) {
   std::vector<std::string> chosen;
@@ -265,8 +281,7 @@ std::vector<std::string> StratifiedValidationRecordings(const std::vector<Senten
   {
     std::map<std::string, Emotion> recordings;
     for (const auto& s : sentences) recordings.emplace(s.recording, s.emotion);
-    const std::string prefix = "validation:" + std::to_string(seed) + ":";
-    for (const auto& [recording, emotion] : recordings) by_emotion[emotion].emplace_back(Fnv1a64(prefix + recording), recording);
+    for (const auto& [recording, emotion] : recordings) by_emotion[emotion].emplace_back(ValidationDraw(seed, recording), recording);
   }
   for (auto& [emotion, list] : by_emotion) {
     if (list.size() < 2) continue;  // its only recording trains

@@ -290,28 +290,16 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   if (params.validation_split != "stratified" && params.validation_split != "hash")
     throw Error("train.params", "unknown validation split '" + params.validation_split + "': expected stratified or hash",
                 {.field = "validation_split"});
-  auto hashed = [&](const std::string& key) {
-    return static_cast<int>(Fnv1a64("validation:" + std::to_string(params.seed) + ":" + key) % 100) <
-           params.validation_percent;
-  };
-  std::vector<std::string> validation_recordings;
-  if (params.validation_split == "stratified") {
-    validation_recordings = StratifiedValidationRecordings(train, params.validation_percent, params.seed);
-  } else {
-    for (const auto& s : train)
-      if (hashed(s.recording)) validation_recordings.push_back(s.recording);
-    std::sort(validation_recordings.begin(), validation_recordings.end());
-    validation_recordings.erase(std::unique(validation_recordings.begin(), validation_recordings.end()),
-                                validation_recordings.end());
-    bool any_train = false;
-    for (const auto& s : train) any_train |= !std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
-    if (!any_train) validation_recordings.clear();
-  }
+  const std::vector<std::string> validation_recordings =
+      params.validation_split == "stratified"
+          ? StratifiedValidationRecordings(train, params.validation_percent, params.seed)
+          : HashedValidationRecordings(train, params.validation_percent, params.seed);
   const bool by_sentence = validation_recordings.empty();
   auto is_validation = [&](const Sentence& s, size_t i) {
     if (params.validation_percent <= 0) return false;
     if (!by_sentence) return std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
-    return hashed(s.recording + "#" + std::to_string(i));
+    return static_cast<int>(ValidationDraw(params.seed, s.recording + "#" + std::to_string(i)) % 100) <
+           params.validation_percent;
   };
   Examples train_set{arch.sentence_dim, arch.word_dim, {}, {}, {0}, {}, {}};
   Examples val_set{arch.sentence_dim, arch.word_dim, {}, {}, {0}, {}, {}};

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <algorithm>
 
 #include "core/error.h"
@@ -203,6 +204,21 @@ TEST(StratifiedValidationTest, EveryEmotionWithRecordingsToSpareInItsShare) {
   EXPECT_TRUE(StratifiedValidationRecordings(sentences, 0, 1).empty());
   // never the whole of an emotion, even at 99 %
   EXPECT_EQ(StratifiedValidationRecordings(sentences, 99, 1).size(), 39u + 9u + 2u);
+}
+
+TEST(HashedValidationTest, TheRecordingsWhoseDrawFallsUnderThePercentNeverAll) {
+  const auto sentences = SentencesByEmotion();  // 54 recordings
+  const auto chosen = HashedValidationRecordings(sentences, 10, 1);
+  EXPECT_TRUE(std::is_sorted(chosen.begin(), chosen.end()));
+  for (const auto& recording : chosen) EXPECT_LT(ValidationDraw(1, recording) % 100, 10u) << recording;
+  size_t expected = 0;
+  std::set<std::string> recordings;
+  for (const auto& s : sentences) recordings.insert(s.recording);
+  for (const auto& r : recordings) expected += ValidationDraw(1, r) % 100 < 10;
+  EXPECT_EQ(chosen.size(), expected);
+  EXPECT_GT(chosen.size(), 0u);
+  EXPECT_TRUE(HashedValidationRecordings(sentences, 100, 1).empty());  // all of them: none (sentences instead)
+  EXPECT_TRUE(HashedValidationRecordings(sentences, 0, 1).empty());
 }
 
 // The real BEAT2 TextGrids with generated sem files; one sem file has malformed lines, one TextGrid lacks its
