@@ -181,7 +181,7 @@ struct ForwardRunner {
   predictor::PerceiverState state;
 
   ForwardRunner(const PerceiverModel& m, int words, int max_threads, uint64_t seed)
-      : model(m), inputs(RandomSentenceInputs(m.config(), words, seed)), state(m, 4, max_threads) {
+      : model(m), inputs(RandomSentenceInputs(m.config(), words, seed)), state(m, predictor::kDefaultTileWords, max_threads) {
     const auto& a = m.config();
     sentence.assign(inputs.row(0).data(), inputs.row(0).data() + a.sentence_dim);
     e_n = inputs.rightCols(a.word_dim);
@@ -319,6 +319,7 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
       Eigen::setNbThreads(rt);
       const Matrix ours = runner.Run();
       Eigen::setNbThreads(1);
+      constexpr int kPairedRounds = 3;
       out << "\nlibtorch forward (train::TorchPerceiver, InferenceMode), same weights, " << params.reference_words
           << " words:\n";
       torch["runs"] = nlohmann::json::array();
@@ -326,25 +327,35 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
       if (rt != 1) torch_threads.push_back(rt);
       double torch_ref = 0.0;
       for (int threads : torch_threads) {
+        // The engine and libtorch are timed in alternating rounds (engine, libtorch, engine, ...), so both see the
+        // same machine: this VM's speed drifts by up to ~20% within minutes, which moved ratios taken minutes
+        // apart by as much. The ratio is of the pooled medians.
         train::TorchForwardParams tp;
         tp.threads = threads;
-        tp.warmup = params.warmup + 1;
         tp.repeats = params.repeats;
-        const auto t = train::TimeTorchForward(a, model.weights(), inputs, tp);
+        train::TorchForwardTiming t;
+        std::vector<double> engine_samples, torch_samples;
+        for (int round = 0; round < kPairedRounds; ++round) {
+          Eigen::setNbThreads(threads);
+          const auto e = TimeCalls([&] { runner.Run(); }, round == 0 ? params.warmup : 1, params.repeats);
+          Eigen::setNbThreads(1);
+          engine_samples.insert(engine_samples.end(), e.begin(), e.end());
+          tp.warmup = round == 0 ? params.warmup + 1 : 1;
+          t = train::TimeTorchForward(a, model.weights(), inputs, tp);
+          torch_samples.insert(torch_samples.end(), t.samples_ms.begin(), t.samples_ms.end());
+        }
         const double diff = (t.outputs - ours).cwiseAbs().maxCoeff();
-        const ForwardTiming& engine = selected.count({params.reference_words, threads})
-                                          ? selected[{params.reference_words, threads}]
-                                          : (selected[{params.reference_words, threads}] = TimeForward(
-                                                 model, params.reference_words, threads, params.warmup, params.repeats, params.seed));
-        const double ratio = t.median_ms / engine.median_ms;
+        const double torch_ms = Median(torch_samples), engine_ms = Median(engine_samples);
+        const double ratio = torch_ms / engine_ms;
         torch["runs"].push_back({{"threads", threads}, {"torch_intra_op_threads", t.threads},
-                                 {"omp_max_threads", t.omp_max_threads}, {"median_ms", t.median_ms}, {"min_ms", t.min_ms},
-                                 {"engine_median_ms", engine.median_ms}, {"speedup", ratio},
+                                 {"omp_max_threads", t.omp_max_threads}, {"median_ms", torch_ms},
+                                 {"min_ms", *std::min_element(torch_samples.begin(), torch_samples.end())},
+                                 {"engine_median_ms", engine_ms}, {"rounds", kPairedRounds}, {"speedup", ratio},
                                  {"max_abs_output_difference", diff}});
-        out << "  " << threads << " thread(s): " << Fixed(t.median_ms, 2) << " ms (intra-op threads " << t.threads
-            << ", OpenMP max " << t.omp_max_threads << "); engine " << Fixed(engine.median_ms, 2) << " ms: "
-            << Fixed(ratio, 2) << "x faster; outputs agree within " << std::setprecision(2) << std::scientific << diff
-            << std::defaultfloat << "\n";
+        out << "  " << threads << " thread(s): " << Fixed(torch_ms, 2) << " ms (intra-op threads " << t.threads
+            << ", OpenMP max " << t.omp_max_threads << "); engine " << Fixed(engine_ms, 2) << " ms in the same "
+            << kPairedRounds << " rounds: " << Fixed(ratio, 2) << "x faster; outputs agree within "
+            << std::setprecision(2) << std::scientific << diff << std::defaultfloat << "\n";
         if (threads == rt) torch_ref = ratio;
       }
       torch["speedup"] = torch_ref;
@@ -400,7 +411,7 @@ Section PredictorSection() {
           "predictor: the Perceiver engine's Forward (src/predictor/perceiver.h), random weights, one sentence.\n"
           "  median ms / min ms   wall time of one Forward call (one sentence of `words` words), median and minimum\n"
           "                       of --repeats calls after warm-up; threads = Eigen::setNbThreads (words split\n"
-          "                       across threads, tiles of 4 words per thread).\n"
+          "                       across threads, tiles of one word per thread).\n"
           "  GFLOP/s              CountFlops(config, words).model x words / median: the network's matrix-product\n"
           "                       FLOPs as defined (per word, as ReferenceForward computes them; 2 per multiply-add;\n"
           "                       LayerNorm, softmax, GELU not counted), not the fewer FLOPs Forward executes.\n"
@@ -412,8 +423,10 @@ Section PredictorSection() {
           "                       The peak is the fastest of the three at the reference thread count; % of peak =\n"
           "                       Forward GFLOP/s (reference words and threads) / peak.\n"
           "  libtorch             train::TorchPerceiver forward (torch::InferenceMode, at::set_num_threads) on the\n"
-          "                       same weights and inputs, median of --repeats; speed-up = torch median / engine\n"
-          "                       median at the same thread count; outputs agree = max |sigmoid difference|.\n"
+          "                       same weights and inputs, timed in 3 rounds that alternate with the engine\n"
+          "                       (--repeats calls each, same thread count), so both see the same machine;\n"
+          "                       speed-up = median of libtorch's calls / median of the engine's calls in those\n"
+          "                       rounds; outputs agree = max |sigmoid difference|.\n"
           "                       Only in builds with -DGESTURE_WITH_TORCH=ON.\n"
           "  Table I grid         depth x SA blocks at the grid's words and threads: our median, GFLOP/s, model\n"
           "                       GFLOP per word beside the paper's Table I GFLOPs and latency (the paper's\n"

@@ -33,7 +33,7 @@ struct SweepOptions {
 [[maybe_unused]] double EngineLatencyMs(const gesture::predictor::PerceiverModel& model, int words, int runs) {
   using namespace gesture::predictor;
   const auto& a = model.config();
-  PerceiverState state(model, words);
+  PerceiverState state(model);
   std::vector<float> sentence(static_cast<size_t>(a.sentence_dim), 0.01f), inputs(static_cast<size_t>(words * a.word_dim), 0.02f);
   std::vector<float> p(static_cast<size_t>(words)), i(static_cast<size_t>(words));
   std::vector<double> times;

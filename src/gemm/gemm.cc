@@ -64,11 +64,11 @@ inline void CopyFloats(float* dst, const float* src, int count, int padded) {
 // fall into one L1 set.
 constexpr int kCopyStride = kMaxDepth + 16;
 
-// acc[MR x 32] = (load_c ? C : 0) + (bias ? bias : 0) + sum_k a[i][k] b[k][:]; a: MR rows at stride kCopyStride,
+// acc[MR x 32] = (load_c ? C : 0) + (bias ? bias : 0) + sum_k a[i][k] b[k][:]; a: MR rows at stride lda,
 // b: [kc x 32].
 // m0/m1: which of the 32 columns exist (the last panel of a width not a multiple of 32).
 template <int MR>
-void MicroKernel(const float* __restrict a, const float* __restrict b, int kc, float* __restrict c, int ldc,
+void MicroKernel(const float* __restrict a, ptrdiff_t lda, const float* __restrict b, int kc, float* __restrict c, int ldc,
                  const float* bias, bool load_c, __mmask16 m0, __mmask16 m1) {
   __m512 acc0[MR], acc1[MR];
   const bool full = m0 == 0xFFFF && m1 == 0xFFFF;
@@ -92,7 +92,7 @@ void MicroKernel(const float* __restrict a, const float* __restrict b, int kc, f
     const __m512 w0 = _mm512_loadu_ps(b + 32 * k), w1 = _mm512_loadu_ps(b + 32 * k + 16);
 #pragma GCC unroll 16
     for (int i = 0; i < MR; ++i) {
-      const __m512 x = _mm512_set1_ps(a[i * kCopyStride + k]);
+      const __m512 x = _mm512_set1_ps(a[i * lda + k]);
       acc0[i] = _mm512_fmadd_ps(x, w0, acc0[i]);
       acc1[i] = _mm512_fmadd_ps(x, w1, acc1[i]);
     }
@@ -110,7 +110,7 @@ void MicroKernel(const float* __restrict a, const float* __restrict b, int kc, f
   }
 }
 
-using Kernel = void (*)(const float*, const float*, int, float*, int, const float*, bool, __mmask16, __mmask16);
+using Kernel = void (*)(const float*, ptrdiff_t, const float*, int, float*, int, const float*, bool, __mmask16, __mmask16);
 template <int... R>
 constexpr auto MakeKernels(std::integer_sequence<int, R...>) {
   return std::array<Kernel, sizeof...(R)>{&MicroKernel<R + 1>...};
@@ -205,6 +205,8 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
   alignas(64) float packed[kCopyStride * kRows];
   const float* panels = w.data;
   const Blocking blocking = ChooseBlocking(n, k);
+  // Rows whose stride is a multiple of 4 KiB put one k of all MR rows into one L1 set: those are copied first.
+  const bool copy = x.ld % 1024 == 0;
   for (int n0 = 0; n0 < n; n0 += blocking.cols) {
     const int n1 = std::min(n, n0 + blocking.cols);
     for (int k0 = 0; k0 < k; k0 += blocking.depth) {
@@ -213,7 +215,8 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
       const float* block_bias = k0 == 0 ? bias : nullptr;
       for (int r0 = 0; r0 < m; r0 += kRows) {
         const int mr = std::min(kRows, m - r0);
-        CopyRows(x.data + static_cast<ptrdiff_t>(r0) * x.ld + k0, x.ld, mr, kc, packed);
+        const float* rows = x.data + static_cast<ptrdiff_t>(r0) * x.ld + k0;
+        if (copy) CopyRows(rows, x.ld, mr, kc, packed);
         // the next rows' activations towards L2 while this sweep computes (they often come from L3: a tile's
         // FFN hidden layer is 2 MiB)
         for (int i = 0; i < std::min(kRows, m - r0 - kRows); ++i) {
@@ -223,7 +226,7 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
         const Kernel kernel = kKernels[static_cast<size_t>(mr - 1)];
         for (int j0 = n0; j0 < n1; j0 += kCols) {
           const float* b = panels + static_cast<size_t>(j0 / kCols) * k * kCols + static_cast<size_t>(k0) * kCols;
-          kernel(packed, b, kc, out.data + static_cast<ptrdiff_t>(r0) * out.ld + j0, out.ld,
+          kernel(copy ? packed : rows, copy ? kCopyStride : x.ld, b, kc, out.data + static_cast<ptrdiff_t>(r0) * out.ld + j0, out.ld,
                  block_bias ? block_bias + j0 : nullptr, load_c, Mask(n1 - j0), Mask(n1 - j0 - 16));
         }
       }

@@ -83,6 +83,18 @@ void SoftmaxRowsInPlace(M&& s, V& row_max, V& row_sum) {
   s.array().colwise() /= row_sum.array();
 }
 
+// s = exp(s - rowmax), row_sum = its row sums: the softmax without the division, which callers apply to the
+// (narrower) product P V instead. One pass per row for max, one for exp, one for the sum, each L1-resident.
+template <typename M, typename V>
+void ExpRowsInPlace(M&& s, V& row_sum) {
+  for (Eigen::Index r = 0; r < s.rows(); ++r) {
+    auto row = s.row(r);
+    const float m = row.maxCoeff();
+    row.array() = (row.array() - m).exp();
+    row_sum(r) = row.sum();
+  }
+}
+
 void CheckShape(const std::string& name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows, Eigen::Index want_cols) {
   if (rows != want_rows || cols != want_cols)
     throw Error("model.shape", name + " is [" + std::to_string(rows) + ", " + std::to_string(cols) + "], expected [" +
@@ -245,26 +257,53 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
   first_queries_.resize(config_.num_latents, config_.cross_inner());
   LinearRows(normed, x.q_proj, first_queries_);
   first_queries_ *= 1.0f / std::sqrt(static_cast<float>(config_.cross_head_dim));
+  Matrix first_hidden_tokens;  // packed below
   if (config_.cross_heads == 1) {
     first_query_keys_ = first_queries_ * x.k_proj.weight;                       // [N x C]
     first_query_bias_ = first_queries_ * x.k_proj.bias.transpose();             // [N]
     first_value_out_ = x.out_proj.weight * x.v_proj.weight;                     // [d x C]
     first_value_out_bias_ = x.v_proj.bias * x.out_proj.weight.transpose();      // [d]
+    first_latents_out_ = weights_.latents;                                      // z0' = z0 + b_o + W_o b_v
+    first_latents_out_.rowwise() += x.out_proj.bias + first_value_out_bias_;
+    // The first FFN's fc1 through its LayerNorm (header), in double: G = W1 diag(gamma); rows of z0' centred;
+    // columns of W_o W_v centred over the d features.
+    using MatrixD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const auto& f = weights_.layers[0].cross_ffn;
+    const MatrixD g = f.fc1.weight.cast<double>() * f.norm.weight.cast<double>().asDiagonal();  // [f x d]
+    MatrixD z0 = first_latents_out_.cast<double>();
+    z0.colwise() -= z0.rowwise().mean();
+    first_hidden_latents_ = (z0 * g.transpose()).cast<float>();                                  // [N x f]
+    MatrixD value_out = first_value_out_.cast<double>();
+    value_out.rowwise() -= value_out.colwise().mean();
+    first_hidden_tokens = (g * value_out).cast<float>();                                        // [f x C]
+    first_hidden_bias_ =
+        (f.norm.bias.cast<double>() * f.fc1.weight.cast<double>().transpose() + f.fc1.bias.cast<double>()).cast<float>();
   }
   auto pack = [](const Matrix& w) {
     return gemm::PackedWeights(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()), static_cast<int>(w.cols()));
   };
-  auto pack_ffn = [&](const FeedForwardWeights& f) { return PackedFeedForward{pack(f.fc1.weight), pack(f.fc2.weight)}; };
-  for (const auto& layer : weights_.layers) {
+  const bool folded = config_.cross_heads == 1;
+  for (size_t l = 0; l < weights_.layers.size(); ++l) {
+    const auto& layer = weights_.layers[l];
     const auto& a = layer.cross_attn;
-    PackedLayer& p = packed_.layers.emplace_back(PackedLayer{pack(a.q_proj.weight), pack(a.k_proj.weight),
-                                                             pack(a.v_proj.weight), pack(a.out_proj.weight),
-                                                             pack_ffn(layer.cross_ffn), {}});
+    PackedLayer& p = packed_.layers.emplace_back();
+    if (!(l == 0 && folded)) {
+      p.q_proj = pack(a.q_proj.weight);
+      p.k_proj = pack(a.k_proj.weight);
+      p.v_proj = pack(a.v_proj.weight);
+      p.out_proj = pack(a.out_proj.weight);
+      p.cross_ffn.fc1 = pack(layer.cross_ffn.fc1.weight);
+    }
+    p.cross_ffn.fc2 = pack(layer.cross_ffn.fc2.weight);
     for (const auto& block : layer.self_blocks)
       p.self_blocks.push_back({pack(block.attn.q_proj.weight), pack(block.attn.k_proj.weight),
-                               pack(block.attn.v_proj.weight), pack(block.attn.out_proj.weight), pack_ffn(block.ffn)});
+                               pack(block.attn.v_proj.weight), pack(block.attn.out_proj.weight),
+                               {pack(block.ffn.fc1.weight), pack(block.ffn.fc2.weight)}});
   }
-  if (config_.cross_heads == 1) packed_.first_value_out = pack(first_value_out_);
+  if (folded) {
+    packed_.first_value_out = pack(first_value_out_);
+    packed_.first_hidden_tokens = pack(first_hidden_tokens);
+  }
 }
 
 // --- optimized forward --------------------------------------------------------------------------------------------
@@ -281,9 +320,9 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
   sentence_values_.assign(static_cast<size_t>(c.depth), Matrix(c.sentence_dim, inner));
   first_max_.resize(n, c.cross_heads);
   first_sum_.resize(n, c.cross_heads);
-  first_weighted_values_.resize(n, inner);
-  if (c.cross_heads == 1) first_weighted_out_.resize(n, d);
-  const int widest = std::max({c.input_tokens(), n, c.sentence_dim});
+  first_weighted_values_.resize(n, c.cross_heads == 1 ? tokens : inner);
+  // score rows 64-byte aligned (a multiple of 16 floats), so the softmax's vector loops need no scalar head or tail
+  const int widest = (std::max({c.input_tokens(), n, c.sentence_dim}) + 15) / 16 * 16;
   tiles_.resize(static_cast<size_t>(threads > 0 ? threads : MaxThreads()));
   for (Tile& t : tiles_) {
     t.word_tokens.resize(words * e, tokens);
@@ -297,15 +336,17 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
     t.keys.resize(words * n, d);
     t.values.resize(words * n, d);
     t.attention.resize(words * n, std::max(d, inner));
-    t.hidden.resize(words * n, c.ffn_width);
+    // row stride padded past a multiple of 4 KiB, so the kernel reads fc2's rows in place (gemm.cc)
+    t.hidden.resize(words * n, (c.ffn_width + 15) / 16 * 16 + (c.ffn_width % 1024 == 0 ? 16 : 0));
     t.pooled.resize(words, d);
     t.scores.resize(n, widest);
     t.row_max.resize(n);
     t.row_scale.resize(n);
     t.row_sum.resize(n);
+    t.inv_std.resize(words * n);
     const int dh = c.self_head_dim();
     t.operand.resize(std::max({gemm::PackedSize(n, dh), gemm::PackedSize(dh, n), gemm::PackedSize(e, tokens),
-                               gemm::PackedSize(d, e)}) +
+                               gemm::PackedSize(tokens, e)}) +
                      16);
   }
 }
@@ -347,7 +388,7 @@ void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float 
                  PerceiverState::Tile& t) {
   auto zr = t.latents.topRows(rows);
   auto nr = t.normed.topRows(rows);
-  auto hr = t.hidden.topRows(rows);
+  auto hr = t.hidden.topRows(rows).leftCols(f.fc1.weight.rows());
   LayerNormRows(zr, f.norm, eps, nr);
   Linear(nr, p.fc1, f.fc1.bias, hr);
   GeluInPlace(hr);
@@ -356,7 +397,7 @@ void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float 
 
 // The words of one tile (the sentence part is in `st`): num_words <= tile capacity.
 void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Matrix& first_sum,
-                 const Matrix& first_weighted_values, const Matrix& first_weighted_out,
+                 const Matrix& first_weighted_values,
                  const std::vector<Matrix>& sentence_keys,
                  const std::vector<Matrix>& sentence_values, PerceiverState::Tile& t, const float* words,
                  int num_words, float* placement_probability, float* intensity) {
@@ -386,27 +427,45 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
     auto attention = t.attention.topRows(rows).leftCols(c.cross_inner());
 
     if (l == 0 && heads_x == 1) {
-      // One cross head: scores and values folded through the projections (PerceiverModel), merged with the
-      // cached sentence part by the online-softmax rule; the result is already through out_proj.
-      auto values_out = t.word_values.topRows(word_rows).leftCols(d);
-      Linear(word_normed, model.packed().first_value_out, model.first_value_out_bias(), values_out);
+      // One cross head (PerceiverModel): per latent only Y, the attention-weighted mean of the normalized tokens,
+      // is formed (scores folded through the projections, the cached sentence part merged by the online-softmax
+      // rule); z1 and the FFN's first product follow from Y through the folded weights.
+      const int tokens = c.token_dim();
+      auto weighted = t.attention.topRows(rows).leftCols(tokens);
       auto scores = t.scores.leftCols(e);
       float* operand = Operand(t);
       for (int w = 0; w < num_words; ++w) {
-        Product(model.first_query_keys(), PackBlock(word_normed.middleRows(w * e, e), false, operand), scores);
+        const auto word_w = word_normed.middleRows(w * e, e);
+        Product(model.first_query_keys(), PackBlock(word_w, false, operand), scores);
         scores.colwise() += model.first_query_bias();
         t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(0));
         scores.array().colwise() -= t.row_max.array();
         scores.array() = scores.array().exp();
         t.row_scale = (first_max.col(0) - t.row_max).array().exp().matrix();
         t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(0));
-        auto zw = z.middleRows(w * n, n);
-        zw = t.row_scale.asDiagonal() * first_weighted_out;
-        Product(scores, PackBlock(values_out.middleRows(w * e, e), true, operand), zw, true);
-        zw.array().colwise() /= t.row_sum.array();
-        zw += wt.latents;
-        zw.rowwise() += x.out_proj.bias;
+        auto yw = weighted.middleRows(w * n, n);
+        yw = t.row_scale.asDiagonal() * first_weighted_values;
+        Product(scores, PackBlock(word_w, true, operand), yw, true);
+        yw.array().colwise() /= t.row_sum.array();
+        z.middleRows(w * n, n) = model.first_latents_out();
       }
+      Linear(weighted, model.packed().first_value_out, RowVector(), z, true);
+      // z1 += FFN(LN(z1)) with fc1 folded: hidden = GELU((first_hidden_latents + Y P^T) / sigma + first_hidden_bias)
+      const float inv_d = 1.0f / static_cast<float>(d);
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        const float mean = z.row(r).sum() * inv_d;
+        const float var = (z.row(r).array() - mean).square().sum() * inv_d;
+        t.inv_std(r) = 1.0f / std::sqrt(var + eps);
+      }
+      auto hidden = t.hidden.topRows(rows).leftCols(c.ffn_width);
+      Linear(weighted, model.packed().first_hidden_tokens, RowVector(), hidden);
+      const Matrix& hidden_latents = model.first_hidden_latents();
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        auto h = hidden.row(r);
+        h = ((h.array() + hidden_latents.row(r % n).array()) * t.inv_std(r) + model.first_hidden_bias().array()).matrix();
+        GeluInPlace(h);
+      }
+      Linear(hidden, pl.cross_ffn.fc2, layer.cross_ffn.fc2.bias, z, true);
     } else if (l == 0) {
       Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
       Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
@@ -454,7 +513,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
       }
       Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
     }
-    FeedForward(layer.cross_ffn, pl.cross_ffn, eps, rows, t);
+    if (!(l == 0 && heads_x == 1)) FeedForward(layer.cross_ffn, pl.cross_ffn, eps, rows, t);
 
     for (size_t b = 0; b < layer.self_blocks.size(); ++b) {
       const auto& block = layer.self_blocks[b];
@@ -475,9 +534,10 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         for (int h = 0; h < heads_s; ++h) {
           Product(queries.block(w * n, h * dh_s, n, dh_s), PackBlock(keys.block(w * n, h * dh_s, n, dh_s), false, operand),
                   scores);
-          SoftmaxRowsInPlace(scores, t.row_max, t.row_sum);
-          Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand),
-                  attention_s.block(w * n, h * dh_s, n, dh_s));
+          ExpRowsInPlace(scores, t.row_sum);
+          auto out = attention_s.block(w * n, h * dh_s, n, dh_s);
+          Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand), out);
+          out.array().colwise() /= t.row_sum.array();
         }
       }
       Linear(attention_s, pb.out_proj, block.attn.out_proj.bias, z, true);
@@ -518,6 +578,7 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
 
   const float eps = static_cast<float>(c.layer_norm_eps);
   const int n = c.num_latents, e = c.word_dim, s = c.sentence_dim, heads_x = c.cross_heads, dh_x = c.cross_head_dim;
+  const bool folded = heads_x == 1;
   for (int t = 0; t < s; ++t) st.sentence_tokens_(t, 0) = sentence[static_cast<size_t>(t)];
 
   // One parallel region: (1) the sentence keys/values, one (layer, K|V) job per thread in turn; (2) the first
@@ -534,6 +595,10 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       const int l = job / 2;
       const auto& x = wt.layers[static_cast<size_t>(l)].cross_attn;
       Matrix& normed = st.sentence_normed_[static_cast<size_t>(job)];
+      if (l == 0 && folded) {  // the folded first layer needs only the normalized tokens
+        if (job == 0) LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
+        continue;
+      }
       LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
       const auto& pl = model.packed().layers[static_cast<size_t>(l)];
       if (job % 2 == 0) Linear(normed, pl.k_proj, x.k_proj.bias, st.sentence_keys_[static_cast<size_t>(l)]);
@@ -550,6 +615,18 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       if (nr == 0) continue;
       auto scores = t.scores.topRows(nr).leftCols(s);
       auto row_max = t.row_max.head(nr);
+      if (folded) {  // scores through the folded keys; the sentence part of Y: exp(S_s - m_s) LN(T_s)
+        const Matrix& normed = st.sentence_normed_[0];
+        scores.noalias() = model.first_query_keys().middleRows(r0, nr) * normed.transpose();
+        scores.colwise() += model.first_query_bias().segment(r0, nr);
+        row_max = scores.rowwise().maxCoeff();
+        scores.array().colwise() -= row_max.array();
+        scores.array() = scores.array().exp();
+        st.first_max_.col(0).segment(r0, nr) = row_max;
+        st.first_sum_.col(0).segment(r0, nr) = scores.rowwise().sum();
+        st.first_weighted_values_.middleRows(r0, nr).noalias() = scores * normed;
+        continue;
+      }
       for (int h = 0; h < heads_x; ++h) {
         scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
                            st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
@@ -561,9 +638,6 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
         st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
             scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
-      if (heads_x == 1)
-        Linear(st.first_weighted_values_.middleRows(r0, nr), model.packed().layers[0].out_proj, RowVector(),
-               st.first_weighted_out_.middleRows(r0, nr));
     }
     // (implicit barrier) the words, in tiles of at most tile_words; with several threads the tile count is a
     // multiple of the thread count, so the shares are even when every thread runs
@@ -574,7 +648,7 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
 #endif
     for (int k = 0; k < tiles; ++k) {
       const auto [first, end] = Share(num_words, tiles, k);
-      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.first_weighted_out_,
+      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_,
                   st.sentence_keys_, st.sentence_values_, t, words + static_cast<size_t>(first) * e, end - first,
                   placement_probability.data() + first, intensity.data() + first);
     }
@@ -708,14 +782,15 @@ FlopCount CountFlops(const ArchitectureConfig& c, int words_per_sentence) {
   // executed: sentence keys/values (all layers) and first-layer sentence attention shared by w words;
   // first-layer queries once per model (not counted)
   double shared = c.depth * 2.0 * 2.0 * s * tokens * inner + 2.0 * 2.0 * n * s * inner;
-  double first = 2.0 * 2.0 * e * tokens * inner + 2.0 * 2.0 * n * e * inner + 2.0 * n * inner * d;
+  double first = 2.0 * 2.0 * e * tokens * inner + 2.0 * 2.0 * n * e * inner + 2.0 * n * inner * d + ffn;
   if (c.cross_heads == 1) {
-    // folded first layer: scores (Q W_k) LN(T)^T, values through W_o W_v, merge; A_s W_o^T once per sentence
-    shared += 2.0 * n * inner * d;
-    first = 2.0 * n * tokens * e + 2.0 * e * tokens * d + 2.0 * n * e * d;
+    // folded first layer: sentence scores (Q W_k) LN(T_s)^T and its part of Y once per sentence (no first-layer
+    // keys/values); per word the scores, Y, z1 = z0' + Y (W_o W_v)^T, and its FFN with fc1 folded to Y P^T
+    shared = (c.depth - 1) * 2.0 * 2.0 * s * tokens * inner + 2.0 * 2.0 * n * s * tokens;
+    first = 2.0 * 2.0 * n * e * tokens + 2.0 * n * tokens * d + 2.0 * n * tokens * f + 2.0 * n * f * d;
   }
   const double later = 2.0 * 2.0 * e * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner + 2.0 * n * inner * d;
-  out.executed = shared / w + first + (c.depth - 1) * later + c.depth * (ffn + blocks * self_block) + 2.0 * 2.0 * d;
+  out.executed = shared / w + first + (c.depth - 1) * (later + ffn) + c.depth * blocks * self_block + 2.0 * 2.0 * d;
   return out;
 }
 

@@ -3,7 +3,7 @@
 //
 // Usage:
 //   PerceiverModel model(config.architecture, LoadWeights(...));   // or LoadPerceiverModel(dir), model_io.h
-//   PerceiverState state(model);                                    // workspace (tiles of 4 words per thread)
+//   PerceiverState state(model);                                    // workspace (one word per tile and thread)
 //   // one sentence (chunk): h_s [sentence_dim], e_n rows [num_words x word_dim]
 //   Forward(model, state, h_s, e_n_rows, num_words, placement_probability, intensity);
 //
@@ -106,7 +106,9 @@ struct PackedLayer {
 };
 struct PackedPerceiver {
   std::vector<PackedLayer> layers;
-  gemm::PackedWeights first_value_out;  // one cross head only
+  // One cross head only: W_o W_v [d x C] and the folded FFN product P [f x C] (PerceiverModel). The first layer's
+  // q/k/v/out projections and its FFN's fc1 are then not packed (the folded path never multiplies with them).
+  gemm::PackedWeights first_value_out, first_hidden_tokens;
 };
 
 class PerceiverModel {
@@ -127,6 +129,15 @@ class PerceiverModel {
   const ColVector& first_query_bias() const { return first_query_bias_; }
   const Matrix& first_value_out() const { return first_value_out_; }
   const RowVector& first_value_out_bias() const { return first_value_out_bias_; }
+  // With one cross head the first layer's output per latent is z1_i = first_latents_out_i + Y_i (W_o W_v)^T, Y_i the
+  // attention-weighted mean of the normalized tokens ([C] numbers), so its FFN's first product folds through the
+  // LayerNorm as well (exact algebra: the norm's centring is linear, its 1/sigma a per-row scale):
+  // fc1(LN(z1_i)) = (first_hidden_latents_i + Y_i P^T) / sigma_i + first_hidden_bias, with G = W1 diag(gamma),
+  // P = G C (W_o W_v) [f x C] (packed().first_hidden_tokens), first_hidden_latents = (C z0') G^T [N x f] and
+  // first_hidden_bias = W1 beta + b1, C the centring of d numbers. Empty otherwise.
+  const Matrix& first_latents_out() const { return first_latents_out_; }
+  const Matrix& first_hidden_latents() const { return first_hidden_latents_; }
+  const RowVector& first_hidden_bias() const { return first_hidden_bias_; }
   // The weights above packed for the GEMM kernel (what Forward multiplies with).
   const PackedPerceiver& packed() const { return packed_; }
 
@@ -139,6 +150,9 @@ class PerceiverModel {
   ColVector first_query_bias_;
   Matrix first_value_out_;
   RowVector first_value_out_bias_;
+  Matrix first_latents_out_;
+  Matrix first_hidden_latents_;
+  RowVector first_hidden_bias_;
   PackedPerceiver packed_;
 };
 
@@ -146,12 +160,16 @@ class PerceiverModel {
 // sentences of any length. Forward runs on min(Eigen::nbThreads(), threads()) threads: the sentence part is split
 // across them, then each thread takes a contiguous share of the words and passes it through the network in tiles
 // of at most `tile_words` words on its own tile workspace (one parallel region, two barriers per call; the
-// matrix products inside run single-threaded). Exact, since words are independent; a tile's activations stay in
-// cache (4 words x 128 latents x FFN 1024 floats = 2 MB; tiles of 1-8 words measured within 7% of each other).
+// matrix products inside run single-threaded). Exact, since words are independent. Default one word per tile:
+// its FFN hidden layer (128 latents x 1040 floats, 0.5 MiB) stays in a Zen 5 core's 1 MiB L2, and 20 tiles for a
+// 20-word sentence balance two threads; measured 2026-12-16, 2 threads, 20 words, medians of 6 alternations:
+// tiles of 1 word 18.9-20.8 ms, 2 words 20.1-21.4, 4 words 19.9-22.9 (1 thread: within noise of each other).
+inline constexpr int kDefaultTileWords = 1;
+
 class PerceiverState {
  public:
   // threads 0: as many tile workspaces as OpenMP/Eigen may use (max(omp_get_max_threads(), Eigen::nbThreads())).
-  explicit PerceiverState(const PerceiverModel& model, int tile_words = 4, int threads = 0);
+  explicit PerceiverState(const PerceiverModel& model, int tile_words = kDefaultTileWords, int threads = 0);
   int tile_words() const { return tile_words_; }
   int threads() const { return static_cast<int>(tiles_.size()); }
 
@@ -162,6 +180,7 @@ class PerceiverState {
     Matrix pooled;
     Matrix scores;
     ColVector row_max, row_scale, row_sum;
+    ColVector inv_std;  // [T*N] 1/sigma of each latent row (the folded first FFN)
     std::vector<float> operand;  // one attention operand (keys, values) packed for gemm (gemm::Pack), +64 B slack
   };
 
@@ -175,8 +194,8 @@ class PerceiverState {
   std::vector<Matrix> sentence_normed_;                  // per (layer, K|V) job [S x C]
   std::vector<Matrix> sentence_keys_, sentence_values_;  // per layer [S x I]
   Matrix first_max_, first_sum_;                         // [N x cross_heads]
-  Matrix first_weighted_values_;                         // [N x I]
-  Matrix first_weighted_out_;                            // one cross head: first_weighted_values_ W_o^T [N x d]
+  Matrix first_weighted_values_;                         // [N x I]; one cross head: the sentence part of Y,
+                                                         // exp(S_s - m_s) LN(T_s) [N x C] (PerceiverModel)
   std::vector<Tile> tiles_;                              // one per thread
 };
 
