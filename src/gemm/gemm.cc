@@ -216,12 +216,14 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
       for (int r0 = 0; r0 < m; r0 += kRows) {
         const int mr = std::min(kRows, m - r0);
         const float* rows = x.data + static_cast<ptrdiff_t>(r0) * x.ld + k0;
-        if (copy) CopyRows(rows, x.ld, mr, kc, packed);
-        // the next rows' activations towards L2 while this sweep computes (they often come from L3: a tile's
-        // FFN hidden layer is 2 MiB)
-        for (int i = 0; i < std::min(kRows, m - r0 - kRows); ++i) {
-          const float* next = x.data + static_cast<ptrdiff_t>(r0 + kRows + i) * x.ld + k0;
-          for (int q = 0; q < kc; q += 16) _mm_prefetch(reinterpret_cast<const char*>(next + q), _MM_HINT_T1);
+        if (copy) {
+          CopyRows(rows, x.ld, mr, kc, packed);
+          // large sources (the bench's 2048^3): the next rows towards L2 while this sweep computes. Not for the
+          // engine's in-place rows, which are L2-resident (one word per tile), where it cost ~1%.
+          for (int i = 0; i < std::min(kRows, m - r0 - kRows); ++i) {
+            const float* next = x.data + static_cast<ptrdiff_t>(r0 + kRows + i) * x.ld + k0;
+            for (int q = 0; q < kc; q += 16) _mm_prefetch(reinterpret_cast<const char*>(next + q), _MM_HINT_T1);
+          }
         }
         const Kernel kernel = kKernels[static_cast<size_t>(mr - 1)];
         for (int j0 = n0; j0 < n1; j0 += kCols) {
