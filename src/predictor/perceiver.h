@@ -17,8 +17,9 @@
 // Speed: the words of a tile go through the network as one batch (latents stacked to [tile*N x d] for every
 // projection and FFN). Word-independent work is hoisted: the first layer's latent queries once per model; the sentence
 // tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
-// weighted values, merged per word with the online-softmax rule), once per sentence. Threads split the words
-// (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
+// weighted values, merged per word with the online-softmax rule), once per sentence; with one cross head the first
+// layer and its FFN's fc1 are folded through the projections and the LayerNorm (PerceiverModel; exact algebra,
+// other rounding). Threads split the words (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
 // thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products). Every Linear
 // layer runs on src/gemm's kernel with weights packed at model construction (PerceiverModel::packed()), and so do
 // the self-attention and folded first-layer products (their keys/values packed per word into the tile); the
