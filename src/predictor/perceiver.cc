@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <utility>
 #include <unsupported/Eigen/SpecialFunctions>
 
 #include "core/error.h"
@@ -353,21 +354,19 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
 
 namespace {
 
-// out = x W^T + b (accumulate: out += x W^T + b) on the packed kernel; x and out are row-major blocks (rows
-// contiguous, any row stride) of matching shapes.
+// out = x W^T + b (accumulate: out += x W^T + b; no bias when `bias` is null or empty) on the packed kernel; x and
+// out are row-major blocks (rows contiguous, any row stride) of matching shapes. W: packed once (the model's
+// weights) or per call (attention operands, PackBlock).
+template <typename In, typename Out>
+void Product(const In& x, const gemm::PackedView& w, Out&& out, bool accumulate = false, const RowVector* bias = nullptr) {
+  eigen_assert(x.cols() == w.in && out.cols() == w.out && out.rows() == x.rows());
+  gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w,
+                      bias && bias->size() ? bias->data() : nullptr, {out.data(), static_cast<int>(out.outerStride())},
+                      accumulate);
+}
 template <typename In, typename Out>
 void Linear(const In& x, const gemm::PackedWeights& w, const RowVector& bias, Out&& out, bool accumulate = false) {
-  eigen_assert(x.cols() == w.in() && out.cols() == w.out() && out.rows() == x.rows());
-  gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w,
-                      bias.size() ? bias.data() : nullptr, {out.data(), static_cast<int>(out.outerStride())}, accumulate);
-}
-
-// out = x W^T (accumulate: out += x W^T) for an operand packed per call.
-template <typename In, typename Out>
-void Product(const In& x, const gemm::PackedView& w, Out&& out, bool accumulate = false) {
-  eigen_assert(x.cols() == w.in && out.cols() == w.out && out.rows() == x.rows());
-  gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w, nullptr,
-                      {out.data(), static_cast<int>(out.outerStride())}, accumulate);
+  Product(x, w.view(), std::forward<Out>(out), accumulate, &bias);
 }
 
 // The tile's operand buffer, 64-byte aligned.
