@@ -338,7 +338,8 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
     t.values.resize(words * n, d);
     t.attention.resize(words * n, std::max(d, inner));
     // row stride padded past a multiple of 4 KiB, so the kernel reads fc2's rows in place (gemm.cc)
-    t.hidden.resize(words * n, (c.ffn_width + 15) / 16 * 16 + (c.ffn_width % 1024 == 0 ? 16 : 0));
+    const int hidden_stride = (c.ffn_width + 15) / 16 * 16;
+    t.hidden.resize(words * n, hidden_stride + (hidden_stride % 1024 == 0 ? 16 : 0));
     t.pooled.resize(words, d);
     t.scores.resize(n, widest);
     t.row_max.resize(n);
