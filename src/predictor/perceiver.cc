@@ -52,13 +52,19 @@ void AllocFfn(FeedForwardWeights& f, int d, int hidden) {
 
 // --- building blocks shared by both forwards --------------------------------------------------------------------
 
+// LayerNorm's statistics of one row: its mean and 1 / sqrt(variance + eps).
+template <typename Row>
+std::pair<float, float> RowMeanInvStd(const Row& row, float eps) {
+  const float inv_n = 1.0f / static_cast<float>(row.size());
+  const float mean = row.sum() * inv_n;
+  const float var = (row.array() - mean).square().sum() * inv_n;
+  return {mean, 1.0f / std::sqrt(var + eps)};
+}
+
 template <typename In, typename Out>
 void LayerNormRows(const In& x, const LayerNormWeights& w, float eps, Out&& out) {
-  const float inv_n = 1.0f / static_cast<float>(x.cols());
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
-    const float mean = x.row(r).sum() * inv_n;
-    const float var = (x.row(r).array() - mean).square().sum() * inv_n;
-    const float inv_std = 1.0f / std::sqrt(var + eps);
+    const auto [mean, inv_std] = RowMeanInvStd(x.row(r), eps);
     out.row(r) = ((x.row(r).array() - mean) * inv_std * w.weight.array() + w.bias.array()).matrix();
   }
 }
@@ -75,14 +81,6 @@ void GeluInPlace(M&& x) {
   x.array() = 0.5f * x.array() * (1.0f + (x.array() * static_cast<float>(1.0 / std::numbers::sqrt2)).erf());
 }
 
-template <typename M, typename V>
-void SoftmaxRowsInPlace(M&& s, V& row_max, V& row_sum) {
-  row_max = s.rowwise().maxCoeff();
-  s.array().colwise() -= row_max.array();
-  s.array() = s.array().exp();
-  row_sum = s.rowwise().sum();
-  s.array().colwise() /= row_sum.array();
-}
 
 // s = exp(s - rowmax), row_sum = its row sums: the softmax without the division, which callers apply to the
 // (narrower) product P V instead. One pass per row for max, one for exp, one for the sum, each L1-resident.
@@ -94,6 +92,12 @@ void ExpRowsInPlace(M&& s, V& row_sum) {
     row.array() = (row.array() - m).exp();
     row_sum(r) = row.sum();
   }
+}
+
+template <typename M, typename V>
+void SoftmaxRowsInPlace(M&& s, V& row_sum) {
+  ExpRowsInPlace(s, row_sum);
+  s.array().colwise() /= row_sum.array();
 }
 
 void CheckShape(const std::string& name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows, Eigen::Index want_cols) {
@@ -330,7 +334,7 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
     for (int w = 0; w < words; ++w) t.word_tokens.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
     t.word_normed.resize(words * e, tokens);
     t.word_keys.resize(words * e, inner);
-    t.word_values.resize(words * e, std::max(inner, d));
+    t.word_values.resize(words * e, inner);
     t.latents.resize(words * n, d);
     t.normed.resize(words * n, d);
     t.queries.resize(words * n, std::max(d, inner));
@@ -395,6 +399,18 @@ void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float 
   Linear(hr, p.fc2, f.fc2.bias, zr, true);
 }
 
+// The word block of a first-layer softmax whose sentence block is cached (row max m_s, exp-sum l_s): with
+// m = max(m_s, row max of S_w), scores become exp(S_w - m), t.row_scale = exp(m_s - m) and
+// t.row_sum = rowsum exp(S_w - m) + t.row_scale l_s (the online-softmax merge).
+template <typename S, typename C>
+void MergeWithSentence(S&& scores, const C& sentence_max, const C& sentence_sum, PerceiverState::Tile& t) {
+  t.row_max = scores.rowwise().maxCoeff().cwiseMax(sentence_max);
+  scores.array().colwise() -= t.row_max.array();
+  scores.array() = scores.array().exp();
+  t.row_scale = (sentence_max - t.row_max).array().exp().matrix();
+  t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(sentence_sum);
+}
+
 // The words of one tile (the sentence part is in `st`): num_words <= tile capacity.
 void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Matrix& first_sum,
                  const Matrix& first_weighted_values,
@@ -438,11 +454,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         const auto word_w = word_normed.middleRows(w * e, e);
         Product(model.first_query_keys(), PackBlock(word_w, false, operand), scores);
         scores.colwise() += model.first_query_bias();
-        t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(0));
-        scores.array().colwise() -= t.row_max.array();
-        scores.array() = scores.array().exp();
-        t.row_scale = (first_max.col(0) - t.row_max).array().exp().matrix();
-        t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(0));
+        MergeWithSentence(scores, first_max.col(0), first_sum.col(0), t);
         auto yw = weighted.middleRows(w * n, n);
         yw = t.row_scale.asDiagonal() * first_weighted_values;
         Product(scores, PackBlock(word_w, true, operand), yw, true);
@@ -451,12 +463,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
       }
       Linear(weighted, model.packed().first_value_out, RowVector(), z, true);
       // z1 += FFN(LN(z1)) with fc1 folded: hidden = GELU((first_hidden_latents + Y P^T) / sigma + first_hidden_bias)
-      const float inv_d = 1.0f / static_cast<float>(d);
-      for (Eigen::Index r = 0; r < rows; ++r) {
-        const float mean = z.row(r).sum() * inv_d;
-        const float var = (z.row(r).array() - mean).square().sum() * inv_d;
-        t.inv_std(r) = 1.0f / std::sqrt(var + eps);
-      }
+      for (Eigen::Index r = 0; r < rows; ++r) t.inv_std(r) = RowMeanInvStd(z.row(r), eps).second;
       auto hidden = t.hidden.topRows(rows).leftCols(c.ffn_width);
       Linear(weighted, model.packed().first_hidden_tokens, RowVector(), hidden);
       const Matrix& hidden_latents = model.first_hidden_latents();
@@ -476,11 +483,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         for (int h = 0; h < heads_x; ++h) {
           scores.noalias() = model.first_queries().middleCols(h * dh_x, dh_x) *
                              t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
-          t.row_max = scores.rowwise().maxCoeff().cwiseMax(first_max.col(h));
-          scores.array().colwise() -= t.row_max.array();
-          scores.array() = scores.array().exp();
-          t.row_scale = (first_max.col(h) - t.row_max).array().exp().matrix();
-          t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(first_sum.col(h));
+          MergeWithSentence(scores, first_max.col(h), first_sum.col(h), t);
           auto out = attention.block(w * n, h * dh_x, n, dh_x);
           out = t.row_scale.asDiagonal() * first_weighted_values.middleCols(h * dh_x, dh_x);
           out.noalias() += scores * t.word_values.block(w * e, h * dh_x, e, dh_x);
@@ -505,7 +508,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
           auto q = queries.block(w * n, h * dh_x, n, dh_x);
           scores.leftCols(s).noalias() = q * sk.middleCols(h * dh_x, dh_x).transpose();
           scores.rightCols(e).noalias() = q * t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
-          SoftmaxRowsInPlace(scores, t.row_max, t.row_sum);
+          SoftmaxRowsInPlace(scores, t.row_sum);
           auto out = attention.block(w * n, h * dh_x, n, dh_x);
           out.noalias() = scores.leftCols(s) * sv.middleCols(h * dh_x, dh_x);
           out.noalias() += scores.rightCols(e) * t.word_values.block(w * e, h * dh_x, e, dh_x);
@@ -615,28 +618,25 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       if (nr == 0) continue;
       auto scores = t.scores.topRows(nr).leftCols(s);
       auto row_max = t.row_max.head(nr);
-      if (folded) {  // scores through the folded keys; the sentence part of Y: exp(S_s - m_s) LN(T_s)
-        const Matrix& normed = st.sentence_normed_[0];
-        scores.noalias() = model.first_query_keys().middleRows(r0, nr) * normed.transpose();
-        scores.colwise() += model.first_query_bias().segment(r0, nr);
-        row_max = scores.rowwise().maxCoeff();
-        scores.array().colwise() -= row_max.array();
-        scores.array() = scores.array().exp();
-        st.first_max_.col(0).segment(r0, nr) = row_max;
-        st.first_sum_.col(0).segment(r0, nr) = scores.rowwise().sum();
-        st.first_weighted_values_.middleRows(r0, nr).noalias() = scores * normed;
-        continue;
-      }
+      const Matrix& normed = st.sentence_normed_[0];
       for (int h = 0; h < heads_x; ++h) {
-        scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
-                           st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
+        if (folded) {  // scores through the folded keys
+          scores.noalias() = model.first_query_keys().middleRows(r0, nr) * normed.transpose();
+          scores.colwise() += model.first_query_bias().segment(r0, nr);
+        } else {
+          scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
+                             st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
+        }
         row_max = scores.rowwise().maxCoeff();
         scores.array().colwise() -= row_max.array();
         scores.array() = scores.array().exp();
         st.first_max_.col(h).segment(r0, nr) = row_max;
         st.first_sum_.col(h).segment(r0, nr) = scores.rowwise().sum();
-        st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
-            scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
+        if (folded)  // the sentence part of Y: exp(S_s - m_s) LN(T_s)
+          st.first_weighted_values_.middleRows(r0, nr).noalias() = scores * normed;
+        else
+          st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
+              scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
     }
     // (implicit barrier) the words, in tiles of at most tile_words; with several threads the tile count is a
