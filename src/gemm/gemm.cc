@@ -19,10 +19,11 @@ namespace gesture::gemm {
 namespace {
 
 // Blocking. A pass covers kc of the k range and a block of output features whose packed weights (kc x block
-// floats) fit kBlockFloats (256 KiB, a quarter of Zen 5's 1 MiB L2); the copied activation rows (12 x kc, at most
-// 24 KiB) stay in L1 while they sweep the block's panels. kc is kBlockFloats / width within [kMinDepth, kMaxDepth]
+// floats) fit kBlockFloats (512 KiB, half of Zen 5's 1 MiB L2: fc2's [1024 x 256] then takes two k passes of 512
+// instead of four of 256, ~1-2% of Forward against 256 KiB); the copied activation rows (12 x kc, at most 24 KiB)
+// stay in L1 while they sweep the block's panels. kc is kBlockFloats / width within [kMinDepth, kMaxDepth]
 // (deeper passes load and store the output tile less often), then the k range is split evenly.
-constexpr int kBlockFloats = 65536;
+constexpr int kBlockFloats = 131072;
 constexpr int kMinDepth = 256;
 constexpr int kMaxDepth = 512;
 
@@ -57,6 +58,31 @@ inline void CopyFloats(float* dst, const float* src, int count, int padded) {
   for (int i = 0; i < padded; i += 16) {
     const __mmask16 m = Mask(count - i);
     _mm512_storeu_ps(dst + i, m == 0xFFFF ? _mm512_loadu_ps(src + i) : _mm512_maskz_loadu_ps(m, src + i));
+  }
+}
+
+// r[i][j] -> r[j][i] for a 16 x 16 block: pairs of rows interleaved, then groups of four rows gathered per column
+// (r[4g + c] then holds rows 4g..4g+3 of columns c, c + 4, c + 8, c + 12 in its four 128-bit lanes), then lanes
+// regrouped across the four groups.
+inline void Transpose16(__m512 r[16]) {
+  __m512 a[16], b[16];
+  for (int i = 0; i < 16; i += 2) {
+    a[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
+    a[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int g = 0; g < 16; g += 4) {
+    b[g] = _mm512_shuffle_ps(a[g], a[g + 2], 0x44);
+    b[g + 1] = _mm512_shuffle_ps(a[g], a[g + 2], 0xEE);
+    b[g + 2] = _mm512_shuffle_ps(a[g + 1], a[g + 3], 0x44);
+    b[g + 3] = _mm512_shuffle_ps(a[g + 1], a[g + 3], 0xEE);
+  }
+  for (int c = 0; c < 4; ++c) {
+    const __m512 lo01 = _mm512_shuffle_f32x4(b[c], b[4 + c], 0x44), hi01 = _mm512_shuffle_f32x4(b[c], b[4 + c], 0xEE);
+    const __m512 lo23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0x44), hi23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0xEE);
+    r[c] = _mm512_shuffle_f32x4(lo01, lo23, 0x88);
+    r[c + 4] = _mm512_shuffle_f32x4(lo01, lo23, 0xDD);
+    r[c + 8] = _mm512_shuffle_f32x4(hi01, hi23, 0x88);
+    r[c + 12] = _mm512_shuffle_f32x4(hi01, hi23, 0xDD);
   }
 }
 
@@ -151,11 +177,17 @@ PackedView Pack(const float* w, int out, int in, int ld, bool transposed, float*
     const int o0 = panel * kCols, width = std::min(kCols, out - o0);
     if (transposed) {  // source rows are k: copy 32 features per row
       for (int k = 0; k < in; ++k) CopyFloats(dst + static_cast<size_t>(k) * kCols, w + static_cast<size_t>(k) * ld + o0, width, kCols);
-    } else {  // source rows are features: transpose
-      if (width < kCols) std::fill(dst, dst + static_cast<size_t>(in) * kCols, 0.0f);
-      for (int j = 0; j < width; ++j) {
-        const float* row = w + static_cast<size_t>(o0 + j) * ld;
-        for (int k = 0; k < in; ++k) dst[static_cast<size_t>(k) * kCols + j] = row[k];
+    } else {  // source rows are features: transpose, 16 features x 16 k at a time (features past `out`: zeros)
+      for (int k0 = 0; k0 < in; k0 += 16) {
+        const int depth = std::min(16, in - k0);
+        for (int j0 = 0; j0 < kCols; j0 += 16) {
+          __m512 r[16];
+          for (int i = 0; i < 16; ++i)
+            r[i] = j0 + i < width ? _mm512_maskz_loadu_ps(Mask(depth), w + static_cast<size_t>(o0 + j0 + i) * ld + k0)
+                                  : _mm512_setzero_ps();
+          Transpose16(r);
+          for (int q = 0; q < depth; ++q) _mm512_storeu_ps(dst + static_cast<size_t>(k0 + q) * kCols + j0, r[q]);
+        }
       }
     }
   }

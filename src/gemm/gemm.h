@@ -14,7 +14,7 @@
 // of 4 KiB (one k of all 12 rows in one L1 set: 1024-float rows), copies them first into an L1-resident buffer of a
 // stride that cannot alias (callers that own their activations pad the stride instead, as the Perceiver engine's
 // FFN hidden rows do: 1040 floats); a 12 x 32 register tile (24 zmm accumulators, one broadcast and
-// two FMAs per row and k) sweeps the weight panels of one L2-sized block (256 KiB), k in passes of 256-512. Rows
+// two FMAs per row and k) sweeps the weight panels of one block of half the L2 (512 KiB), k in passes of 256-512. Rows
 // past a multiple of 12 take a smaller register tile, output features past a multiple of 32 masked loads and
 // stores, so any shape is exact. Measured on the reference Zen 5 (1 thread, busy machine): ~210 GFLOP/s in the
 // engine's shapes ([512 x 256] x [256 x 1024] and back), ~97% of the FMA peak (~218), against Eigen's ~150. Results
