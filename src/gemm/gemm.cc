@@ -143,6 +143,15 @@ constexpr auto MakeKernels(std::integer_sequence<int, R...>) {
 }
 constexpr auto kKernels = MakeKernels(std::make_integer_sequence<int, kRows>{});
 
+// Rows of the register tile that starts `remaining` rows before the end: kRows, except that a tail of 13-19 rows
+// goes as two near-halves (7-10 rows) instead of 12 and a thin 1-7, whose few accumulators cannot hide the FMA
+// latency (a 64-row product, half a word's latents: 4 x 12 + 2 x 8 instead of 5 x 12 + 4).
+int StripRows(int remaining) {
+  if (remaining <= kRows) return remaining;
+  if (remaining < kRows + 8) return remaining - remaining / 2;
+  return kRows;
+}
+
 // x [mr rows, row stride lda] columns [0, kc) -> copy [mr rows, stride kCopyStride]: a plain row copy (the kernel
 // broadcasts along rows), so the activations' own stride (4 KiB for 1024 floats) cannot alias in L1.
 void CopyRows(const float* x, int lda, int mr, int kc, float* copy) {
@@ -245,15 +254,15 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
       const int kc = std::min(blocking.depth, k - k0);
       const bool load_c = accumulate || k0 > 0;
       const float* block_bias = k0 == 0 ? bias : nullptr;
-      for (int r0 = 0; r0 < m; r0 += kRows) {
-        const int mr = std::min(kRows, m - r0);
+      for (int r0 = 0, mr = 0; r0 < m; r0 += mr) {
+        mr = StripRows(m - r0);
         const float* rows = x.data + static_cast<ptrdiff_t>(r0) * x.ld + k0;
         if (copy) {
           CopyRows(rows, x.ld, mr, kc, packed);
           // large sources (the bench's 2048^3): the next rows towards L2 while this sweep computes. Not for the
           // engine's in-place rows, which are L2-resident (one word per tile), where it cost ~1%.
-          for (int i = 0; i < std::min(kRows, m - r0 - kRows); ++i) {
-            const float* next = x.data + static_cast<ptrdiff_t>(r0 + kRows + i) * x.ld + k0;
+          for (int i = 0; i < std::min(kRows, m - r0 - mr); ++i) {
+            const float* next = x.data + static_cast<ptrdiff_t>(r0 + mr + i) * x.ld + k0;
             for (int q = 0; q < kc; q += 16) _mm_prefetch(reinterpret_cast<const char*>(next + q), _MM_HINT_T1);
           }
         }

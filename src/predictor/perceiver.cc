@@ -13,7 +13,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#if defined(__AVX512F__)
+#if defined(__x86_64__) || defined(_M_X64)
 #include <immintrin.h>
 #endif
 
@@ -376,6 +376,8 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
   // score rows 64-byte aligned (a multiple of 16 floats), so the softmax's vector loops need no scalar head or tail
   const int widest = (std::max({c.input_tokens(), n, c.sentence_dim}) + 15) / 16 * 16;
   tiles_.resize(static_cast<size_t>(threads > 0 ? threads : MaxThreads()));
+  queue_ = std::make_unique<WordQueue>();
+  queue_->splits = std::make_unique<Split[]>(tiles_.size());
   for (Tile& t : tiles_) {
     t.word_tokens.resize(words * e, tokens);
     for (int w = 0; w < words; ++w) t.word_tokens.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
@@ -387,19 +389,25 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
     t.queries.resize(words * n, std::max(d, inner));
     t.keys.resize(words * n, d);
     t.values.resize(words * n, d);
+    if (c.depth * c.self_blocks_per_depth > 1) {
+      t.keys_odd.resize(words * n, d);
+      t.values_odd.resize(words * n, d);
+    }
     t.attention.resize(words * n, std::max(d, inner));
     // row stride padded past a multiple of 4 KiB, so the kernel reads fc2's rows in place (gemm.cc)
     const int hidden_stride = (c.ffn_width + 15) / 16 * 16;
     t.hidden.resize(words * n, hidden_stride + (hidden_stride % 1024 == 0 ? 16 : 0));
-    t.pooled.resize(words, d);
+    t.partial.resize(2, d);
     t.scores.resize(n, widest);
     t.row_max.resize(n);
     t.row_scale.resize(n);
     t.row_sum.resize(n);
     t.inv_std.resize(words * n);
     const int dh = c.self_head_dim();
+    const int dh_x = c.cross_head_dim, s = c.sentence_dim;
     t.operand.resize(std::max({gemm::PackedSize(n, dh), gemm::PackedSize(dh, n), gemm::PackedSize(e, tokens),
-                               gemm::PackedSize(tokens, e)}) +
+                               gemm::PackedSize(tokens, e), gemm::PackedSize(s, dh_x), gemm::PackedSize(dh_x, s),
+                               gemm::PackedSize(e, dh_x), gemm::PackedSize(dh_x, e)}) +
                      16);
   }
 }
@@ -435,174 +443,244 @@ gemm::PackedView PackBlock(const B& b, bool transposed, float* buffer) {
                     : gemm::Pack(b.data(), rows, cols, static_cast<int>(b.outerStride()), false, buffer);
 }
 
-void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float eps, Eigen::Index rows,
-                 PerceiverState::Tile& t) {
-  auto zr = t.latents.topRows(rows);
+// z += FFN(LN(z)) for the rows of z (a latent block); the tile's normed and hidden rows are scratch.
+template <typename Z>
+void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float eps, Z&& z, PerceiverState::Tile& t) {
+  const Eigen::Index rows = z.rows();
   auto nr = t.normed.topRows(rows);
   auto hr = t.hidden.topRows(rows).leftCols(f.fc1.weight.rows());
-  LayerNormRows(zr, f.norm, eps, nr);
+  LayerNormRows(z, f.norm, eps, nr);
   Linear(nr, p.fc1, f.fc1.bias, hr);
   GeluInPlace(hr);
-  Linear(hr, p.fc2, f.fc2.bias, zr, true);
+  Linear(hr, p.fc2, f.fc2.bias, z, true);
 }
 
 // The word block of a first-layer softmax whose sentence block is cached (row max m_s, exp-sum l_s): with
-// m = max(m_s, row max of S_w), scores become exp(S_w - m), t.row_scale = exp(m_s - m) and
-// t.row_sum = rowsum exp(S_w - m) + t.row_scale l_s (the online-softmax merge).
-template <typename S, typename C>
-void MergeWithSentence(S&& scores, const C& sentence_max, const C& sentence_sum, PerceiverState::Tile& t) {
-  t.row_max = scores.rowwise().maxCoeff().cwiseMax(sentence_max);
-  scores.array().colwise() -= t.row_max.array();
+// m = max(m_s, row max of S_w), scores become exp(S_w - m), row_scale = exp(m_s - m) and
+// row_sum = rowsum exp(S_w - m) + row_scale l_s (the online-softmax merge). Vectors sized as the score rows.
+template <typename S, typename C, typename V>
+void MergeWithSentence(S&& scores, const C& sentence_max, const C& sentence_sum, V&& row_max, V&& row_scale,
+                       V&& row_sum) {
+  row_max = scores.rowwise().maxCoeff().cwiseMax(sentence_max);
+  scores.array().colwise() -= row_max.array();
   scores.array() = scores.array().exp();
-  t.row_scale = (sentence_max - t.row_max).array().exp().matrix();
-  t.row_sum = scores.rowwise().sum() + t.row_scale.cwiseProduct(sentence_sum);
+  row_scale = (sentence_max - row_max).array().exp().matrix();
+  row_sum = scores.rowwise().sum() + row_scale.cwiseProduct(sentence_sum);
 }
 
-// The words of one tile (the sentence part is in `st`): num_words <= tile capacity.
+// Which part of the words' pass ForwardTile runs. The pass is cut at every self-attention core (which needs the
+// keys and values of all latent rows of a word) into segments; everything else is row-wise. A part is one segment
+// (or all of them) for latent rows [row_begin, row_end) of each word.
+struct PassPart {
+  int segment = -1;  // -1: every segment
+  int row_begin = 0, row_end = 0;
+};
+
+int PassSegments(const ArchitectureConfig& c) { return c.depth * c.self_blocks_per_depth + 1; }
+
+// The latent rows whose LayerNorm outputs one partial sum of the mean pool covers: [0, N/2) and [N/2, N). Both the
+// whole pass and the split one (Forward) sum the same rows in the same order, so results do not depend on which.
+int PoolHalf(const ArchitectureConfig& c) { return c.num_latents / 2; }
+
+// placement probability and intensity from the mean pool's two partial sums (rows of `partial`)
+template <typename P>
+void FinishWord(const PerceiverModel& model, const P& partial, float* placement_probability, float* intensity) {
+  const auto& wt = model.weights();
+  const float inv_n = 1.0f / static_cast<float>(model.config().num_latents);
+  float p = wt.placement_head.bias(0), i = wt.intensity_head.bias(0);
+  for (Eigen::Index k = 0; k < partial.cols(); ++k) {
+    const float pooled = (partial(0, k) + partial(1, k)) * inv_n;
+    p += pooled * wt.placement_head.weight(0, k);
+    i += pooled * wt.intensity_head.weight(0, k);
+  }
+  *placement_probability = 1.0f / (1.0f + std::exp(-p));
+  *intensity = 1.0f / (1.0f + std::exp(-i));
+}
+
+// Column sums of rows [begin, end) of x into `sum`, row by row (a fixed order).
+template <typename X, typename S>
+void SumRows(const X& x, Eigen::Index begin, Eigen::Index end, S&& sum) {
+  sum.setZero();
+  for (Eigen::Index r = begin; r < end; ++r) sum += x.row(r);
+}
+
+// One part of the pass for the words of one tile (the sentence part is in the caller's arrays). `slot` holds what
+// crosses segments (latents, queries, keys, values, the pool's partial sums); `t` is this thread's scratch (the
+// same tile when one thread runs the whole pass). A part of fewer rows than N is for a single word. The whole
+// pass (segment -1) writes the outputs; a split one leaves its pool partial in slot.partial.row(half) for
+// FinishWord.
 void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Matrix& first_sum,
-                 const Matrix& first_weighted_values,
-                 const std::vector<Matrix>& sentence_keys,
-                 const std::vector<Matrix>& sentence_values, PerceiverState::Tile& t, const float* words,
-                 int num_words, float* placement_probability, float* intensity) {
+                 const Matrix& first_weighted_values, const std::vector<Matrix>& sentence_keys,
+                 const std::vector<Matrix>& sentence_values, PerceiverState::Tile& slot, PerceiverState::Tile& t,
+                 const float* words, int num_words, PassPart part, float* placement_probability, float* intensity) {
   const auto& c = model.config();
   const auto& wt = model.weights();
   const float eps = static_cast<float>(c.layer_norm_eps);
   const int n = c.num_latents, d = c.latent_dim, e = c.word_dim, s = c.sentence_dim;
   const int heads_x = c.cross_heads, dh_x = c.cross_head_dim, heads_s = c.self_heads, dh_s = c.self_head_dim();
-  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * n;
+  const int r0 = part.row_begin, nr = part.row_end - part.row_begin;  // latent rows of each word
+  eigen_assert(nr == n || num_words == 1);
+  const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * nr;
   const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
-  const float scale_x = 1.0f / std::sqrt(static_cast<float>(dh_x));
   const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
+  int segment = 0;
+  auto active = [&] { return part.segment < 0 || part.segment == segment; };
 
   // Word tokens of the tile (position columns were filled once by the state).
   for (int w = 0; w < num_words; ++w) {
     for (int k = 0; k < e; ++k) t.word_tokens(w * e + k, 0) = words[static_cast<size_t>(w) * e + k];
   }
+  auto row_max = t.row_max.head(nr);
+  auto row_scale = t.row_scale.head(nr);
+  auto row_sum = t.row_sum.head(nr);
 
-  auto z = t.latents.topRows(rows);
+  // slot rows of these parts: word w's latent r0 + i is row w * nr + i of the views (nr == N for several words)
+  auto z = slot.latents.middleRows(r0, rows);
   for (int l = 0; l < c.depth; ++l) {
     const auto& layer = wt.layers[static_cast<size_t>(l)];
     const auto& x = layer.cross_attn;
     const auto& pl = model.packed().layers[static_cast<size_t>(l)];
-    auto word_tokens = t.word_tokens.topRows(word_rows);
-    auto word_normed = t.word_normed.topRows(word_rows);
-    LayerNormRows(word_tokens, x.norm_inputs, eps, word_normed);
-    auto attention = t.attention.topRows(rows).leftCols(c.cross_inner());
+    if (active()) {
+      auto word_tokens = t.word_tokens.topRows(word_rows);
+      auto word_normed = t.word_normed.topRows(word_rows);
+      LayerNormRows(word_tokens, x.norm_inputs, eps, word_normed);
+      auto attention = t.attention.topRows(rows).leftCols(c.cross_inner());
 
-    if (l == 0 && heads_x == 1) {
-      // One cross head (PerceiverModel): per latent only Y, the attention-weighted mean of the normalized tokens,
-      // is formed (scores folded through the projections, the cached sentence part merged by the online-softmax
-      // rule); z1 and the FFN's first product follow from Y through the folded weights.
-      const int tokens = c.token_dim();
-      auto weighted = t.attention.topRows(rows).leftCols(tokens);
-      auto scores = t.scores.leftCols(e);
-      float* operand = Operand(t);
-      for (int w = 0; w < num_words; ++w) {
-        const auto word_w = word_normed.middleRows(w * e, e);
-        Product(model.first_query_keys(), PackBlock(word_w, false, operand), scores);
-        scores.colwise() += model.first_query_bias();
-        MergeWithSentence(scores, first_max.col(0), first_sum.col(0), t);
-        auto yw = weighted.middleRows(w * n, n);
-        yw = t.row_scale.asDiagonal() * first_weighted_values;
-        Product(scores, PackBlock(word_w, true, operand), yw, true);
-        yw.array().colwise() /= t.row_sum.array();
-        z.middleRows(w * n, n) = model.first_latents_out();
-      }
-      Linear(weighted, model.packed().first_value_out, RowVector(), z, true);
-      // z1 += FFN(LN(z1)) with fc1 folded: hidden = GELU((first_hidden_latents + Y P^T) / sigma + first_hidden_bias)
-      for (Eigen::Index r = 0; r < rows; ++r) t.inv_std(r) = RowMeanInvStd(z.row(r), eps).second;
-      auto hidden = t.hidden.topRows(rows).leftCols(c.ffn_width);
-      Linear(weighted, model.packed().first_hidden_tokens, RowVector(), hidden);
-      const Matrix& hidden_latents = model.first_hidden_latents();
-      for (Eigen::Index r = 0; r < rows; ++r) {
-        auto h = hidden.row(r);
-        h = ((h.array() + hidden_latents.row(r % n).array()) * t.inv_std(r) + model.first_hidden_bias().array()).matrix();
-        GeluInPlace(h);
-      }
-      Linear(hidden, pl.cross_ffn.fc2, layer.cross_ffn.fc2.bias, z, true);
-    } else if (l == 0) {
-      Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
-      Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
-      // Merge the cached sentence part with each word's part: softmax over [sentence | word] tokens computed
-      // as two blocks sharing one row maximum.
-      auto scores = t.scores.leftCols(e);
-      for (int w = 0; w < num_words; ++w) {
-        for (int h = 0; h < heads_x; ++h) {
-          scores.noalias() = model.first_queries().middleCols(h * dh_x, dh_x) *
-                             t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
-          MergeWithSentence(scores, first_max.col(h), first_sum.col(h), t);
-          auto out = attention.block(w * n, h * dh_x, n, dh_x);
-          out = t.row_scale.asDiagonal() * first_weighted_values.middleCols(h * dh_x, dh_x);
-          out.noalias() += scores * t.word_values.block(w * e, h * dh_x, e, dh_x);
-          out.array().colwise() /= t.row_sum.array();
+      if (l == 0 && heads_x == 1) {
+        // One cross head (PerceiverModel): per latent only Y, the attention-weighted mean of the normalized
+        // tokens, is formed (scores folded through the projections, the cached sentence part merged by the
+        // online-softmax rule); z1 and the FFN's first product follow from Y through the folded weights.
+        const int tokens = c.token_dim();
+        auto weighted = t.attention.topRows(rows).leftCols(tokens);
+        auto scores = t.scores.topRows(nr).leftCols(e);
+        float* operand = Operand(t);
+        for (int w = 0; w < num_words; ++w) {
+          const auto word_w = word_normed.middleRows(w * e, e);
+          Product(model.first_query_keys().middleRows(r0, nr), PackBlock(word_w, false, operand), scores);
+          scores.colwise() += model.first_query_bias().segment(r0, nr);
+          MergeWithSentence(scores, first_max.col(0).segment(r0, nr), first_sum.col(0).segment(r0, nr), row_max,
+                            row_scale, row_sum);
+          auto yw = weighted.middleRows(w * nr, nr);
+          yw = row_scale.asDiagonal() * first_weighted_values.middleRows(r0, nr);
+          Product(scores, PackBlock(word_w, true, operand), yw, true);
+          yw.array().colwise() /= row_sum.array();
+          z.middleRows(w * nr, nr) = model.first_latents_out().middleRows(r0, nr);
         }
-      }
-      for (int w = 0; w < num_words; ++w) z.middleRows(w * n, n) = wt.latents;
-      Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
-    } else {
-      Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
-      Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
-      auto normed = t.normed.topRows(rows);
-      auto queries = t.queries.topRows(rows).leftCols(c.cross_inner());
-      LayerNormRows(z, x.norm_latents, eps, normed);
-      Linear(normed, pl.q_proj, x.q_proj.bias, queries);
-      queries *= scale_x;
-      const auto& sk = sentence_keys[static_cast<size_t>(l)];
-      const auto& sv = sentence_values[static_cast<size_t>(l)];
-      auto scores = t.scores.leftCols(s + e);
-      for (int w = 0; w < num_words; ++w) {
-        for (int h = 0; h < heads_x; ++h) {
-          auto q = queries.block(w * n, h * dh_x, n, dh_x);
-          scores.leftCols(s).noalias() = q * sk.middleCols(h * dh_x, dh_x).transpose();
-          scores.rightCols(e).noalias() = q * t.word_keys.block(w * e, h * dh_x, e, dh_x).transpose();
-          SoftmaxRowsInPlace(scores, t.row_sum);
-          auto out = attention.block(w * n, h * dh_x, n, dh_x);
-          out.noalias() = scores.leftCols(s) * sv.middleCols(h * dh_x, dh_x);
-          out.noalias() += scores.rightCols(e) * t.word_values.block(w * e, h * dh_x, e, dh_x);
+        Linear(weighted, model.packed().first_value_out, RowVector(), z, true);
+        // z1 += FFN(LN(z1)) with fc1 folded: hidden = GELU((first_hidden_latents + Y P^T) / sigma + first_hidden_bias)
+        for (Eigen::Index r = 0; r < rows; ++r) t.inv_std(r) = RowMeanInvStd(z.row(r), eps).second;
+        auto hidden = t.hidden.topRows(rows).leftCols(c.ffn_width);
+        Linear(weighted, model.packed().first_hidden_tokens, RowVector(), hidden);
+        const Matrix& hidden_latents = model.first_hidden_latents();
+        for (Eigen::Index r = 0; r < rows; ++r) {
+          auto h = hidden.row(r);
+          h = ((h.array() + hidden_latents.row(r0 + r % nr).array()) * t.inv_std(r) + model.first_hidden_bias().array())
+                  .matrix();
+          GeluInPlace(h);
         }
+        Linear(hidden, pl.cross_ffn.fc2, layer.cross_ffn.fc2.bias, z, true);
+      } else if (l == 0) {
+        Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
+        Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+        // Merge the cached sentence part with each word's part: softmax over [sentence | word] tokens computed
+        // as two blocks sharing one row maximum.
+        // products on the kernel, as all of this pass's: a row's result then does not depend on how many rows
+        // the part has (PassPart)
+        auto scores = t.scores.topRows(nr).leftCols(e);
+        float* operand = Operand(t);
+        for (int w = 0; w < num_words; ++w) {
+          for (int h = 0; h < heads_x; ++h) {
+            Product(model.first_queries().block(r0, h * dh_x, nr, dh_x),
+                    PackBlock(t.word_keys.block(w * e, h * dh_x, e, dh_x), false, operand), scores);
+            MergeWithSentence(scores, first_max.col(h).segment(r0, nr), first_sum.col(h).segment(r0, nr), row_max,
+                              row_scale, row_sum);
+            auto out = attention.block(w * nr, h * dh_x, nr, dh_x);
+            out = row_scale.asDiagonal() * first_weighted_values.block(r0, h * dh_x, nr, dh_x);
+            Product(scores, PackBlock(t.word_values.block(w * e, h * dh_x, e, dh_x), true, operand), out, true);
+            out.array().colwise() /= row_sum.array();
+          }
+        }
+        for (int w = 0; w < num_words; ++w) z.middleRows(w * nr, nr) = wt.latents.middleRows(r0, nr);
+        Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
+      } else {
+        Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
+        Linear(word_normed, pl.v_proj, x.v_proj.bias, t.word_values.topRows(word_rows).leftCols(c.cross_inner()));
+        auto normed = t.normed.topRows(rows);
+        auto queries = slot.queries.middleRows(r0, rows).leftCols(c.cross_inner());  // the word's: t's may be a slot
+        LayerNormRows(z, x.norm_latents, eps, normed);
+        Linear(normed, pl.q_proj, x.q_proj.bias, queries);
+        queries *= 1.0f / std::sqrt(static_cast<float>(dh_x));
+        const auto& sk = sentence_keys[static_cast<size_t>(l)];
+        const auto& sv = sentence_values[static_cast<size_t>(l)];
+        auto scores = t.scores.topRows(nr).leftCols(s + e);
+        float* operand = Operand(t);
+        for (int w = 0; w < num_words; ++w) {
+          for (int h = 0; h < heads_x; ++h) {
+            auto q = queries.block(w * nr, h * dh_x, nr, dh_x);
+            Product(q, PackBlock(sk.middleCols(h * dh_x, dh_x), false, operand), scores.leftCols(s));
+            Product(q, PackBlock(t.word_keys.block(w * e, h * dh_x, e, dh_x), false, operand), scores.rightCols(e));
+            SoftmaxRowsInPlace(scores, row_sum);
+            auto out = attention.block(w * nr, h * dh_x, nr, dh_x);
+            Product(scores.leftCols(s), PackBlock(sv.middleCols(h * dh_x, dh_x), true, operand), out);
+            Product(scores.rightCols(e), PackBlock(t.word_values.block(w * e, h * dh_x, e, dh_x), true, operand), out,
+                    true);
+          }
+        }
+        Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
       }
-      Linear(attention, pl.out_proj, x.out_proj.bias, z, true);
+      if (!(l == 0 && heads_x == 1)) FeedForward(layer.cross_ffn, pl.cross_ffn, eps, z, t);
     }
-    if (!(l == 0 && heads_x == 1)) FeedForward(layer.cross_ffn, pl.cross_ffn, eps, rows, t);
 
     for (size_t b = 0; b < layer.self_blocks.size(); ++b) {
       const auto& block = layer.self_blocks[b];
       const auto& pb = pl.self_blocks[b];
-      auto normed = t.normed.topRows(rows);
-      auto queries = t.queries.topRows(rows).leftCols(d);
-      auto keys = t.keys.topRows(rows);
-      auto values = t.values.topRows(rows);
-      auto attention_s = t.attention.topRows(rows).leftCols(d);
-      LayerNormRows(z, block.attn.norm, eps, normed);
-      Linear(normed, pb.q_proj, block.attn.q_proj.bias, queries);
-      queries *= scale_s;
-      Linear(normed, pb.k_proj, block.attn.k_proj.bias, keys);
-      Linear(normed, pb.v_proj, block.attn.v_proj.bias, values);
-      auto scores = t.scores.leftCols(n);
-      float* operand = Operand(t);
-      for (int w = 0; w < num_words; ++w) {
-        for (int h = 0; h < heads_s; ++h) {
-          Product(queries.block(w * n, h * dh_s, n, dh_s), PackBlock(keys.block(w * n, h * dh_s, n, dh_s), false, operand),
-                  scores);
-          ExpRowsInPlace(scores, t.row_sum);
-          auto out = attention_s.block(w * n, h * dh_s, n, dh_s);
-          Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand), out);
-          out.array().colwise() /= t.row_sum.array();
-        }
+      // queries, keys and values cross into the next segment: they live in the slot. Keys and values alternate
+      // between two buffers from block to block: the next block's are written in the segment that still reads these.
+      auto queries = slot.queries.middleRows(r0, rows).leftCols(d);
+      Matrix& keys = segment % 2 == 0 ? slot.keys : slot.keys_odd;
+      Matrix& values = segment % 2 == 0 ? slot.values : slot.values_odd;
+      if (active()) {
+        auto normed = t.normed.topRows(rows);
+        LayerNormRows(z, block.attn.norm, eps, normed);
+        Linear(normed, pb.q_proj, block.attn.q_proj.bias, queries);
+        queries *= scale_s;
+        Linear(normed, pb.k_proj, block.attn.k_proj.bias, keys.middleRows(r0, rows));
+        Linear(normed, pb.v_proj, block.attn.v_proj.bias, values.middleRows(r0, rows));
       }
-      Linear(attention_s, pb.out_proj, block.attn.out_proj.bias, z, true);
-      FeedForward(block.ffn, pb.ffn, eps, rows, t);
+      ++segment;  // the attention core: every latent row's keys and values of the word
+      if (active()) {
+        auto attention_s = t.attention.topRows(rows).leftCols(d);
+        auto scores = t.scores.topRows(nr).leftCols(n);
+        float* operand = Operand(t);
+        for (int w = 0; w < num_words; ++w) {
+          for (int h = 0; h < heads_s; ++h) {
+            Product(queries.block(w * nr, h * dh_s, nr, dh_s),
+                    PackBlock(keys.block(w * n, h * dh_s, n, dh_s), false, operand), scores);
+            ExpRowsInPlace(scores, row_sum);
+            auto out = attention_s.block(w * nr, h * dh_s, nr, dh_s);
+            Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand), out);
+            out.array().colwise() /= row_sum.array();
+          }
+        }
+        Linear(attention_s, pb.out_proj, block.attn.out_proj.bias, z, true);
+        FeedForward(block.ffn, pb.ffn, eps, z, t);
+      }
     }
   }
+  if (!active()) return;
 
+  // the final LayerNorm and the mean pool's partial sums over the two halves of the latent rows
   auto normed = t.normed.topRows(rows);
   LayerNormRows(z, wt.final_norm, eps, normed);
-  for (int w = 0; w < num_words; ++w) t.pooled.row(w) = normed.middleRows(w * n, n).colwise().mean();
+  const int half = PoolHalf(c);
+  if (part.segment >= 0) {  // one segment of one word: its rows are within one half
+    SumRows(normed, 0, nr, slot.partial.row(r0 < half ? 0 : 1));
+    return;
+  }
   for (int w = 0; w < num_words; ++w) {
-    const float p = t.pooled.row(w).dot(wt.placement_head.weight.row(0)) + wt.placement_head.bias(0);
-    const float i = t.pooled.row(w).dot(wt.intensity_head.weight.row(0)) + wt.intensity_head.bias(0);
-    placement_probability[w] = 1.0f / (1.0f + std::exp(-p));
-    intensity[w] = 1.0f / (1.0f + std::exp(-i));
+    SumRows(normed, static_cast<Eigen::Index>(w) * n, static_cast<Eigen::Index>(w) * n + half, t.partial.row(0));
+    SumRows(normed, static_cast<Eigen::Index>(w) * n + half, static_cast<Eigen::Index>(w + 1) * n, t.partial.row(1));
+    FinishWord(model, t.partial, placement_probability + w, intensity + w);
   }
 }
 
@@ -612,7 +690,89 @@ std::pair<int, int> Share(int total, int parts, int index) {
   return {static_cast<int>(begin), static_cast<int>(end)};
 }
 
+constexpr int kSentenceRowBlocks = 8;  // the first layer's sentence attention, in blocks of latent rows
+
+void CpuRelax() {
+#if defined(__x86_64__) || defined(_M_X64)
+  _mm_pause();
+#endif
+}
+
 }  // namespace
+
+// Words of a call on several threads (tile of one word). Words are claimed one at a time from a shared counter,
+// as the whole pass on the claiming thread's tile; but the last `nt` words of the call are each cut into tasks,
+// (segment, half of the latent rows) in order, published on their owner's slot, so a thread that runs out of
+// words takes the next task of a word still running instead of waiting for it at the region's end (with one
+// word per thread, the threads ended a 20-word call ~1.1 ms apart on average, 6% of it). A task waits for the
+// tasks of the word's previous segment; the task finishing last turns the pool's partial sums into the outputs.
+// Results are the same as the whole pass's, bit for bit (ForwardTile; PassPart).
+void PerceiverState::RunWordsSplittingTheLast(const PerceiverModel& model, int tid, int nt, const float* words,
+                                              int num_words, float* placement_probability, float* intensity) {
+  PerceiverState& st = *this;
+  const auto& c = model.config();
+  const int n = c.num_latents, e = c.word_dim, half = PoolHalf(c);
+  const int tasks = 2 * PassSegments(c);
+  const int split_from = std::max(0, num_words - nt);
+  Tile& own = st.tiles_[static_cast<size_t>(tid)];
+  auto run_task = [&](Split& split, int word, int task) {
+    const int segment = task / 2;
+    while (split.done.load(std::memory_order_acquire) < 2 * segment) CpuRelax();
+    Tile& slot = st.tiles_[static_cast<size_t>(split.owner)];
+    const PassPart part{segment, task % 2 == 0 ? 0 : half, task % 2 == 0 ? half : n};
+    ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
+                st.sentence_values_, slot, own, words + static_cast<size_t>(word) * e, 1, part, nullptr, nullptr);
+    if (split.done.fetch_add(1, std::memory_order_acq_rel) == tasks - 1)
+      FinishWord(model, slot.partial, placement_probability + word, intensity + word);
+  };
+  // claims and runs the published word's tasks until none is left; false when there was none
+  auto drain = [&](Split& split) {
+    bool ran = false;
+    for (int64_t v = split.claim.load(std::memory_order_acquire);;) {
+      const int word = static_cast<int>(v >> 32), task = static_cast<int>(v & 0xFFFFFFFF);
+      if (word < 0 || task >= tasks) return ran;
+      if (split.claim.compare_exchange_weak(v, v + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
+        run_task(split, word, task);
+        ran = true;
+        v = split.claim.load(std::memory_order_acquire);
+      }
+    }
+  };
+  for (;;) {
+    const int w = st.queue_->next_word.fetch_add(1, std::memory_order_relaxed);
+    if (w >= num_words) break;
+    if (w < split_from) {
+      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
+                  st.sentence_values_, own, own, words + static_cast<size_t>(w) * e, 1, {-1, 0, n},
+                  placement_probability + w, intensity + w);
+      continue;
+    }
+    Split& split = st.queue_->splits[static_cast<size_t>(tid)];
+    // the slot's buffers are reused: every task of this thread's previous split word must have finished
+    while (split.done.load(std::memory_order_acquire) < split.tasks) CpuRelax();
+    split.owner = tid;
+    split.tasks = tasks;
+    split.done.store(0, std::memory_order_relaxed);
+    split.claim.store(static_cast<int64_t>(w) << 32, std::memory_order_release);
+    st.queue_->published.fetch_add(1, std::memory_order_release);
+    drain(split);
+  }
+  // out of words: help the split words still running until every one is published and fully claimed
+  const int splits = num_words - split_from;
+  for (;;) {
+    bool ran = false;
+    for (int k = 1; k <= nt; ++k) ran |= drain(st.queue_->splits[static_cast<size_t>((tid + k) % nt)]);
+    if (!ran && st.queue_->published.load(std::memory_order_acquire) == splits) {
+      bool open = false;
+      for (int k = 0; k < nt; ++k) {
+        const int64_t v = st.queue_->splits[static_cast<size_t>(k)].claim.load(std::memory_order_acquire);
+        open |= (v >> 32) >= 0 && static_cast<int>(v & 0xFFFFFFFF) < tasks;
+      }
+      if (!open) return;
+    }
+    if (!ran) CpuRelax();
+  }
+}
 
 void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const float> sentence, const float* words,
              int num_words, std::span<float> placement_probability, std::span<float> intensity) {
@@ -632,10 +792,12 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
   for (int t = 0; t < s; ++t) st.sentence_tokens_(t, 0) = sentence[static_cast<size_t>(t)];
 
   // One parallel region: (1) the sentence keys/values, one (layer, K|V) job per thread in turn; (2) the first
-  // layer's sentence attention, latent rows split across threads; (3) each thread's share of the words, in tiles.
-  // Work items are taken dynamically (a thread that the OS deschedules on a busy machine does not hold the
-  // other back), but how the work is cut depends only on the sizes and the thread count, so a call's results
-  // do not depend on which thread ran what.
+  // layer's sentence attention, in a fixed number of blocks of latent rows; (3) the words: one at a time from a
+  // shared counter, the last ones cut into tasks any thread may take (RunWordsSplittingTheLast), or with tiles of
+  // several words, tiles. Work items are taken dynamically (a thread that the OS deschedules on a busy machine
+  // does not hold the other back). Every product of a word's pass runs on the gemm kernel, whose rows do not
+  // depend on each other, so a call's results depend neither on which thread ran what nor on the thread count or
+  // the tile size, bit for bit (perceiver_test).
   auto body = [&](int tid, int nt) {
     PerceiverState::Tile& t = st.tiles_[static_cast<size_t>(tid)];
 #ifdef _OPENMP
@@ -655,7 +817,9 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       else Linear(normed, pl.v_proj, x.v_proj.bias, st.sentence_values_[static_cast<size_t>(l)]);
     }
     // (implicit barrier) the first layer's sentence attention, in blocks of latent rows
-    const int row_blocks = nt == 1 ? 1 : std::min(n, 4 * nt);
+    // as many blocks whatever the thread count, so results do not depend on it (Eigen's products sum in an order
+    // that depends on their shape)
+    const int row_blocks = std::min(n, kSentenceRowBlocks);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
@@ -686,8 +850,13 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
               scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
     }
-    // (implicit barrier) the words, in tiles of at most tile_words; with several threads the tile count is a
-    // multiple of the thread count, so the shares are even when every thread runs
+    // (implicit barrier) the words
+    if (nt > 1 && st.tile_words_ == 1) {
+      st.RunWordsSplittingTheLast(model, tid, nt, words, num_words, placement_probability.data(), intensity.data());
+      return;
+    }
+    // in tiles of at most tile_words; with several threads the tile count is a multiple of the thread count, so
+    // the shares are even when every thread runs
     int tiles = (num_words + st.tile_words_ - 1) / st.tile_words_;
     if (nt > 1) tiles = std::min(num_words, (tiles + nt - 1) / nt * nt);
 #ifdef _OPENMP
@@ -695,12 +864,20 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
 #endif
     for (int k = 0; k < tiles; ++k) {
       const auto [first, end] = Share(num_words, tiles, k);
-      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_,
-                  st.sentence_keys_, st.sentence_values_, t, words + static_cast<size_t>(first) * e, end - first,
+      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
+                  st.sentence_values_, t, t, words + static_cast<size_t>(first) * e, end - first, {-1, 0, n},
                   placement_probability.data() + first, intensity.data() + first);
     }
   };
   const int threads = std::clamp(Eigen::nbThreads(), 1, static_cast<int>(st.tiles_.size()));
+  st.queue_->next_word.store(0, std::memory_order_relaxed);
+  st.queue_->published.store(0, std::memory_order_relaxed);
+  for (size_t k = 0; k < st.tiles_.size(); ++k) {
+    PerceiverState::Split& split = st.queue_->splits[k];
+    split.claim.store(PerceiverState::Split::kNoWord, std::memory_order_relaxed);
+    split.done.store(0, std::memory_order_relaxed);
+    split.tasks = 0;
+  }
 #ifdef _OPENMP
   if (threads > 1 && !omp_in_parallel()) {
 #pragma omp parallel num_threads(threads)

@@ -27,8 +27,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -159,12 +161,16 @@ class PerceiverModel {
 
 // The workspace of Forward. One per caller (Forward is not re-entrant on one state); reusable for any number of
 // sentences of any length. Forward runs on min(Eigen::nbThreads(), threads()) threads: the sentence part is split
-// across them, then each thread takes a contiguous share of the words and passes it through the network in tiles
-// of at most `tile_words` words on its own tile workspace (one parallel region, two barriers per call; the
-// matrix products inside run single-threaded). Exact, since words are independent. Default one word per tile:
-// its FFN hidden layer (128 latents x 1040 floats, 0.5 MiB) stays in a Zen 5 core's 1 MiB L2, and 20 tiles for a
-// 20-word sentence balance two threads; measured 2026-12-16, 2 threads, 20 words, medians of 6 alternations:
-// tiles of 1 word 18.9-20.8 ms, 2 words 20.1-21.4, 4 words 19.9-22.9 (1 thread: within noise of each other).
+// across them, then the threads take the words one at a time and pass each through the network on their own tile
+// workspace (one parallel region, two barriers per call; the matrix products inside run single-threaded). The
+// last `threads` words of a call are cut into (segment, half of the latents) tasks that any thread may take, so
+// a thread out of words helps with a word still running instead of waiting for it: a word's latent rows are
+// independent except in self-attention's core, where the segments meet. Measured 2026-12-17, 2 threads:
+// the threads' end times ~1.1 -> ~0.25 ms apart; 20 words 19.9 -> 19.5 ms; one word 1.90 -> 1.13 ms, three
+// 3.88 -> 3.16 ms. Results are those of one thread, bit for bit. With tile_words > 1 each claim is a tile of
+// that many words instead (no split). Default one word per tile: its FFN hidden layer (128 latents x 1040
+// floats, 0.5 MiB) stays in a Zen 5 core's 1 MiB L2; measured 2026-12-16, 2 threads, 20 words, medians of 6
+// alternations: tiles of 1 word 18.9-20.8 ms, 2 words 20.1-21.4, 4 words 19.9-22.9 (1 thread: within noise).
 inline constexpr int kDefaultTileWords = 1;
 
 class PerceiverState {
@@ -174,11 +180,13 @@ class PerceiverState {
   int tile_words() const { return tile_words_; }
   int threads() const { return static_cast<int>(tiles_.size()); }
 
-  // One thread's activations for a tile of words ([tile*N x ...] rows) and its attention scratch.
+  // One thread's activations for a tile of words ([tile*N x ...] rows) and its attention scratch. Latents,
+  // queries, keys, values and partial are also the slot of a word whose rows several threads share (Forward).
   struct Tile {
     Matrix word_tokens, word_normed, word_keys, word_values;  // [T*E x C | I]
     Matrix latents, normed, queries, keys, values, attention, hidden;
-    Matrix pooled;
+    Matrix keys_odd, values_odd;  // the odd self-attention blocks' (with more than one block)
+    Matrix partial;  // [2 x d] the mean pool's sums over latent rows [0, N/2) and [N/2, N) of one word
     Matrix scores;
     ColVector row_max, row_scale, row_sum;
     ColVector inv_std;  // [T*N] 1/sigma of each latent row (the folded first FFN)
@@ -189,7 +197,23 @@ class PerceiverState {
   friend void Forward(const PerceiverModel&, PerceiverState&, std::span<const float>, const float*, int,
                       std::span<float>, std::span<float>);
 
+  // Forward's words on several threads: a shared word counter, and per thread a word whose tasks (segment x half
+  // of the latent rows) any thread may claim (perceiver.cc, RunWordsSplittingTheLast).
+  struct Split {
+    std::atomic<int64_t> claim{kNoWord};  // (word << 32) | next task to claim; word -1: none published
+    std::atomic<int> done{0};             // tasks finished
+    int tasks = 0, owner = 0;
+    static constexpr int64_t kNoWord = -(int64_t{1} << 32);
+  };
+  struct WordQueue {
+    std::atomic<int> next_word{0}, published{0};
+    std::unique_ptr<Split[]> splits;
+  };
+  void RunWordsSplittingTheLast(const PerceiverModel& model, int tid, int nt, const float* words, int num_words,
+                                float* placement_probability, float* intensity);
+
   int tile_words_ = 0;
+  std::unique_ptr<WordQueue> queue_;  // behind a pointer: the state stays movable
   // per sentence
   Matrix sentence_tokens_;
   std::vector<Matrix> sentence_normed_;                  // per (layer, K|V) job [S x C]

@@ -82,6 +82,34 @@ TEST(PerceiverTest, StateReuseAcrossSentencesAndBatchIndependence) {
   }
 }
 
+// With several threads the last words of a call are cut into (segment, half of the latent rows) tasks that any
+// thread may run (Forward); the results must be those of one thread, bit for bit, however the tasks fell (and
+// with tiles of several words too). Repeated, because which thread runs which task changes from call to call.
+TEST(PerceiverTest, WordsSplitAcrossThreadsGiveOneThreadsResultsExactly) {
+  ArchitectureConfig odd = SmallArchitecture(2, 1);
+  odd.num_latents = 7;  // halves of 3 and 4 rows
+  const ArchitectureConfig configs[] = {SmallArchitecture(1, 1), SmallArchitecture(1, 0), SmallArchitecture(2, 2, 2, 4),
+                                        SmallArchitecture(3, 1, 2, 1), odd};
+  const int eigen_threads = Eigen::nbThreads();
+  int config_index = 0;
+  for (const auto& a : configs) {
+    PerceiverModel model(a, RandomWeights(a, 11));
+    PerceiverState one(model, 1, 1), two(model, 1, 2), tiles_of_three(model, 3, 2);
+    for (int words : {1, 2, 3, 5}) {
+      const Matrix inputs = RandomInputs(words, a, static_cast<uint32_t>(100 + words));
+      Eigen::setNbThreads(1);
+      const Matrix want = Optimized(model, one, inputs);
+      EXPECT_LE((want - ReferenceForward(model, inputs)).cwiseAbs().maxCoeff(), 1e-5f);
+      Eigen::setNbThreads(2);
+      for (int repeat = 0; repeat < 20; ++repeat)
+        ASSERT_EQ(Optimized(model, two, inputs), want) << "config " << config_index << ", " << words << " words";
+      EXPECT_EQ(Optimized(model, tiles_of_three, inputs), want) << "config " << config_index << ", tiles of 3";
+    }
+    ++config_index;
+  }
+  Eigen::setNbThreads(eigen_threads);
+}
+
 TEST(PerceiverTest, PaperConfigurationMatchesReference) {
   ArchitectureConfig a;  // 128 latents x 256, 1 cross head, 8 self heads, depth 1, 1 block
   PerceiverModel model(a, RandomWeights(a, 1));
