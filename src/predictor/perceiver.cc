@@ -715,60 +715,60 @@ void PerceiverState::RunWordsSplittingTheLast(const PerceiverModel& model, int t
   const int tasks = 2 * PassSegments(c);
   const int split_from = std::max(0, num_words - nt);
   Tile& own = st.tiles_[static_cast<size_t>(tid)];
-  auto run_task = [&](Split& split, int word, int task) {
+  auto pass = [&](Tile& slot, int word, PassPart part, float* p, float* i) {
+    ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
+                st.sentence_values_, slot, own, words + static_cast<size_t>(word) * e, 1, part, p, i);
+  };
+  // split k is thread k's: its word's slot is tiles_[k]
+  auto run_task = [&](int k, int word, int task) {
+    Split& split = st.queue_->splits[static_cast<size_t>(k)];
     const int segment = task / 2;
     while (split.done.load(std::memory_order_acquire) < 2 * segment) CpuRelax();
-    Tile& slot = st.tiles_[static_cast<size_t>(split.owner)];
-    const PassPart part{segment, task % 2 == 0 ? 0 : half, task % 2 == 0 ? half : n};
-    ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
-                st.sentence_values_, slot, own, words + static_cast<size_t>(word) * e, 1, part, nullptr, nullptr);
+    Tile& slot = st.tiles_[static_cast<size_t>(k)];
+    pass(slot, word, {segment, task % 2 == 0 ? 0 : half, task % 2 == 0 ? half : n}, nullptr, nullptr);
     if (split.done.fetch_add(1, std::memory_order_acq_rel) == tasks - 1)
       FinishWord(model, slot.partial, placement_probability + word, intensity + word);
   };
-  // claims and runs the published word's tasks until none is left; false when there was none
-  auto drain = [&](Split& split) {
+  auto open = [&](int64_t claim) { return Split::Word(claim) >= 0 && Split::Task(claim) < tasks; };
+  // claims and runs split k's tasks until none is left; false when there was none
+  auto drain = [&](int k) {
+    Split& split = st.queue_->splits[static_cast<size_t>(k)];
     bool ran = false;
-    for (int64_t v = split.claim.load(std::memory_order_acquire);;) {
-      const int word = static_cast<int>(v >> 32), task = static_cast<int>(v & 0xFFFFFFFF);
-      if (word < 0 || task >= tasks) return ran;
+    for (int64_t v = split.claim.load(std::memory_order_acquire); open(v);) {
       if (split.claim.compare_exchange_weak(v, v + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
-        run_task(split, word, task);
+        run_task(k, Split::Word(v), Split::Task(v));
         ran = true;
         v = split.claim.load(std::memory_order_acquire);
       }
     }
+    return ran;
   };
   for (;;) {
     const int w = st.queue_->next_word.fetch_add(1, std::memory_order_relaxed);
     if (w >= num_words) break;
     if (w < split_from) {
-      ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
-                  st.sentence_values_, own, own, words + static_cast<size_t>(w) * e, 1, {-1, 0, n},
-                  placement_probability + w, intensity + w);
+      pass(own, w, {-1, 0, n}, placement_probability + w, intensity + w);
       continue;
     }
     Split& split = st.queue_->splits[static_cast<size_t>(tid)];
     // the slot's buffers are reused: every task of this thread's previous split word must have finished
-    while (split.done.load(std::memory_order_acquire) < split.tasks) CpuRelax();
-    split.owner = tid;
-    split.tasks = tasks;
+    if (Split::Word(split.claim.load(std::memory_order_relaxed)) >= 0)
+      while (split.done.load(std::memory_order_acquire) < tasks) CpuRelax();
     split.done.store(0, std::memory_order_relaxed);
     split.claim.store(static_cast<int64_t>(w) << 32, std::memory_order_release);
     st.queue_->published.fetch_add(1, std::memory_order_release);
-    drain(split);
+    drain(tid);
   }
   // out of words: help the split words still running until every one is published and fully claimed
   const int splits = num_words - split_from;
   for (;;) {
     bool ran = false;
-    for (int k = 1; k <= nt; ++k) ran |= drain(st.queue_->splits[static_cast<size_t>((tid + k) % nt)]);
+    for (int k = 1; k <= nt; ++k) ran |= drain((tid + k) % nt);
     if (!ran && st.queue_->published.load(std::memory_order_acquire) == splits) {
-      bool open = false;
-      for (int k = 0; k < nt; ++k) {
-        const int64_t v = st.queue_->splits[static_cast<size_t>(k)].claim.load(std::memory_order_acquire);
-        open |= (v >> 32) >= 0 && static_cast<int>(v & 0xFFFFFFFF) < tasks;
-      }
-      if (!open) return;
+      bool any_open = false;
+      for (int k = 0; k < nt; ++k)
+        any_open |= open(st.queue_->splits[static_cast<size_t>(k)].claim.load(std::memory_order_acquire));
+      if (!any_open) return;
     }
     if (!ran) CpuRelax();
   }
@@ -876,7 +876,6 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
     PerceiverState::Split& split = st.queue_->splits[k];
     split.claim.store(PerceiverState::Split::kNoWord, std::memory_order_relaxed);
     split.done.store(0, std::memory_order_relaxed);
-    split.tasks = 0;
   }
 #ifdef _OPENMP
   if (threads > 1 && !omp_in_parallel()) {

@@ -22,8 +22,8 @@
 // other rounding). Threads split the words (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
 // thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products). Every Linear
 // layer runs on src/gemm's kernel with weights packed at model construction (PerceiverModel::packed()), and so do
-// the self-attention and folded first-layer products (their keys/values packed per word into the tile); the
-// remaining attention products (deeper or multi-head cross-attention) stay on Eigen.
+// every attention product of a word's pass (its keys/values packed per word into the tile), so a latent row's
+// result does not depend on how many rows a product has.
 #pragma once
 
 #include <Eigen/Core>
@@ -202,8 +202,9 @@ class PerceiverState {
   struct Split {
     std::atomic<int64_t> claim{kNoWord};  // (word << 32) | next task to claim; word -1: none published
     std::atomic<int> done{0};             // tasks finished
-    int tasks = 0, owner = 0;
     static constexpr int64_t kNoWord = -(int64_t{1} << 32);
+    static int Word(int64_t claim) { return static_cast<int>(claim >> 32); }
+    static int Task(int64_t claim) { return static_cast<int>(claim & 0xFFFFFFFF); }
   };
   struct WordQueue {
     std::atomic<int> next_word{0}, published{0};
