@@ -6,9 +6,9 @@
 #include <limits>
 #include <numbers>
 #include <utility>
-#include <unsupported/Eigen/SpecialFunctions>
 
 #include "core/error.h"
+#include "predictor/row_math.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -56,21 +56,12 @@ void AllocFfn(FeedForwardWeights& f, int d, int hidden) {
 
 // --- building blocks shared by both forwards --------------------------------------------------------------------
 
-// LayerNorm's statistics of one row: its mean and 1 / sqrt(variance + eps).
-template <typename Row>
-std::pair<float, float> RowMeanInvStd(const Row& row, float eps) {
-  const float inv_n = 1.0f / static_cast<float>(row.size());
-  const float mean = row.sum() * inv_n;
-  const float var = (row.array() - mean).square().sum() * inv_n;
-  return {mean, 1.0f / std::sqrt(var + eps)};
-}
-
+// Row-major blocks (rows contiguous), row by row through row_math.h.
 template <typename In, typename Out>
 void LayerNormRows(const In& x, const LayerNormWeights& w, float eps, Out&& out) {
-  for (Eigen::Index r = 0; r < x.rows(); ++r) {
-    const auto [mean, inv_std] = RowMeanInvStd(x.row(r), eps);
-    out.row(r) = ((x.row(r).array() - mean) * inv_std * w.weight.array() + w.bias.array()).matrix();
-  }
+  const int cols = static_cast<int>(x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r)
+    rows::LayerNorm(x.row(r).data(), cols, w.weight.data(), w.bias.data(), eps, out.row(r).data());
 }
 
 template <typename In, typename Out>
@@ -79,72 +70,35 @@ void LinearRows(const In& x, const LinearWeights& l, Out&& out) {
   out.rowwise() += l.bias;
 }
 
-// Exact GELU, 0.5 x (1 + erf(x / sqrt 2)), vectorized erf from Eigen's SpecialFunctions.
 template <typename M>
 void GeluInPlace(M&& x) {
-  x.array() = 0.5f * x.array() * (1.0f + (x.array() * static_cast<float>(1.0 / std::numbers::sqrt2)).erf());
+  const int cols = static_cast<int>(x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r) rows::GeluInPlace(x.row(r).data(), cols);
 }
 
-
-#if defined(__AVX512F__)
-// e^x for x <= 0 (softmax arguments, s - rowmax): x = n ln 2 + r with |r| <= ln 2 / 2 (ln 2 in two parts, so r is
-// exact), e^r by the Cephes degree-6 polynomial, 2^n applied by vscalefps; x below -87.3 (e^x < 1.2e-38, nothing
-// next to the row's 1) is clamped there. Measured: within 1 ulp of the correctly rounded e^x at every 64th float
-// of [-87.3, 0]; about twice as fast as Eigen's exp with its separate max, exp and sum passes (1.2% of Forward).
-inline __m512 ExpNonPositive(__m512 x) {
-  x = _mm512_max_ps(x, _mm512_set1_ps(-87.3f));
-  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
-                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
-  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
-  __m512 p = _mm512_set1_ps(1.9875691500e-4f);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
-  const __m512 y = _mm512_add_ps(_mm512_fmadd_ps(p, _mm512_mul_ps(r, r), r), _mm512_set1_ps(1.0f));
-  return _mm512_scalef_ps(y, n);
-}
-#endif
-
-// s = exp(s - rowmax), row_sum = its row sums: the softmax without the division, which callers apply to the
-// (narrower) product P V instead. Per row (L1-resident) one pass for the max, one for exp and the sum.
+// x.row(r) /= divisors(r)
 template <typename M, typename V>
-void ExpRowsInPlace(M&& s, V& row_sum) {
-#if defined(__AVX512F__)
+void DivideRows(M&& x, const V& divisors) {
+  const int cols = static_cast<int>(x.cols());
+  for (Eigen::Index r = 0; r < x.rows(); ++r) rows::Scale(x.row(r).data(), cols, 1.0f / divisors(r));
+}
+
+
+// s = exp(s - rowmax), row_max and row_sum = each row's maximum and the sum of its new values: the softmax without
+// the division, which callers apply to the (narrower) product P V instead. All maxima first, then all exps: each
+// row's max is a chain of dependent steps, and the exps cannot start before it; two passes let the rows overlap
+// (1.97% -> see docs/predictor.md).
+template <typename M, typename V>
+void ExpRowsInPlace(M&& s, V& row_max, V& row_sum) {
   const int cols = static_cast<int>(s.cols());
-  for (Eigen::Index r = 0; r < s.rows(); ++r) {
-    float* row = s.row(r).data();
-    __m512 vmax = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
-    for (int q = 0; q < cols; q += 16) {
-      const __mmask16 m = cols - q >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (cols - q)) - 1);
-      vmax = _mm512_mask_max_ps(vmax, m, vmax, _mm512_maskz_loadu_ps(m, row + q));
-    }
-    const __m512 row_max = _mm512_set1_ps(_mm512_reduce_max_ps(vmax));
-    __m512 sum = _mm512_setzero_ps();
-    for (int q = 0; q < cols; q += 16) {
-      const __mmask16 m = cols - q >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (cols - q)) - 1);
-      const __m512 e = ExpNonPositive(_mm512_sub_ps(_mm512_maskz_loadu_ps(m, row + q), row_max));
-      _mm512_mask_storeu_ps(row + q, m, e);
-      sum = _mm512_mask_add_ps(sum, m, sum, e);
-    }
-    row_sum(r) = _mm512_reduce_add_ps(sum);
-  }
-#else
-  for (Eigen::Index r = 0; r < s.rows(); ++r) {
-    auto row = s.row(r);
-    const float m = row.maxCoeff();
-    row.array() = (row.array() - m).exp();
-    row_sum(r) = row.sum();
-  }
-#endif
+  for (Eigen::Index r = 0; r < s.rows(); ++r) row_max(r) = rows::Max(s.row(r).data(), cols);
+  for (Eigen::Index r = 0; r < s.rows(); ++r) row_sum(r) = rows::ExpShiftedInPlace(s.row(r).data(), cols, row_max(r));
 }
 
 template <typename M, typename V>
-void SoftmaxRowsInPlace(M&& s, V& row_sum) {
-  ExpRowsInPlace(s, row_sum);
-  s.array().colwise() /= row_sum.array();
+void SoftmaxRowsInPlace(M&& s, V& row_max, V& row_sum) {
+  ExpRowsInPlace(s, row_max, row_sum);
+  DivideRows(s, row_sum);
 }
 
 void CheckShape(const std::string& name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows, Eigen::Index want_cols) {
@@ -347,10 +301,11 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
       p.cross_ffn.fc1 = pack(layer.cross_ffn.fc1.weight);
     }
     p.cross_ffn.fc2 = pack(layer.cross_ffn.fc2.weight);
+    const float query_scale = 1.0f / std::sqrt(static_cast<float>(config_.self_head_dim()));
     for (const auto& block : layer.self_blocks)
-      p.self_blocks.push_back({pack(block.attn.q_proj.weight), pack(block.attn.k_proj.weight),
-                               pack(block.attn.v_proj.weight), pack(block.attn.out_proj.weight),
-                               {pack(block.ffn.fc1.weight), pack(block.ffn.fc2.weight)}});
+      p.self_blocks.push_back({pack(block.attn.q_proj.weight * query_scale), block.attn.q_proj.bias * query_scale,
+                               pack(block.attn.k_proj.weight), pack(block.attn.v_proj.weight),
+                               pack(block.attn.out_proj.weight), {pack(block.ffn.fc1.weight), pack(block.ffn.fc2.weight)}});
   }
   if (folded) {
     packed_.first_value_out = pack(first_value_out_);
@@ -373,6 +328,8 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
   first_max_.resize(n, c.cross_heads);
   first_sum_.resize(n, c.cross_heads);
   first_weighted_values_.resize(n, c.cross_heads == 1 ? tokens : inner);
+  if (c.cross_heads == 1)
+    sentence_operands_.resize(gemm::PackedSize(c.sentence_dim, tokens) + gemm::PackedSize(tokens, c.sentence_dim) + 32);
   // score rows 64-byte aligned (a multiple of 16 floats), so the softmax's vector loops need no scalar head or tail
   const int widest = (std::max({c.input_tokens(), n, c.sentence_dim}) + 15) / 16 * 16;
   tiles_.resize(static_cast<size_t>(threads > 0 ? threads : MaxThreads()));
@@ -461,11 +418,13 @@ void FeedForward(const FeedForwardWeights& f, const PackedFeedForward& p, float 
 template <typename S, typename C, typename V>
 void MergeWithSentence(S&& scores, const C& sentence_max, const C& sentence_sum, V&& row_max, V&& row_scale,
                        V&& row_sum) {
-  row_max = scores.rowwise().maxCoeff().cwiseMax(sentence_max);
-  scores.array().colwise() -= row_max.array();
-  scores.array() = scores.array().exp();
-  row_scale = (sentence_max - row_max).array().exp().matrix();
-  row_sum = scores.rowwise().sum() + row_scale.cwiseProduct(sentence_sum);
+  const int cols = static_cast<int>(scores.cols());
+  for (Eigen::Index r = 0; r < scores.rows(); ++r) {
+    float* row = scores.row(r).data();
+    row_max(r) = std::max(rows::Max(row, cols), sentence_max(r));
+    row_scale(r) = std::exp(sentence_max(r) - row_max(r));
+    row_sum(r) = rows::ExpShiftedInPlace(row, cols, row_max(r)) + row_scale(r) * sentence_sum(r);
+  }
 }
 
 // Which part of the words' pass ForwardTile runs. The pass is cut at every self-attention core (which needs the
@@ -522,7 +481,6 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
   eigen_assert(nr == n || num_words == 1);
   const Eigen::Index rows = static_cast<Eigen::Index>(num_words) * nr;
   const Eigen::Index word_rows = static_cast<Eigen::Index>(num_words) * e;
-  const float scale_s = 1.0f / std::sqrt(static_cast<float>(dh_s));
   int segment = 0;
   auto active = [&] { return part.segment < 0 || part.segment == segment; };
 
@@ -563,21 +521,21 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
           auto yw = weighted.middleRows(w * nr, nr);
           yw = row_scale.asDiagonal() * first_weighted_values.middleRows(r0, nr);
           Product(scores, PackBlock(word_w, true, operand), yw, true);
-          yw.array().colwise() /= row_sum.array();
+          DivideRows(yw, row_sum);
           z.middleRows(w * nr, nr) = model.first_latents_out().middleRows(r0, nr);
         }
         Linear(weighted, model.packed().first_value_out, RowVector(), z, true);
         // z1 += FFN(LN(z1)) with fc1 folded: hidden = GELU((first_hidden_latents + Y P^T) / sigma + first_hidden_bias)
-        for (Eigen::Index r = 0; r < rows; ++r) t.inv_std(r) = RowMeanInvStd(z.row(r), eps).second;
+        for (Eigen::Index r = 0; r < rows; ++r) {
+          float mean = 0.0f;
+          t.inv_std(r) = rows::MeanInvStd(z.row(r).data(), d, eps, mean);
+        }
         auto hidden = t.hidden.topRows(rows).leftCols(c.ffn_width);
         Linear(weighted, model.packed().first_hidden_tokens, RowVector(), hidden);
         const Matrix& hidden_latents = model.first_hidden_latents();
-        for (Eigen::Index r = 0; r < rows; ++r) {
-          auto h = hidden.row(r);
-          h = ((h.array() + hidden_latents.row(r0 + r % nr).array()) * t.inv_std(r) + model.first_hidden_bias().array())
-                  .matrix();
-          GeluInPlace(h);
-        }
+        for (Eigen::Index r = 0; r < rows; ++r)
+          rows::ShiftScaleGeluInPlace(hidden.row(r).data(), hidden_latents.row(r0 + r % nr).data(), t.inv_std(r),
+                                      model.first_hidden_bias().data(), c.ffn_width);
         Linear(hidden, pl.cross_ffn.fc2, layer.cross_ffn.fc2.bias, z, true);
       } else if (l == 0) {
         Linear(word_normed, pl.k_proj, x.k_proj.bias, t.word_keys.topRows(word_rows));
@@ -597,7 +555,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
             auto out = attention.block(w * nr, h * dh_x, nr, dh_x);
             out = row_scale.asDiagonal() * first_weighted_values.block(r0, h * dh_x, nr, dh_x);
             Product(scores, PackBlock(t.word_values.block(w * e, h * dh_x, e, dh_x), true, operand), out, true);
-            out.array().colwise() /= row_sum.array();
+            DivideRows(out, row_sum);
           }
         }
         for (int w = 0; w < num_words; ++w) z.middleRows(w * nr, nr) = wt.latents.middleRows(r0, nr);
@@ -619,7 +577,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
             auto q = queries.block(w * nr, h * dh_x, nr, dh_x);
             Product(q, PackBlock(sk.middleCols(h * dh_x, dh_x), false, operand), scores.leftCols(s));
             Product(q, PackBlock(t.word_keys.block(w * e, h * dh_x, e, dh_x), false, operand), scores.rightCols(e));
-            SoftmaxRowsInPlace(scores, row_sum);
+            SoftmaxRowsInPlace(scores, row_max, row_sum);
             auto out = attention.block(w * nr, h * dh_x, nr, dh_x);
             Product(scores.leftCols(s), PackBlock(sv.middleCols(h * dh_x, dh_x), true, operand), out);
             Product(scores.rightCols(e), PackBlock(t.word_values.block(w * e, h * dh_x, e, dh_x), true, operand), out,
@@ -642,8 +600,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
       if (active()) {
         auto normed = t.normed.topRows(rows);
         LayerNormRows(z, block.attn.norm, eps, normed);
-        Linear(normed, pb.q_proj, block.attn.q_proj.bias, queries);
-        queries *= scale_s;
+        Linear(normed, pb.q_proj, pb.q_bias, queries);  // pre-scaled by 1/sqrt(head_dim)
         Linear(normed, pb.k_proj, block.attn.k_proj.bias, keys.middleRows(r0, rows));
         Linear(normed, pb.v_proj, block.attn.v_proj.bias, values.middleRows(r0, rows));
       }
@@ -656,10 +613,10 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
           for (int h = 0; h < heads_s; ++h) {
             Product(queries.block(w * nr, h * dh_s, nr, dh_s),
                     PackBlock(keys.block(w * n, h * dh_s, n, dh_s), false, operand), scores);
-            ExpRowsInPlace(scores, row_sum);
+            ExpRowsInPlace(scores, row_max, row_sum);
             auto out = attention_s.block(w * nr, h * dh_s, nr, dh_s);
             Product(scores, PackBlock(values.block(w * n, h * dh_s, n, dh_s), true, operand), out);
-            out.array().colwise() /= row_sum.array();
+            DivideRows(out, row_sum);
           }
         }
         Linear(attention_s, pb.out_proj, block.attn.out_proj.bias, z, true);
@@ -807,8 +764,15 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       const int l = job / 2;
       const auto& x = wt.layers[static_cast<size_t>(l)].cross_attn;
       Matrix& normed = st.sentence_normed_[static_cast<size_t>(job)];
-      if (l == 0 && folded) {  // the folded first layer needs only the normalized tokens
-        if (job == 0) LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
+      if (l == 0 && folded) {  // the folded first layer needs only the normalized tokens, packed for both products
+        if (job == 0) {
+          LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
+          const auto p = reinterpret_cast<uintptr_t>(st.sentence_operands_.data());
+          float* keys = reinterpret_cast<float*>((p + 63) / 64 * 64);
+          const size_t keys_size = (gemm::PackedSize(s, c.token_dim()) + 15) / 16 * 16;
+          st.sentence_score_operand_ = PackBlock(normed, false, keys);
+          st.sentence_value_operand_ = PackBlock(normed, true, keys + keys_size);
+        }
         continue;
       }
       LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
@@ -817,8 +781,8 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       else Linear(normed, pl.v_proj, x.v_proj.bias, st.sentence_values_[static_cast<size_t>(l)]);
     }
     // (implicit barrier) the first layer's sentence attention, in blocks of latent rows
-    // as many blocks whatever the thread count, so results do not depend on it (Eigen's products sum in an order
-    // that depends on their shape)
+    // as many blocks whatever the thread count, so results do not depend on it (Eigen's products, used with more
+    // than one cross head, sum in an order that depends on their shape)
     const int row_blocks = std::min(n, kSentenceRowBlocks);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
@@ -829,25 +793,26 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       if (nr == 0) continue;
       auto scores = t.scores.topRows(nr).leftCols(s);
       auto row_max = t.row_max.head(nr);
-      const Matrix& normed = st.sentence_normed_[0];
+      if (folded) {  // scores through the folded keys, and the sentence part of Y: exp(S_s - m_s) LN(T_s)
+        auto row_sum = t.row_sum.head(nr);
+        Product(model.first_query_keys().middleRows(r0, nr), st.sentence_score_operand_, scores);
+        scores.colwise() += model.first_query_bias().segment(r0, nr);
+        ExpRowsInPlace(scores, row_max, row_sum);
+        st.first_max_.col(0).segment(r0, nr) = row_max;
+        st.first_sum_.col(0).segment(r0, nr) = row_sum;
+        Product(scores, st.sentence_value_operand_, st.first_weighted_values_.middleRows(r0, nr));
+        continue;
+      }
       for (int h = 0; h < heads_x; ++h) {
-        if (folded) {  // scores through the folded keys
-          scores.noalias() = model.first_query_keys().middleRows(r0, nr) * normed.transpose();
-          scores.colwise() += model.first_query_bias().segment(r0, nr);
-        } else {
-          scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
-                             st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
-        }
+        scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
+                           st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
         row_max = scores.rowwise().maxCoeff();
         scores.array().colwise() -= row_max.array();
         scores.array() = scores.array().exp();
         st.first_max_.col(h).segment(r0, nr) = row_max;
         st.first_sum_.col(h).segment(r0, nr) = scores.rowwise().sum();
-        if (folded)  // the sentence part of Y: exp(S_s - m_s) LN(T_s)
-          st.first_weighted_values_.middleRows(r0, nr).noalias() = scores * normed;
-        else
-          st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
-              scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
+        st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
+            scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
     }
     // (implicit barrier) the words

@@ -99,7 +99,9 @@ struct PackedFeedForward {
   gemm::PackedWeights fc1, fc2;
 };
 struct PackedSelfBlock {
-  gemm::PackedWeights q_proj, k_proj, v_proj, out_proj;
+  gemm::PackedWeights q_proj;  // W_q / sqrt(head_dim): the scores' scale folded in
+  RowVector q_bias;            // b_q / sqrt(head_dim)
+  gemm::PackedWeights k_proj, v_proj, out_proj;
   PackedFeedForward ffn;
 };
 struct PackedLayer {
@@ -222,6 +224,10 @@ class PerceiverState {
   Matrix first_max_, first_sum_;                         // [N x cross_heads]
   Matrix first_weighted_values_;                         // [N x I]; one cross head: the sentence part of Y,
                                                          // exp(S_s - m_s) LN(T_s) [N x C] (PerceiverModel)
+  // one cross head: LN(T_s) packed for the kernel once per call, as the keys of the folded scores and transposed
+  // as the values of Y (the sentence attention's two products)
+  std::vector<float> sentence_operands_;
+  gemm::PackedView sentence_score_operand_, sentence_value_operand_;
   std::vector<Tile> tiles_;                              // one per thread
 };
 

@@ -1,4 +1,5 @@
 gesture_add_test(predictor perceiver LIBS gesture_predictor)
+gesture_add_test(predictor row_math LIBS gesture_predictor)
 gesture_add_test(predictor model_io LIBS gesture_predictor)
 gesture_add_test(predictor predictor LIBS gesture_predictor)
 gesture_add_test(predictor lexical_baseline LIBS gesture_predictor)
@@ -19,7 +20,8 @@ endif()
 
 # The engine compiled again with Eigen's runtime allocation check (asserts on): Forward must not allocate.
 add_executable(test_predictor_perceiver_no_malloc perceiver_no_malloc_test.cc
-  "${PROJECT_SOURCE_DIR}/src/predictor/perceiver.cc" "${PROJECT_SOURCE_DIR}/src/predictor/config.cc")
+  "${PROJECT_SOURCE_DIR}/src/predictor/perceiver.cc" "${PROJECT_SOURCE_DIR}/src/predictor/row_math.cc"
+  "${PROJECT_SOURCE_DIR}/src/predictor/config.cc")
 target_compile_definitions(test_predictor_perceiver_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_predictor_perceiver_no_malloc PRIVATE -UNDEBUG)
 target_include_directories(test_predictor_perceiver_no_malloc PRIVATE "${PROJECT_SOURCE_DIR}/src" "${PROJECT_SOURCE_DIR}/tests")

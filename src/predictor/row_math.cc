@@ -1,0 +1,252 @@
+#include "predictor/row_math.h"
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unsupported/Eigen/SpecialFunctions>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+// GCC 12's AVX-512 intrinsics (_mm512_undefined_ps: `__m512 __Y = __Y;`) trip -Wuninitialized wherever a shuffle,
+// permute or masked max is inlined into plain code (GCC bug 105593, fixed in 13; CMakeLists.txt silences the
+// -Wmaybe- form for the same reason).
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+#endif
+
+namespace gesture::predictor::rows {
+namespace {
+
+using ArrayMap = Eigen::Map<Eigen::ArrayXf>;
+using ConstArrayMap = Eigen::Map<const Eigen::ArrayXf>;
+
+#if defined(__AVX512F__)
+
+// lanes [q, n) of a 16-lane step, all 16 when n - q >= 16
+inline __mmask16 Tail(int n, int q) { return n - q >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - q)) - 1); }
+
+// Horizontal sum and max by lane shuffles, in a fixed order.
+inline float LaneSum(__m512 v) {
+  v = _mm512_add_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm512_add_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+  v = _mm512_add_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm512_add_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm512_cvtss_f32(v);
+}
+inline float LaneMax(__m512 v) {
+  v = _mm512_max_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm512_max_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+  v = _mm512_max_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm512_max_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm512_cvtss_f32(v);
+}
+
+// erf(u) ~ u P(u^2) / Q(u^2) on |u| <= 4: our own fit (double precision least-squares on Chebyshev nodes, then
+// refined for the max error; 9e-8 against mpmath's erf). GELU needs h(x) = erf(x / sqrt 2) / 2 = x P'(x^2) /
+// Q'(x^2), so the coefficients are folded at compile time: p'_k = p_k / (2 sqrt 2 2^k), q'_k = q_k / 2^k.
+struct GeluCoefficients {
+  float p[7], q[5];
+};
+constexpr GeluCoefficients FoldGeluCoefficients() {
+  constexpr double kP[7] = {1.1283784931982788,     2.2358706094121629e-1,  5.373916324302565e-2,  4.7108364369728172e-3,
+                            1.6602425088091238e-4,  -2.0368291589139146e-6, 1.9100534994958357e-8};
+  constexpr double kQ[5] = {1.0, 5.3147412462201951e-1, 1.2481288993162679e-1, 1.6391727680878485e-2,
+                            1.2008533200137238e-3};
+  GeluCoefficients c{};
+  double power = 1.0;  // 2^k
+  for (int k = 0; k < 7; ++k, power *= 2.0) {
+    c.p[k] = static_cast<float>(kP[k] / (2.0 * std::numbers::sqrt2 * power));
+    if (k < 5) c.q[k] = static_cast<float>(kQ[k] / power);
+  }
+  return c;
+}
+constexpr GeluCoefficients kGelu = FoldGeluCoefficients();
+constexpr float kGeluClamp = static_cast<float>(4.0 * std::numbers::sqrt2);  // |u| = 4: erf(u) rounds to +-1
+
+inline __m512 Gelu(__m512 x) {
+  const __m512 limit = _mm512_set1_ps(kGeluClamp);
+  const __m512 xc = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-kGeluClamp)), limit);
+  const __m512 t = _mm512_mul_ps(xc, xc);
+  __m512 p = _mm512_set1_ps(kGelu.p[6]);
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[5]));
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[4]));
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[3]));
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[2]));
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[1]));
+  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[0]));
+  __m512 q = _mm512_set1_ps(kGelu.q[4]);
+  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[3]));
+  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[2]));
+  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[1]));
+  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[0]));
+  const __m512 half_erf = _mm512_div_ps(_mm512_mul_ps(xc, p), q);
+  const __m512 gelu = _mm512_mul_ps(x, _mm512_add_ps(_mm512_set1_ps(0.5f), half_erf));
+  // past the clamp GELU is relu(x) to float precision; exactly so here (the rational's 1 - erf is not 0 there)
+  const __mmask16 outside = _mm512_cmp_ps_mask(_mm512_abs_ps(x), limit, _CMP_GE_OQ);
+  return _mm512_mask_max_ps(gelu, outside, x, _mm512_setzero_ps());
+}
+
+// e^x for x <= 0: x = n ln 2 + r with |r| <= ln 2 / 2 (ln 2 in two parts, so r is exact), e^r by the Cephes
+// polynomial, 2^n applied by vscalefps; x below -87.3 (e^x < 1.2e-38) is clamped there. Measured: within 1 ulp of
+// the correctly rounded e^x at every 64th float of [-87.3, 0].
+inline __m512 ExpNonPositive(__m512 x) {
+  x = _mm512_max_ps(x, _mm512_set1_ps(-87.3f));
+  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
+                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
+  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
+  __m512 p = _mm512_set1_ps(1.9875691500e-4f);
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
+  const __m512 y = _mm512_add_ps(_mm512_fmadd_ps(p, _mm512_mul_ps(r, r), r), _mm512_set1_ps(1.0f));
+  return _mm512_scalef_ps(y, n);
+}
+
+#endif
+
+}  // namespace
+
+#if defined(__AVX512F__)
+
+namespace {
+
+// Runs step(q, mask) over x[0..n) in 16-lane steps: full steps with all lanes set (the compiler drops the masks of
+// the inlined loads and stores: with masks on every step GELU took 32.8 instead of 26.4 us per 128 x 1024 on
+// this Zen 5 VM), then one masked tail.
+template <typename Step>
+inline void ForEachStep(int n, Step&& step) {
+  int q = 0;
+  for (; q + 16 <= n; q += 16) step(q, __mmask16(0xFFFF));
+  if (q < n) step(q, Tail(n, q));
+}
+
+inline __m512 Load(const float* p, __mmask16 m) { return m == 0xFFFF ? _mm512_loadu_ps(p) : _mm512_maskz_loadu_ps(m, p); }
+inline void Store(float* p, __mmask16 m, __m512 v) {
+  if (m == 0xFFFF) _mm512_storeu_ps(p, v);
+  else _mm512_mask_storeu_ps(p, m, v);
+}
+
+}  // namespace
+
+void GeluInPlace(float* x, int n) {
+  ForEachStep(n, [&](int q, __mmask16 m) { Store(x + q, m, Gelu(Load(x + q, m))); });
+}
+
+void ShiftScaleGeluInPlace(float* x, const float* shift, float scale, const float* bias, int n) {
+  const __m512 s = _mm512_set1_ps(scale);
+  ForEachStep(n, [&](int q, __mmask16 m) {
+    const __m512 v = _mm512_add_ps(Load(x + q, m), Load(shift + q, m));
+    Store(x + q, m, Gelu(_mm512_fmadd_ps(v, s, Load(bias + q, m))));
+  });
+}
+
+float Max(const float* x, int n) {
+  __m512 vmax = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
+  ForEachStep(n, [&](int q, __mmask16 m) { vmax = _mm512_mask_max_ps(vmax, m, vmax, Load(x + q, m)); });
+  return LaneMax(vmax);
+}
+
+float ExpShiftedInPlace(float* x, int n, float shift) {
+  const __m512 s = _mm512_set1_ps(shift);
+  __m512 sum = _mm512_setzero_ps();
+  ForEachStep(n, [&](int q, __mmask16 m) {
+    const __m512 e = ExpNonPositive(_mm512_sub_ps(Load(x + q, m), s));
+    Store(x + q, m, e);
+    sum = _mm512_mask_add_ps(sum, m, sum, e);
+  });
+  return LaneSum(sum);
+}
+
+// Sums in four accumulators (steps 4j..4j+3 at a time), so they are not one chain of dependent adds.
+template <typename Term>
+inline float SumOfSteps(int n, Term&& term) {
+  __m512 a = _mm512_setzero_ps(), b = a, c = a, d = a;
+  int q = 0;
+  for (; q + 64 <= n; q += 64) {
+    a = _mm512_add_ps(a, term(q, __mmask16(0xFFFF)));
+    b = _mm512_add_ps(b, term(q + 16, __mmask16(0xFFFF)));
+    c = _mm512_add_ps(c, term(q + 32, __mmask16(0xFFFF)));
+    d = _mm512_add_ps(d, term(q + 48, __mmask16(0xFFFF)));
+  }
+  for (; q + 16 <= n; q += 16) a = _mm512_add_ps(a, term(q, __mmask16(0xFFFF)));
+  if (q < n) b = _mm512_add_ps(b, term(q, Tail(n, q)));
+  return LaneSum(_mm512_add_ps(_mm512_add_ps(a, b), _mm512_add_ps(c, d)));
+}
+
+float MeanInvStd(const float* x, int n, float eps, float& mean) {
+  const float inv_n = 1.0f / static_cast<float>(n);
+  mean = SumOfSteps(n, [&](int q, __mmask16 m) { return Load(x + q, m); }) * inv_n;
+  const __m512 vmean = _mm512_set1_ps(mean);
+  const float squares = SumOfSteps(n, [&](int q, __mmask16 m) {
+    const __m512 d = _mm512_maskz_sub_ps(m, Load(x + q, m), vmean);
+    return _mm512_mul_ps(d, d);
+  });
+  return 1.0f / std::sqrt(squares * inv_n + eps);
+}
+
+void LayerNorm(const float* x, int n, const float* gamma, const float* beta, float eps, float* out) {
+  float mean = 0.0f;
+  const float inv_std = MeanInvStd(x, n, eps, mean);
+  const __m512 scale = _mm512_set1_ps(inv_std), vmean = _mm512_set1_ps(mean);
+  ForEachStep(n, [&](int q, __mmask16 m) {
+    // (x - mean) first: x * inv_std - mean * inv_std loses the row's small deviations when inv_std is large
+    const __m512 normalized = _mm512_mul_ps(_mm512_sub_ps(Load(x + q, m), vmean), scale);
+    Store(out + q, m, _mm512_fmadd_ps(normalized, Load(gamma + q, m), Load(beta + q, m)));
+  });
+}
+
+void Scale(float* x, int n, float s) {
+  const __m512 v = _mm512_set1_ps(s);
+  ForEachStep(n, [&](int q, __mmask16 m) { Store(x + q, m, _mm512_mul_ps(Load(x + q, m), v)); });
+}
+
+void Add(const float* x, int n, float* out) {
+  ForEachStep(n, [&](int q, __mmask16 m) { Store(out + q, m, _mm512_add_ps(Load(out + q, m), Load(x + q, m))); });
+}
+
+#else  // the same math through Eigen
+
+void GeluInPlace(float* x, int n) {
+  ArrayMap a(x, n);
+  a = 0.5f * a * (1.0f + (a * static_cast<float>(1.0 / std::numbers::sqrt2)).erf());
+}
+
+void ShiftScaleGeluInPlace(float* x, const float* shift, float scale, const float* bias, int n) {
+  ArrayMap a(x, n);
+  a = (a + ConstArrayMap(shift, n)) * scale + ConstArrayMap(bias, n);
+  GeluInPlace(x, n);
+}
+
+float Max(const float* x, int n) { return ConstArrayMap(x, n).maxCoeff(); }
+
+float ExpShiftedInPlace(float* x, int n, float shift) {
+  ArrayMap a(x, n);
+  a = (a - shift).exp();
+  return a.sum();
+}
+
+float MeanInvStd(const float* x, int n, float eps, float& mean) {
+  const ConstArrayMap a(x, n);
+  const float inv_n = 1.0f / static_cast<float>(n);
+  mean = a.sum() * inv_n;
+  return 1.0f / std::sqrt((a - mean).square().sum() * inv_n + eps);
+}
+
+void LayerNorm(const float* x, int n, const float* gamma, const float* beta, float eps, float* out) {
+  float mean = 0.0f;
+  const float inv_std = MeanInvStd(x, n, eps, mean);
+  ArrayMap(out, n) = (ConstArrayMap(x, n) - mean) * inv_std * ConstArrayMap(gamma, n) + ConstArrayMap(beta, n);
+}
+
+void Scale(float* x, int n, float s) { ArrayMap(x, n) *= s; }
+
+void Add(const float* x, int n, float* out) { ArrayMap(out, n) += ConstArrayMap(x, n); }
+
+#endif
+
+}  // namespace gesture::predictor::rows
