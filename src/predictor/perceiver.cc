@@ -85,14 +85,15 @@ void DivideRows(M&& x, const V& divisors) {
 
 
 // s = exp(s - rowmax), row_max and row_sum = each row's maximum and the sum of its new values: the softmax without
-// the division, which callers apply to the (narrower) product P V instead. All maxima first, then all exps: each
-// row's max is a chain of dependent steps, and the exps cannot start before it; two passes let the rows overlap
-// (1.97% -> see docs/predictor.md).
+// the division, which callers apply to the (narrower) product P V instead.
 template <typename M, typename V>
 void ExpRowsInPlace(M&& s, V& row_max, V& row_sum) {
   const int cols = static_cast<int>(s.cols());
-  for (Eigen::Index r = 0; r < s.rows(); ++r) row_max(r) = rows::Max(s.row(r).data(), cols);
-  for (Eigen::Index r = 0; r < s.rows(); ++r) row_sum(r) = rows::ExpShiftedInPlace(s.row(r).data(), cols, row_max(r));
+  for (Eigen::Index r = 0; r < s.rows(); ++r) {
+    float* row = s.row(r).data();
+    row_max(r) = rows::Max(row, cols);
+    row_sum(r) = rows::ExpShiftedInPlace(row, cols, row_max(r));
+  }
 }
 
 template <typename M, typename V>

@@ -43,48 +43,33 @@ inline float LaneMax(__m512 v) {
   return _mm512_cvtss_f32(v);
 }
 
-// erf(u) ~ u P(u^2) / Q(u^2) on |u| <= 4: our own fit (double precision least-squares on Chebyshev nodes, then
-// refined for the max error; 9e-8 against mpmath's erf). GELU needs h(x) = erf(x / sqrt 2) / 2 = x P'(x^2) /
-// Q'(x^2), so the coefficients are folded at compile time: p'_k = p_k / (2 sqrt 2 2^k), q'_k = q_k / 2^k.
-struct GeluCoefficients {
-  float p[7], q[5];
+// GELU(x) = x / 2 + |x| h(|x|), h(a) = erf(a / sqrt 2) / 2: on [0, 4 sqrt 2) a degree-4 polynomial per interval of
+// 16, looked up by lane (vpermps); relu(x) exactly beyond (erf rounds to +-1 there). Coefficients fitted in
+// 40-digit arithmetic by src/predictor/fit_gelu_table.py (row k: the coefficient of t^k, t = |x| - i width).
+// Measured: max abs error 3.6e-7 on [-12, 12] (the erf rational this replaced: 1.1e-6), 17.0 instead of 21.8 us
+// per 128 x 1024 (2026-12-17): the lookups run beside the FMAs instead of a division and 10 more of them.
+alignas(64) constexpr float kGeluTable[5][16] = {
+    {0.000000000e+00f, 1.381632388e-01f, 2.602499127e-01f, 3.555777669e-01f, 4.213503301e-01f, 4.614500403e-01f, 4.830525815e-01f, 4.933358431e-01f, 4.976611435e-01f, 4.992686510e-01f, 4.997965395e-01f, 4.999496937e-01f, 4.999889433e-01f, 4.999978542e-01f, 4.999996424e-01f, 4.999999404e-01f},
+    {3.989318311e-01f, 3.747648895e-01f, 3.106997013e-01f, 2.273193151e-01f, 1.467710733e-01f, 8.362724632e-02f, 4.204870015e-02f, 1.865730621e-02f, 7.305184845e-03f, 2.524025971e-03f, 7.695404347e-04f, 2.070328483e-04f, 4.914876990e-05f, 1.029550367e-05f, 1.903006705e-06f, 3.103756399e-07f},
+    {2.854171908e-04f, -6.609293818e-02f, -1.099132374e-01f, -1.207481101e-01f, -1.039688885e-01f, -7.401522994e-02f, -4.461193830e-02f, -2.305638976e-02f, -1.029489841e-02f, -3.990798257e-03f, -1.347568352e-03f, -3.973093990e-04f, -1.024611338e-04f, -2.314329504e-05f, -4.583344435e-06f, -7.965155078e-07f},
+    {-6.893695891e-02f, -5.598458648e-02f, -2.544694580e-02f, 6.282703951e-03f, 2.600212768e-02f, 3.046410531e-02f, 2.465815283e-02f, 1.568803377e-02f, 8.216991089e-03f, 3.623352153e-03f, 1.362328418e-03f, 4.402511404e-04f, 1.229456102e-04f, 2.978439625e-05f, 6.277165994e-06f, 1.153403787e-06f},
+    {8.340278640e-03f, 2.067672648e-02f, 2.193671092e-02f, 1.401909813e-02f, 3.541859100e-03f, -3.747878131e-03f, -6.172658410e-03f, -5.270382389e-03f, -3.300365992e-03f, -1.650743186e-03f, -6.833673106e-04f, -2.385672851e-04f, -7.102782547e-05f, -1.816786789e-05f, -4.012958016e-06f, -7.683067338e-07f},
 };
-constexpr GeluCoefficients FoldGeluCoefficients() {
-  constexpr double kP[7] = {1.1283784931982788,     2.2358706094121629e-1,  5.373916324302565e-2,  4.7108364369728172e-3,
-                            1.6602425088091238e-4,  -2.0368291589139146e-6, 1.9100534994958357e-8};
-  constexpr double kQ[5] = {1.0, 5.3147412462201951e-1, 1.2481288993162679e-1, 1.6391727680878485e-2,
-                            1.2008533200137238e-3};
-  GeluCoefficients c{};
-  double power = 1.0;  // 2^k
-  for (int k = 0; k < 7; ++k, power *= 2.0) {
-    c.p[k] = static_cast<float>(kP[k] / (2.0 * std::numbers::sqrt2 * power));
-    if (k < 5) c.q[k] = static_cast<float>(kQ[k] / power);
-  }
-  return c;
-}
-constexpr GeluCoefficients kGelu = FoldGeluCoefficients();
-constexpr float kGeluClamp = static_cast<float>(4.0 * std::numbers::sqrt2);  // |u| = 4: erf(u) rounds to +-1
+constexpr float kGeluWidth = 0.3535533845424652f;                          // 4 sqrt 2 / 16
+constexpr float kGeluClamp = static_cast<float>(4.0 * std::numbers::sqrt2);  // h = 1/2 to float precision beyond
 
 inline __m512 Gelu(__m512 x) {
-  const __m512 limit = _mm512_set1_ps(kGeluClamp);
-  const __m512 xc = _mm512_min_ps(_mm512_max_ps(x, _mm512_set1_ps(-kGeluClamp)), limit);
-  const __m512 t = _mm512_mul_ps(xc, xc);
-  __m512 p = _mm512_set1_ps(kGelu.p[6]);
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[5]));
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[4]));
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[3]));
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[2]));
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[1]));
-  p = _mm512_fmadd_ps(p, t, _mm512_set1_ps(kGelu.p[0]));
-  __m512 q = _mm512_set1_ps(kGelu.q[4]);
-  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[3]));
-  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[2]));
-  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[1]));
-  q = _mm512_fmadd_ps(q, t, _mm512_set1_ps(kGelu.q[0]));
-  const __m512 half_erf = _mm512_div_ps(_mm512_mul_ps(xc, p), q);
-  const __m512 gelu = _mm512_mul_ps(x, _mm512_add_ps(_mm512_set1_ps(0.5f), half_erf));
-  // past the clamp GELU is relu(x) to float precision; exactly so here (the rational's 1 - erf is not 0 there)
-  const __mmask16 outside = _mm512_cmp_ps_mask(_mm512_abs_ps(x), limit, _CMP_GE_OQ);
+  const __m512 ax = _mm512_abs_ps(x);
+  const __m512i interval = _mm512_cvttps_epi32(
+      _mm512_min_ps(_mm512_mul_ps(ax, _mm512_set1_ps(1.0f / kGeluWidth)), _mm512_set1_ps(15.0f)));
+  const __m512 t = _mm512_fnmadd_ps(_mm512_cvtepi32_ps(interval), _mm512_set1_ps(kGeluWidth), ax);
+  __m512 h = _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[4]));
+  h = _mm512_fmadd_ps(h, t, _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[3])));
+  h = _mm512_fmadd_ps(h, t, _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[2])));
+  h = _mm512_fmadd_ps(h, t, _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[1])));
+  h = _mm512_fmadd_ps(h, t, _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[0])));
+  const __m512 gelu = _mm512_fmadd_ps(ax, h, _mm512_mul_ps(x, _mm512_set1_ps(0.5f)));
+  const __mmask16 outside = _mm512_cmp_ps_mask(ax, _mm512_set1_ps(kGeluClamp), _CMP_GE_OQ);
   return _mm512_mask_max_ps(gelu, outside, x, _mm512_setzero_ps());
 }
 

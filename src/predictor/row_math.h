@@ -16,9 +16,8 @@
 
 namespace gesture::predictor::rows {
 
-// GELU(x) = 0.5 x (1 + erf(x / sqrt 2)). AVX-512: a rational approximation of erf of our own (fitted in double
-// on |x / sqrt 2| <= 4, max error 9e-8), relu(x) exactly for |x| >= 4 sqrt 2; max abs error 1.2e-6 on [-12, 12],
-// no larger than Eigen's erf-based GELU in any unit interval there (row_math_test).
+// GELU(x) = 0.5 x (1 + erf(x / sqrt 2)). AVX-512: erf from a table of 16 degree-4 pieces fitted by
+// fit_gelu_table.py, relu(x) exactly for |x| >= 4 sqrt 2; max abs error 3.6e-7 on [-12, 12] (row_math_test).
 void GeluInPlace(float* x, int n);
 // x[k] = GELU((x[k] + shift[k]) * scale + bias[k]) (the folded first FFN's epilogue, PerceiverModel).
 void ShiftScaleGeluInPlace(float* x, const float* shift, float scale, const float* bias, int n);
