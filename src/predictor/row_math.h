@@ -17,7 +17,8 @@
 namespace gesture::predictor::rows {
 
 // GELU(x) = 0.5 x (1 + erf(x / sqrt 2)). AVX-512: erf from a table of 16 degree-4 pieces fitted by
-// fit_gelu_table.py, relu(x) exactly for |x| >= 4 sqrt 2; max abs error 3.6e-7 on [-12, 12] (row_math_test).
+// fit_gelu_table.py, relu(x) exactly for |x| >= 4 sqrt 2; max abs error 3.6e-7 on [-12, 12] (row_math_test;
+// the portable build's Eigen erf: 1.1e-6).
 void GeluInPlace(float* x, int n);
 // x[k] = GELU((x[k] + shift[k]) * scale + bias[k]) (the folded first FFN's epilogue, PerceiverModel).
 void ShiftScaleGeluInPlace(float* x, const float* shift, float scale, const float* bias, int n);
