@@ -27,21 +27,17 @@ using ConstArrayMap = Eigen::Map<const Eigen::ArrayXf>;
 // lanes [q, n) of a 16-lane step, all 16 when n - q >= 16
 inline __mmask16 Tail(int n, int q) { return n - q >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - q)) - 1); }
 
-// Horizontal sum and max by lane shuffles, in a fixed order.
-inline float LaneSum(__m512 v) {
-  v = _mm512_add_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
-  v = _mm512_add_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
-  v = _mm512_add_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(1, 0, 3, 2)));
-  v = _mm512_add_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
+// All 16 lanes combined by `op` (add, max) through lane shuffles, in a fixed order.
+template <typename Op>
+inline float AcrossLanes(__m512 v, Op op) {
+  v = op(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = op(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+  v = op(v, _mm512_permute_ps(v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = op(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
   return _mm512_cvtss_f32(v);
 }
-inline float LaneMax(__m512 v) {
-  v = _mm512_max_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
-  v = _mm512_max_ps(v, _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
-  v = _mm512_max_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(1, 0, 3, 2)));
-  v = _mm512_max_ps(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
-  return _mm512_cvtss_f32(v);
-}
+inline float LaneSum(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_add_ps(a, b); }); }
+inline float LaneMax(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_max_ps(a, b); }); }
 
 // GELU(x) = x / 2 + |x| h(|x|), h(a) = erf(a / sqrt 2) / 2: on [0, 4 sqrt 2) a degree-4 polynomial per interval of
 // 16, looked up by lane (vpermps); relu(x) exactly beyond (erf rounds to +-1 there). Coefficients fitted in
