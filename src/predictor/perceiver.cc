@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -295,7 +294,9 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
     const auto& a = layer.cross_attn;
     PackedLayer& p = packed_.layers.emplace_back();
     if (!(l == 0 && folded)) {
-      p.q_proj = pack(a.q_proj.weight);
+      const float cross_query_scale = 1.0f / std::sqrt(static_cast<float>(config_.cross_head_dim));
+      p.q_proj = pack(a.q_proj.weight * cross_query_scale);
+      p.q_bias = a.q_proj.bias * cross_query_scale;
       p.k_proj = pack(a.k_proj.weight);
       p.v_proj = pack(a.v_proj.weight);
       p.out_proj = pack(a.out_proj.weight);
@@ -387,11 +388,13 @@ void Linear(const In& x, const gemm::PackedWeights& w, const RowVector& bias, Ou
   Product(x, w.view(), std::forward<Out>(out), accumulate, &bias);
 }
 
-// The tile's operand buffer, 64-byte aligned.
-float* Operand(PerceiverState::Tile& t) {
-  const auto p = reinterpret_cast<uintptr_t>(t.operand.data());
+// The first 64-byte aligned float of `buffer` (its owner allocates at least 15 floats of slack for this).
+float* Aligned64(std::vector<float>& buffer) {
+  const auto p = reinterpret_cast<uintptr_t>(buffer.data());
   return reinterpret_cast<float*>((p + 63) / 64 * 64);
 }
+// The tile's operand buffer, 64-byte aligned.
+float* Operand(PerceiverState::Tile& t) { return Aligned64(t.operand); }
 
 // Packs a row-major block (transposed: as its transpose) for Product.
 template <typename B>
@@ -567,8 +570,7 @@ void ForwardTile(const PerceiverModel& model, const Matrix& first_max, const Mat
         auto normed = t.normed.topRows(rows);
         auto queries = slot.queries.middleRows(r0, rows).leftCols(c.cross_inner());  // the word's: t's may be a slot
         LayerNormRows(z, x.norm_latents, eps, normed);
-        Linear(normed, pl.q_proj, x.q_proj.bias, queries);
-        queries *= 1.0f / std::sqrt(static_cast<float>(dh_x));
+        Linear(normed, pl.q_proj, pl.q_bias, queries);  // pre-scaled by 1/sqrt(head_dim)
         const auto& sk = sentence_keys[static_cast<size_t>(l)];
         const auto& sv = sentence_values[static_cast<size_t>(l)];
         auto scores = t.scores.topRows(nr).leftCols(s + e);
@@ -768,8 +770,7 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       if (l == 0 && folded) {  // the folded first layer needs only the normalized tokens, packed for both products
         if (job == 0) {
           LayerNormRows(st.sentence_tokens_, x.norm_inputs, eps, normed);
-          const auto p = reinterpret_cast<uintptr_t>(st.sentence_operands_.data());
-          float* keys = reinterpret_cast<float*>((p + 63) / 64 * 64);
+          float* keys = Aligned64(st.sentence_operands_);
           const size_t keys_size = (gemm::PackedSize(s, c.token_dim()) + 15) / 16 * 16;
           st.sentence_score_operand_ = PackBlock(normed, false, keys);
           st.sentence_value_operand_ = PackBlock(normed, true, keys + keys_size);
@@ -794,26 +795,23 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
       if (nr == 0) continue;
       auto scores = t.scores.topRows(nr).leftCols(s);
       auto row_max = t.row_max.head(nr);
-      if (folded) {  // scores through the folded keys, and the sentence part of Y: exp(S_s - m_s) LN(T_s)
-        auto row_sum = t.row_sum.head(nr);
-        Product(model.first_query_keys().middleRows(r0, nr), st.sentence_score_operand_, scores);
-        scores.colwise() += model.first_query_bias().segment(r0, nr);
-        ExpRowsInPlace(scores, row_max, row_sum);
-        st.first_max_.col(0).segment(r0, nr) = row_max;
-        st.first_sum_.col(0).segment(r0, nr) = row_sum;
-        Product(scores, st.sentence_value_operand_, st.first_weighted_values_.middleRows(r0, nr));
-        continue;
-      }
+      auto row_sum = t.row_sum.head(nr);
       for (int h = 0; h < heads_x; ++h) {
-        scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
-                           st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
-        row_max = scores.rowwise().maxCoeff();
-        scores.array().colwise() -= row_max.array();
-        scores.array() = scores.array().exp();
+        if (folded) {  // scores through the folded keys (on the kernel, LN(T_s) packed above)
+          Product(model.first_query_keys().middleRows(r0, nr), st.sentence_score_operand_, scores);
+          scores.colwise() += model.first_query_bias().segment(r0, nr);
+        } else {
+          scores.noalias() = model.first_queries().block(r0, h * dh_x, nr, dh_x) *
+                             st.sentence_keys_[0].middleCols(h * dh_x, dh_x).transpose();
+        }
+        ExpRowsInPlace(scores, row_max, row_sum);
         st.first_max_.col(h).segment(r0, nr) = row_max;
-        st.first_sum_.col(h).segment(r0, nr) = scores.rowwise().sum();
-        st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
-            scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
+        st.first_sum_.col(h).segment(r0, nr) = row_sum;
+        if (folded)  // the sentence part of Y: exp(S_s - m_s) LN(T_s)
+          Product(scores, st.sentence_value_operand_, st.first_weighted_values_.middleRows(r0, nr));
+        else
+          st.first_weighted_values_.block(r0, h * dh_x, nr, dh_x).noalias() =
+              scores * st.sentence_values_[0].middleCols(h * dh_x, dh_x);
       }
     }
     // (implicit barrier) the words

@@ -105,7 +105,9 @@ struct PackedSelfBlock {
   PackedFeedForward ffn;
 };
 struct PackedLayer {
-  gemm::PackedWeights q_proj, k_proj, v_proj, out_proj;
+  gemm::PackedWeights q_proj;  // W_q / sqrt(cross_head_dim), as the self blocks' (layers after the first use it)
+  RowVector q_bias;            // b_q / sqrt(cross_head_dim)
+  gemm::PackedWeights k_proj, v_proj, out_proj;
   PackedFeedForward cross_ffn;
   std::vector<PackedSelfBlock> self_blocks;
 };

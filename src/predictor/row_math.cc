@@ -186,10 +186,6 @@ void Scale(float* x, int n, float s) {
   ForEachStep(n, [&](int q, __mmask16 m) { Store(x + q, m, _mm512_mul_ps(Load(x + q, m), v)); });
 }
 
-void Add(const float* x, int n, float* out) {
-  ForEachStep(n, [&](int q, __mmask16 m) { Store(out + q, m, _mm512_add_ps(Load(out + q, m), Load(x + q, m))); });
-}
-
 #else  // the same math through Eigen
 
 void GeluInPlace(float* x, int n) {
@@ -225,8 +221,6 @@ void LayerNorm(const float* x, int n, const float* gamma, const float* beta, flo
 }
 
 void Scale(float* x, int n, float s) { ArrayMap(x, n) *= s; }
-
-void Add(const float* x, int n, float* out) { ArrayMap(out, n) += ConstArrayMap(x, n); }
 
 #endif
 

@@ -36,7 +36,5 @@ void LayerNorm(const float* x, int n, const float* gamma, const float* beta, flo
 
 // x *= s.
 void Scale(float* x, int n, float s);
-// out += x.
-void Add(const float* x, int n, float* out);
 
 }  // namespace gesture::predictor::rows

@@ -81,9 +81,6 @@ TEST(RowMathTest, EveryLengthTouchesExactlyItsOwnFloats) {
     Scale(y.data(), n, -0.25f);
     for (int k = 0; k < n; ++k) EXPECT_EQ(y[k], x[k] * -0.25f);
     EXPECT_EQ(y[n], guard);
-    Add(x.data(), n, y.data());
-    for (int k = 0; k < n; ++k) EXPECT_EQ(y[k], x[k] * -0.25f + x[k]);
-    EXPECT_EQ(y[n], guard);
   }
 }
 
