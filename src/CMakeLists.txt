@@ -1,6 +1,6 @@
 # Each module folder adds its own library target gesture_<module>.
 # Modules are added in dependency order; a module folder that does not exist yet is skipped.
-set(GESTURE_GL_FREE_MODULES core image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics bench)
+set(GESTURE_GL_FREE_MODULES core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics bench)
 set(GESTURE_GL_MODULES sim render check pipeline regress mapping batch)
 
 foreach(module IN LISTS GESTURE_GL_FREE_MODULES)

@@ -94,13 +94,6 @@ struct ClipSample {
   std::optional<EyeColors> eyes;
 };
 
-// Where a clip's stroke is looked for around the time it was planned for: from kStrokeSearchBeforeMs before to
-// kStrokeSearchAfterMs after (wide enough for the actuators' tracking lag, narrow enough to stay off the
-// neighbouring gestures). One window for the scheduler's blend check (schedule/timeline.cc) and the timing
-// check's measurement (check::MeasureParams defaults), so that both find the same peak.
-inline constexpr double kStrokeSearchBeforeMs = 250.0;
-inline constexpr double kStrokeSearchAfterMs = 300.0;
-
 class Clip {
  public:
   Clip() = default;

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/json_util.h"
 #include "core/file_util.h"
+#include "report/timing_report.h"
 
 namespace gesture::batch {
 namespace {
@@ -208,13 +209,13 @@ std::optional<ItemResult> CompleteResult(const BatchItem& item, const std::strin
     for (const auto& name : record.at("files")) {
       if (!fs::is_regular_file(dir / name.get<std::string>(), ec)) return {};
     }
-    const nlohmann::json timing = nlohmann::json::parse(ReadFile((dir / "timing.json").string()));
+    const report::TimingReport timing = report::ReadTimingReport((dir / "timing.json").string());
     ItemResult r;
     r.index = item.index;
     r.id = item.id;
     r.status = kSkippedComplete;
-    r.timing = timing.at("summary");
-    r.pass = r.timing.at("pass").get<bool>();
+    r.timing = report::TimingReportToJson(timing)["summary"];
+    r.pass = timing.summary.pass;
     return r;
   } catch (const std::exception&) {
     return {};  // unreadable or from another version: render it again

@@ -22,7 +22,7 @@
 #include <functional>
 #include <optional>
 
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "core/emotion.h"
 #include "core/error.h"
 #include "core/file_util.h"
@@ -87,7 +87,7 @@ ItemResult RenderOne(const Pending& p) {
     fs::remove(fs::path(p.job.output_dir) / kItemRecord, ec);
     const pipeline::RenderOutputs out = pipeline::RenderPrepared(p.job, p.prepared);
     WriteItemRecord(*p.item, p.job.output_dir, out.files);
-    r.timing = check::TimingReportToJson(out.report)["summary"];
+    r.timing = report::TimingReportToJson(out.report)["summary"];
     r.pass = out.report.summary.pass;
     r.status = r.pass ? kPassed : kFailedTiming;
   } catch (const std::exception& e) {

@@ -1,2 +1,2 @@
-add_library(gesture_check STATIC stroke.cc stroke_meter.cc timing_report.cc calibrate.cc)
-target_link_libraries(gesture_check PUBLIC gesture_golden gesture_render gesture_sim gesture_animation gesture_core nlohmann_json::nlohmann_json)
+add_library(gesture_check STATIC stroke.cc stroke_meter.cc measure.cc calibrate.cc)
+target_link_libraries(gesture_check PUBLIC gesture_report gesture_render gesture_sim gesture_animation gesture_core nlohmann_json::nlohmann_json)

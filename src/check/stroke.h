@@ -4,24 +4,16 @@
 //    same definition the clips use for their stroke sync point;
 //  - from the rendered frames: the time of peak pixel displacement (mean absolute difference to the frame of the
 //    rest pose), refined between frames with a parabola through the peak and its neighbours.
-// Bands (docs/timing-checks.md, after ../shared/docs/timing.md): delta = stroke - word onset;
-// tight: -160 <= delta <= 0 ms, lenient: |delta| <= 500 ms, else miss.
+// The bands a measured stroke is judged by are report/bands.h.
 #pragma once
 
 #include <string_view>
 #include <vector>
 
-#include "golden/bands.h"
 #include "image/image.h"
 #include "sim/sim.h"
 
 namespace gesture::check {
-
-// The band rule itself is GL-free (golden/bands.h), so `gesture check` reads reports with the rule that wrote them.
-using golden::Band;
-using golden::BandName;
-using golden::Classify;
-using BandParams = golden::BandLimits;
 
 // Search window and reference for one gesture, in seconds of playback time.
 struct StrokeWindow {

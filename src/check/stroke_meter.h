@@ -10,7 +10,7 @@
 //
 //   check::StrokeMeter meter(planned, model, {.thumbnail_factor = 4, .keep_stroke_frames = true});
 //   render::Play(model, playback, render_params, source, {&meter});
-//   check::TimingReport report = meter.Report(fps);
+//   report::TimingReport report = meter.Report(fps);
 //   const image::Image* frame = meter.stroke_frame(0);  // the thumbnail nearest gesture 0's measured stroke
 #pragma once
 
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "check/stroke.h"
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "image/image.h"
 #include "render/playback.h"
 #include "sim/sim.h"

@@ -17,7 +17,7 @@ if(GESTURE_WITH_GL)
   # GL-free subcommands add their MuJoCo parts (e.g. lint's scene check) only when sim is built.
   target_compile_definitions(gesture PRIVATE GESTURE_HAVE_SIM)
 endif()
-foreach(module image review golden text tensor gemm bert predictor speech animation schedule sync_metrics bench sim render check pipeline regress mapping batch train)
+foreach(module image report review golden text tensor gemm bert predictor speech animation schedule sync_metrics bench sim render check pipeline regress mapping batch train)
   if(TARGET gesture_${module})
     target_link_libraries(gesture PRIVATE gesture_${module})
   endif()

@@ -10,6 +10,7 @@
 #include "cli/number_option.h"
 #include "core/error.h"
 #include "golden/check.h"
+#include "report/bands.h"
 
 namespace gesture::cli {
 namespace {
@@ -25,7 +26,7 @@ void RunCheckCommand(const CheckOptions& o) {
   golden::CheckResult result;
   try {
     result = golden::RunCheck({.input = o.input,
-                               .band = golden::ParseRequiredBand(o.band),
+                               .band = report::RequiredBandFromName(o.band).value(),  // CLI11 checked it
                                .golden = o.golden,
                                .tolerance_ms = o.tolerance_ms});
   } catch (const Error& e) {

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "cli/command.h"
 #include "cli/number_option.h"
 #include "cli/render_options.h"
@@ -89,7 +89,7 @@ void RunRender(const RenderJobOptions& o) {
   std::printf("wrote %s:", o.output_dir.c_str());
   for (const std::string& name : out.files) std::printf(" %s", name.c_str());
   std::printf("\n");
-  const check::TimingSummary& s = out.report.summary;
+  const report::TimingSummary& s = out.report.summary;
   std::printf("%d gestures: %d tight, %d lenient, %d miss (mean delta %.1f ms, mean actuator lag %.1f ms)%s\n",
               s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.mean_sim_lag_ms, s.pass ? "" : "  FAIL");
   if (job.video) {

@@ -11,6 +11,10 @@ std::string DataRoot();
 // DataRoot() + "/" + relative.
 std::string DataPath(const std::string& relative);
 
+// `path` relative to DataRoot() when it lies inside it ("animations/library.json"), else `path` unchanged, so
+// files that name their inputs are the same on every machine.
+std::string DataRelativePath(const std::string& path);
+
 // A robot folder's URDF, by the menagerie-style layout robots/<name>/<name>.urdf.
 std::string RobotUrdfPath(const std::string& robot_folder);
 

@@ -20,8 +20,8 @@ std::string PadRight(const std::string& s, size_t width) {
   return points >= width ? s : s + std::string(width - points, ' ');
 }
 
-std::string BandRule(const TimingFile& f, RequiredBand band) {
-  if (band == RequiredBand::kTight) return Printf("%.0f <= delta <= %.0f ms", f.bands.tight_min_ms, f.bands.tight_max_ms);
+std::string BandRule(const report::TimingReport& f, report::RequiredBand band) {
+  if (band == report::RequiredBand::kTight) return Printf("%.0f <= delta <= %.0f ms", f.bands.tight_min_ms, f.bands.tight_max_ms);
   return Printf("|delta| <= %.0f ms", f.bands.lenient_abs_ms);
 }
 
@@ -34,42 +34,44 @@ CheckResult RunCheck(const CheckParams& params) {
   r.timing_path = std::filesystem::is_directory(params.input, ec)
                       ? (std::filesystem::path(params.input) / "timing.json").string()
                       : params.input;
-  r.report = ReadTimingFile(r.timing_path);
-  r.outside_band = GesturesOutsideBand(r.report, params.band);
+  r.report = report::ReadTimingReport(r.timing_path);
+  r.outside_band = report::GesturesOutsideBand(r.report, params.band);
   if (!params.golden.empty()) {
-    r.golden = ReadTimingFile(params.golden);
+    r.golden = report::ReadTimingReport(params.golden);
     r.comparison = CompareTimings(r.report, *r.golden, {.tolerance_ms = params.tolerance_ms});
   }
   return r;
 }
 
-std::string FormatGestureTable(const TimingFile& report) {
+std::string FormatGestureTable(const report::TimingReport& report) {
   std::string out = Printf("%4s  %s %s %9s %9s %9s %9s %8s  %s\n", "#", PadRight("word", 16).c_str(),
                            PadRight("clip", 14).c_str(), "onset", "planned", "sim", "frame", "delta", "band");
-  for (const GestureTiming& g : report.gestures) {
+  for (const report::MeasuredStroke& g : report.gestures) {
+    const report::PlannedStroke& p = g.planned;
     const std::string frame = g.frame_stroke_ms ? Printf("%9.1f", *g.frame_stroke_ms) : Printf("%9s", "-");
-    out += Printf("%4d  %s %s %9.1f %9.1f %9.1f %s %+8.1f  %s\n", g.word_index, PadRight(g.word, 16).c_str(),
-                  PadRight(g.clip, 14).c_str(), g.word_onset_ms, g.planned_stroke_ms, g.sim_stroke_ms, frame.c_str(),
-                  g.delta_ms, std::string(BandName(g.band)).c_str());
+    out += Printf("%4d  %s %s %9.1f %9.1f %9.1f %s %+8.1f  %s\n", p.word_index, PadRight(p.word, 16).c_str(),
+                  PadRight(p.clip, 14).c_str(), p.word_onset_ms, p.planned_stroke_ms, g.sim_stroke_ms, frame.c_str(),
+                  g.delta_ms, std::string(report::BandName(g.band)).c_str());
   }
   return out;
 }
 
-std::string FormatSummary(const TimingFile& report) {
-  const TimingFileSummary& s = report.summary;
+std::string FormatSummary(const report::TimingReport& report) {
+  const report::TimingSummary& s = report.summary;
   std::string out = Printf("summary: %d gestures: %d tight, %d lenient, %d miss; mean delta %.1f ms, max |delta| %.1f ms, "
                            "mean actuator lag %.1f ms",
                            s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.max_abs_delta_ms,
                            s.mean_sim_lag_ms);
   if (s.max_sim_frame_disagreement_ms) out += Printf(", sim/frame disagreement max %.1f ms", *s.max_sim_frame_disagreement_ms);
   out += "\n";
-  if (s.has_sync) {
+  if (s.sync) {
     // Informational (docs/timing-checks.md, "Synchrony metrics"): never part of the verdict.
+    const report::SyncSummary& y = *s.sync;
     auto score = [](const std::optional<double>& v) { return v ? Printf("%.3f", *v) : std::string("n/a"); };
     out += Printf("sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "
                   "over %d joints, %d kinetic beats (not judged)\n",
-                  score(s.beat_consistency).c_str(), score(s.beat_align).c_str(), s.audio_onsets, s.bc_motion_beats,
-                  s.sync_joints, s.beat_align_motion_beats);
+                  score(y.beat_consistency).c_str(), score(y.beat_align).c_str(), y.audio_onsets, y.bc_motion_beats,
+                  y.joints, y.beat_align_motion_beats);
   }
   return out;
 }
@@ -78,7 +80,7 @@ std::string FormatCheck(const CheckResult& r) {
   std::string out = "timing " + r.timing_path + "\n";
   out += FormatGestureTable(r.report);
   out += FormatSummary(r.report);
-  const std::string band(RequiredBandName(r.params.band));
+  const std::string band(report::RequiredBandName(r.params.band));
   out += Printf("band %s (%s): %s\n", band.c_str(), BandRule(r.report, r.params.band).c_str(),
                 r.outside_band.empty() ? "PASS" : Printf("FAIL, %zu outside", r.outside_band.size()).c_str());
   if (r.comparison) {
@@ -87,9 +89,10 @@ std::string FormatCheck(const CheckResult& r) {
                   r.comparison->ok() ? "PASS" : "FAIL");
   }
   for (int i : r.outside_band) {
-    const GestureTiming& g = r.report.gestures[i];
-    out += Printf("FAIL '%s' (word %d, clip %s): delta %+.1f ms is %s, outside the %s band (%s)\n", g.word.c_str(),
-                  g.word_index, g.clip.c_str(), g.delta_ms, std::string(BandName(g.band)).c_str(), band.c_str(),
+    const report::MeasuredStroke& g = r.report.gestures[i];
+    out += Printf("FAIL '%s' (word %d, clip %s): delta %+.1f ms is %s, outside the %s band (%s)\n",
+                  g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), g.delta_ms,
+                  std::string(report::BandName(g.band)).c_str(), band.c_str(),
                   BandRule(r.report, r.params.band).c_str());
   }
   if (r.comparison) {

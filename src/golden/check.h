@@ -11,13 +11,13 @@
 #include <vector>
 
 #include "golden/timing_compare.h"
-#include "golden/timing_file.h"
+#include "report/timing_report.h"
 
 namespace gesture::golden {
 
 struct CheckParams {
   std::string input;   // a render folder (its timing.json is read) or a timing.json file
-  RequiredBand band = RequiredBand::kLenient;
+  report::RequiredBand band = report::RequiredBand::kLenient;
   std::string golden;  // golden timing.json; empty: no golden comparison
   std::optional<double> tolerance_ms;  // unset: one frame period of the golden
 };
@@ -25,22 +25,22 @@ struct CheckParams {
 struct CheckResult {
   CheckParams params;
   std::string timing_path;          // the file read
-  TimingFile report;
+  report::TimingReport report;
   std::vector<int> outside_band;    // indices into report.gestures
-  std::optional<TimingFile> golden;
+  std::optional<report::TimingReport> golden;
   std::optional<TimingComparison> comparison;
   bool pass() const { return outside_band.empty() && (!comparison || comparison->ok()); }
 };
 
-// The input is `input/timing.json` when `input` is a folder. Throws the errors of ReadTimingFile ("check.read",
-// "check.input"), for the input and the golden, and "check.params" for a bad tolerance.
+// The input is `input/timing.json` when `input` is a folder. Throws the errors of report::ReadTimingReport
+// ("report.read", "report.input"), for the input and the golden, and "golden.params" for a bad tolerance.
 CheckResult RunCheck(const CheckParams& params);
 
 // The gesture table: a header and one line per gesture (word index, word, clip, onset, planned, simulated and
 // frame stroke, delta, band), times in ms; "-" for a missing frame stroke.
-std::string FormatGestureTable(const TimingFile& report);
+std::string FormatGestureTable(const report::TimingReport& report);
 // One line: counts per band, mean and largest |delta|, actuator lag, sim/frame disagreement.
-std::string FormatSummary(const TimingFile& report);
+std::string FormatSummary(const report::TimingReport& report);
 // The whole report of `gesture check`: table, summary, band verdict, golden verdict, one "FAIL ..." line per
 // problem, and a last line "result: PASS" or "result: FAIL (...)".
 std::string FormatCheck(const CheckResult& result);

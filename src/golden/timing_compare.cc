@@ -37,17 +37,18 @@ std::string TimingFinding::Describe() const {
   return who;
 }
 
-TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& golden, const TimingCompareParams& params) {
+TimingComparison CompareTimings(const report::TimingReport& actual, const report::TimingReport& golden,
+                                const TimingCompareParams& params) {
   TimingComparison out;
   out.tolerance_ms = params.tolerance_ms.value_or(golden.summary.frame_period_ms);
   if (!std::isfinite(out.tolerance_ms) || out.tolerance_ms < 0.0) {
-    throw Error("check.params", "tolerance must be a finite number of ms >= 0, got " + Fmt(out.tolerance_ms),
-                {.field = "--tolerance-ms"});
+    throw Error("golden.params", "tolerance must be a finite number of ms >= 0, got " + Fmt(out.tolerance_ms),
+                {.field = "tolerance_ms"});
   }
   // Gestures of each file by key, in file order (several on one word pair up in order).
-  std::map<Key, std::vector<const GestureTiming*>> golden_by_key, actual_by_key;
-  for (const GestureTiming& g : golden.gestures) golden_by_key[{g.word_index, g.word}].push_back(&g);
-  for (const GestureTiming& g : actual.gestures) actual_by_key[{g.word_index, g.word}].push_back(&g);
+  std::map<Key, std::vector<const report::MeasuredStroke*>> golden_by_key, actual_by_key;
+  for (const auto& g : golden.gestures) golden_by_key[{g.planned.word_index, g.planned.word}].push_back(&g);
+  for (const auto& g : actual.gestures) actual_by_key[{g.planned.word_index, g.planned.word}].push_back(&g);
   std::map<Key, bool> keys;
   for (const auto& [k, v] : golden_by_key) keys[k] = true;
   for (const auto& [k, v] : actual_by_key) keys[k] = true;
@@ -64,26 +65,26 @@ TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& gold
       f.tolerance_ms = tol;
       if (i >= gs.size()) {
         f.kind = TimingFinding::Kind::kAppeared;
-        f.clip = as[i]->clip;
+        f.clip = as[i]->planned.clip;
         f.actual_ms = as[i]->sim_stroke_ms;
         out.findings.push_back(f);
         continue;
       }
       if (i >= as.size()) {
         f.kind = TimingFinding::Kind::kVanished;
-        f.clip = gs[i]->clip;
+        f.clip = gs[i]->planned.clip;
         f.golden_ms = gs[i]->sim_stroke_ms;
         out.findings.push_back(f);
         continue;
       }
-      const GestureTiming& g = *gs[i];
-      const GestureTiming& a = *as[i];
+      const report::MeasuredStroke& g = *gs[i];
+      const report::MeasuredStroke& a = *as[i];
       ++out.matched;
-      f.clip = a.clip;
-      if (a.clip != g.clip) {
+      f.clip = a.planned.clip;
+      if (a.planned.clip != g.planned.clip) {
         TimingFinding c = f;
         c.kind = TimingFinding::Kind::kClipChanged;
-        c.golden_clip = g.clip;
+        c.golden_clip = g.planned.clip;
         out.findings.push_back(c);
       }
       auto moved = [&](const char* field, double golden_ms, double actual_ms) {
@@ -99,9 +100,9 @@ TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& gold
         m.moved_ms = d;
         out.findings.push_back(m);
       };
-      moved("word_onset_ms", g.word_onset_ms, a.word_onset_ms);
-      moved("start_ms", g.start_ms, a.start_ms);
-      moved("planned_stroke_ms", g.planned_stroke_ms, a.planned_stroke_ms);
+      moved("word_onset_ms", g.planned.word_onset_ms, a.planned.word_onset_ms);
+      moved("start_ms", g.planned.start_ms, a.planned.start_ms);
+      moved("planned_stroke_ms", g.planned.planned_stroke_ms, a.planned.planned_stroke_ms);
       moved("sim_stroke_ms", g.sim_stroke_ms, a.sim_stroke_ms);
       if (g.frame_stroke_ms && a.frame_stroke_ms) moved("frame_stroke_ms", *g.frame_stroke_ms, *a.frame_stroke_ms);
     }

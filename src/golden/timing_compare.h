@@ -1,8 +1,8 @@
 // A timing report compared with its golden: which gestures appeared or vanished, which changed clip, and which
 // moved (start, planned stroke, simulated stroke, frame stroke or word onset) by more than a tolerance.
 //
-//   auto actual = gesture::golden::ReadTimingFile("out/wave/timing.json");
-//   auto golden = gesture::golden::ReadTimingFile("renders/regression/wave/timing.json");
+//   auto actual = gesture::report::ReadTimingReport("out/wave/timing.json");
+//   auto golden = gesture::report::ReadTimingReport("renders/regression/wave/timing.json");
 //   gesture::golden::TimingComparison cmp = gesture::golden::CompareTimings(actual, golden);
 //   for (const auto& f : cmp.findings) std::puts(f.Describe().c_str());
 //   // 'wave' (word 3, clip joy_high): start_ms moved -200.0 ms (812.0 -> 612.0; tolerance 33.3 ms)
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "golden/timing_file.h"
+#include "report/timing_report.h"
 
 namespace gesture::golden {
 
@@ -53,8 +53,8 @@ struct TimingComparison {
   bool ok() const { return findings.empty(); }
 };
 
-// Throws Error "check.params" for a negative or non-finite tolerance.
-TimingComparison CompareTimings(const TimingFile& actual, const TimingFile& golden,
+// Throws Error "golden.params" (field tolerance_ms) for a negative or non-finite tolerance.
+TimingComparison CompareTimings(const report::TimingReport& actual, const report::TimingReport& golden,
                                 const TimingCompareParams& params = {});
 
 }  // namespace gesture::golden

@@ -44,23 +44,23 @@ ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::st
   result.summary_b = out_b.report.summary;
   const double frame_ms = 1000.0 / job_a.fps;
   std::map<int, GestureChange> by_word;
-  for (const check::MeasuredStroke& g : out_a.report.gestures) {
+  for (const report::MeasuredStroke& g : out_a.report.gestures) {
     GestureChange& c = by_word[g.planned.word_index];
     c.word_index = g.planned.word_index;
     c.word = g.planned.word;
     c.word_onset_ms = g.planned.word_onset_ms;
     c.clip_a = g.planned.clip;
     c.stroke_a_ms = g.sim_stroke_ms;
-    c.band_a = std::string(check::BandName(g.band));
+    c.band_a = std::string(report::BandName(g.band));
   }
-  for (const check::MeasuredStroke& g : out_b.report.gestures) {
+  for (const report::MeasuredStroke& g : out_b.report.gestures) {
     GestureChange& c = by_word[g.planned.word_index];
     c.word_index = g.planned.word_index;
     c.word = g.planned.word;
     c.word_onset_ms = g.planned.word_onset_ms;
     c.clip_b = g.planned.clip;
     c.stroke_b_ms = g.sim_stroke_ms;
-    c.band_b = std::string(check::BandName(g.band));
+    c.band_b = std::string(report::BandName(g.band));
   }
   for (auto& [index, c] : by_word) {
     if (c.stroke_a_ms && c.stroke_b_ms) c.stroke_delta_ms = *c.stroke_b_ms - *c.stroke_a_ms;

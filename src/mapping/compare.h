@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "pipeline/render_job.h"
 
 namespace gesture::mapping {
@@ -33,7 +33,7 @@ struct ComparisonResult {
   std::string mapping_a, mapping_b;  // library names
   std::vector<GestureChange> changes;  // by word index, every word with a gesture on either side
   int changed = 0;
-  check::TimingSummary summary_a, summary_b;
+  report::TimingSummary summary_a, summary_b;
 };
 
 // Throws the pipeline's errors (for either side) and Error "video.tile" when the side-by-side video fails.

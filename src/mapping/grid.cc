@@ -161,10 +161,10 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
       cell.summary = out.report.summary;
       image::Image frame;
       if (!out.report.gestures.empty()) {
-        const check::MeasuredStroke& g = out.report.gestures.front();
+        const report::MeasuredStroke& g = out.report.gestures.front();
         cell.clip = g.planned.clip;
         cell.delta_ms = g.delta_ms;
-        cell.band = std::string(check::BandName(g.band));
+        cell.band = std::string(report::BandName(g.band));
         if (!out.stroke_frames.empty()) frame = out.stroke_frames.front();
       }
       result.all_pass = result.all_pass && cell.summary.pass;

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "core/emotion.h"
 #include "pipeline/render_job.h"
 
@@ -36,7 +36,7 @@ struct GridCell {
   double intensity = 0.0;  // the bin's middle
   std::string clip;        // what the schedule chose ("" when the gesture was dropped)
   std::string folder;      // cells/<emotion>-<bin>, relative to the grid folder
-  check::TimingSummary summary;
+  report::TimingSummary summary;
   std::optional<double> delta_ms;  // sim stroke - onset of the cell's gesture
   std::string band;
 };

@@ -68,7 +68,7 @@ const std::vector<std::string> kKnownOutputs = {
 // BEAT/EMAGE Beat Consistency and AIST++ BeatAlign of the speech against the simulated motion of the revolute
 // joints (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the revolute joints at
 // 60 fps (TrajectoryStreams), which the scores resample at their 30 and 60 fps as they would every step.
-check::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositions& motion, bool progress) {
+report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositions& motion, bool progress) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<float> mono;
   int sample_rate = 0;
@@ -84,7 +84,7 @@ check::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositi
     }
   }
   const sync::SyncScores scores = sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
-  check::SyncSummary out{.beat_consistency = scores.beat_consistency,
+  report::SyncSummary out{.beat_consistency = scores.beat_consistency,
                          .beat_align = scores.beat_align,
                          .audio_onsets = static_cast<int>(scores.audio_onsets_s.size()),
                          .bc_motion_beats = scores.bc_motion_beats,
@@ -276,7 +276,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // Nothing that grows with the clip is kept (docs/rendering.md, "Memory"): the strokes are measured as the
   // playback runs, and the trajectory is written and resampled step by step.
   playback.record_trajectory = false;
-  const std::vector<check::PlannedStroke> planned = PlannedStrokes(timeline);
+  const std::vector<report::PlannedStroke> planned = PlannedStrokes(timeline);
   // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
   check::StrokeMeter meter(planned, model,
                            {.thumbnail_factor = job.video ? std::max(1, job.render.width / kThumbnailWidth) : 0,
@@ -304,7 +304,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   out.report = meter.Report(job.fps);
   out.report.summary.sync = MeasureSync(prepared.wav_bytes, streams.sync_positions(), job.progress);
   stages.measure += lap.Lap();
-  write("timing.json", check::TimingReportToJson(out.report).dump(2) + "\n");
+  write("timing.json", report::TimingReportToJson(out.report).dump(2) + "\n");
   out.files.push_back("trajectory.csv");  // written by `streams` as the simulation ran
   stages.output += lap.Lap();
   // The same motion at the video rate for other tools: BVH (Blender, GENEA) and ROS 2 JointTrajectory JSON.

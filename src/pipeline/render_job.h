@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "animation/library.h"
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "core/emotion.h"
 #include "core/types.h"
 #include "image/image.h"
@@ -105,7 +105,7 @@ struct StageSeconds {
 // Stage 2 result: the measured timings and where everything went.
 struct RenderOutputs {
   std::string output_dir;
-  check::TimingReport report;             // also written as timing.json
+  report::TimingReport report;             // also written as timing.json
   std::string library_name;               // the mapping that was used
   int frames = 0;                         // rendered frames (0 with video = false)
   double render_seconds = 0.0;            // rendering + encoding

@@ -5,7 +5,7 @@
 
 #include "check/calibrate.h"
 #include "check/stroke_meter.h"
-#include "golden/bands.h"
+#include "report/bands.h"
 #include "render/playback.h"
 
 namespace gesture::pipeline {
@@ -17,7 +17,7 @@ bool Blended(const schedule::ScheduledGesture& g) {
 }
 
 // Plays the timeline in the simulation and measures every stroke.
-check::TimingReport Simulate(const sim::SimModel& model, const schedule::Timeline& timeline) {
+report::TimingReport Simulate(const sim::SimModel& model, const schedule::Timeline& timeline) {
   check::StrokeMeter meter(PlannedStrokes(timeline), model);
   PlayTimeline(model, timeline, {.duration_s = timeline.duration_s(), .render = false, .record_trajectory = false}, {},
                {&meter});
@@ -45,8 +45,8 @@ render::PlaybackResult PlayTimeline(const sim::SimModel& model, const schedule::
       observers);
 }
 
-std::vector<check::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline) {
-  std::vector<check::PlannedStroke> planned;
+std::vector<report::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline) {
+  std::vector<report::PlannedStroke> planned;
   for (const schedule::ScheduledGesture& g : timeline.gestures()) {
     planned.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms, .clip = g.clip,
                        .stroke_joint = g.clip_ptr->stroke_joint(),
@@ -67,12 +67,12 @@ VerifiedTimeline BuildVerifiedTimeline(const sim::SimModel& model, const std::ve
   while (params.coarticulate && out.rounds < verify.max_rounds) {
     const auto& gestures = out.timeline.gestures();
     if (std::none_of(gestures.begin(), gestures.end(), Blended)) break;
-    const check::TimingReport report = Simulate(model, out.timeline);
+    const report::TimingReport report = Simulate(model, out.timeline);
     ++out.rounds;
     bool missed = false;
     for (size_t i = 0; i < gestures.size() && i < report.gestures.size(); ++i) {
-      const check::MeasuredStroke& m = report.gestures[i];
-      if (!Blended(gestures[i]) || m.band == golden::Band::kTight) continue;
+      const report::MeasuredStroke& m = report.gestures[i];
+      if (!Blended(gestures[i]) || m.band == report::Band::kTight) continue;
       char why[200];
       std::snprintf(why, sizeof why,
                     "blended, the simulated robot's stroke lands %+.1f ms from the word onset, outside the tight "

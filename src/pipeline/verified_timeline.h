@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "animation/library.h"
-#include "check/timing_report.h"
+#include "check/measure.h"
 #include "core/emotion.h"
 #include "core/types.h"
 #include "render/playback.h"
@@ -32,7 +32,7 @@ struct VerifyParams {
 };
 
 // The planned strokes of a timeline, as the timing check measures them.
-std::vector<check::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline);
+std::vector<report::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline);
 
 // Plays `timeline` on `model` through render::Play: at every step the timeline's pose becomes the targets of the
 // joints the model has (timeline joints it lacks are left out) and its left eye's colour both screens' colour

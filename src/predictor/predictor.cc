@@ -25,7 +25,7 @@ class PerceiverPredictor : public Predictor {
     sentence_.resize(static_cast<size_t>(loaded_.config.architecture.sentence_dim));
   }
 
-  std::string name() const override { return "perceiver " + loaded_.directory; }
+  std::string name() const override { return "perceiver " + DataRelativePath(loaded_.directory); }
   bool meaningful() const override { return loaded_.config.trained; }
   std::optional<double> placement_threshold() const override { return loaded_.config.placement_threshold; }
 

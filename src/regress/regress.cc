@@ -13,7 +13,7 @@
 #include "core/file_util.h"
 #include "golden/frame_compare.h"
 #include "golden/timing_compare.h"
-#include "golden/timing_file.h"
+#include "report/timing_report.h"
 #include "image/image.h"
 #include "pipeline/render_job.h"
 
@@ -75,12 +75,12 @@ void OverrideIntensities(const SuiteCase& c, pipeline::PreparedInputs& prepared)
 
 using Key = std::pair<int, std::string>;
 
-std::string Who(const golden::GestureTiming& g) {
-  return "'" + g.word + "' (word " + std::to_string(g.word_index) + ", clip " + g.clip + ")";
+std::string Who(const report::MeasuredStroke& g) {
+  return "'" + g.planned.word + "' (word " + std::to_string(g.planned.word_index) + ", clip " + g.planned.clip + ")";
 }
 
 // Rewrites <golden>/timing.json and <golden>/frames/ from this run.
-void WriteGoldens(const fs::path& golden_dir, const std::string& timing_path, const golden::TimingFile& actual,
+void WriteGoldens(const fs::path& golden_dir, const std::string& timing_path, const report::TimingReport& actual,
                   const pipeline::RenderOutputs& out) {
   const fs::path frames_dir = golden_dir / "frames";
   MakeDirs(frames_dir);
@@ -88,7 +88,7 @@ void WriteGoldens(const fs::path& golden_dir, const std::string& timing_path, co
     if (entry.path().extension() == ".png") fs::remove(entry.path());
   }
   for (size_t i = 0; i < actual.gestures.size() && i < out.stroke_frames.size(); ++i) {
-    const auto& g = actual.gestures[i];
+    const report::PlannedStroke& g = actual.gestures[i].planned;
     image::WritePng((frames_dir / StrokeFrameName(g.word_index, g.word)).string(), out.stroke_frames[i]);
   }
   WriteFileAtomic((golden_dir / "timing.json").string(), ReadFile(timing_path));
@@ -102,19 +102,19 @@ void RunCase(const Suite& suite, const SuiteCase& c, const RegressParams& params
   fs::remove_all(diff_dir, ec);
   const pipeline::RenderOutputs out = pipeline::RenderPrepared(job, prepared);
   const std::string timing_path = (case_out / "timing.json").string();
-  const golden::TimingFile actual = golden::ReadTimingFile(timing_path);
+  const report::TimingReport actual = report::ReadTimingReport(timing_path);
   result.gestures = static_cast<int>(actual.gestures.size());
-  for (const auto& g : actual.gestures) result.clips_csv += (result.clips_csv.empty() ? "" : ",") + g.clip;
+  for (const auto& g : actual.gestures) result.clips_csv += (result.clips_csv.empty() ? "" : ",") + g.planned.clip;
 
-  for (int i : golden::GesturesOutsideBand(actual, golden::RequiredBand::kLenient)) {
+  for (int i : report::GesturesOutsideBand(actual, report::RequiredBand::kLenient)) {
     const auto& g = actual.gestures[i];
     result.findings.push_back(Who(g) + Printf(": delta %+.1f ms is a miss, outside the lenient band", g.delta_ms));
   }
 
   const fs::path golden_dir = suite.GoldenDir(c);
   const fs::path golden_timing = golden_dir / "timing.json";
-  std::optional<golden::TimingFile> golden;
-  if (fs::exists(golden_timing)) golden = golden::ReadTimingFile(golden_timing.string());
+  std::optional<report::TimingReport> golden;
+  if (fs::exists(golden_timing)) golden = report::ReadTimingReport(golden_timing.string());
   std::vector<std::string> changes;
   if (golden) {
     const auto cmp = golden::CompareTimings(actual, *golden, {.tolerance_ms = suite.tolerance_ms});
@@ -126,15 +126,15 @@ void RunCase(const Suite& suite, const SuiteCase& c, const RegressParams& params
   // Frames of the gestures the golden also has.
   std::map<Key, bool> in_golden;
   if (golden) {
-    for (const auto& g : golden->gestures) in_golden[{g.word_index, g.word}] = true;
+    for (const auto& g : golden->gestures) in_golden[{g.planned.word_index, g.planned.word}] = true;
     for (size_t i = 0; i < actual.gestures.size(); ++i) {
       const auto& g = actual.gestures[i];
-      if (!in_golden.count({g.word_index, g.word})) continue;
+      if (!in_golden.count({g.planned.word_index, g.planned.word})) continue;
       if (i >= out.stroke_frames.size()) {
         changes.push_back(Who(g) + ": no stroke frame was rendered");
         continue;
       }
-      const std::string name = StrokeFrameName(g.word_index, g.word);
+      const std::string name = StrokeFrameName(g.planned.word_index, g.planned.word);
       const fs::path golden_frame = golden_dir / "frames" / name;
       if (!fs::exists(golden_frame)) {
         changes.push_back(Who(g) + ": no golden frame " + golden_frame.string());

@@ -5,83 +5,18 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/json_util.h"
 #include "core/file_util.h"
+#include "core/json_reader.h"
+#include "core/json_util.h"
 
 namespace gesture::review {
 namespace {
 
 using nlohmann::json;
 
-// Field access that names the file and the field in its errors.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  const json& Get(const json& object, const std::string& key, const std::string& path) const {
-    if (!object.is_object()) Fail(path, "an object");
-    const auto it = object.find(key);
-    if (it == object.end()) throw Error("review.input", "required field is missing", Where(Join(path, key)));
-    return *it;
-  }
-  const json* Find(const json& object, const std::string& key) const {
-    if (!object.is_object()) return nullptr;
-    const auto it = object.find(key);
-    return it == object.end() || it->is_null() ? nullptr : &*it;
-  }
-  double Number(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = Get(object, key, path);
-    if (!v.is_number()) Fail(Join(path, key), "a number");
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(Join(path, key), "a finite number");
-    return d;
-  }
-  std::optional<double> OptionalNumber(const json& object, const std::string& key, const std::string& path) const {
-    const json* v = Find(object, key);
-    if (v == nullptr) return std::nullopt;
-    if (!v->is_number()) Fail(Join(path, key), "a number or null");
-    return v->get<double>();
-  }
-  int Int(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = Get(object, key, path);
-    if (!v.is_number_integer()) Fail(Join(path, key), "an integer");
-    return v.get<int>();
-  }
-  std::string String(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = Get(object, key, path);
-    if (!v.is_string()) Fail(Join(path, key), "a string");
-    return v.get<std::string>();
-  }
-  std::string OptionalString(const json& object, const std::string& key, const std::string& path) const {
-    const json* v = Find(object, key);
-    if (v == nullptr) return "";
-    if (!v->is_string()) Fail(Join(path, key), "a string");
-    return v->get<std::string>();
-  }
-  const json& Array(const json& object, const std::string& key, const std::string& path) const {
-    const json& v = Get(object, key, path);
-    if (!v.is_array()) Fail(Join(path, key), "an array");
-    return v;
-  }
-  [[noreturn]] void Fail(const std::string& field, const std::string& expected) const {
-    throw Error("review.input", "wrong type (expected " + expected + ")", Where(field));
-  }
-  Location Where(const std::string& field) const { return {.file = file_, .field = field}; }
-  const std::string& file() const { return file_; }
-
- private:
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-  std::string file_;
-};
-
-std::string Index(const std::string& array, size_t i) { return array + "[" + std::to_string(i) + "]"; }
-
-json ParseFile(const std::string& path, bool required) {
+json ParseFile(const std::string& path, bool required, const std::string& id) {
   if (!required && !std::filesystem::exists(path)) return nullptr;
-  const std::string text = ReadFile(path);
-  return ParseJsonText(text, path, "review.input");
+  return ParseJsonText(ReadFile(path), path, id);
 }
 
 }  // namespace
@@ -99,116 +34,62 @@ int AssignLanes(std::vector<ReviewGesture>& gestures) {
 }
 
 ReviewData ReviewDataFromJson(const RenderJson& in, const ReviewParams& params) {
+  const report::TimelineFile plan = report::TimelineFileFromJson(in.timeline, in.timeline_name);
+  const report::TimingReport measured = report::TimingReportFromJson(in.timing, in.timing_name);
+
   ReviewData data;
-  const Reader tl(in.timeline_name);
-  const Reader tm(in.timing_name);
-  const Reader wd(in.words_name);
-  const Reader pr(in.prediction_name);
-
-  data.emotion = tl.String(in.timeline, "emotion", "");
-  data.mapping = params.mapping.empty() ? tl.OptionalString(in.timeline, "library", "") : params.mapping;
-  data.duration_ms = tl.Number(in.timeline, "audio_end_ms", "");
+  data.emotion = plan.emotion;
+  data.mapping = params.mapping.empty() ? plan.library : params.mapping;
+  data.duration_ms = plan.audio_end_ms;
   data.video = params.video;
-
-  const json& words = tl.Array(in.timeline, "words", "");
-  for (size_t i = 0; i < words.size(); ++i) {
-    const std::string path = Index("words", i);
-    ReviewWord w;
-    w.index = tl.Int(words[i], "index", path);
-    w.text = tl.String(words[i], "text", path);
-    w.start_ms = tl.Number(words[i], "start_ms", path);
-    w.end_ms = tl.Number(words[i], "end_ms", path);
-    data.words.push_back(std::move(w));
+  for (const report::TimelineWord& w : plan.words) {
+    data.words.push_back({.index = w.index, .text = w.text, .start_ms = w.start_ms, .end_ms = w.end_ms});
   }
-
-  const json& gestures = tl.Array(in.timeline, "gestures", "");
-  for (size_t i = 0; i < gestures.size(); ++i) {
-    const std::string path = Index("gestures", i);
-    const json& g = gestures[i];
-    ReviewGesture r;
-    r.word = tl.String(g, "word", path);
-    r.word_index = tl.Int(g, "word_index", path);
-    r.word_onset_ms = tl.Number(g, "word_onset_ms", path);
-    r.clip = tl.String(g, "clip", path);
-    r.bin = tl.OptionalString(g, "bin", path);
-    r.intensity = tl.OptionalNumber(g, "intensity", path).value_or(0.0);
-    r.adjustment = tl.OptionalString(g, "adjustment", path);
-    r.start_ms = tl.Number(g, "start_ms", path);
-    r.end_ms = tl.Number(g, "end_ms", path);
-    r.planned_stroke_ms = tl.Number(g, "planned_stroke_ms", path);
-    data.gestures.push_back(std::move(r));
+  for (const report::TimelineGesture& g : plan.gestures) {
+    data.gestures.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms,
+                             .clip = g.clip, .bin = g.bin, .intensity = g.intensity, .adjustment = g.adjustment,
+                             .start_ms = g.start_ms, .end_ms = g.end_ms, .planned_stroke_ms = g.planned_stroke_ms});
   }
-
-  if (in.timeline.contains("dropped")) {
-    const json& dropped = tl.Array(in.timeline, "dropped", "");
-    for (size_t i = 0; i < dropped.size(); ++i) {
-      const std::string path = Index("dropped", i);
-      ReviewDropped d;
-      d.word = tl.String(dropped[i], "word", path);
-      d.word_index = tl.Int(dropped[i], "word_index", path);
-      d.word_onset_ms = tl.Number(dropped[i], "word_onset_ms", path);
-      d.clip = tl.OptionalString(dropped[i], "clip", path);
-      d.reason_id = tl.OptionalString(dropped[i], "reason_id", path);
-      d.reason = tl.OptionalString(dropped[i], "reason", path);
-      data.dropped.push_back(std::move(d));
-    }
+  for (const report::TimelineDropped& d : plan.dropped) {
+    data.dropped.push_back({.word = d.word, .word_index = d.word_index, .word_onset_ms = d.word_onset_ms,
+                            .clip = d.clip, .reason_id = d.reason_id, .reason = d.reason});
   }
 
   // timing.json measures the timeline's gestures one by one, in the same order.
-  const json& measured = tm.Array(in.timing, "gestures", "");
-  if (measured.size() != data.gestures.size()) {
+  const Location timing_gestures{.file = in.timing_name, .field = "gestures"};
+  if (measured.gestures.size() != data.gestures.size()) {
     throw Error("review.mismatch",
-                "timing.json measures " + std::to_string(measured.size()) + " gestures but " + in.timeline_name +
-                    " schedules " + std::to_string(data.gestures.size()) + " (files from different renders?)",
-                tm.Where("gestures"));
+                "timing.json measures " + std::to_string(measured.gestures.size()) + " gestures but " +
+                    in.timeline_name + " schedules " + std::to_string(data.gestures.size()) +
+                    " (files from different renders?)",
+                timing_gestures);
   }
-  for (size_t i = 0; i < measured.size(); ++i) {
-    const std::string path = Index("gestures", i);
-    const json& m = measured[i];
+  for (size_t i = 0; i < measured.gestures.size(); ++i) {
+    const report::MeasuredStroke& m = measured.gestures[i];
     ReviewGesture& r = data.gestures[i];
-    const int word_index = tm.Int(m, "word_index", path);
-    const std::string clip = tm.String(m, "clip", path);
-    if (word_index != r.word_index || clip != r.clip) {
+    if (m.planned.word_index != r.word_index || m.planned.clip != r.clip) {
       throw Error("review.mismatch",
-                  "measures '" + clip + "' on word " + std::to_string(word_index) + " but " + in.timeline_name +
-                      " has '" + r.clip + "' on word " + std::to_string(r.word_index) + " there",
-                  tm.Where(path));
+                  "measures '" + m.planned.clip + "' on word " + std::to_string(m.planned.word_index) + " but " +
+                      in.timeline_name + " has '" + r.clip + "' on word " + std::to_string(r.word_index) + " there",
+                  {.file = in.timing_name, .field = JsonField("gestures", i)});
     }
-    r.sim_stroke_ms = tm.Number(m, "sim_stroke_ms", path);
-    r.delta_ms = tm.Number(m, "delta_ms", path);
-    r.frame_stroke_ms = tm.OptionalNumber(m, "frame_stroke_ms", path);
-    r.band = tm.String(m, "band", path);
+    r.sim_stroke_ms = m.sim_stroke_ms;
+    r.delta_ms = m.delta_ms;
+    r.frame_stroke_ms = m.frame_stroke_ms;
+    r.band = std::string(report::BandName(m.band));
   }
-  const json& s = tm.Get(in.timing, "summary", "");
-  data.summary.gestures = tm.Int(s, "gestures", "summary");
-  data.summary.tight = tm.Int(s, "tight", "summary");
-  data.summary.lenient = tm.Int(s, "lenient", "summary");
-  data.summary.miss = tm.Int(s, "miss", "summary");
-  const json& pass = tm.Get(s, "pass", "summary");
-  if (!pass.is_boolean()) tm.Fail("summary.pass", "true or false");
-  data.summary.pass = pass.get<bool>();
-  data.summary.mean_delta_ms = tm.Number(s, "mean_delta_ms", "summary");
-  data.summary.max_abs_delta_ms = tm.Number(s, "max_abs_delta_ms", "summary");
-  data.summary.mean_sim_lag_ms = tm.OptionalNumber(s, "mean_sim_lag_ms", "summary").value_or(0.0);
-  data.summary.max_sim_frame_disagreement_ms = tm.OptionalNumber(s, "max_sim_frame_disagreement_ms", "summary");
-  data.summary.frame_period_ms = tm.OptionalNumber(s, "frame_period_ms", "summary").value_or(0.0);
-  if (const json* bands = tm.Find(s, "bands")) {
-    data.summary.lenient_abs_ms = tm.Number(*bands, "lenient_abs_ms", "summary.bands");
-    const json& tight = tm.Array(*bands, "tight_ms", "summary.bands");
-    if (tight.size() != 2 || !tight[0].is_number() || !tight[1].is_number()) {
-      tm.Fail("summary.bands.tight_ms", "[min, max] in ms");
-    }
-    data.summary.tight_min_ms = tight[0].get<double>();
-    data.summary.tight_max_ms = tight[1].get<double>();
-  }
+  data.summary = measured.summary;
+  data.bands = measured.bands;
 
+  // words.json and prediction.json only label the page.
   if (!in.words.is_null()) {
+    const JsonReader wd(in.words_name, "review.input");
     data.text = wd.OptionalString(in.words, "text", "");
     data.speech_source = wd.OptionalString(in.words, "source", "");
-    if (const auto d = wd.OptionalNumber(in.words, "duration_ms", ""))
-      data.duration_ms = std::max(data.duration_ms, *d);
+    if (const auto d = wd.OptionalNumber(in.words, "duration_ms", "")) data.duration_ms = std::max(data.duration_ms, *d);
   }
   if (!in.prediction.is_null()) {
+    const JsonReader pr(in.prediction_name, "review.input");
     data.predictor = pr.OptionalString(in.prediction, "model", "");
     if (data.text.empty()) data.text = pr.OptionalString(in.prediction, "text", "");
   }
@@ -227,10 +108,10 @@ ReviewData LoadRenderFolder(const std::string& dir, const LoadParams& params) {
   in.timeline_name = (folder / "timeline.json").string();
   in.timing_name = (folder / "timing.json").string();
   in.prediction_name = (folder / "prediction.json").string();
-  in.words = ParseFile(in.words_name, /*required=*/false);
-  in.timeline = ParseFile(in.timeline_name, /*required=*/true);
-  in.timing = ParseFile(in.timing_name, /*required=*/true);
-  in.prediction = ParseFile(in.prediction_name, /*required=*/false);
+  in.words = ParseFile(in.words_name, /*required=*/false, "review.input");
+  in.timeline = ParseFile(in.timeline_name, /*required=*/true, "report.input");
+  in.timing = ParseFile(in.timing_name, /*required=*/true, "report.input");
+  in.prediction = ParseFile(in.prediction_name, /*required=*/false, "review.input");
   ReviewParams review;
   review.mapping = params.mapping;
   if (std::filesystem::exists(folder / "video.mp4")) review.video = "video.mp4";

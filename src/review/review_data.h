@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "report/timeline_file.h"
+#include "report/timing_report.h"
+
 namespace gesture::review {
 
 struct ReviewWord {
@@ -53,22 +56,6 @@ struct ReviewDropped {
   std::string reason;
 };
 
-struct ReviewSummary {
-  int gestures = 0;
-  int tight = 0;
-  int lenient = 0;
-  int miss = 0;
-  bool pass = false;
-  double mean_delta_ms = 0.0;
-  double max_abs_delta_ms = 0.0;
-  double mean_sim_lag_ms = 0.0;
-  std::optional<double> max_sim_frame_disagreement_ms;
-  double frame_period_ms = 0.0;
-  double tight_min_ms = -160.0;  // bands as the report used them
-  double tight_max_ms = 0.0;
-  double lenient_abs_ms = 500.0;
-};
-
 struct ReviewData {
   std::string text;  // the utterance
   std::string emotion;
@@ -80,7 +67,8 @@ struct ReviewData {
   std::vector<ReviewWord> words;
   std::vector<ReviewGesture> gestures;  // timeline order (by start)
   std::vector<ReviewDropped> dropped;
-  ReviewSummary summary;
+  report::TimingSummary summary;  // timing.json's summary
+  report::BandLimits bands;       // the bands the report was judged by
   int lanes = 1;  // rows of the gesture track (max lane + 1)
 };
 
@@ -102,16 +90,19 @@ struct ReviewParams {
   std::string video;    // video file name beside the page; "" none
 };
 
-// Joins the files into ReviewData and assigns lanes. Throws Error "review.input" (a required field missing or of
-// the wrong type, naming file and field) and "review.mismatch" (timing.json's gestures are not the timeline's).
+// Joins the files into ReviewData and assigns lanes. timeline.json and timing.json are read by their owner
+// (src/report: Error "report.input" naming file and field); words.json and prediction.json only for the page's
+// labels (Error "review.input" when a label field has the wrong type). "review.mismatch": timing.json's gestures
+// are not the timeline's.
 ReviewData ReviewDataFromJson(const RenderJson& json, const ReviewParams& params = {});
 
 struct LoadParams {
   std::string mapping;  // as ReviewParams::mapping
 };
 // Reads DIR/{words,timeline,timing,prediction}.json (words and prediction optional); the video is "video.mp4"
-// when DIR holds one. Throws Error "io.read" (no timeline.json/timing.json), "review.input" (JSON syntax,
-// with the line), and ReviewDataFromJson's errors.
+// when DIR holds one. Throws Error "io.read" (no timeline.json/timing.json), "report.input" (JSON syntax of
+// timeline.json or timing.json, with the line), "review.input" (that of words.json or prediction.json), and
+// ReviewDataFromJson's errors.
 ReviewData LoadRenderFolder(const std::string& dir, const LoadParams& params = {});
 
 // Lane assignment: each gesture takes the lowest lane whose previous bar has ended at its start. Returns the

@@ -303,8 +303,8 @@ void AppendSvg(std::string& h, const ReviewData& data, const TimelineLayout& l) 
     const std::string band = g.band.empty() ? "none" : g.band;
     const double x0 = l.XOf(g.start_ms);
     const double width = std::max(2.0, l.XOf(g.end_ms) - x0);
-    const double w0 = l.XOf(g.word_onset_ms + data.summary.tight_min_ms);
-    const double w1 = l.XOf(g.word_onset_ms + data.summary.tight_max_ms);
+    const double w0 = l.XOf(g.word_onset_ms + data.bands.tight_min_ms);
+    const double w1 = l.XOf(g.word_onset_ms + data.bands.tight_max_ms);
     h += "<g class=\"gesture band-" + EscapeHtml(band) + "\" data-index=\"" + std::to_string(i) + "\"><title>" +
          EscapeHtml(g.clip) + " on '" + EscapeHtml(g.word) + "': onset " + FormatMs(g.word_onset_ms) + ", planned " +
          FormatMs(g.planned_stroke_ms) + ", sim " + FormatMs(g.sim_stroke_ms) + ", frame " +
@@ -394,7 +394,7 @@ std::string EscapeHtml(std::string_view text) {
 
 std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   const TimelineLayout l = LayoutTimeline(data, {.width = params.timeline_width});
-  const ReviewSummary& s = data.summary;
+  const report::TimingSummary& s = data.summary;
   const std::string predictor = data.predictor.empty() ? "unknown" : data.predictor;
   const std::string mapping = data.mapping.empty() ? "unknown" : data.mapping;
 
@@ -427,7 +427,7 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   h +=
       "<div class=\"legend\"><span><i class=\"l-tight\"></i>tight</span><span><i class=\"l-lenient\"></i>lenient</span>"
       "<span><i class=\"l-miss\"></i>miss</span><span><i class=\"l-window\"></i>tight window (" +
-      FormatMs(s.tight_min_ms) + " to " + FormatMs(s.tight_max_ms) +
+      FormatMs(data.bands.tight_min_ms) + " to " + FormatMs(data.bands.tight_max_ms) +
       " ms from onset)</span><span><i class=\"l-planned\"></i>planned stroke</span>"
       "<span><i class=\"l-sim\"></i>sim stroke</span><span><i class=\"l-frame\"></i>frame stroke</span>"
       "<span><i class=\"l-cursor\"></i>playback</span><span>dashed: word onset, &times;: dropped</span></div>\n";
@@ -463,8 +463,8 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   if (!data.speech_source.empty()) Row(h, "speech", EscapeHtml(data.speech_source));
   Row(h, "duration", FormatMs(data.duration_ms) + " ms");
   Row(h, "bands",
-      "tight " + FormatMs(s.tight_min_ms) + " to " + FormatMs(s.tight_max_ms) + " ms, lenient |delta| &le; " +
-          FormatMs(s.lenient_abs_ms) + " ms");
+      "tight " + FormatMs(data.bands.tight_min_ms) + " to " + FormatMs(data.bands.tight_max_ms) + " ms, lenient |delta| &le; " +
+          FormatMs(data.bands.lenient_abs_ms) + " ms");
   Row(h, "result", EscapeHtml(SummaryText(s)));
   Row(h, "mean delta", FormatMs(s.mean_delta_ms) + " ms");
   Row(h, "max |delta|", FormatMs(s.max_abs_delta_ms) + " ms");

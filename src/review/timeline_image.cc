@@ -119,8 +119,8 @@ image::Image DrawTimeline(const ReviewData& data, const TimelineImageParams& par
   // gesture track: tight windows behind, bars, clip names, markers on top
   for (const ReviewGesture& g : data.gestures) {
     const int top = l.LaneTop(g.lane);
-    const int x0 = X(l, g.word_onset_ms + data.summary.tight_min_ms);
-    const int x1 = X(l, g.word_onset_ms + data.summary.tight_max_ms);
+    const int x0 = X(l, g.word_onset_ms + data.bands.tight_min_ms);
+    const int x1 = X(l, g.word_onset_ms + data.bands.tight_max_ms);
     image::FillRect(img, x0, top + 2, std::max(1, x1 - x0), l.lane_height - 4, kTightWindowColor);
   }
   for (const ReviewGesture& g : data.gestures) {

@@ -56,7 +56,7 @@ std::string CssColor(const Color& color) {
   return buf;
 }
 
-std::string SummaryText(const ReviewSummary& summary) {
+std::string SummaryText(const report::TimingSummary& summary) {
   return std::to_string(summary.gestures) + (summary.gestures == 1 ? " gesture: " : " gestures: ") +
          std::to_string(summary.tight) + " tight, " + std::to_string(summary.lenient) + " lenient, " +
          std::to_string(summary.miss) + " miss, " + (summary.pass ? "PASS" : "FAIL");

@@ -54,7 +54,7 @@ inline constexpr Color kDroppedColor = {150, 150, 150};
 inline constexpr Color kTightWindowColor = {214, 240, 214};  // where a tight stroke would land
 
 // "3 gestures: 2 tight, 1 lenient, 0 miss, PASS" (FAIL when any gesture missed the lenient band).
-std::string SummaryText(const ReviewSummary& summary);
+std::string SummaryText(const report::TimingSummary& summary);
 // Milliseconds with one decimal ("-80.7"); "-" for null.
 std::string FormatMs(std::optional<double> ms);
 // Seconds on the axis: "1.5 s".

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/emotion.h"
+#include "core/paths.h"
 
 namespace gesture::schedule {
 
@@ -61,7 +62,7 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
   ordered_json doc;
   doc["format"] = "gesture-timeline/1";
   doc["emotion"] = std::string(EmotionName(tl.emotion()));
-  doc["library"] = tl.library_source();
+  doc["library"] = DataRelativePath(tl.library_source());
   doc["idle_clip"] = tl.idle_clip();
   doc["lead_ms"] = Ms(tl.params().lead_ms);
   doc["blend_ms"] = Ms(tl.params().blend_ms);

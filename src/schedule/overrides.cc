@@ -6,10 +6,6 @@
 namespace gesture::schedule {
 namespace {
 
-static_assert(text::kMarkupLeadMinMs == static_cast<int>(kTightBandMinMs) &&
-                  text::kMarkupLeadMaxMs == static_cast<int>(kTightBandMaxMs),
-              "markup lead= is validated against the tight band");
-
 Location Where(const text::WordOverride& o) { return {.file = o.source, .line = o.line, .column = o.column}; }
 
 std::string ForWord(const text::WordOverride& o) {

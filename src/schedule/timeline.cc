@@ -88,8 +88,8 @@ std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGestu
   if (sign == 0 || joint == robot.joints.end()) return std::nullopt;
   const size_t sj = static_cast<size_t>(joint - robot.joints.begin());
   const double stroke_ms = g.CommandedStrokeMs();
-  const double from = std::max(g.entry_ms, stroke_ms - animation::kStrokeSearchBeforeMs);
-  const double to = std::min(g.end_ms, stroke_ms + animation::kStrokeSearchAfterMs);
+  const double from = std::max(g.entry_ms, stroke_ms - report::kStrokeSearchBeforeMs);
+  const double to = std::min(g.end_ms, stroke_ms + report::kStrokeSearchAfterMs);
   std::vector<double> q(robot.joints.size(), 0.0);
   double best = -1e300, best_t = stroke_ms;
   for (double t = from; t <= to + 1e-9; t += 1.0) {
@@ -148,7 +148,7 @@ double ScheduledGesture::WeightAt(double t_ms) const {
 
 Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std::vector<WordTiming>& timings,
                        Emotion emotion, const animation::Library& library, const ScheduleParams& params) {
-  if (params.lead_ms < kTightBandMinMs || params.lead_ms > kTightBandMaxMs)
+  if (params.lead_ms < report::kTightBandMinMs || params.lead_ms > report::kTightBandMaxMs)
     throw Error("schedule.lead_out_of_band",
                 "lead " + Fmt(params.lead_ms) + " ms is outside the tight band [-160, 0] ms (stroke - onset)",
                 {.field = "lead_ms"});
@@ -238,7 +238,7 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       if (g.start_ms < 0.0) {
         const double shift = -g.start_ms;
         const double delta = g.planned_stroke_ms + shift - g.word_onset_ms;
-        if (delta <= kTightBandMaxMs) {
+        if (delta <= report::kTightBandMaxMs) {
           g.start_ms = g.entry_ms = g.full_weight_ms = 0.0;
           g.planned_stroke_ms += shift;
           g.end_ms = g.fade_start_ms = g.end_ms + shift;

@@ -20,13 +20,10 @@
 #include "animation/library.h"
 #include "core/emotion.h"
 #include "core/types.h"
+#include "report/bands.h"
 #include "text/markup.h"
 
 namespace gesture::schedule {
-
-// The tight band of docs/timing.md: -160 ms <= stroke - onset <= 0 ms.
-inline constexpr double kTightBandMinMs = -160.0;
-inline constexpr double kTightBandMaxMs = 0.0;
 
 struct ScheduleParams {
   double lead_ms = -80.0;   // planned stroke - word onset; must lie in the tight band [-160, 0]

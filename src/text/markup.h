@@ -17,11 +17,13 @@
 #include <string_view>
 #include <vector>
 
+#include "report/bands.h"
+
 namespace gesture::text {
 
-// The per-word lead a mark may set: the tight band (schedule::kTightBandMinMs .. kTightBandMaxMs), in ms.
-inline constexpr int kMarkupLeadMinMs = -160;
-inline constexpr int kMarkupLeadMaxMs = 0;
+// The per-word lead a mark may set: the tight band (report/bands.h), in whole ms.
+inline constexpr int kMarkupLeadMinMs = static_cast<int>(report::kTightBandMinMs);
+inline constexpr int kMarkupLeadMaxMs = static_cast<int>(report::kTightBandMaxMs);
 
 enum class GestureAction {
   kPredicted,  // the predictor decides (a mark that only sets lead=)

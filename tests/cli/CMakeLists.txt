@@ -30,3 +30,7 @@ target_sources(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/num
 target_include_directories(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src")
 target_compile_definitions(test_cli_number_option PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_cli_number_option gesture)
+# The figures in docs/ are what the build makes today (docs/make_figures.sh --check; ~30 s): label `figures`.
+add_test(NAME docs_figures_current
+         COMMAND bash "${PROJECT_SOURCE_DIR}/docs/make_figures.sh" --check --gesture "$<TARGET_FILE:gesture>")
+set_tests_properties(docs_figures_current PROPERTIES LABELS figures TIMEOUT 300)

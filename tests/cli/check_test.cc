@@ -5,7 +5,7 @@
 
 #include "core/file_util.h"
 #include "core/subprocess.h"
-#include "golden/test_timing.h"
+#include "report/test_timing.h"
 #include "support/temp_dir.h"
 #include "support/gesture_cli.h"
 
@@ -18,7 +18,7 @@ bool Has(const ProcessResult& run, const std::string& part) { return run.output.
 
 TEST(CheckCommandTest, PrintsEveryGestureAndPassesTheLenientBand) {
   const std::string dir = testing::TempDir("cli_check");
-  testing::WriteBytes(dir + "/timing.json", golden::fixture::ThreeGestures().dump(2));
+  testing::WriteBytes(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   const ProcessResult run = Gesture({"check", dir});
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(Has(run, "   1  huge             joy_high           500.0     420.0     420.0     425.0    -80.0  tight"))
@@ -32,7 +32,7 @@ TEST(CheckCommandTest, PrintsEveryGestureAndPassesTheLenientBand) {
 
 TEST(CheckCommandTest, TightBandFailsNamingWordAndClip) {
   const std::string dir = testing::TempDir("cli_check");
-  testing::WriteBytes(dir + "/timing.json", golden::fixture::ThreeGestures().dump(2));
+  testing::WriteBytes(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   const ProcessResult run = Gesture({"check", dir, "--band", "tight"});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_TRUE(Has(run, "FAIL 'wave' (word 2, clip joy_mid): delta -300.0 ms is lenient, outside the tight band "
@@ -43,7 +43,7 @@ TEST(CheckCommandTest, TightBandFailsNamingWordAndClip) {
 
 TEST(CheckCommandTest, GoldenFindingsAndTolerance) {
   const std::string dir = testing::TempDir("cli_check");
-  auto golden = golden::fixture::ThreeGestures();
+  auto golden = report::fixture::ThreeGestures();
   testing::WriteBytes(dir + "/golden.json", golden.dump(2));
   auto actual = golden;
   actual["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms
@@ -65,21 +65,21 @@ TEST(CheckCommandTest, UnreadableOrInvalidInputExitsTwo) {
   const std::string dir = testing::TempDir("cli_check");
   ProcessResult run = Gesture({"check", dir});  // a folder without timing.json
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_TRUE(Has(run, "error: [gesture.check.read] " + dir + "/timing.json: cannot read the timing report")) << run.output;
+  EXPECT_TRUE(Has(run, "error: [gesture.report.read] " + dir + "/timing.json: cannot read the timing report")) << run.output;
 
-  auto doc = golden::fixture::ThreeGestures();
+  auto doc = report::fixture::ThreeGestures();
   doc["gestures"][1].erase("sim_stroke_ms");
   testing::WriteBytes(dir + "/timing.json", doc.dump(2));
   run = Gesture({"check", dir});
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_TRUE(Has(run, "error: [gesture.check.input] " + dir +
+  EXPECT_TRUE(Has(run, "error: [gesture.report.input] " + dir +
                            "/timing.json: gestures[1].sim_stroke_ms: required field is missing"))
       << run.output;
 
-  testing::WriteBytes(dir + "/timing.json", golden::fixture::ThreeGestures().dump(2));
+  testing::WriteBytes(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   run = Gesture({"check", dir, "--golden", dir + "/nope.json"});
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_TRUE(Has(run, "[gesture.check.read] " + dir + "/nope.json")) << run.output;
+  EXPECT_TRUE(Has(run, "[gesture.report.read] " + dir + "/nope.json")) << run.output;
   EXPECT_NE(Gesture({"check", dir, "--band", "loose"}).exit_code, 0);
 }
 

@@ -4,15 +4,15 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "golden/test_timing.h"
+#include "report/test_timing.h"
 
 namespace gesture::golden {
 namespace {
 
-using fixture::Gesture;
-using fixture::ThreeGestures;
+using report::fixture::Gesture;
+using report::fixture::ThreeGestures;
 
-TimingFile Parse(const nlohmann::json& doc) { return ParseTimingFile(doc.dump(), "t.json"); }
+report::TimingReport Parse(const nlohmann::json& doc) { return report::ParseTimingReport(doc.dump(), "t.json"); }
 
 TEST(TimingCompareTest, IdenticalReportsMatch) {
   const TimingComparison cmp = CompareTimings(Parse(ThreeGestures()), Parse(ThreeGestures()));

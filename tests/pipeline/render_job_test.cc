@@ -47,7 +47,7 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   EXPECT_TRUE(result.report.summary.pass);
   // The synchrony scores of the speech against the simulated motion (informational; docs/timing-checks.md).
   ASSERT_TRUE(result.report.summary.sync.has_value());
-  const check::SyncSummary& sync = *result.report.summary.sync;
+  const report::SyncSummary& sync = *result.report.summary.sync;
   EXPECT_GT(sync.audio_onsets, 0);
   EXPECT_GT(sync.joints, 0);
   ASSERT_TRUE(sync.beat_consistency.has_value());

@@ -18,7 +18,7 @@ bool Blended(const schedule::ScheduledGesture& g) {
   return g.coarticulated_from >= 0 || g.entry_ms > g.start_ms || g.adjustment == schedule::kAdjustBlendedIntoNext;
 }
 
-check::TimingReport Measure(const sim::SimModel& model, const schedule::Timeline& tl) {
+report::TimingReport Measure(const sim::SimModel& model, const schedule::Timeline& tl) {
   check::StrokeMeter meter(PlannedStrokes(tl), model);
   PlayTimeline(model, tl, {.duration_s = tl.duration_s(), .render = false, .record_trajectory = false}, {}, {&meter});
   return meter.Report(30.0);
@@ -49,11 +49,11 @@ TEST(VerifiedTimelineTest, EveryBlendThatIsPlayedLandsInTheTightBandOnTheRobot) 
   ASSERT_TRUE(std::any_of(plain.gestures().begin(), plain.gestures().end(), Blended)) << "nothing to verify";
   EXPECT_GE(v.rounds, 1);
   // The verified timeline's blended gestures all land tight on the simulated robot.
-  const check::TimingReport report = Measure(model, v.timeline);
+  const report::TimingReport report = Measure(model, v.timeline);
   ASSERT_EQ(report.gestures.size(), v.timeline.gestures().size());
   for (size_t i = 0; i < report.gestures.size(); ++i) {
     if (Blended(v.timeline.gestures()[i]))
-      EXPECT_EQ(report.gestures[i].band, golden::Band::kTight) << v.timeline.gestures()[i].word;
+      EXPECT_EQ(report.gestures[i].band, report::Band::kTight) << v.timeline.gestures()[i].word;
   }
   // What verification dropped is recorded with its reason, and nothing else went.
   for (int w : v.unreachable) {

@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "golden/timing_file.h"
+#include "report/timing_report.h"
 #include "regress/regress.h"
 #include "support/temp_dir.h"
 
@@ -100,7 +100,7 @@ TEST(SuiteTest, ShippedGoldensCoverEveryClip) {
   std::set<std::string> played;
   bool textgrid = false, long_utterance = false;
   for (const SuiteCase& c : suite.cases) {
-    const golden::TimingFile golden = golden::ReadTimingFile(suite.GoldenDir(c) + "/timing.json");
+    const report::TimingReport golden = report::ReadTimingReport(suite.GoldenDir(c) + "/timing.json");
     EXPECT_GT(golden.gestures.size(), 0u) << c.id;
     for (const auto& g : golden.gestures) {
       played.insert(g.clip);

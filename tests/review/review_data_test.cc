@@ -40,7 +40,7 @@ TEST(ReviewDataTest, JoinsThePlanWithItsMeasurement) {
   EXPECT_EQ(data.summary.tight, 1);
   EXPECT_EQ(data.summary.miss, 1);
   EXPECT_FALSE(data.summary.pass);
-  EXPECT_DOUBLE_EQ(data.summary.tight_min_ms, -160.0);
+  EXPECT_DOUBLE_EQ(data.bands.tight_min_ms, -160.0);
   EXPECT_DOUBLE_EQ(*data.summary.max_sim_frame_disagreement_ms, 10.0);
 }
 
@@ -75,9 +75,9 @@ TEST(ReviewDataTest, AMissingFieldNamesFileAndField) {
     ReviewDataFromJson(in);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.id(), "review.input");
+    EXPECT_EQ(e.id(), "report.input");
     EXPECT_STREQ(e.what(),
-                 "[gesture.review.input] timeline.json: gestures[1].planned_stroke_ms: required field is missing");
+                 "[gesture.report.input] timeline.json: gestures[1].planned_stroke_ms: required field is missing");
   }
   in = SmallRender();
   in.timing["summary"]["pass"] = "yes";
@@ -85,7 +85,7 @@ TEST(ReviewDataTest, AMissingFieldNamesFileAndField) {
     ReviewDataFromJson(in);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "[gesture.review.input] timing.json: summary.pass: wrong type (expected true or false)");
+    EXPECT_STREQ(e.what(), "[gesture.report.input] timing.json: summary.pass: expected true or false, got string");
   }
 }
 
@@ -137,7 +137,7 @@ TEST(ReviewDataTest, BrokenOrMissingFilesAreClearErrors) {
     LoadRenderFolder(dir);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.id(), "review.input");
+    EXPECT_EQ(e.id(), "report.input");
     EXPECT_EQ(e.where().line, 3) << e.what();
   }
 }

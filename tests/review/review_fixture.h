@@ -37,16 +37,29 @@ inline RenderJson SmallRender() {
                  "reason_id": "overlap_weaker", "reason": "'<huge>' (intensity 90%) is still playing"}]})");
   in.timing = json::parse(R"({"gestures": [
       {"band": "tight", "clip": "joy_mid", "delta_ms": -60.0, "frame_delta_ms": -55.0, "frame_stroke_ms": 145.0,
-       "planned_stroke_ms": 120.0, "sim_stroke_ms": 140.0, "start_ms": 0.0, "word": "climbed", "word_index": 1, "word_onset_ms": 200.0},
+       "planned_stroke_ms": 120.0, "sim_stroke_ms": 140.0, "stroke_joint": "neck_pitch", "start_ms": 0.0, "word": "climbed", "word_index": 1, "word_onset_ms": 200.0},
       {"band": "lenient", "clip": "joy_high", "delta_ms": 150.0, "frame_delta_ms": 160.0, "frame_stroke_ms": 960.0,
-       "planned_stroke_ms": 720.0, "sim_stroke_ms": 950.0, "start_ms": 500.0, "word": "<huge>", "word_index": 3, "word_onset_ms": 800.0},
+       "planned_stroke_ms": 720.0, "sim_stroke_ms": 950.0, "stroke_joint": "neck_pitch", "start_ms": 500.0, "word": "<huge>", "word_index": 3, "word_onset_ms": 800.0},
       {"band": "miss", "clip": "joy_low", "delta_ms": 620.0, "frame_delta_ms": null, "frame_stroke_ms": null,
-       "planned_stroke_ms": 1920.0, "sim_stroke_ms": 2620.0, "start_ms": 1600.0, "word": "mountain", "word_index": 5, "word_onset_ms": 2000.0}],
+       "planned_stroke_ms": 1920.0, "sim_stroke_ms": 2620.0, "stroke_joint": "neck_pitch", "start_ms": 1600.0, "word": "mountain", "word_index": 5, "word_onset_ms": 2000.0}],
     "summary": {"bands": {"lenient_abs_ms": 500.0, "tight_ms": [-160.0, 0.0]}, "frame_period_ms": 33.3, "gestures": 3,
                 "lenient": 1, "max_abs_delta_ms": 620.0, "max_sim_frame_disagreement_ms": 10.0, "mean_delta_ms": 236.7,
                 "mean_sim_lag_ms": 316.7, "miss": 1, "pass": false, "tight": 1}})");
   in.prediction =
       json::parse(R"({"model": "lexical-baseline", "meaningful": true, "emotion": "joy", "text": "x", "words": []})");
+  return in;
+}
+
+// The same render with no gesture scheduled (timing.json's summary then counts none).
+inline RenderJson SmallRenderWithoutGestures() {
+  RenderJson in = SmallRender();
+  in.timeline["gestures"] = nlohmann::json::array();
+  in.timing["gestures"] = nlohmann::json::array();
+  nlohmann::json& s = in.timing["summary"];
+  for (const char* count : {"gestures", "tight", "lenient", "miss"}) s[count] = 0;
+  for (const char* ms : {"max_abs_delta_ms", "mean_delta_ms", "mean_sim_lag_ms"}) s[ms] = 0.0;
+  s["max_sim_frame_disagreement_ms"] = nullptr;
+  s["pass"] = true;
   return in;
 }
 

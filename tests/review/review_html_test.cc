@@ -114,9 +114,7 @@ TEST(ReviewHtmlTest, SameInputsSameBytes) {
 }
 
 TEST(ReviewHtmlTest, NoGestures) {
-  RenderJson in = SmallRender();
-  in.timeline["gestures"] = nlohmann::json::array();
-  in.timing["gestures"] = nlohmann::json::array();
+  const RenderJson in = SmallRenderWithoutGestures();
   const std::string html = ReviewHtml(ReviewDataFromJson(in, {.video = "video.mp4"}));
   EXPECT_EQ(Count(html, "<tr class=\"gesture "), 0u);
   EXPECT_NE(html.find("No gesture was scheduled"), std::string::npos);

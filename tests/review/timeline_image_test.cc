@@ -88,9 +88,7 @@ TEST(TimelineImageTest, SameInputsSamePixelsAndPng) {
 }
 
 TEST(TimelineImageTest, DrawsWithoutGestures) {
-  RenderJson in = SmallRender();
-  in.timeline["gestures"] = nlohmann::json::array();
-  in.timing["gestures"] = nlohmann::json::array();
+  const RenderJson in = SmallRenderWithoutGestures();
   const ReviewData data = ReviewDataFromJson(in);
   const image::Image img = DrawTimeline(data, {.width = 640});
   EXPECT_EQ(img.width, 640);

@@ -1,4 +1,4 @@
-#include "check/timing_report.h"
+#include "check/measure.h"
 
 #include <gtest/gtest.h>
 
@@ -12,15 +12,15 @@ const std::string kHaru = std::string(GESTURE_SOURCE_ROOT) + "/robots/haru/scene
 // A raised-cosine nod of neck_pitch centred on the planned stroke, played on the real robot and rendered:
 // the simulated stroke lags the command by the actuator's tracking delay, and the frame measurement agrees
 // with the simulation within one frame.
-TEST(TimingReportTest, MeasuresSimulatedAndRenderedStrokes) {
+TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const int neck = model.JointIndex("neck_pitch");
-  const std::vector<PlannedStroke> planned = {
+  const std::vector<report::PlannedStroke> planned = {
       {.word = "big", .word_index = 2, .word_onset_ms = 600, .clip = "nod", .stroke_joint = "neck_pitch",
        .start_ms = 200, .planned_stroke_ms = 520, .end_ms = 900},
       {.word = "late", .word_index = 5, .word_onset_ms = 700, .clip = "nod", .stroke_joint = "neck_pitch",
        .start_ms = 1100, .planned_stroke_ms = 1420, .end_ms = 1800}};
-  auto nod = [](double t_ms, const PlannedStroke& p) {
+  auto nod = [](double t_ms, const report::PlannedStroke& p) {
     const double half = p.planned_stroke_ms - p.start_ms;
     const double x = (t_ms - p.planned_stroke_ms) / half;
     return std::abs(x) < 1.0 ? 0.3 * 0.5 * (1.0 + std::cos(M_PI * x)) : 0.0;
@@ -31,9 +31,9 @@ TEST(TimingReportTest, MeasuresSimulatedAndRenderedStrokes) {
       {.width = 160, .height = 120, .camera = "front"}, [&](double t, render::MotionCommand& command) {
         command.targets[static_cast<size_t>(neck)] = nod(t * 1000.0, planned[0]) + nod(t * 1000.0, planned[1]);
       });
-  const TimingReport report = MeasureTimings(planned, playback, fps);
+  const report::TimingReport report = MeasureTimings(planned, playback, fps);
   ASSERT_EQ(report.gestures.size(), 2u);
-  for (const MeasuredStroke& m : report.gestures) {
+  for (const report::MeasuredStroke& m : report.gestures) {
     const double lag = m.sim_stroke_ms - m.planned.planned_stroke_ms;
     EXPECT_GE(lag, 0.0) << m.planned.word;
     EXPECT_LT(lag, 120.0) << m.planned.word;
@@ -41,13 +41,13 @@ TEST(TimingReportTest, MeasuresSimulatedAndRenderedStrokes) {
     EXPECT_LE(std::abs(*m.frame_stroke_ms - m.sim_stroke_ms), 1000.0 / fps) << m.planned.word;
     EXPECT_DOUBLE_EQ(m.delta_ms, m.sim_stroke_ms - m.planned.word_onset_ms);
   }
-  EXPECT_EQ(report.gestures[0].band, Band::kTight);  // ~ -80 + lag
-  EXPECT_EQ(report.gestures[1].band, Band::kMiss);   // stroke ~720 ms after its word
+  EXPECT_EQ(report.gestures[0].band, report::Band::kTight);  // ~ -80 + lag
+  EXPECT_EQ(report.gestures[1].band, report::Band::kMiss);   // stroke ~720 ms after its word
   EXPECT_EQ(report.summary.tight, 1);
   EXPECT_EQ(report.summary.miss, 1);
   EXPECT_FALSE(report.summary.pass);
 
-  const nlohmann::json json = TimingReportToJson(report);
+  const nlohmann::json json = report::TimingReportToJson(report);
   ASSERT_EQ(json["gestures"].size(), 2u);
   for (const char* key : {"word", "word_index", "word_onset_ms", "clip", "planned_stroke_ms", "sim_stroke_ms",
                           "delta_ms", "band"}) {
@@ -55,20 +55,6 @@ TEST(TimingReportTest, MeasuresSimulatedAndRenderedStrokes) {
   }
   EXPECT_EQ(json["gestures"][1]["band"], "miss");
   EXPECT_EQ(json["summary"]["gestures"], 2);
-}
-
-// The synchrony scores are written only when set: rounded to 3 decimals, null when undefined.
-TEST(TimingReportTest, SyncScoresInTheSummary) {
-  TimingReport report;
-  report.summary.frame_period_ms = 1000.0 / 30.0;
-  EXPECT_FALSE(TimingReportToJson(report)["summary"].contains("beat_consistency"));
-  report.summary.sync = SyncSummary{.beat_consistency = 0.51249, .beat_align = std::nullopt, .audio_onsets = 9,
-                                    .bc_motion_beats = 14, .beat_align_motion_beats = 6, .joints = 3};
-  const nlohmann::json summary = TimingReportToJson(report)["summary"];
-  EXPECT_DOUBLE_EQ(summary["beat_consistency"].get<double>(), 0.512);
-  EXPECT_TRUE(summary["beat_align"].is_null());
-  EXPECT_EQ(summary["sync_counts"],
-            nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-namespace gesture::golden::fixture {
+namespace gesture::report::fixture {
 
 inline nlohmann::json Gesture(const std::string& word, int index, const std::string& clip, double onset_ms,
                               double stroke_ms) {
@@ -32,4 +32,4 @@ inline nlohmann::json ThreeGestures() {
   return doc;
 }
 
-}  // namespace gesture::golden::fixture
+}  // namespace gesture::report::fixture

@@ -1,0 +1,204 @@
+#include "report/timing_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "core/json_reader.h"
+#include "core/json_util.h"
+
+namespace gesture::report {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kInput = "report.input";
+
+double Round1(double v) { return std::round(v * 10.0) / 10.0; }
+json Round3OrNull(const std::optional<double>& v) { return v ? json(std::round(*v * 1000.0) / 1000.0) : json(); }
+json Round1OrNull(const std::optional<double>& v) { return v ? json(Round1(*v)) : json(); }
+
+std::string Fmt1(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+BandLimits ReadBands(const JsonReader& r, const json& summary) {
+  const json& bands = r.Object(summary, "bands", "summary");
+  const json& tight = r.Get(bands, "tight_ms", "summary.bands");
+  if (!tight.is_array() || tight.size() != 2 || !tight[0].is_number() || !tight[1].is_number()) {
+    r.Fail("summary.bands.tight_ms", "expected [min_ms, max_ms]");
+  }
+  BandLimits limits;
+  limits.tight_min_ms = tight[0].get<double>();
+  limits.tight_max_ms = tight[1].get<double>();
+  if (!std::isfinite(limits.tight_min_ms) || !std::isfinite(limits.tight_max_ms)) {
+    r.Fail("summary.bands.tight_ms", "expected finite numbers");
+  }
+  limits.lenient_abs_ms = r.Number(bands, "lenient_abs_ms", "summary.bands");
+  if (!(limits.tight_min_ms <= limits.tight_max_ms)) r.Fail("summary.bands.tight_ms", "min must not exceed max");
+  return limits;
+}
+
+std::optional<SyncSummary> ReadSync(const JsonReader& r, const json& summary) {
+  if (!summary.contains("beat_consistency") && !summary.contains("beat_align") && !summary.contains("sync_counts")) {
+    return std::nullopt;
+  }
+  SyncSummary sync;
+  for (auto [key, score] : {std::pair{"beat_consistency", &sync.beat_consistency},
+                            std::pair{"beat_align", &sync.beat_align}}) {
+    *score = r.OptionalNumber(summary, key, "summary");
+    if (*score && !(**score >= 0.0 && **score <= 1.0)) r.Fail(JsonField("summary", key), "expected a score in [0, 1]");
+  }
+  if (summary.contains("sync_counts")) {
+    const json& counts = r.Object(summary, "sync_counts", "summary");
+    for (auto [key, count] : {std::pair{"audio_onsets", &sync.audio_onsets},
+                              std::pair{"bc_motion_beats", &sync.bc_motion_beats},
+                              std::pair{"beat_align_motion_beats", &sync.beat_align_motion_beats},
+                              std::pair{"joints", &sync.joints}}) {
+      *count = r.Integer(counts, key, "summary.sync_counts");
+      if (*count < 0) r.Fail(JsonField("summary.sync_counts", key), "expected a count >= 0");
+    }
+  }
+  return sync;
+}
+
+TimingSummary ReadSummary(const JsonReader& r, const json& summary) {
+  TimingSummary s;
+  s.gestures = r.Integer(summary, "gestures", "summary");
+  s.tight = r.Integer(summary, "tight", "summary");
+  s.lenient = r.Integer(summary, "lenient", "summary");
+  s.miss = r.Integer(summary, "miss", "summary");
+  s.mean_delta_ms = r.Number(summary, "mean_delta_ms", "summary");
+  s.max_abs_delta_ms = r.Number(summary, "max_abs_delta_ms", "summary");
+  s.mean_sim_lag_ms = r.Number(summary, "mean_sim_lag_ms", "summary");
+  s.max_sim_frame_disagreement_ms = r.OptionalNumber(summary, "max_sim_frame_disagreement_ms", "summary");
+  s.frame_period_ms = r.Number(summary, "frame_period_ms", "summary");
+  if (!(s.frame_period_ms > 0.0)) r.Fail("summary.frame_period_ms", "expected a positive frame period");
+  s.pass = r.Bool(summary, "pass", "summary");
+  s.sync = ReadSync(r, summary);
+  return s;
+}
+
+MeasuredStroke ReadGesture(const JsonReader& r, const json& g, const std::string& path, const BandLimits& bands) {
+  if (!g.is_object()) r.Fail(path, "expected an object");
+  MeasuredStroke m;
+  PlannedStroke& p = m.planned;
+  p.word = r.String(g, "word", path);
+  p.word_index = r.Integer(g, "word_index", path);
+  if (p.word_index < 0) r.Fail(JsonField(path, "word_index"), "expected a word index >= 0");
+  p.word_onset_ms = r.Number(g, "word_onset_ms", path);
+  p.clip = r.String(g, "clip", path);
+  p.stroke_joint = r.String(g, "stroke_joint", path);
+  p.start_ms = r.Number(g, "start_ms", path);
+  p.planned_stroke_ms = r.Number(g, "planned_stroke_ms", path);
+  m.sim_stroke_ms = r.Number(g, "sim_stroke_ms", path);
+  m.delta_ms = r.Number(g, "delta_ms", path);
+  const std::string band = r.String(g, "band", path);
+  const std::optional<Band> parsed = BandFromName(band);
+  if (!parsed) r.Fail(JsonField(path, "band"), "expected \"tight\", \"lenient\" or \"miss\", got \"" + band + "\"");
+  m.band = *parsed;
+  m.frame_stroke_ms = r.OptionalNumber(g, "frame_stroke_ms", path);
+  m.frame_delta_ms = r.OptionalNumber(g, "frame_delta_ms", path);
+  // The writer rounds every time to 0.1 ms, so delta_ms may differ from the difference of the rounded times by up
+  // to 0.1 ms; its band must be the one the recorded limits give.
+  const Band expected = Classify(m.delta_ms, bands);
+  if (expected != m.band) {
+    r.Fail(JsonField(path, "band"), "recorded band \"" + std::string(BandName(m.band)) + "\" but delta_ms " +
+                                        Fmt1(m.delta_ms) + " is \"" + std::string(BandName(expected)) +
+                                        "\" under summary.bands");
+  }
+  return m;
+}
+
+}  // namespace
+
+json TimingReportToJson(const TimingReport& report) {
+  json gestures = json::array();
+  for (const MeasuredStroke& m : report.gestures) {
+    gestures.push_back({{"word", m.planned.word},
+                        {"word_index", m.planned.word_index},
+                        {"word_onset_ms", Round1(m.planned.word_onset_ms)},
+                        {"clip", m.planned.clip},
+                        {"stroke_joint", m.planned.stroke_joint},
+                        {"start_ms", Round1(m.planned.start_ms)},
+                        {"planned_stroke_ms", Round1(m.planned.planned_stroke_ms)},
+                        {"sim_stroke_ms", Round1(m.sim_stroke_ms)},
+                        {"delta_ms", Round1(m.delta_ms)},
+                        {"band", BandName(m.band)},
+                        {"frame_stroke_ms", Round1OrNull(m.frame_stroke_ms)},
+                        {"frame_delta_ms", m.frame_stroke_ms ? Round1OrNull(m.frame_delta_ms) : json()}});
+  }
+  const TimingSummary& s = report.summary;
+  json summary = {{"gestures", s.gestures},
+                  {"tight", s.tight},
+                  {"lenient", s.lenient},
+                  {"miss", s.miss},
+                  {"mean_delta_ms", Round1(s.mean_delta_ms)},
+                  {"max_abs_delta_ms", Round1(s.max_abs_delta_ms)},
+                  {"mean_sim_lag_ms", Round1(s.mean_sim_lag_ms)},
+                  {"max_sim_frame_disagreement_ms", Round1OrNull(s.max_sim_frame_disagreement_ms)},
+                  {"frame_period_ms", Round1(s.frame_period_ms)},
+                  {"pass", s.pass},
+                  {"bands",
+                   {{"tight_ms", {report.bands.tight_min_ms, report.bands.tight_max_ms}},
+                    {"lenient_abs_ms", report.bands.lenient_abs_ms}}}};
+  if (s.sync) {
+    summary["beat_consistency"] = Round3OrNull(s.sync->beat_consistency);
+    summary["beat_align"] = Round3OrNull(s.sync->beat_align);
+    summary["sync_counts"] = {{"audio_onsets", s.sync->audio_onsets},
+                              {"bc_motion_beats", s.sync->bc_motion_beats},
+                              {"beat_align_motion_beats", s.sync->beat_align_motion_beats},
+                              {"joints", s.sync->joints}};
+  }
+  return {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
+}
+
+TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
+  const JsonReader r(file, kInput);
+  if (!doc.is_object()) r.Fail("", "expected a timing.json object with \"gestures\" and \"summary\"");
+  TimingReport report;
+  const json& summary = r.Object(doc, "summary", "");
+  report.bands = ReadBands(r, summary);
+  report.summary = ReadSummary(r, summary);
+  const json& gestures = r.Array(doc, "gestures", "");
+  for (size_t i = 0; i < gestures.size(); ++i) {
+    report.gestures.push_back(ReadGesture(r, gestures[i], JsonField("gestures", i), report.bands));
+  }
+  if (report.summary.gestures != static_cast<int>(report.gestures.size())) {
+    r.Fail("summary.gestures", "says " + std::to_string(report.summary.gestures) + " gestures but \"gestures\" lists " +
+                                   std::to_string(report.gestures.size()));
+  }
+  return report;
+}
+
+TimingReport ParseTimingReport(const std::string& text, const std::string& file) {
+  return TimingReportFromJson(ParseJsonText(text, file, kInput), file);
+}
+
+TimingReport ReadTimingReport(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error("report.read", "expected a timing.json file, got a folder", {.file = path});
+  }
+  std::string text;
+  try {
+    text = ReadFile(path);
+  } catch (const Error& e) {
+    throw Error("report.read", "cannot read the timing report (" + e.message() + ")", {.file = path});
+  }
+  return ParseTimingReport(text, path);
+}
+
+std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand required) {
+  std::vector<int> outside;
+  for (size_t i = 0; i < report.gestures.size(); ++i) {
+    if (!Reaches(Classify(report.gestures[i].delta_ms, report.bands), required)) outside.push_back(static_cast<int>(i));
+  }
+  return outside;
+}
+
+}  // namespace gesture::report

@@ -1,0 +1,95 @@
+// timing.json: for every scheduled gesture, the word onset, the planned stroke, and the stroke measured from
+// the simulation (and from the frames when they were rendered), with its band; a summary with the bands the
+// report was judged by and the synchrony scores. One struct, one writer, one reader (format:
+// docs/timing-checks.md). check fills it; golden, review, regress, mapping and batch read it back.
+//
+//   report::TimingReport r = check::MeasureTimings(planned, playback, fps);
+//   WriteFileAtomic("timing.json", report::TimingReportToJson(r).dump(2) + "\n");
+//   report::TimingReport back = report::ReadTimingReport("timing.json");   // strict: see ParseTimingReport
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "report/bands.h"
+
+namespace gesture::report {
+
+// One scheduled gesture as the timing check sees it. timing.json records word .. planned_stroke_ms; the rest is
+// what the measurement needs and is not read back (left at its default by the reader).
+struct PlannedStroke {
+  std::string word;
+  int word_index = 0;
+  double word_onset_ms = 0.0;
+  std::string clip;
+  std::string stroke_joint;
+  int stroke_direction = 0;       // +1 / -1: the stroke is a maximum / minimum of the stroke joint; 0: unknown
+  double start_ms = 0.0;          // clip start in playback time
+  double entry_ms = 0.0;          // the robot leaves the previous gesture here (after start_ms when co-articulated:
+                                  // the hand-over plus the clip's actuator lag); the search starts no earlier
+  double planned_stroke_ms = 0.0;
+  double end_ms = 0.0;            // clip end (or cut point)
+};
+
+struct MeasuredStroke {
+  PlannedStroke planned;
+  double sim_stroke_ms = 0.0;
+  double delta_ms = 0.0;                    // sim_stroke_ms - word_onset_ms
+  Band band = Band::kMiss;
+  std::optional<double> frame_stroke_ms;    // from the rendered frames; null in a --no-video render
+  std::optional<double> frame_delta_ms;
+};
+
+// The render's speech/motion synchrony scores (docs/timing-checks.md, "Synchrony metrics"): reported, never a
+// pass/fail criterion.
+struct SyncSummary {
+  std::optional<double> beat_consistency;  // BEAT/EMAGE BC; nullopt when the audio has no onsets or no joint moved
+  std::optional<double> beat_align;        // AIST++ BeatAlign; nullopt when the audio has no onsets
+  int audio_onsets = 0;
+  int bc_motion_beats = 0;                 // per-joint motion beats, summed over the joints
+  int beat_align_motion_beats = 0;         // kinetic-envelope motion beats
+  int joints = 0;                          // moving joints both scores used
+};
+
+struct TimingSummary {
+  int gestures = 0;
+  int tight = 0;
+  int lenient = 0;  // within lenient but not tight
+  int miss = 0;
+  double mean_delta_ms = 0.0;
+  double max_abs_delta_ms = 0.0;
+  double mean_sim_lag_ms = 0.0;             // mean sim_stroke - planned_stroke (actuator tracking lag)
+  std::optional<double> max_sim_frame_disagreement_ms;
+  double frame_period_ms = 0.0;
+  bool pass = false;                        // every gesture within the lenient band
+  std::optional<SyncSummary> sync;          // written as beat_consistency, beat_align, sync_counts when set
+};
+
+struct TimingReport {
+  std::vector<MeasuredStroke> gestures;
+  TimingSummary summary;
+  BandLimits bands;
+};
+
+// The report's JSON: times rounded to 0.1 ms, synchrony scores to 0.001.
+nlohmann::json TimingReportToJson(const TimingReport& report);
+
+// Reads a report back with one strictness for every reader. Error "report.input" names `file` and the field
+// (e.g. "gestures[2].sim_stroke_ms"), with the line for JSON syntax errors, when: a required field is missing or
+// has the wrong type, a number is not finite, summary.bands has tight min > max, summary.frame_period_ms is not
+// positive, a word index or a synchrony count is negative, a recorded band is not the band its delta_ms falls in
+// under summary.bands, summary.gestures is not the number of gestures, or a synchrony score is outside [0, 1].
+// The synchrony fields are optional (summary.sync is set when any of beat_consistency, beat_align and sync_counts
+// is present).
+TimingReport TimingReportFromJson(const nlohmann::json& doc, const std::string& file);
+TimingReport ParseTimingReport(const std::string& text, const std::string& file);
+// Error "report.read" when `path` is a folder or cannot be read; then ParseTimingReport's errors.
+TimingReport ReadTimingReport(const std::string& path);
+
+// Indices into report.gestures of the gestures outside the required band under the report's own limits.
+std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand required);
+
+}  // namespace gesture::report

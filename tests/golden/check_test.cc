@@ -1,0 +1,113 @@
+// `gesture check` as a function: the file it reads, the band verdict, the golden comparison, and the printed
+// report line by line.
+#include "golden/check.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "report/test_timing.h"
+#include "support/temp_dir.h"
+
+namespace gesture::golden {
+namespace {
+
+using report::fixture::ThreeGestures;
+
+std::string WriteReport(const std::string& dir, const std::string& name, const nlohmann::json& doc) {
+  const std::string path = dir + "/" + name;
+  gesture::testing::WriteBytes(path, doc.dump(2));
+  return path;
+}
+
+TEST(CheckTest, AFolderMeansItsTimingJson) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  WriteReport(dir, "timing.json", ThreeGestures());
+  const CheckResult r = RunCheck({.input = dir});
+  EXPECT_EQ(r.timing_path, dir + "/timing.json");
+  EXPECT_EQ(r.report.gestures.size(), 3u);
+  EXPECT_TRUE(r.outside_band.empty());
+  EXPECT_FALSE(r.comparison.has_value());
+  EXPECT_TRUE(r.pass());
+}
+
+TEST(CheckTest, TheTightBandFailsTheLenientGesture) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  const std::string path = WriteReport(dir, "t.json", ThreeGestures());
+  const CheckResult r = RunCheck({.input = path, .band = report::RequiredBand::kTight});
+  EXPECT_EQ(r.outside_band, std::vector<int>{1});
+  EXPECT_FALSE(r.pass());
+  const std::string text = FormatCheck(r);
+  EXPECT_NE(text.find("band tight (-160 <= delta <= 0 ms): FAIL, 1 outside\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("FAIL 'wave' (word 2, clip joy_mid): delta -300.0 ms is lenient, outside the tight band "
+                      "(-160 <= delta <= 0 ms)\n"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(text.ends_with("result: FAIL (1 outside the tight band)\n")) << text;
+}
+
+TEST(CheckTest, AGoldenFindingFailsTheCheck) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  auto moved = ThreeGestures();
+  moved["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms, still tight
+  moved["gestures"][2]["delta_ms"] = -40.0;
+  const std::string actual = WriteReport(dir, "actual.json", moved);
+  const std::string golden = WriteReport(dir, "golden.json", ThreeGestures());
+  const CheckResult r = RunCheck({.input = actual, .golden = golden});
+  ASSERT_TRUE(r.comparison.has_value());
+  EXPECT_EQ(r.comparison->findings.size(), 1u);
+  EXPECT_FALSE(r.pass());
+  const std::string text = FormatCheck(r);
+  EXPECT_NE(text.find("golden " + golden + ": 3 matched, 1 findings (tolerance 33.3 ms): FAIL\n"), std::string::npos)
+      << text;
+  EXPECT_TRUE(text.ends_with("result: FAIL (1 golden findings)\n")) << text;
+  EXPECT_TRUE(RunCheck({.input = actual, .golden = golden, .tolerance_ms = 40.0}).pass());
+}
+
+TEST(CheckTest, TableAndSummaryLines) {
+  const report::TimingReport r = report::TimingReportFromJson(ThreeGestures(), "t.json");
+  const std::string table = FormatGestureTable(r);
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "   #  word             clip               onset   planned       sim     frame    delta  band");
+  EXPECT_NE(table.find("   2  wave             joy_mid           1000.0     700.0     700.0     705.0   -300.0  lenient\n"),
+            std::string::npos)
+      << table;
+  EXPECT_EQ(FormatSummary(r),
+            "summary: 3 gestures: 2 tight, 1 lenient, 0 miss; mean delta -153.3 ms, max |delta| 300.0 ms, mean "
+            "actuator lag 0.0 ms, sim/frame disagreement max 5.0 ms\n");
+}
+
+// Informational synchrony scores are printed without affecting the verdict.
+TEST(CheckTest, SyncScoresArePrintedNotJudged) {
+  auto doc = ThreeGestures();
+  EXPECT_EQ(FormatSummary(report::TimingReportFromJson(doc, "t.json")).find("sync:"), std::string::npos);
+  doc["summary"]["beat_consistency"] = 0.512;
+  doc["summary"]["beat_align"] = nullptr;
+  doc["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6},
+                                   {"joints", 3}};
+  const std::string summary = FormatSummary(report::TimingReportFromJson(doc, "t.json"));
+  EXPECT_NE(summary.find("sync: beat consistency (BEAT/EMAGE BC) 0.512, BeatAlign (AIST++) n/a; 9 audio onsets, 14 "
+                         "joint beats over 3 joints, 6 kinetic beats (not judged)\n"),
+            std::string::npos)
+      << summary;
+}
+
+TEST(CheckTest, ErrorsOfTheReaderAndTheTolerance) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  try {
+    RunCheck({.input = dir});  // a folder without timing.json
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "report.read");
+  }
+  const std::string path = WriteReport(dir, "timing.json", ThreeGestures());
+  try {
+    RunCheck({.input = path, .golden = path, .tolerance_ms = -1.0});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "golden.params");
+    EXPECT_EQ(e.where().field, "tolerance_ms");
+  }
+}
+
+}  // namespace
+}  // namespace gesture::golden

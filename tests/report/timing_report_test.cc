@@ -1,0 +1,251 @@
+// timing.json written and read back: every field, a round trip, the bands re-evaluated, and clear errors for
+// broken files.
+#include "report/timing_report.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "support/temp_dir.h"
+#include "report/test_timing.h"
+
+namespace gesture::report {
+namespace {
+
+using fixture::Gesture;
+using fixture::ThreeGestures;
+
+TEST(TimingReportTest, ReadsEveryField) {
+  const TimingReport f = ParseTimingReport(ThreeGestures().dump(2), "t.json");
+  ASSERT_EQ(f.gestures.size(), 3u);
+  const MeasuredStroke& g = f.gestures[1];
+  EXPECT_EQ(g.planned.word, "wave");
+  EXPECT_EQ(g.planned.word_index, 2);
+  EXPECT_EQ(g.planned.clip, "joy_mid");
+  EXPECT_EQ(g.planned.stroke_joint, "neck_pitch");
+  EXPECT_DOUBLE_EQ(g.planned.word_onset_ms, 1000.0);
+  EXPECT_DOUBLE_EQ(g.planned.start_ms, 230.0);
+  EXPECT_DOUBLE_EQ(g.planned.planned_stroke_ms, 700.0);
+  EXPECT_DOUBLE_EQ(g.sim_stroke_ms, 700.0);
+  EXPECT_DOUBLE_EQ(g.delta_ms, -300.0);
+  EXPECT_EQ(g.band, Band::kLenient);
+  ASSERT_TRUE(g.frame_stroke_ms.has_value());
+  EXPECT_DOUBLE_EQ(*g.frame_stroke_ms, 705.0);
+  EXPECT_EQ(f.summary.gestures, 3);
+  EXPECT_EQ(f.summary.tight, 2);
+  EXPECT_DOUBLE_EQ(f.summary.frame_period_ms, 33.3);
+  EXPECT_TRUE(f.summary.pass);
+  EXPECT_DOUBLE_EQ(f.bands.tight_min_ms, -160.0);
+  EXPECT_DOUBLE_EQ(f.bands.lenient_abs_ms, 500.0);
+}
+
+TEST(TimingReportTest, NullFrameStrokeOfANoVideoRender) {
+  auto doc = ThreeGestures();
+  doc["gestures"][0]["frame_stroke_ms"] = nullptr;
+  doc["gestures"][0]["frame_delta_ms"] = nullptr;
+  doc["summary"]["max_sim_frame_disagreement_ms"] = nullptr;
+  const TimingReport f = ParseTimingReport(doc.dump(), "t.json");
+  EXPECT_FALSE(f.gestures[0].frame_stroke_ms.has_value());
+  EXPECT_FALSE(f.summary.max_sim_frame_disagreement_ms.has_value());
+}
+
+TEST(TimingReportTest, BandsFollowTheRule) {
+  const BandLimits limits;
+  EXPECT_EQ(Classify(0.0, limits), Band::kTight);
+  EXPECT_EQ(Classify(-160.0, limits), Band::kTight);
+  EXPECT_EQ(Classify(0.1, limits), Band::kLenient);
+  EXPECT_EQ(Classify(-160.1, limits), Band::kLenient);
+  EXPECT_EQ(Classify(500.0, limits), Band::kLenient);
+  EXPECT_EQ(Classify(-500.1, limits), Band::kMiss);
+  EXPECT_EQ(Classify(-100.0, {.tight_min_ms = -50.0, .tight_max_ms = 0.0, .lenient_abs_ms = 80.0}), Band::kMiss);
+}
+
+TEST(TimingReportTest, GesturesOutsideTheRequiredBand) {
+  const TimingReport f = ParseTimingReport(ThreeGestures().dump(), "t.json");
+  EXPECT_TRUE(GesturesOutsideBand(f, RequiredBand::kLenient).empty());
+  EXPECT_EQ(GesturesOutsideBand(f, RequiredBand::kTight), std::vector<int>{1});
+  EXPECT_EQ(RequiredBandFromName("tight"), RequiredBand::kTight);
+  EXPECT_EQ(RequiredBandFromName("lenient"), RequiredBand::kLenient);
+  EXPECT_FALSE(RequiredBandFromName("miss").has_value());
+}
+
+TEST(TimingReportTest, UsesTheBandsTheFileRecords) {
+  auto doc = ThreeGestures();
+  // With a lenient band of 250 ms, the -300 ms gesture is a miss; the file must say so to be valid.
+  doc["summary"]["bands"]["lenient_abs_ms"] = 250.0;
+  doc["gestures"][1]["band"] = "miss";
+  const TimingReport f = ParseTimingReport(doc.dump(), "t.json");
+  EXPECT_EQ(GesturesOutsideBand(f, RequiredBand::kLenient), std::vector<int>{1});
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseTimingReport(text, "out/timing.json");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "report.input");
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(TimingReportTest, ErrorsNameFileAndField) {
+  auto doc = ThreeGestures();
+  doc["gestures"][2].erase("sim_stroke_ms");
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "[gesture.report.input] out/timing.json: gestures[2].sim_stroke_ms: required field is missing");
+
+  doc = ThreeGestures();
+  doc["gestures"][0]["delta_ms"] = "soon";
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "[gesture.report.input] out/timing.json: gestures[0].delta_ms: expected a number, got string");
+
+  doc = ThreeGestures();
+  doc["gestures"][0]["band"] = "lenient";
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "[gesture.report.input] out/timing.json: gestures[0].band: recorded band \"lenient\" but delta_ms -80.0 "
+            "is \"tight\" under summary.bands");
+
+  doc = ThreeGestures();
+  doc["gestures"][0]["band"] = "close";
+  EXPECT_NE(ErrorOf(doc.dump()).find("gestures[0].band: expected \"tight\", \"lenient\" or \"miss\""),
+            std::string::npos);
+
+  doc = ThreeGestures();
+  doc["summary"]["gestures"] = 4;
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "[gesture.report.input] out/timing.json: summary.gestures: says 4 gestures but \"gestures\" lists 3");
+
+  doc = ThreeGestures();
+  doc["summary"].erase("bands");
+  EXPECT_EQ(ErrorOf(doc.dump()), "[gesture.report.input] out/timing.json: summary.bands: required field is missing");
+
+  EXPECT_EQ(ErrorOf("[1, 2]"),
+            "[gesture.report.input] out/timing.json: expected a timing.json object with \"gestures\" and \"summary\"");
+  EXPECT_NE(ErrorOf("{\n\"gestures\": [\n,]}").find("out/timing.json:3:"), std::string::npos);
+  // A number too large for a double names file and line, not the JSON library's exception text.
+  const std::string overflow = ErrorOf("{\n\"gestures\": [],\n\"summary\": 1e999}");
+  EXPECT_NE(overflow.find("out/timing.json:3:"), std::string::npos) << overflow;
+  EXPECT_NE(overflow.find("1e999 is out of range"), std::string::npos) << overflow;
+  EXPECT_EQ(overflow.find("json.exception"), std::string::npos) << overflow;
+}
+
+TEST(TimingReportTest, UnreadableFileIsAReadError) {
+  const std::string dir = gesture::testing::TempDir("report");
+  const std::string paths[] = {dir + "/missing.json", dir};
+  for (const std::string& path : paths) {
+    try {
+      ReadTimingReport(path);
+      ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.id(), "report.read");
+      EXPECT_EQ(e.where().file, path);
+    }
+  }
+  gesture::testing::WriteBytes(dir + "/timing.json", ThreeGestures().dump());
+  EXPECT_EQ(ReadTimingReport(dir + "/timing.json").gestures.size(), 3u);
+}
+
+// Synchrony scores are optional: a report without them reads with no sync summary; present ones are read and
+// range-checked.
+TEST(TimingReportTest, SyncScoresAreOptional) {
+  const TimingReport old = ParseTimingReport(ThreeGestures().dump(2), "t.json");
+  EXPECT_FALSE(old.summary.sync.has_value());
+
+  nlohmann::json doc = ThreeGestures();
+  doc["summary"]["beat_consistency"] = 0.512;
+  doc["summary"]["beat_align"] = nullptr;
+  doc["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6},
+                                   {"joints", 3}};
+  const TimingReport f = ParseTimingReport(doc.dump(2), "t.json");
+  ASSERT_TRUE(f.summary.sync.has_value());
+  const SyncSummary& y = *f.summary.sync;
+  ASSERT_TRUE(y.beat_consistency.has_value());
+  EXPECT_DOUBLE_EQ(*y.beat_consistency, 0.512);
+  EXPECT_FALSE(y.beat_align.has_value());
+  EXPECT_EQ(y.audio_onsets, 9);
+  EXPECT_EQ(y.bc_motion_beats, 14);
+  EXPECT_EQ(y.beat_align_motion_beats, 6);
+  EXPECT_EQ(y.joints, 3);
+}
+
+TEST(TimingReportTest, SyncScoreOutsideUnitRangeIsAnError) {
+  nlohmann::json doc = ThreeGestures();
+  doc["summary"]["beat_align"] = 1.5;
+  try {
+    ParseTimingReport(doc.dump(2), "t.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "report.input");
+    EXPECT_EQ(e.where().field, "summary.beat_align");
+  }
+  doc = ThreeGestures();
+  doc["summary"]["sync_counts"] = {{"audio_onsets", "nine"}};
+  EXPECT_THROW(ParseTimingReport(doc.dump(2), "t.json"), Error);
+}
+
+// The writer's output reads back to the same report, and writing that again gives the same bytes: one format,
+// one owner.
+TEST(TimingReportTest, RoundTripIsExact) {
+  for (nlohmann::json doc : {ThreeGestures(), [] {
+                               auto d = ThreeGestures();
+                               d["gestures"][0]["frame_stroke_ms"] = nullptr;
+                               d["gestures"][0]["frame_delta_ms"] = nullptr;
+                               d["summary"]["beat_consistency"] = 0.512;
+                               d["summary"]["beat_align"] = 0.25;
+                               d["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14},
+                                                              {"beat_align_motion_beats", 6}, {"joints", 3}};
+                               return d;
+                             }()}) {
+    const TimingReport first = TimingReportFromJson(doc, "t.json");
+    const nlohmann::json written = TimingReportToJson(first);
+    EXPECT_EQ(written, doc);
+    const TimingReport second = ParseTimingReport(written.dump(2), "t.json");
+    EXPECT_EQ(TimingReportToJson(second).dump(2), written.dump(2));
+  }
+}
+
+// What the measurement fills in but timing.json does not record stays at its default when read back.
+TEST(TimingReportTest, UnrecordedPlanFieldsReadAsDefaults) {
+  TimingReport r;
+  r.summary.frame_period_ms = 1000.0 / 30.0;
+  r.summary.gestures = 1;
+  r.summary.tight = 1;
+  r.summary.pass = true;
+  MeasuredStroke m;
+  m.planned = {.word = "wave", .word_index = 3, .word_onset_ms = 812.04, .clip = "joy_high",
+               .stroke_joint = "neck_pitch", .stroke_direction = -1, .start_ms = 400.0, .entry_ms = 420.0,
+               .planned_stroke_ms = 732.0, .end_ms = 1400.0};
+  m.sim_stroke_ms = 780.0;
+  m.delta_ms = m.sim_stroke_ms - m.planned.word_onset_ms;
+  m.band = Band::kTight;
+  r.gestures.push_back(m);
+  const TimingReport back = TimingReportFromJson(TimingReportToJson(r), "t.json");
+  ASSERT_EQ(back.gestures.size(), 1u);
+  EXPECT_DOUBLE_EQ(back.gestures[0].planned.word_onset_ms, 812.0);  // rounded to 0.1 ms
+  EXPECT_EQ(back.gestures[0].planned.stroke_direction, 0);
+  EXPECT_DOUBLE_EQ(back.gestures[0].planned.end_ms, 0.0);
+  EXPECT_FALSE(back.gestures[0].frame_stroke_ms.has_value());
+  EXPECT_DOUBLE_EQ(back.summary.frame_period_ms, 33.3);
+}
+
+TEST(TimingReportTest, IntegersOutsideIntRangeAreRefused) {
+  auto doc = ThreeGestures();
+  doc["gestures"][0]["word_index"] = 4294967297LL;  // 2^32 + 1 must not wrap to 1
+  EXPECT_NE(ErrorOf(doc.dump()).find("gestures[0].word_index: expected an integer in"), std::string::npos);
+}
+
+// The synchrony scores are written only when set: rounded to 3 decimals, null when undefined.
+TEST(TimingReportTest, SyncScoresInTheSummary) {
+  TimingReport report;
+  report.summary.frame_period_ms = 1000.0 / 30.0;
+  EXPECT_FALSE(TimingReportToJson(report)["summary"].contains("beat_consistency"));
+  report.summary.sync = SyncSummary{.beat_consistency = 0.51249, .beat_align = std::nullopt, .audio_onsets = 9,
+                                    .bc_motion_beats = 14, .beat_align_motion_beats = 6, .joints = 3};
+  const nlohmann::json summary = TimingReportToJson(report)["summary"];
+  EXPECT_DOUBLE_EQ(summary["beat_consistency"].get<double>(), 0.512);
+  EXPECT_TRUE(summary["beat_align"].is_null());
+  EXPECT_EQ(summary["sync_counts"],
+            nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
+}
+
+}  // namespace
+}  // namespace gesture::report
