@@ -10,6 +10,7 @@ namespace gesture::review {
 namespace {
 
 using testing::SmallRender;
+using testing::SmallRenderWithoutGestures;
 
 size_t Count(const std::string& haystack, const std::string& needle) {
   size_t n = 0;

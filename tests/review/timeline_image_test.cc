@@ -11,6 +11,7 @@ namespace gesture::review {
 namespace {
 
 using testing::SmallRender;
+using testing::SmallRenderWithoutGestures;
 
 bool IsWhite(const image::Image& img, int x, int y) {
   const uint8_t* p = img.row(y) + x * 3;
