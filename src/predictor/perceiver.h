@@ -202,7 +202,7 @@ class PerceiverState {
                       std::span<float>, std::span<float>);
 
   // Forward's words on several threads: a shared word counter, and per thread a word whose tasks (segment x half
-  // of the latent rows) any thread may claim (perceiver.cc, RunWordsSplittingTheLast).
+  // of the latent rows) any thread may claim (perceiver_scheduler.cc, RunWordsSplittingTheLast).
   struct Split {
     std::atomic<int64_t> claim{kNoWord};  // (word << 32) | next task to claim; word -1: none published
     std::atomic<int> done{0};             // tasks finished

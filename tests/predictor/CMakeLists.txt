@@ -19,9 +19,11 @@ if(GESTURE_BUILD_BENCHMARKS)
 endif()
 
 # The engine compiled again with Eigen's runtime allocation check (asserts on): Forward must not allocate.
-add_executable(test_predictor_perceiver_no_malloc perceiver_no_malloc_test.cc
-  "${PROJECT_SOURCE_DIR}/src/predictor/perceiver.cc" "${PROJECT_SOURCE_DIR}/src/predictor/row_math.cc"
-  "${PROJECT_SOURCE_DIR}/src/predictor/config.cc")
+set(_engine_sources perceiver_weights perceiver_model perceiver_state perceiver_forward perceiver_scheduler
+  perceiver_reference perceiver_flops row_math config)
+list(TRANSFORM _engine_sources PREPEND "${PROJECT_SOURCE_DIR}/src/predictor/")
+list(TRANSFORM _engine_sources APPEND ".cc")
+add_executable(test_predictor_perceiver_no_malloc perceiver_no_malloc_test.cc ${_engine_sources})
 target_compile_definitions(test_predictor_perceiver_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_predictor_perceiver_no_malloc PRIVATE -UNDEBUG)
 target_include_directories(test_predictor_perceiver_no_malloc PRIVATE "${PROJECT_SOURCE_DIR}/src" "${PROJECT_SOURCE_DIR}/tests")
