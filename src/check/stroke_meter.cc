@@ -21,10 +21,11 @@ Error NoSamples(const StrokeWindow& w) {
 
 }  // namespace
 
-StrokeMeter::StrokeMeter(std::vector<PlannedStroke> planned, const sim::SimModel& model, StrokeMeterParams params)
+StrokeMeter::StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::SimModel& model,
+                         StrokeMeterParams params)
     : planned_(std::move(planned)), params_(params) {
   const auto& joints = model.joints();
-  for (const PlannedStroke& p : planned_) {
+  for (const report::PlannedStroke& p : planned_) {
     const auto it = std::find_if(joints.begin(), joints.end(), [&](const sim::Joint& j) { return j.name == p.stroke_joint; });
     if (it == joints.end()) throw UnknownStrokeJoint(p);
     sim_.push_back({.window = MeasureWindow(p, params_.measure), .column = static_cast<size_t>(it - joints.begin())});
@@ -180,7 +181,7 @@ void StrokeMeter::OnEnd() {
   previous_ = nullptr;
 }
 
-TimingReport StrokeMeter::Report(double fps) const {
+report::TimingReport StrokeMeter::Report(double fps) const {
   if (!ended_) throw Error("check.window", "the playback has not ended");
   const bool have_frames = !frame_times_s_.empty();
   std::vector<double> sim_s, frame_s;

@@ -34,14 +34,14 @@ struct StrokeMeterParams {
 class StrokeMeter : public render::PlaybackObserver {
  public:
   // Throws Error "check.stroke_joint" when a planned stroke's joint is not a joint of the model.
-  StrokeMeter(std::vector<PlannedStroke> planned, const sim::SimModel& model, StrokeMeterParams params = {});
+  StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::SimModel& model, StrokeMeterParams params = {});
 
   void OnStep(const sim::SimState& state) override;
   void OnFrame(double t, const image::Image& frame) override;
   void OnEnd() override;
 
   // After OnEnd (Play calls it). Throws Error "check.window" for a window without samples (or frames).
-  TimingReport Report(double fps) const;
+  report::TimingReport Report(double fps) const;
 
   // With keep_stroke_frames and frames: the thumbnail nearest gesture i's measured frame stroke, and the time it
   // was shown; nullptr (and 0) otherwise.
@@ -76,7 +76,7 @@ class StrokeMeter : public render::PlaybackObserver {
   void ProcessFrame(size_t index, const Thumbnail& thumbnail);
   void CloseFrameWindow(size_t gesture);
 
-  std::vector<PlannedStroke> planned_;
+  std::vector<report::PlannedStroke> planned_;
   StrokeMeterParams params_;
   std::vector<size_t> by_begin_;  // gestures by window begin
 

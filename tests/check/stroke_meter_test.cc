@@ -12,7 +12,7 @@ namespace {
 
 const std::string kHaru = std::string(GESTURE_SOURCE_ROOT) + "/robots/haru/scene.xml";
 
-double Nod(double t_ms, const PlannedStroke& p) {
+double Nod(double t_ms, const report::PlannedStroke& p) {
   const double half = p.planned_stroke_ms - p.start_ms;
   const double x = (t_ms - p.planned_stroke_ms) / half;
   return std::abs(x) < 1.0 ? 0.3 * 0.5 * (1.0 + std::cos(M_PI * x)) : 0.0;
@@ -23,7 +23,7 @@ double Nod(double t_ms, const PlannedStroke& p) {
 TEST(StrokeMeterTest, MatchesTheMeasurementOnKeptFramesAndTrajectory) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const int neck = model.JointIndex("neck_pitch");
-  const std::vector<PlannedStroke> planned = {
+  const std::vector<report::PlannedStroke> planned = {
       {.word = "big", .word_index = 2, .word_onset_ms = 600, .clip = "nod", .stroke_joint = "neck_pitch",
        .stroke_direction = 1, .start_ms = 200, .planned_stroke_ms = 520, .end_ms = 900},
       {.word = "late", .word_index = 5, .word_onset_ms = 700, .clip = "nod", .stroke_joint = "neck_pitch",
@@ -39,9 +39,9 @@ TEST(StrokeMeterTest, MatchesTheMeasurementOnKeptFramesAndTrajectory) {
         command.targets[static_cast<size_t>(neck)] = Nod(t * 1000.0, planned[0]) + Nod(t * 1000.0, planned[1]);
       },
       {&meter});
-  const TimingReport kept = MeasureTimings(planned, playback, fps);
-  const TimingReport streamed = meter.Report(fps);
-  EXPECT_EQ(TimingReportToJson(streamed).dump(), TimingReportToJson(kept).dump());
+  const report::TimingReport kept = MeasureTimings(planned, playback, fps);
+  const report::TimingReport streamed = meter.Report(fps);
+  EXPECT_EQ(report::TimingReportToJson(streamed).dump(), report::TimingReportToJson(kept).dump());
   ASSERT_EQ(streamed.gestures.size(), kept.gestures.size());
   for (size_t i = 0; i < kept.gestures.size(); ++i) {
     EXPECT_EQ(streamed.gestures[i].sim_stroke_ms, kept.gestures[i].sim_stroke_ms) << i;
@@ -65,7 +65,7 @@ TEST(StrokeMeterTest, MatchesTheMeasurementOnKeptFramesAndTrajectory) {
 TEST(StrokeMeterTest, KeptThumbnailsDoNotGrowWithTheNumberOfFrames) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   auto peak_held = [&](double seconds, bool keep_stroke_frames, size_t* gestures) {
-    std::vector<PlannedStroke> planned;
+    std::vector<report::PlannedStroke> planned;
     for (double s = 0.5; s + 0.6 < seconds; s += 0.7) {  // one gesture every 0.7 s, windows 0.55 s long
       planned.push_back({.word = "w", .clip = "nod", .stroke_joint = "neck_pitch", .start_ms = 1000 * s,
                          .planned_stroke_ms = 1000 * (s + 0.3), .end_ms = 1000 * (s + 0.6)});

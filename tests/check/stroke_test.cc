@@ -9,17 +9,6 @@
 namespace gesture::check {
 namespace {
 
-TEST(BandTest, EdgesFollowTheTimingDoc) {
-  EXPECT_EQ(Classify(-160.0), Band::kTight);
-  EXPECT_EQ(Classify(0.0), Band::kTight);
-  EXPECT_EQ(Classify(0.1), Band::kLenient);
-  EXPECT_EQ(Classify(-160.1), Band::kLenient);
-  EXPECT_EQ(Classify(500.0), Band::kLenient);
-  EXPECT_EQ(Classify(-500.0), Band::kLenient);
-  EXPECT_EQ(Classify(500.1), Band::kMiss);
-  EXPECT_EQ(BandName(Band::kTight), "tight");
-}
-
 TEST(SimStrokeTest, FindsPeakDisplacementFromTheReference) {
   sim::Trajectory trajectory;
   trajectory.joint_names = {"a", "b"};

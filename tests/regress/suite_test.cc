@@ -102,7 +102,8 @@ TEST(SuiteTest, ShippedGoldensCoverEveryClip) {
   for (const SuiteCase& c : suite.cases) {
     const report::TimingReport golden = report::ReadTimingReport(suite.GoldenDir(c) + "/timing.json");
     EXPECT_GT(golden.gestures.size(), 0u) << c.id;
-    for (const auto& g : golden.gestures) {
+    for (const auto& measured : golden.gestures) {
+      const report::PlannedStroke& g = measured.planned;
       played.insert(g.clip);
       EXPECT_TRUE(fs::exists(suite.GoldenDir(c) + "/frames/" + StrokeFrameName(g.word_index, g.word)))
           << c.id << " " << g.word;
