@@ -9,6 +9,7 @@
 #include "core/emotion.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/json_util.h"
 
 namespace gesture::animation {
@@ -252,15 +253,9 @@ class Parser {
     for (int i = 0; i < 3; ++i) {
       const std::string f = field + "[" + std::to_string(i) + "]";
       c[i] = Number(v[i], f);
-      if (c[i] < 0.0 || c[i] > 1.0) Fail("clip.value", f, "colour component " + Fmt(c[i]) + " outside 0..1");
+      if (c[i] < 0.0 || c[i] > 1.0) Fail("clip.value", f, "colour component " + FormatNumber(c[i]) + " outside 0..1");
     }
     return {c[0], c[1], c[2]};
-  }
-
-  static std::string Fmt(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
   }
 
   Clip Parse(const json& doc) const {
@@ -275,7 +270,7 @@ class Parser {
     const double duration = Number(Require(doc, "", "duration_s"), "duration_s");
     if (duration <= 0.0 || duration > kMaxClipDurationS)
       Fail("clip.value", "duration_s",
-           "duration " + Fmt(duration) + " must be > 0 and at most " + Fmt(kMaxClipDurationS) + " s");
+           "duration " + FormatNumber(duration) + " must be > 0 and at most " + FormatNumber(kMaxClipDurationS) + " s");
     const bool loop = doc.contains("loop") ? Bool(doc["loop"], "loop") : false;
     const std::string stroke_joint = String(Require(doc, "", "stroke_joint"), "stroke_joint");
 
@@ -289,11 +284,12 @@ class Parser {
       const std::string f = std::string("sync.") + names[i];
       *slots[i] = Number(Require(sync_json, "sync", names[i]), f);
       if (*slots[i] < 0.0 || *slots[i] > duration)
-        Fail("clip.value", f, "sync point " + Fmt(*slots[i]) + " s outside the clip [0, " + Fmt(duration) + "]");
+        Fail("clip.value", f,
+             "sync point " + FormatNumber(*slots[i]) + " s outside the clip [0, " + FormatNumber(duration) + "]");
       if (i > 0 && *slots[i] < *slots[i - 1])
         Fail("clip.order", f,
-             std::string("sync points must be ordered start <= ready <= stroke <= relax <= end; ") + names[i] +
-                 " " + Fmt(*slots[i]) + " < " + names[i - 1] + " " + Fmt(*slots[i - 1]));
+             std::string("sync points must be ordered start <= ready <= stroke <= relax <= end; ") + names[i] + " " +
+                 FormatNumber(*slots[i]) + " < " + names[i - 1] + " " + FormatNumber(*slots[i - 1]));
     }
 
     // tracks
@@ -321,10 +317,11 @@ class Parser {
         if (kj.contains("interpolation")) key.interpolation = Interp(kj["interpolation"], kp + ".interpolation");
         if (key.time_s < 0.0 || key.time_s > duration)
           Fail("clip.value", kp + ".time_s",
-               "key time " + Fmt(key.time_s) + " s outside the clip [0, " + Fmt(duration) + "]");
+               "key time " + FormatNumber(key.time_s) + " s outside the clip [0, " + FormatNumber(duration) + "]");
         if (ki > 0 && key.time_s <= track.keys.back().time_s)
           Fail("clip.order", kp + ".time_s",
-               "key times must increase strictly; " + Fmt(key.time_s) + " after " + Fmt(track.keys.back().time_s));
+               "key times must increase strictly; " + FormatNumber(key.time_s) + " after " +
+                   FormatNumber(track.keys.back().time_s));
         track.keys.push_back(key);
       }
       tracks.push_back(std::move(track));
@@ -344,10 +341,11 @@ class Parser {
         key.time_s = Number(Require(ej, ep, "time_s"), ep + ".time_s");
         if (key.time_s < 0.0 || key.time_s > duration)
           Fail("clip.value", ep + ".time_s",
-               "key time " + Fmt(key.time_s) + " s outside the clip [0, " + Fmt(duration) + "]");
+               "key time " + FormatNumber(key.time_s) + " s outside the clip [0, " + FormatNumber(duration) + "]");
         if (ei > 0 && key.time_s <= eye_keys.back().time_s)
           Fail("clip.order", ep + ".time_s",
-               "key times must increase strictly; " + Fmt(key.time_s) + " after " + Fmt(eye_keys.back().time_s));
+               "key times must increase strictly; " + FormatNumber(key.time_s) + " after " +
+                   FormatNumber(eye_keys.back().time_s));
         const bool has_both = ej.contains("rgb");
         const bool has_left = ej.contains("left"), has_right = ej.contains("right");
         if (has_both && (has_left || has_right))
@@ -392,10 +390,10 @@ class Parser {
       a.at_bin_min = Number(Require(aj, "amplitude", "at_bin_min"), "amplitude.at_bin_min");
       a.at_bin_max = Number(Require(aj, "amplitude", "at_bin_max"), "amplitude.at_bin_max");
       for (const auto& [value, f] : {std::pair{a.at_bin_min, "amplitude.at_bin_min"}, {a.at_bin_max, "amplitude.at_bin_max"}})
-        if (!(value > 0.0)) Fail("clip.value", f, "amplitude scale " + Fmt(value) + " must be > 0");
+        if (!(value > 0.0)) Fail("clip.value", f, "amplitude scale " + FormatNumber(value) + " must be > 0");
       if (a.at_bin_min > a.at_bin_max)
         Fail("clip.order", "amplitude.at_bin_max",
-             "at_bin_max " + Fmt(a.at_bin_max) + " is below at_bin_min " + Fmt(a.at_bin_min) +
+             "at_bin_max " + FormatNumber(a.at_bin_max) + " is below at_bin_min " + FormatNumber(a.at_bin_min) +
                  " (a stronger intensity must not give a smaller motion)");
       if (loop) Fail("clip.value", "amplitude", "a looping clip (the idle layer) is not scaled; remove \"amplitude\"");
       amplitude = a;

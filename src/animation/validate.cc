@@ -1,17 +1,12 @@
 #include "animation/validate.h"
 
 #include <cmath>
-#include <cstdio>
+
+#include "core/format.h"
 
 namespace gesture::animation {
 
 namespace {
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 std::string Where(const Clip& clip, const Track& track) {
   return "clip '" + clip.name() + "' track '" + track.joint + "'";
@@ -31,7 +26,9 @@ void CheckLimits(const Clip& clip, const Track& track, const JointLimit* joint, 
   const auto& keys = track.keys;
   const std::string at = scale == 1.0 ? "" : " at amplitude.at_bin_max";
   auto shown = [&](double written) {
-    return scale == 1.0 ? Fmt(written) : Fmt(written * scale) + " (" + Fmt(written) + " x " + Fmt(scale) + ")";
+    return scale == 1.0 ? FormatNumber(written, 4)
+                        : FormatNumber(written * scale, 4) + " (" + FormatNumber(written, 4) + " x " +
+                              FormatNumber(scale, 4) + ")";
   };
   // Positions at the keys (the values an author wrote).
   bool key_out_of_range = false;
@@ -40,11 +37,13 @@ void CheckLimits(const Clip& clip, const Track& track, const JointLimit* joint, 
     const std::string field = Where(clip, track) + " key " + std::to_string(k) + at;
     if (v > joint->upper) {
       add("clip.position_limit", field,
-          "value " + shown(keys[k].value) + " exceeds upper limit " + Fmt(joint->upper) + " " + joint->Unit());
+          "value " + shown(keys[k].value) + " exceeds upper limit " + FormatNumber(joint->upper, 4) + " " +
+              joint->Unit());
       key_out_of_range = true;
     } else if (v < joint->lower) {
       add("clip.position_limit", field,
-          "value " + shown(keys[k].value) + " is below lower limit " + Fmt(joint->lower) + " " + joint->Unit());
+          "value " + shown(keys[k].value) + " is below lower limit " + FormatNumber(joint->lower, 4) + " " +
+              joint->Unit());
       key_out_of_range = true;
     }
   }
@@ -55,8 +54,8 @@ void CheckLimits(const Clip& clip, const Track& track, const JointLimit* joint, 
       const double jump = keys[k + 1].value - keys[k].value;
       if (jump != 0.0)
         add("clip.velocity_limit", field,
-            "step of " + shown(jump) + " " + joint->Unit() + " at " + Fmt(keys[k + 1].time_s) +
-                " s is an instantaneous jump (velocity limit " + Fmt(joint->velocity) + " " +
+            "step of " + shown(jump) + " " + joint->Unit() + " at " + FormatNumber(keys[k + 1].time_s, 4) +
+                " s is an instantaneous jump (velocity limit " + FormatNumber(joint->velocity, 4) + " " +
                 joint->VelocityUnit() + "); use linear or cubic");
       continue;
     }
@@ -71,12 +70,14 @@ void CheckLimits(const Clip& clip, const Track& track, const JointLimit* joint, 
     });
     if (worst_over > 1e-12 && !key_out_of_range)
       add("clip.position_limit", field,
-          "curve reaches " + shown(worst_over_v / scale) + " " + joint->Unit() + " at " + Fmt(worst_over_t) +
-              " s, outside the limits [" + Fmt(joint->lower) + ", " + Fmt(joint->upper) + "]");
+          "curve reaches " + shown(worst_over_v / scale) + " " + joint->Unit() + " at " +
+              FormatNumber(worst_over_t, 4) + " s, outside the limits [" + FormatNumber(joint->lower, 4) + ", " +
+              FormatNumber(joint->upper, 4) + "]");
     if (worst_speed > joint->velocity * (1.0 + 1e-9))
       add("clip.velocity_limit", field,
-          "speed " + shown(worst_speed / scale) + " " + joint->VelocityUnit() + " at " + Fmt(worst_speed_t) +
-              " s exceeds velocity limit " + Fmt(joint->velocity) + " " + joint->VelocityUnit());
+          "speed " + shown(worst_speed / scale) + " " + joint->VelocityUnit() + " at " +
+              FormatNumber(worst_speed_t, 4) + " s exceeds velocity limit " + FormatNumber(joint->velocity, 4) + " " +
+              joint->VelocityUnit());
   }
 }
 
@@ -124,13 +125,13 @@ std::vector<Error> ValidateClip(const Clip& clip, const RobotLimits& robot, cons
           std::abs(keys.back().time_s - clip.duration_s()) > 1e-9)
         add("clip.loop_seam", Where(clip, track),
             "a looping track must have keys at 0 and at duration_s with equal values (got " +
-                Fmt(keys.front().value) + " at " + Fmt(keys.front().time_s) + " s and " + Fmt(keys.back().value) +
-                " at " + Fmt(keys.back().time_s) + " s)");
+                FormatNumber(keys.front().value, 4) + " at " + FormatNumber(keys.front().time_s, 4) + " s and " +
+                FormatNumber(keys.back().value, 4) + " at " + FormatNumber(keys.back().time_s, 4) + " s)");
     } else if (std::abs(keys.front().value) > params.home_tolerance ||
                std::abs(keys.back().value) > params.home_tolerance) {
       add("clip.not_home", Where(clip, track),
-          "a one-shot clip must start and end at the home pose 0 (first value " + Fmt(keys.front().value) +
-              ", last value " + Fmt(keys.back().value) + ")");
+          "a one-shot clip must start and end at the home pose 0 (first value " + FormatNumber(keys.front().value, 4) +
+              ", last value " + FormatNumber(keys.back().value, 4) + ")");
     }
   }
 
@@ -140,9 +141,10 @@ std::vector<Error> ValidateClip(const Clip& clip, const RobotLimits& robot, cons
     const double peak = PeakDisplacementTime(clip.tracks()[stroke_track], params.samples_per_segment);
     if (std::abs(peak - clip.sync().stroke) > params.stroke_tolerance_s)
       issues.emplace_back("clip.stroke_mismatch",
-                          "sync.stroke " + Fmt(clip.sync().stroke) + " s is not at the peak displacement of '" +
-                              clip.stroke_joint() + "' (" + Fmt(peak) + " s; tolerance " +
-                              Fmt(params.stroke_tolerance_s) + " s)",
+                          "sync.stroke " + FormatNumber(clip.sync().stroke, 4) +
+                              " s is not at the peak displacement of '" + clip.stroke_joint() + "' (" +
+                              FormatNumber(peak, 4) + " s; tolerance " + FormatNumber(params.stroke_tolerance_s, 4) +
+                              " s)",
                           Location{.file = file, .field = "clip '" + clip.name() + "' sync.stroke"});
   }
   return issues;

@@ -141,8 +141,7 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
 }  // namespace
 
 nlohmann::json BatchItem::Spec() const {
-  char size[32];
-  std::snprintf(size, sizeof size, "%dx%d", width, height);
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
   return {{"id", id},           {"text", text},       {"timings", timings}, {"audio", audio},
           {"emotion", emotion}, {"mapping", mapping}, {"model", model},     {"quality", quality},
           {"size", size},       {"camera", camera},   {"fps", fps},         {"lead_ms", lead_ms},

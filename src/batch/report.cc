@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/json_util.h"
 #include "core/file_util.h"
+#include "core/format.h"
 
 namespace gesture::batch {
 namespace {
@@ -235,9 +236,7 @@ std::string DescribeResult(const ItemResult& r) {
     buf[0] = '\0';
   }
   std::string out = r.status + " " + r.id + ": " + (r.error.empty() ? std::string(buf) : r.error);
-  char wall[32];
-  std::snprintf(wall, sizeof wall, " (%.1f s)", r.wall_s);
-  return out + wall;
+  return out + " (" + FormatFixed(r.wall_s, 1) + " s)";
 }
 
 }  // namespace gesture::batch

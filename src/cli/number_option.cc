@@ -2,19 +2,13 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::cli {
 namespace {
-
-std::string Format(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 // The long name of a CLI11 option spec: "-j,--jobs" -> "--jobs".
 std::string FlagName(const std::string& spec) {
@@ -45,7 +39,9 @@ CLI::Option* AddInteger(CLI::App& command, const std::string& name, T& target, c
 
 }  // namespace
 
-std::string FormatRange(NumberRange range) { return "[" + Format(range.min) + ", " + Format(range.max) + "]"; }
+std::string FormatRange(NumberRange range) {
+  return "[" + FormatNumber(range.min, 10) + ", " + FormatNumber(range.max, 10) + "]";
+}
 
 double ParseNumberArgument(const std::string& text, const std::string& flag, NumberRange range) {
   const std::string_view s = Unsigned(text);
@@ -77,7 +73,7 @@ CLI::Option* AddNumber(CLI::App& command, const std::string& name, double& targe
           name, [&target, flag, range](const std::string& text) { target = ParseNumberArgument(text, flag, range); },
           help + " (in " + FormatRange(range) + ")")
       ->type_name("NUMBER")
-      ->default_str(Format(target));
+      ->default_str(FormatNumber(target, 10));
 }
 
 CLI::Option* AddNumber(CLI::App& command, const std::string& name, int& target, const std::string& help,

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include "core/format.h"
 
 namespace gesture {
 namespace {
@@ -31,12 +32,6 @@ std::string Reason(const std::string& what) {
     if (colon != std::string::npos) s = s.substr(colon + 2);
   }
   return s;
-}
-
-std::string Format(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 }  // namespace
@@ -72,7 +67,7 @@ int JsonInt(const nlohmann::json& value, int min, int max, const std::string& id
   const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!value.is_number_integer()) {
     throw Error(id, "expected an integer in " + range + ", got " +
-                        (value.is_number() ? Format(value.get<double>()) : std::string(value.type_name())),
+                        (value.is_number() ? FormatNumber(value.get<double>()) : std::string(value.type_name())),
                 where);
   }
   // unsigned values above INT64_MAX and signed ones outside [min, max] are refused before any narrowing
@@ -91,10 +86,11 @@ int JsonInt(const nlohmann::json& value, int min, int max, const std::string& id
 }
 
 double JsonNumber(const nlohmann::json& value, double min, double max, const std::string& id, const Location& where) {
-  const std::string range = "[" + Format(min) + ", " + Format(max) + "]";
+  const std::string range = "[" + FormatNumber(min) + ", " + FormatNumber(max) + "]";
   if (!value.is_number()) throw Error(id, "expected a number in " + range + ", got " + value.type_name(), where);
   const double v = value.get<double>();
-  if (!std::isfinite(v) || v < min || v > max) throw Error(id, "expected a number in " + range + ", got " + Format(v), where);
+  if (!std::isfinite(v) || v < min || v > max)
+    throw Error(id, "expected a number in " + range + ", got " + FormatNumber(v), where);
   return v;
 }
 

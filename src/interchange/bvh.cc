@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::interchange {
 namespace {
@@ -94,11 +94,7 @@ std::vector<ExportJoint> ExportJoints(const animation::RobotKinematics& k) {
   return out;
 }
 
-std::string Fixed(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6f", std::abs(v) < 5e-7 ? 0.0 : v);
-  return text;
-}
+std::string Fixed(double v) { return FormatFixed(std::abs(v) < 5e-7 ? 0.0 : v, 6); }
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_util.h"
+#include "core/format.h"
 #include "mapping/tile_video.h"
 
 namespace gesture::mapping {
@@ -17,9 +18,7 @@ nlohmann::json OptionalMs(const std::optional<double>& v) { return v ? nlohmann:
 
 std::string FormatMs(const std::optional<double>& v, bool sign = false) {
   if (!v) return "-";
-  char text[32];
-  std::snprintf(text, sizeof text, sign ? "%+.1f" : "%.1f", *v);
-  return text;
+  return sign ? FormatSignedFixed(*v, 1) : FormatFixed(*v, 1);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "check/stroke_meter.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/interrupt.h"
 #include "core/paths.h"
 #include "interchange/bvh.h"
@@ -91,11 +92,7 @@ check::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositi
                          .beat_align_motion_beats = static_cast<int>(scores.kinetic_beats_s.size()),
                          .joints = static_cast<int>(scores.joints.size())};
   if (progress) {
-    auto fmt = [](const std::optional<double>& v) {
-      char buf[16] = "n/a";
-      if (v) std::snprintf(buf, sizeof buf, "%.3f", *v);
-      return std::string(buf);
-    };
+    auto fmt = [](const std::optional<double>& v) { return v ? FormatFixed(*v, 3) : std::string("n/a"); };
     std::fprintf(stderr, "[sync] BC %s, BeatAlign %s (%d onsets, %d joints) %.1f ms\n", fmt(out.beat_consistency).c_str(),
                  fmt(out.beat_align).c_str(), out.audio_onsets, out.joints,
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());

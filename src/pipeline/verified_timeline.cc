@@ -1,10 +1,10 @@
 #include "pipeline/verified_timeline.h"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "check/calibrate.h"
 #include "check/stroke_meter.h"
+#include "core/format.h"
 #include "golden/bands.h"
 #include "render/playback.h"
 
@@ -73,12 +73,10 @@ VerifiedTimeline BuildVerifiedTimeline(const sim::SimModel& model, const std::ve
     for (size_t i = 0; i < gestures.size() && i < report.gestures.size(); ++i) {
       const check::MeasuredStroke& m = report.gestures[i];
       if (!Blended(gestures[i]) || m.band == golden::Band::kTight) continue;
-      char why[200];
-      std::snprintf(why, sizeof why,
-                    "blended, the simulated robot's stroke lands %+.1f ms from the word onset, outside the tight "
-                    "band [-160, 0] (verification playback %d)",
-                    m.delta_ms, out.rounds);
-      params.unreachable_words[gestures[i].word_index] = why;
+      params.unreachable_words[gestures[i].word_index] =
+          "blended, the simulated robot's stroke lands " + FormatSignedFixed(m.delta_ms, 1) +
+          " ms from the word onset, outside the tight band [-160, 0] (verification playback " +
+          std::to_string(out.rounds) + ")";
       out.unreachable.push_back(gestures[i].word_index);
       missed = true;
     }

@@ -16,18 +16,13 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/subprocess.h"
 
 extern char** environ;
 
 namespace gesture::render {
 namespace {
-
-std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%g", value);
-  return buffer;
-}
 
 std::string LogTail(const std::string& log_path) {
   std::string log;

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/emotion.h"
+#include "core/format.h"
 
 namespace gesture::schedule {
 
@@ -15,18 +16,12 @@ namespace {
 // Times are written in ms rounded to 1 us, so goldens do not depend on the last bits of a double.
 double Ms(double v) { return std::round(v * 1000.0) / 1000.0; }
 
-std::string Seconds(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", s);
-  return buf;
-}
-
 // "s1:w3-0.080" / "s1:w3+0.120": a BML sync-point reference to word mark w<index> with an offset in seconds.
 std::string SyncRef(int word_index, double offset_ms) {
   const double s = std::round(offset_ms) / 1000.0;
   std::string out = "s1:w" + std::to_string(word_index);
   if (std::abs(s) < 0.0005) return out;
-  return out + (s < 0 ? "-" : "+") + Seconds(std::abs(s));
+  return out + (s < 0 ? "-" : "+") + FormatFixed(std::abs(s), 3);
 }
 
 std::string XmlEscape(const std::string& s) {
@@ -161,9 +156,7 @@ std::string TimelineToWebVtt(const Timeline& tl) {
     out += "\nw" + std::to_string(i) + "\n" + VttTimestamp(w.start_ms) + " --> " +
            VttTimestamp(std::max(w.end_ms, w.start_ms + 1.0)) + "\n" + VttEscape(w.text);
     if (auto it = by_word.find(static_cast<int>(i)); it != by_word.end()) {
-      char intensity[16];
-      std::snprintf(intensity, sizeof intensity, "%.2f", it->second->intensity);
-      out += " [" + it->second->clip + ", intensity " + intensity + "]";
+      out += " [" + it->second->clip + ", intensity " + FormatFixed(it->second->intensity, 2) + "]";
     }
     out += "\n";
   }

@@ -2,28 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "schedule/overrides.h"
 #include "text/words.h"
 
 namespace gesture::schedule {
 
 namespace {
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
-std::string Fmt3(double v) {  // speeds: the eye joints' limits are 0.15 m/s
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 constexpr double kBlendStepMs = 2.0;      // sampling of the blend check (the control step of the simulation)
 constexpr double kHandoffStepMs = 10.0;  // hand-over times tried, from the earliest possible on
@@ -56,7 +44,6 @@ double FadeMs(const ScheduledGesture& g, double t_ms, const animation::RobotLimi
   }
   return fade;
 }
-
 
 // Commanded targets (no idle layer, no clamping) of a few gestures at t_ms, added into q (one per joint).
 void AddGestures(const std::vector<const ScheduledGesture*>& gestures, double t_ms, std::vector<double>& q) {
@@ -108,7 +95,7 @@ std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGestu
   if (before_prev) active.push_back(before_prev);
   const double stroke_ms = next.CommandedStrokeMs();
   if (stroke_ms - blend_start_ms < 2.0 * kBlendStepMs)
-    return "only " + Fmt(stroke_ms - blend_start_ms) + " ms between the blend start and the stroke";
+    return "only " + FormatFixed(stroke_ms - blend_start_ms, 1) + " ms between the blend start and the stroke";
   const size_t n = robot.joints.size();
   std::vector<double> q(n, 0.0), q_prev(n, 0.0);
   AddGestures(active, blend_start_ms, q_prev);
@@ -118,10 +105,12 @@ std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGestu
     for (size_t j = 0; j < n; ++j) {
       const double speed = std::abs(q[j] - q_prev[j]) / (kBlendStepMs / 1000.0);
       const double limit = robot.joints[j].velocity * p.velocity_fraction;
+      // speeds to 3 significant digits: the eye joints' limits are 0.15 m/s
       if (speed > limit)
-        return "the blend moves " + robot.joints[j].name + " at " + Fmt3(speed) + " " +
-               robot.joints[j].VelocityUnit() + " at " + Fmt(t) + " ms, above " + Fmt3(limit) + " " +
-               robot.joints[j].VelocityUnit() + " (" + Fmt(p.velocity_fraction * 100) + "% of its limit)";
+        return "the blend moves " + robot.joints[j].name + " at " + FormatNumber(speed, 3) + " " +
+               robot.joints[j].VelocityUnit() + " at " + FormatFixed(t, 1) + " ms, above " + FormatNumber(limit, 3) +
+               " " + robot.joints[j].VelocityUnit() + " (" + FormatFixed(p.velocity_fraction * 100, 1) +
+               "% of its limit)";
     }
     std::swap(q, q_prev);
   }
@@ -131,8 +120,8 @@ std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGestu
     const auto peak = BlendedStrokePeakMs(active, *g, robot);
     if (peak && std::abs(*peak - g->CommandedStrokeMs()) > p.stroke_visible_ms)
       return "blending '" + (prev ? prev->word : std::string("(home)")) + "' into '" + next.word + "' moves the " +
-             g->clip_ptr->stroke_joint() + " peak of '" + g->word + "' to " + Fmt(*peak) +
-             " ms, away from its stroke at " + Fmt(g->CommandedStrokeMs()) + " ms";
+             g->clip_ptr->stroke_joint() + " peak of '" + g->word + "' to " + FormatFixed(*peak, 1) +
+             " ms, away from its stroke at " + FormatFixed(g->CommandedStrokeMs(), 1) + " ms";
   }
   return "";
 }
@@ -149,9 +138,10 @@ double ScheduledGesture::WeightAt(double t_ms) const {
 Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std::vector<WordTiming>& timings,
                        Emotion emotion, const animation::Library& library, const ScheduleParams& params) {
   if (params.lead_ms < kTightBandMinMs || params.lead_ms > kTightBandMaxMs)
-    throw Error("schedule.lead_out_of_band",
-                "lead " + Fmt(params.lead_ms) + " ms is outside the tight band [-160, 0] ms (stroke - onset)",
-                {.field = "lead_ms"});
+    throw Error(
+        "schedule.lead_out_of_band",
+        "lead " + FormatFixed(params.lead_ms, 1) + " ms is outside the tight band [-160, 0] ms (stroke - onset)",
+        {.field = "lead_ms"});
   if (!(params.blend_ms > 0.0)) throw Error("schedule.params", "blend_ms must be > 0", {.field = "blend_ms"});
   if (!(params.fade_speed_fraction > 0.0))
     throw Error("schedule.params", "fade_speed_fraction must be > 0", {.field = "fade_speed_fraction"});
@@ -253,8 +243,8 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
           }
           if (!why.empty()) {
             drop(g, kDropBeforeStart,
-                 "clip '" + g.clip + "' needs " + Fmt(clip->sync().stroke * 1000.0 + g.stroke_lag_ms) +
-                     " ms before its stroke; starting at 0 puts the stroke " + Fmt(delta) +
+                 "clip '" + g.clip + "' needs " + FormatFixed(clip->sync().stroke * 1000.0 + g.stroke_lag_ms, 1) +
+                     " ms before its stroke; starting at 0 puts the stroke " + FormatFixed(delta, 1) +
                      " ms after the word onset (tight band ends at 0), and entering it late fails: " + why);
             continue;
           }
@@ -264,8 +254,9 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       // 3. Room to stroke and settle before the audio ends.
       if (g.planned_stroke_ms + params.blend_ms > tl.audio_end_ms_) {
         drop(g, kDropAfterEnd,
-             "stroke at " + Fmt(g.planned_stroke_ms) + " ms leaves less than " + Fmt(params.blend_ms) +
-                 " ms to settle before the audio end at " + Fmt(tl.audio_end_ms_) + " ms");
+             "stroke at " + FormatFixed(g.planned_stroke_ms, 1) + " ms leaves less than " +
+                 FormatFixed(params.blend_ms, 1) + " ms to settle before the audio end at " +
+                 FormatFixed(tl.audio_end_ms_, 1) + " ms");
         continue;
       }
       g.forced = r.forced;
@@ -303,9 +294,9 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
           const double earliest = std::max({g.start_ms, g.entry_ms, prev.planned_stroke_ms, prev.full_weight_ms});
           ScheduledGesture blended_prev = prev;
           ScheduledGesture blended = g;
-          std::string why = "the previous stroke ('" + prev.word + "', " + Fmt(prev.planned_stroke_ms) +
-                            " ms) leaves no time before this stroke is commanded at " + Fmt(g.CommandedStrokeMs()) +
-                            " ms";
+          std::string why = "the previous stroke ('" + prev.word + "', " + FormatFixed(prev.planned_stroke_ms, 1) +
+                            " ms) leaves no time before this stroke is commanded at " +
+                            FormatFixed(g.CommandedStrokeMs(), 1) + " ms";
           for (double handoff = earliest; handoff < g.CommandedStrokeMs() - 2.0 * kBlendStepMs;
                handoff += kHandoffStepMs) {
             blended = g;
@@ -321,9 +312,9 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
               break;
             }
             // Report the earliest and the latest hand-over tried: one usually hides a stroke, the other is too fast.
-            why = handoff == earliest ? "hand-over at " + Fmt(handoff) + " ms: " + at
-                                      : why.substr(0, why.find("; latest")) + "; latest hand-over at " + Fmt(handoff) +
-                                            " ms: " + at;
+            why = handoff == earliest ? "hand-over at " + FormatFixed(handoff, 1) + " ms: " + at
+                                      : why.substr(0, why.find("; latest")) + "; latest hand-over at " +
+                                            FormatFixed(handoff, 1) + " ms: " + at;
           }
           if (why.empty()) {
             blended_prev.adjustment = kAdjustBlendedIntoNext;
@@ -342,8 +333,9 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
           const ScheduledGesture& winner = g.forced ? g : prev;
           drop(g.forced ? prev : g, reason_id,
                "overlaps the gesture that a 'force' mark puts on '" + winner.word + "' (stroke at " +
-                   Fmt(winner.planned_stroke_ms) + " ms, relax at " +
-                   Fmt(winner.SyncMs(winner.clip_ptr->sync().relax)) + " ms); a forced gesture wins" + detail);
+                   FormatFixed(winner.planned_stroke_ms, 1) + " ms, relax at " +
+                   FormatFixed(winner.SyncMs(winner.clip_ptr->sync().relax), 1) + " ms); a forced gesture wins" +
+                   detail);
           if (g.forced) {
             pop_kept();
             unreachable.clear();
@@ -354,15 +346,17 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
         }
         if (g.intensity > prev.intensity) {
           drop(prev, reason_id,
-               "'" + g.word + "' (intensity " + Fmt(g.intensity * 100) + "%) starts at " + Fmt(g.start_ms) +
-                   " ms, before this gesture's relax point at " + Fmt(prev_relax) + " ms, and is stronger" + detail);
+               "'" + g.word + "' (intensity " + FormatFixed(g.intensity * 100, 1) + "%) starts at " +
+                   FormatFixed(g.start_ms, 1) + " ms, before this gesture's relax point at " +
+                   FormatFixed(prev_relax, 1) + " ms, and is stronger" + detail);
           pop_kept();
           unreachable.clear();
           continue;
         }
         drop(g, reason_id,
-             "starts at " + Fmt(g.start_ms) + " ms, before the relax point (" + Fmt(prev_relax) + " ms) of '" +
-                 prev.word + "' (intensity " + Fmt(prev.intensity * 100) + "%), which is at least as strong" + detail);
+             "starts at " + FormatFixed(g.start_ms, 1) + " ms, before the relax point (" + FormatFixed(prev_relax, 1) +
+                 " ms) of '" + prev.word + "' (intensity " + FormatFixed(prev.intensity * 100, 1) +
+                 "%), which is at least as strong" + detail);
         g_dropped = true;
         break;
       }

@@ -4,22 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/json_util.h"
 
 namespace gesture::sim {
-namespace {
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-}  // namespace
 
 PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string& source, const SimModel& model) {
   const nlohmann::json doc = ParseJsonText(json_text, source, "pose.parse");
@@ -41,8 +32,9 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
                   {.file = source, .field = field + ".time_s"});
     }
     if (t > kMaxPoseDurationS) {
-      throw Error("pose.duration", "keyframe time " + Fmt(t) + " s is past the longest sequence, " +
-                                       Fmt(kMaxPoseDurationS) + " s",
+      throw Error("pose.duration",
+                  "keyframe time " + FormatNumber(t) + " s is past the longest sequence, " +
+                      FormatNumber(kMaxPoseDurationS) + " s",
                   {.file = source, .field = field + ".time_s"});
     }
     last_time = t;
@@ -79,8 +71,9 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     }
     seq.duration_s_ = d.get<double>();
     if (!std::isfinite(seq.duration_s_) || seq.duration_s_ > kMaxPoseDurationS) {
-      throw Error("pose.duration", "duration_s " + Fmt(seq.duration_s_) + " s is past the longest sequence, " +
-                                       Fmt(kMaxPoseDurationS) + " s (10 minutes)",
+      throw Error("pose.duration",
+                  "duration_s " + FormatNumber(seq.duration_s_) + " s is past the longest sequence, " +
+                      FormatNumber(kMaxPoseDurationS) + " s (10 minutes)",
                   {.file = source, .field = "duration_s"});
     }
   }

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "sim/mujoco_error.h"
 
 namespace gesture::sim {
@@ -192,17 +192,9 @@ std::string TrajectoryCsvHeader(const std::vector<std::string>& joint_names) {
 }
 
 void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q, const std::vector<double>& v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4f", time_s);
-  out += buffer;
-  for (double x : q) {
-    std::snprintf(buffer, sizeof(buffer), ",%.6f", x);
-    out += buffer;
-  }
-  for (double x : v) {
-    std::snprintf(buffer, sizeof(buffer), ",%.6f", x);
-    out += buffer;
-  }
+  out += FormatFixed(time_s, 4);
+  for (double x : q) out.append(",").append(FormatFixed(x, 6));
+  for (double x : v) out.append(",").append(FormatFixed(x, 6));
   out += "\n";
 }
 

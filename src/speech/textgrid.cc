@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <cstdlib>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "speech/word_alignment.h"
 #include "text/words.h"
 
@@ -271,16 +271,9 @@ class Parser {
   void CheckTime(const Token& t, const std::string& what, const std::string& field) const {
     if (!(t.number >= 0.0 && t.number <= kMaxTimingSeconds)) {  // also inf (1e999) and nan
       throw Error("textgrid.time",
-                  what + " is " + t.text + " s; expected a time within [0, " + FormatSeconds(kMaxTimingSeconds) +
-                      "] s",
+                  what + " is " + t.text + " s; expected a time within [0, " + FormatNumber(kMaxTimingSeconds) + "] s",
                   {.file = file_, .line = t.line, .field = field});
     }
-  }
-
-  static std::string FormatSeconds(double s) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", s);
-    return buf;
   }
 
   int Count(const std::string& what) {

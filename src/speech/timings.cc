@@ -1,21 +1,14 @@
 #include "speech/timings.h"
 
-#include <cstdio>
-
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "speech/textgrid.h"
 #include "speech/timings_json.h"
 #include "text/words.h"
 
 namespace gesture::speech {
 namespace {
-
-std::string FormatMs(double ms) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", ms);
-  return buf;
-}
 
 int CodePoints(const std::string& s) {
   int n = 0;
@@ -75,7 +68,7 @@ TimedText ResolveTimings(const ImportedTimings& imported, const std::string& tex
   for (const TimedWord& w : imported.words) {
     if (!(w.end_ms > w.start_ms) && !text::SplitWords(w.word).empty()) {
       throw Error("timings.word_duration",
-                  "word '" + w.word + "' has no duration (it starts and ends at " + FormatMs(w.start_ms) +
+                  "word '" + w.word + "' has no duration (it starts and ends at " + FormatNumber(w.start_ms, 10) +
                       " ms); every word needs end > start",
                   {.file = imported.file, .line = w.line});
     }
@@ -119,9 +112,9 @@ TimedText ResolveTimings(const ImportedTimings& imported, const std::string& tex
   const double last_end_ms = out.words.empty() ? 0.0 : out.words.back().end_ms;
   if (imported.duration_ms > last_end_ms + kMaxTrailingSilenceMs) {
     throw Error("timings.duration",
-                "the file's duration (" + FormatMs(imported.duration_ms) + " ms) runs " +
-                    FormatMs(imported.duration_ms - last_end_ms) + " ms past its last word (ending at " +
-                    FormatMs(last_end_ms) + " ms); at most " + FormatMs(kMaxTrailingSilenceMs) +
+                "the file's duration (" + FormatNumber(imported.duration_ms, 10) + " ms) runs " +
+                    FormatNumber(imported.duration_ms - last_end_ms, 10) + " ms past its last word (ending at " +
+                    FormatNumber(last_end_ms, 10) + " ms); at most " + FormatNumber(kMaxTrailingSilenceMs, 10) +
                     " ms of trailing silence are rendered",
                 {.file = imported.file, .field = imported.duration_field});
   }

@@ -2,12 +2,12 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/json_util.h"
 #include "speech/mfa_json.h"
 
@@ -20,12 +20,6 @@ constexpr const char* kFormatName = "gesture.timings";
 constexpr int kFormatVersion = 1;
 
 double RoundMs(double ms) { return std::round(ms * 1000.0) / 1000.0; }
-
-std::string FormatMs(double ms) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", ms);
-  return buf;
-}
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -169,9 +163,9 @@ class WordReader {
     }
     constexpr double kMaxMs = kMaxTimingSeconds * 1000.0;
     if (!std::isfinite(out.start_ms) || out.start_ms < 0.0 || out.start_ms > kMaxMs)
-      Fail(index, "start_ms", "start " + FormatMs(out.start_ms) + " ms is outside [0, 86400000] ms (24 h)");
+      Fail(index, "start_ms", "start " + FormatNumber(out.start_ms, 10) + " ms is outside [0, 86400000] ms (24 h)");
     if (!std::isfinite(out.end_ms) || out.end_ms > kMaxMs)
-      Fail(index, "end_ms", "end " + FormatMs(out.end_ms) + " ms is outside [0, 86400000] ms (24 h)");
+      Fail(index, "end_ms", "end " + FormatNumber(out.end_ms, 10) + " ms is outside [0, 86400000] ms (24 h)");
     if (out.end_ms < out.start_ms) {
       Fail(index, "end_ms", "word ends (" + std::to_string(out.end_ms) + " ms) before it starts (" + std::to_string(out.start_ms) + " ms)");
     }

@@ -1,21 +1,19 @@
 #include "train/corpus_generator.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 
 namespace gesture::train {
 namespace {
 
 std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4f", v);
-  std::string s = buf;
+  std::string s = FormatFixed(v, 4);
   while (s.size() > 1 && s.back() == '0') s.pop_back();
   if (s.back() == '.') s.pop_back();
   return s;
