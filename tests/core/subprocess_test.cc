@@ -1,0 +1,87 @@
+#include "core/subprocess.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+namespace gesture {
+namespace {
+
+TEST(SubprocessTest, CapturesStdoutAndTheExitCode) {
+  const ProcessResult r = RunProcess({"sh", "-c", "printf 'one\\ntwo'; exit 3"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.output, "one\ntwo");
+  EXPECT_EQ(RunProcess({"true"}).exit_code, 0);
+}
+
+// No shell between the caller and the program: an argument with spaces, quotes or $ arrives as one argument.
+TEST(SubprocessTest, ArgumentsArePassedWithoutAShell) {
+  const ProcessResult r = RunProcess({"printf", "[%s][%s]", "a b 'c'", "$HOME;*"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "[a b 'c'][$HOME;*]");
+}
+
+TEST(SubprocessTest, StderrIsDroppedUnlessMerged) {
+  const std::vector<std::string> argv = {"sh", "-c", "echo out; echo err >&2"};
+  EXPECT_EQ(RunProcess(argv).output, "out\n");
+  EXPECT_EQ(RunProcess(argv, /*merge_stderr=*/true).output, "out\nerr\n");
+}
+
+// stdin is /dev/null: a program that reads it ends at once instead of waiting on the test's terminal.
+TEST(SubprocessTest, StdinIsEmpty) {
+  const ProcessResult r = RunProcess({"cat"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "");
+}
+
+// More than the pipe's buffer (64 KiB on Linux): the parent reads while the child writes, no deadlock.
+TEST(SubprocessTest, LargeOutputIsReadWhole) {
+  const ProcessResult r = RunProcess({"head", "-c", "300000", "/dev/zero"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, std::string(300000, '\0'));
+}
+
+TEST(SubprocessTest, FailuresToStartAndSignalsGiveMinusOne) {
+  const ProcessResult missing = RunProcess({"gesture-no-such-program-7f3a"});
+  EXPECT_EQ(missing.exit_code, -1);
+  EXPECT_EQ(missing.output, "");
+  EXPECT_EQ(RunProcess({}).exit_code, -1);
+  const ProcessResult killed = RunProcess({"sh", "-c", "echo before; kill -9 $$"});
+  EXPECT_EQ(killed.exit_code, -1);
+  EXPECT_EQ(killed.output, "before\n");
+}
+
+// Restores PATH when the test ends, whatever it set.
+class PathGuard {
+ public:
+  PathGuard() {
+    if (const char* p = std::getenv("PATH")) saved_ = p;
+  }
+  ~PathGuard() {
+    if (saved_) {
+      setenv("PATH", saved_->c_str(), 1);
+    } else {
+      unsetenv("PATH");
+    }
+  }
+
+ private:
+  std::optional<std::string> saved_;
+};
+
+TEST(SubprocessTest, ProgramExistsSearchesPath) {
+  EXPECT_TRUE(ProgramExists("sh"));
+  EXPECT_FALSE(ProgramExists("gesture-no-such-program-7f3a"));
+  const PathGuard guard;
+  setenv("PATH", "/nonexistent-dir::/bin", 1);  // missing and empty entries are skipped
+  EXPECT_TRUE(ProgramExists("sh"));
+  setenv("PATH", "/nonexistent-dir", 1);
+  EXPECT_FALSE(ProgramExists("sh"));
+  unsetenv("PATH");
+  EXPECT_FALSE(ProgramExists("sh"));
+}
+
+}  // namespace
+}  // namespace gesture
