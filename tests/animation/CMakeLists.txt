@@ -2,6 +2,12 @@ gesture_add_test(animation clip LIBS gesture_animation)
 gesture_add_test(animation robot_limits LIBS gesture_animation)
 gesture_add_test(animation validate LIBS gesture_animation)
 gesture_add_test(animation library LIBS gesture_animation)
+gesture_add_test(animation kinematics LIBS gesture_animation)
+# Runs the library generator and compares its output with the committed animations/ (src/animation/make_animations.cc).
+gesture_add_test(animation make_animations LIBS gesture_core)
+target_compile_definitions(test_animation_make_animations PRIVATE
+  GESTURE_MAKE_ANIMATIONS="$<TARGET_FILE:gesture_make_animations>")
+add_dependencies(test_animation_make_animations gesture_make_animations)
 
 # The shipped JSON Schemas checked by a real validator, when python3-jsonschema is installed (optional).
 find_package(Python3 COMPONENTS Interpreter QUIET)
