@@ -1,2 +1,3 @@
 gesture_add_test(interchange bvh LIBS gesture_interchange)
 gesture_add_test(interchange joint_trajectory_json LIBS gesture_interchange)
+gesture_add_test(interchange joint_motion LIBS gesture_interchange)
