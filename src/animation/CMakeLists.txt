@@ -10,4 +10,4 @@ target_link_libraries(gesture_animation PUBLIC gesture_core nlohmann_json::nlohm
 # Writes the shipped library (animations/*.json) from code; run by hand after changing a clip design:
 #   build/src/animation/gesture_make_animations animations robots/haru/haru.urdf
 add_executable(gesture_make_animations make_animations.cc)
-target_link_libraries(gesture_make_animations PRIVATE gesture_animation)
+target_link_libraries(gesture_make_animations PRIVATE gesture_animation gesture_core)

@@ -6,4 +6,4 @@ target_link_libraries(gesture_batch_data PUBLIC gesture_core nlohmann_json::nloh
 # gesture_batch: prepares and renders the items through the pipeline, in forked render processes.
 add_library(gesture_batch STATIC run_batch.cc)
 target_link_libraries(gesture_batch PUBLIC gesture_batch_data gesture_pipeline gesture_render gesture_check
-                      gesture_predictor)
+                      gesture_predictor gesture_core)

@@ -2,8 +2,8 @@
 # of start-up. OpenBLAS (Debian libopenblas-openmp-dev, pkg-config "openblas") is optional: without it the sgemm
 # peak is Eigen's GEMM only. libtorch timing comes from gesture_train when it was built with torch.
 add_library(gesture_bench STATIC bench.cc predictor_bench.cc startup_bench.cc)
-target_link_libraries(gesture_bench PUBLIC gesture_predictor gesture_text gesture_core nlohmann_json::nlohmann_json
-                      PRIVATE $<TARGET_NAME_IF_EXISTS:gesture_train>)
+target_link_libraries(gesture_bench PUBLIC gesture_predictor gesture_gemm gesture_text gesture_core
+                      nlohmann_json::nlohmann_json PRIVATE $<TARGET_NAME_IF_EXISTS:gesture_train>)
 gesture_eigen_target(gesture_bench)
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)

@@ -1,2 +1,3 @@
 add_library(gesture_check STATIC stroke.cc stroke_meter.cc timing_report.cc calibrate.cc)
-target_link_libraries(gesture_check PUBLIC gesture_golden gesture_render gesture_sim gesture_animation gesture_core nlohmann_json::nlohmann_json)
+target_link_libraries(gesture_check PUBLIC gesture_golden gesture_render gesture_sim gesture_animation gesture_image
+                      gesture_core nlohmann_json::nlohmann_json)

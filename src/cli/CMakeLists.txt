@@ -17,8 +17,8 @@ if(GESTURE_WITH_GL)
   # GL-free subcommands add their MuJoCo parts (e.g. lint's scene check) only when sim is built.
   target_compile_definitions(gesture PRIVATE GESTURE_HAVE_SIM)
 endif()
-foreach(module image review golden text tensor gemm bert predictor speech animation schedule sync_metrics bench sim render check pipeline regress mapping batch train)
-  if(TARGET gesture_${module})
-    target_link_libraries(gesture PRIVATE gesture_${module})
-  endif()
+# Each library only where it was built (GL modules need GESTURE_WITH_GL; any can be in GESTURE_SKIP_MODULES).
+foreach(library image review golden text tensor gemm bert predictor speech animation schedule sync_metrics bench sim
+                render check pipeline regress mapping batch_data batch train_data train)
+  target_link_libraries(gesture PRIVATE $<TARGET_NAME_IF_EXISTS:gesture_${library}>)
 endforeach()

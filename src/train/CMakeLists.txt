@@ -13,7 +13,8 @@ if(GESTURE_WITH_TORCH)
   # forward timing of `gesture bench`.
   # torch_allocator.cc: the caching CPU allocator of a training run (no torch compile cost: c10 only).
   add_library(gesture_train STATIC torch_model.cc torch_trainer.cc torch_bench.cc torch_allocator.cc)
-  target_link_libraries(gesture_train PUBLIC gesture_train_data PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  target_link_libraries(gesture_train PUBLIC gesture_train_data gesture_predictor gesture_core
+                        PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
   # libtorch's headers are not -Wpedantic clean; keep our warnings for our code only.
   target_include_directories(gesture_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_compile_definitions(gesture_train PUBLIC GESTURE_HAVE_TORCH=1)
