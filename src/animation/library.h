@@ -1,3 +1,4 @@
+// Module animation: clips, the library index (emotion x intensity bin), URDF limits and kinematics, validation.
 // The animation library: an index (docs/animation-format.md, "Library index") that defines intensity bins and maps
 // (emotion, bin) to one or more clips, plus the looping idle layer. Every clip is validated against the robot.
 //

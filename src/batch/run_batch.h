@@ -1,3 +1,4 @@
+// Module batch: batch runs: JSONL manifests, shards, batch.json, merge, resume; rendering in forked workers.
 // gesture batch: render every item of a manifest (or of one shard of it) into OUT/<id>/ and write OUT/batch.json.
 // Format and behaviour: docs/batch.md.
 //

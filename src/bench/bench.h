@@ -1,3 +1,4 @@
+// Module bench: `gesture bench`: predictor engine, sgemm peak, libtorch and start-up figures, as a table and JSON.
 // `gesture bench`: the project's performance figures in one run, as a readable table and a JSON document.
 // Sections (each measures in the same process, one after the other, so ratios compare like with like):
 //   predictor  the Perceiver engine (src/predictor) against the machine's sgemm peak and libtorch (predictor_bench.h)

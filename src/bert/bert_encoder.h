@@ -1,3 +1,4 @@
+// Module bert: the BERT/MiniLM sentence encoder and its WordPiece tokenizer (the "bert" sentence provider).
 // The "bert" sentence provider: a Hugging Face sentence-transformers folder (all-MiniLM-L6-v2 or another BERT
 // MiniLM) run in C++: WordPiece tokens -> BertModel -> mean pooling -> L2 normalisation (docs/embeddings.md).
 //

@@ -1,3 +1,4 @@
+// Module check: when strokes really happen (from the simulation and the frames), timing.json, stroke-lag calibration.
 // When does a gesture's stroke really happen? Two independent measurements of the played motion:
 //  - from the simulation: the time of peak displacement of the clip's stroke joint from the rest pose, in the
 //    direction of the clip's stroke (a nod down peaks at its lowest point, whatever the wind-up before it), the

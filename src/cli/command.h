@@ -1,3 +1,4 @@
+// Module cli: the gesture executable: the subcommand registry and one cmd_<name>.cc per subcommand.
 // Subcommand registry of the gesture executable. Each src/cli/cmd_*.cc file registers its subcommand with
 //   static const gesture::cli::Registrar kRegistrar("predict", &RegisterPredict);
 // where RegisterPredict adds a CLI11 subcommand (with its own --help) and its callback to the app.

@@ -1,3 +1,4 @@
+// Module core: errors with stable ids and locations, JSON helpers, emotions, atomic files, paths, subprocesses, SIGINT.
 // Errors with a stable id and a location, shared by every module.
 //
 // Usage:

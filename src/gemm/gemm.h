@@ -1,3 +1,4 @@
+// Module gemm: linear-layer products on pre-packed weights (AVX-512 kernel; Eigen's product in portable builds).
 // Linear-layer products with pre-packed weights: y = x W^T + b for nn.Linear weights W [out x in], single-threaded,
 // for callers that already split their rows across threads (the Perceiver engine's tiles, the bench's sgemm).
 //

@@ -1,3 +1,4 @@
+// Module golden: timing.json read back, its bands, and comparison with golden timings and frames (`gesture check`).
 // `gesture check` as a function: a render folder's timing.json judged against a band and, optionally, a golden
 // timing.json; the printed report as text.
 //

@@ -1,3 +1,4 @@
+// Module image: 8-bit RGB images, PNG read/write, downscale, comparison, drawing and contact sheets.
 // 8-bit RGB images (rows top-down) and the PNG/contact-sheet writers used for snapshots and goldens.
 #pragma once
 

@@ -1,3 +1,4 @@
+// Module interchange: the robot's joint motion for other tools: BVH writer and parser, ROS 2 JointTrajectory JSON.
 // Joint-space motion sampled at a fixed rate: what the exporters write (BVH, ROS JointTrajectory JSON).
 #pragma once
 

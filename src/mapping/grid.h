@@ -1,3 +1,4 @@
+// Module mapping: mapping prototyping: the emotion x bin grid, A/B comparison of two mappings, ffmpeg tiling.
 // Mapping prototyping, part 1: the emotion x intensity-bin grid of a mapping for one sentence.
 //
 //   pipeline::RenderJob base;               // text (or timings), mapping, model, robot; emotion is ignored

@@ -1,3 +1,4 @@
+// Module pipeline: the main job as one function (RenderJob in, render folder out), staged outputs, sync scores.
 // The main job as one function: a RenderJob (text or imported timings, emotion, predictor, mapping, robot,
 // quality) in, a render folder and a RenderOutputs summary out. `gesture render`, `batch`, `regress`, `grid`
 // and `render --compare` all go through it.

@@ -1,3 +1,4 @@
+// Module predictor: the Perceiver engine, model directories, input encoding, the lexical baseline, prediction.json.
 // The predictor interface every caller uses, and its two implementations.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// Module regress: the regression suite: its manifest, runs against golden timings and frames, goldens update.
 // The regression run: every case of a suite rendered through the pipeline (pipeline::PrepareSpeechAndPrediction
 // then RenderPrepared), its timing.json compared with the golden (golden::CompareTimings, the suite's
 // tolerance), its stroke frames compared with the golden frames (per-pixel tolerance; a diff PNG per failing

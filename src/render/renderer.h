@@ -1,3 +1,4 @@
+// Module render: off-screen OSMesa rendering, the ffmpeg video writer, and the fixed-step playback loop.
 // Off-screen rendering of a SimState with OSMesa (no display needed): one OsmesaContext per Renderer, MuJoCo's
 // mjrContext on top, frames read back as top-down RGB Images.
 //

@@ -1,3 +1,4 @@
+// Module review: a render folder's review page (review.html) and timeline still (timeline.png).
 // The review outputs of a render folder: review.html (review_html.h) and timeline.png (timeline_image.h), built
 // from the folder's JSON files (review_data.h). `gesture render` calls this on its staging folder before it
 // commits; it can also be run on any finished render folder.

@@ -1,3 +1,4 @@
+// Module schedule: predictions + word timings + library -> Timeline, its sampler, overrides, JSON/BML/WebVTT.
 // Scheduling: per-word predictions + word timings + emotion + animation library -> a Timeline of gestures whose
 // strokes land at word onset + lead, and a sampler that gives joint targets for every control step.
 // Rules (stroke alignment, overlaps, start/end of audio, idle layer): docs/scheduling.md.

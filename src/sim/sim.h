@@ -1,3 +1,4 @@
+// Module sim: the robot in MuJoCo: SimModel/SimState, the throwing error handler, trajectories, pose sequences.
 // The robot in MuJoCo: an immutable SimModel (mjModel plus joint/actuator lookup tables) and a mutable SimState
 // (mjData) that is stepped at a fixed timestep with position targets set by joint name.
 //

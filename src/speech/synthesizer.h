@@ -1,3 +1,4 @@
+// Module speech: speech with word timings (espeak-ng in a child process), WAV, imported TextGrid/JSON timings.
 // Speech synthesis with word timings: the interface the rest of the testbed uses, and its parameters.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// Module sync_metrics: audio onsets, motion beats, BEAT/EMAGE Beat Consistency and AIST++ BeatAlign (pure functions).
 // The two standard speech/music-motion synchrony scores, from audio onsets and motion beats (all in seconds):
 //   Beat Consistency (BEAT, EMAGE)  BC = mean over joints j of  mean over audio onsets a of
 //                                        exp(-min_b |a - b|^2 / (2 sigma^2)),  b over joint j's motion beats,

@@ -1,3 +1,4 @@
+// Module tensor: the safetensors reader and writer the predictor and the BERT encoder share.
 // Reader and writer of the safetensors format (Hugging Face), so PyTorch state_dicts load directly. Shared by the
 // predictor (model directories) and the BERT sentence encoder (Hugging Face folders), hence its own module.
 //

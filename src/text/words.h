@@ -1,3 +1,4 @@
+// Module text: gesture markup, word and sentence segmentation, word vectors and their cache, sentence encoders.
 // Word segmentation shared by the predictor and the speech module, so that predictions and word timings refer
 // to the same words, in the same order.
 //

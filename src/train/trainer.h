@@ -1,3 +1,4 @@
+// Module train: BEAT2 reader, corpus generator, features, metrics, evaluation; the libtorch trainer (optional).
 // Training the Perceiver predictor with libtorch (built only with -DGESTURE_WITH_TORCH=ON; docs/training.md).
 // This header has no torch types, so the CLI and other modules include it without torch's compile cost.
 //
