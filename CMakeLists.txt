@@ -1,11 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(gesture_testbed VERSION 0.1.0 LANGUAGES CXX)
 
-# One module per folder under src/, one target each, dependencies one way:
-#   core <- text <- predictor <- (train)
-#   core <- speech, animation <- schedule (schedule also uses text)
-#   core <- sim <- render <- check        (only sim/render link MuJoCo/OSMesa)
-#   cli links everything that was built.
+# One module per folder under src/, one target each, dependencies one way. The layer order (GESTURE_MODULES) and
+# the GL split (GESTURE_GL_MODULES) are in src/CMakeLists.txt, the single source of truth; ctest -L layering checks
+# every link and include against them, and docs/architecture.md's module table is generated from them.
 option(GESTURE_WITH_GL "Build the MuJoCo/OSMesa modules (sim, render, check)" ON)
 option(GESTURE_WITH_TORCH "Build the libtorch trainer (src/train)" OFF)
 option(GESTURE_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -110,6 +108,7 @@ function(gesture_eigen_target target)
 endfunction()
 
 add_subdirectory(src)
+add_subdirectory(tools/layering)
 if(GESTURE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

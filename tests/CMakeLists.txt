@@ -21,6 +21,8 @@ function(gesture_add_test module name)
   gtest_discover_tests(${target} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The layering of src/ (tests/layering): GL-free, reads the source tree.
+add_subdirectory(layering)
 foreach(module core image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics bench train)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST GESTURE_SKIP_MODULES)
     add_subdirectory(${module})
