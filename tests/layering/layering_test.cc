@@ -205,5 +205,33 @@ TEST(LayeringTest, SourceTreeFollowsItsLayering) {
                                    "(docs/architecture.md#layering)";
 }
 
+TEST(LayeringTest, ArchitectureDocModuleTableIsGenerated) {
+  const auto tree = ReadSourceTree(GESTURE_SOURCE_ROOT);
+  const std::string path = std::string(GESTURE_SOURCE_ROOT) + "/docs/architecture.md";
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream doc;
+  doc << in.rdbuf();
+  std::string updated;
+  std::string problem;
+  ASSERT_TRUE(ReplaceModuleTable(doc.str(), ModuleTable(tree), &updated, &problem)) << path << ": " << problem;
+  const std::string current = CurrentModuleTable(doc.str());
+  const std::string generated = ModuleTable(tree);
+  if (current == generated) return;
+  auto split = [](const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+  };
+  const auto was = split(current);
+  const auto wanted = split(generated);
+  size_t line = 0;
+  while (line < was.size() && line < wanted.size() && was[line] == wanted[line]) ++line;
+  ADD_FAILURE() << path << ": the module table differs from the one generated from src/; regenerate it with: "
+                << GESTURE_LAYERING_WRITE_COMMAND << "\n  table line " << line + 1 << " is:     "
+                << (line < was.size() ? was[line] : "(none)") << "\n  generated, it is: "
+                << (line < wanted.size() ? wanted[line] : "(none)");
+}
+
 }  // namespace
 }  // namespace gesture::layering
