@@ -171,15 +171,16 @@ TEST(LayeringTest, MissingLayerOrderIsAProblem) {
 }
 
 TEST(LayeringTest, ModuleTableListsTargetsDirectLinksAndWhatEachModuleOwns) {
-  EXPECT_EQ(SmallTree().Table(),
-            "| module | target(s) | links | owns |\n"
-            "|---|---|---|---|\n"
-            "| [`core`](../src/core/error.h) | gesture_core | - | errors. |\n"
-            "| [`text`](../src/text/words.h) | gesture_text | core; ICU | words. |\n"
-            "| [`sim`](../src/sim/sim.h) (GL) | gesture_sim | core; mujoco | the simulation. |\n"
-            "| [`batch`](../src/batch/manifest.h) (GL) | gesture_batch_data, gesture_batch | batch_data: text<br>batch: "
-            "batch_data, sim, core | manifests \\| runs. |\n"
-            "| [`cli`](../src/cli/command.h) | gesture (executable) | core, batch; CLI11 | the executable. |\n");
+  EXPECT_EQ(
+      SmallTree().Table(),
+      "| module | target(s) | links | owns |\n"
+      "|---|---|---|---|\n"
+      "| [`core`](../src/core/error.h) | gesture_core | - | errors. |\n"
+      "| [`text`](../src/text/words.h) | gesture_text | core; ICU | words. |\n"
+      "| [`sim`](../src/sim/sim.h) (GL) | gesture_sim | core; mujoco | the simulation. |\n"
+      "| [`batch`](../src/batch/manifest.h) (GL) | gesture_batch_data, gesture_batch | batch_data: text<br>batch: "
+      "batch_data, sim, core | manifests \\| runs. |\n"
+      "| [`cli`](../src/cli/command.h) | gesture (executable) | core, batch; CLI11 | the executable. |\n");
 }
 
 TEST(LayeringTest, ReplaceModuleTableRewritesOnlyBetweenTheMarkers) {
@@ -190,8 +191,9 @@ TEST(LayeringTest, ReplaceModuleTableRewritesOnlyBetweenTheMarkers) {
   EXPECT_EQ(out, "# Doc\n<!-- module-table:begin (generated) -->\n| new |\n<!-- module-table:end -->\nprose\n");
   EXPECT_EQ(CurrentModuleTable(out), "| new |\n");
   EXPECT_FALSE(ReplaceModuleTable("# Doc\n<!-- module-table:end -->\n", "x", &out, &problem));
-  EXPECT_EQ(problem,
-            "no line starting with \"<!-- module-table:begin\" followed by one starting with \"<!-- module-table:end\"");
+  EXPECT_EQ(
+      problem,
+      "no line starting with \"<!-- module-table:begin\" followed by one starting with \"<!-- module-table:end\"");
 }
 
 // The real tree: every link and include of src/ against src/CMakeLists.txt's layer order.
@@ -228,9 +230,9 @@ TEST(LayeringTest, ArchitectureDocModuleTableIsGenerated) {
   size_t line = 0;
   while (line < was.size() && line < wanted.size() && was[line] == wanted[line]) ++line;
   ADD_FAILURE() << path << ": the module table differs from the one generated from src/; regenerate it with: "
-                << GESTURE_LAYERING_WRITE_COMMAND << "\n  table line " << line + 1 << " is:     "
-                << (line < was.size() ? was[line] : "(none)") << "\n  generated, it is: "
-                << (line < wanted.size() ? wanted[line] : "(none)");
+                << GESTURE_LAYERING_WRITE_COMMAND << "\n  table line " << line + 1
+                << " is:     " << (line < was.size() ? was[line] : "(none)")
+                << "\n  generated, it is: " << (line < wanted.size() ? wanted[line] : "(none)");
 }
 
 }  // namespace

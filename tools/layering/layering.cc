@@ -134,8 +134,8 @@ std::vector<Command> ExpandForeach(const std::vector<Command>& commands) {
       if (commands[end].name == "foreach") ++depth;
       if (commands[end].name == "endforeach" && --depth == 0) break;
     }
-    const std::vector<Command> body =
-        ExpandForeach(std::vector<Command>(commands.begin() + k + 1, commands.begin() + std::min(end, commands.size())));
+    const std::vector<Command> body = ExpandForeach(
+        std::vector<Command>(commands.begin() + k + 1, commands.begin() + std::min(end, commands.size())));
     const std::string variable = "${" + command.args[0] + "}";
     for (size_t item = first_item; item < command.args.size(); ++item) {
       for (Command copy : body) {
@@ -189,15 +189,14 @@ Target* FindTarget(std::vector<Target>& targets, const std::string& name) {
 
 void ReadModuleCMake(const std::vector<Command>& commands, const std::string& cmake_file, Module* module,
                      std::vector<std::string>* problems) {
-  static const std::set<std::string> kLibraryKeywords = {"STATIC", "SHARED",   "MODULE", "OBJECT", "INTERFACE",
-                                                          "ALIAS",  "IMPORTED", "GLOBAL", "EXCLUDE_FROM_ALL"};
+  static const std::set<std::string> kLibraryKeywords = {"STATIC", "SHARED",   "MODULE", "OBJECT",          "INTERFACE",
+                                                         "ALIAS",  "IMPORTED", "GLOBAL", "EXCLUDE_FROM_ALL"};
   for (const auto& command : commands) {
     if ((command.name == "add_library" || command.name == "add_executable") && !command.args.empty()) {
       Target* target = FindTarget(module->targets, command.args[0]);
       if (target == nullptr) {
-        module->targets.push_back(Target{.name = command.args[0],
-                                         .executable = command.name == "add_executable",
-                                         .line = command.line});
+        module->targets.push_back(
+            Target{.name = command.args[0], .executable = command.name == "add_executable", .line = command.line});
         target = &module->targets.back();
       }
       for (size_t k = 1; k < command.args.size(); ++k) {
@@ -405,8 +404,8 @@ SourceTree ReadSourceTree(const fs::path& root) {
 
 std::vector<std::string> CheckLayering(const SourceTree& tree) {
   std::vector<std::string> problems = tree.problems;
-  std::map<std::string, size_t> rank;                 // module -> position in the layer order
-  std::map<std::string, const Module*> module_of;     // target -> module declaring it
+  std::map<std::string, size_t> rank;              // module -> position in the layer order
+  std::map<std::string, const Module*> module_of;  // target -> module declaring it
   for (size_t k = 0; k < tree.modules.size(); ++k) {
     rank[tree.modules[k].name] = k;
     for (const auto& target : tree.modules[k].targets) module_of[target.name] = &tree.modules[k];
@@ -433,7 +432,8 @@ std::vector<std::string> CheckLayering(const SourceTree& tree) {
       for (const auto& link : target.links) {
         const std::string linked = link.GestureTarget();
         if (linked.empty()) continue;
-        const std::string where = cmake_file + ":" + std::to_string(link.line) + ": " + target.name + " links " + linked;
+        const std::string where = cmake_file + ":" + std::to_string(link.line) + ": " + target.name + " links " +
+                                  linked;
         auto found = module_of.find(linked);
         if (found == module_of.end()) {
           problems.push_back(where + ", which no module in GESTURE_MODULES declares");
@@ -458,8 +458,8 @@ std::vector<std::string> CheckLayering(const SourceTree& tree) {
       const std::string file = include.file.substr(module.name.size() + 1);
       const Target* from = module.OwnerOf(file);
       if (owner == nullptr || from == nullptr) continue;  // a module without targets, reported above
-      const std::string where =
-          "src/" + include.file + ":" + std::to_string(include.line) + ": #include \"" + include.header + "\"";
+      const std::string where = "src/" + include.file + ":" + std::to_string(include.line) + ": #include \"" +
+                                include.header + "\"";
 
       const Link* link = nullptr;
       for (const auto& candidate : from->links) {
@@ -516,8 +516,7 @@ std::string ModuleTable(const SourceTree& tree) {
     }
     std::string owns;
     for (const char c : module.owns) owns += c == '|' ? std::string("\\|") : std::string(1, c);
-    out << "| " << name_cell << " | " << Join(targets, ", ") << " | " << Join(links, "<br>") << " | " << owns
-        << " |\n";
+    out << "| " << name_cell << " | " << Join(targets, ", ") << " | " << Join(links, "<br>") << " | " << owns << " |\n";
   }
   return out.str();
 }

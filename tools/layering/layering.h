@@ -43,19 +43,19 @@ struct Target {
 };
 
 struct Include {
-  std::string file;    // relative to src/: text/words.cc
+  std::string file;  // relative to src/: text/words.cc
   int line = 0;
   std::string header;  // as written: render/renderer.h
 };
 
 struct Module {
   std::string name;
-  bool gl = false;                   // listed in GESTURE_GL_MODULES
-  std::vector<Target> targets;       // in declaration order; one name declared twice (if/else) is one target
-  std::vector<std::string> files;    // .h and .cc files relative to the module folder, sorted
-  std::vector<Include> includes;     // quoted includes of every file, in file and line order
-  std::string main_header;           // relative to src/: text/words.h ("" when none has the line)
-  std::string owns;                  // the text after "// Module <name>: " in the main header
+  bool gl = false;                 // listed in GESTURE_GL_MODULES
+  std::vector<Target> targets;     // in declaration order; one name declared twice (if/else) is one target
+  std::vector<std::string> files;  // .h and .cc files relative to the module folder, sorted
+  std::vector<Include> includes;   // quoted includes of every file, in file and line order
+  std::string main_header;         // relative to src/: text/words.h ("" when none has the line)
+  std::string owns;                // the text after "// Module <name>: " in the main header
 
   // The target that compiles `file` (relative to the module folder): the one whose sources list it or, for a
   // header, its .cc; otherwise the module's first library target (first target when it has no library).

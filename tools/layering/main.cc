@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
       gesture::WriteFileAtomic(doc_path, updated);
       std::cout << "wrote the module table of " << doc_path << "\n";
     } else if (!write && updated != doc) {
-      std::cerr << doc_path << ": the module table differs from the one generated from src/; regenerate it with: "
-                << argv[0] << " --write\n";
+      std::cerr << doc_path
+                << ": the module table differs from the one generated from src/; regenerate it with: " << argv[0]
+                << " --write\n";
     }
     int count = 0;
     for (const auto& line : gesture::layering::CheckLayering(tree)) {
