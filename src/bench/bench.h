@@ -8,7 +8,7 @@
 // prints its table and returns its JSON object.
 //
 // Usage:
-//   gesture::bench::BenchParams params;           // defaults: the figures of issue 12
+//   gesture::bench::BenchParams params;           // defaults: the selected configuration, the Table I grid
 //   gesture::bench::RegisterBuiltinSections();
 //   nlohmann::json j = gesture::bench::RunBench(params, {"predictor"}, std::cout);
 //   gesture::bench::WriteBenchJson(j, "bench.json");   // atomic

@@ -1,4 +1,4 @@
-// gesture bench: the performance figures of issue 12 in one run (src/bench/bench.h): the predictor engine against
+// gesture bench: the project's performance figures in one run (src/bench/bench.h): the predictor engine against
 // the machine's sgemm peak and libtorch, the Table I grid, and start-up. Not part of the test suite.
 #include <unistd.h>
 
@@ -42,7 +42,7 @@ std::vector<std::string> SplitComma(const std::string& s) {
 }
 
 #ifdef GESTURE_HAVE_SIM
-// The main job's speed (issue 12 part 2): pipeline::BenchPipeline renders the same ~10 s utterance in each
+// The main job's speed: pipeline::BenchPipeline renders the same ~10 s utterance in each
 // quality; wall / audio and the stage shares per quality. GL modules are not visible to gesture_bench (GL-free),
 // so the section is registered here.
 void RegisterPipelineSection() {

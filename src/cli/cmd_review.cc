@@ -1,5 +1,5 @@
 // gesture review: (re)writes review.html and timeline.png for an existing render folder (review/review.h), e.g.
-// one rendered before review pages existed, or one whose timing.json was produced elsewhere.
+// one without a review page, or one whose timing.json was produced elsewhere.
 #include <cstdio>
 
 #include "cli/command.h"

@@ -169,11 +169,11 @@ class PerceiverModel {
 // workspace (one parallel region, two barriers per call; the matrix products inside run single-threaded). The
 // last `threads` words of a call are cut into (segment, half of the latents) tasks that any thread may take, so
 // a thread out of words helps with a word still running instead of waiting for it: a word's latent rows are
-// independent except in self-attention's core, where the segments meet. Measured 2026-12-17, 2 threads:
-// the threads' end times ~1.1 -> ~0.25 ms apart; 20 words 19.9 -> 19.5 ms; one word 1.90 -> 1.13 ms, three
-// 3.88 -> 3.16 ms. Results are those of one thread, bit for bit. With tile_words > 1 each claim is a tile of
-// that many words instead (no split). Default one word per tile: its FFN hidden layer (128 latents x 1040
-// floats, 0.5 MiB) stays in a Zen 5 core's 1 MiB L2; measured 2026-12-16, 2 threads, 20 words, medians of 6
+// independent except in self-attention's core, where the segments meet. Measured on 2 threads, without and with
+// the split: the threads' end times ~1.1 and ~0.25 ms apart; 20 words 19.9 and 19.5 ms; one word 1.90 and
+// 1.13 ms, three 3.88 and 3.16 ms. Results are those of one thread, bit for bit. With tile_words > 1 each claim
+// is a tile of that many words instead (no split). Default one word per tile: its FFN hidden layer (128 latents x
+// 1040 floats, 0.5 MiB) stays in a Zen 5 core's 1 MiB L2; measured on 2 threads, 20 words, medians of 6
 // alternations: tiles of 1 word 18.9-20.8 ms, 2 words 20.1-21.4, 4 words 19.9-22.9 (1 thread: within noise).
 inline constexpr int kDefaultTileWords = 1;
 

@@ -42,8 +42,8 @@ inline float LaneMax(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { 
 // GELU(x) = x / 2 + |x| h(|x|), h(a) = erf(a / sqrt 2) / 2: on [0, 4 sqrt 2) a degree-4 polynomial per interval of
 // 16, looked up by lane (vpermps); relu(x) exactly beyond (erf rounds to +-1 there). Coefficients fitted in
 // 40-digit arithmetic by src/predictor/fit_gelu_table.py (row k: the coefficient of t^k, t = |x| - i width).
-// Measured: max abs error 3.6e-7 on [-12, 12] (the erf rational this replaced: 1.1e-6), 17.0 instead of 21.8 us
-// per 128 x 1024 (2026-12-17): the lookups run beside the FMAs instead of a division and 10 more of them.
+// Measured: max abs error 3.6e-7 on [-12, 12] (a rational erf approximation: 1.1e-6), 17.0 instead of 21.8 us
+// per 128 x 1024: the lookups run beside the FMAs instead of a division and 10 more of them.
 alignas(64) constexpr float kGeluTable[5][16] = {
     {0.000000000e+00f, 1.381632388e-01f, 2.602499127e-01f, 3.555777669e-01f, 4.213503301e-01f, 4.614500403e-01f, 4.830525815e-01f, 4.933358431e-01f, 4.976611435e-01f, 4.992686510e-01f, 4.997965395e-01f, 4.999496937e-01f, 4.999889433e-01f, 4.999978542e-01f, 4.999996424e-01f, 4.999999404e-01f},
     {3.989318311e-01f, 3.747648895e-01f, 3.106997013e-01f, 2.273193151e-01f, 1.467710733e-01f, 8.362724632e-02f, 4.204870015e-02f, 1.865730621e-02f, 7.305184845e-03f, 2.524025971e-03f, 7.695404347e-04f, 2.070328483e-04f, 4.914876990e-05f, 1.029550367e-05f, 1.903006705e-06f, 3.103756399e-07f},

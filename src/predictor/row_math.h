@@ -9,7 +9,7 @@
 //
 // Why not Eigen's array expressions: on this project's Zen 5 VM, Eigen's elementwise loops (one packet per
 // iteration, the expression's pointers reloaded from memory after every store) ran at half speed in the VM's slow
-// phases (GELU 24 -> 38 us per 128 x 1024 row block, 2026-12-17), while plain vector loops kept their speed (GELU
+// phases (GELU 24 -> 38 us per 128 x 1024 row block), while plain vector loops kept their speed (GELU
 // 22 -> 25 us). Built with AVX-512F these are AVX-512 loops with masked tails; elsewhere (-DGESTURE_PORTABLE=ON,
 // AVX2 machines) the same math through Eigen, with the same contracts. Accuracy: docs/predictor.md.
 #pragma once

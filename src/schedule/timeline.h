@@ -48,7 +48,7 @@ struct ScheduleParams {
   // gesture goes from that gesture's stroke straight into its own stroke instead of being dropped; a gesture
   // too close to the audio start enters part-way through its preparation. Either is kept only when the blended
   // targets stay within velocity_fraction x each joint's velocity limit and its stroke is still the peak of
-  // its stroke joint; otherwise the old rules apply (drop the weaker, or drop before the start).
+  // its stroke joint; otherwise the rules without co-articulation apply (drop the weaker, or drop before the start).
   bool coarticulate = true;
   double velocity_fraction = 1.0;    // share of the URDF velocity limit a blended transition may use
   double stroke_visible_ms = 20.0;   // the blended stroke joint must peak within this of the commanded stroke

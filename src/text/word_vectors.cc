@@ -258,7 +258,7 @@ CacheLayout ParseCacheHeader(const char* header, size_t available, uint64_t file
 
 // offsets must start at 0, end at the blob size and be monotone, and words strictly ascending, or Find's binary
 // search would be wrong. Monotonicity is checked for the whole table first: only then does every offset lie inside
-// the blob (a fuzzed cache with one offset past the blob used to throw std::out_of_range from the word compare).
+// the blob (otherwise a cache with one offset past the blob throws std::out_of_range from the word compare).
 void CheckCacheTable(const uint32_t* offsets, std::string_view blob, uint32_t count, const std::string& path) {
   if (offsets[0] != 0 || offsets[count] != blob.size())
     throw Error("embeddings.cache", "word offsets do not cover the word blob", {.file = path});
@@ -275,8 +275,8 @@ void CheckCacheTable(const uint32_t* offsets, std::string_view blob, uint32_t co
 }  // namespace
 
 // Maps the file instead of reading it: a 400k-word 100-d cache (140 MB) would otherwise cost about a second of
-// copying at every start-up. The header and the word table are validated as before (CheckCacheTable reads the
-// offsets and words, a few MB); vector pages are read on first use.
+// copying at every start-up. The header and the word table are still validated in full (CheckCacheTable reads
+// the offsets and words, a few MB); vector pages are read on first use.
 WordVectors LoadVectorCache(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error("io.read", "cannot open word vector cache", {.file = path});

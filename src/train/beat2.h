@@ -119,8 +119,8 @@ bool IsTrainRecording(const Beat2FileId& id, const std::string& recording, const
 // (the trainer then holds out sentences instead). Sorted.
 std::vector<std::string> StratifiedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
                                                         uint64_t seed);
-// The split before 2026-12-16 (`gesture train --validation-split hash`): the recordings whose ValidationDraw of
-// their id mod 100 < percent, sorted; empty when that is none or all of them.
+// The hashed split (`gesture train --validation-split hash`, which reproduces models trained with it): the
+// recordings whose ValidationDraw of their id mod 100 < percent, sorted; empty when that is none or all of them.
 std::vector<std::string> HashedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
                                                     uint64_t seed);
 // FNV-1a 64 of "validation:<seed>:<key>": the order in which both validation splits (and the trainer's

@@ -59,7 +59,7 @@ struct TrainParams {
   double init_word_share = 0.5;
   int validation_percent = 10;    // of the training recordings
   // stratified: StratifiedValidationRecordings (every emotion in its share); hash: recordings whose hash of
-  // "validation:<seed>:<id>" mod 100 < validation_percent (the split before 2026-12-16)
+  // "validation:<seed>:<id>" mod 100 < validation_percent (reproduces models trained with that split)
   std::string validation_split = "stratified";
   int patience = 3;               // epochs without validation improvement before stopping
   uint64_t seed = 1;

@@ -57,7 +57,7 @@ TEST(NumberOptionTest, AddNumberChecksEveryValueOfEveryKind) {
             "[gesture.cli.number] --jobs: expected an integer in [1, 256], got '0'");
 }
 
-// The cases of issue 10, as a user types them.
+// Out-of-range and non-finite numbers, as a user types them, refused by each command with the flag's range.
 TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
   const std::string data = std::string(GESTURE_TEST_DATA) + "/beat2";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {

@@ -138,7 +138,7 @@ TEST(ModelIoTest, ShippedUntrainedTinyModelIsTheDeterministicOne) {
   EXPECT_EQ(ErrorId([] { UntrainedModelConfig("huge"); }), "model.config");
 }
 
-// Issue 10: config integers above 2^31 are refused, not wrapped (4294967304 used to become 8).
+// Config integers above 2^31 are refused, not wrapped (4294967304 would otherwise become 8).
 TEST(ModelIoTest, ConfigNumbersAreRangeCheckedNotWrapped) {
   using gesture::testing::ErrorWhat;
   const std::string dir = TempDir();

@@ -2,7 +2,7 @@
 // grid (depth {1,2} x self-attention blocks {1,2,4,8}), 5/20/40 words, one thread and all threads.
 //   cmake -B build -DGESTURE_BUILD_BENCHMARKS=ON      (the engine is built -march=native unless -DGESTURE_PORTABLE=ON)
 //   build/tests/predictor/predictor_bench --benchmark_counters_tabular=true
-// The figures of issue 12 (sgemm peak and libtorch in the same run) come from `gesture bench` (src/bench/).
+// The figures against the sgemm peak and libtorch (measured in the same run) come from `gesture bench` (src/bench/).
 // Counters: model_GFLOP_word = matrix-product FLOPs of the network per word (CountFlops().model),
 // exec_GFLOP_word = what Forward actually computes per word (sentence work shared), GFLOPs = executed FLOPs per
 // second achieved. Time is wall-clock per utterance (one sentence of `words` words).

@@ -95,8 +95,7 @@ TEST(TimingsTest, DetectsFormatByContent) {
   }
 }
 
-// Issue 10: a word with no duration fails at import, naming the file and line (it used to fail late, in
-// playback, naming no file).
+// A word with no duration fails at import, naming the file and line (not late, in playback, naming no file).
 TEST(TimingsTest, WordsWithoutDurationFailEarlyNamingTheFile) {
   ImportedTimings t = Imported({{.word = "hello", .start_ms = 0, .end_ms = 400, .line = 2},
                                 {.word = "world", .start_ms = 500, .end_ms = 500, .line = 3}});

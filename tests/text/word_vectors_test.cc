@@ -131,8 +131,8 @@ TEST(WordVectorsTest, CacheFromBytesRejectsFuzzFindings) {
   const auto ok = ParseVectorCache(CacheBytes(2, {0, 4, 7}, "ballthe", 4), "ok.bin");
   EXPECT_EQ(ok.size(), 2u);
   EXPECT_EQ(ok.word(1), "the");
-  // An offset past the blob that later offsets come back from used to throw std::out_of_range while comparing
-  // words; now it is a decreasing offset.
+  // An offset past the blob that later offsets come back from is a decreasing offset, caught before any word
+  // compare could throw std::out_of_range.
   const std::string past = CacheBytes(2, {0, 517, 600, 7}, "ballthe", 6);
   EXPECT_EQ(ErrorId([&] { ParseVectorCache(past, "past.bin"); }), "embeddings.cache");
   const std::string dir = TempDir();

@@ -323,8 +323,8 @@ TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
 
 // The paper's selected configuration (128 x 256 latents, 1 cross head, 8 self heads, depth 1, SA 1; 384 sentence
 // + 100 word tokens) learns the arousal rule from a small corpus in a few epochs: with predictor::RandomWeights
-// and class weighting (the trainer before docs/training.md#why-the-paper-configuration-did-not-learn) it stayed
-// at the majority class. Labels "torch" and "slow" (minutes on 2 cores).
+// and class weighting (docs/training.md#why-the-paper-configuration-did-not-learn) it stays at the majority
+// class. Labels "torch" and "slow" (minutes on 2 cores).
 TEST(TorchTrainerTest, PaperConfigurationLearnsTheArousalRule) {
   const fs::path root = fs::temp_directory_path() / ("gesture_torch_paper_" + std::to_string(::getpid()));
   fs::remove_all(root);
