@@ -1,3 +1,4 @@
+// Module bench: `gesture bench`: predictor engine, sgemm peak, libtorch and start-up figures, as a table and JSON.
 // `gesture bench`: the project's performance figures in one run, as a readable table and a JSON document.
 // Sections (each measures in the same process, one after the other, so ratios compare like with like):
 //   predictor  the Perceiver engine (src/predictor) against the machine's sgemm peak and libtorch (predictor_bench.h)
@@ -7,7 +8,7 @@
 // prints its table and returns its JSON object.
 //
 // Usage:
-//   gesture::bench::BenchParams params;           // defaults: the figures of issue 12
+//   gesture::bench::BenchParams params;           // defaults: the selected configuration, the Table I grid
 //   gesture::bench::RegisterBuiltinSections();
 //   nlohmann::json j = gesture::bench::RunBench(params, {"predictor"}, std::cout);
 //   gesture::bench::WriteBenchJson(j, "bench.json");   // atomic

@@ -1,3 +1,4 @@
+// Module train: BEAT2 reader, corpus generator, features, metrics, evaluation; the libtorch trainer (optional).
 // Training the Perceiver predictor with libtorch (built only with -DGESTURE_WITH_TORCH=ON; docs/training.md).
 // This header has no torch types, so the CLI and other modules include it without torch's compile cost.
 //
@@ -58,7 +59,7 @@ struct TrainParams {
   double init_word_share = 0.5;
   int validation_percent = 10;    // of the training recordings
   // stratified: StratifiedValidationRecordings (every emotion in its share); hash: recordings whose hash of
-  // "validation:<seed>:<id>" mod 100 < validation_percent (the split before 2026-12-16)
+  // "validation:<seed>:<id>" mod 100 < validation_percent (reproduces models trained with that split)
   std::string validation_split = "stratified";
   int patience = 3;               // epochs without validation improvement before stopping
   uint64_t seed = 1;
