@@ -1,4 +1,4 @@
-// Module check: when strokes really happen (from the simulation and the frames) as a timing report; stroke-lag calibration.
+// Module check: when strokes really happen (from the simulation and the frames), as a timing report; lag calibration.
 // When does a gesture's stroke really happen? Two independent measurements of the played motion:
 //  - from the simulation: the time of peak displacement of the clip's stroke joint from the rest pose, in the
 //    direction of the clip's stroke (a nod down peaks at its lowest point, whatever the wind-up before it), the

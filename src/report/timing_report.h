@@ -1,4 +1,4 @@
-// Module report: the render folder's read-back formats (timing.json, timeline.json's plan), the bands, the stroke window.
+// Module report: the render folder's read-back formats (timing.json, timeline.json's plan), bands, stroke window.
 // timing.json: for every scheduled gesture, the word onset, the planned stroke, and the stroke measured from
 // the simulation (and from the frames when they were rendered), with its band; a summary with the bands the
 // report was judged by and the synchrony scores. One struct, one writer, one reader (format:
