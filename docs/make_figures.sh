@@ -42,7 +42,8 @@ done
 ffmpeg -loglevel error -y -i "$WORK/qp_draft.png" -i "$WORK/qp_review.png" -i "$WORK/qp_final.png" \
   -filter_complex hstack=inputs=3 "$OUT/images/quality_presets.png"
 
-"$GESTURE" render --text "$DEMO_TEXT" --emotion joy -o "$WORK/demo" >/dev/null
+"$GESTURE" render --text "$DEMO_TEXT" --emotion joy -o "$WORK/demo" >/dev/null 2>"$WORK/render.log" \
+  || { cat "$WORK/render.log" >&2; exit 1; }
 # The first gesture's stroke as the page marks it: the frame stroke, else the simulated one (ms -> s).
 STROKE_S=$("$GESTURE" check "$WORK/demo" | awk 'NR == 3 { ms = ($7 == "-") ? $6 : $7; printf "%.4f", ms / 1000 }')
 [ -n "$STROKE_S" ] || { echo "make_figures.sh: the demo render has no gesture to show" >&2; exit 1; }

@@ -1,11 +1,9 @@
 #include "report/timeline_file.h"
 
-#include <filesystem>
-
 #include "core/error.h"
-#include "core/file_util.h"
 #include "core/json_reader.h"
 #include "core/json_util.h"
+#include "report/timing_report.h"
 
 namespace gesture::report {
 namespace {
@@ -75,17 +73,7 @@ TimelineFile ParseTimelineFile(const std::string& text, const std::string& file)
 }
 
 TimelineFile ReadTimelineFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw Error("report.read", "expected a timeline.json file, got a folder", {.file = path});
-  }
-  std::string text;
-  try {
-    text = ReadFile(path);
-  } catch (const Error& e) {
-    throw Error("report.read", "cannot read the timeline (" + e.message() + ")", {.file = path});
-  }
-  return ParseTimelineFile(text, path);
+  return ParseTimelineFile(ReadReportFile(path, "timeline"), path);
 }
 
 }  // namespace gesture::report

@@ -179,18 +179,20 @@ TimingReport ParseTimingReport(const std::string& text, const std::string& file)
   return TimingReportFromJson(ParseJsonText(text, file, kInput), file);
 }
 
-TimingReport ReadTimingReport(const std::string& path) {
+std::string ReadReportFile(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw Error("report.read", "expected a timing.json file, got a folder", {.file = path});
+    throw Error("report.read", "expected a file with the " + what + ", got a folder", {.file = path});
   }
-  std::string text;
   try {
-    text = ReadFile(path);
+    return ReadFile(path);
   } catch (const Error& e) {
-    throw Error("report.read", "cannot read the timing report (" + e.message() + ")", {.file = path});
+    throw Error("report.read", "cannot read the " + what + " (" + e.message() + ")", {.file = path});
   }
-  return ParseTimingReport(text, path);
+}
+
+TimingReport ReadTimingReport(const std::string& path) {
+  return ParseTimingReport(ReadReportFile(path, "timing report"), path);
 }
 
 std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand required) {

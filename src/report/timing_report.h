@@ -90,6 +90,10 @@ TimingReport ParseTimingReport(const std::string& text, const std::string& file)
 // Error "report.read" when `path` is a folder or cannot be read; then ParseTimingReport's errors.
 TimingReport ReadTimingReport(const std::string& path);
 
+// The text of a render-folder file for the readers above: Error "report.read" when `path` is a folder or cannot
+// be read; `what` names the file's content in the message ("timing report").
+std::string ReadReportFile(const std::string& path, const std::string& what);
+
 // Indices into report.gestures of the gestures outside the required band under the report's own limits.
 std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand required);
 

@@ -42,17 +42,12 @@ ReviewData ReviewDataFromJson(const RenderJson& in, const ReviewParams& params) 
   data.mapping = params.mapping.empty() ? plan.library : params.mapping;
   data.duration_ms = plan.audio_end_ms;
   data.video = params.video;
-  for (const report::TimelineWord& w : plan.words) {
-    data.words.push_back({.index = w.index, .text = w.text, .start_ms = w.start_ms, .end_ms = w.end_ms});
-  }
+  data.words = plan.words;
+  data.dropped = plan.dropped;
   for (const report::TimelineGesture& g : plan.gestures) {
-    data.gestures.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms,
-                             .clip = g.clip, .bin = g.bin, .intensity = g.intensity, .adjustment = g.adjustment,
-                             .start_ms = g.start_ms, .end_ms = g.end_ms, .planned_stroke_ms = g.planned_stroke_ms});
-  }
-  for (const report::TimelineDropped& d : plan.dropped) {
-    data.dropped.push_back({.word = d.word, .word_index = d.word_index, .word_onset_ms = d.word_onset_ms,
-                            .clip = d.clip, .reason_id = d.reason_id, .reason = d.reason});
+    ReviewGesture r;
+    static_cast<report::TimelineGesture&>(r) = g;
+    data.gestures.push_back(std::move(r));
   }
 
   // timing.json measures the timeline's gestures one by one, in the same order.

@@ -17,25 +17,11 @@
 
 namespace gesture::review {
 
-struct ReviewWord {
-  int index = 0;
-  std::string text;
-  double start_ms = 0.0;
-  double end_ms = 0.0;
-};
+using ReviewWord = report::TimelineWord;
+using ReviewDropped = report::TimelineDropped;
 
 // One kept gesture: the plan (timeline.json) joined with its measurement (timing.json).
-struct ReviewGesture {
-  std::string word;
-  int word_index = 0;
-  double word_onset_ms = 0.0;
-  std::string clip;
-  std::string bin;  // intensity bin ("" when the timeline does not say)
-  double intensity = 0.0;
-  std::string adjustment;  // "", "shifted_to_start", "cut_by_next", "cut_at_audio_end"
-  double start_ms = 0.0;
-  double end_ms = 0.0;
-  double planned_stroke_ms = 0.0;
+struct ReviewGesture : report::TimelineGesture {
   std::optional<double> sim_stroke_ms;    // null when timing.json has no measurement for it
   std::optional<double> delta_ms;         // sim_stroke_ms - word_onset_ms
   std::optional<double> frame_stroke_ms;  // null without video frames
@@ -45,15 +31,6 @@ struct ReviewGesture {
   // Where the page seeks to and the still marks as "measured": the frame stroke when frames were measured,
   // else the simulated one, else the plan.
   double ReviewStrokeMs() const { return frame_stroke_ms.value_or(sim_stroke_ms.value_or(planned_stroke_ms)); }
-};
-
-struct ReviewDropped {
-  std::string word;
-  int word_index = 0;
-  double word_onset_ms = 0.0;
-  std::string clip;
-  std::string reason_id;
-  std::string reason;
 };
 
 struct ReviewData {

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "report/test_timing.h"
 #include "support/temp_dir.h"
 
 namespace gesture::batch {
@@ -105,7 +106,7 @@ TEST(ReportTest, ResumeNeedsTheRecordItsFilesAndTheSameSettings) {
   item.text = "The wave.";
   item.emotion = "joy";
   EXPECT_FALSE(CompleteResult(item, dir));  // empty folder
-  WriteFileAtomic(dir + "/timing.json", R"({"gestures": [], "summary": {"gestures": 1, "pass": true}})");
+  WriteFileAtomic(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   testing::WriteBytes(dir + "/speech.wav", "RIFF");
   EXPECT_FALSE(CompleteResult(item, dir));  // no record: the batch never finished this item
   WriteItemRecord(item, dir, {"speech.wav", "timing.json"});
@@ -114,7 +115,11 @@ TEST(ReportTest, ResumeNeedsTheRecordItsFilesAndTheSameSettings) {
   EXPECT_EQ(r->status, kSkippedComplete);
   EXPECT_EQ(r->index, 4);
   EXPECT_TRUE(r->pass);
-  EXPECT_EQ(r->timing["gestures"], 1);
+  EXPECT_EQ(r->timing["gestures"], 3);
+  // A timing.json its reader refuses (here: no bands) is not a finished render.
+  WriteFileAtomic(dir + "/timing.json", R"({"gestures": [], "summary": {"gestures": 0, "pass": true}})");
+  EXPECT_FALSE(CompleteResult(item, dir));
+  WriteFileAtomic(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   BatchItem changed = item;
   changed.fps = 25.0;
   EXPECT_FALSE(CompleteResult(changed, dir));  // settings changed: render again
