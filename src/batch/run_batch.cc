@@ -6,11 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <Eigen/Core>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -27,6 +22,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "pipeline/render_job.h"
+#include "predictor/threads.h"
 #include "render/renderer.h"
 
 namespace gesture::batch {
@@ -103,14 +99,6 @@ ItemResult RenderOne(const Pending& p) {
   return r;
 }
 
-// Eigen and OpenMP regions on the calling thread only (libgomp runs a one-thread region without its pool).
-void PinOneThread() {
-  Eigen::setNbThreads(1);
-#ifdef _OPENMP
-  omp_set_num_threads(1);
-#endif
-}
-
 bool WriteAll(int fd, const void* data, size_t size) {
   const char* p = static_cast<const char*>(data);
   while (size > 0) {
@@ -138,7 +126,9 @@ bool ReadAll(int fd, void* data, size_t size) {
 // A forked render process: reads pending indices (int32, -1 = stop) from `commands`, renders each and writes its
 // result as one JSON line to `results`. Never returns.
 [[noreturn]] void WorkerMain(const std::vector<Pending>& pending, int commands, int results) {
-  PinOneThread();  // inherited from the parent; stated again because a worker must never start a libgomp pool
+  // inherited from the parent; stated again because a worker must never start a libgomp pool (libgomp runs a
+  // one-thread region without its pool)
+  predictor::SetComputeThreads(1);
   int32_t k = -1;
   while (ReadAll(commands, &k, sizeof k) && k >= 0 && static_cast<size_t>(k) < pending.size()) {
     const std::string line = ItemResultToJson(RenderOne(pending[static_cast<size_t>(k)])).dump() + "\n";
@@ -320,7 +310,7 @@ BatchReport RunBatch(const BatchParams& params) {
   // first prediction leaves a libgomp pool thread in this process, and fork() would copy its state into every
   // render process. One thread means libgomp never starts that pool, so the workers are forked from a process
   // with a single thread (checked: 2 threads in the parent at fork time before this, 1 after).
-  PinOneThread();
+  predictor::SetComputeThreads(1);
 
   // 1. resume, 2. prepare (speech + predictions), all before any GL context exists.
   const auto prepare_start = Clock::now();
