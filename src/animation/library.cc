@@ -1,16 +1,16 @@
 #include "animation/library.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "animation/validate.h"
 #include "core/file_util.h"
 #include "core/json_util.h"
+#include "core/paths.h"
 
 namespace gesture::animation {
 
@@ -287,6 +287,12 @@ Library LoadLibrary(const std::string& index_path, const RobotLimits& robot) {
   LibraryReport report = Collect(index_path, robot, &lib);
   if (!report.issues.empty()) throw report.issues.front();
   return lib;
+}
+
+Library LoadLibrary(const LibrarySource& source) {
+  const std::string urdf = source.urdf_path.empty() ? RobotUrdfPath(DataPath("robots/haru")) : source.urdf_path;
+  const RobotLimits robot = LoadRobotLimits(urdf);
+  return LoadLibrary(source.index_path.empty() ? DataPath("animations/library.json") : source.index_path, robot);
 }
 
 LibraryReport LintLibrary(const std::string& index_path, const RobotLimits& robot) {

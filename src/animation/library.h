@@ -69,6 +69,16 @@ class Library {
 // Loads and validates the index and all its clips; throws the first problem (library.* or clip.* ids).
 Library LoadLibrary(const std::string& index_path, const RobotLimits& robot);
 
+// Which library to load against which robot; empty paths are the shipped defaults.
+struct LibrarySource {
+  std::string index_path;  // "" = animations/library.json under the data root
+  std::string urdf_path;   // "" = the default robot's URDF, robots/haru/haru.urdf under the data root
+};
+// LoadLibrary(index, LoadRobotLimits(urdf)) with the defaults filled in: the one way the commands load the
+// library for a text's clip= and bin= marks and for scheduling (gesture predict, the render pipeline). Throws
+// the URDF's errors (robot.*), then LoadLibrary's.
+Library LoadLibrary(const LibrarySource& source);
+
 struct LibraryReport {
   std::vector<Error> issues;  // every problem found, in index order; empty = valid
   size_t clip_count = 0;      // distinct clips that were read

@@ -114,8 +114,7 @@ std::string JobUrdfPath(const RenderJob& job) {
 }
 
 animation::Library LoadJobLibrary(const RenderJob& job) {
-  return animation::LoadLibrary(job.mapping.empty() ? DataPath("animations/library.json") : job.mapping,
-                                animation::LoadRobotLimits(JobUrdfPath(job)));
+  return animation::LoadLibrary({.index_path = job.mapping, .urdf_path = JobUrdfPath(job)});
 }
 
 PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {

@@ -2,6 +2,7 @@ gesture_add_test(animation clip LIBS gesture_animation)
 gesture_add_test(animation robot_limits LIBS gesture_animation)
 gesture_add_test(animation validate LIBS gesture_animation)
 gesture_add_test(animation library LIBS gesture_animation)
+gesture_add_test(animation lint LIBS gesture_animation)
 
 # The shipped JSON Schemas checked by a real validator, when python3-jsonschema is installed (optional).
 find_package(Python3 COMPONENTS Interpreter QUIET)

@@ -1,15 +1,17 @@
 #include "animation/library.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 
 #include "animation/validate.h"
 #include "core/file_util.h"
+#include "core/paths.h"
+#include "support/error_id.h"
 
 namespace gesture::animation {
 namespace {
@@ -375,6 +377,18 @@ TEST_F(BrokenLibraryTest, AmplitudeBeyondTheLimitsNamesFileAndField) {
   EXPECT_EQ(report.issues.front().id(), "clip.velocity_limit");
   EXPECT_EQ(report.issues.front().where().file, (dir_ / "anger_high.json").string());
   EXPECT_EQ(report.issues.front().where().field, "clip 'anger_high' track 'neck_pitch' keys 1-2 at amplitude.at_bin_max");
+}
+
+// The commands' way of loading: empty paths are the shipped library and robot; a given URDF is the one checked.
+TEST(LibrarySourceTest, DefaultsAreTheShippedLibraryAndRobot) {
+  const Library shipped = LoadLibrary(LibrarySource{});
+  EXPECT_EQ(shipped.source(), DataPath("animations/library.json"));
+  EXPECT_EQ(shipped.all_clips().size(), 49u);
+  EXPECT_EQ(shipped.robot().joints.size(), LoadRobotLimits(kShippedRobot).joints.size());
+  const Library fixture = LoadLibrary({.index_path = kShippedIndex, .urdf_path = kFixture});
+  EXPECT_EQ(fixture.source(), kShippedIndex);
+  EXPECT_EQ(fixture.robot().joints.size(), LoadRobotLimits(kFixture).joints.size());
+  EXPECT_EQ(testing::ErrorId([] { LoadLibrary({.urdf_path = "/nonexistent/robot.urdf"}); }), "io.read");
 }
 
 TEST(LibraryIndexTest, Recognised) {
