@@ -1,8 +1,10 @@
 # Training and evaluation. gesture_train_data (GL-free, no torch): the BEAT2 reader, the BEAT-format corpus
-# generator, model input features and metrics. gesture_train adds the libtorch trainer when GESTURE_WITH_TORCH is
+# generator, model input features, metrics, evaluation and the Table I sweep (its training step is a parameter,
+# train::TrainModel in torch builds). gesture_train adds the libtorch trainer when GESTURE_WITH_TORCH is
 # ON; without it gesture_train is an interface target over the data part (the CLI then explains how to enable
 # training) so `gesture eval` works in every build.
-add_library(gesture_train_data STATIC beat2.cc corpus_generator.cc metrics.cc features.cc evaluation.cc)
+add_library(gesture_train_data STATIC beat2.cc corpus_generator.cc metrics.cc features.cc evaluation.cc sweep.cc
+            train_report.cc)
 target_link_libraries(gesture_train_data
   PUBLIC gesture_predictor gesture_speech gesture_text gesture_core
   PRIVATE nlohmann_json::nlohmann_json)

@@ -3,9 +3,11 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "predictor/lexical_baseline.h"
 
 namespace gesture::train {
 
@@ -172,6 +174,62 @@ nlohmann::json ToJson(const EvalResult& r) {
           {"predicted_positive_rate", r.predicted_positive_rate()},
           {"label_positive_rate", r.label_positive_rate()},
           {"intensity", ToJson(r.intensity)}};
+}
+
+std::vector<Sentence> SampleSentences(const std::vector<Sentence>& sentences, int max_sentences) {
+  if (max_sentences <= 0 || sentences.size() <= static_cast<size_t>(max_sentences)) return sentences;
+  std::vector<Sentence> sample;
+  const size_t step = sentences.size() / static_cast<size_t>(max_sentences);
+  for (size_t i = 0; i < sentences.size() && static_cast<int>(sample.size()) < max_sentences; i += step)
+    sample.push_back(sentences[i]);
+  return sample;
+}
+
+Beat2Dataset LoadEvalDataset(const std::string& root, const EvalParams& params) {
+  Beat2Dataset data = LoadBeat2Dataset(root, params.dataset);
+  if (params.max_sentences > 0 && data.test.size() > static_cast<size_t>(params.max_sentences)) {
+    data.test = SampleSentences(data.test, params.max_sentences);
+    data.test_stats = ComputeStats(data.test);
+  }
+  return data;
+}
+
+std::vector<EvalResult> EvaluateAtStoredThreshold(predictor::Predictor& predictor, const std::vector<Sentence>& test) {
+  const auto threshold = predictor.placement_threshold();
+  if (!threshold || *threshold == 0.5) return {EvaluatePredictor(predictor, test, predictor.name())};
+  char label[64];
+  std::snprintf(label, sizeof label, " @ %.3g (stored)", *threshold);
+  return {EvaluatePredictor(predictor, test, predictor.name() + label),
+          EvaluatePredictor(predictor, test, predictor.name() + " @ 0.5", 0.5)};
+}
+
+std::vector<EvalResult> Evaluate(const Beat2Dataset& data, const EvalParams& params, std::ostream& log) {
+  if (data.test.empty()) throw Error("eval.data", "the test split of " + data.root + " is empty", {.file = data.root});
+  std::vector<EvalResult> rows;
+  if (!params.model.empty()) {
+    auto predictor = predictor::LoadPredictor(params.model);
+    if (!predictor->meaningful()) log << "warning: " << predictor->name() << " is an UNTRAINED model\n";
+    for (EvalResult& row : EvaluateAtStoredThreshold(*predictor, data.test)) rows.push_back(std::move(row));
+  }
+  if (params.baselines) {
+    rows.push_back(EvaluateMajority(data.train, data.test));
+    auto lexical = predictor::MakeLexicalBaseline();
+    rows.push_back(EvaluatePredictor(*lexical, data.test, "lexical baseline"));
+  }
+  for (const auto& path : params.predictions) rows.push_back(EvaluatePredictionsFile(path, data.test));
+  return rows;
+}
+
+nlohmann::json EvalReportToJson(const Beat2Dataset& data, const std::vector<EvalResult>& rows) {
+  nlohmann::json out = {{"data", data.root},
+                        {"test",
+                         {{"recordings", data.test_stats.recordings},
+                          {"sentences", data.test_stats.sentences},
+                          {"words", data.test_stats.words},
+                          {"positive_words", data.test_stats.positive_words}}},
+                        {"results", nlohmann::json::array()}};
+  for (const auto& r : rows) out["results"].push_back(ToJson(r));
+  return out;
 }
 
 }  // namespace gesture::train

@@ -10,11 +10,11 @@
 //   std::cout << gesture::train::MarkdownTable(rows);
 #pragma once
 
+#include <iosfwd>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "predictor/predictor.h"
 #include "train/beat2.h"
@@ -61,5 +61,34 @@ nlohmann::json PredictionsTemplate(const std::vector<Sentence>& test);
 // MAE | MSE | RMSE | R2 | r | rho |
 std::string MarkdownTable(const std::vector<EvalResult>& rows);
 nlohmann::json ToJson(const EvalResult& r);
+
+// What `gesture eval` scores (docs/evaluation.md).
+struct EvalParams {
+  DatasetParams dataset;  // must be the split the model was trained with
+  int max_sentences = 0;  // > 0: a deterministic sample of at most this many test sentences (SampleSentences)
+  std::string model;      // model directory or "baseline"; "" = no model
+  bool baselines = true;  // the majority class and the lexical baseline
+  std::vector<std::string> predictions;  // external predictions files (EvaluatePredictionsFile)
+};
+
+// Every k-th sentence, k = size / max_sentences, at most max_sentences: a deterministic sample spread over all
+// recordings. All of them when max_sentences <= 0 or there are not more.
+std::vector<Sentence> SampleSentences(const std::vector<Sentence>& sentences, int max_sentences);
+
+// LoadBeat2Dataset(root, params.dataset) with the test split sampled to params.max_sentences (test_stats then
+// counts the sample).
+Beat2Dataset LoadEvalDataset(const std::string& root, const EvalParams& params);
+
+// `predictor` at its own (stored, calibrated) threshold and, when that is not 0.5, at 0.5 as well, so
+// calibration's effect is visible: rows "<name> @ 0.37 (stored)" and "<name> @ 0.5", or one row "<name>".
+std::vector<EvalResult> EvaluateAtStoredThreshold(predictor::Predictor& predictor, const std::vector<Sentence>& test);
+
+// The rows of `gesture eval`, in order: the model (EvaluateAtStoredThreshold; an untrained one gets a warning on
+// `log`), the majority and lexical baselines, each predictions file. Error "eval.data" when the test split is
+// empty, and those of LoadPredictor and the scoring functions above.
+std::vector<EvalResult> Evaluate(const Beat2Dataset& data, const EvalParams& params, std::ostream& log);
+
+// {"data": root, "test": {recordings, sentences, words, positive_words}, "results": [ToJson(row)...]}.
+nlohmann::json EvalReportToJson(const Beat2Dataset& data, const std::vector<EvalResult>& rows);
 
 }  // namespace gesture::train

@@ -36,4 +36,8 @@ SentenceFeatures FeatureExtractor::Encode(const Sentence& s) const {
   return f;
 }
 
+predictor::SentenceSplitConfig SentenceSplitOf(const SentenceParams& params) {
+  return {.max_words = params.max_words, .pause_ms = params.pause_s * 1000.0};
+}
+
 }  // namespace gesture::train

@@ -42,4 +42,8 @@ class FeatureExtractor {
   predictor::InputEncoder inputs_;
 };
 
+// How inference must cut sentences to match data cut with `params` (ModelConfig::sentences, which the trainer
+// writes into config.json).
+predictor::SentenceSplitConfig SentenceSplitOf(const SentenceParams& params);
+
 }  // namespace gesture::train

@@ -32,7 +32,7 @@
 namespace gesture::train {
 
 // Whether this build has the libtorch trainer (gesture_train defines GESTURE_HAVE_TORCH for its users); the
-// functions below exist only when it is true.
+// functions below exist only when it is true (TrainReport::ToJson, train_report.cc, in every build).
 #ifdef GESTURE_HAVE_TORCH
 inline constexpr bool kTrainerAvailable = true;
 #else
