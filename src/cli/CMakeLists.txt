@@ -1,5 +1,7 @@
 # The gesture executable: main.cc plus one cmd_<name>.cc per subcommand (cmd_gl_<name>.cc for those that need
-# MuJoCo/OSMesa). Subcommands register themselves (see command.h); this file links every module that was built.
+# MuJoCo/OSMesa) and the helpers they share (numeric flags, the dataset flags, module fields -> flags in errors,
+# output folders, render flags). Subcommands register themselves (see command.h); this file links every module
+# that was built.
 file(GLOB GESTURE_CLI_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
 file(GLOB GESTURE_CLI_GL_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_gl_*.cc")
 if(NOT GESTURE_WITH_GL)
@@ -10,8 +12,11 @@ set(GESTURE_CLI_SUPPORT)
 if(GESTURE_WITH_GL)
   list(APPEND GESTURE_CLI_SUPPORT render_options.cc)
 endif()
-add_executable(gesture main.cc number_option.cc ${GESTURE_CLI_SUPPORT} ${GESTURE_CLI_COMMANDS})
+add_executable(gesture main.cc number_option.cc dataset_options.cc flag_wording.cc output_folder.cc
+               ${GESTURE_CLI_SUPPORT} ${GESTURE_CLI_COMMANDS})
 target_include_directories(gesture PRIVATE "${PROJECT_SOURCE_DIR}/src")
+# `gesture --version` prints the CMake project version.
+target_compile_definitions(gesture PRIVATE GESTURE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gesture PRIVATE gesture_core CLI11::CLI11)
 if(GESTURE_WITH_GL)
   # GL-free subcommands add their MuJoCo parts (e.g. lint's scene check) only when sim is built.

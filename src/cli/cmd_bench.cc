@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <iostream>
-#include <memory>
 #include <sstream>
 
 #include "bench/bench.h"
@@ -89,31 +88,31 @@ void RunBench(const BenchOptions& o) {
   }
 }
 
-void RegisterBench(CLI::App& app) {
+void AddBenchOptions(CLI::App& command, BenchOptions& o) {
+  command.description(
+      "Performance figures in one run: the predictor engine (5/20/40 words x 1/2 threads, Table I grid) against "
+      "the machine's sgemm peak and libtorch, and start-up. Takes about a minute; run it on an idle machine");
   gesture::bench::RegisterBuiltinSections();
 #ifdef GESTURE_HAVE_SIM
   RegisterPipelineSection();
 #endif
-  auto options = std::make_shared<BenchOptions>();
-  auto* cmd = app.add_subcommand(
-      "bench",
-      "Performance figures in one run: the predictor engine (5/20/40 words x 1/2 threads, Table I grid) against "
-      "the machine's sgemm peak and libtorch, and start-up. Takes about a minute; run it on an idle machine");
   std::string names;
   for (const auto& s : gesture::bench::Sections()) names += (names.empty() ? "" : ",") + s.name;
-  cmd->add_option("--only", options->only, "comma-separated sections to run (default all: " + names + ")");
-  cmd->add_option("--json", options->json, "also write every figure as JSON to this file (atomic)");
-  gesture::cli::AddNumber(*cmd, "--repeats", options->repeats, "timed calls per predictor figure (median)", {1, 1000});
-  cmd->add_flag("--no-torch", options->no_torch, "skip the libtorch timing in torch builds");
-  cmd->add_option("--text", options->text, "the short sentence of the start-up figures");
-  cmd->add_option("--emotion", options->emotion, "its emotion");
-  cmd->add_option("--model", options->model, "model of the start-up figures (default: gesture predict's default)");
+  command.add_option("--only", o.only, "comma-separated sections to run (default all: " + names + ")");
+  command.add_option("--json", o.json, "also write every figure as JSON to this file (atomic)");
+  gesture::cli::AddNumber(command, "--repeats", o.repeats, "timed calls per predictor figure (median)", {1, 1000});
+  command.add_flag("--no-torch", o.no_torch, "skip the libtorch timing in torch builds");
+  command.add_option("--text", o.text, "the short sentence of the start-up figures");
+  command.add_option("--emotion", o.emotion, "its emotion");
+  command.add_option("--model", o.model, "model of the start-up figures (default: gesture predict's default)");
   std::string footer = "\nFigures (every timing is wall clock; note the load average printed in the header):\n";
   for (const auto& s : gesture::bench::Sections()) footer += "\n" + s.help + "\n";
-  cmd->footer(footer);
-  cmd->callback([options] { RunBench(*options); });
+  command.footer(footer);
 }
 
-const gesture::cli::Registrar kRegistrar("bench", &RegisterBench);
+const gesture::cli::Registrar kRegistrar("bench",
+                                         "performance figures in one run: the predictor engine against sgemm peak "
+                                         "and libtorch, start-up",
+                                         &AddBenchOptions, &RunBench);
 
 }  // namespace

@@ -2,11 +2,11 @@
 // Exit 0 pass, 1 a gesture outside the band or a golden finding, 2 unreadable or invalid input
 // (docs/regression.md).
 #include <cstdio>
-#include <memory>
 #include <optional>
 #include <string>
 
 #include "cli/command.h"
+#include "cli/flag_wording.h"
 #include "cli/number_option.h"
 #include "core/error.h"
 #include "golden/check.h"
@@ -29,32 +29,30 @@ void RunCheckCommand(const CheckOptions& o) {
                                .golden = o.golden,
                                .tolerance_ms = o.tolerance_ms});
   } catch (const Error& e) {
-    throw ExitCode{2, std::string("error: ") + e.what()};
+    throw ExitCode{2, "error: " + FlagWording(e)};
   }
   std::fputs(golden::FormatCheck(result).c_str(), stdout);
   std::fflush(stdout);
   if (!result.pass()) throw ExitCode{1, ""};
 }
 
-void RegisterCheck(CLI::App& app) {
-  auto o = std::make_shared<CheckOptions>();
-  CLI::App* command = app.add_subcommand(
-      "check",
+void AddCheckOptions(CLI::App& command, CheckOptions& o) {
+  command.description(
       "Check a render's timing: print every gesture (word, onset, planned, simulated and frame stroke, delta,\n"
       "band) and the summary. Exit 1 when a gesture is outside the band, or when against --golden a stroke moved\n"
       "by more than the tolerance, a gesture appeared or vanished or changed clip; exit 2 on unreadable input.\n"
       "Format and exit codes: docs/regression.md.");
-  command->add_option("DIR", o->input, "Render folder (its timing.json) or a timing.json file")->required();
-  command->add_option("--band", o->band, "Band every gesture must reach")
+  command.add_option("DIR", o.input, "Render folder (its timing.json) or a timing.json file")->required();
+  command.add_option("--band", o.band, "Band every gesture must reach")
       ->capture_default_str()
       ->check(CLI::IsMember({"tight", "lenient"}));
-  command->add_option("--golden", o->golden, "Golden timing.json to compare with");
-  AddNumber(*command, "--tolerance-ms", o->tolerance_ms,
+  command.add_option("--golden", o.golden, "Golden timing.json to compare with");
+  AddNumber(command, "--tolerance-ms", o.tolerance_ms,
             "How far a time may move from the golden (default: one frame period of the golden)", {0, 10000});
-  command->callback([o] { RunCheckCommand(*o); });
 }
 
-const Registrar kRegistrar("check", &RegisterCheck);
+const Registrar kRegistrar("check", "judge a render's timing.json against a band and, optionally, a golden timing.json",
+                           &AddCheckOptions, &RunCheckCommand);
 
 }  // namespace
 }  // namespace gesture::cli

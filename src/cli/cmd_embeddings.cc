@@ -110,6 +110,7 @@ void RegisterEmbeddings(CLI::App& app) {
   lookup->callback([lookup_options] { RunLookup(*lookup_options); });
 }
 
-const gesture::cli::Registrar kRegistrar("embeddings", &RegisterEmbeddings);
+const gesture::cli::Registrar kRegistrar(
+    "embeddings", "word vectors and sentence vectors: convert to the GWVC cache, look up, encode", &RegisterEmbeddings);
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "batch/run_batch.h"
 #include "batch/shard.h"
 #include "cli/command.h"
+#include "cli/flag_wording.h"
 #include "cli/number_option.h"
 #include "core/error.h"
 
@@ -25,6 +26,7 @@ struct BatchOptions {
   std::string merged_dir;
   std::vector<std::string> reports;
   bool no_link = false;
+  const CLI::App* merge_command = nullptr;
 };
 
 void PrintTotals(const batch::BatchReport& report, const std::string& where) {
@@ -60,7 +62,7 @@ void RunBatchCommand(const BatchOptions& o) {
     report = batch::RunBatch(params);
   } catch (const Error& e) {
     if (e.id() == "batch.manifest" || e.id() == "batch.shard" || e.id() == "batch.params" || e.id() == "io.read") {
-      throw ExitCode{2, std::string("error: ") + e.what()};
+      throw ExitCode{2, "error: " + FlagWording(e)};
     }
     throw;
   }
@@ -74,7 +76,7 @@ void RunMergeCommand(const BatchOptions& o) {
     merged = batch::MergeBatch(o.reports, o.merged_dir, !o.no_link);
   } catch (const Error& e) {
     if (e.id() == "batch.merge" || e.id() == "batch.report" || e.id() == "io.read") {
-      throw ExitCode{2, std::string("error: ") + e.what()};
+      throw ExitCode{2, "error: " + FlagWording(e)};
     }
     throw;
   }
@@ -82,38 +84,42 @@ void RunMergeCommand(const BatchOptions& o) {
   if (!merged.AllPassed()) throw ExitCode{1, "batch merge: not every item passed; see " + o.merged_dir + "/batch.json"};
 }
 
-void RegisterBatch(CLI::App& app) {
-  auto o = std::make_shared<BatchOptions>();
-  CLI::App* command = app.add_subcommand(
-      "batch",
+void AddBatchOptions(CLI::App& command, BatchOptions& o) {
+  command.description(
       "Render every item of a JSON Lines manifest (one render per line: id, text or timings, emotion, ...;\n"
       "docs/batch.md) into OUT/<id>/ and write OUT/batch.json. Items whose outputs are complete are skipped\n"
       "(resume). Exit status: 0 every item passed, 1 an item failed its timing check or errored, 2 bad input.");
-  command->add_option("manifest", o->manifest, "Manifest (JSON Lines; blank lines and # comments are skipped)");
-  command->add_option("-o,--output", o->output_dir, "Output folder: OUT/<id>/ per item and OUT/batch.json");
-  AddNumber(*command, "-j,--jobs", o->jobs, "Render processes, forked after speech + prediction", {1, 256});
-  command->add_option("--shard", o->shard,
-                      "Render only shard I of N (item k belongs to shard k mod N): I/N, or 'auto' for a Slurm job "
-                      "array (SLURM_ARRAY_TASK_*) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX + "
-                      "GESTURE_SHARD_COUNT)");
-  command->add_flag("--no-resume", o->no_resume, "Render every item again, even those whose outputs are complete");
-  command->add_flag("-v,--verbose", o->verbose, "Also print each render's own progress lines");
+  command.add_option("manifest", o.manifest, "Manifest (JSON Lines; blank lines and # comments are skipped)");
+  command.add_option("-o,--output", o.output_dir, "Output folder: OUT/<id>/ per item and OUT/batch.json");
+  AddNumber(command, "-j,--jobs", o.jobs, "Render processes, forked after speech + prediction", {1, 256});
+  command.add_option("--shard", o.shard,
+                     "Render only shard I of N (item k belongs to shard k mod N): I/N, or 'auto' for a Slurm job "
+                     "array (SLURM_ARRAY_TASK_*) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX + "
+                     "GESTURE_SHARD_COUNT)");
+  command.add_flag("--no-resume", o.no_resume, "Render every item again, even those whose outputs are complete");
+  command.add_flag("-v,--verbose", o.verbose, "Also print each render's own progress lines");
 
-  CLI::App* merge = command->add_subcommand(
-      "merge", "Join shard reports (OUT folders or their batch.json) into MERGED/batch.json, items in manifest\n"
-               "order, and hard-link (or copy) each item's folder into MERGED/<id>/. Exit status as for batch.");
-  merge->add_option("-o,--output", o->merged_dir, "Merged folder")->required();
-  merge->add_option("reports", o->reports, "Shard output folders (or batch.json files)")->required();
-  merge->add_flag("--no-link", o->no_link, "Write MERGED/batch.json only; do not link the item folders");
-  merge->callback([o] { RunMergeCommand(*o); });
-
-  command->callback([o, merge] {
-    if (merge->parsed()) return;
-    RunBatchCommand(*o);
-  });
+  // `o` lives as long as the app (AddCommand), and so as long as this callback.
+  CLI::App* merge = command.add_subcommand(
+      "merge",
+      "Join shard reports (OUT folders or their batch.json) into MERGED/batch.json, items in manifest\n"
+      "order, and hard-link (or copy) each item's folder into MERGED/<id>/. Exit status as for batch.");
+  merge->add_option("-o,--output", o.merged_dir, "Merged folder")->required();
+  merge->add_option("reports", o.reports, "Shard output folders (or batch.json files)")->required();
+  merge->add_flag("--no-link", o.no_link, "Write MERGED/batch.json only; do not link the item folders");
+  merge->callback([&o] { RunMergeCommand(o); });
+  o.merge_command = merge;
 }
 
-const Registrar kRegistrar("batch", &RegisterBatch);
+// The batch command's callback also runs after `batch merge`, which has done the work by then.
+void RunBatchOrMerge(const BatchOptions& o) {
+  if (o.merge_command->parsed()) return;
+  RunBatchCommand(o);
+}
+
+const Registrar kRegistrar(
+    "batch", "render every item of a JSON Lines manifest (optionally one shard of it); `batch merge` joins shards",
+    &AddBatchOptions, &RunBatchOrMerge);
 
 }  // namespace
 }  // namespace gesture::cli

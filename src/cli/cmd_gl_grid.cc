@@ -13,26 +13,18 @@ namespace gesture::cli {
 namespace {
 
 struct GridOptions {
-  std::string text, timings, audio, model, mapping, emotions, output_dir;
-  int word_index = -1;
+  pipeline::RenderJob job;  // the flags that set a job field directly; RunGrid adds the rest
+  std::string emotions;
+  mapping::GridParams params;
   bool no_video = false;
   RenderOptions render;
 };
 
 void RunGrid(const GridOptions& o) {
-  pipeline::RenderJob job;
-  job.text = o.text;
-  job.timings_path = o.timings;
-  job.audio_path = o.audio;
-  job.model = o.model;
-  job.mapping = o.mapping;
-  job.robot = o.render.RobotPath();
-  job.render = o.render.ToRenderParams();
-  job.fps = o.render.fps;
+  pipeline::RenderJob job = o.job;
+  o.render.ApplyTo(job);
   job.video = !o.no_video;
-  mapping::GridParams params;
-  params.word_index = o.word_index;
-  params.output_dir = o.output_dir;
+  mapping::GridParams params = o.params;
   std::stringstream list(o.emotions);
   for (std::string name; std::getline(list, name, ',');) {
     if (!name.empty()) params.emotions.push_back(ParseEmotion(name));
@@ -46,39 +38,37 @@ void RunGrid(const GridOptions& o) {
                 c.clip.empty() ? "(dropped)" : c.clip.c_str(),
                 c.delta_ms ? std::to_string(static_cast<int>(*c.delta_ms)).c_str() : "-", c.band.c_str());
   }
-  std::printf("wrote %s: %sgrid.json cells/\n", o.output_dir.c_str(), o.no_video ? "" : "contact_sheet.png grid.mp4 ");
+  std::printf("wrote %s: %sgrid.json cells/\n", params.output_dir.c_str(),
+              o.no_video ? "" : "contact_sheet.png grid.mp4 ");
   if (!grid.all_pass) throw ExitCode{1, "timing check failed in at least one cell (see grid.json)"};
 }
 
-void RegisterGrid(CLI::App& app) {
-  auto o = std::make_shared<GridOptions>();
-  o->render.size = "320x240";
-  o->render.quality = "draft";
-  CLI::App* command = app.add_subcommand(
-      "grid",
+void AddGridOptions(CLI::App& command, GridOptions& o) {
+  command.description(
       "Render every emotion x intensity bin of a mapping for one sentence: one gesture per cell, on the same word,\n"
       "at the middle of the cell's bin. Writes into OUT: contact_sheet.png (rows = emotions, columns = bins, each\n"
       "cell the frame at its measured stroke, labelled with clip and stroke delta), grid.mp4 (every cell's video\n"
       "tiled the same way, labelled, with the speech), grid.json, and cells/<emotion>-<bin>/ (full render\n"
       "folders). Exits 1 when a cell's stroke misses the lenient band. Format: docs/mapping-prototyping.md.");
-  command->add_option("--text", o->text, "Utterance (UTF-8)");
-  command->add_option("--timings", o->timings, "Imported word timings (TextGrid/JSON) instead of synthesis")
+  o.render.size = "320x240";
+  o.render.quality = "draft";
+  command.add_option("--text", o.job.text, "Utterance (UTF-8)");
+  command.add_option("--timings", o.job.timings_path, "Imported word timings (TextGrid/JSON) instead of synthesis")
       ->check(CLI::ExistingFile);
-  command->add_option("--audio", o->audio, "Recording that matches --timings (WAV)")->check(CLI::ExistingFile);
-  command->add_option("--mapping", o->mapping, "Animation library index (default animations/library.json)")
+  command.add_option("--audio", o.job.audio_path, "Recording that matches --timings (WAV)")->check(CLI::ExistingFile);
+  command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)")
       ->check(CLI::ExistingFile);
-  command->add_option("--model", o->model, "Predictor that picks the gesture word (default model or 'baseline')");
-  command->add_option("--emotions", o->emotions, "Comma-separated rows (default: all 8 emotions)");
-  AddNumber(*command, "--word", o->word_index, "Index of the word that gets the gesture (default: the word the "
-                                               "predictor places most confidently)",
+  command.add_option("--model", o.job.model, "Predictor that picks the gesture word (default model or 'baseline')");
+  command.add_option("--emotions", o.emotions, "Comma-separated rows (default: all 8 emotions)");
+  AddNumber(command, "--word", o.params.word_index,
+            "Index of the word that gets the gesture (default: the word the predictor places most confidently)",
             {0, 100000});
-  command->add_option("-o,--output", o->output_dir, "Output folder (created if missing)")->required();
-  command->add_flag("--no-video", o->no_video, "Simulate and measure only (grid.json; no sheet, no video)");
-  o->render.AddTo(*command);
-  command->callback([o] { RunGrid(*o); });
+  command.add_option("-o,--output", o.params.output_dir, "Output folder (created if missing)")->required();
+  command.add_flag("--no-video", o.no_video, "Simulate and measure only (grid.json; no sheet, no video)");
+  o.render.AddTo(command);
 }
 
-const Registrar kRegistrar("grid", &RegisterGrid);
+const Registrar kRegistrar("grid", "every emotion x intensity bin of a mapping on one text", &AddGridOptions, &RunGrid);
 
 }  // namespace
 }  // namespace gesture::cli

@@ -3,6 +3,7 @@
 
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/output_folder.h"
 #include "cli/render_options.h"
 #include "core/error.h"
 #include "core/file_util.h"
@@ -54,24 +55,23 @@ void RunPlay(const PlayOptions& options) {
               result.frames / std::max(1e-9, result.render_seconds));
 }
 
-void RegisterPlay(CLI::App& app) {
-  auto options = std::make_shared<PlayOptions>();
-  CLI::App* command = app.add_subcommand(
-      "play", "Drive the simulated robot with a pose sequence (JSON joint targets over time) and render it to\n"
-              "OUT/video.mp4, OUT/contact_sheet.png and OUT/trajectory.csv.");
-  command->add_option("--poses", options->poses, "Pose sequence JSON (docs/pose-sequence-format.md)")
+void AddPlayOptions(CLI::App& command, PlayOptions& o) {
+  command.description(
+      "Drive the simulated robot with a pose sequence (JSON joint targets over time) and render it to\n"
+      "OUT/video.mp4, OUT/contact_sheet.png and OUT/trajectory.csv.");
+  command.add_option("--poses", o.poses, "Pose sequence JSON (docs/pose-sequence-format.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("-o,--output", options->output_dir, "Output folder")->required();
-  command->add_option("--audio", options->audio, "WAV file to mux into the video")->check(CLI::ExistingFile);
-  AddNumber(*command, "--snapshot", options->snapshots,
+  command.add_option("-o,--output", o.output_dir, "Output folder")->required();
+  command.add_option("--audio", o.audio, "WAV file to mux into the video")->check(CLI::ExistingFile);
+  AddNumber(command, "--snapshot", o.snapshots,
             "Also write OUT/snapshot_<ms>.png at this time (s, within the sequence); repeatable",
             {0, sim::kMaxPoseDurationS});
-  options->render.AddTo(*command);
-  command->callback([options] { RunPlay(*options); });
+  o.render.AddTo(command);
 }
 
-const Registrar kRegistrar("play", &RegisterPlay);
+const Registrar kRegistrar("play", "drive the simulated robot with a pose sequence and render it", &AddPlayOptions,
+                           &RunPlay);
 
 }  // namespace
 }  // namespace gesture::cli

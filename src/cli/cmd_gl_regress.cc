@@ -1,10 +1,10 @@
 // gesture regress: render the regression suite and compare every case with its goldens (timing.json and the
 // stroke frames); --update rewrites the goldens. Exit 0 pass, 1 a regression, 2 a bad suite (docs/regression.md).
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/flag_wording.h"
 #include "core/error.h"
 #include "core/paths.h"
 #include "regress/regress.h"
@@ -29,7 +29,7 @@ void RunRegressCommand(const RegressOptions& o) {
                                      .update = o.update,
                                      .cases = o.cases});
   } catch (const Error& e) {
-    throw ExitCode{2, std::string("error: ") + e.what()};
+    throw ExitCode{2, "error: " + FlagWording(e)};
   }
   if (!result.pass()) {
     throw ExitCode{1, "regression: see the FAIL lines above; renders and diff PNGs are in " + o.output_dir +
@@ -37,27 +37,25 @@ void RunRegressCommand(const RegressOptions& o) {
   }
 }
 
-void RegisterRegress(CLI::App& app) {
-  auto o = std::make_shared<RegressOptions>();
-  CLI::App* command = app.add_subcommand(
-      "regress",
+void AddRegressOptions(CLI::App& command, RegressOptions& o) {
+  command.description(
       "Render the regression suite (default renders/regression/suite.json) and compare every case with its\n"
       "goldens: strokes that moved by more than the tolerance, gestures that appeared, vanished or changed clip,\n"
       "strokes outside the lenient band, stroke frames that differ (diff PNGs in OUT/<case>/diff/).\n"
       "--update rewrites the goldens and prints what changed. Exit 1 on any regression, 2 on a bad suite.");
-  command->add_option("--suite", o->suite, "Suite folder holding suite.json and the goldens "
-                                           "(default renders/regression)");
-  command->add_option("--mapping", o->mapping, "Animation library index for every case (default "
-                                               "animations/library.json)")
+  command.add_option("--suite", o.suite,
+                     "Suite folder holding suite.json and the goldens (default renders/regression)");
+  command
+      .add_option("--mapping", o.mapping, "Animation library index for every case (default animations/library.json)")
       ->check(CLI::ExistingFile);
-  command->add_option("-o,--output", o->output_dir, "Output folder of the run: OUT/<case>/, OUT/regress.json")
+  command.add_option("-o,--output", o.output_dir, "Output folder of the run: OUT/<case>/, OUT/regress.json")
       ->capture_default_str();
-  command->add_option("--case", o->cases, "Only this case id (repeatable)");
-  command->add_flag("--update", o->update, "Rewrite the goldens from this run and print what changed");
-  command->callback([o] { RunRegressCommand(*o); });
+  command.add_option("--case", o.cases, "Only this case id (repeatable)");
+  command.add_flag("--update", o.update, "Rewrite the goldens from this run and print what changed");
 }
 
-const Registrar kRegistrar("regress", &RegisterRegress);
+const Registrar kRegistrar("regress", "render the regression suite and compare every case with its goldens",
+                           &AddRegressOptions, &RunRegressCommand);
 
 }  // namespace
 }  // namespace gesture::cli

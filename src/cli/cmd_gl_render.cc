@@ -18,17 +18,8 @@ namespace gesture::cli {
 namespace {
 
 struct RenderJobOptions {
-  std::string text;
+  pipeline::RenderJob job;  // the flags that set a job field directly; ToJob adds the rest
   std::string emotion;
-  std::string output_dir;
-  std::string timings;
-  std::string audio;
-  std::string model;    // predictor spec: "" default, "baseline", or a model directory
-  std::string mapping;  // library index
-  std::string urdf;
-  std::string voice = "en-us";
-  int rate_wpm = 160;
-  double lead_ms = -80.0;
   bool no_video = false;
   bool no_lag_compensation = false;
   bool no_coarticulation = false;
@@ -38,33 +29,21 @@ struct RenderJobOptions {
   RenderOptions render;
 
   pipeline::RenderJob ToJob() const {
-    pipeline::RenderJob job;
-    job.text = text;
-    job.timings_path = timings;
-    job.audio_path = audio;
-    job.speech.voice = voice;
-    job.speech.rate_wpm = rate_wpm;
-    job.emotion = ParseEmotion(emotion);
-    job.model = model;
-    job.mapping = mapping;
-    job.robot = render.RobotPath();
-    job.urdf = urdf;
-    job.lead_ms = lead_ms;
-    job.lag_compensation = !no_lag_compensation;
-    job.coarticulate = !no_coarticulation;
-    job.video = !no_video;
-    job.render = render.ToRenderParams();
-    job.fps = render.fps;
-    job.output_dir = output_dir;
-    job.keep_stroke_frames = false;  // only regress and grid use them; a long render stays flat in memory
-    return job;
+    pipeline::RenderJob out = job;
+    out.emotion = ParseEmotion(emotion);
+    out.lag_compensation = !no_lag_compensation;
+    out.coarticulate = !no_coarticulation;
+    out.video = !no_video;
+    render.ApplyTo(out);
+    out.keep_stroke_frames = false;  // only regress and grid use them; a long render stays flat in memory
+    return out;
   }
 };
 
 void RunCompare(const RenderJobOptions& o, const pipeline::RenderJob& job) {
-  const mapping::ComparisonResult r = mapping::CompareMappings(job, o.compare, o.output_dir);
+  const mapping::ComparisonResult r = mapping::CompareMappings(job, o.compare, job.output_dir);
   std::printf("%s", mapping::ChangesToMarkdown(r).c_str());
-  std::printf("wrote %s: A/ B/ changes.json changes.md%s\n", o.output_dir.c_str(),
+  std::printf("wrote %s: A/ B/ changes.json changes.md%s\n", job.output_dir.c_str(),
               job.video ? " side_by_side.mp4" : "");
   if (o.strict && !(r.summary_a.pass && r.summary_b.pass)) {
     std::fflush(stdout);
@@ -86,7 +65,7 @@ void RunRender(const RenderJobOptions& o) {
       job, out, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::fprintf(stderr, "%s\n", pipeline::StagesLine(stats).c_str());
   if (!o.stats_json.empty()) pipeline::WriteRenderStats(o.stats_json, stats);
-  std::printf("wrote %s:", o.output_dir.c_str());
+  std::printf("wrote %s:", job.output_dir.c_str());
   for (const std::string& name : out.files) std::printf(" %s", name.c_str());
   std::printf("\n");
   const check::TimingSummary& s = out.report.summary;
@@ -102,57 +81,63 @@ void RunRender(const RenderJobOptions& o) {
   }
 }
 
-void RegisterRender(CLI::App& app) {
-  auto o = std::make_shared<RenderJobOptions>();
-  CLI::App* command = app.add_subcommand(
-      "render",
+void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
+  command.description(
       "The main job: speak a text (or use imported timings), predict gestures per word for an emotion, schedule\n"
       "clips from the animation library so each stroke lands on its word, play them on the simulated robot and\n"
       "render a review video. Writes into OUT: speech.wav, words.json, prediction.json, timeline.json,\n"
       "timeline.bml, captions.vtt, video.mp4, contact_sheet.png, timing.json, trajectory.csv, review.html (open\n"
       "it in a browser: video, timeline, offsets table), timeline.png (the timeline as a still), and the motion\n"
       "as trajectory.bvh (Blender, GENEA) and trajectory.json (ROS 2 JointTrajectory; docs/exports.md).");
-  command->add_option("--text", o->text,
-                      "Utterance (UTF-8), may carry gesture marks (<mark name=\"gesture:force\"/>, docs/markup.md); "
-                      "with --timings, checked against the timed words");
-  command->add_option("--emotion", o->emotion, "One of " + ValidEmotionList())->required();
-  command->add_option("-o,--output", o->output_dir, "Output folder (created if missing)")->required();
-  command->add_option("--timings", o->timings, "Word timings from your TTS/aligner: Praat TextGrid or JSON "
-                                               "(docs/timings-format.md)")
+  command.add_option("--text", o.job.text,
+                     "Utterance (UTF-8), may carry gesture marks (<mark name=\"gesture:force\"/>, docs/markup.md); "
+                     "with --timings, checked against the timed words");
+  command.add_option("--emotion", o.emotion, "One of " + ValidEmotionList())->required();
+  command.add_option("-o,--output", o.job.output_dir, "Output folder (created if missing)")->required();
+  command
+      .add_option("--timings", o.job.timings_path,
+                  "Word timings from your TTS/aligner: Praat TextGrid or JSON "
+                  "(docs/timings-format.md)")
       ->check(CLI::ExistingFile);
-  command->add_option("--audio", o->audio, "The recording that matches --timings (WAV); without it the video "
-                                           "gets a silent track of the timings' length")
+  command
+      .add_option("--audio", o.job.audio_path,
+                  "The recording that matches --timings (WAV); without it the video "
+                  "gets a silent track of the timings' length")
       ->check(CLI::ExistingFile);
-  command->add_option("--model", o->model, "Predictor: a model directory or 'baseline' (default: what "
-                                           "models/default.json names, the lexical baseline)");
-  command->add_option("--mapping", o->mapping, "Animation library index (default animations/library.json)")
+  command.add_option("--model", o.job.model,
+                     "Predictor: a model directory or 'baseline' (default: what "
+                     "models/default.json names, the lexical baseline)");
+  command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)")
       ->check(CLI::ExistingFile);
-  command->add_option("--urdf", o->urdf, "Robot URDF for clip limits (default: <robot folder>/<name>.urdf)");
-  command->add_option("--voice", o->voice, "espeak-ng voice")->capture_default_str();
-  AddNumber(*command, "--rate", o->rate_wpm, "Speech rate, words per minute", {80, 450});
-  AddNumber(*command, "--lead-ms", o->lead_ms, "Planned stroke - word onset, inside the tight band", {-160, 0});
-  command->add_flag("--no-video", o->no_video, "Simulate and measure only (no frames, no video)");
-  command->add_flag("--strict", o->strict, "Exit 1 when any stroke falls outside the lenient band "
-                                           "(the timing check of `gesture check`)");
-  command->add_flag("--no-lag-compensation", o->no_lag_compensation,
-                    "Start clips at onset + lead - stroke without compensating the actuators' measured tracking "
-                    "lag (docs/scheduling.md)");
-  command->add_flag("--no-coarticulation", o->no_coarticulation,
-                    "Drop the weaker of two overlapping gestures instead of blending one stroke into the next "
-                    "(docs/scheduling.md, rule 5)");
-  command->add_option("--compare", o->compare,
-                      "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "
-                      "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "
-                      "per gesture)")
+  command.add_option("--urdf", o.job.urdf, "Robot URDF for clip limits (default: <robot folder>/<name>.urdf)");
+  command.add_option("--voice", o.job.speech.voice, "espeak-ng voice")->capture_default_str();
+  AddNumber(command, "--rate", o.job.speech.rate_wpm, "Speech rate, words per minute", {80, 450});
+  AddNumber(command, "--lead-ms", o.job.lead_ms, "Planned stroke - word onset, inside the tight band", {-160, 0});
+  command.add_flag("--no-video", o.no_video, "Simulate and measure only (no frames, no video)");
+  command.add_flag("--strict", o.strict,
+                   "Exit 1 when any stroke falls outside the lenient band "
+                   "(the timing check of `gesture check`)");
+  command.add_flag("--no-lag-compensation", o.no_lag_compensation,
+                   "Start clips at onset + lead - stroke without compensating the actuators' measured tracking "
+                   "lag (docs/scheduling.md)");
+  command.add_flag("--no-coarticulation", o.no_coarticulation,
+                   "Drop the weaker of two overlapping gestures instead of blending one stroke into the next "
+                   "(docs/scheduling.md, rule 5)");
+  command
+      .add_option("--compare", o.compare,
+                  "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "
+                  "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "
+                  "per gesture)")
       ->check(CLI::ExistingFile);
-  command->add_option("--stats-json", o->stats_json,
-                      "Write the speed figures to FILE: audio and wall seconds, frames, wall/audio and the seconds "
-                      "of each stage (docs/rendering.md, \"Stage times\")");
-  o->render.AddTo(*command);
-  command->callback([o] { RunRender(*o); });
+  command.add_option("--stats-json", o.stats_json,
+                     "Write the speed figures to FILE: audio and wall seconds, frames, wall/audio and the seconds "
+                     "of each stage (docs/rendering.md, \"Stage times\")");
+  o.render.AddTo(command);
 }
 
-const Registrar kRegistrar("render", &RegisterRender);
+const Registrar kRegistrar(
+    "render", "the main job: speech, predictions, timeline, simulation, video and timing check of one text",
+    &AddRenderOptions, &RunRender);
 
 }  // namespace
 }  // namespace gesture::cli

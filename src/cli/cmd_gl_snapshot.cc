@@ -41,17 +41,16 @@ void RunSnapshot(const SnapshotOptions& options) {
               options.render.camera.c_str(), options.render.quality.c_str());
 }
 
-void RegisterSnapshot(CLI::App& app) {
-  auto options = std::make_shared<SnapshotOptions>();
-  CLI::App* command = app.add_subcommand("snapshot", "Render one PNG of the robot in a keyframe pose.");
-  command->add_option("-o,--output", options->output, "Output PNG")->required();
-  command->add_option("--keyframe", options->keyframe, "Keyframe of the model to pose")->capture_default_str();
-  command->add_option("--joint", options->joints, "Joint override NAME=VALUE (rad or m); repeatable");
-  options->render.AddTo(*command);
-  command->callback([options] { RunSnapshot(*options); });
+void AddSnapshotOptions(CLI::App& command, SnapshotOptions& o) {
+  command.description("Render one PNG of the robot in a keyframe pose.");
+  command.add_option("-o,--output", o.output, "Output PNG")->required();
+  command.add_option("--keyframe", o.keyframe, "Keyframe of the model to pose")->capture_default_str();
+  command.add_option("--joint", o.joints, "Joint override NAME=VALUE (rad or m); repeatable");
+  o.render.AddTo(command);
 }
 
-const Registrar kRegistrar("snapshot", &RegisterSnapshot);
+const Registrar kRegistrar("snapshot", "one rendered PNG of the robot in a keyframe pose", &AddSnapshotOptions,
+                           &RunSnapshot);
 
 }  // namespace
 }  // namespace gesture::cli

@@ -5,19 +5,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <Eigen/Core>
-
 #include "animation/library.h"
-#include "animation/robot_limits.h"
 #include "cli/command.h"
 #include "cli/number_option.h"
 #include "core/emotion.h"
 #include "core/error.h"
-#include "core/paths.h"
 #include "predictor/lexical_baseline.h"
 #include "predictor/model_io.h"
 #include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
+#include "predictor/threads.h"
 #include "schedule/overrides.h"
 #include "text/markup.h"
 #include "text/words.h"
@@ -50,8 +47,7 @@ void RunPredict(const PredictOptions& o) {
   const gesture::Emotion emotion = gesture::ParseEmotion(o.emotion);
   if (o.baseline && !o.model.empty() && o.model != "baseline")
     throw Error("cli.usage", "--baseline and --model " + o.model + " contradict each other", {.field = "--model"});
-  if (o.threads < 1) throw Error("cli.usage", "--threads must be >= 1", {.field = "--threads"});
-  Eigen::setNbThreads(o.threads);
+  gesture::predictor::SetComputeThreads(o.threads);
   // Gesture marks (docs/markup.md) are removed; the words are those of the plain text, as in words.json.
   const gesture::text::MarkedText marked = gesture::text::ParseMarkup(o.text, {.source = "--text"});
   // as render refuses to speak it: a text without words would print an empty table and exit 0
@@ -61,9 +57,7 @@ void RunPredict(const PredictOptions& o) {
   auto predictions = predictor->Predict(marked.text, emotion);
   if (!marked.overrides.empty()) {
     // The library gives the bins' intensities and checks clip= and bin= names (as gesture render does).
-    const auto library = gesture::animation::LoadLibrary(
-        o.mapping.empty() ? gesture::DataPath("animations/library.json") : o.mapping,
-        gesture::animation::LoadRobotLimits(gesture::RobotUrdfPath(gesture::DataPath("robots/haru"))));
+    const auto library = gesture::animation::LoadLibrary({.index_path = o.mapping});
     predictions = gesture::schedule::ApplyOverrides(std::move(predictions), marked.overrides, emotion, library);
   }
 
@@ -100,32 +94,31 @@ void RunPredict(const PredictOptions& o) {
   }
 }
 
-void RegisterPredict(CLI::App& app) {
-  auto options = std::make_shared<PredictOptions>();
-  auto* cmd = app.add_subcommand(
-      "predict",
+void AddPredictOptions(CLI::App& command, PredictOptions& o) {
+  command.description(
       "Predict, for every word of a text, whether the robot makes an iconic gesture and how intensely "
       "(the paper's emotion-aware predictor, or the lexical baseline)");
-  cmd->add_option("--text", options->text,
-                  "the utterance (UTF-8); words as text::SplitWords segments them; may carry gesture marks "
-                  "(<mark name=\"gesture:force\"/>, docs/markup.md)");
-  cmd->add_option("--mapping", options->mapping,
-                  "animation library that the text's clip= and bin= marks refer to (default animations/library.json)");
-  cmd->add_option("--emotion", options->emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)");
-  cmd->add_option("--model", options->model,
-                  "model directory (config.json + model.safetensors) or 'baseline'; default: the predictor "
-                  "models/default.json names (the lexical baseline; models/README.md says why)");
-  cmd->add_flag("--baseline", options->baseline, "use the lexical baseline (same as --model baseline)");
-  cmd->add_flag("--json", options->json, "print JSON instead of a table");
-  gesture::cli::AddNumber(*cmd, "--threads", options->threads, "threads for the Perceiver engine (default 1)", {1, 256});
-  cmd->add_option("--init-untrained", options->init_untrained,
-                  "write an UNTRAINED model directory (random weights, for tests/benchmarks) and exit");
-  cmd->add_option("--preset", options->preset, "architecture for --init-untrained: tiny (default) or paper");
-  gesture::cli::AddNumber(*cmd, "--seed", options->seed, "random seed for --init-untrained (default 1)",
+  command.add_option("--text", o.text,
+                     "the utterance (UTF-8); words as text::SplitWords segments them; may carry gesture marks "
+                     "(<mark name=\"gesture:force\"/>, docs/markup.md)");
+  command.add_option(
+      "--mapping", o.mapping,
+      "animation library that the text's clip= and bin= marks refer to (default animations/library.json)");
+  command.add_option("--emotion", o.emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)");
+  command.add_option("--model", o.model,
+                     "model directory (config.json + model.safetensors) or 'baseline'; default: the predictor "
+                     "models/default.json names (the lexical baseline; models/README.md says why)");
+  command.add_flag("--baseline", o.baseline, "use the lexical baseline (same as --model baseline)");
+  command.add_flag("--json", o.json, "print JSON instead of a table");
+  gesture::cli::AddNumber(command, "--threads", o.threads, "threads for the Perceiver engine (default 1)", {1, 256});
+  command.add_option("--init-untrained", o.init_untrained,
+                     "write an UNTRAINED model directory (random weights, for tests/benchmarks) and exit");
+  command.add_option("--preset", o.preset, "architecture for --init-untrained: tiny (default) or paper");
+  gesture::cli::AddNumber(command, "--seed", o.seed, "random seed for --init-untrained (default 1)",
                           {0, 9007199254740992.0});
-  cmd->callback([options] { RunPredict(*options); });
 }
 
-const gesture::cli::Registrar kRegistrar("predict", &RegisterPredict);
+const gesture::cli::Registrar kRegistrar("predict", "per-word gesture placement and intensity of a text for an emotion",
+                                         &AddPredictOptions, &RunPredict);
 
 }  // namespace

@@ -13,22 +13,22 @@ struct ReviewOptions {
   std::string mapping;
 };
 
-void RegisterReview(CLI::App& app) {
-  auto o = std::make_shared<ReviewOptions>();
-  CLI::App* command = app.add_subcommand(
-      "review",
+void AddReviewOptions(CLI::App& command, ReviewOptions& o) {
+  command.description(
       "Write review.html and timeline.png into a render folder from its words.json, prediction.json,\n"
       "timeline.json and timing.json (every `gesture render` already does this). Format: docs/review-page.md.");
-  command->add_option("DIR", o->dir, "Render folder")->required()->check(CLI::ExistingDirectory);
-  command->add_option("--mapping", o->mapping, "Mapping name shown on the page (default: timeline.json's library)");
-  command->callback([o] {
-    const review::ReviewFiles files = review::WriteReview(o->dir, {.mapping = o->mapping});
-    std::printf("wrote %s/%s (%.1f ms) and %s/%s (%.1f ms)\n", o->dir.c_str(), review::kReviewHtmlName, files.html_ms,
-                o->dir.c_str(), review::kTimelinePngName, files.png_ms);
-  });
+  command.add_option("DIR", o.dir, "Render folder")->required()->check(CLI::ExistingDirectory);
+  command.add_option("--mapping", o.mapping, "Mapping name shown on the page (default: timeline.json's library)");
 }
 
-const Registrar kRegistrar("review", &RegisterReview);
+void RunReview(const ReviewOptions& o) {
+  const review::ReviewFiles files = review::WriteReview(o.dir, {.mapping = o.mapping});
+  std::printf("wrote %s/%s (%.1f ms) and %s/%s (%.1f ms)\n", o.dir.c_str(), review::kReviewHtmlName, files.html_ms,
+              o.dir.c_str(), review::kTimelinePngName, files.png_ms);
+}
+
+const Registrar kRegistrar("review", "(re)write review.html and timeline.png of a render folder", &AddReviewOptions,
+                           &RunReview);
 
 }  // namespace
 }  // namespace gesture::cli

@@ -1,12 +1,11 @@
 // gesture speak: synthesize an utterance (or import timings) and write speech.wav + words.json.
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
-#include <memory>
 #include <string>
 
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/output_folder.h"
 #include "core/error.h"
 #include "speech/espeak_synthesizer.h"
 #include "speech/timings.h"
@@ -18,7 +17,7 @@ namespace {
 
 struct SpeakOptions {
   std::string text;
-  std::string out_dir;
+  std::string output_dir;
   std::string timings_file;
   gesture::speech::SpeechParams params;
 };
@@ -41,12 +40,8 @@ void PrintTable(const std::vector<gesture::WordTiming>& words, double duration_m
 
 void RunSpeak(const SpeakOptions& options) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec) {
-    throw gesture::Error("io.write", "cannot create output folder: " + ec.message(), {.file = options.out_dir});
-  }
-  const std::string words_path = (fs::path(options.out_dir) / "words.json").string();
+  gesture::cli::EnsureDirectory(options.output_dir);
+  const std::string words_path = (fs::path(options.output_dir) / "words.json").string();
   // Gesture marks (docs/markup.md) are not spoken: the plain text is synthesized (or checked against the timings),
   // so words.json holds the same words and timings as for the unmarked text.
   const gesture::text::MarkedText marked = gesture::text::ParseMarkup(options.text, {.source = "--text"});
@@ -70,7 +65,7 @@ void RunSpeak(const SpeakOptions& options) {
   }
   const gesture::speech::EspeakSynthesizer synth(options.params);
   const gesture::speech::Utterance u = synth.Synthesize(marked.text);
-  const std::string wav_path = (fs::path(options.out_dir) / "speech.wav").string();
+  const std::string wav_path = (fs::path(options.output_dir) / "speech.wav").string();
   gesture::speech::WriteWav(wav_path, u.samples, u.sample_rate);
   gesture::speech::WriteTimingsJson(words_path, {.text = u.text,
                                                  .words = u.words,
@@ -80,30 +75,31 @@ void RunSpeak(const SpeakOptions& options) {
   std::printf("wrote %s (%d Hz mono PCM16) and %s\n", wav_path.c_str(), u.sample_rate, words_path.c_str());
 }
 
-void RegisterSpeak(CLI::App& app) {
-  auto options = std::make_shared<SpeakOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "speak",
+void AddSpeakOptions(CLI::App& command, SpeakOptions& o) {
+  command.description(
       "Synthesize speech with espeak-ng and write DIR/speech.wav and DIR/words.json (word timings, "
-      "docs/timings-format.md); or, with --timings, convert a TextGrid/JSON timings file to DIR/words.json.");
-  cmd->add_option("--text", options->text,
-                  "UTF-8 text to speak; with --timings, the text the timings must match (optional)");
-  cmd->add_option("-o,--out", options->out_dir, "output folder (created if missing)")->required();
-  cmd->add_option("--voice", options->params.voice, "espeak-ng voice, e.g. en-us, en, en-gb (espeak-ng --voices)")
+      "docs/timings-format.md); or, with --timings, convert a TextGrid/JSON timings file to "
+      "DIR/words.json.");
+  command.add_option("--text", o.text,
+                     "UTF-8 text to speak; with --timings, the text the timings must match (optional)");
+  // --out is an alias of --output (docs/speech.md), so that scripts that spell it so keep working.
+  command.add_option("-o,--output,--out", o.output_dir, "output folder (created if missing); --out is an alias")
+      ->required();
+  command.add_option("--voice", o.params.voice, "espeak-ng voice, e.g. en-us, en, en-gb (espeak-ng --voices)")
       ->capture_default_str();
-  gesture::cli::AddNumber(*cmd, "--rate", options->params.rate_wpm, "speaking rate in words per minute", {80, 450});
-  gesture::cli::AddNumber(*cmd, "--pitch", options->params.pitch, "base pitch", {0, 100});
-  gesture::cli::AddNumber(*cmd, "--pitch-range", options->params.pitch_range, "intonation range (0 = monotone)",
-                          {0, 100});
-  gesture::cli::AddNumber(*cmd, "--word-gap", options->params.word_gap_ms, "extra pause between words in ms",
-                          {0, 1000});
-  cmd->add_option("--timings", options->timings_file,
+  gesture::cli::AddNumber(command, "--rate", o.params.rate_wpm, "speaking rate in words per minute", {80, 450});
+  gesture::cli::AddNumber(command, "--pitch", o.params.pitch, "base pitch", {0, 100});
+  gesture::cli::AddNumber(command, "--pitch-range", o.params.pitch_range, "intonation range (0 = monotone)", {0, 100});
+  gesture::cli::AddNumber(command, "--word-gap", o.params.word_gap_ms, "extra pause between words in ms", {0, 1000});
+  command
+      .add_option("--timings", o.timings_file,
                   "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
                   "file, detected by content")
       ->check(CLI::ExistingFile);
-  cmd->callback([options] { RunSpeak(*options); });
 }
 
-const gesture::cli::Registrar kRegistrar("speak", &RegisterSpeak);
+const gesture::cli::Registrar kRegistrar(
+    "speak", "synthesize speech.wav and words.json for a text, or convert imported timings to words.json",
+    &AddSpeakOptions, &RunSpeak);
 
 }  // namespace

@@ -2,24 +2,47 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "cli/flag_wording.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 
 namespace gesture::cli {
+
 std::vector<CommandEntry>& Commands() {
   static std::vector<CommandEntry> commands;
   return commands;
 }
+
+namespace {
+
+constexpr const char* kAbout = "gesture: simulation-backed gesture playback testbed for emotion-aware robot co-speech.";
+
+// What `gesture` alone prints: usage, then every subcommand with its one-line summary.
+void PrintCommandList(const std::vector<CommandEntry>& commands, std::ostream& out) {
+  size_t width = 0;
+  for (const auto& command : commands) width = std::max(width, command.name.size());
+  out << kAbout << "\nUsage: gesture <subcommand> [options]   ('gesture <subcommand> --help' for its options)\n"
+      << "       gesture --help | --version\n\nSubcommands:\n";
+  for (const auto& command : commands) {
+    out << "  " << command.name << std::string(width - command.name.size() + 2, ' ') << command.summary << "\n";
+  }
+}
+
+}  // namespace
 }  // namespace gesture::cli
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "gesture: simulation-backed gesture playback testbed for emotion-aware robot co-speech.\n"
-      "Run 'gesture <subcommand> --help' for the options of each subcommand."};
+  CLI::App app{std::string(gesture::cli::kAbout) +
+               "\nRun 'gesture <subcommand> --help' for the options of each subcommand."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "gesture " GESTURE_VERSION, "Print the version and exit");
   gesture::InstallInterruptHandlers();
   auto commands = gesture::cli::Commands();
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  if (argc <= 1) {
+    gesture::cli::PrintCommandList(commands, std::cerr);
+    return 2;
+  }
   for (const auto& command : commands) command.register_fn(app);
   try {
     app.parse(argc, argv);
@@ -29,7 +52,7 @@ int main(int argc, char** argv) {
     if (!e.message.empty()) std::cerr << e.message << "\n";
     return e.code;
   } catch (const gesture::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << gesture::cli::FlagWording(e) << "\n";
     // Interrupted: whatever the signal broke (a pipe write, a wait) reports it; the status says why.
     if (gesture::InterruptSignal() != 0) return 128 + gesture::InterruptSignal();
     return 1;

@@ -1,6 +1,5 @@
 #include "cli/render_options.h"
 
-#include <filesystem>
 #include <regex>
 
 #include "cli/number_option.h"
@@ -41,10 +40,10 @@ render::RenderParams RenderOptions::ToRenderParams() const {
 
 std::string RenderOptions::RobotPath() const { return robot.empty() ? DataPath("robots/haru/scene.xml") : robot; }
 
-void EnsureDirectory(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw Error("io.write", "cannot create output folder: " + ec.message(), {.file = dir});
+void RenderOptions::ApplyTo(pipeline::RenderJob& job) const {
+  job.robot = RobotPath();
+  job.render = ToRenderParams();
+  job.fps = fps;
 }
 
 }  // namespace gesture::cli

@@ -1,10 +1,10 @@
-// Options shared by the subcommands that render (play, render, demo): robot, camera, quality, size, fps.
+// Options shared by the subcommands that render (play, snapshot, render, grid): robot, camera, quality, size, fps.
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 
+#include "pipeline/render_job.h"
 #include "render/renderer.h"
 
 namespace gesture::cli {
@@ -20,9 +20,8 @@ struct RenderOptions {
   // Validates and converts; throws Error "cli.size" / "render.quality".
   render::RenderParams ToRenderParams() const;
   std::string RobotPath() const;
+  // Sets the job's robot, render params and fps from these options (render and grid).
+  void ApplyTo(pipeline::RenderJob& job) const;
 };
-
-// Creates DIR (and parents); throws Error "io.write" naming it.
-void EnsureDirectory(const std::string& dir);
 
 }  // namespace gesture::cli

@@ -30,3 +30,7 @@ target_sources(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/num
 target_include_directories(test_cli_number_option PRIVATE "${PROJECT_SOURCE_DIR}/src")
 target_compile_definitions(test_cli_number_option PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_cli_number_option gesture)
+# Module fields -> flags in the CLI's error messages (src/cli/flag_wording.cc, compiled in).
+gesture_add_test(cli flag_wording LIBS gesture_core)
+target_sources(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/flag_wording.cc")
+target_include_directories(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src")

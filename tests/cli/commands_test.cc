@@ -17,14 +17,61 @@ namespace fs = std::filesystem;
 
 using testing::Gesture;
 
+const std::vector<std::string> kSubcommands = {"batch",  "bench",    "check", "corpus",  "embeddings", "eval",
+                                               "grid",   "lint",     "play",  "predict", "regress",    "render",
+                                               "review", "snapshot", "speak", "sweep",   "train"};
+
 TEST(CommandsTest, EverySubcommandHasHelp) {
-  for (const std::string command : {"render", "play", "snapshot", "speak", "predict", "lint", "embeddings", "check",
-                                    "regress", "grid", "batch", "review"}) {
+  for (const std::string& command : kSubcommands) {
     const ProcessResult run = Gesture({command, "--help"});
     EXPECT_EQ(run.exit_code, 0) << command;
     EXPECT_NE(run.output.find("Usage"), std::string::npos) << command << ": " << run.output;
   }
-  EXPECT_NE(Gesture({}).exit_code, 0) << "a subcommand is required";
+}
+
+// `gesture` alone is a usage error that lists every subcommand, in order, each with its one-line summary.
+TEST(CommandsTest, NoArgumentsListsTheSubcommandsAndExits2) {
+  const ProcessResult run = Gesture({});
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(run.output.rfind("gesture: simulation-backed gesture playback testbed", 0), 0u) << run.output;
+  EXPECT_NE(run.output.find("Usage: gesture <subcommand> [options]"), std::string::npos) << run.output;
+  size_t previous = run.output.find("Subcommands:\n");
+  ASSERT_NE(previous, std::string::npos) << run.output;
+  for (const std::string& command : kSubcommands) {
+    const size_t at = run.output.find("\n  " + command + " ", previous);
+    ASSERT_NE(at, std::string::npos) << command << ": " << run.output;
+    const size_t end = run.output.find('\n', at + 1);
+    const std::string line = run.output.substr(at + 1, end - at - 1);
+    EXPECT_GT(line.size(), 2 + command.size() + 20) << "a summary follows the name: " << line;
+    if (command == "render") {
+      EXPECT_NE(line.find("   the main job: "), std::string::npos) << line;
+    }
+    previous = at + 1;
+  }
+}
+
+TEST(CommandsTest, VersionIsTheProjectVersion) {
+  const ProcessResult run = Gesture({"--version"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output, "gesture 0.1.0\n");
+}
+
+// speak's output folder is -o/--output as in every command; --out is its alias.
+TEST(CommandsTest, SpeakTakesOutputAndTheOutAlias) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_speak_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string timings = (dir / "in.json").string();
+  fs::create_directories(dir);
+  WriteFileAtomic(timings, R"({"words": [{"word": "hello", "start_ms": 0, "end_ms": 400}], "duration_ms": 500})");
+  for (const std::string flag : {"--output", "--out", "-o"}) {
+    const fs::path out = dir / flag.substr(flag.find_first_not_of('-'));
+    const ProcessResult run = Gesture({"speak", "--timings", timings, flag, out.string()});
+    EXPECT_EQ(run.exit_code, 0) << flag << ": " << run.output;
+    EXPECT_TRUE(fs::exists(out / "words.json")) << flag;
+  }
+  const ProcessResult help = Gesture({"speak", "--help"});
+  EXPECT_NE(help.output.find("--out is an alias"), std::string::npos) << help.output;
+  fs::remove_all(dir);
 }
 
 // The grid through the CLI: its table names every cell's clip, and the files it promises exist.
