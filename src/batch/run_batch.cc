@@ -273,9 +273,10 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
 
 BatchReport RunBatch(const BatchParams& params) {
   if (params.jobs < 1) {
-    throw Error("batch.params", "--jobs must be at least 1, got " + std::to_string(params.jobs), {.field = "--jobs"});
+    throw Error("batch.params", "render processes must be at least 1, got " + std::to_string(params.jobs),
+                {.field = "jobs"});
   }
-  if (params.output_dir.empty()) throw Error("batch.params", "no output folder given", {.field = "--output"});
+  if (params.output_dir.empty()) throw Error("batch.params", "no output folder given", {.field = "output_dir"});
   const Manifest manifest = ReadManifest(params.manifest_path);
   std::error_code ec;
   fs::create_directories(params.output_dir, ec);

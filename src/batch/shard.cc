@@ -31,13 +31,13 @@ Shard ParseShard(const std::string& text) {
   static const std::regex kShard(R"((\d{1,9})/(\d{1,9}))");
   std::smatch match;
   if (!std::regex_match(text, match, kShard)) {
-    Fail("--shard", "expected I/N (shard I of N, 0 <= I < N) or 'auto', got '" + text + "'");
+    Fail("shard", "expected I/N (shard I of N, 0 <= I < N) or 'auto', got '" + text + "'");
   }
   Shard shard{std::stoi(match[1]), std::stoi(match[2])};
-  if (shard.count < 1) Fail("--shard", "the shard count must be at least 1, got '" + text + "'");
+  if (shard.count < 1) Fail("shard", "the shard count must be at least 1, got '" + text + "'");
   if (shard.index >= shard.count) {
-    Fail("--shard", "the shard index must be below the count (0-based: 0/" + std::to_string(shard.count) + " .. " +
-                        std::to_string(shard.count - 1) + "/" + std::to_string(shard.count) + "), got '" + text + "'");
+    Fail("shard", "the shard index must be below the count (0-based: 0/" + std::to_string(shard.count) + " .. " +
+                      std::to_string(shard.count - 1) + "/" + std::to_string(shard.count) + "), got '" + text + "'");
   }
   return shard;
 }
@@ -73,8 +73,9 @@ Shard ShardFromEnvironment(const std::function<const char*(const char*)>& getenv
     }
     return {static_cast<int>(index), static_cast<int>(count)};
   }
-  Fail("--shard", "--shard auto found neither a Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT) nor a "
-                  "Kubernetes Indexed Job (JOB_COMPLETION_INDEX with GESTURE_SHARD_COUNT); give --shard I/N instead");
+  Fail("shard",
+       "'auto' found neither a Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT) nor a "
+       "Kubernetes Indexed Job (JOB_COMPLETION_INDEX with GESTURE_SHARD_COUNT); give the shard as I/N instead");
 }
 
 Shard ResolveShard(const std::string& text) {

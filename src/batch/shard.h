@@ -18,7 +18,7 @@ struct Shard {
   std::string Name() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
 
-// "I/N" with 0 <= I < N (N >= 1). Throws Error "batch.shard" (field --shard).
+// "I/N" with 0 <= I < N (N >= 1). Throws Error "batch.shard" (field shard).
 Shard ParseShard(const std::string& text);
 
 // --shard auto, from environment variables (getenv: returns nullptr for unset variables):

@@ -90,8 +90,7 @@ nlohmann::json RunBench(const BenchParams& params, const std::vector<std::string
     if (std::none_of(r.begin(), r.end(), [&](const Section& s) { return s.name == name; })) {
       std::string names;
       for (const auto& s : r) names += (names.empty() ? "" : ", ") + s.name;
-      throw Error("bench.section", "unknown bench section '" + name + "' (sections: " + names + ")",
-                  {.field = "--only"});
+      throw Error("bench.section", "unknown bench section '" + name + "' (sections: " + names + ")", {.field = "only"});
     }
   }
   nlohmann::json j;

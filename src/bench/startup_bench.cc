@@ -57,7 +57,7 @@ StartupTiming TimeStartup(const std::string& spec_in, const std::string& text, c
   const auto predictions = p->Predict(text, emotion);
   t.first_predict_ms = MsSince(predict_start);
   t.total_ms = MsSince(start);
-  if (predictions.empty()) throw Error("bench.params", "the start-up sentence has no words", {.field = "--text"});
+  if (predictions.empty()) throw Error("bench.params", "the start-up sentence has no words", {.field = "text"});
   return t;
 }
 

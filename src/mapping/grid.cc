@@ -76,7 +76,7 @@ image::Image LabelledSheet(const std::vector<std::string>& row_labels, const std
 
 GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (params.output_dir.empty()) throw Error("grid.params", "no output folder given", {.field = "--output"});
+  if (params.output_dir.empty()) throw Error("grid.params", "no output folder given", {.field = "output_dir"});
   const std::vector<Emotion> emotions =
       params.emotions.empty() ? std::vector<Emotion>(kAllEmotions.begin(), kAllEmotions.end()) : params.emotions;
 
@@ -99,7 +99,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
       throw Error("grid.params",
                   "word index " + std::to_string(params.word_index) + " is past the last word (" +
                       std::to_string(word_count) + " words)",
-                  {.field = "--word"});
+                  {.field = "word_index"});
     }
     result.word_index = params.word_index;
   } else {

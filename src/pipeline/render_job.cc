@@ -119,8 +119,8 @@ animation::Library LoadJobLibrary(const RenderJob& job) {
 
 PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
   if (job.text.empty() && job.timings_path.empty()) {
-    throw Error("cli.usage", "give --text, or --timings (with an optional --text to check it against)",
-                {.field = "--text"});
+    throw Error("render.params", "give a text to speak, or word timings (with an optional text to check them against)",
+                {.field = "text"});
   }
   PreparedInputs prepared;
   LapTimer lap;
@@ -140,7 +140,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
     }
   } else {
     if (!job.audio_path.empty()) {
-      throw Error("cli.usage", "--audio needs --timings (the word timings of that recording)", {.field = "--audio"});
+      throw Error("render.params", "a recording needs the word timings of that recording", {.field = "audio_path"});
     }
     const auto synthesizer = speech::MakeEspeakSynthesizer(job.speech);
     const speech::Utterance utterance = synthesizer->Synthesize(marked.text);
@@ -188,7 +188,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
 RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepared) {
   const auto wall_start = Clock::now();
   LapTimer lap;
-  if (job.output_dir.empty()) throw Error("cli.usage", "no output folder given", {.field = "--output"});
+  if (job.output_dir.empty()) throw Error("render.params", "no output folder given", {.field = "output_dir"});
   if (!(job.fps >= 1.0 && job.fps <= 240.0)) {
     throw Error("render.params", "fps must be in [1, 240], got " + std::to_string(job.fps), {.field = "fps"});
   }

@@ -120,8 +120,9 @@ struct RenderOutputs {
   std::vector<double> stroke_frame_times_ms;
 };
 
-// Throws Error "cli.usage" (neither text nor timings; audio without timings), the markup errors (markup.*, with
-// "text:LINE:COLUMN"; the mapping is loaded to check clip= and bin= names), and the speech/predictor errors.
+// Throws Error "render.params" (neither text nor timings: field text; audio without timings: field audio_path), the
+// markup errors (markup.*, with "text:LINE:COLUMN"; the mapping is loaded to check clip= and bin= names), and the
+// speech/predictor errors.
 PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job);
 
 // Throws the mapping, schedule, simulation, render and video errors; on any error the output folder keeps

@@ -207,7 +207,9 @@ RegressResult RunRegression(const RegressParams& params) {
   for (const std::string& id : params.cases) {
     const SuiteCase* found = nullptr;
     for (const SuiteCase& c : suite.cases) found = c.id == id ? &c : found;
-    if (!found) throw Error("regress.case", "the suite has no case '" + id + "'", {.file = suite.manifest_path, .field = "--case"});
+    if (!found)
+      throw Error("regress.case", "the suite has no case '" + id + "'",
+                  {.file = suite.manifest_path, .field = "cases"});
     selected.push_back(found);
   }
   if (params.cases.empty()) {

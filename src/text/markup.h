@@ -51,7 +51,7 @@ struct MarkedText {
 };
 
 struct MarkupParams {
-  std::string source = "text";  // names the text in errors, as Location::file ("--text", "manifest.jsonl:3")
+  std::string source = "text";  // names the text in errors, as Location::file (the CLI's flag, "manifest.jsonl:3")
 };
 
 // Parses the marks of a UTF-8 text (docs/markup.md). Text without "<mark" comes back unchanged with no

@@ -167,7 +167,7 @@ PositiveClasses ParsePositiveClasses(const std::string& name) {
   if (name == "iconic+metaphoric") return PositiveClasses::kIconicAndMetaphoric;
   if (name == "iconic") return PositiveClasses::kIconic;
   throw Error("beat2.positive_classes", "unknown positive classes '" + name + "': expected iconic+metaphoric or iconic",
-              {.field = "--positive-classes"});
+              {.field = "positive_classes"});
 }
 
 const char* PositiveClassesName(PositiveClasses classes) {

@@ -115,9 +115,10 @@ torch::Device ParseDevice(const std::string& name) {
   if (name == "cpu") return torch::kCPU;
   if (name == "cuda") {
     if (!torch::cuda::is_available())
-      throw Error("train.device", "--device cuda: this libtorch has no usable CUDA device (torch::cuda::is_available() "
-                                  "is false; Debian's libtorch is CPU-only): install a CUDA build of libtorch and "
-                                  "rebuild with -DGESTURE_WITH_TORCH=ON, or train with --device cpu",
+      throw Error("train.device",
+                  "cuda: this libtorch has no usable CUDA device (torch::cuda::is_available() "
+                  "is false; Debian's libtorch is CPU-only): install a CUDA build of libtorch and "
+                  "rebuild with -DGESTURE_WITH_TORCH=ON, or train on the cpu device",
                   {.field = "device"});
     return torch::kCUDA;
   }

@@ -88,6 +88,18 @@ TEST(ShardTest, AutoWithoutAnArrayIsAClearError) {
   const std::string e = EnvError({});
   EXPECT_NE(e.find("SLURM_ARRAY_TASK_ID"), std::string::npos) << e;
   EXPECT_NE(e.find("JOB_COMPLETION_INDEX"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("[gesture.batch.shard] shard: 'auto' found neither", 0), 0u) << e;
+}
+
+// The module names its own field; `gesture batch` prints it as --shard (src/cli/flag_wording.h).
+TEST(ShardTest, ABadShardNamesTheShardField) {
+  try {
+    ParseShard("3/3");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "[gesture.batch.shard] shard: the shard index must be below the count (0-based: 0/3 .. 2/3), got '3/3'");
+  }
 }
 
 }  // namespace

@@ -56,6 +56,17 @@ TEST(CommandsTest, VersionIsTheProjectVersion) {
   EXPECT_EQ(run.output, "gesture 0.1.0\n");
 }
 
+// A module names its params field (RenderJob::text); the CLI prints the flag that sets it (src/cli/flag_wording.h).
+TEST(CommandsTest, ModuleErrorsNameTheFlag) {
+  const fs::path dir = fs::temp_directory_path() / ("gesture_cli_flags_" + std::to_string(::getpid()));
+  const ProcessResult run = Gesture({"render", "--emotion", "joy", "-o", dir.string(), "--no-video"});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_EQ(run.output,
+            "error: [gesture.render.params] --text: give a text to speak, or word timings (with an optional text to "
+            "check them against)\n");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // speak's output folder is -o/--output as in every command; --out is its alias.
 TEST(CommandsTest, SpeakTakesOutputAndTheOutAlias) {
   const fs::path dir = fs::temp_directory_path() / ("gesture_cli_speak_" + std::to_string(::getpid()));

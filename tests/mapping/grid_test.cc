@@ -111,6 +111,7 @@ TEST(GridTest, AWordPastTheEndIsAnError) {
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "grid.params");
     EXPECT_NE(std::string(e.what()).find("12 words"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().field, "word_index");
   }
 }
 

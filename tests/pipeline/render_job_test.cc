@@ -146,14 +146,16 @@ TEST(RenderJobTest, BvhAndRosExportsMatchTheTrajectoryCsv) {
   EXPECT_EQ(ros["joint_names"].size(), motion.joint_names.size());
 }
 
-TEST(RenderJobTest, NeitherTextNorTimingsIsAUsageError) {
+TEST(RenderJobTest, NeitherTextNorTimingsNamesTheTextField) {
   RenderJob job = SmallJob(testing::TempDir("pipeline"));
   job.text.clear();
   try {
     PrepareSpeechAndPrediction(job);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.id(), "cli.usage");
+    EXPECT_EQ(std::string(e.what()),
+              "[gesture.render.params] text: give a text to speak, or word timings (with an optional text to check "
+              "them against)");
   }
 }
 
