@@ -8,6 +8,7 @@ gesture_add_test(animation make_animations LIBS gesture_core)
 target_compile_definitions(test_animation_make_animations PRIVATE
   GESTURE_MAKE_ANIMATIONS="$<TARGET_FILE:gesture_make_animations>")
 add_dependencies(test_animation_make_animations gesture_make_animations)
+gesture_add_test(animation lint LIBS gesture_animation)
 
 # The shipped JSON Schemas checked by a real validator, when python3-jsonschema is installed (optional).
 find_package(Python3 COMPONENTS Interpreter QUIET)
