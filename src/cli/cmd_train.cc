@@ -135,8 +135,8 @@ void AddTrainOptions(CLI::App& command, TrainOptions& o) {
   command
       .add_option("--validation-split", p.validation_split,
                   "how validation recordings are chosen: stratified (default: the same share of every emotion's "
-                  "recordings) or hash (one hash over all recordings, as before 2026-12-16; reproduces older "
-                  "models)")
+                  "recordings) or hash (one hash over all recordings; reproduces models trained with that split, "
+                  "as train_report.json records)")
       ->check(CLI::IsMember({"stratified", "hash"}));
   o.dataset.AddTo(command, {.positive_classes = "recorded in train_report.json"});
   AddNumber(command, "--depth", o.depth, "override the config's depth (cross-attention layers)", {1, 1024});

@@ -1,4 +1,4 @@
-// The timing rules every module shares (docs/timing-checks.md, after ../shared/docs/timing.md), defined here
+// The timing rules every module shares (docs/timing-checks.md), defined here
 // once: the pass/fail bands of a stroke against its word onset, and the window a stroke is searched in.
 //   delta = stroke - word onset; tight: tight_min_ms <= delta <= tight_max_ms; lenient: |delta| <= lenient_abs_ms;
 //   else miss.

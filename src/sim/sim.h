@@ -123,7 +123,7 @@ struct Trajectory {
 
   void Record(const SimState& state);
   int JointColumn(std::string_view name) const;  // -1 when absent
-  // CSV: time_s,<joint>_pos...,<joint>_vel... (documented in docs/trajectory-format.md)
+  // CSV: time_s,<joint>_pos...,<joint>_vel... (documented in docs/timing-checks.md)
   std::string ToCsv() const;
 };
 
