@@ -46,8 +46,7 @@ void ComputeTangents(Track& track) {
 
 size_t Track::SegmentAt(double time_s) const {
   if (keys.empty()) return 0;
-  auto it = std::upper_bound(keys.begin(), keys.end(), time_s,
-                             [](double t, const Key& key) { return t < key.time_s; });
+  auto it = std::upper_bound(keys.begin(), keys.end(), time_s, [](double t, const Key& key) { return t < key.time_s; });
   if (it == keys.begin()) return 0;
   return static_cast<size_t>(it - keys.begin()) - 1;
 }
@@ -260,8 +259,9 @@ class Parser {
 
   Clip Parse(const json& doc) const {
     Object(doc, "(document)");
-    CheckKeys(doc, "", {"$schema", "format", "name", "duration_s", "loop", "stroke_joint", "sync", "tracks",
-                        "eyes", "metadata", "amplitude"});
+    CheckKeys(doc, "",
+              {"$schema", "format", "name", "duration_s", "loop", "stroke_joint", "sync", "tracks", "eyes", "metadata",
+               "amplitude"});
     const std::string format = String(Require(doc, "", "format"), "format");
     if (format != kClipFormat)
       Fail("clip.value", "format", "unsupported format '" + format + "' (expected '" + kClipFormat + "')");
@@ -356,7 +356,10 @@ class Parser {
           key.colors.left = Color(ej["left"], ep + ".left");
           key.colors.right = Color(ej["right"], ep + ".right");
         } else {
-          Fail("clip.missing_field", ep + (has_left ? ".right" : has_right ? ".left" : ".rgb"),
+          Fail("clip.missing_field",
+               ep + (has_left    ? ".right"
+                     : has_right ? ".left"
+                                 : ".rgb"),
                "an eye key needs 'rgb' or both 'left' and 'right'");
         }
         if (ej.contains("interpolation")) key.interpolation = Interp(ej["interpolation"], ep + ".interpolation");
@@ -389,7 +392,8 @@ class Parser {
       AmplitudeRange a;
       a.at_bin_min = Number(Require(aj, "amplitude", "at_bin_min"), "amplitude.at_bin_min");
       a.at_bin_max = Number(Require(aj, "amplitude", "at_bin_max"), "amplitude.at_bin_max");
-      for (const auto& [value, f] : {std::pair{a.at_bin_min, "amplitude.at_bin_min"}, {a.at_bin_max, "amplitude.at_bin_max"}})
+      for (const auto& [value, f] :
+           {std::pair{a.at_bin_min, "amplitude.at_bin_min"}, {a.at_bin_max, "amplitude.at_bin_max"}})
         if (!(value > 0.0)) Fail("clip.value", f, "amplitude scale " + FormatNumber(value) + " must be > 0");
       if (a.at_bin_min > a.at_bin_max)
         Fail("clip.order", "amplitude.at_bin_max",
@@ -433,7 +437,8 @@ json ClipToJson(const Clip& clip) {
   for (const Track& track : clip.tracks()) {
     json keys = json::array();
     for (const Key& k : track.keys)
-      keys.push_back({{"time_s", k.time_s}, {"value", k.value},
+      keys.push_back({{"time_s", k.time_s},
+                      {"value", k.value},
                       {"interpolation", std::string(InterpolationName(k.interpolation))}});
     tracks.push_back({{"joint", track.joint}, {"keys", keys}});
   }
@@ -462,7 +467,8 @@ json ClipToJson(const Clip& clip) {
   if (!m.author.empty()) meta["author"] = m.author;
   if (!m.notes.empty()) meta["notes"] = m.notes;
   doc["metadata"] = meta;
-  if (const auto& a = clip.amplitude()) doc["amplitude"] = {{"at_bin_min", a->at_bin_min}, {"at_bin_max", a->at_bin_max}};
+  if (const auto& a = clip.amplitude())
+    doc["amplitude"] = {{"at_bin_min", a->at_bin_min}, {"at_bin_max", a->at_bin_max}};
   return doc;
 }
 

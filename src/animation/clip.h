@@ -97,8 +97,8 @@ struct ClipSample {
 class Clip {
  public:
   Clip() = default;
-  Clip(std::string name, std::string source, double duration_s, bool loop, std::string stroke_joint,
-       SyncPoints sync, std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata,
+  Clip(std::string name, std::string source, double duration_s, bool loop, std::string stroke_joint, SyncPoints sync,
+       std::vector<Track> tracks, std::vector<EyeKey> eye_keys, ClipMetadata metadata,
        std::optional<AmplitudeRange> amplitude = std::nullopt);
 
   const std::string& name() const { return name_; }

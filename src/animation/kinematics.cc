@@ -43,7 +43,8 @@ RobotKinematics ParseRobotKinematics(const std::string& urdf_xml, const std::str
         case urdf::Joint::PRISMATIC: j.kind = KinematicJointKind::kPrismatic; break;
         case urdf::Joint::FIXED: j.kind = KinematicJointKind::kFixed; break;
         default:
-          throw Error("robot.urdf", "joint type not supported by the exporters (revolute, continuous, prismatic, fixed)",
+          throw Error("robot.urdf",
+                      "joint type not supported by the exporters (revolute, continuous, prismatic, fixed)",
                       {.file = source, .field = "joint " + joint->name});
       }
       j.parent_link = joint->parent_link_name;

@@ -18,8 +18,8 @@ struct KinematicJoint {
   std::string name;
   KinematicJointKind kind = KinematicJointKind::kFixed;
   std::string parent_link, child_link;
-  std::array<double, 3> origin_xyz{};  // m, in the parent link's frame
-  std::array<double, 3> origin_rpy{};  // rad, URDF fixed-axis roll-pitch-yaw
+  std::array<double, 3> origin_xyz{};   // m, in the parent link's frame
+  std::array<double, 3> origin_rpy{};   // rad, URDF fixed-axis roll-pitch-yaw
   std::array<double, 3> axis{1, 0, 0};  // unit vector in the joint frame
   int parent_joint = -1;                // index into RobotKinematics::joints; -1 = attached to the root link
 };

@@ -196,7 +196,8 @@ struct LibraryBuilder {
       }
       for (auto b = e->begin(); b != e->end(); ++b) {
         const std::string field = "clips." + e.key() + "." + b.key();
-        auto bin_it = std::find_if(lib.bins_.begin(), lib.bins_.end(), [&](const auto& x) { return x.name == b.key(); });
+        auto bin_it =
+            std::find_if(lib.bins_.begin(), lib.bins_.end(), [&](const auto& x) { return x.name == b.key(); });
         if (bin_it == lib.bins_.end()) {
           Add("library.value", field, "unknown bin '" + b.key() + "' (not in \"bins\")");
           continue;
@@ -204,7 +205,8 @@ struct LibraryBuilder {
         std::vector<std::string> files;
         if (b->is_string()) {
           files.push_back(b->get<std::string>());
-        } else if (b->is_array() && !b->empty() && std::all_of(b->begin(), b->end(), [](const json& x) { return x.is_string(); })) {
+        } else if (b->is_array() && !b->empty() &&
+                   std::all_of(b->begin(), b->end(), [](const json& x) { return x.is_string(); })) {
           for (const auto& x : *b) files.push_back(x.get<std::string>());
         } else {
           Add("library.type", field, "expected a clip file name or a non-empty array of them");
@@ -244,10 +246,10 @@ struct LibraryBuilder {
         if (slot.empty())
           Add("library.missing_entry", field, "no valid clip for this emotion and bin (every emotion x bin needs one)");
         else if (slot.size() == 1)
-          notes.emplace_back("library.single_variant",
-                             "only one clip ('" + slot.front()->name() +
-                                 "'): every gesture of this bin looks the same; add a variant",
-                             Location{.file = index_path, .field = field});
+          notes.emplace_back(
+              "library.single_variant",
+              "only one clip ('" + slot.front()->name() + "'): every gesture of this bin looks the same; add a variant",
+              Location{.file = index_path, .field = field});
       }
     }
   }

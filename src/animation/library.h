@@ -81,10 +81,10 @@ struct LibrarySource {
 Library LoadLibrary(const LibrarySource& source);
 
 struct LibraryReport {
-  std::vector<Error> issues;  // every problem found, in index order; empty = valid
-  size_t clip_count = 0;      // distinct clips that were read
-  size_t entry_count = 0;     // (emotion, bin) entries
-  size_t variant_count = 0;   // clips listed over all entries (each (emotion, bin, clip) once)
+  std::vector<Error> issues;            // every problem found, in index order; empty = valid
+  size_t clip_count = 0;                // distinct clips that were read
+  size_t entry_count = 0;               // (emotion, bin) entries
+  size_t variant_count = 0;             // clips listed over all entries (each (emotion, bin, clip) once)
   std::vector<std::string> clip_files;  // every clip file the index names (normalized paths), valid or not
   // Remarks that are not problems (LoadLibrary accepts them): "library.single_variant" for each emotion x bin with
   // only one clip (every gesture of that bin looks the same).

@@ -29,7 +29,8 @@ RobotLimits ParseRobotLimits(const std::string& urdf_xml, const std::string& sou
   } catch (const std::exception& e) {
     throw Error("robot.urdf", std::string("cannot parse URDF: ") + e.what(), {.file = source});
   }
-  if (!model) throw Error("robot.urdf", "cannot parse URDF (urdfdom rejected it; see its message above)", {.file = source});
+  if (!model)
+    throw Error("robot.urdf", "cannot parse URDF (urdfdom rejected it; see its message above)", {.file = source});
   RobotLimits robot;
   robot.name = model->getName();
   robot.source = source;
@@ -44,7 +45,8 @@ RobotLimits ParseRobotLimits(const std::string& urdf_xml, const std::string& sou
       default: continue;  // fixed, floating, planar: not animated
     }
     if (!joint->limits)
-      throw Error("robot.limits", "movable joint has no <limit> element", {.file = source, .field = "joint '" + name + "'"});
+      throw Error("robot.limits", "movable joint has no <limit> element",
+                  {.file = source, .field = "joint '" + name + "'"});
     limit.lower = joint->limits->lower;
     limit.upper = joint->limits->upper;
     limit.velocity = joint->limits->velocity;
@@ -53,7 +55,8 @@ RobotLimits ParseRobotLimits(const std::string& urdf_xml, const std::string& sou
       limit.lower = -std::numeric_limits<double>::infinity();
       limit.upper = std::numeric_limits<double>::infinity();
     } else if (!(limit.lower < limit.upper)) {
-      throw Error("robot.limits", "lower limit must be below upper limit", {.file = source, .field = "joint '" + name + "'"});
+      throw Error("robot.limits", "lower limit must be below upper limit",
+                  {.file = source, .field = "joint '" + name + "'"});
     }
     if (!(limit.velocity > 0.0))
       throw Error("robot.limits", "velocity limit must be > 0", {.file = source, .field = "joint '" + name + "'"});
@@ -64,8 +67,6 @@ RobotLimits ParseRobotLimits(const std::string& urdf_xml, const std::string& sou
   return robot;
 }
 
-RobotLimits LoadRobotLimits(const std::string& urdf_path) {
-  return ParseRobotLimits(ReadFile(urdf_path), urdf_path);
-}
+RobotLimits LoadRobotLimits(const std::string& urdf_path) { return ParseRobotLimits(ReadFile(urdf_path), urdf_path); }
 
 }  // namespace gesture::animation

@@ -24,8 +24,8 @@ struct JointLimit {
 };
 
 struct RobotLimits {
-  std::string name;    // <robot name=...>
-  std::string source;  // URDF path
+  std::string name;                // <robot name=...>
+  std::string source;              // URDF path
   std::vector<JointLimit> joints;  // the movable joints, sorted by name
 
   const JointLimit* Find(const std::string& joint) const;

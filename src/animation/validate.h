@@ -17,9 +17,9 @@
 namespace gesture::animation {
 
 struct ValidationParams {
-  int samples_per_segment = 256;   // the interpolated curve is checked at this many points per key interval
-  double stroke_tolerance_s = 0.02; // stroke sync point vs peak displacement of the stroke joint
-  double home_tolerance = 1e-9;    // first/last value of a one-shot clip must be the home pose (0)
+  int samples_per_segment = 256;     // the interpolated curve is checked at this many points per key interval
+  double stroke_tolerance_s = 0.02;  // stroke sync point vs peak displacement of the stroke joint
+  double home_tolerance = 1e-9;      // first/last value of a one-shot clip must be the home pose (0)
 };
 
 // All issues of the clip, in track order (empty when valid). Ids: clip.unknown_joint, clip.position_limit,

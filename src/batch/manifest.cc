@@ -16,8 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::set<std::string> kKeys = {"id",     "text",    "timings", "audio", "emotion", "mapping", "model",
-                                     "quality", "size",   "camera",  "fps",   "lead_ms", "video"};
+const std::set<std::string> kKeys = {"id",      "text", "timings", "audio", "emotion", "mapping", "model",
+                                     "quality", "size", "camera",  "fps",   "lead_ms", "video"};
 
 std::string KeyList() {
   std::string out;
@@ -72,8 +72,9 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
   if (!obj.contains("id")) at.Fail("id", "missing; every item needs a unique id (its output folder name)");
   item.id = GetString(obj, "id", at);
   if (!IsSafeId(item.id)) {
-    at.Fail("id", "'" + item.id + "' is not safe as a folder name: use 1-100 characters of A-Z a-z 0-9 . _ - "
-                  "starting with a letter or digit");
+    at.Fail("id", "'" + item.id +
+                      "' is not safe as a folder name: use 1-100 characters of A-Z a-z 0-9 . _ - "
+                      "starting with a letter or digit");
   }
   if (obj.contains("text")) {
     item.text = GetString(obj, "text", at);
@@ -115,7 +116,8 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
     static const std::regex kSize(R"((\d{1,4})x(\d{1,4}))");
     const std::string size = GetString(obj, "size", at);
     std::smatch match;
-    if (!std::regex_match(size, match, kSize)) at.Fail("size", "expected WIDTHxHEIGHT such as 640x480, got '" + size + "'");
+    if (!std::regex_match(size, match, kSize))
+      at.Fail("size", "expected WIDTHxHEIGHT such as 640x480, got '" + size + "'");
     item.width = std::stoi(match[1]);
     item.height = std::stoi(match[2]);
     if (item.width < 16 || item.height < 16 || item.width % 2 || item.height % 2) {
@@ -132,7 +134,8 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
   }
   if (obj.contains("lead_ms")) item.lead_ms = GetNumber(obj, "lead_ms", at);
   if (obj.contains("video")) {
-    if (!obj.at("video").is_boolean()) at.Fail("video", std::string("expected true or false, got ") + obj.at("video").type_name());
+    if (!obj.at("video").is_boolean())
+      at.Fail("video", std::string("expected true or false, got ") + obj.at("video").type_name());
     item.video = obj.at("video").get<bool>();
   }
   return item;
@@ -142,10 +145,9 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
 
 nlohmann::json BatchItem::Spec() const {
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
-  return {{"id", id},           {"text", text},       {"timings", timings}, {"audio", audio},
-          {"emotion", emotion}, {"mapping", mapping}, {"model", model},     {"quality", quality},
-          {"size", size},       {"camera", camera},   {"fps", fps},         {"lead_ms", lead_ms},
-          {"video", video}};
+  return {{"id", id},           {"text", text},       {"timings", timings}, {"audio", audio}, {"emotion", emotion},
+          {"mapping", mapping}, {"model", model},     {"quality", quality}, {"size", size},   {"camera", camera},
+          {"fps", fps},         {"lead_ms", lead_ms}, {"video", video}};
 }
 
 bool IsSafeId(const std::string& id) {
@@ -184,8 +186,7 @@ Manifest ParseManifest(const std::string& text, const std::string& path) {
     try {
       obj = nlohmann::json::parse(content);
     } catch (const nlohmann::json::parse_error& e) {
-      throw Error("batch.manifest",
-                  std::string("not valid JSON (one object per line expected): ") + e.what(),
+      throw Error("batch.manifest", std::string("not valid JSON (one object per line expected): ") + e.what(),
                   {.file = path, .line = line, .column = static_cast<int>(e.byte)});
     }
     if (!obj.is_object()) {

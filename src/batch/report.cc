@@ -7,9 +7,9 @@
 #include <map>
 
 #include "core/error.h"
-#include "core/json_util.h"
 #include "core/file_util.h"
 #include "core/format.h"
+#include "core/json_util.h"
 #include "report/timing_report.h"
 
 namespace gesture::batch {
@@ -28,8 +28,8 @@ const nlohmann::json& Need(const nlohmann::json& j, const char* key, nlohmann::j
   if (!j.is_object() || !j.contains(key)) Bad(file, where + key, "missing");
   const auto& v = j.at(key);
   const bool ok = type == nlohmann::json::value_t::number_integer ? v.is_number_integer()
-                  : type == nlohmann::json::value_t::number_float  ? v.is_number()
-                                                                   : v.type() == type;
+                  : type == nlohmann::json::value_t::number_float ? v.is_number()
+                                                                  : v.type() == type;
   if (!ok) Bad(file, where + key, std::string("unexpected type ") + v.type_name());
   return v;
 }
@@ -179,8 +179,10 @@ BatchReport MergeReports(const std::vector<BatchReport>& shards, const std::vect
                                        " outside the manifest's " + std::to_string(r.manifest_items) + " items");
       }
       if (const auto it = by_index.find(item.index); it != by_index.end()) {
-        throw Error("batch.merge", "item " + std::to_string(item.index) + " ('" + item.id + "') is in more than one "
-                                   "report (again in " + source(i) + ")");
+        throw Error("batch.merge", "item " + std::to_string(item.index) + " ('" + item.id +
+                                       "') is in more than one "
+                                       "report (again in " +
+                                       source(i) + ")");
       }
       by_index[item.index] = &item;
     }
@@ -190,7 +192,8 @@ BatchReport MergeReports(const std::vector<BatchReport>& shards, const std::vect
     if (!by_index.count(k)) {
       std::string missing;
       for (int s = 0; s < shard_count; ++s) {
-        if (!shard_source.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s) + "/" + std::to_string(shard_count);
+        if (!shard_source.count(s))
+          missing += (missing.empty() ? "" : ", ") + std::to_string(s) + "/" + std::to_string(shard_count);
       }
       throw Error("batch.merge", "item " + std::to_string(k) + " of " + first.manifest + " is in none of the reports" +
                                      (missing.empty() ? std::string() : " (missing shards: " + missing + ")"));
@@ -273,8 +276,9 @@ BatchReport MergeBatch(const std::vector<std::string>& reports, const std::strin
             ec.clear();
             fs::copy_file(e.path(), target, fs::copy_options::overwrite_existing, ec);
           }
-          if (ec) throw Error("io.write", "cannot link or copy " + e.path().string() + ": " + ec.message(),
-                              {.file = target.string()});
+          if (ec)
+            throw Error("io.write", "cannot link or copy " + e.path().string() + ": " + ec.message(),
+                        {.file = target.string()});
         }
       }
     }

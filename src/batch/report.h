@@ -15,10 +15,10 @@
 namespace gesture::batch {
 
 // Item statuses as written in batch.json.
-inline constexpr const char* kPassed = "passed";                   // rendered; every stroke within lenient
-inline constexpr const char* kFailedTiming = "failed_timing";      // rendered; a stroke missed the lenient band
-inline constexpr const char* kError = "error";                     // not rendered: see "error"
-inline constexpr const char* kSkippedComplete = "skipped_complete"; // resume: complete outputs found, not rerun
+inline constexpr const char* kPassed = "passed";                     // rendered; every stroke within lenient
+inline constexpr const char* kFailedTiming = "failed_timing";        // rendered; a stroke missed the lenient band
+inline constexpr const char* kError = "error";                       // not rendered: see "error"
+inline constexpr const char* kSkippedComplete = "skipped_complete";  // resume: complete outputs found, not rerun
 
 // The file a batch writes into each item folder after the pipeline committed its outputs: the item's settings
 // (BatchItem::Spec) and the files the render wrote.
@@ -28,19 +28,19 @@ struct ItemResult {
   int index = 0;
   std::string id;
   std::string status = kError;
-  bool pass = false;        // passed, or skipped_complete whose timing summary passes
-  nlohmann::json timing;    // timing.json's "summary" object, or null
+  bool pass = false;      // passed, or skipped_complete whose timing summary passes
+  nlohmann::json timing;  // timing.json's "summary" object, or null
   double wall_s = 0.0;
-  std::string error;        // for status error (and stage: "prepare", "render", "worker")
+  std::string error;  // for status error (and stage: "prepare", "render", "worker")
 };
 
 struct BatchReport {
-  std::string manifest;             // manifest path as given
+  std::string manifest;  // manifest path as given
   std::string manifest_fingerprint;
   int manifest_items = 0;
-  std::optional<Shard> shard;       // the shard this run covered; empty for a merged report
+  std::optional<Shard> shard;            // the shard this run covered; empty for a merged report
   std::vector<std::string> merged_from;  // reports joined by merge
-  std::vector<ItemResult> items;    // manifest order
+  std::vector<ItemResult> items;         // manifest order
   bool AllPassed() const;
 };
 

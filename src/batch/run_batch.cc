@@ -140,17 +140,18 @@ bool ReadAll(int fd, void* data, size_t size) {
 }
 
 std::string DescribeWaitStatus(int status) {
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                  strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status))
+    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
+           ")";
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
   return "ended";
 }
 
 struct Worker {
   pid_t pid = -1;
-  int commands = -1;  // parent writes
-  int results = -1;   // parent reads
-  int in_flight = -1; // pending index being rendered
+  int commands = -1;   // parent writes
+  int results = -1;    // parent reads
+  int in_flight = -1;  // pending index being rendered
   std::string buffer;
   bool alive = true;
 };
@@ -159,7 +160,8 @@ struct Worker {
 void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::function<void(ItemResult)>& on_result) {
   std::fflush(stdout);
   std::fflush(stderr);
-  struct sigaction ignore {}, previous {};
+  struct sigaction ignore {
+  }, previous{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ignore, &previous);  // a dead worker's command pipe must not kill the parent
 
@@ -249,8 +251,9 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
       ::close(w.commands);
       if (w.in_flight >= 0) {
         const Pending& p = pending[static_cast<size_t>(w.in_flight)];
-        on_result(ErrorResult(*p.item, "worker: render process " + std::to_string(w.pid) + " " +
-                                           DescribeWaitStatus(status) + " while rendering this item",
+        on_result(ErrorResult(*p.item,
+                              "worker: render process " + std::to_string(w.pid) + " " + DescribeWaitStatus(status) +
+                                  " while rendering this item",
                               p.prepare_s));
         w.in_flight = -1;
       }

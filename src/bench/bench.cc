@@ -116,6 +116,8 @@ nlohmann::json RunBench(const BenchParams& params, const std::vector<std::string
   return j;
 }
 
-void WriteBenchJson(const nlohmann::json& bench, const std::string& path) { WriteFileAtomic(path, bench.dump(2) + "\n"); }
+void WriteBenchJson(const nlohmann::json& bench, const std::string& path) {
+  WriteFileAtomic(path, bench.dump(2) + "\n");
+}
 
 }  // namespace gesture::bench

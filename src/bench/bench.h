@@ -29,25 +29,25 @@
 namespace gesture::bench {
 
 struct BenchParams {
-  predictor::ArchitectureConfig arch;      // the paper's selected configuration (ArchitectureConfig defaults)
-  std::vector<int> words = {5, 20, 40};    // sentence lengths of the selected configuration
-  std::vector<int> threads = {1, 2};       // thread counts of the selected configuration
-  int grid_words = 20;                     // the Table I grid: words and threads
+  predictor::ArchitectureConfig arch;    // the paper's selected configuration (ArchitectureConfig defaults)
+  std::vector<int> words = {5, 20, 40};  // sentence lengths of the selected configuration
+  std::vector<int> threads = {1, 2};     // thread counts of the selected configuration
+  int grid_words = 20;                   // the Table I grid: words and threads
   int grid_threads = 2;
   std::vector<int> grid_depths = {1, 2};
   std::vector<int> grid_blocks = {1, 2, 4, 8};
-  int reference_words = 20;                // words and threads of the headline ratios (libtorch, % of peak)
+  int reference_words = 20;  // words and threads of the headline ratios (libtorch, % of peak)
   int reference_threads = 2;
-  int repeats = 11;                        // timed calls per figure (median reported)
-  int warmup = 2;                          // untimed calls first
-  int gemm_size = 2048;                    // sgemm peak: C = A B, all gemm_size^2
-  bool torch = true;                       // time libtorch too when the build has it
-  uint64_t seed = 1;                       // random weights and inputs
+  int repeats = 11;      // timed calls per figure (median reported)
+  int warmup = 2;        // untimed calls first
+  int gemm_size = 2048;  // sgemm peak: C = A B, all gemm_size^2
+  bool torch = true;     // time libtorch too when the build has it
+  uint64_t seed = 1;     // random weights and inputs
   // startup
   std::string text = "The ball was huge!";  // the short sentence
   std::string emotion = "joy";
-  std::string model;                        // "" the default model (DefaultModelSpec), as `gesture predict`
-  std::string gesture_binary;               // for the child-process figures; "" skips them
+  std::string model;           // "" the default model (DefaultModelSpec), as `gesture predict`
+  std::string gesture_binary;  // for the child-process figures; "" skips them
   int process_repeats = 5;
 };
 

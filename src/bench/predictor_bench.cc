@@ -41,20 +41,31 @@ std::string EigenSimd() {
 }
 
 nlohmann::json ArchJson(const ArchitectureConfig& a) {
-  return {{"num_latents", a.num_latents}, {"latent_dim", a.latent_dim}, {"cross_heads", a.cross_heads},
-          {"cross_head_dim", a.cross_head_dim}, {"self_heads", a.self_heads}, {"depth", a.depth},
-          {"self_blocks_per_depth", a.self_blocks_per_depth}, {"fourier_bands", a.fourier_bands},
-          {"ffn_width", a.ffn_width}, {"sentence_dim", a.sentence_dim}, {"word_dim", a.word_dim}};
+  return {{"num_latents", a.num_latents},
+          {"latent_dim", a.latent_dim},
+          {"cross_heads", a.cross_heads},
+          {"cross_head_dim", a.cross_head_dim},
+          {"self_heads", a.self_heads},
+          {"depth", a.depth},
+          {"self_blocks_per_depth", a.self_blocks_per_depth},
+          {"fourier_bands", a.fourier_bands},
+          {"ffn_width", a.ffn_width},
+          {"sentence_dim", a.sentence_dim},
+          {"word_dim", a.word_dim}};
 }
 
 nlohmann::json TimingJson(const ForwardTiming& t) {
-  return {{"words", t.words}, {"threads", t.threads}, {"median_ms", t.median_ms}, {"min_ms", t.min_ms},
-          {"model_gflops_per_s", t.model_gflops}, {"executed_gflops_per_s", t.executed_gflops}};
+  return {{"words", t.words},
+          {"threads", t.threads},
+          {"median_ms", t.median_ms},
+          {"min_ms", t.min_ms},
+          {"model_gflops_per_s", t.model_gflops},
+          {"executed_gflops_per_s", t.executed_gflops}};
 }
 
 nlohmann::json PeakJson(const SgemmPeak& p) {
   if (!p.available) return {{"library", p.library}, {"available", false}};
-  return {{"library", p.library}, {"available", true}, {"kernel", p.kernel}, {"size", p.size},
+  return {{"library", p.library}, {"available", true},        {"kernel", p.kernel},      {"size", p.size},
           {"threads", p.threads}, {"median_ms", p.median_ms}, {"gflops_per_s", p.gflops}};
 }
 
@@ -181,7 +192,9 @@ struct ForwardRunner {
   predictor::PerceiverState state;
 
   ForwardRunner(const PerceiverModel& m, int words, int max_threads, uint64_t seed)
-      : model(m), inputs(RandomSentenceInputs(m.config(), words, seed)), state(m, predictor::kDefaultTileWords, max_threads) {
+      : model(m),
+        inputs(RandomSentenceInputs(m.config(), words, seed)),
+        state(m, predictor::kDefaultTileWords, max_threads) {
     const auto& a = m.config();
     sentence.assign(inputs.row(0).data(), inputs.row(0).data() + a.sentence_dim);
     e_n = inputs.rightCols(a.word_dim);
@@ -231,8 +244,9 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
       << a.num_latents << " latents x " << a.latent_dim << ", " << a.cross_heads << " cross head(s), " << a.self_heads
       << " self heads, FFN " << a.ffn_width << "; random weights; Eigen " << EigenSimd() << "; median of "
       << params.repeats << " calls\n";
-  out << "FLOPs as defined (CountFlops().model): " << Fixed(flops.model / 1e9, 3) << " GFLOP/word (executed by Forward at "
-      << params.reference_words << " words: " << Fixed(flops.executed / 1e9, 3) << ")\n\n";
+  out << "FLOPs as defined (CountFlops().model): " << Fixed(flops.model / 1e9, 3)
+      << " GFLOP/word (executed by Forward at " << params.reference_words
+      << " words: " << Fixed(flops.executed / 1e9, 3) << ")\n\n";
   out << "  words  threads  median ms   min ms   GFLOP/s\n";
   std::map<std::pair<int, int>, ForwardTiming> selected;
   j["selected"] = nlohmann::json::array();
@@ -295,10 +309,13 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
   j["sgemm"] = peaks;
   const ForwardTiming& ref = selected.count({params.reference_words, rt})
                                  ? selected[{params.reference_words, rt}]
-                                 : (selected[{params.reference_words, rt}] =
-                                        TimeForward(model, params.reference_words, rt, params.warmup, params.repeats, params.seed));
-  nlohmann::json pct = {{"words", params.reference_words}, {"threads", rt}, {"forward_model_gflops_per_s", ref.model_gflops},
-                        {"peak_gflops_per_s", peak}, {"peak_library", peak_name},
+                                 : (selected[{params.reference_words, rt}] = TimeForward(
+                                        model, params.reference_words, rt, params.warmup, params.repeats, params.seed));
+  nlohmann::json pct = {{"words", params.reference_words},
+                        {"threads", rt},
+                        {"forward_model_gflops_per_s", ref.model_gflops},
+                        {"peak_gflops_per_s", peak},
+                        {"peak_library", peak_name},
                         {"percent_of_peak", 100.0 * ref.model_gflops / peak},
                         {"percent_of_eigen", 100.0 * ref.model_gflops / eigen_peak},
                         {"percent_of_gesture_gemm", 100.0 * ref.model_gflops / gemm_peak}};
@@ -347,10 +364,14 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
         const double diff = (t.outputs - ours).cwiseAbs().maxCoeff();
         const double torch_ms = Median(torch_samples), engine_ms = Median(engine_samples);
         const double ratio = torch_ms / engine_ms;
-        torch["runs"].push_back({{"threads", threads}, {"torch_intra_op_threads", t.threads},
-                                 {"omp_max_threads", t.omp_max_threads}, {"median_ms", torch_ms},
+        torch["runs"].push_back({{"threads", threads},
+                                 {"torch_intra_op_threads", t.threads},
+                                 {"omp_max_threads", t.omp_max_threads},
+                                 {"median_ms", torch_ms},
                                  {"min_ms", *std::min_element(torch_samples.begin(), torch_samples.end())},
-                                 {"engine_median_ms", engine_ms}, {"rounds", kPairedRounds}, {"speedup", ratio},
+                                 {"engine_median_ms", engine_ms},
+                                 {"rounds", kPairedRounds},
+                                 {"speedup", ratio},
                                  {"max_abs_output_difference", diff}});
         out << "  " << threads << " thread(s): " << Fixed(torch_ms, 2) << " ms (intra-op threads " << t.threads
             << ", OpenMP max " << t.omp_max_threads << "); engine " << Fixed(engine_ms, 2) << " ms in the same "
@@ -360,12 +381,14 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
       }
       torch["speedup"] = torch_ref;
       if (torch_threads.size() == 2)
-        torch["torch_scaling"] = torch["runs"][0]["median_ms"].get<double>() / torch["runs"][1]["median_ms"].get<double>();
+        torch["torch_scaling"] = torch["runs"][0]["median_ms"].get<double>() /
+                                 torch["runs"][1]["median_ms"].get<double>();
     } else {
       out << "\nlibtorch: skipped (--no-torch)\n";
     }
   } else {
-    out << "\nlibtorch: not in this build (configure with -DGESTURE_WITH_TORCH=ON, libtorch-dev installed, to time it)\n";
+    out << "\nlibtorch: not in this build (configure with -DGESTURE_WITH_TORCH=ON, libtorch-dev installed, to time "
+           "it)\n";
   }
   j["torch"] = torch;
 
@@ -380,7 +403,8 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
       g.depth = depth;
       g.self_blocks_per_depth = blocks;
       const PerceiverModel gm(g, predictor::RandomWeights(g, params.seed));
-      const ForwardTiming t = TimeForward(gm, params.grid_words, params.grid_threads, params.warmup, params.repeats, params.seed);
+      const ForwardTiming t =
+          TimeForward(gm, params.grid_words, params.grid_threads, params.warmup, params.repeats, params.seed);
       const auto f = predictor::CountFlops(g, params.grid_words);
       const PaperTableRow* paper = nullptr;
       for (const auto& r : PaperTableI())
@@ -407,31 +431,32 @@ nlohmann::json RunPredictorSection(const BenchParams& params, std::ostream& out)
 }  // namespace
 
 Section PredictorSection() {
-  return {"predictor",
-          "predictor: the Perceiver engine's Forward (src/predictor/perceiver.h), random weights, one sentence.\n"
-          "  median ms / min ms   wall time of one Forward call (one sentence of `words` words), median and minimum\n"
-          "                       of --repeats calls after warm-up; threads = Eigen::setNbThreads (words split\n"
-          "                       across threads, tiles of one word per thread).\n"
-          "  GFLOP/s              CountFlops(config, words).model x words / median: the network's matrix-product\n"
-          "                       FLOPs as defined (per word, as ReferenceForward computes them; 2 per multiply-add;\n"
-          "                       LayerNorm, softmax, GELU not counted), not the fewer FLOPs Forward executes.\n"
-          "  thread scaling       median at the lowest thread count / median at each higher one.\n"
-          "  sgemm                C = A B^T, 2048^3 single precision, median of 5: OpenBLAS (cblas_sgemm, the\n"
-          "                       kernels its runtime dispatch chose, e.g. Haswell = AVX2) when the build found\n"
-          "                       it, Eigen's own GEMM as compiled here, and the engine's kernel (gemm::LinearForward,\n"
-          "                       src/gemm/gemm.h: B packed once outside the timing, rows split across threads).\n"
-          "                       The peak is the fastest of the three at the reference thread count; % of peak =\n"
-          "                       Forward GFLOP/s (reference words and threads) / peak.\n"
-          "  libtorch             train::TorchPerceiver forward (torch::InferenceMode, at::set_num_threads) on the\n"
-          "                       same weights and inputs, timed in 3 rounds that alternate with the engine\n"
-          "                       (--repeats calls each, same thread count), so both see the same machine;\n"
-          "                       speed-up = median of libtorch's calls / median of the engine's calls in those\n"
-          "                       rounds; outputs agree = max |sigmoid difference|.\n"
-          "                       Only in builds with -DGESTURE_WITH_TORCH=ON.\n"
-          "  Table I grid         depth x SA blocks at the grid's words and threads: our median, GFLOP/s, model\n"
-          "                       GFLOP per word beside the paper's Table I GFLOPs and latency (the paper's\n"
-          "                       machine and counting; docs/predictor.md explains the gap).",
-          RunPredictorSection};
+  return {
+      "predictor",
+      "predictor: the Perceiver engine's Forward (src/predictor/perceiver.h), random weights, one sentence.\n"
+      "  median ms / min ms   wall time of one Forward call (one sentence of `words` words), median and minimum\n"
+      "                       of --repeats calls after warm-up; threads = Eigen::setNbThreads (words split\n"
+      "                       across threads, tiles of one word per thread).\n"
+      "  GFLOP/s              CountFlops(config, words).model x words / median: the network's matrix-product\n"
+      "                       FLOPs as defined (per word, as ReferenceForward computes them; 2 per multiply-add;\n"
+      "                       LayerNorm, softmax, GELU not counted), not the fewer FLOPs Forward executes.\n"
+      "  thread scaling       median at the lowest thread count / median at each higher one.\n"
+      "  sgemm                C = A B^T, 2048^3 single precision, median of 5: OpenBLAS (cblas_sgemm, the\n"
+      "                       kernels its runtime dispatch chose, e.g. Haswell = AVX2) when the build found\n"
+      "                       it, Eigen's own GEMM as compiled here, and the engine's kernel (gemm::LinearForward,\n"
+      "                       src/gemm/gemm.h: B packed once outside the timing, rows split across threads).\n"
+      "                       The peak is the fastest of the three at the reference thread count; % of peak =\n"
+      "                       Forward GFLOP/s (reference words and threads) / peak.\n"
+      "  libtorch             train::TorchPerceiver forward (torch::InferenceMode, at::set_num_threads) on the\n"
+      "                       same weights and inputs, timed in 3 rounds that alternate with the engine\n"
+      "                       (--repeats calls each, same thread count), so both see the same machine;\n"
+      "                       speed-up = median of libtorch's calls / median of the engine's calls in those\n"
+      "                       rounds; outputs agree = max |sigmoid difference|.\n"
+      "                       Only in builds with -DGESTURE_WITH_TORCH=ON.\n"
+      "  Table I grid         depth x SA blocks at the grid's words and threads: our median, GFLOP/s, model\n"
+      "                       GFLOP per word beside the paper's Table I GFLOPs and latency (the paper's\n"
+      "                       machine and counting; docs/predictor.md explains the gap).",
+      RunPredictorSection};
 }
 
 }  // namespace gesture::bench

@@ -1,7 +1,8 @@
 // The "predictor" section of `gesture bench`: the Perceiver engine's Forward (random weights: the cost does not
 // depend on their values) for the paper's selected configuration at several sentence lengths and thread counts,
 // the Table I grid next to the paper's GFLOPs, the machine's sgemm peak measured in the same run (OpenBLAS when
-// the build found it, Eigen's own GEMM and the engine's gemm kernel), and libtorch's forward of the same weights when the build has torch.
+// the build found it, Eigen's own GEMM and the engine's gemm kernel), and libtorch's forward of the same weights when
+// the build has torch.
 //
 // FLOPs are those of predictor::CountFlops(config, words).model: the network as defined (what ReferenceForward
 // computes per word; matrix products only, 2 per multiply-add), not what Forward executes (less: it shares the
@@ -24,10 +25,10 @@ struct PaperTableRow {
 const std::vector<PaperTableRow>& PaperTableI();
 
 struct SgemmPeak {
-  std::string library;    // "openblas", "eigen" or "gesture_gemm"
-  std::string kernel;     // OpenBLAS: openblas_get_corename() (the kernels its dispatch chose); Eigen: SIMD set;
-                          // gesture_gemm: "AVX-512 12x32" or "Eigen fallback" (src/gemm/gemm.h)
-  bool available = false; // false: not built in (OpenBLAS not found by CMake)
+  std::string library;     // "openblas", "eigen" or "gesture_gemm"
+  std::string kernel;      // OpenBLAS: openblas_get_corename() (the kernels its dispatch chose); Eigen: SIMD set;
+                           // gesture_gemm: "AVX-512 12x32" or "Eigen fallback" (src/gemm/gemm.h)
+  bool available = false;  // false: not built in (OpenBLAS not found by CMake)
   int size = 0, threads = 0;
   double median_ms = 0.0, gflops = 0.0;  // 2 size^3 / median
 };

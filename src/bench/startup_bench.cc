@@ -44,8 +44,8 @@ StartupTiming TimeStartup(const std::string& spec_in, const std::string& text, c
     t.word_vectors_path = predictor::ResolveModelPath(spec, loaded.config.word_embeddings.path);
     if (!std::filesystem::exists(t.word_vectors_path))
       throw Error("embeddings.missing", "word vector file does not exist", {.file = t.word_vectors_path});
-    auto vectors = std::make_shared<const text::WordVectors>(text::LoadWordVectors(
-        t.word_vectors_path, text::ParseWordVectorFormat(loaded.config.word_embeddings.format)));
+    auto vectors = std::make_shared<const text::WordVectors>(
+        text::LoadWordVectors(t.word_vectors_path, text::ParseWordVectorFormat(loaded.config.word_embeddings.format)));
     t.word_vectors_ms = MsSince(vectors_start);
     const auto encoder_start = std::chrono::steady_clock::now();
     predictor::PerceiverPredictorOptions options;
@@ -106,9 +106,9 @@ nlohmann::json RunStartupSection(const BenchParams& params, std::ostream& out) {
   j["text"] = params.text;
   j["emotion"] = params.emotion;
   j["model"] = t.model;
-  j["in_process"] = {{"model_load_ms", t.model_load_ms}, {"word_vectors_ms", t.word_vectors_ms},
+  j["in_process"] = {{"model_load_ms", t.model_load_ms},         {"word_vectors_ms", t.word_vectors_ms},
                      {"word_vectors_path", t.word_vectors_path}, {"encoder_ms", t.encoder_ms},
-                     {"first_predict_ms", t.first_predict_ms}, {"total_ms", t.total_ms}};
+                     {"first_predict_ms", t.first_predict_ms},   {"total_ms", t.total_ms}};
   out << "Start-up of the predictor for \"" << params.text << "\" (" << params.emotion << "), model " << t.model
       << ", in this process (page cache warm):\n";
   out << "  model load (config + safetensors)          " << std::setw(9) << Fixed(t.model_load_ms, 1) << " ms\n";
@@ -154,18 +154,19 @@ nlohmann::json RunStartupSection(const BenchParams& params, std::ostream& out) {
 }  // namespace
 
 Section StartupSection() {
-  return {"startup",
-          "startup: what `gesture predict` spends before and on its first prediction of --text (default \"The ball was\n"
-          "huge!\"), with the default model unless --model.\n"
-          "  model load           LoadModelDirectory: config.json, model.safetensors, the immutable PerceiverModel.\n"
-          "  word vectors         LoadWordVectors of the model's configured file (GWVC: memory-mapped; only the\n"
-          "                       word table is read, vectors are paged in on use). Page cache warm.\n"
-          "  sentence encoder...  the rest of the predictor's construction (emotion vectors, sentence encoder).\n"
-          "  first Predict        one Predict call on the sentence.\n"
-          "  child processes      wall time from spawn to exit of this executable: `--help` (dynamic loading and\n"
-          "                       static initialisation only), `predict --text ...`, and in GL builds the whole\n"
-          "                       `render --no-video` job (which includes speech, simulation and measurement).",
-          RunStartupSection};
+  return {
+      "startup",
+      "startup: what `gesture predict` spends before and on its first prediction of --text (default \"The ball was\n"
+      "huge!\"), with the default model unless --model.\n"
+      "  model load           LoadModelDirectory: config.json, model.safetensors, the immutable PerceiverModel.\n"
+      "  word vectors         LoadWordVectors of the model's configured file (GWVC: memory-mapped; only the\n"
+      "                       word table is read, vectors are paged in on use). Page cache warm.\n"
+      "  sentence encoder...  the rest of the predictor's construction (emotion vectors, sentence encoder).\n"
+      "  first Predict        one Predict call on the sentence.\n"
+      "  child processes      wall time from spawn to exit of this executable: `--help` (dynamic loading and\n"
+      "                       static initialisation only), `predict --text ...`, and in GL builds the whole\n"
+      "                       `render --no-video` job (which includes speech, simulation and measurement).",
+      RunStartupSection};
 }
 
 }  // namespace gesture::bench

@@ -14,8 +14,10 @@ namespace {
 std::string Required(const std::string& directory, const char* name) {
   const std::string path = directory + "/" + name;
   if (!std::filesystem::is_directory(directory))
-    throw Error("bert.folder", "not a directory (expected a Hugging Face BERT folder: config.json, "
-                               "model.safetensors, vocab.txt)", {.file = directory});
+    throw Error("bert.folder",
+                "not a directory (expected a Hugging Face BERT folder: config.json, "
+                "model.safetensors, vocab.txt)",
+                {.file = directory});
   if (!std::filesystem::exists(path))
     throw Error("bert.folder", std::string("the BERT folder has no ") + name, {.file = path});
   return path;
@@ -84,7 +86,8 @@ BertSentenceEncoder::Loaded BertSentenceEncoder::Load(const std::string& directo
 }
 
 BertSentenceEncoder::BertSentenceEncoder(BertModel model, WordPieceTokenizer tokenizer, int max_tokens)
-    : model_(std::move(model)), tokenizer_(std::move(tokenizer)),
+    : model_(std::move(model)),
+      tokenizer_(std::move(tokenizer)),
       max_tokens_(max_tokens > 0 ? std::min(max_tokens, model_.config().max_position_embeddings)
                                  : model_.config().max_position_embeddings) {}
 

@@ -31,7 +31,8 @@ void ReadInt(const json& j, const char* key, const std::string& file, int& out, 
 }
 
 // In-place LayerNorm of every column (biased variance, as torch.nn.LayerNorm).
-void LayerNormColumns(Eigen::Ref<Eigen::MatrixXf> x, const Eigen::VectorXf& weight, const Eigen::VectorXf& bias, float eps) {
+void LayerNormColumns(Eigen::Ref<Eigen::MatrixXf> x, const Eigen::VectorXf& weight, const Eigen::VectorXf& bias,
+                      float eps) {
   const float inv_n = 1.0f / static_cast<float>(x.rows());
   for (Eigen::Index t = 0; t < x.cols(); ++t) {
     auto col = x.col(t);
@@ -51,8 +52,8 @@ class TensorReader {
     const std::string full = prefix_ + name;
     auto it = tensors_.find(full);
     if (it == tensors_.end())
-      throw Error("bert.missing_tensor",
-                  "tensor '" + full + "' (shape " + tensor::ShapeString(shape) + ") is missing", {.file = file_, .field = full});
+      throw Error("bert.missing_tensor", "tensor '" + full + "' (shape " + tensor::ShapeString(shape) + ") is missing",
+                  {.file = file_, .field = full});
     if (it->second.shape != shape)
       throw Error("bert.shape",
                   "tensor '" + full + "' has shape " + tensor::ShapeString(it->second.shape) + ", expected " +

@@ -50,13 +50,13 @@ BertConfig ParseBertConfig(const nlohmann::json& json, const std::string& file);
 BertConfig LoadBertConfig(const std::string& path);
 
 struct BertLayerWeights {
-  Eigen::MatrixXf qkv;        // [3H x H]: query, key, value weights stacked (each [out x in] as PyTorch)
-  Eigen::VectorXf qkv_bias;   // [3H]
-  Eigen::MatrixXf attn_out;   // [H x H]
+  Eigen::MatrixXf qkv;       // [3H x H]: query, key, value weights stacked (each [out x in] as PyTorch)
+  Eigen::VectorXf qkv_bias;  // [3H]
+  Eigen::MatrixXf attn_out;  // [H x H]
   Eigen::VectorXf attn_out_bias, attn_norm_weight, attn_norm_bias;
-  Eigen::MatrixXf ffn_in;     // [I x H]
+  Eigen::MatrixXf ffn_in;  // [I x H]
   Eigen::VectorXf ffn_in_bias;
-  Eigen::MatrixXf ffn_out;    // [H x I]
+  Eigen::MatrixXf ffn_out;  // [H x I]
   Eigen::VectorXf ffn_out_bias, out_norm_weight, out_norm_bias;
 };
 
@@ -96,7 +96,7 @@ class BertModel {
     PackedLinear qkv, attn_out, ffn_in, ffn_out;
   };
   BertConfig config_;
-  BertWeights weights_;               // embeddings and LayerNorms; the layers' matrices live in packed_
+  BertWeights weights_;  // embeddings and LayerNorms; the layers' matrices live in packed_
   std::vector<PackedLayer> packed_;
 };
 

@@ -53,8 +53,8 @@ __attribute__((target("avx512f,fma"))) void Kernel16(const float* p, const float
                                                      int n, float* y) {
   Kernel<16>(p, b, out, in, x, n, y);
 }
-__attribute__((target("avx2,fma"))) void Kernel8(const float* p, const float* b, int out, int in, const float* x,
-                                                 int n, float* y) {
+__attribute__((target("avx2,fma"))) void Kernel8(const float* p, const float* b, int out, int in, const float* x, int n,
+                                                 float* y) {
   Kernel<8>(p, b, out, in, x, n, y);
 }
 int DetectLanes() {
@@ -81,7 +81,8 @@ int PackedLinear::Lanes() {
 int PackedLinear::PaddedTokens(int n) { return (n + kTokens - 1) / kTokens * kTokens; }
 
 PackedLinear::PackedLinear(const Eigen::MatrixXf& weight, const Eigen::VectorXf& bias, int lanes)
-    : out_(static_cast<int>(weight.rows())), in_(static_cast<int>(weight.cols())),
+    : out_(static_cast<int>(weight.rows())),
+      in_(static_cast<int>(weight.cols())),
       lanes_(lanes == 4 || ((lanes == 8 || lanes == 16) && lanes <= Lanes()) ? lanes : Lanes()) {
   const int rows = 2 * lanes_;
   const int panels = (out_ + rows - 1) / rows;

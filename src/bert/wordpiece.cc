@@ -65,14 +65,13 @@ bool IsWhitespace(UChar32 c) {
 bool IsControl(UChar32 c) {
   if (c == '\t' || c == '\n' || c == '\r') return false;
   switch (u_charType(c)) {
-    case U_CONTROL_CHAR:       // Cc
-    case U_FORMAT_CHAR:        // Cf
-    case U_UNASSIGNED:         // Cn
-    case U_PRIVATE_USE_CHAR:   // Co
-    case U_SURROGATE:          // Cs
+    case U_CONTROL_CHAR:      // Cc
+    case U_FORMAT_CHAR:       // Cf
+    case U_UNASSIGNED:        // Cn
+    case U_PRIVATE_USE_CHAR:  // Co
+    case U_SURROGATE:         // Cs
       return true;
-    default:
-      return false;
+    default: return false;
   }
 }
 
@@ -87,8 +86,7 @@ bool IsPunctuation(UChar32 c) {
     case U_INITIAL_PUNCTUATION:    // Pi
     case U_FINAL_PUNCTUATION:      // Pf
       return true;
-    default:
-      return false;
+    default: return false;
   }
 }
 
@@ -216,7 +214,8 @@ std::vector<std::string> WordPieceTokenizer::ReadVocab(const std::string& path) 
 
 WordPieceTokenizer WordPieceTokenizer::FromFolder(const std::string& directory) {
   const std::string vocab_path = directory + "/vocab.txt";
-  if (!std::filesystem::exists(vocab_path)) throw Error("bert.folder", "the BERT folder has no vocab.txt", {.file = vocab_path});
+  if (!std::filesystem::exists(vocab_path))
+    throw Error("bert.folder", "the BERT folder has no vocab.txt", {.file = vocab_path});
   TokenizerOptions o;
   const std::string config_path = directory + "/tokenizer_config.json";
   if (std::filesystem::exists(config_path)) {
@@ -226,7 +225,8 @@ WordPieceTokenizer WordPieceTokenizer::FromFolder(const std::string& directory) 
     auto flag = [&](const char* key, bool& out) {
       auto it = j.find(key);
       if (it == j.end() || it->is_null()) return false;
-      if (!it->is_boolean()) throw Error("bert.tokenizer_config", "expected true or false", {.file = config_path, .field = key});
+      if (!it->is_boolean())
+        throw Error("bert.tokenizer_config", "expected true or false", {.file = config_path, .field = key});
       out = it->get<bool>();
       return true;
     };
@@ -234,8 +234,11 @@ WordPieceTokenizer WordPieceTokenizer::FromFolder(const std::string& directory) 
       auto it = j.find(key);
       if (it == j.end() || it->is_null()) return;
       if (it->is_string()) out = it->get<std::string>();
-      else if (it->is_object() && it->contains("content") && (*it)["content"].is_string()) out = (*it)["content"].get<std::string>();
-      else throw Error("bert.tokenizer_config", "expected a string or {\"content\": string}", {.file = config_path, .field = key});
+      else if (it->is_object() && it->contains("content") && (*it)["content"].is_string())
+        out = (*it)["content"].get<std::string>();
+      else
+        throw Error("bert.tokenizer_config", "expected a string or {\"content\": string}",
+                    {.file = config_path, .field = key});
     };
     flag("do_lower_case", o.do_lower_case);
     o.strip_accents = o.do_lower_case;

@@ -26,7 +26,7 @@ namespace gesture::bert {
 
 struct TokenizerOptions {
   bool do_lower_case = true;
-  bool strip_accents = true;           // Hugging Face: strip_accents null follows do_lower_case
+  bool strip_accents = true;  // Hugging Face: strip_accents null follows do_lower_case
   bool tokenize_chinese_chars = true;
   int max_input_chars_per_word = 100;
   std::string unk_token = "[UNK]", cls_token = "[CLS]", sep_token = "[SEP]";

@@ -10,17 +10,17 @@ double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& c
   for (const animation::Track& track : clip.tracks()) joint_of_track.push_back(model.JointIndex(track.joint));
   const int stroke_column = model.JointIndex(clip.stroke_joint());
   animation::ClipSample sample;
-  const auto result = render::Play(
-      model, {.duration_s = params.lead_in_s + clip.duration_s() + params.tail_s, .render = false}, {},
-      [&](double t, render::MotionCommand& command) {
-        std::fill(command.targets.begin(), command.targets.end(), 0.0);
-        const double local = t - params.lead_in_s;
-        if (local < 0.0 || local > clip.duration_s()) return;
-        clip.Sample(local, sample);
-        for (size_t i = 0; i < joint_of_track.size(); ++i) {
-          command.targets[static_cast<size_t>(joint_of_track[i])] = sample.values[i];
-        }
-      });
+  const auto result =
+      render::Play(model, {.duration_s = params.lead_in_s + clip.duration_s() + params.tail_s, .render = false}, {},
+                   [&](double t, render::MotionCommand& command) {
+                     std::fill(command.targets.begin(), command.targets.end(), 0.0);
+                     const double local = t - params.lead_in_s;
+                     if (local < 0.0 || local > clip.duration_s()) return;
+                     clip.Sample(local, sample);
+                     for (size_t i = 0; i < joint_of_track.size(); ++i) {
+                       command.targets[static_cast<size_t>(joint_of_track[i])] = sample.values[i];
+                     }
+                   });
   const double planned_s = params.lead_in_s + clip.sync().stroke;
   const StrokeWindow window{.reference_s = 0.0,
                             .begin_s = std::max(params.lead_in_s, planned_s - 0.25),

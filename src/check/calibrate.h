@@ -27,7 +27,8 @@ struct CalibrationParams {
 inline int StrokeDirection(const animation::Clip& clip) { return clip.StrokeDirection(); }
 
 // Throws Error "sim.unknown_joint" when a clip moves a joint the model does not have.
-double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& clip, const CalibrationParams& params = {});
+double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& clip,
+                            const CalibrationParams& params = {});
 std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, const animation::Library& library,
                                                  const CalibrationParams& params = {});
 

@@ -17,8 +17,8 @@ StrokeWindow MeasureWindow(const report::PlannedStroke& p, const MeasureParams& 
 }
 
 Error UnknownStrokeJoint(const report::PlannedStroke& p) {
-  return Error("check.stroke_joint", "clip '" + p.clip + "' names stroke joint '" + p.stroke_joint +
-                                         "', which the robot does not have");
+  return Error("check.stroke_joint",
+               "clip '" + p.clip + "' names stroke joint '" + p.stroke_joint + "', which the robot does not have");
 }
 
 report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStroke>& planned,
@@ -45,7 +45,8 @@ report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStrok
       m.frame_stroke_ms = 1000.0 * frame_stroke_s[i];
       m.frame_delta_ms = *m.frame_stroke_ms - p.word_onset_ms;
       const double disagreement = std::abs(*m.frame_stroke_ms - m.sim_stroke_ms);
-      summary.max_sim_frame_disagreement_ms = std::max(summary.max_sim_frame_disagreement_ms.value_or(0.0), disagreement);
+      summary.max_sim_frame_disagreement_ms =
+          std::max(summary.max_sim_frame_disagreement_ms.value_or(0.0), disagreement);
     }
     switch (m.band) {
       case report::Band::kTight: ++summary.tight; break;

@@ -36,8 +36,8 @@ double PeakTime(const std::vector<double>& times, const std::vector<double>& val
     if (best == times.size() || values[i] > values[best]) best = i;
   }
   if (best == times.size()) {
-    throw Error("check.window", "no samples in [" + std::to_string(window.begin_s) + ", " +
-                                    std::to_string(window.end_s) + "] s");
+    throw Error("check.window",
+                "no samples in [" + std::to_string(window.begin_s) + ", " + std::to_string(window.end_s) + "] s");
   }
   return refine ? RefinePeak(times, values, best) : times[best];
 }

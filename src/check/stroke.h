@@ -21,11 +21,11 @@ struct StrokeWindow {
   double reference_s = 0.0;  // when the robot showed the rest pose the displacement is measured from
   double begin_s = 0.0;      // search the peak in [begin_s, end_s]
   double end_s = 0.0;
-  int direction = 0;         // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
+  int direction = 0;  // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
 };
 
-// Peak of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column of the trajectory. Throws Error "check.window" when the window
-// holds no samples.
+// Peak of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column of the trajectory.
+// Throws Error "check.window" when the window holds no samples.
 double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window);
 
 // Peak mean-abs pixel difference to the frame at the reference time; frames[i] was shown at frame_times_s[i].

@@ -26,7 +26,8 @@ StrokeMeter::StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::
     : planned_(std::move(planned)), params_(params) {
   const auto& joints = model.joints();
   for (const report::PlannedStroke& p : planned_) {
-    const auto it = std::find_if(joints.begin(), joints.end(), [&](const sim::Joint& j) { return j.name == p.stroke_joint; });
+    const auto it =
+        std::find_if(joints.begin(), joints.end(), [&](const sim::Joint& j) { return j.name == p.stroke_joint; });
     if (it == joints.end()) throw UnknownStrokeJoint(p);
     sim_.push_back({.window = MeasureWindow(p, params_.measure), .column = static_cast<size_t>(it - joints.begin())});
   }

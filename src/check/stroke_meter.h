@@ -17,8 +17,8 @@
 #include <memory>
 #include <vector>
 
-#include "check/stroke.h"
 #include "check/measure.h"
+#include "check/stroke.h"
 #include "image/image.h"
 #include "render/playback.h"
 #include "sim/sim.h"

@@ -58,16 +58,15 @@ void AddEvalOptions(CLI::App& command, EvalOptions& o) {
   o.dataset.AddTo(command, {.positive_classes = "use what the model was trained with",
                             .split = "use what the model was trained with"});
   AddNumber(command, "--max-sentences", o.max_sentences,
-                          "score a deterministic sample of N test sentences (every k-th), for slow models on a "
-                          "small machine",
-                          {1, 10000000});
+            "score a deterministic sample of N test sentences (every k-th), for slow models on a "
+            "small machine",
+            {1, 10000000});
   command.add_flag("--no-baselines", o.no_baselines, "leave out the majority and lexical baselines");
   command.add_flag("--json", o.json, "JSON instead of a markdown table");
 }
 
-const Registrar kRegistrar("eval",
-                                         "score a model and the baselines on the test split of BEAT2-format data",
-                                         &AddEvalOptions, &RunEval);
+const Registrar kRegistrar("eval", "score a model and the baselines on the test split of BEAT2-format data",
+                           &AddEvalOptions, &RunEval);
 
 }  // namespace
 }  // namespace gesture::cli

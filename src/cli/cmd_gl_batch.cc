@@ -47,8 +47,9 @@ void PrintTotals(const batch::BatchReport& report, const std::string& where) {
 
 void RunBatchCommand(const BatchOptions& o) {
   if (o.manifest.empty() || o.output_dir.empty()) {
-    throw ExitCode{2, "usage: gesture batch MANIFEST.jsonl -o OUT [--jobs J] [--shard I/N|auto], or gesture batch "
-                      "merge -o MERGED OUT... (see --help)"};
+    throw ExitCode{2,
+                   "usage: gesture batch MANIFEST.jsonl -o OUT [--jobs J] [--shard I/N|auto], or gesture batch "
+                   "merge -o MERGED OUT... (see --help)"};
   }
   batch::BatchParams params;
   params.manifest_path = o.manifest;

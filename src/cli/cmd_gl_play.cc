@@ -29,8 +29,7 @@ void RunPlay(const PlayOptions& options) {
       char message[160];
       std::snprintf(message, sizeof message, "snapshot time %g s is past the end of the sequence (%g s)", t,
                     sequence.duration_s());
-      throw Error("cli.number", message,
-                  {.field = "--snapshot"});
+      throw Error("cli.number", message, {.field = "--snapshot"});
     }
   }
   EnsureDirectory(options.output_dir);
@@ -44,15 +43,15 @@ void RunPlay(const PlayOptions& options) {
   params.snapshot_times = options.snapshots;
   params.snapshot_prefix = dir + "snapshot_";
   params.progress = true;
-  const auto result = render::Play(model, params, options.render.ToRenderParams(),
-                                   [&](double t, render::MotionCommand& command) {
-                                     sequence.TargetsAt(t, command.targets);
-                                   });
+  const auto result =
+      render::Play(model, params, options.render.ToRenderParams(),
+                   [&](double t, render::MotionCommand& command) { sequence.TargetsAt(t, command.targets); });
   WriteFileAtomic(dir + "trajectory.csv", result.trajectory.ToCsv());
-  std::printf("wrote %s {video.mp4, contact_sheet.png, trajectory.csv}: %d frames, %.2f s of motion, "
-              "%.1f fps rendered+encoded\n",
-              options.output_dir.c_str(), result.frames, sequence.duration_s(),
-              result.frames / std::max(1e-9, result.render_seconds));
+  std::printf(
+      "wrote %s {video.mp4, contact_sheet.png, trajectory.csv}: %d frames, %.2f s of motion, "
+      "%.1f fps rendered+encoded\n",
+      options.output_dir.c_str(), result.frames, sequence.duration_s(),
+      result.frames / std::max(1e-9, result.render_seconds));
 }
 
 void AddPlayOptions(CLI::App& command, PlayOptions& o) {

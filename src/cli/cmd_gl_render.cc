@@ -24,7 +24,7 @@ struct RenderJobOptions {
   bool no_lag_compensation = false;
   bool no_coarticulation = false;
   bool strict = false;
-  std::string compare;  // a second mapping: render both on the same speech and predictions
+  std::string compare;     // a second mapping: render both on the same speech and predictions
   std::string stats_json;  // speed figures (docs/rendering.md, "Stage times")
   RenderOptions render;
 
@@ -61,8 +61,8 @@ void RunRender(const RenderJobOptions& o) {
     return RunCompare(o, job);
   }
   const pipeline::RenderOutputs out = pipeline::RunRenderJob(job);
-  const pipeline::RenderStats stats = pipeline::StatsOf(
-      job, out, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  const pipeline::RenderStats stats =
+      pipeline::StatsOf(job, out, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::fprintf(stderr, "%s\n", pipeline::StagesLine(stats).c_str());
   if (!o.stats_json.empty()) pipeline::WriteRenderStats(o.stats_json, stats);
   std::printf("wrote %s:", job.output_dir.c_str());

@@ -52,7 +52,8 @@ void RunPredict(const PredictOptions& o) {
   const gesture::text::MarkedText marked = gesture::text::ParseMarkup(o.text, {.source = "--text"});
   // as render refuses to speak it: a text without words would print an empty table and exit 0
   if (gesture::text::SplitWords(marked.text).empty())
-    throw Error("predict.text", "text has no words to predict (a word is a run of letters or digits)", {.field = "--text"});
+    throw Error("predict.text", "text has no words to predict (a word is a run of letters or digits)",
+                {.field = "--text"});
   auto predictor = gesture::predictor::LoadPredictor(o.baseline ? "baseline" : o.model);
   auto predictions = predictor->Predict(marked.text, emotion);
   if (!marked.overrides.empty()) {
@@ -73,7 +74,8 @@ void RunPredict(const PredictOptions& o) {
   std::cout << "emotion: " << gesture::EmotionName(emotion) << "\n\n";
   size_t width = 4;
   for (const auto& p : predictions) width = std::max(width, p.word.size());
-  std::cout << std::right << std::setw(4) << "#" << "  " << std::left << std::setw(static_cast<int>(width)) << "word"
+  std::cout << std::right << std::setw(4) << "#"
+            << "  " << std::left << std::setw(static_cast<int>(width)) << "word"
             << "  P(gesture)  gesture  intensity" << (marked.overrides.empty() ? "" : "  mark") << "\n";
   for (const auto& p : predictions) {
     std::cout << std::right << std::setw(4) << p.word_index << "  " << std::left << std::setw(static_cast<int>(width))

@@ -32,8 +32,7 @@ std::string PadRight(const std::string& s, size_t width) {
 void PrintTable(const std::vector<gesture::WordTiming>& words, double duration_ms) {
   std::printf("%5s  %s %10s %10s\n", "#", PadRight("word", 20).c_str(), "start_ms", "end_ms");
   for (size_t i = 0; i < words.size(); ++i) {
-    std::printf("%5zu  %s %10.1f %10.1f\n", i, PadRight(words[i].text, 20).c_str(), words[i].start_ms,
-                words[i].end_ms);
+    std::printf("%5zu  %s %10.1f %10.1f\n", i, PadRight(words[i].text, 20).c_str(), words[i].start_ms, words[i].end_ms);
   }
   std::printf("%zu words, %.1f ms of audio\n", words.size(), duration_ms);
 }
@@ -67,10 +66,8 @@ void RunSpeak(const SpeakOptions& options) {
   const gesture::speech::Utterance u = synth.Synthesize(marked.text);
   const std::string wav_path = (fs::path(options.output_dir) / "speech.wav").string();
   gesture::speech::WriteWav(wav_path, u.samples, u.sample_rate);
-  gesture::speech::WriteTimingsJson(words_path, {.text = u.text,
-                                                 .words = u.words,
-                                                 .duration_ms = u.duration_ms(),
-                                                 .source = synth.Describe()});
+  gesture::speech::WriteTimingsJson(
+      words_path, {.text = u.text, .words = u.words, .duration_ms = u.duration_ms(), .source = synth.Describe()});
   PrintTable(u.words, u.duration_ms());
   std::printf("wrote %s (%d Hz mono PCM16) and %s\n", wav_path.c_str(), u.sample_rate, words_path.c_str());
 }

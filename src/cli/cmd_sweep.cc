@@ -23,7 +23,8 @@ struct SweepOptions {
 
 void RunSweepCommand(const SweepOptions& o) {
   if (!train::kTrainerAvailable)
-    throw Error("train.unavailable", "gesture sweep trains models: build with -DGESTURE_WITH_TORCH=ON (docs/training.md)");
+    throw Error("train.unavailable",
+                "gesture sweep trains models: build with -DGESTURE_WITH_TORCH=ON (docs/training.md)");
   train::SweepParams params = o.params;
   params.depths = ParseIntegerList(o.depths, "--depths", {1, 1024});
   params.self_blocks = ParseIntegerList(o.self_blocks, "--self-blocks", {0, 1024});
@@ -31,10 +32,8 @@ void RunSweepCommand(const SweepOptions& o) {
 #ifdef GESTURE_HAVE_TORCH
   predictor::SetComputeThreads(1);  // the engine's latency column is one thread's
   const train::SweepResult result = train::RunSweep(params, &train::TrainModel, std::cerr);
-  if (o.json)
-    std::cout << result.ToJson().dump(2) << "\n";
-  else
-    std::cout << result.Markdown();
+  if (o.json) std::cout << result.ToJson().dump(2) << "\n";
+  else std::cout << result.Markdown();
 #endif
 }
 
@@ -58,7 +57,7 @@ void AddSweepOptions(CLI::App& command, SweepOptions& o) {
 }
 
 const Registrar kRegistrar("sweep", "train and evaluate the Table I grid (depth x self-attention blocks)",
-                                         &AddSweepOptions, &RunSweepCommand);
+                           &AddSweepOptions, &RunSweepCommand);
 
 }  // namespace
 }  // namespace gesture::cli

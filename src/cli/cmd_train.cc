@@ -43,11 +43,11 @@ void RunTrain(const TrainOptions& o) {
   config.sentences = train::SentenceSplitOf(dp.sentences);  // inference cuts sentences as this data was cut
   const auto data = train::LoadBeat2Dataset(o.data, dp);
   for (const auto& issue : data.issues) std::cerr << "warning: " << issue.Format() << "\n";
-  std::cerr << "data: " << data.train_stats.sentences << " training sentences (" << data.train_stats.words
-            << " words, " << data.train_stats.positive_words << " positive), " << data.test_stats.sentences
+  std::cerr << "data: " << data.train_stats.sentences << " training sentences (" << data.train_stats.words << " words, "
+            << data.train_stats.positive_words << " positive), " << data.test_stats.sentences
             << " test sentences held out; " << data.issues.size() << " issues\n";
-  const train::FeatureExtractor features(config, o.config.empty() ? std::string() :
-                                                     std::filesystem::path(o.config).parent_path().string());
+  const train::FeatureExtractor features(
+      config, o.config.empty() ? std::string() : std::filesystem::path(o.config).parent_path().string());
   train::TrainParams tp = o.params;
   tp.positive_classes = o.dataset.positive_classes;
   tp.class_weighting = o.class_weighting && !o.no_class_weighting;
@@ -176,9 +176,8 @@ void AddCorpusOptions(CLI::App& command, CorpusOptions& o) {
             "planted corpus: share of words drawn from the planted words (default 0.2)", {0, 1});
 }
 
-const Registrar kRegistrar("train",
-                                         "train the Perceiver predictor on BEAT2-format data (libtorch builds)",
-                                         &AddTrainOptions, &RunTrain);
+const Registrar kRegistrar("train", "train the Perceiver predictor on BEAT2-format data (libtorch builds)",
+                           &AddTrainOptions, &RunTrain);
 
 const Registrar kCorpusRegistrar(
     "corpus", "write a BEAT-format corpus (planted rule, or weak labels on script texts) for training runs",

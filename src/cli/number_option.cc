@@ -16,7 +16,8 @@ std::string FlagName(const std::string& spec) {
   return comma == std::string::npos ? spec : spec.substr(comma + 1);
 }
 
-[[noreturn]] void Fail(const std::string& flag, const std::string& expected, NumberRange range, const std::string& text) {
+[[noreturn]] void Fail(const std::string& flag, const std::string& expected, NumberRange range,
+                       const std::string& text) {
   throw Error("cli.number", "expected " + expected + " in " + FormatRange(range) + ", got '" + text + "'",
               {.field = flag});
 }
@@ -29,7 +30,8 @@ CLI::Option* AddInteger(CLI::App& command, const std::string& name, T& target, c
   const std::string flag = FlagName(name);
   return command
       .add_option_function<std::string>(
-          name, [&target, flag, range](const std::string& text) {
+          name,
+          [&target, flag, range](const std::string& text) {
             target = static_cast<T>(ParseIntegerArgument(text, flag, range));
           },
           help + " (integer in " + FormatRange(range) + ")")
@@ -94,22 +96,24 @@ CLI::Option* AddNumber(CLI::App& command, const std::string& name, uint64_t& tar
 CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::optional<double>& target,
                        const std::string& help, NumberRange range) {
   const std::string flag = FlagName(name);
-  return command.add_option_function<std::string>(
-      name, [&target, flag, range](const std::string& text) { target = ParseNumberArgument(text, flag, range); },
-      help + " (in " + FormatRange(range) + ")")
+  return command
+      .add_option_function<std::string>(
+          name, [&target, flag, range](const std::string& text) { target = ParseNumberArgument(text, flag, range); },
+          help + " (in " + FormatRange(range) + ")")
       ->type_name("NUMBER");
 }
 
-CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::vector<double>& target,
-                       const std::string& help, NumberRange range) {
+CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::vector<double>& target, const std::string& help,
+                       NumberRange range) {
   const std::string flag = FlagName(name);
-  return command.add_option_function<std::vector<std::string>>(
-      name,
-      [&target, flag, range](const std::vector<std::string>& texts) {
-        target.clear();
-        for (const std::string& text : texts) target.push_back(ParseNumberArgument(text, flag, range));
-      },
-      help + " (each in " + FormatRange(range) + ")")
+  return command
+      .add_option_function<std::vector<std::string>>(
+          name,
+          [&target, flag, range](const std::vector<std::string>& texts) {
+            target.clear();
+            for (const std::string& text : texts) target.push_back(ParseNumberArgument(text, flag, range));
+          },
+          help + " (each in " + FormatRange(range) + ")")
       ->type_name("NUMBER");
 }
 

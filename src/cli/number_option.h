@@ -43,8 +43,8 @@ CLI::Option* AddNumber(CLI::App& command, const std::string& name, uint64_t& tar
 CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::optional<double>& target,
                        const std::string& help, NumberRange range);
 // Repeatable flags: every value is checked.
-CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::vector<double>& target,
-                       const std::string& help, NumberRange range);
+CLI::Option* AddNumber(CLI::App& command, const std::string& name, std::vector<double>& target, const std::string& help,
+                       NumberRange range);
 
 // A comma-separated list of integers ("1,2,4"), each checked; Error "cli.number" naming `flag`.
 std::vector<int> ParseIntegerList(const std::string& text, const std::string& flag, NumberRange range);

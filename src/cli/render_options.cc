@@ -12,9 +12,10 @@ void RenderOptions::AddTo(CLI::App& command) {
   command.add_option("--robot", robot, "Robot scene (MJCF); default robots/haru/scene.xml");
   command.add_option("--camera", camera, "Named camera of the scene (front, three_quarter) or 'free'")
       ->capture_default_str();
-  command.add_option("--quality", quality,
-                     "draft (no shadows/MSAA/reflection, fastest), review (shadows, faster than real time) or "
-                     "final (shadows + 4x MSAA, slowest); docs/rendering.md")
+  command
+      .add_option("--quality", quality,
+                  "draft (no shadows/MSAA/reflection, fastest), review (shadows, faster than real time) or "
+                  "final (shadows + 4x MSAA, slowest); docs/rendering.md")
       ->capture_default_str()
       ->check(CLI::IsMember({"draft", "review", "final"}));
   command.add_option("--size", size, "Frame size WIDTHxHEIGHT (even numbers)")->capture_default_str();

@@ -9,9 +9,9 @@ namespace gesture {
 
 enum class Emotion { kNeutral, kJoy, kSadness, kAnger, kFear, kSurprise, kDisgust, kContempt };
 
-inline constexpr std::array<Emotion, 8> kAllEmotions = {
-    Emotion::kNeutral, Emotion::kJoy,      Emotion::kSadness, Emotion::kAnger,
-    Emotion::kFear,    Emotion::kSurprise, Emotion::kDisgust, Emotion::kContempt};
+inline constexpr std::array<Emotion, 8> kAllEmotions = {Emotion::kNeutral, Emotion::kJoy,     Emotion::kSadness,
+                                                        Emotion::kAnger,   Emotion::kFear,    Emotion::kSurprise,
+                                                        Emotion::kDisgust, Emotion::kContempt};
 
 // Canonical lowercase name ("joy", never "happiness").
 std::string_view EmotionName(Emotion emotion);

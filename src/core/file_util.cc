@@ -21,9 +21,7 @@ std::string ReadFile(const std::string& path) {
   return buffer.str();
 }
 
-std::string TempPathFor(const std::string& path) {
-  return path + ".tmp-" + std::to_string(::getpid());
-}
+std::string TempPathFor(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
 
 void CommitTempFile(const std::string& temp_path, const std::string& final_path) {
   if (std::rename(temp_path.c_str(), final_path.c_str()) != 0) {

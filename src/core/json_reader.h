@@ -3,7 +3,8 @@
 //
 //   const gesture::JsonReader r("renders/wave/timing.json", "report.input");
 //   double onset = r.Number(doc["gestures"][2], "word_onset_ms", "gestures[2]");
-//   // missing -> Error "report.input": "renders/wave/timing.json: gestures[2].word_onset_ms: required field is missing"
+//   // missing -> Error "report.input": "renders/wave/timing.json: gestures[2].word_onset_ms: required field is
+//   missing"
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -50,8 +50,9 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file, c
       const std::string literal = what.substr(open + 1, close - open - 1);
       const size_t at = text.find(literal);
       const auto [line, column] = LineColumn(text, at == std::string::npos ? 0 : at);
-      throw Error(id, "number " + literal + " is out of range (it does not fit a double)",
-                  {.file = file, .line = at == std::string::npos ? 0 : line, .column = at == std::string::npos ? 0 : column});
+      throw Error(
+          id, "number " + literal + " is out of range (it does not fit a double)",
+          {.file = file, .line = at == std::string::npos ? 0 : line, .column = at == std::string::npos ? 0 : column});
     }
     throw Error(id, "invalid JSON: " + Reason(what), {.file = file});
   } catch (const nlohmann::json::exception& e) {
@@ -66,17 +67,17 @@ std::string JsonField(const std::string& path, const std::string& key) { return 
 int JsonInt(const nlohmann::json& value, int min, int max, const std::string& id, const Location& where) {
   const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!value.is_number_integer()) {
-    throw Error(id, "expected an integer in " + range + ", got " +
-                        (value.is_number() ? FormatNumber(value.get<double>()) : std::string(value.type_name())),
+    throw Error(id,
+                "expected an integer in " + range + ", got " +
+                    (value.is_number() ? FormatNumber(value.get<double>()) : std::string(value.type_name())),
                 where);
   }
   // unsigned values above INT64_MAX and signed ones outside [min, max] are refused before any narrowing
   const bool too_big = value.is_number_unsigned() ? value.get<uint64_t>() > static_cast<uint64_t>(max)
                                                   : value.get<int64_t>() > max;
   // nlohmann stores every non-negative integer as unsigned: 0 must still meet a positive minimum
-  const bool too_small = value.is_number_unsigned()
-                             ? min > 0 && value.get<uint64_t>() < static_cast<uint64_t>(min)
-                             : value.get<int64_t>() < min;
+  const bool too_small = value.is_number_unsigned() ? min > 0 && value.get<uint64_t>() < static_cast<uint64_t>(min)
+                                                    : value.get<int64_t>() < min;
   if (too_big || too_small) {
     const std::string shown = value.is_number_unsigned() ? std::to_string(value.get<uint64_t>())
                                                          : std::to_string(value.get<int64_t>());

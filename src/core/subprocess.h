@@ -7,8 +7,8 @@
 namespace gesture {
 
 struct ProcessResult {
-  int exit_code = -1;    // -1 when the program could not be started or was killed by a signal
-  std::string output;    // stdout (and stderr when requested)
+  int exit_code = -1;  // -1 when the program could not be started or was killed by a signal
+  std::string output;  // stdout (and stderr when requested)
 };
 
 // Runs argv[0] (looked up in PATH) with the arguments, waits, captures stdout (+stderr if merge_stderr).

@@ -10,7 +10,7 @@ namespace gesture {
 // char_begin/char_end are byte offsets into the UTF-8 utterance text, end exclusive, as produced by
 // text::SplitWords, so timings map back to the words of the text.
 struct WordTiming {
-  std::string text;       // the word as written in the utterance ("Don't", "42")
+  std::string text;  // the word as written in the utterance ("Don't", "42")
   int char_begin = 0;
   int char_end = 0;
   double start_ms = 0.0;  // onset in the audio
@@ -20,10 +20,10 @@ struct WordTiming {
 // The predictor's answer for one word (predictor output, schedule input).
 struct WordPrediction {
   std::string word;
-  int word_index = 0;                 // index into the utterance's words
-  double placement_probability = 0.0; // P(iconic gesture on this word), 0..1
-  bool placement = false;             // placement_probability >= the model's threshold
-  double intensity = 0.0;             // predicted gesture intensity, 0..1
+  int word_index = 0;                  // index into the utterance's words
+  double placement_probability = 0.0;  // P(iconic gesture on this word), 0..1
+  bool placement = false;              // placement_probability >= the model's threshold
+  double intensity = 0.0;              // predicted gesture intensity, 0..1
 };
 
 }  // namespace gesture

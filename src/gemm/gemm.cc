@@ -51,7 +51,9 @@ float* AllocAligned(size_t count) {
 
 #if defined(__AVX512F__)
 
-__mmask16 Mask(int count) { return count >= 16 ? __mmask16(0xFFFF) : count <= 0 ? __mmask16(0) : __mmask16((1u << count) - 1); }
+__mmask16 Mask(int count) {
+  return count >= 16 ? __mmask16(0xFFFF) : count <= 0 ? __mmask16(0) : __mmask16((1u << count) - 1);
+}
 
 // dst[0, padded) = src[0, count), then zeros; padded a multiple of 16 (inline: the copies are short, 32-512 floats).
 inline void CopyFloats(float* dst, const float* src, int count, int padded) {
@@ -78,7 +80,8 @@ inline void Transpose16(__m512 r[16]) {
   }
   for (int c = 0; c < 4; ++c) {
     const __m512 lo01 = _mm512_shuffle_f32x4(b[c], b[4 + c], 0x44), hi01 = _mm512_shuffle_f32x4(b[c], b[4 + c], 0xEE);
-    const __m512 lo23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0x44), hi23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0xEE);
+    const __m512 lo23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0x44),
+                 hi23 = _mm512_shuffle_f32x4(b[8 + c], b[12 + c], 0xEE);
     r[c] = _mm512_shuffle_f32x4(lo01, lo23, 0x88);
     r[c + 4] = _mm512_shuffle_f32x4(lo01, lo23, 0xDD);
     r[c + 8] = _mm512_shuffle_f32x4(hi01, hi23, 0x88);
@@ -94,8 +97,8 @@ constexpr int kCopyStride = kMaxDepth + 16;
 // b: [kc x 32].
 // m0/m1: which of the 32 columns exist (the last panel of a width not a multiple of 32).
 template <int MR>
-void MicroKernel(const float* __restrict a, ptrdiff_t lda, const float* __restrict b, int kc, float* __restrict c, int ldc,
-                 const float* bias, bool load_c, __mmask16 m0, __mmask16 m1) {
+void MicroKernel(const float* __restrict a, ptrdiff_t lda, const float* __restrict b, int kc, float* __restrict c,
+                 int ldc, const float* bias, bool load_c, __mmask16 m0, __mmask16 m1) {
   __m512 acc0[MR], acc1[MR];
   const bool full = m0 == 0xFFFF && m1 == 0xFFFF;
   __m512 b0 = _mm512_setzero_ps(), b1 = _mm512_setzero_ps();
@@ -136,7 +139,8 @@ void MicroKernel(const float* __restrict a, ptrdiff_t lda, const float* __restri
   }
 }
 
-using Kernel = void (*)(const float*, ptrdiff_t, const float*, int, float*, int, const float*, bool, __mmask16, __mmask16);
+using Kernel = void (*)(const float*, ptrdiff_t, const float*, int, float*, int, const float*, bool, __mmask16,
+                        __mmask16);
 template <int... R>
 constexpr auto MakeKernels(std::integer_sequence<int, R...>) {
   return std::array<Kernel, sizeof...(R)>{&MicroKernel<R + 1>...};
@@ -160,7 +164,6 @@ void CopyRows(const float* x, int lda, int mr, int kc, float* copy) {
     CopyFloats(copy + static_cast<ptrdiff_t>(i) * kCopyStride, x + static_cast<ptrdiff_t>(i) * lda, kc, padded);
 }
 
-
 #endif
 
 }  // namespace
@@ -178,14 +181,15 @@ size_t PackedSize(int out, int in) {
 PackedView Pack(const float* w, int out, int in, int ld, bool transposed, float* buffer) {
   if (!(out >= 1 && in >= 1 && ld >= (transposed ? out : in) && w != nullptr && buffer != nullptr))
     ShapeError("packing needs out >= 1, in >= 1 and a row stride >= the source width; got out " + std::to_string(out) +
-                 ", in " + std::to_string(in) + ", ld " + std::to_string(ld) + (transposed ? " (transposed)" : ""));
+               ", in " + std::to_string(in) + ", ld " + std::to_string(ld) + (transposed ? " (transposed)" : ""));
 #if defined(__AVX512F__)
   const int panels = (out + kCols - 1) / kCols;
   for (int panel = 0; panel < panels; ++panel) {
     float* dst = buffer + static_cast<size_t>(panel) * in * kCols;
     const int o0 = panel * kCols, width = std::min(kCols, out - o0);
     if (transposed) {  // source rows are k: copy 32 features per row
-      for (int k = 0; k < in; ++k) CopyFloats(dst + static_cast<size_t>(k) * kCols, w + static_cast<size_t>(k) * ld + o0, width, kCols);
+      for (int k = 0; k < in; ++k)
+        CopyFloats(dst + static_cast<size_t>(k) * kCols, w + static_cast<size_t>(k) * ld + o0, width, kCols);
     } else {  // source rows are features: transpose, 16 features x 16 k at a time (features past `out`: zeros)
       for (int k0 = 0; k0 < in; k0 += 16) {
         const int depth = std::min(16, in - k0);
@@ -203,7 +207,8 @@ PackedView Pack(const float* w, int out, int in, int ld, bool transposed, float*
 #else
   for (int o = 0; o < out; ++o)
     for (int k = 0; k < in; ++k)
-      buffer[static_cast<size_t>(o) * in + k] = transposed ? w[static_cast<size_t>(k) * ld + o] : w[static_cast<size_t>(o) * ld + k];
+      buffer[static_cast<size_t>(o) * in + k] = transposed ? w[static_cast<size_t>(k) * ld + o]
+                                                           : w[static_cast<size_t>(o) * ld + k];
 #endif
   return {buffer, out, in};
 }
@@ -211,7 +216,7 @@ PackedView Pack(const float* w, int out, int in, int ld, bool transposed, float*
 PackedWeights::PackedWeights(const float* weight, int out, int in, int ld) : out_(out), in_(in) {
   if (!(out >= 1 && in >= 1 && ld >= in && weight != nullptr))
     ShapeError("packed weights need out >= 1, in >= 1, ld >= in; got out " + std::to_string(out) + ", in " +
-                 std::to_string(in) + ", ld " + std::to_string(ld));
+               std::to_string(in) + ", ld " + std::to_string(ld));
   size_ = PackedSize(out, in);
   data_.reset(AllocAligned(size_));
   Pack(weight, out, in, ld, false, data_.get());
@@ -235,12 +240,11 @@ void LinearForward(ConstRows x, const PackedWeights& w, const float* bias, OutRo
 
 void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bool accumulate) {
   const int m = x.rows, n = w.out, k = w.in;
-  if (!(w.data != nullptr && n >= 1 && k >= 1))
-    ShapeError("linear forward with empty packed weights");
+  if (!(w.data != nullptr && n >= 1 && k >= 1)) ShapeError("linear forward with empty packed weights");
   if (!(m >= 0 && x.ld >= k && out.ld >= n))
-    ShapeError("linear forward needs rows >= 0, input stride >= " + std::to_string(k) + ", output stride >= " +
-                 std::to_string(n) + "; got rows " + std::to_string(m) + ", strides " + std::to_string(x.ld) + ", " +
-                 std::to_string(out.ld));
+    ShapeError("linear forward needs rows >= 0, input stride >= " + std::to_string(k) +
+               ", output stride >= " + std::to_string(n) + "; got rows " + std::to_string(m) + ", strides " +
+               std::to_string(x.ld) + ", " + std::to_string(out.ld));
   if (m == 0) return;
 #if defined(__AVX512F__)
   alignas(64) float packed[kCopyStride * kRows];
@@ -269,8 +273,9 @@ void LinearForward(ConstRows x, PackedView w, const float* bias, OutRows out, bo
         const Kernel kernel = kKernels[static_cast<size_t>(mr - 1)];
         for (int j0 = n0; j0 < n1; j0 += kCols) {
           const float* b = panels + static_cast<size_t>(j0 / kCols) * k * kCols + static_cast<size_t>(k0) * kCols;
-          kernel(copy ? packed : rows, copy ? kCopyStride : x.ld, b, kc, out.data + static_cast<ptrdiff_t>(r0) * out.ld + j0, out.ld,
-                 block_bias ? block_bias + j0 : nullptr, load_c, Mask(n1 - j0), Mask(n1 - j0 - 16));
+          kernel(copy ? packed : rows, copy ? kCopyStride : x.ld, b, kc,
+                 out.data + static_cast<ptrdiff_t>(r0) * out.ld + j0, out.ld, block_bias ? block_bias + j0 : nullptr,
+                 load_c, Mask(n1 - j0), Mask(n1 - j0 - 16));
         }
       }
     }

@@ -10,16 +10,16 @@
 //   gesture::gemm::LinearForward({x, rows, ldx}, w, nullptr, {y, ldo}, true);               // y += x W^T
 //
 // Why: the engine's time is almost all Linear products, and Eigen's general product (both operands repacked on
-// every call) reaches about 70% of a Zen 5 core's FMA peak in them. Weights never change, so they are packed once into panels of 32 output features, k-major ([in x 32] per panel, padded
-// with zeros past `out`); a call reads 12 activation rows at a time in place, or, when their stride is a multiple
-// of 4 KiB (one k of all 12 rows in one L1 set: 1024-float rows), copies them first into an L1-resident buffer of a
-// stride that cannot alias (callers that own their activations pad the stride instead, as the Perceiver engine's
-// FFN hidden rows do: 1040 floats); a 12 x 32 register tile (24 zmm accumulators, one broadcast and
-// two FMAs per row and k) sweeps the weight panels of one block of half the L2 (512 KiB), k in passes of 256-512. Rows
-// past a multiple of 12 take a smaller register tile, output features past a multiple of 32 masked loads and
-// stores, so any shape is exact. Measured on the reference Zen 5 (1 thread, busy machine): ~210 GFLOP/s in the
-// engine's shapes ([512 x 256] x [256 x 1024] and back), ~97% of the FMA peak (~218), against Eigen's ~150. Results
-// differ from Eigen's only by summation order (k ascending within a pass).
+// every call) reaches about 70% of a Zen 5 core's FMA peak in them. Weights never change, so they are packed once into
+// panels of 32 output features, k-major ([in x 32] per panel, padded with zeros past `out`); a call reads 12 activation
+// rows at a time in place, or, when their stride is a multiple of 4 KiB (one k of all 12 rows in one L1 set: 1024-float
+// rows), copies them first into an L1-resident buffer of a stride that cannot alias (callers that own their activations
+// pad the stride instead, as the Perceiver engine's FFN hidden rows do: 1040 floats); a 12 x 32 register tile (24 zmm
+// accumulators, one broadcast and two FMAs per row and k) sweeps the weight panels of one block of half the L2 (512
+// KiB), k in passes of 256-512. Rows past a multiple of 12 take a smaller register tile, output features past a
+// multiple of 32 masked loads and stores, so any shape is exact. Measured on the reference Zen 5 (1 thread, busy
+// machine): ~210 GFLOP/s in the engine's shapes ([512 x 256] x [256 x 1024] and back), ~97% of the FMA peak (~218),
+// against Eigen's ~150. Results differ from Eigen's only by summation order (k ascending within a pass).
 //
 // The AVX-512 kernel is compiled where the compiler targets AVX-512F (the default -march=native build on such a
 // CPU; kHaveKernel tells). Elsewhere (-DGESTURE_PORTABLE=ON, AVX2 machines) PackedWeights keeps the plain

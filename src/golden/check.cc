@@ -21,7 +21,8 @@ std::string PadRight(const std::string& s, size_t width) {
 }
 
 std::string BandRule(const report::TimingReport& f, report::RequiredBand band) {
-  if (band == report::RequiredBand::kTight) return Printf("%.0f <= delta <= %.0f ms", f.bands.tight_min_ms, f.bands.tight_max_ms);
+  if (band == report::RequiredBand::kTight)
+    return Printf("%.0f <= delta <= %.0f ms", f.bands.tight_min_ms, f.bands.tight_max_ms);
   return Printf("|delta| <= %.0f ms", f.bands.lenient_abs_ms);
 }
 
@@ -58,20 +59,22 @@ std::string FormatGestureTable(const report::TimingReport& report) {
 
 std::string FormatSummary(const report::TimingReport& report) {
   const report::TimingSummary& s = report.summary;
-  std::string out = Printf("summary: %d gestures: %d tight, %d lenient, %d miss; mean delta %.1f ms, max |delta| %.1f ms, "
-                           "mean actuator lag %.1f ms",
-                           s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.max_abs_delta_ms,
-                           s.mean_sim_lag_ms);
-  if (s.max_sim_frame_disagreement_ms) out += Printf(", sim/frame disagreement max %.1f ms", *s.max_sim_frame_disagreement_ms);
+  std::string out = Printf(
+      "summary: %d gestures: %d tight, %d lenient, %d miss; mean delta %.1f ms, max |delta| %.1f ms, "
+      "mean actuator lag %.1f ms",
+      s.gestures, s.tight, s.lenient, s.miss, s.mean_delta_ms, s.max_abs_delta_ms, s.mean_sim_lag_ms);
+  if (s.max_sim_frame_disagreement_ms)
+    out += Printf(", sim/frame disagreement max %.1f ms", *s.max_sim_frame_disagreement_ms);
   out += "\n";
   if (s.sync) {
     // Informational (docs/timing-checks.md, "Synchrony metrics"): never part of the verdict.
     const report::SyncSummary& y = *s.sync;
     auto score = [](const std::optional<double>& v) { return v ? Printf("%.3f", *v) : std::string("n/a"); };
-    out += Printf("sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "
-                  "over %d joints, %d kinetic beats (not judged)\n",
-                  score(y.beat_consistency).c_str(), score(y.beat_align).c_str(), y.audio_onsets, y.bc_motion_beats,
-                  y.joints, y.beat_align_motion_beats);
+    out += Printf(
+        "sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "
+        "over %d joints, %d kinetic beats (not judged)\n",
+        score(y.beat_consistency).c_str(), score(y.beat_align).c_str(), y.audio_onsets, y.bc_motion_beats, y.joints,
+        y.beat_align_motion_beats);
   }
   return out;
 }

@@ -17,17 +17,17 @@
 namespace gesture::golden {
 
 struct CheckParams {
-  std::string input;   // a render folder (its timing.json is read) or a timing.json file
+  std::string input;  // a render folder (its timing.json is read) or a timing.json file
   report::RequiredBand band = report::RequiredBand::kLenient;
-  std::string golden;  // golden timing.json; empty: no golden comparison
+  std::string golden;                  // golden timing.json; empty: no golden comparison
   std::optional<double> tolerance_ms;  // unset: one frame period of the golden
 };
 
 struct CheckResult {
   CheckParams params;
-  std::string timing_path;          // the file read
+  std::string timing_path;  // the file read
   report::TimingReport report;
-  std::vector<int> outside_band;    // indices into report.gestures
+  std::vector<int> outside_band;  // indices into report.gestures
   std::optional<report::TimingReport> golden;
   std::optional<TimingComparison> comparison;
   bool pass() const { return outside_band.empty() && (!comparison || comparison->ok()); }

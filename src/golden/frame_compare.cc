@@ -24,7 +24,8 @@ void Blit(image::Image& dst, const image::Image& src, int x0, int y0) {
 std::string FrameComparison::Describe() const {
   char buf[200];
   if (size_mismatch) {
-    std::snprintf(buf, sizeof buf, "frame is %dx%d but the golden is %dx%d", width, height, golden_width, golden_height);
+    std::snprintf(buf, sizeof buf, "frame is %dx%d but the golden is %dx%d", width, height, golden_width,
+                  golden_height);
   } else {
     std::snprintf(buf, sizeof buf, "%.2f%% of pixels differ by more than %d (max %d, mean %.2f; allowed %.2f%%)",
                   100.0 * diff.fraction_over, tolerance.pixel_threshold, diff.max_abs, diff.mean_abs,
@@ -90,7 +91,8 @@ FrameComparison CompareFrameWithGolden(const image::Image& actual, const std::st
                                        const std::string& diff_path, const FrameTolerance& tolerance) {
   const image::Image golden = image::ReadPng(golden_path);
   FrameComparison cmp = CompareFrames(actual, golden, tolerance);
-  if (!cmp.pass && !diff_path.empty()) image::WritePng(diff_path, MakeDiffImage(actual, golden, tolerance.pixel_threshold));
+  if (!cmp.pass && !diff_path.empty())
+    image::WritePng(diff_path, MakeDiffImage(actual, golden, tolerance.pixel_threshold));
   return cmp;
 }
 

@@ -14,13 +14,13 @@
 namespace gesture::golden {
 
 struct FrameTolerance {
-  int pixel_threshold = 24;        // a pixel differs when any channel differs by more than this (0..255)
-  double max_fraction_over = 0.01; // the frame fails when more than this fraction of its pixels differ
+  int pixel_threshold = 24;         // a pixel differs when any channel differs by more than this (0..255)
+  double max_fraction_over = 0.01;  // the frame fails when more than this fraction of its pixels differ
 };
 
 struct FrameComparison {
   bool pass = false;
-  bool size_mismatch = false;  // the sizes differ (then `diff` is empty)
+  bool size_mismatch = false;               // the sizes differ (then `diff` is empty)
   int width = 0, height = 0;                // the frame
   int golden_width = 0, golden_height = 0;  // the golden
   image::ImageDiff diff;
@@ -28,7 +28,8 @@ struct FrameComparison {
   std::string Describe() const;  // "1.3% of pixels differ by more than 24 (max 180, mean 2.1; allowed 1.0%)"
 };
 
-FrameComparison CompareFrames(const image::Image& actual, const image::Image& golden, const FrameTolerance& tolerance = {});
+FrameComparison CompareFrames(const image::Image& actual, const image::Image& golden,
+                              const FrameTolerance& tolerance = {});
 
 // Golden | actual | difference, side by side with labels; in the difference, pixels over the threshold are red,
 // the others a dimmed grey copy of the golden. Frames of different sizes are shown side by side without a

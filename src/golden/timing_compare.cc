@@ -25,12 +25,11 @@ std::string TimingFinding::Describe() const {
   const std::string who = "'" + word + "' (word " + std::to_string(word_index) + ", clip " + clip + ")";
   switch (kind) {
     case Kind::kMoved:
-      return who + ": " + field + " moved " + Fmt(moved_ms, true) + " ms (" + Fmt(golden_ms) + " -> " +
-             Fmt(actual_ms) + "; tolerance " + Fmt(tolerance_ms) + " ms)";
+      return who + ": " + field + " moved " + Fmt(moved_ms, true) + " ms (" + Fmt(golden_ms) + " -> " + Fmt(actual_ms) +
+             "; tolerance " + Fmt(tolerance_ms) + " ms)";
     case Kind::kAppeared:
       return who + ": gesture appeared (stroke at " + Fmt(actual_ms) + " ms; the golden has no gesture here)";
-    case Kind::kVanished:
-      return who + ": gesture vanished (the golden's stroke was at " + Fmt(golden_ms) + " ms)";
+    case Kind::kVanished: return who + ": gesture vanished (the golden's stroke was at " + Fmt(golden_ms) + " ms)";
     case Kind::kClipChanged:
       return "'" + word + "' (word " + std::to_string(word_index) + "): clip changed " + golden_clip + " -> " + clip;
   }

@@ -39,7 +39,7 @@ struct TimingFinding {
   std::string field;        // kMoved: start_ms, planned_stroke_ms, sim_stroke_ms, frame_stroke_ms, word_onset_ms
   double golden_ms = 0.0;   // kMoved: the golden's value; kAppeared/kVanished: the gesture's simulated stroke
   double actual_ms = 0.0;
-  double moved_ms = 0.0;    // actual - golden (kMoved)
+  double moved_ms = 0.0;  // actual - golden (kMoved)
   double tolerance_ms = 0.0;
 
   // One line naming the word, the clip and how far it moved.
@@ -47,8 +47,8 @@ struct TimingFinding {
 };
 
 struct TimingComparison {
-  double tolerance_ms = 0.0;  // the tolerance used
-  int matched = 0;            // gestures found in both
+  double tolerance_ms = 0.0;            // the tolerance used
+  int matched = 0;                      // gestures found in both
   std::vector<TimingFinding> findings;  // in word order
   bool ok() const { return findings.empty(); }
 };

@@ -55,8 +55,8 @@ void DrawText(Image& image, int x, int y, const std::string& text, const Rgb& co
   // stb_easy_font emits 4 vertices of 16 bytes per quad; about 270 bytes per character is its documented bound.
   std::vector<char> buffer(printable.size() * 300 + 64);
   unsigned char unused_color[4] = {255, 255, 255, 255};
-  const int quads = stb_easy_font_print(0.0f, 0.0f, printable.data(), unused_color, buffer.data(),
-                                        static_cast<int>(buffer.size()));
+  const int quads =
+      stb_easy_font_print(0.0f, 0.0f, printable.data(), unused_color, buffer.data(), static_cast<int>(buffer.size()));
   struct Vertex {
     float x, y, z;
     unsigned char c[4];

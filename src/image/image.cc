@@ -102,7 +102,8 @@ Image ContactSheet(const std::vector<Image>& frames, const ContactSheetParams& p
     const int x0 = params.gap + col * (tw + params.gap);
     const int y0 = params.gap + row * (th + params.gap);
     for (int y = 0; y < th; ++y) {
-      std::copy(thumb.row(y), thumb.row(y) + static_cast<size_t>(tw) * 3, sheet.row(y0 + y) + static_cast<size_t>(x0) * 3);
+      std::copy(thumb.row(y), thumb.row(y) + static_cast<size_t>(tw) * 3,
+                sheet.row(y0 + y) + static_cast<size_t>(x0) * 3);
     }
   }
   return sheet;

@@ -29,8 +29,8 @@ Image Downscale(const Image& image, int factor);
 
 // Per-channel absolute differences between two images of the same size. Throws "image.size_mismatch".
 struct ImageDiff {
-  double mean_abs = 0.0;   // mean over all channels, 0..255
-  int max_abs = 0;         // largest channel difference
+  double mean_abs = 0.0;       // mean over all channels, 0..255
+  int max_abs = 0;             // largest channel difference
   double fraction_over = 0.0;  // fraction of pixels with any channel differing by more than the threshold
 };
 ImageDiff CompareImages(const Image& a, const Image& b, int pixel_threshold = 16);

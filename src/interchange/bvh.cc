@@ -13,11 +13,11 @@
 namespace gesture::interchange {
 namespace {
 
+using animation::KinematicJoint;
+using animation::KinematicJointKind;
 using Eigen::AngleAxisd;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-using animation::KinematicJoint;
-using animation::KinematicJointKind;
 
 constexpr double kCentimetres = 100.0;
 constexpr double kDegrees = 180.0 / M_PI;
@@ -47,10 +47,10 @@ bool Movable(const KinematicJoint& j) { return j.kind != KinematicJointKind::kFi
 // One BVH joint: a movable URDF joint with its rest transform from the frame of its BVH parent (the child link
 // of the nearest movable ancestor, or the root link), fixed joints in between folded in.
 struct ExportJoint {
-  int urdf = 0;          // index into kinematics.joints
-  int parent = -1;       // index into the ExportJoint list
-  Vector3d offset;       // m
-  Matrix3d rest;         // rotation of the joint frame in the parent's frame
+  int urdf = 0;     // index into kinematics.joints
+  int parent = -1;  // index into the ExportJoint list
+  Vector3d offset;  // m
+  Matrix3d rest;    // rotation of the joint frame in the parent's frame
   Vector3d axis;
   std::vector<int> children;
 };
@@ -131,7 +131,10 @@ std::string MotionToBvh(const animation::RobotKinematics& kinematics, const Join
     }
     for (int c : j.children) write(c, depth + 1);
     if (j.children.empty()) {
-      out << pad << "  End Site\n" << pad << "  {\n" << pad << "    OFFSET 0.000000 0.000000 2.000000\n" << pad << "  }\n";
+      out << pad << "  End Site\n"
+          << pad << "  {\n"
+          << pad << "    OFFSET 0.000000 0.000000 2.000000\n"
+          << pad << "  }\n";
     }
     out << pad << "}\n";
   };
@@ -211,7 +214,8 @@ BvhDocument ParseBvh(const std::string& text, const std::string& source) {
     const std::string& w = next();
     char* end = nullptr;
     const double v = std::strtod(w.c_str(), &end);
-    if (end == w.c_str() || *end != '\0' || !std::isfinite(v)) throw fail("expected a finite number, found '" + w + "'");
+    if (end == w.c_str() || *end != '\0' || !std::isfinite(v))
+      throw fail("expected a finite number, found '" + w + "'");
     return v;
   };
   expect("HIERARCHY");
@@ -298,9 +302,9 @@ JointMotion JointMotionFromBvh(const animation::RobotKinematics& kinematics, con
         const Vector3d p(channel("Xposition"), channel("Yposition"), channel("Zposition"));
         q[e] = j.axis.dot(j.rest.transpose() * (p / kCentimetres - j.offset));
       } else {
-        const Matrix3d r =
-            j.rest.transpose() *
-            ZxyMatrix(channel("Zrotation") / kDegrees, channel("Xrotation") / kDegrees, channel("Yrotation") / kDegrees);
+        const Matrix3d r = j.rest.transpose() * ZxyMatrix(channel("Zrotation") / kDegrees,
+                                                          channel("Xrotation") / kDegrees,
+                                                          channel("Yrotation") / kDegrees);
         const Vector3d s(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
         q[e] = std::atan2(0.5 * s.dot(j.axis), 0.5 * (r.trace() - 1.0));
       }

@@ -27,14 +27,14 @@ std::string MotionToBvh(const animation::RobotKinematics& kinematics, const Join
 // A parsed BVH file (any BVH with ROOT/JOINT/End Site and a MOTION section).
 struct BvhNode {
   std::string name;
-  int parent = -1;               // index into BvhDocument::nodes
+  int parent = -1;  // index into BvhDocument::nodes
   bool end_site = false;
   std::array<double, 3> offset{};
   std::vector<std::string> channels;  // e.g. "Xposition", "Zrotation"
-  int first_channel = 0;         // column of channels[0] in a frame
+  int first_channel = 0;              // column of channels[0] in a frame
 };
 struct BvhDocument {
-  std::vector<BvhNode> nodes;    // in file order
+  std::vector<BvhNode> nodes;  // in file order
   double frame_time_s = 0.0;
   std::vector<std::vector<double>> frames;  // [frame][channel column]
   int channel_count = 0;

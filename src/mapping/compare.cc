@@ -70,19 +70,22 @@ ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::st
 
   nlohmann::json rows = nlohmann::json::array();
   for (const GestureChange& c : result.changes) {
-    rows.push_back({{"word_index", c.word_index}, {"word", c.word}, {"word_onset_ms", c.word_onset_ms},
-                    {"clip_a", c.clip_a}, {"clip_b", c.clip_b}, {"sim_stroke_a_ms", OptionalMs(c.stroke_a_ms)},
-                    {"sim_stroke_b_ms", OptionalMs(c.stroke_b_ms)}, {"stroke_delta_ms", OptionalMs(c.stroke_delta_ms)},
-                    {"band_a", c.band_a}, {"band_b", c.band_b}, {"changed", c.changed}});
+    rows.push_back({{"word_index", c.word_index},
+                    {"word", c.word},
+                    {"word_onset_ms", c.word_onset_ms},
+                    {"clip_a", c.clip_a},
+                    {"clip_b", c.clip_b},
+                    {"sim_stroke_a_ms", OptionalMs(c.stroke_a_ms)},
+                    {"sim_stroke_b_ms", OptionalMs(c.stroke_b_ms)},
+                    {"stroke_delta_ms", OptionalMs(c.stroke_delta_ms)},
+                    {"band_a", c.band_a},
+                    {"band_b", c.band_b},
+                    {"changed", c.changed}});
   }
-  const nlohmann::json doc = {{"format", "gesture-compare/1"},
-                              {"text", prepared.speech.text},
-                              {"mapping_a", result.mapping_a},
-                              {"mapping_b", result.mapping_b},
-                              {"pass_a", result.summary_a.pass},
-                              {"pass_b", result.summary_b.pass},
-                              {"changed", result.changed},
-                              {"gestures", rows}};
+  const nlohmann::json doc = {{"format", "gesture-compare/1"},   {"text", prepared.speech.text},
+                              {"mapping_a", result.mapping_a},   {"mapping_b", result.mapping_b},
+                              {"pass_a", result.summary_a.pass}, {"pass_b", result.summary_b.pass},
+                              {"changed", result.changed},       {"gestures", rows}};
   WriteFileAtomic(output_dir + "/changes.json", doc.dump(2) + "\n");
   WriteFileAtomic(output_dir + "/changes.md", ChangesToMarkdown(result));
   if (job_a.video) {
@@ -98,7 +101,8 @@ ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::st
 
 std::string ChangesToMarkdown(const ComparisonResult& r) {
   std::string md = "# A/B: " + r.mapping_a + " vs " + r.mapping_b + "\n\n";
-  md += "| word | # | onset ms | clip A | clip B | stroke A ms | stroke B ms | B - A ms | band A | band B | changed |\n";
+  md +=
+      "| word | # | onset ms | clip A | clip B | stroke A ms | stroke B ms | B - A ms | band A | band B | changed |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const GestureChange& c : r.changes) {
     md += "| " + c.word + " | " + std::to_string(c.word_index) + " | " + FormatMs(c.word_onset_ms) + " | " +

@@ -22,15 +22,15 @@ struct GestureChange {
   int word_index = 0;
   std::string word;
   double word_onset_ms = 0.0;
-  std::string clip_a, clip_b;                 // "" when that side has no gesture on the word
+  std::string clip_a, clip_b;                      // "" when that side has no gesture on the word
   std::optional<double> stroke_a_ms, stroke_b_ms;  // simulated strokes
-  std::optional<double> stroke_delta_ms;      // stroke_b - stroke_a, when both exist
+  std::optional<double> stroke_delta_ms;           // stroke_b - stroke_a, when both exist
   std::string band_a, band_b;
-  bool changed = false;                       // clip differs, a side lacks the gesture, or |delta| > 1 frame
+  bool changed = false;  // clip differs, a side lacks the gesture, or |delta| > 1 frame
 };
 
 struct ComparisonResult {
-  std::string mapping_a, mapping_b;  // library names
+  std::string mapping_a, mapping_b;    // library names
   std::vector<GestureChange> changes;  // by word index, every word with a gesture on either side
   int changed = 0;
   report::TimingSummary summary_a, summary_b;

@@ -107,8 +107,8 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
     // stroke can reach them from the rest pose (docs/mapping-prototyping.md).
     auto predictor = predictor::LoadPredictor(base.model);
     const auto& words = prepared.speech.words;
-    const bool any_late = std::any_of(words.begin(), words.end(),
-                                      [&](const WordTiming& w) { return w.start_ms >= earliest_ms; });
+    const bool any_late =
+        std::any_of(words.begin(), words.end(), [&](const WordTiming& w) { return w.start_ms >= earliest_ms; });
     double best = -1.0;
     for (Emotion e : emotions) {
       const auto predictions = predictor->Predict(prepared.speech.text, e, prepared.speech.words);
@@ -125,7 +125,6 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
     }
   }
   result.word = prepared.predictions.at(static_cast<size_t>(result.word_index)).word;
-
 
   std::vector<std::string> row_labels, videos, video_labels;
   std::vector<std::vector<std::string>> cell_labels;
@@ -211,14 +210,10 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
                      {"band", c.band},
                      {"pass", c.summary.pass}});
   }
-  nlohmann::json doc = {{"format", "gesture-grid/1"},
-                        {"text", prepared.speech.text},
-                        {"word", result.word},
-                        {"word_index", result.word_index},
-                        {"mapping", library.name()},
-                        {"mapping_source", library.source()},
-                        {"bins", result.bins},
-                        {"cells", cells},
+  nlohmann::json doc = {{"format", "gesture-grid/1"}, {"text", prepared.speech.text},
+                        {"word", result.word},        {"word_index", result.word_index},
+                        {"mapping", library.name()},  {"mapping_source", library.source()},
+                        {"bins", result.bins},        {"cells", cells},
                         {"all_pass", result.all_pass}};
   WriteFileAtomic(params.output_dir + "/grid.json", doc.dump(2) + "\n");
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -90,8 +90,8 @@ void TileVideos(const TileParams& p) {
     argv.push_back("-i");
     argv.push_back(input);
   }
-  for (const char* a : {"-filter_complex", graph.c_str(), "-map", "[v]", "-map", "0:a?", "-c:v", "libx264",
-                        "-preset", "veryfast", "-pix_fmt", "yuv420p", "-c:a", "copy", "-f", "mp4"}) {
+  for (const char* a : {"-filter_complex", graph.c_str(), "-map", "[v]", "-map", "0:a?", "-c:v", "libx264", "-preset",
+                        "veryfast", "-pix_fmt", "yuv420p", "-c:a", "copy", "-f", "mp4"}) {
     argv.push_back(a);
   }
   argv.push_back("-crf");

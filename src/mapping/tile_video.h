@@ -15,9 +15,9 @@ struct TileParams {
   std::vector<std::string> inputs;  // same frame size and rate
   std::vector<std::string> labels;  // one per input (ASCII is safest; drawn with DejaVu Sans when installed)
   int columns = 2;
-  int tile_width = 0;               // every input's frame size
+  int tile_width = 0;  // every input's frame size
   int tile_height = 0;
-  std::string output;               // .mp4, written atomically
+  std::string output;  // .mp4, written atomically
   int crf = 23;
 };
 

@@ -25,8 +25,7 @@ struct PipelineBenchParams {
   std::string text = kBenchText;
   Emotion emotion = Emotion::kJoy;
   std::string model;  // predictor: "" the default model
-  std::vector<render::Quality> qualities = {render::Quality::kDraft, render::Quality::kReview,
-                                            render::Quality::kFinal};
+  std::vector<render::Quality> qualities = {render::Quality::kDraft, render::Quality::kReview, render::Quality::kFinal};
   int width = 640;
   int height = 480;
   double fps = 30.0;

@@ -43,7 +43,8 @@ std::map<std::string, double> CalibrateJobClips(const sim::SimModel& model, cons
       }
     }
   };
-  const size_t helpers = std::min(clips.size(), static_cast<size_t>(std::max(1, params.threads))) - (clips.empty() ? 0 : 1);
+  const size_t helpers = std::min(clips.size(), static_cast<size_t>(std::max(1, params.threads))) -
+                         (clips.empty() ? 0 : 1);
   std::vector<std::thread> threads;
   for (size_t t = 0; t < helpers; ++t) threads.emplace_back(work);
   work();  // this thread takes its share

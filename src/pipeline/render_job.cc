@@ -29,8 +29,8 @@
 #include "pipeline/verified_timeline.h"
 #include "predictor/prediction_json.h"
 #include "predictor/predictor.h"
-#include "review/review.h"
 #include "render/playback.h"
+#include "review/review.h"
 #include "schedule/export.h"
 #include "schedule/overrides.h"
 #include "schedule/timeline.h"
@@ -61,10 +61,9 @@ class LapTimer {
 // Every file a render can write; a successful run removes those it did not write this time (a --no-video run
 // must not leave the previous run's video beside its new timing.json).
 const std::vector<std::string> kKnownOutputs = {
-    "speech.wav",  "words.json",     "prediction.json", "timeline.json",   "timeline.bml",   "captions.vtt",
-    "video.mp4",   "contact_sheet.png", "timing.json",  "trajectory.csv",  "trajectory.bvh", "trajectory.json",
-    "review.html", "timeline.png"};
-
+    "speech.wav",     "words.json",      "prediction.json",   "timeline.json", "timeline.bml",
+    "captions.vtt",   "video.mp4",       "contact_sheet.png", "timing.json",   "trajectory.csv",
+    "trajectory.bvh", "trajectory.json", "review.html",       "timeline.png"};
 
 // BEAT/EMAGE Beat Consistency and AIST++ BeatAlign of the speech against the simulated motion of the revolute
 // joints (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the revolute joints at
@@ -84,17 +83,18 @@ report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPosit
       mono[i] = static_cast<float>(sum / channels / 32768.0);
     }
   }
-  const sync::SyncScores scores = sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
+  const sync::SyncScores scores =
+      sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
   report::SyncSummary out{.beat_consistency = scores.beat_consistency,
-                         .beat_align = scores.beat_align,
-                         .audio_onsets = static_cast<int>(scores.audio_onsets_s.size()),
-                         .bc_motion_beats = scores.bc_motion_beats,
-                         .beat_align_motion_beats = static_cast<int>(scores.kinetic_beats_s.size()),
-                         .joints = static_cast<int>(scores.joints.size())};
+                          .beat_align = scores.beat_align,
+                          .audio_onsets = static_cast<int>(scores.audio_onsets_s.size()),
+                          .bc_motion_beats = scores.bc_motion_beats,
+                          .beat_align_motion_beats = static_cast<int>(scores.kinetic_beats_s.size()),
+                          .joints = static_cast<int>(scores.joints.size())};
   if (progress) {
     auto fmt = [](const std::optional<double>& v) { return v ? FormatFixed(*v, 3) : std::string("n/a"); };
-    std::fprintf(stderr, "[sync] BC %s, BeatAlign %s (%d onsets, %d joints) %.1f ms\n", fmt(out.beat_consistency).c_str(),
-                 fmt(out.beat_align).c_str(), out.audio_onsets, out.joints,
+    std::fprintf(stderr, "[sync] BC %s, BeatAlign %s (%d onsets, %d joints) %.1f ms\n",
+                 fmt(out.beat_consistency).c_str(), fmt(out.beat_align).c_str(), out.audio_onsets, out.joints,
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   return out;
@@ -205,11 +205,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   write("speech.wav", prepared.wav_bytes);
   write("words.json", speech::EncodeTimingsJson({prepared.speech.text, prepared.speech.words,
                                                  prepared.speech.duration_ms, prepared.speech_source}));
-  write("prediction.json", predictor::PredictionsToJson(prepared.predictor_name, prepared.predictor_meaningful,
-                                                        job.emotion, prepared.speech.text, prepared.predictions,
-                                                        prepared.overrides)
-                                   .dump(2) +
-                               "\n");
+  write("prediction.json",
+        predictor::PredictionsToJson(prepared.predictor_name, prepared.predictor_meaningful, job.emotion,
+                                     prepared.speech.text, prepared.predictions, prepared.overrides)
+                .dump(2) +
+            "\n");
   stages.output += lap.Lap();
 
   const std::string urdf = JobUrdfPath(job);
@@ -238,8 +238,8 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
     schedule_params.stroke_lag_ms = CalibrateJobClips(model, library, job.emotion, prepared.overrides);
   }
   stages.calibrate += lap.Lap();
-  const VerifiedTimeline verified = BuildVerifiedTimeline(model, prepared.predictions, prepared.speech.words,
-                                                         job.emotion, library, schedule_params);
+  const VerifiedTimeline verified =
+      BuildVerifiedTimeline(model, prepared.predictions, prepared.speech.words, job.emotion, library, schedule_params);
   const schedule::Timeline& timeline = verified.timeline;
   write("timeline.json", schedule::TimelineToJsonText(timeline));
   write("timeline.bml", schedule::TimelineToBml(timeline));
@@ -328,10 +328,10 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   stages.output += lap.Lap();
   out.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   out.total_seconds = out.wall_seconds + stages.speech + stages.predict;
-  stages.other = std::max(0.0, out.total_seconds - (stages.speech + stages.predict + stages.setup + stages.calibrate +
-                                                    stages.schedule + stages.simulate + stages.render +
-                                                    stages.readback + stages.encode_wait + stages.measure +
-                                                    stages.output));
+  stages.other = std::max(
+      0.0, out.total_seconds -
+               (stages.speech + stages.predict + stages.setup + stages.calibrate + stages.schedule + stages.simulate +
+                stages.render + stages.readback + stages.encode_wait + stages.measure + stages.output));
   return out;
 }
 

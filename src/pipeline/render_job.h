@@ -53,13 +53,13 @@ struct RenderJob {
   std::string robot;    // scene.xml; "" robots/haru/scene.xml
   std::string urdf;     // clip limits; "" <robot folder>/<name>.urdf
 
-  double lead_ms = -80.0;         // planned stroke - word onset, inside the tight band
-  bool lag_compensation = true;   // start clips earlier by their calibrated actuator lag (docs/scheduling.md)
-  bool coarticulate = true;       // blend close gestures instead of dropping one (docs/scheduling.md, rule 5)
-  bool video = true;              // false: simulate and measure only (no frames, no video, no contact sheet)
-  render::RenderParams render;    // size, camera, quality
+  double lead_ms = -80.0;        // planned stroke - word onset, inside the tight band
+  bool lag_compensation = true;  // start clips earlier by their calibrated actuator lag (docs/scheduling.md)
+  bool coarticulate = true;      // blend close gestures instead of dropping one (docs/scheduling.md, rule 5)
+  bool video = true;             // false: simulate and measure only (no frames, no video, no contact sheet)
+  render::RenderParams render;   // size, camera, quality
   double fps = 30.0;
-  bool progress = true;           // progress lines on stderr
+  bool progress = true;  // progress lines on stderr
   // Keep RenderOutputs::stroke_frames (one thumbnail per gesture, for regress and grid); false for long renders
   // that do not need them, so memory stays flat with the clip's length (docs/rendering.md, "Memory").
   bool keep_stroke_frames = true;
@@ -69,10 +69,10 @@ struct RenderJob {
 
 // Stage 1 result: what was said and what the predictor made of it. Editable before RenderPrepared.
 struct PreparedInputs {
-  speech::TimedText speech;          // text, word timings, duration
-  std::string speech_source;         // "espeak-ng voice=...", or "timings FILE, audio FILE"
-  std::string wav_bytes;             // speech.wav as written (the synthesized, imported or silent track)
-  std::string predictor_name;        // "lexical-baseline", "perceiver models/predictor", ...
+  speech::TimedText speech;    // text, word timings, duration
+  std::string speech_source;   // "espeak-ng voice=...", or "timings FILE, audio FILE"
+  std::string wav_bytes;       // speech.wav as written (the synthesized, imported or silent track)
+  std::string predictor_name;  // "lexical-baseline", "perceiver models/predictor", ...
   bool predictor_meaningful = true;
   std::vector<WordPrediction> predictions;  // one per word of speech.text, with the overrides applied
   // The text's marks (text::ParseMarkup), by word of speech.text; RenderPrepared hands them to the scheduler
@@ -106,15 +106,15 @@ struct StageSeconds {
 // Stage 2 result: the measured timings and where everything went.
 struct RenderOutputs {
   std::string output_dir;
-  report::TimingReport report;             // also written as timing.json
-  std::string library_name;               // the mapping that was used
-  int frames = 0;                         // rendered frames (0 with video = false)
-  double render_seconds = 0.0;            // rendering + encoding
-  double wall_seconds = 0.0;              // the whole of RenderPrepared
-  double total_seconds = 0.0;             // wall_seconds + the speech and predict stages
-  double audio_seconds = 0.0;             // the speech's duration
+  report::TimingReport report;  // also written as timing.json
+  std::string library_name;     // the mapping that was used
+  int frames = 0;               // rendered frames (0 with video = false)
+  double render_seconds = 0.0;  // rendering + encoding
+  double wall_seconds = 0.0;    // the whole of RenderPrepared
+  double total_seconds = 0.0;   // wall_seconds + the speech and predict stages
+  double audio_seconds = 0.0;   // the speech's duration
   StageSeconds stages;
-  std::vector<std::string> files;         // file names written into output_dir, in writing order
+  std::vector<std::string> files;  // file names written into output_dir, in writing order
   // One low-resolution frame per gesture (report.gestures order), taken at its measured stroke (the frame
   // stroke when frames were measured, else the simulated one); empty with video = false.
   std::vector<image::Image> stroke_frames;

@@ -25,10 +25,10 @@ RenderStats StatsOf(const RenderJob& job, const RenderOutputs& outputs, double w
 }
 
 std::vector<std::pair<std::string, double>> StageList(const StageSeconds& s) {
-  return {{"speech", s.speech},     {"predict", s.predict},   {"setup", s.setup},
+  return {{"speech", s.speech},       {"predict", s.predict},   {"setup", s.setup},
           {"calibrate", s.calibrate}, {"schedule", s.schedule}, {"simulate", s.simulate},
-          {"render", s.render},     {"readback", s.readback}, {"encode_wait", s.encode_wait},
-          {"measure", s.measure},   {"output", s.output},     {"other", s.other},
+          {"render", s.render},       {"readback", s.readback}, {"encode_wait", s.encode_wait},
+          {"measure", s.measure},     {"output", s.output},     {"other", s.other},
           {"encode", s.encode}};
 }
 

@@ -65,7 +65,8 @@ void TrajectoryStreams::TakeSync(const std::vector<double>* next, double next_t)
   for (;;) {
     const auto k = static_cast<long>(sync_.time_s.size());
     const double t = static_cast<double>(k) / sync_.fps;
-    if (next != nullptr ? !(t < next_t) : k > std::max(0L, static_cast<long>(std::floor(previous_t_ * sync_.fps + 1e-9)))) {
+    if (next != nullptr ? !(t < next_t)
+                        : k > std::max(0L, static_cast<long>(std::floor(previous_t_ * sync_.fps + 1e-9)))) {
       break;
     }
     if (steps_ == 0) {  // before the first step: its positions

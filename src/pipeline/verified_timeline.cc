@@ -5,8 +5,8 @@
 #include "check/calibrate.h"
 #include "check/stroke_meter.h"
 #include "core/format.h"
-#include "report/bands.h"
 #include "render/playback.h"
+#include "report/bands.h"
 
 namespace gesture::pipeline {
 
@@ -48,13 +48,18 @@ render::PlaybackResult PlayTimeline(const sim::SimModel& model, const schedule::
 std::vector<report::PlannedStroke> PlannedStrokes(const schedule::Timeline& timeline) {
   std::vector<report::PlannedStroke> planned;
   for (const schedule::ScheduledGesture& g : timeline.gestures()) {
-    planned.push_back({.word = g.word, .word_index = g.word_index, .word_onset_ms = g.word_onset_ms, .clip = g.clip,
+    planned.push_back({.word = g.word,
+                       .word_index = g.word_index,
+                       .word_onset_ms = g.word_onset_ms,
+                       .clip = g.clip,
                        .stroke_joint = g.clip_ptr->stroke_joint(),
-                       .stroke_direction = check::StrokeDirection(*g.clip_ptr), .start_ms = g.start_ms,
+                       .stroke_direction = check::StrokeDirection(*g.clip_ptr),
+                       .start_ms = g.start_ms,
                        // The robot follows its targets about stroke_lag_ms late, so it leaves the previous
                        // gesture's stroke that much after the hand-over: search this stroke from there.
                        .entry_ms = g.entry_ms > g.start_ms ? g.entry_ms + g.stroke_lag_ms : g.start_ms,
-                       .planned_stroke_ms = g.planned_stroke_ms, .end_ms = g.end_ms});
+                       .planned_stroke_ms = g.planned_stroke_ms,
+                       .end_ms = g.end_ms});
   }
   return planned;
 }

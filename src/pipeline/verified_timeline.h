@@ -24,7 +24,7 @@ namespace gesture::pipeline {
 struct VerifiedTimeline {
   schedule::Timeline timeline;
   std::vector<int> unreachable;  // word indices whose blended stroke missed the tight band in the simulation
-  int rounds = 0;              // verification playbacks run (0 when nothing was blended)
+  int rounds = 0;                // verification playbacks run (0 when nothing was blended)
 };
 
 struct VerifyParams {

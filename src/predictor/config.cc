@@ -22,9 +22,10 @@ const json* Member(const json& object, const char* key) {
 }
 
 // An integer within [min, max]; larger values (4294967304) are refused, never wrapped into an int.
-void ReadInt(const json& object, const char* key, const std::string& prefix, const std::string& file, int& out,
-             int min, int max) {
-  if (const json* v = Member(object, key)) out = JsonInt(*v, min, max, "model.config", {.file = file, .field = prefix + key});
+void ReadInt(const json& object, const char* key, const std::string& prefix, const std::string& file, int& out, int min,
+             int max) {
+  if (const json* v = Member(object, key))
+    out = JsonInt(*v, min, max, "model.config", {.file = file, .field = prefix + key});
 }
 
 void ReadDouble(const json& object, const char* key, const std::string& prefix, const std::string& file, double& out) {
@@ -35,7 +36,8 @@ void ReadDouble(const json& object, const char* key, const std::string& prefix, 
   }
 }
 
-void ReadString(const json& object, const char* key, const std::string& prefix, const std::string& file, std::string& out) {
+void ReadString(const json& object, const char* key, const std::string& prefix, const std::string& file,
+                std::string& out) {
   if (const json* v = Member(object, key)) {
     if (!v->is_string()) Fail(file, prefix + key, "expected a string");
     out = v->get<std::string>();
@@ -66,8 +68,10 @@ void ArchitectureConfig::Validate(const std::string& file) const {
   if (latent_dim % self_heads != 0)
     Fail(file, "architecture.self_heads",
          "latent_dim " + std::to_string(latent_dim) + " is not divisible by self_heads " + std::to_string(self_heads));
-  if (!(max_frequency >= 2.0 && max_frequency <= 1e6)) Fail(file, "architecture.max_frequency", "must be within [2, 1e6]");
-  if (!(layer_norm_eps > 0.0 && layer_norm_eps <= 1.0)) Fail(file, "architecture.layer_norm_eps", "must be within (0, 1]");
+  if (!(max_frequency >= 2.0 && max_frequency <= 1e6))
+    Fail(file, "architecture.max_frequency", "must be within [2, 1e6]");
+  if (!(layer_norm_eps > 0.0 && layer_norm_eps <= 1.0))
+    Fail(file, "architecture.layer_norm_eps", "must be within (0, 1]");
 }
 
 ModelConfig ParseModelConfig(const json& j, const std::string& file) {
@@ -158,29 +162,29 @@ json ModelConfigToJson(const ModelConfig& c) {
   if (c.sentence_embeddings.type == "precomputed" || c.sentence_embeddings.type == "bert")
     sentence["path"] = c.sentence_embeddings.path;
   else sentence["seed"] = c.sentence_embeddings.seed;
-  return json{{"format", c.format},
-              {"version", c.version},
-              {"trained", c.trained},
-              {"description", c.description},
-              {"architecture",
-               {{"sentence_dim", a.sentence_dim},
-                {"word_dim", a.word_dim},
-                {"num_latents", a.num_latents},
-                {"latent_dim", a.latent_dim},
-                {"cross_heads", a.cross_heads},
-                {"cross_head_dim", a.cross_head_dim},
-                {"self_heads", a.self_heads},
-                {"depth", a.depth},
-                {"self_blocks_per_depth", a.self_blocks_per_depth},
-                {"fourier_bands", a.fourier_bands},
-                {"max_frequency", a.max_frequency},
-                {"ffn_width", a.ffn_width},
-                {"layer_norm_eps", a.layer_norm_eps}}},
-              {"placement_threshold", c.placement_threshold},
-              {"sentences", {{"max_words", c.sentences.max_words}, {"pause_ms", c.sentences.pause_ms}}},
-              {"embeddings",
-               {{"word", {{"format", c.word_embeddings.format}, {"path", c.word_embeddings.path}}},
-                {"sentence", sentence}}}};
+  return json{
+      {"format", c.format},
+      {"version", c.version},
+      {"trained", c.trained},
+      {"description", c.description},
+      {"architecture",
+       {{"sentence_dim", a.sentence_dim},
+        {"word_dim", a.word_dim},
+        {"num_latents", a.num_latents},
+        {"latent_dim", a.latent_dim},
+        {"cross_heads", a.cross_heads},
+        {"cross_head_dim", a.cross_head_dim},
+        {"self_heads", a.self_heads},
+        {"depth", a.depth},
+        {"self_blocks_per_depth", a.self_blocks_per_depth},
+        {"fourier_bands", a.fourier_bands},
+        {"max_frequency", a.max_frequency},
+        {"ffn_width", a.ffn_width},
+        {"layer_norm_eps", a.layer_norm_eps}}},
+      {"placement_threshold", c.placement_threshold},
+      {"sentences", {{"max_words", c.sentences.max_words}, {"pause_ms", c.sentences.pause_ms}}},
+      {"embeddings",
+       {{"word", {{"format", c.word_embeddings.format}, {"path", c.word_embeddings.path}}}, {"sentence", sentence}}}};
 }
 
 }  // namespace gesture::predictor

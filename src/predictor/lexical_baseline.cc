@@ -15,30 +15,34 @@ namespace {
 
 // Words that depict size, shape, motion or place: the classic iconic/deictic gesture triggers.
 constexpr std::array<std::string_view, 96> kDepictiveWords = {
-    "big", "huge", "enormous", "giant", "tiny", "small", "little", "tall", "short", "long", "wide", "narrow",
-    "thick", "thin", "round", "circle", "square", "flat", "high", "low", "deep", "heavy", "massive", "large",
-    "up", "down", "above", "below", "under", "over", "around", "across", "through", "between", "inside", "outside",
-    "left", "right", "forward", "backward", "here", "there", "far", "near", "top", "bottom", "side", "edge",
-    "throw", "catch", "push", "pull", "lift", "drop", "carry", "grab", "hold", "open", "close", "build",
-    "break", "cut", "climb", "fall", "jump", "run", "walk", "swim", "fly", "spin", "turn", "roll",
-    "shake", "wave", "point", "draw", "write", "pour", "fill", "stack", "bend", "twist", "stretch", "squeeze",
-    "hit", "kick", "punch", "explode", "rise", "grow", "shrink", "expand", "everything", "all", "whole", "full"};
+    "big",    "huge",   "enormous",   "giant",   "tiny",   "small",   "little", "tall",    "short",   "long",
+    "wide",   "narrow", "thick",      "thin",    "round",  "circle",  "square", "flat",    "high",    "low",
+    "deep",   "heavy",  "massive",    "large",   "up",     "down",    "above",  "below",   "under",   "over",
+    "around", "across", "through",    "between", "inside", "outside", "left",   "right",   "forward", "backward",
+    "here",   "there",  "far",        "near",    "top",    "bottom",  "side",   "edge",    "throw",   "catch",
+    "push",   "pull",   "lift",       "drop",    "carry",  "grab",    "hold",   "open",    "close",   "build",
+    "break",  "cut",    "climb",      "fall",    "jump",   "run",     "walk",   "swim",    "fly",     "spin",
+    "turn",   "roll",   "shake",      "wave",    "point",  "draw",    "write",  "pour",    "fill",    "stack",
+    "bend",   "twist",  "stretch",    "squeeze", "hit",    "kick",    "punch",  "explode", "rise",    "grow",
+    "shrink", "expand", "everything", "all",     "whole",  "full"};
 
 constexpr std::array<std::string_view, 113> kFunctionWords = {
-    "a", "an", "the", "and", "or", "but", "if", "then", "so", "because", "as", "of", "at", "by", "for", "with",
-    "to", "from", "in", "on", "into", "onto", "about", "than", "that", "this", "these", "those", "it", "its",
-    "i", "me", "my", "mine", "you", "your", "yours", "he", "him", "his", "she", "her", "hers", "we", "us", "our",
-    "they", "them", "their", "is", "am", "are", "was", "were", "be", "been", "being", "do", "does", "did", "have",
-    "has", "had", "will", "would", "shall", "should", "can", "could", "may", "might", "must", "not", "no", "yes",
-    "what", "which", "who", "whom", "whose", "when", "where", "why", "how", "just", "very", "really", "also",
-    "too", "some", "any", "each", "every", "such", "own", "same", "other", "more", "most", "much", "many",
-    "only", "even", "still", "yet", "well", "like", "oh", "um", "uh", "okay"};
+    "a",     "an",   "the",    "and",   "or",    "but",   "if",     "then",  "so",    "because", "as",    "of",
+    "at",    "by",   "for",    "with",  "to",    "from",  "in",     "on",    "into",  "onto",    "about", "than",
+    "that",  "this", "these",  "those", "it",    "its",   "i",      "me",    "my",    "mine",    "you",   "your",
+    "yours", "he",   "him",    "his",   "she",   "her",   "hers",   "we",    "us",    "our",     "they",  "them",
+    "their", "is",   "am",     "are",   "was",   "were",  "be",     "been",  "being", "do",      "does",  "did",
+    "have",  "has",  "had",    "will",  "would", "shall", "should", "can",   "could", "may",     "might", "must",
+    "not",   "no",   "yes",    "what",  "which", "who",   "whom",   "whose", "when",  "where",   "why",   "how",
+    "just",  "very", "really", "also",  "too",   "some",  "any",    "each",  "every", "such",    "own",   "same",
+    "other", "more", "most",   "much",  "many",  "only",  "even",   "still", "yet",   "well",    "like",  "oh",
+    "um",    "uh",   "okay"};
 
 constexpr std::array<std::string_view, 2> kDepictiveCategories = {"shape_and_size", "movement"};
 constexpr std::array<std::string_view, 25> kConcreteCategories = {
-    "body", "vehicle", "animal", "tool", "weapon", "breaking", "fire", "water", "ocean", "plant", "furniture",
-    "clothing", "car", "ship", "toy", "sports", "dance", "eating", "cooking", "swimming", "hiking", "fight",
-    "weather", "beach", "music"};
+    "body",    "vehicle",   "animal",   "tool",  "weapon",  "breaking", "fire",   "water", "ocean",
+    "plant",   "furniture", "clothing", "car",   "ship",    "toy",      "sports", "dance", "eating",
+    "cooking", "swimming",  "hiking",   "fight", "weather", "beach",    "music"};
 
 struct ClassRule {
   double base_probability;
@@ -83,8 +87,8 @@ std::vector<std::string> Forms(const std::string& w) {
 class LexicalBaseline : public Predictor {
  public:
   explicit LexicalBaseline(LexicalBaselineParams params) : params_(std::move(params)) {
-    const std::string path =
-        params_.empath_path.empty() ? DataPath("models/lexicon/empath/categories.tsv") : params_.empath_path;
+    const std::string path = params_.empath_path.empty() ? DataPath("models/lexicon/empath/categories.tsv")
+                                                         : params_.empath_path;
     std::string data;
     try {
       data = ReadFile(path);
@@ -113,8 +117,7 @@ class LexicalBaseline : public Predictor {
         cls = WordClass::kDepictive;
       else if (std::find(kConcreteCategories.begin(), kConcreteCategories.end(), category) != kConcreteCategories.end())
         cls = WordClass::kConcrete;
-      else
-        continue;
+      else continue;
       size_t b = tab + 1;
       while (b <= line.size()) {
         size_t e = line.find('\t', b);

@@ -24,7 +24,7 @@
 namespace gesture::predictor {
 
 struct LexicalBaselineParams {
-  std::string empath_path;   // empty: DataPath("models/lexicon/empath/categories.tsv")
+  std::string empath_path;  // empty: DataPath("models/lexicon/empath/categories.tsv")
   double threshold = 0.5;
 };
 

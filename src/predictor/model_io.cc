@@ -29,14 +29,17 @@ TensorMap WeightsToTensors(const PerceiverWeights& weights, const ArchitectureCo
   return out;
 }
 
-PerceiverWeights WeightsFromTensors(const TensorMap& tensors, const ArchitectureConfig& config, const std::string& file) {
+PerceiverWeights WeightsFromTensors(const TensorMap& tensors, const ArchitectureConfig& config,
+                                    const std::string& file) {
   PerceiverWeights weights = AllocateWeights(config);
   std::vector<std::string> expected;
-  ForEachTensor(weights, config, [&](const std::string& name, const std::vector<int64_t>&, float*) { expected.push_back(name); });
+  ForEachTensor(weights, config,
+                [&](const std::string& name, const std::vector<int64_t>&, float*) { expected.push_back(name); });
   for (const auto& name : expected) {
     if (!tensors.count(name))
-      throw Error("model.missing_tensor", "tensor '" + name + "' is missing (" + std::to_string(expected.size()) +
-                                              " tensors expected for this config; see docs/model-format.md)",
+      throw Error("model.missing_tensor",
+                  "tensor '" + name + "' is missing (" + std::to_string(expected.size()) +
+                      " tensors expected for this config; see docs/model-format.md)",
                   {.file = file, .field = name});
   }
   if (tensors.size() != expected.size()) {
@@ -49,11 +52,13 @@ PerceiverWeights WeightsFromTensors(const TensorMap& tensors, const Architecture
   ForEachTensor(weights, config, [&](const std::string& name, const std::vector<int64_t>& shape, float* data) {
     const Tensor& t = tensors.at(name);
     if (t.shape != shape)
-      throw Error("model.shape", "tensor '" + name + "' has shape " + ShapeString(t.shape) + ", expected " + ShapeString(shape),
+      throw Error("model.shape",
+                  "tensor '" + name + "' has shape " + ShapeString(t.shape) + ", expected " + ShapeString(shape),
                   {.file = file, .field = name});
     for (size_t i = 0; i < t.values.size(); ++i) {
       if (!std::isfinite(t.values[i]))
-        throw Error("model.nonfinite", "tensor '" + name + "' has a non-finite value at flat index " + std::to_string(i),
+        throw Error("model.nonfinite",
+                    "tensor '" + name + "' has a non-finite value at flat index " + std::to_string(i),
                     {.file = file, .field = name});
     }
     std::copy(t.values.begin(), t.values.end(), data);
@@ -76,8 +81,8 @@ LoadedModel LoadModelDirectory(const std::string& directory) {
                 "config.json's architecture needs " + std::to_string(static_cast<uint64_t>(needed)) +
                     " weights but the file holds " + std::to_string(static_cast<uint64_t>(held)),
                 {.file = weights_path});
-  out.model = std::make_shared<const PerceiverModel>(out.config.architecture,
-                                                     WeightsFromTensors(file.tensors, out.config.architecture, weights_path));
+  out.model = std::make_shared<const PerceiverModel>(
+      out.config.architecture, WeightsFromTensors(file.tensors, out.config.architecture, weights_path));
   return out;
 }
 

@@ -15,7 +15,7 @@
 
 namespace gesture::predictor {
 
-using tensor::Tensor;      // model directories store their weights as safetensors
+using tensor::Tensor;  // model directories store their weights as safetensors
 using tensor::TensorMap;
 
 struct LoadedModel {
@@ -33,7 +33,8 @@ LoadedModel LoadModelDirectory(const std::string& directory);
 // The weights as a tensor map with state_dict names (F32).
 TensorMap WeightsToTensors(const PerceiverWeights& weights, const ArchitectureConfig& config);
 // Builds weights from a tensor map with the checks of LoadModelDirectory; `file` names the source in errors.
-PerceiverWeights WeightsFromTensors(const TensorMap& tensors, const ArchitectureConfig& config, const std::string& file);
+PerceiverWeights WeightsFromTensors(const TensorMap& tensors, const ArchitectureConfig& config,
+                                    const std::string& file);
 
 // Configs of the untrained models this project generates (deterministic RandomWeights): "tiny" (8 latents x 16,
 // 1 cross head, 2 self heads, depth 2, 2 self blocks, 4 bands, FFN 64: models/untrained-tiny) and "paper" (the

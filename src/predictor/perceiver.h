@@ -19,11 +19,11 @@
 // tokens' keys/values, and in the first layer their whole attention contribution (scores, row max, exp-sum,
 // weighted values, merged per word with the online-softmax rule), once per sentence; with one cross head the first
 // layer and its FFN's fc1 are folded through the projections and the LayerNorm (PerceiverModel; exact algebra,
-// other rounding). Threads split the words (PerceiverState). The workspace lives in PerceiverState and is sized at construction (one tile of words per
-// thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers for large products). Every Linear
-// layer runs on src/gemm's kernel with weights packed at model construction (PerceiverModel::packed()), and so do
-// every attention product of a word's pass (its keys/values packed per word into the tile), so a latent row's
-// result does not depend on how many rows a product has.
+// other rounding). Threads split the words (PerceiverState). The workspace lives in PerceiverState and is sized at
+// construction (one tile of words per thread); Forward allocates nothing (Eigen's GEMM may still take blocking buffers
+// for large products). Every Linear layer runs on src/gemm's kernel with weights packed at model construction
+// (PerceiverModel::packed()), and so do every attention product of a word's pass (its keys/values packed per word into
+// the tile), so a latent row's result does not depend on how many rows a product has.
 #pragma once
 
 #include <Eigen/Core>
@@ -190,10 +190,10 @@ class PerceiverState {
     Matrix word_tokens, word_normed, word_keys, word_values;  // [T*E x C | I]
     Matrix latents, normed, queries, keys, values, attention, hidden;
     Matrix keys_odd, values_odd;  // the odd self-attention blocks' (with more than one block)
-    Matrix partial;  // [2 x d] the mean pool's sums over latent rows [0, N/2) and [N/2, N) of one word
+    Matrix partial;               // [2 x d] the mean pool's sums over latent rows [0, N/2) and [N/2, N) of one word
     Matrix scores;
     ColVector row_max, row_scale, row_sum;
-    ColVector inv_std;  // [T*N] 1/sigma of each latent row (the folded first FFN)
+    ColVector inv_std;           // [T*N] 1/sigma of each latent row (the folded first FFN)
     std::vector<float> operand;  // one attention operand (keys, values) packed for gemm (gemm::Pack), +64 B slack
   };
 
@@ -230,7 +230,7 @@ class PerceiverState {
   // as the values of Y (the sentence attention's two products)
   std::vector<float> sentence_operands_;
   gemm::PackedView sentence_score_operand_, sentence_value_operand_;
-  std::vector<Tile> tiles_;                              // one per thread
+  std::vector<Tile> tiles_;  // one per thread
 };
 
 // One sentence (at most 40 words in the paper, any number here): h_s = `sentence` [sentence_dim], e_n rows

@@ -14,7 +14,8 @@ FlopCount CountFlops(const ArchitectureConfig& c, int words_per_sentence) {
   const double blocks = c.self_blocks_per_depth;
   FlopCount out;
   // model: every layer projects all M tokens to K and V, queries, scores + weighted sum, out projection
-  const double cross = 2.0 * 2.0 * m * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner + 2.0 * n * inner * d;
+  const double cross = 2.0 * 2.0 * m * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner +
+                       2.0 * n * inner * d;
   out.model = c.depth * (cross + ffn + blocks * self_block) + 2.0 * 2.0 * d;
   // executed: sentence keys/values (all layers) and first-layer sentence attention shared by w words;
   // first-layer queries once per model (not counted)
@@ -26,7 +27,8 @@ FlopCount CountFlops(const ArchitectureConfig& c, int words_per_sentence) {
     shared = (c.depth - 1) * 2.0 * 2.0 * s * tokens * inner + 2.0 * 2.0 * n * s * tokens;
     first = 2.0 * 2.0 * n * e * tokens + 2.0 * n * tokens * d + 2.0 * n * tokens * f + 2.0 * n * f * d;
   }
-  const double later = 2.0 * 2.0 * e * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner + 2.0 * n * inner * d;
+  const double later = 2.0 * 2.0 * e * tokens * inner + 2.0 * n * d * inner + 2.0 * 2.0 * n * m * inner +
+                       2.0 * n * inner * d;
   out.executed = shared / w + first + (c.depth - 1) * (later + ffn) + c.depth * blocks * self_block + 2.0 * 2.0 * d;
   return out;
 }

@@ -53,7 +53,8 @@ void SoftmaxRowsInPlace(M&& s, V& row_max, V& row_sum) {
 // out are row-major blocks (rows contiguous, any row stride) of matching shapes. W: packed once (the model's
 // weights) or per call (attention operands, PackBlock).
 template <typename In, typename Out>
-void Product(const In& x, const gemm::PackedView& w, Out&& out, bool accumulate = false, const RowVector* bias = nullptr) {
+void Product(const In& x, const gemm::PackedView& w, Out&& out, bool accumulate = false,
+             const RowVector* bias = nullptr) {
   eigen_assert(x.cols() == w.in && out.cols() == w.out && out.rows() == x.rows());
   gemm::LinearForward({x.data(), static_cast<int>(x.rows()), static_cast<int>(x.outerStride())}, w,
                       bias && bias->size() ? bias->data() : nullptr, {out.data(), static_cast<int>(out.outerStride())},
@@ -310,7 +311,8 @@ namespace {
 
 // Splits [0, total) into `parts` contiguous near-equal ranges; returns range `index`.
 std::pair<int, int> Share(int total, int parts, int index) {
-  const int64_t begin = static_cast<int64_t>(total) * index / parts, end = static_cast<int64_t>(total) * (index + 1) / parts;
+  const int64_t begin = static_cast<int64_t>(total) * index / parts,
+                end = static_cast<int64_t>(total) * (index + 1) / parts;
   return {static_cast<int>(begin), static_cast<int>(end)};
 }
 
@@ -323,8 +325,8 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
   const auto& c = model.config();
   const auto& wt = model.weights();
   if (static_cast<int>(sentence.size()) != c.sentence_dim)
-    throw Error("predictor.input", "sentence embedding has " + std::to_string(sentence.size()) + " numbers, model expects " +
-                                       std::to_string(c.sentence_dim));
+    throw Error("predictor.input", "sentence embedding has " + std::to_string(sentence.size()) +
+                                       " numbers, model expects " + std::to_string(c.sentence_dim));
   if (num_words < 0 || static_cast<int>(placement_probability.size()) < num_words ||
       static_cast<int>(intensity.size()) < num_words)
     throw Error("predictor.input", "output spans must hold num_words values");
@@ -413,8 +415,8 @@ void Forward(const PerceiverModel& model, PerceiverState& st, std::span<const fl
     for (int k = 0; k < tiles; ++k) {
       const auto [first, end] = Share(num_words, tiles, k);
       detail::ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
-                  st.sentence_values_, t, t, words + static_cast<size_t>(first) * e, end - first, {-1, 0, n},
-                  placement_probability.data() + first, intensity.data() + first);
+                          st.sentence_values_, t, t, words + static_cast<size_t>(first) * e, end - first, {-1, 0, n},
+                          placement_probability.data() + first, intensity.data() + first);
     }
   };
   const int threads = std::clamp(Eigen::nbThreads(), 1, static_cast<int>(st.tiles_.size()));

@@ -20,10 +20,12 @@ void LinearRows(const In& x, const LinearWeights& l, Out&& out) {
   out.rowwise() += l.bias;
 }
 
-void CheckShape(const std::string& name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows, Eigen::Index want_cols) {
+void CheckShape(const std::string& name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
+                Eigen::Index want_cols) {
   if (rows != want_rows || cols != want_cols)
-    throw Error("model.shape", name + " is [" + std::to_string(rows) + ", " + std::to_string(cols) + "], expected [" +
-                                   std::to_string(want_rows) + ", " + std::to_string(want_cols) + "]",
+    throw Error("model.shape",
+                name + " is [" + std::to_string(rows) + ", " + std::to_string(cols) + "], expected [" +
+                    std::to_string(want_rows) + ", " + std::to_string(want_cols) + "]",
                 {.field = name});
 }
 
@@ -57,7 +59,8 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
       throw Error("model.shape", "layer " + std::to_string(l) + " has the wrong number of self-attention blocks");
   }
   std::vector<std::pair<std::string, std::vector<int64_t>>> want;
-  ForEachTensor(expected, config_, [&](const std::string& n, const std::vector<int64_t>& s, float*) { want.emplace_back(n, s); });
+  ForEachTensor(expected, config_,
+                [&](const std::string& n, const std::vector<int64_t>& s, float*) { want.emplace_back(n, s); });
   size_t i = 0;
   ForEachTensor(weights_, config_, [&](const std::string& n, const std::vector<int64_t>& s, float*) {
     const auto& [wn, ws] = want[i++];
@@ -77,11 +80,11 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
   first_queries_ *= 1.0f / std::sqrt(static_cast<float>(config_.cross_head_dim));
   Matrix first_hidden_tokens;  // packed below
   if (config_.cross_heads == 1) {
-    first_query_keys_ = first_queries_ * x.k_proj.weight;                       // [N x C]
-    first_query_bias_ = first_queries_ * x.k_proj.bias.transpose();             // [N]
-    first_value_out_ = x.out_proj.weight * x.v_proj.weight;                     // [d x C]
-    first_value_out_bias_ = x.v_proj.bias * x.out_proj.weight.transpose();      // [d]
-    first_latents_out_ = weights_.latents;                                      // z0' = z0 + b_o + W_o b_v
+    first_query_keys_ = first_queries_ * x.k_proj.weight;                   // [N x C]
+    first_query_bias_ = first_queries_ * x.k_proj.bias.transpose();         // [N]
+    first_value_out_ = x.out_proj.weight * x.v_proj.weight;                 // [d x C]
+    first_value_out_bias_ = x.v_proj.bias * x.out_proj.weight.transpose();  // [d]
+    first_latents_out_ = weights_.latents;                                  // z0' = z0 + b_o + W_o b_v
     first_latents_out_.rowwise() += x.out_proj.bias + first_value_out_bias_;
     // The first FFN's fc1 through its LayerNorm (header), in double: G = W1 diag(gamma); rows of z0' centred;
     // columns of W_o W_v centred over the d features.
@@ -90,15 +93,17 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
     const MatrixD g = f.fc1.weight.cast<double>() * f.norm.weight.cast<double>().asDiagonal();  // [f x d]
     MatrixD z0 = first_latents_out_.cast<double>();
     z0.colwise() -= z0.rowwise().mean();
-    first_hidden_latents_ = (z0 * g.transpose()).cast<float>();                                  // [N x f]
+    first_hidden_latents_ = (z0 * g.transpose()).cast<float>();  // [N x f]
     MatrixD value_out = first_value_out_.cast<double>();
     value_out.rowwise() -= value_out.colwise().mean();
-    first_hidden_tokens = (g * value_out).cast<float>();                                        // [f x C]
+    first_hidden_tokens = (g * value_out).cast<float>();  // [f x C]
     first_hidden_bias_ =
-        (f.norm.bias.cast<double>() * f.fc1.weight.cast<double>().transpose() + f.fc1.bias.cast<double>()).cast<float>();
+        (f.norm.bias.cast<double>() * f.fc1.weight.cast<double>().transpose() + f.fc1.bias.cast<double>())
+            .cast<float>();
   }
   auto pack = [](const Matrix& w) {
-    return gemm::PackedWeights(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()), static_cast<int>(w.cols()));
+    return gemm::PackedWeights(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()),
+                               static_cast<int>(w.cols()));
   };
   const bool folded = config_.cross_heads == 1;
   for (size_t l = 0; l < weights_.layers.size(); ++l) {
@@ -117,9 +122,12 @@ PerceiverModel::PerceiverModel(ArchitectureConfig config, PerceiverWeights weigh
     p.cross_ffn.fc2 = pack(layer.cross_ffn.fc2.weight);
     const float query_scale = 1.0f / std::sqrt(static_cast<float>(config_.self_head_dim()));
     for (const auto& block : layer.self_blocks)
-      p.self_blocks.push_back({pack(block.attn.q_proj.weight * query_scale), block.attn.q_proj.bias * query_scale,
-                               pack(block.attn.k_proj.weight), pack(block.attn.v_proj.weight),
-                               pack(block.attn.out_proj.weight), {pack(block.ffn.fc1.weight), pack(block.ffn.fc2.weight)}});
+      p.self_blocks.push_back({pack(block.attn.q_proj.weight * query_scale),
+                               block.attn.q_proj.bias * query_scale,
+                               pack(block.attn.k_proj.weight),
+                               pack(block.attn.v_proj.weight),
+                               pack(block.attn.out_proj.weight),
+                               {pack(block.ffn.fc1.weight), pack(block.ffn.fc2.weight)}});
   }
   if (folded) {
     packed_.first_value_out = pack(first_value_out_);

@@ -70,8 +70,8 @@ Matrix ReferenceForward(const PerceiverModel& model, const Matrix& inputs) {
   const auto& wt = model.weights();
   const int m = c.input_tokens(), k = c.fourier_bands;
   if (inputs.cols() != m)
-    throw Error("predictor.input", "reference inputs have " + std::to_string(inputs.cols()) + " columns, expected " +
-                                       std::to_string(m));
+    throw Error("predictor.input",
+                "reference inputs have " + std::to_string(inputs.cols()) + " columns, expected " + std::to_string(m));
   Matrix out(inputs.rows(), 2);
   for (Eigen::Index word = 0; word < inputs.rows(); ++word) {
     // tokens: value, then Fourier features of the normalized index, then the index itself

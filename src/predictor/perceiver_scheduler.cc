@@ -39,7 +39,7 @@ void PerceiverState::RunWordsSplittingTheLast(const PerceiverModel& model, int t
   Tile& own = st.tiles_[static_cast<size_t>(tid)];
   auto pass = [&](Tile& slot, int word, detail::PassPart part, float* p, float* i) {
     detail::ForwardTile(model, st.first_max_, st.first_sum_, st.first_weighted_values_, st.sentence_keys_,
-                st.sentence_values_, slot, own, words + static_cast<size_t>(word) * e, 1, part, p, i);
+                        st.sentence_values_, slot, own, words + static_cast<size_t>(word) * e, 1, part, p, i);
   };
   // split k is thread k's: its word's slot is tiles_[k]
   auto run_task = [&](int k, int word, int task) {

@@ -43,7 +43,8 @@ PerceiverState::PerceiverState(const PerceiverModel& model, int tile_words, int 
   queue_->splits = std::make_unique<Split[]>(tiles_.size());
   for (Tile& t : tiles_) {
     t.word_tokens.resize(words * e, tokens);
-    for (int w = 0; w < words; ++w) t.word_tokens.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
+    for (int w = 0; w < words; ++w)
+      t.word_tokens.block(w * e, 1, e, tokens - 1) = model.position_features().bottomRows(e);
     t.word_normed.resize(words * e, tokens);
     t.word_keys.resize(words * e, inner);
     t.word_values.resize(words * e, inner);

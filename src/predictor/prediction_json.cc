@@ -9,8 +9,8 @@ nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, st
   return PredictionsToJson(predictor.name(), predictor.meaningful(), emotion, text, predictions);
 }
 
-nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion,
-                                 std::string_view text, const std::vector<WordPrediction>& predictions,
+nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion, std::string_view text,
+                                 const std::vector<WordPrediction>& predictions,
                                  const std::vector<text::WordOverride>& overrides) {
   const auto words = text::SplitWords(text);
   nlohmann::json entries = nlohmann::json::array();

@@ -22,8 +22,8 @@ nlohmann::json PredictionsToJson(const Predictor& predictor, Emotion emotion, st
 // Same document for predictions made earlier (or edited since) by the predictor named `model_name`. A word with an
 // entry in `overrides` (the text's marks, already applied to `predictions` by schedule::ApplyOverrides) also gets
 // "override" ("force", "none" or "lead") and the mark's "override_clip", "override_bin", "override_lead_ms".
-nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion,
-                                 std::string_view text, const std::vector<WordPrediction>& predictions,
+nlohmann::json PredictionsToJson(const std::string& model_name, bool meaningful, Emotion emotion, std::string_view text,
+                                 const std::vector<WordPrediction>& predictions,
                                  const std::vector<text::WordOverride>& overrides = {});
 
 }  // namespace gesture::predictor

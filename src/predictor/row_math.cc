@@ -36,8 +36,12 @@ inline float AcrossLanes(__m512 v, Op op) {
   v = op(v, _mm512_permute_ps(v, _MM_SHUFFLE(2, 3, 0, 1)));
   return _mm512_cvtss_f32(v);
 }
-inline float LaneSum(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_add_ps(a, b); }); }
-inline float LaneMax(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_max_ps(a, b); }); }
+inline float LaneSum(__m512 v) {
+  return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_add_ps(a, b); });
+}
+inline float LaneMax(__m512 v) {
+  return AcrossLanes(v, [](__m512 a, __m512 b) { return _mm512_max_ps(a, b); });
+}
 
 // GELU(x) = x / 2 + |x| h(|x|), h(a) = erf(a / sqrt 2) / 2: on [0, 4 sqrt 2) a degree-4 polynomial per interval of
 // 16, looked up by lane (vpermps); relu(x) exactly beyond (erf rounds to +-1 there). Coefficients fitted in
@@ -45,19 +49,29 @@ inline float LaneMax(__m512 v) { return AcrossLanes(v, [](__m512 a, __m512 b) { 
 // Measured: max abs error 3.6e-7 on [-12, 12] (a rational erf approximation: 1.1e-6), 17.0 instead of 21.8 us
 // per 128 x 1024: the lookups run beside the FMAs instead of a division and 10 more of them.
 alignas(64) constexpr float kGeluTable[5][16] = {
-    {0.000000000e+00f, 1.381632388e-01f, 2.602499127e-01f, 3.555777669e-01f, 4.213503301e-01f, 4.614500403e-01f, 4.830525815e-01f, 4.933358431e-01f, 4.976611435e-01f, 4.992686510e-01f, 4.997965395e-01f, 4.999496937e-01f, 4.999889433e-01f, 4.999978542e-01f, 4.999996424e-01f, 4.999999404e-01f},
-    {3.989318311e-01f, 3.747648895e-01f, 3.106997013e-01f, 2.273193151e-01f, 1.467710733e-01f, 8.362724632e-02f, 4.204870015e-02f, 1.865730621e-02f, 7.305184845e-03f, 2.524025971e-03f, 7.695404347e-04f, 2.070328483e-04f, 4.914876990e-05f, 1.029550367e-05f, 1.903006705e-06f, 3.103756399e-07f},
-    {2.854171908e-04f, -6.609293818e-02f, -1.099132374e-01f, -1.207481101e-01f, -1.039688885e-01f, -7.401522994e-02f, -4.461193830e-02f, -2.305638976e-02f, -1.029489841e-02f, -3.990798257e-03f, -1.347568352e-03f, -3.973093990e-04f, -1.024611338e-04f, -2.314329504e-05f, -4.583344435e-06f, -7.965155078e-07f},
-    {-6.893695891e-02f, -5.598458648e-02f, -2.544694580e-02f, 6.282703951e-03f, 2.600212768e-02f, 3.046410531e-02f, 2.465815283e-02f, 1.568803377e-02f, 8.216991089e-03f, 3.623352153e-03f, 1.362328418e-03f, 4.402511404e-04f, 1.229456102e-04f, 2.978439625e-05f, 6.277165994e-06f, 1.153403787e-06f},
-    {8.340278640e-03f, 2.067672648e-02f, 2.193671092e-02f, 1.401909813e-02f, 3.541859100e-03f, -3.747878131e-03f, -6.172658410e-03f, -5.270382389e-03f, -3.300365992e-03f, -1.650743186e-03f, -6.833673106e-04f, -2.385672851e-04f, -7.102782547e-05f, -1.816786789e-05f, -4.012958016e-06f, -7.683067338e-07f},
+    {0.000000000e+00f, 1.381632388e-01f, 2.602499127e-01f, 3.555777669e-01f, 4.213503301e-01f, 4.614500403e-01f,
+     4.830525815e-01f, 4.933358431e-01f, 4.976611435e-01f, 4.992686510e-01f, 4.997965395e-01f, 4.999496937e-01f,
+     4.999889433e-01f, 4.999978542e-01f, 4.999996424e-01f, 4.999999404e-01f},
+    {3.989318311e-01f, 3.747648895e-01f, 3.106997013e-01f, 2.273193151e-01f, 1.467710733e-01f, 8.362724632e-02f,
+     4.204870015e-02f, 1.865730621e-02f, 7.305184845e-03f, 2.524025971e-03f, 7.695404347e-04f, 2.070328483e-04f,
+     4.914876990e-05f, 1.029550367e-05f, 1.903006705e-06f, 3.103756399e-07f},
+    {2.854171908e-04f, -6.609293818e-02f, -1.099132374e-01f, -1.207481101e-01f, -1.039688885e-01f, -7.401522994e-02f,
+     -4.461193830e-02f, -2.305638976e-02f, -1.029489841e-02f, -3.990798257e-03f, -1.347568352e-03f, -3.973093990e-04f,
+     -1.024611338e-04f, -2.314329504e-05f, -4.583344435e-06f, -7.965155078e-07f},
+    {-6.893695891e-02f, -5.598458648e-02f, -2.544694580e-02f, 6.282703951e-03f, 2.600212768e-02f, 3.046410531e-02f,
+     2.465815283e-02f, 1.568803377e-02f, 8.216991089e-03f, 3.623352153e-03f, 1.362328418e-03f, 4.402511404e-04f,
+     1.229456102e-04f, 2.978439625e-05f, 6.277165994e-06f, 1.153403787e-06f},
+    {8.340278640e-03f, 2.067672648e-02f, 2.193671092e-02f, 1.401909813e-02f, 3.541859100e-03f, -3.747878131e-03f,
+     -6.172658410e-03f, -5.270382389e-03f, -3.300365992e-03f, -1.650743186e-03f, -6.833673106e-04f, -2.385672851e-04f,
+     -7.102782547e-05f, -1.816786789e-05f, -4.012958016e-06f, -7.683067338e-07f},
 };
-constexpr float kGeluWidth = 0.3535533845424652f;                          // 4 sqrt 2 / 16
+constexpr float kGeluWidth = 0.3535533845424652f;                            // 4 sqrt 2 / 16
 constexpr float kGeluClamp = static_cast<float>(4.0 * std::numbers::sqrt2);  // h = 1/2 to float precision beyond
 
 inline __m512 Gelu(__m512 x) {
   const __m512 ax = _mm512_abs_ps(x);
-  const __m512i interval = _mm512_cvttps_epi32(
-      _mm512_min_ps(_mm512_mul_ps(ax, _mm512_set1_ps(1.0f / kGeluWidth)), _mm512_set1_ps(15.0f)));
+  const __m512i interval =
+      _mm512_cvttps_epi32(_mm512_min_ps(_mm512_mul_ps(ax, _mm512_set1_ps(1.0f / kGeluWidth)), _mm512_set1_ps(15.0f)));
   const __m512 t = _mm512_fnmadd_ps(_mm512_cvtepi32_ps(interval), _mm512_set1_ps(kGeluWidth), ax);
   __m512 h = _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[4]));
   h = _mm512_fmadd_ps(h, t, _mm512_permutexvar_ps(interval, _mm512_load_ps(kGeluTable[3])));
@@ -106,7 +120,9 @@ inline void ForEachStep(int n, Step&& step) {
   if (q < n) step(q, Tail(n, q));
 }
 
-inline __m512 Load(const float* p, __mmask16 m) { return m == 0xFFFF ? _mm512_loadu_ps(p) : _mm512_maskz_loadu_ps(m, p); }
+inline __m512 Load(const float* p, __mmask16 m) {
+  return m == 0xFFFF ? _mm512_loadu_ps(p) : _mm512_maskz_loadu_ps(m, p);
+}
 inline void Store(float* p, __mmask16 m, __m512 v) {
   if (m == 0xFFFF) _mm512_storeu_ps(p, v);
   else _mm512_mask_storeu_ps(p, m, v);

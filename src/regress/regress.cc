@@ -13,9 +13,9 @@
 #include "core/file_util.h"
 #include "golden/frame_compare.h"
 #include "golden/timing_compare.h"
-#include "report/timing_report.h"
 #include "image/image.h"
 #include "pipeline/render_job.h"
+#include "report/timing_report.h"
 
 namespace gesture::regress {
 namespace {
@@ -120,7 +120,8 @@ void RunCase(const Suite& suite, const SuiteCase& c, const RegressParams& params
     const auto cmp = golden::CompareTimings(actual, *golden, {.tolerance_ms = suite.tolerance_ms});
     for (const auto& f : cmp.findings) changes.push_back(f.Describe());
   } else {
-    changes.push_back("no golden " + golden_timing.string() + (params.update ? " (new)" : "; run `gesture regress --update` to create it"));
+    changes.push_back("no golden " + golden_timing.string() +
+                      (params.update ? " (new)" : "; run `gesture regress --update` to create it"));
   }
 
   // Frames of the gestures the golden also has.
@@ -175,10 +176,14 @@ nlohmann::json ToJson(const RegressResult& r, const RegressParams& params) {
                      {"wall_s", std::round(c.wall_seconds * 100.0) / 100.0},
                      {"pass", c.pass()}});
   }
-  return {{"suite", params.suite_dir},  {"mapping", params.mapping},
-          {"update", params.update},    {"pass", r.pass()},
-          {"gestures", r.gestures},     {"findings", r.findings},
-          {"wall_s", std::round(r.wall_seconds * 100.0) / 100.0}, {"cases", std::move(cases)}};
+  return {{"suite", params.suite_dir},
+          {"mapping", params.mapping},
+          {"update", params.update},
+          {"pass", r.pass()},
+          {"gestures", r.gestures},
+          {"findings", r.findings},
+          {"wall_s", std::round(r.wall_seconds * 100.0) / 100.0},
+          {"cases", std::move(cases)}};
 }
 
 }  // namespace

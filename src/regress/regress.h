@@ -29,7 +29,7 @@ struct RegressParams {
 
 struct CaseResult {
   std::string id;
-  std::string clips_csv;             // the clips its gestures played, in order, comma-separated
+  std::string clips_csv;  // the clips its gestures played, in order, comma-separated
   int gestures = 0;
   int frames_compared = 0;
   std::vector<std::string> findings;  // one line each, naming word, clip and how far it moved

@@ -21,19 +21,20 @@ inline constexpr const char* kManifestName = "suite.json";
 
 struct SuiteRender {
   std::string model = "baseline";  // predictor: "baseline" keeps goldens independent of the trained model
-  render::RenderParams params{.width = 160, .height = 120, .camera = "three_quarter", .quality = render::Quality::kDraft};
+  render::RenderParams params{
+      .width = 160, .height = 120, .camera = "three_quarter", .quality = render::Quality::kDraft};
   double fps = 30.0;
   std::string voice = "en-us";
   int rate_wpm = 160;
 };
 
 struct SuiteCase {
-  std::string id;             // [a-z0-9_-]+, unique; the golden folder's name
+  std::string id;  // [a-z0-9_-]+, unique; the golden folder's name
   Emotion emotion = Emotion::kNeutral;
-  std::string text;           // synthesized with espeak-ng, or checked against the imported timings
-  std::string timings_path;   // imported TextGrid / timings JSON, resolved against the suite folder
-  std::string audio_path;     // optional recording for the timings, resolved likewise
-  std::string model;          // "" the suite's model
+  std::string text;          // synthesized with espeak-ng, or checked against the imported timings
+  std::string timings_path;  // imported TextGrid / timings JSON, resolved against the suite folder
+  std::string audio_path;    // optional recording for the timings, resolved likewise
+  std::string model;         // "" the suite's model
   // Optional intensity override: the k-th word the predictor places a gesture on gets intensity[k % n], so a
   // case can exercise chosen intensity bins whatever the predictor's intensities; empty keeps the predictor's.
   std::vector<double> intensity;

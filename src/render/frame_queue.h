@@ -51,9 +51,9 @@ class FrameQueue {
   mutable std::mutex mutex_;
   std::condition_variable not_full_, not_empty_;
   std::deque<image::Image> frames_;
-  bool closing_ = false;   // no more frames; drain what is queued
-  bool cancel_ = false;    // stop without draining
-  bool closed_ = false;    // Close returned (or threw)
+  bool closing_ = false;  // no more frames; drain what is queued
+  bool cancel_ = false;   // stop without draining
+  bool closed_ = false;   // Close returned (or threw)
   bool failed_ = false;
   std::exception_ptr error_;
   int consumed_ = 0;

@@ -29,17 +29,17 @@ using MotionSource = std::function<void(double t, MotionCommand& command)>;
 class PlaybackObserver {
  public:
   virtual ~PlaybackObserver() = default;
-  virtual void OnStep(const sim::SimState& /*state*/) {}                       // the initial state, then each step
-  virtual void OnFrame(double /*t*/, const image::Image& /*frame*/) {}         // each rendered frame, shown at t
-  virtual void OnEnd() {}                                                      // after the last step
+  virtual void OnStep(const sim::SimState& /*state*/) {}                // the initial state, then each step
+  virtual void OnFrame(double /*t*/, const image::Image& /*frame*/) {}  // each rendered frame, shown at t
+  virtual void OnEnd() {}                                               // after the last step
 };
 
 // How video_path is encoded (render::VideoParams without the per-video fields).
 struct VideoEncoding {
   std::string preset = "veryfast";  // x264 preset
   int crf = 23;
-  int threads = 0;                  // x264 threads; 0: x264's default
-  int queue_frames = 4;             // frames waiting for the writer thread; 0: write from the render loop
+  int threads = 0;       // x264 threads; 0: x264's default
+  int queue_frames = 4;  // frames waiting for the writer thread; 0: write from the render loop
 };
 
 // The x264 settings of a quality: draft (timing checks, quick looks) encodes with `ultrafast` on one thread, about
@@ -57,12 +57,12 @@ struct PlaybackParams {
   int contact_sheet_frames = 12;       // evenly spaced over the clip
   std::vector<double> snapshot_times;  // PNGs written as <snapshot_prefix><time ms>.png
   std::string snapshot_prefix;
-  bool progress = false;               // a progress line on stderr
-  int thumbnail_factor = 0;            // > 0: keep every frame downscaled by this factor (grows with the clip:
-                                       // for long clips measure through a PlaybackObserver, check::StrokeMeter)
-  bool record_trajectory = true;       // false: PlaybackResult::trajectory stays empty (observers see each step)
-  bool frame_motion = false;           // fill PlaybackResult::frame_motion (one more downscale per frame)
-  VideoEncoding encoding;              // x264 settings and the writer queue for video_path
+  bool progress = false;          // a progress line on stderr
+  int thumbnail_factor = 0;       // > 0: keep every frame downscaled by this factor (grows with the clip:
+                                  // for long clips measure through a PlaybackObserver, check::StrokeMeter)
+  bool record_trajectory = true;  // false: PlaybackResult::trajectory stays empty (observers see each step)
+  bool frame_motion = false;      // fill PlaybackResult::frame_motion (one more downscale per frame)
+  VideoEncoding encoding;         // x264 settings and the writer queue for video_path
   // A renderer made beforehand (e.g. on another thread while the job schedules, Renderer::WarmUpAndRelease),
   // used instead of making one from render_params; not owned. Its size must be render_params' size.
   Renderer* renderer = nullptr;
@@ -86,9 +86,9 @@ struct PlaybackResult {
   std::vector<double> frame_times_s;     // one per rendered frame
   std::vector<double> frame_motion;      // with PlaybackParams::frame_motion: mean abs pixel change from the
                                          // previous frame, at kMotionDownscale (0 for the first)
-  std::vector<image::Image> thumbnails;         // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
+  std::vector<image::Image> thumbnails;  // every frame downscaled, when PlaybackParams::thumbnail_factor > 0
   int frames = 0;
-  double render_seconds = 0.0;           // wall time spent rendering + encoding
+  double render_seconds = 0.0;  // wall time spent rendering + encoding
   double total_seconds = 0.0;
   PlaybackTimes times;
 };

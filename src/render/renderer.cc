@@ -167,7 +167,8 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(const sim::SimModel& model, RenderParams params) : impl_(std::make_unique<Impl>()), params_(std::move(params)) {
+Renderer::Renderer(const sim::SimModel& model, RenderParams params)
+    : impl_(std::make_unique<Impl>()), params_(std::move(params)) {
   if (params_.width <= 0 || params_.height <= 0 || params_.width > 4096 || params_.height > 4096) {
     throw Error("render.size", "render size must be within 1..4096, got " + std::to_string(params_.width) + "x" +
                                    std::to_string(params_.height));

@@ -31,9 +31,9 @@ const char* QualityName(Quality quality);
 // What a quality turns on (docs/rendering.md, "Quality presets").
 struct QualityLook {
   bool shadows = false;
-  int shadow_size = 0;   // shadow map size; 0: the scene's <quality shadowsize>
-  int shadow_lights = 0;  // with shadows: only the scene's first N shadow-casting lights cast them; 0: all
-  int samples = 0;       // MSAA samples of the offscreen buffer (0: none)
+  int shadow_size = 0;     // shadow map size; 0: the scene's <quality shadowsize>
+  int shadow_lights = 0;   // with shadows: only the scene's first N shadow-casting lights cast them; 0: all
+  int samples = 0;         // MSAA samples of the offscreen buffer (0: none)
   bool reflection = true;  // the floor's mirror image of the robot (MuJoCo draws the scene twice for it)
   bool skybox = true;
   int slices = 0;  // tessellation of spheres, ellipsoids, capsules, cylinders (mjVisual numslices); 0: the scene's

@@ -39,8 +39,9 @@ std::string LogTail(const std::string& log_path) {
 
 VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   if (params_.width <= 0 || params_.height <= 0 || params_.width % 2 != 0 || params_.height % 2 != 0) {
-    throw Error("video.frame_size", "video size must be positive and even (yuv420p), got " +
-                                        std::to_string(params_.width) + "x" + std::to_string(params_.height),
+    throw Error("video.frame_size",
+                "video size must be positive and even (yuv420p), got " + std::to_string(params_.width) + "x" +
+                    std::to_string(params_.height),
                 {.file = params_.path});
   }
   if (!ProgramExists(params_.ffmpeg)) {
@@ -51,10 +52,14 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   temp_path_ = TempPathFor(params_.path);
   log_path_ = temp_path_ + ".log";
 
-  std::vector<std::string> argv = {params_.ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24",
-                                   "-s", std::to_string(params_.width) + "x" + std::to_string(params_.height),
-                                   "-framerate", FormatNumber(params_.fps), "-i", "pipe:0"};
+  std::vector<std::string> argv = {params_.ffmpeg, "-nostdin",
+                                   "-hide_banner", "-loglevel",
+                                   "error",        "-y",
+                                   "-f",           "rawvideo",
+                                   "-pix_fmt",     "rgb24",
+                                   "-s",           std::to_string(params_.width) + "x" + std::to_string(params_.height),
+                                   "-framerate",   FormatNumber(params_.fps),
+                                   "-i",           "pipe:0"};
   if (!params_.audio_path.empty()) {
     argv.insert(argv.end(), {"-i", params_.audio_path});
   }
@@ -123,7 +128,8 @@ void VideoWriter::Write(const image::Image& frame) {
   while (left > 0) {
     const ssize_t n = fd_ >= 0 ? ::write(fd_, data, left) : -1;
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw Error("video.write", "ffmpeg stopped accepting frames: " + LogTail(log_path_), {.file = params_.path});
+    if (n <= 0)
+      throw Error("video.write", "ffmpeg stopped accepting frames: " + LogTail(log_path_), {.file = params_.path});
     data += n;
     left -= static_cast<size_t>(n);
   }
@@ -133,9 +139,9 @@ void VideoWriter::AddFrame(const image::Image& frame) { AddFrame(image::Image(fr
 
 void VideoWriter::AddFrame(image::Image&& frame) {
   if (frame.width != params_.width || frame.height != params_.height) {
-    throw Error("video.frame_size", "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
-                                        ", video is " + std::to_string(params_.width) + "x" +
-                                        std::to_string(params_.height),
+    throw Error("video.frame_size",
+                "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) + ", video is " +
+                    std::to_string(params_.width) + "x" + std::to_string(params_.height),
                 {.file = params_.path});
   }
   if (fd_ < 0) throw Error("video.write", "video already finished or aborted", {.file = params_.path});

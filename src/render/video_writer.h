@@ -19,15 +19,15 @@
 namespace gesture::render {
 
 struct VideoParams {
-  std::string path;        // output .mp4
+  std::string path;  // output .mp4
   int width = 640;
   int height = 480;
   double fps = 30.0;
   std::string audio_path;  // WAV to mux; empty for a silent video
   int crf = 23;            // x264 quality (lower is better)
   std::string preset = "veryfast";
-  int threads = 0;         // x264 threads; 0: x264's default (1.5 per core)
-  int queue_frames = 4;    // frames waiting for the writer thread; 0: write on the caller's thread
+  int threads = 0;                // x264 threads; 0: x264's default (1.5 per core)
+  int queue_frames = 4;           // frames waiting for the writer thread; 0: write on the caller's thread
   std::string ffmpeg = "ffmpeg";  // the program; tests substitute a script that reads stdin
 };
 

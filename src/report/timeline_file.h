@@ -36,7 +36,7 @@ struct TimelineDropped {
   std::string word;
   int word_index = 0;
   double word_onset_ms = 0.0;
-  std::string clip;       // "" when no clip was chosen
+  std::string clip;  // "" when no clip was chosen
   std::string reason_id;
   std::string reason;
 };

@@ -48,17 +48,16 @@ std::optional<SyncSummary> ReadSync(const JsonReader& r, const json& summary) {
     return std::nullopt;
   }
   SyncSummary sync;
-  for (auto [key, score] : {std::pair{"beat_consistency", &sync.beat_consistency},
-                            std::pair{"beat_align", &sync.beat_align}}) {
+  for (auto [key, score] :
+       {std::pair{"beat_consistency", &sync.beat_consistency}, std::pair{"beat_align", &sync.beat_align}}) {
     *score = r.OptionalNumber(summary, key, "summary");
     if (*score && !(**score >= 0.0 && **score <= 1.0)) r.Fail(JsonField("summary", key), "expected a score in [0, 1]");
   }
   if (summary.contains("sync_counts")) {
     const json& counts = r.Object(summary, "sync_counts", "summary");
-    for (auto [key, count] : {std::pair{"audio_onsets", &sync.audio_onsets},
-                              std::pair{"bc_motion_beats", &sync.bc_motion_beats},
-                              std::pair{"beat_align_motion_beats", &sync.beat_align_motion_beats},
-                              std::pair{"joints", &sync.joints}}) {
+    for (auto [key, count] :
+         {std::pair{"audio_onsets", &sync.audio_onsets}, std::pair{"bc_motion_beats", &sync.bc_motion_beats},
+          std::pair{"beat_align_motion_beats", &sync.beat_align_motion_beats}, std::pair{"joints", &sync.joints}}) {
       *count = r.Integer(counts, key, "summary.sync_counts");
       if (*count < 0) r.Fail(JsonField("summary.sync_counts", key), "expected a count >= 0");
     }

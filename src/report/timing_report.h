@@ -27,20 +27,20 @@ struct PlannedStroke {
   double word_onset_ms = 0.0;
   std::string clip;
   std::string stroke_joint;
-  int stroke_direction = 0;       // +1 / -1: the stroke is a maximum / minimum of the stroke joint; 0: unknown
-  double start_ms = 0.0;          // clip start in playback time
-  double entry_ms = 0.0;          // the robot leaves the previous gesture here (after start_ms when co-articulated:
-                                  // the hand-over plus the clip's actuator lag); the search starts no earlier
+  int stroke_direction = 0;  // +1 / -1: the stroke is a maximum / minimum of the stroke joint; 0: unknown
+  double start_ms = 0.0;     // clip start in playback time
+  double entry_ms = 0.0;     // the robot leaves the previous gesture here (after start_ms when co-articulated:
+                             // the hand-over plus the clip's actuator lag); the search starts no earlier
   double planned_stroke_ms = 0.0;
-  double end_ms = 0.0;            // clip end (or cut point)
+  double end_ms = 0.0;  // clip end (or cut point)
 };
 
 struct MeasuredStroke {
   PlannedStroke planned;
   double sim_stroke_ms = 0.0;
-  double delta_ms = 0.0;                    // sim_stroke_ms - word_onset_ms
+  double delta_ms = 0.0;  // sim_stroke_ms - word_onset_ms
   Band band = Band::kMiss;
-  std::optional<double> frame_stroke_ms;    // from the rendered frames; null in a --no-video render
+  std::optional<double> frame_stroke_ms;  // from the rendered frames; null in a --no-video render
   std::optional<double> frame_delta_ms;
 };
 
@@ -50,9 +50,9 @@ struct SyncSummary {
   std::optional<double> beat_consistency;  // BEAT/EMAGE BC; nullopt when the audio has no onsets or no joint moved
   std::optional<double> beat_align;        // AIST++ BeatAlign; nullopt when the audio has no onsets
   int audio_onsets = 0;
-  int bc_motion_beats = 0;                 // per-joint motion beats, summed over the joints
-  int beat_align_motion_beats = 0;         // kinetic-envelope motion beats
-  int joints = 0;                          // moving joints both scores used
+  int bc_motion_beats = 0;          // per-joint motion beats, summed over the joints
+  int beat_align_motion_beats = 0;  // kinetic-envelope motion beats
+  int joints = 0;                   // moving joints both scores used
 };
 
 struct TimingSummary {
@@ -62,11 +62,11 @@ struct TimingSummary {
   int miss = 0;
   double mean_delta_ms = 0.0;
   double max_abs_delta_ms = 0.0;
-  double mean_sim_lag_ms = 0.0;             // mean sim_stroke - planned_stroke (actuator tracking lag)
+  double mean_sim_lag_ms = 0.0;  // mean sim_stroke - planned_stroke (actuator tracking lag)
   std::optional<double> max_sim_frame_disagreement_ms;
   double frame_period_ms = 0.0;
-  bool pass = false;                        // every gesture within the lenient band
-  std::optional<SyncSummary> sync;          // written as beat_consistency, beat_align, sync_counts when set
+  bool pass = false;                // every gesture within the lenient band
+  std::optional<SyncSummary> sync;  // written as beat_consistency, beat_align, sync_counts when set
 };
 
 struct TimingReport {

@@ -81,7 +81,8 @@ ReviewData ReviewDataFromJson(const RenderJson& in, const ReviewParams& params) 
     const JsonReader wd(in.words_name, "review.input");
     data.text = wd.OptionalString(in.words, "text", "");
     data.speech_source = wd.OptionalString(in.words, "source", "");
-    if (const auto d = wd.OptionalNumber(in.words, "duration_ms", "")) data.duration_ms = std::max(data.duration_ms, *d);
+    if (const auto d = wd.OptionalNumber(in.words, "duration_ms", ""))
+      data.duration_ms = std::max(data.duration_ms, *d);
   }
   if (!in.prediction.is_null()) {
     const JsonReader pr(in.prediction_name, "review.input");

@@ -46,7 +46,7 @@ struct ReviewData {
   std::vector<ReviewDropped> dropped;
   report::TimingSummary summary;  // timing.json's summary
   report::BandLimits bands;       // the bands the report was judged by
-  int lanes = 1;  // rows of the gesture track (max lane + 1)
+  int lanes = 1;                  // rows of the gesture track (max lane + 1)
 };
 
 // The parsed files of one render; `prediction` and `words` may be null (the page then says "unknown" and takes

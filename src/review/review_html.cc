@@ -24,14 +24,10 @@ std::string ScriptJson(const nlohmann::json& j) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
-    if (c == '<')
-      out += "\\u003c";
-    else if (c == '>')
-      out += "\\u003e";
-    else if (c == '&')
-      out += "\\u0026";
-    else
-      out += c;
+    if (c == '<') out += "\\u003c";
+    else if (c == '>') out += "\\u003e";
+    else if (c == '&') out += "\\u0026";
+    else out += c;
   }
   return out;
 }
@@ -370,23 +366,12 @@ std::string EscapeHtml(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
     }
   }
   return out;
@@ -463,8 +448,8 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   if (!data.speech_source.empty()) Row(h, "speech", EscapeHtml(data.speech_source));
   Row(h, "duration", FormatMs(data.duration_ms) + " ms");
   Row(h, "bands",
-      "tight " + FormatMs(data.bands.tight_min_ms) + " to " + FormatMs(data.bands.tight_max_ms) + " ms, lenient |delta| &le; " +
-          FormatMs(data.bands.lenient_abs_ms) + " ms");
+      "tight " + FormatMs(data.bands.tight_min_ms) + " to " + FormatMs(data.bands.tight_max_ms) +
+          " ms, lenient |delta| &le; " + FormatMs(data.bands.lenient_abs_ms) + " ms");
   Row(h, "result", EscapeHtml(SummaryText(s)));
   Row(h, "mean delta", FormatMs(s.mean_delta_ms) + " ms");
   Row(h, "max |delta|", FormatMs(s.max_abs_delta_ms) + " ms");

@@ -68,7 +68,10 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
   for (size_t i = 0; i < tl.words().size(); ++i) {
     const WordTiming& w = tl.words()[i];
     auto it = by_word.find(static_cast<int>(i));
-    words.push_back({{"index", i}, {"text", w.text}, {"start_ms", Ms(w.start_ms)}, {"end_ms", Ms(w.end_ms)},
+    words.push_back({{"index", i},
+                     {"text", w.text},
+                     {"start_ms", Ms(w.start_ms)},
+                     {"end_ms", Ms(w.end_ms)},
                      {"gesture", it == by_word.end() ? ordered_json(nullptr) : ordered_json(it->second->clip)}});
   }
   doc["words"] = words;

@@ -16,7 +16,7 @@
 namespace gesture::schedule {
 
 nlohmann::ordered_json TimelineToJson(const Timeline& timeline);  // keys in the documented order
-std::string TimelineToJsonText(const Timeline& timeline);  // 2-space indented, trailing newline
+std::string TimelineToJsonText(const Timeline& timeline);         // 2-space indented, trailing newline
 std::string TimelineToBml(const Timeline& timeline);
 std::string TimelineToWebVtt(const Timeline& timeline);
 

@@ -20,8 +20,7 @@ const animation::IntensityBin* FindBin(const animation::Library& library, const 
 }
 
 // The bin that lists `clip` for `emotion`, else for any emotion; nullptr when no entry lists it.
-const animation::IntensityBin* BinListing(const animation::Library& library, const std::string& clip,
-                                          Emotion emotion) {
+const animation::IntensityBin* BinListing(const animation::Library& library, const std::string& clip, Emotion emotion) {
   auto lists = [&](Emotion e, const animation::IntensityBin& bin) {
     for (const auto& c : library.ClipsFor(e, bin.name)) {
       if (c->name() == clip) return true;
@@ -102,8 +101,9 @@ std::vector<const text::WordOverride*> OverridesByWord(const std::vector<text::W
                   {.field = field});
     }
     if (by_word[static_cast<size_t>(o.word_index)]) {
-      throw Error("schedule.params", "a second override for word " + std::to_string(o.word_index) + " ('" + o.word +
-                                         "'); expected at most one per word",
+      throw Error("schedule.params",
+                  "a second override for word " + std::to_string(o.word_index) + " ('" + o.word +
+                      "'); expected at most one per word",
                   {.field = field});
     }
     by_word[static_cast<size_t>(o.word_index)] = &o;

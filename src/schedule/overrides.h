@@ -23,9 +23,9 @@ namespace gesture::schedule {
 
 // One word as its prediction and its override (or none) decide it.
 struct ResolvedWord {
-  bool placed = false;  // force: true; none: false; otherwise the prediction's placement
-  bool forced = false;  // placed by a "force" mark
-  double intensity = 0.0;  // force with bin= (or a clip listed under a bin): that bin's centre; else predicted
+  bool placed = false;      // force: true; none: false; otherwise the prediction's placement
+  bool forced = false;      // placed by a "force" mark
+  double intensity = 0.0;   // force with bin= (or a clip listed under a bin): that bin's centre; else predicted
   std::string bin;          // bin name (placed words only)
   animation::ClipPtr clip;  // the clip a clip= mark names; nullptr: the scheduler picks a variant of (emotion, bin)
   double lead_ms = 0.0;     // lead= if given, else the default lead

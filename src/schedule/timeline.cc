@@ -13,7 +13,7 @@ namespace gesture::schedule {
 
 namespace {
 
-constexpr double kBlendStepMs = 2.0;      // sampling of the blend check (the control step of the simulation)
+constexpr double kBlendStepMs = 2.0;     // sampling of the blend check (the control step of the simulation)
 constexpr double kHandoffStepMs = 10.0;  // hand-over times tried, from the earliest possible on
 
 double SmoothStep(double x) {
@@ -67,8 +67,8 @@ void AddGestures(const std::vector<const ScheduledGesture*>& gestures, double t_
 // Time (ms, 1 ms steps) of the peak of g's stroke joint, in its stroke direction and measured from home, over the
 // window the timing check searches around g's commanded stroke, with `active` blended; nullopt if g has no
 // stroke direction.
-std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGesture*>& active,
-                                          const ScheduledGesture& g, const animation::RobotLimits& robot) {
+std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGesture*>& active, const ScheduledGesture& g,
+                                          const animation::RobotLimits& robot) {
   const int sign = g.clip_ptr->StrokeDirection();
   const auto joint = std::find_if(robot.joints.begin(), robot.joints.end(),
                                   [&](const auto& jl) { return jl.name == g.clip_ptr->stroke_joint(); });
@@ -87,9 +87,8 @@ std::optional<double> BlendedStrokePeakMs(const std::vector<const ScheduledGestu
   return best_t;
 }
 
-std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGesture* prev,
-                       const ScheduledGesture& next, double blend_start_ms, const animation::RobotLimits& robot,
-                       const ScheduleParams& p) {
+std::string CheckBlend(const ScheduledGesture* before_prev, const ScheduledGesture* prev, const ScheduledGesture& next,
+                       double blend_start_ms, const animation::RobotLimits& robot, const ScheduleParams& p) {
   std::vector<const ScheduledGesture*> active{&next};
   if (prev) active.push_back(prev);
   if (before_prev) active.push_back(before_prev);
@@ -180,9 +179,10 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       const WordTiming& w = timings[static_cast<size_t>(p.word_index)];
       // Same word up to case and apostrophe form ("Don't" / "don’t"), as text::NormalizeWord folds them.
       if (text::NormalizeWord(p.word) != text::NormalizeWord(w.text))
-        throw Error("schedule.word_mismatch",
-                    "prediction word '" + p.word + "' but timing " + std::to_string(p.word_index) + " is '" + w.text + "'",
-                    {.field = field});
+        throw Error(
+            "schedule.word_mismatch",
+            "prediction word '" + p.word + "' but timing " + std::to_string(p.word_index) + " is '" + w.text + "'",
+            {.field = field});
       // The prediction's placement and intensity, or what the word's mark makes of them (force/none, clip=, bin=,
       // lead=; overrides.h).
       const ResolvedWord r =
@@ -191,8 +191,8 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       // Deterministic choice among the bin's variants (animation::Library::ChooseVariant): by word index, never
       // the clip of the gesture placed just before when the bin has another.
       if (kept_previous) previous_clip = (*kept_previous)[static_cast<size_t>(p.word_index)];
-      const animation::ClipPtr& clip =
-          r.clip ? r.clip : library.ChooseVariant(emotion, r.bin, p.word_index, previous_clip);
+      const animation::ClipPtr& clip = r.clip ? r.clip
+                                              : library.ChooseVariant(emotion, r.bin, p.word_index, previous_clip);
       ScheduledGesture g;
       g.word = w.text;
       g.word_index = p.word_index;
@@ -205,8 +205,8 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       // inside it.
       const auto bin_it = std::find_if(library.bins().begin(), library.bins().end(),
                                        [&](const animation::IntensityBin& b) { return b.name == r.bin; });
-      g.amplitude = animation::AmplitudeScale(*clip, bin_it != library.bins().end() ? *bin_it : library.BinFor(g.intensity),
-                                              g.intensity);
+      g.amplitude = animation::AmplitudeScale(
+          *clip, bin_it != library.bins().end() ? *bin_it : library.BinFor(g.intensity), g.intensity);
       previous_clip = clip->name();
       g.joint_of_track = MapTracks(*clip, tl.joint_names_);
       g.planned_stroke_ms = w.start_ms + r.lead_ms;

@@ -31,8 +31,8 @@ struct ScheduleParams {
   double blend_ms = 150.0;  // shortest fade-out of a gesture that is cut (by the next one or the audio end)
   // A fade is lengthened so that fading alone moves no joint faster than this fraction of its velocity limit.
   double fade_speed_fraction = 0.5;
-  double idle_weight = 1.0;     // the idle clip is added to every pose with this weight
-  double audio_end_ms = -1.0;   // end of the audio; < 0 means the end of the last word
+  double idle_weight = 1.0;    // the idle clip is added to every pose with this weight
+  double audio_end_ms = -1.0;  // end of the audio; < 0 means the end of the last word
   // Clip name -> how much later than commanded the robot's stroke happens (actuator tracking lag, measured by
   // check::CalibrateStrokeLag). Such a clip is started that much earlier, so that the stroke the robot really
   // makes lands at onset + lead. Clips not listed get 0 (a realizer without a robot model).
@@ -47,8 +47,8 @@ struct ScheduleParams {
   // targets stay within velocity_fraction x each joint's velocity limit and its stroke is still the peak of
   // its stroke joint; otherwise the rules without co-articulation apply (drop the weaker, or drop before the start).
   bool coarticulate = true;
-  double velocity_fraction = 1.0;    // share of the URDF velocity limit a blended transition may use
-  double stroke_visible_ms = 20.0;   // the blended stroke joint must peak within this of the commanded stroke
+  double velocity_fraction = 1.0;   // share of the URDF velocity limit a blended transition may use
+  double stroke_visible_ms = 20.0;  // the blended stroke joint must peak within this of the commanded stroke
   // Word index -> why its gesture cannot be played: it is dropped (stroke_unreachable) with that reason. The
   // pipeline fills it when the simulated robot misses the tight band on a blend (pipeline::BuildVerifiedTimeline).
   std::map<int, std::string> unreachable_words;
@@ -63,9 +63,9 @@ inline constexpr const char* kDropUnreachable = "stroke_unreachable";
 
 // How a kept gesture differs from its plan (ScheduledGesture::adjustment).
 inline constexpr const char* kAdjustNone = "";
-inline constexpr const char* kAdjustShifted = "shifted_to_start";  // started at 0, stroke later than planned
-inline constexpr const char* kAdjustCutByNext = "cut_by_next";     // faded out when the next gesture starts
-inline constexpr const char* kAdjustCutAtEnd = "cut_at_audio_end"; // faded out to be home at the audio end
+inline constexpr const char* kAdjustShifted = "shifted_to_start";     // started at 0, stroke later than planned
+inline constexpr const char* kAdjustCutByNext = "cut_by_next";        // faded out when the next gesture starts
+inline constexpr const char* kAdjustCutAtEnd = "cut_at_audio_end";    // faded out to be home at the audio end
 inline constexpr const char* kAdjustCoarticulated = "coarticulated";  // entered from the previous gesture's stroke
 inline constexpr const char* kAdjustBlendedIntoNext = "blended_into_next";  // faded into the next gesture's stroke
 inline constexpr const char* kAdjustEnteredLate = "entered_late";  // started at 0 part-way into its preparation
@@ -80,19 +80,19 @@ struct ScheduledGesture {
   // Joint values of the clip are multiplied by this (animation::AmplitudeScale: follows the intensity inside its
   // bin; 1 for a clip without "amplitude").
   double amplitude = 1.0;
-  double start_ms = 0.0;          // clip time 0 is placed here
-  double planned_stroke_ms = 0.0; // where the robot's stroke should land: start_ms + clip stroke + stroke_lag_ms
-  double stroke_lag_ms = 0.0;     // ScheduleParams::stroke_lag_ms of the clip: the clip's own stroke sync point
-                                  // is commanded this much before planned_stroke_ms
-  double end_ms = 0.0;            // the gesture contributes nothing from here on
-  double fade_start_ms = 0.0;     // weight 1 until here, smooth fade to 0 at end_ms (== end_ms when uncut)
+  double start_ms = 0.0;           // clip time 0 is placed here
+  double planned_stroke_ms = 0.0;  // where the robot's stroke should land: start_ms + clip stroke + stroke_lag_ms
+  double stroke_lag_ms = 0.0;      // ScheduleParams::stroke_lag_ms of the clip: the clip's own stroke sync point
+                                   // is commanded this much before planned_stroke_ms
+  double end_ms = 0.0;             // the gesture contributes nothing from here on
+  double fade_start_ms = 0.0;      // weight 1 until here, smooth fade to 0 at end_ms (== end_ms when uncut)
   // Weight 0 before entry_ms, smooth rise to 1 at full_weight_ms (both == start_ms unless co-articulated or
   // entered late: then the clip's preparation plays faded in, from the previous stroke or the audio start).
   double entry_ms = 0.0;
   double full_weight_ms = 0.0;
-  int coarticulated_from = -1;    // word_index of the gesture this one was blended from, -1 if none
-  bool forced = false;            // placed by a 'force' mark (docs/markup.md): wins overlaps with unforced ones
-  std::string adjustment;         // kAdjust*
+  int coarticulated_from = -1;  // word_index of the gesture this one was blended from, -1 if none
+  bool forced = false;          // placed by a 'force' mark (docs/markup.md): wins overlaps with unforced ones
+  std::string adjustment;       // kAdjust*
   animation::ClipPtr clip_ptr;
   std::vector<int> joint_of_track;  // clip track -> index into Timeline::joint_names(), -1 if unknown
 

@@ -15,7 +15,8 @@ namespace gesture::sim {
 PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string& source, const SimModel& model) {
   const nlohmann::json doc = ParseJsonText(json_text, source, "pose.parse");
   if (!doc.is_object() || !doc.contains("keyframes") || !doc["keyframes"].is_array() || doc["keyframes"].empty()) {
-    throw Error("pose.field", "expected an object with a non-empty array 'keyframes'", {.file = source, .field = "keyframes"});
+    throw Error("pose.field", "expected an object with a non-empty array 'keyframes'",
+                {.file = source, .field = "keyframes"});
   }
   PoseSequence seq;
   std::vector<double> current(model.joints().size(), 0.0);
@@ -40,7 +41,8 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     last_time = t;
     if (key.contains("targets")) {
       if (!key["targets"].is_object()) {
-        throw Error("pose.field", "'targets' must map joint names to numbers", {.file = source, .field = field + ".targets"});
+        throw Error("pose.field", "'targets' must map joint names to numbers",
+                    {.file = source, .field = field + ".targets"});
       }
       for (const auto& [name, value] : key["targets"].items()) {
         const std::string vfield = field + ".targets." + name;
@@ -54,8 +56,9 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
         const Joint& joint = model.joints()[static_cast<size_t>(index)];
         const double v = value.get<double>();
         if (v < joint.lower || v > joint.upper) {
-          throw Error("pose.range", "value " + std::to_string(v) + " outside the joint range [" +
-                                        std::to_string(joint.lower) + ", " + std::to_string(joint.upper) + "]",
+          throw Error("pose.range",
+                      "value " + std::to_string(v) + " outside the joint range [" + std::to_string(joint.lower) + ", " +
+                          std::to_string(joint.upper) + "]",
                       {.file = source, .field = vfield});
         }
         current[static_cast<size_t>(index)] = v;
@@ -67,7 +70,8 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
   if (doc.contains("duration_s")) {
     const nlohmann::json& d = doc["duration_s"];
     if (!d.is_number()) {
-      throw Error("pose.field", std::string("expected a number, got ") + d.type_name(), {.file = source, .field = "duration_s"});
+      throw Error("pose.field", std::string("expected a number, got ") + d.type_name(),
+                  {.file = source, .field = "duration_s"});
     }
     seq.duration_s_ = d.get<double>();
     if (!std::isfinite(seq.duration_s_) || seq.duration_s_ > kMaxPoseDurationS) {
@@ -78,7 +82,8 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     }
   }
   if (!(seq.duration_s_ >= last_time)) {
-    throw Error("pose.field", "duration_s must be at least the last keyframe time", {.file = source, .field = "duration_s"});
+    throw Error("pose.field", "duration_s must be at least the last keyframe time",
+                {.file = source, .field = "duration_s"});
   }
   return seq;
 }

@@ -139,14 +139,19 @@ double SimState::JointVelocity(std::string_view joint_name) const {
 }
 
 std::vector<std::string> SimState::Warnings() const {
-  static const char* kNames[mjNWARNING] = {"near-singular inertia", "contact list full", "constraint list full",
-                                           "visual geom list full", "bad qpos", "bad qvel", "bad qacc",
+  static const char* kNames[mjNWARNING] = {"near-singular inertia",
+                                           "contact list full",
+                                           "constraint list full",
+                                           "visual geom list full",
+                                           "bad qpos",
+                                           "bad qvel",
+                                           "bad qacc",
                                            "bad ctrl"};
   std::vector<std::string> out = handler_warnings_;
   for (int i = 0; i < mjNWARNING; ++i) {
     if (data_->warning[i].number > 0) {
-      out.push_back(std::string(kNames[i]) + " (" + std::to_string(data_->warning[i].number) +
-                    " times, last info " + std::to_string(data_->warning[i].lastinfo) + ")");
+      out.push_back(std::string(kNames[i]) + " (" + std::to_string(data_->warning[i].number) + " times, last info " +
+                    std::to_string(data_->warning[i].lastinfo) + ")");
     }
   }
   return out;
@@ -191,7 +196,8 @@ std::string TrajectoryCsvHeader(const std::vector<std::string>& joint_names) {
   return out;
 }
 
-void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q, const std::vector<double>& v) {
+void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q,
+                            const std::vector<double>& v) {
   out += FormatFixed(time_s, 4);
   for (double x : q) out.append(",").append(FormatFixed(x, 6));
   for (double x : v) out.append(",").append(FormatFixed(x, 6));

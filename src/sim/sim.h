@@ -130,6 +130,7 @@ struct Trajectory {
 // ToCsv one piece at a time, for writers that stream the trajectory to a file as the simulation runs: the header
 // line, then one line per sample (q and v hold one value per joint, in joint_names order).
 std::string TrajectoryCsvHeader(const std::vector<std::string>& joint_names);
-void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q, const std::vector<double>& v);
+void AppendTrajectoryCsvRow(std::string& out, double time_s, const std::vector<double>& q,
+                            const std::vector<double>& v);
 
 }  // namespace gesture::sim

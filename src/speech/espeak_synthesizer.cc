@@ -37,7 +37,8 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
     }
   }
   if (collector == nullptr) collector = static_cast<Collector*>(events->user_data);
-  if (collector != nullptr && wav != nullptr && count > 0) collector->samples.insert(collector->samples.end(), wav, wav + count);
+  if (collector != nullptr && wav != nullptr && count > 0)
+    collector->samples.insert(collector->samples.end(), wav, wav + count);
   return 0;  // continue
 }
 
@@ -123,7 +124,8 @@ std::string ReadChild(int fd, pid_t child, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   char buffer[1 << 16];
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       ::kill(child, SIGKILL);
       ::waitpid(child, nullptr, 0);
@@ -171,8 +173,9 @@ class StreamReader {
 
 void CheckRange(const char* field, int value, int lo, int hi) {
   if (value < lo || value > hi) {
-    throw Error("speech.params", "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
-                                     std::to_string(value), {.field = field});
+    throw Error("speech.params",
+                "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(value),
+                {.field = field});
   }
 }
 

@@ -31,8 +31,7 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
       if (!EndsWith(name, " - words")) continue;
       if (!tier_name.empty()) {
         throw Error("timings.mfa",
-                    "several speakers' word tiers ('" + tier_name + "', '" + name +
-                        "'); give one speaker's alignment",
+                    "several speakers' word tiers ('" + tier_name + "', '" + name + "'); give one speaker's alignment",
                     {.file = file, .field = "tiers"});
       }
       tier_name = name;
@@ -54,7 +53,8 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
     const nlohmann::json& e = entries[i];
     const std::string where = field + "[" + std::to_string(i) + "]";
     if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_string()) {
-      throw Error("timings.mfa", "expected [start_s, end_s, \"label\"], got " + e.dump(), {.file = file, .field = where});
+      throw Error("timings.mfa", "expected [start_s, end_s, \"label\"], got " + e.dump(),
+                  {.file = file, .field = where});
     }
     const double start = e[0].get<double>(), end = e[1].get<double>();
     if (!std::isfinite(start) || !std::isfinite(end) || start < 0.0 || end < start || end > kMaxTimingSeconds) {
@@ -70,7 +70,8 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
   }
   if (root.contains("end")) {
     const nlohmann::json& e = root["end"];
-    if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0.0 || e.get<double>() > kMaxTimingSeconds)
+    if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0.0 ||
+        e.get<double>() > kMaxTimingSeconds)
       throw Error("timings.mfa", "expected the recording's end in seconds within [0, 86400], got " + e.dump(),
                   {.file = file, .field = "end"});
     out.duration_ms = e.get<double>() * 1000.0;

@@ -34,10 +34,10 @@ struct SpeechParams {
 void ValidateSpeechParams(const SpeechParams& params);
 
 struct Utterance {
-  std::string text;              // the UTF-8 text that was spoken (or that the imported timings belong to)
-  int sample_rate = 0;           // Hz (espeak-ng: 22050)
-  std::vector<int16_t> samples;  // mono PCM16
-  std::vector<WordTiming> words; // one per text::SplitWords(text) word, in order
+  std::string text;               // the UTF-8 text that was spoken (or that the imported timings belong to)
+  int sample_rate = 0;            // Hz (espeak-ng: 22050)
+  std::vector<int16_t> samples;   // mono PCM16
+  std::vector<WordTiming> words;  // one per text::SplitWords(text) word, in order
 
   double duration_ms() const {
     return sample_rate > 0 ? 1000.0 * static_cast<double>(samples.size()) / sample_rate : 0.0;

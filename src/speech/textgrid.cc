@@ -219,14 +219,14 @@ class Parser {
     const std::string tier_field = "item[" + std::to_string(index) + "].";
     Time("xmin of " + named, tier_field + "xmin");
     Time("xmax of " + named, tier_field + "xmax");
-    const int count = Count("number of " + std::string(cls.text == "IntervalTier" ? "intervals" : "points") +
-                            " of " + named);
+    const int count =
+        Count("number of " + std::string(cls.text == "IntervalTier" ? "intervals" : "points") + " of " + named);
     for (int i = 0; i < count; ++i) {
-      const std::string item = (cls.text == "IntervalTier" ? "interval " : "point ") + std::to_string(i + 1) +
-                               " of " + named;
+      const std::string item = (cls.text == "IntervalTier" ? "interval " : "point ") + std::to_string(i + 1) + " of " +
+                               named;
       Interval interval;
-      const std::string item_field =
-          tier_field + (cls.text == "IntervalTier" ? "intervals[" : "points[") + std::to_string(i + 1) + "].";
+      const std::string item_field = tier_field + (cls.text == "IntervalTier" ? "intervals[" : "points[") +
+                                     std::to_string(i + 1) + "].";
       const Token first = Expect(TokenKind::kNumber, (cls.text == "IntervalTier" ? "xmin of " : "time of ") + item);
       CheckTime(first, (cls.text == "IntervalTier" ? "xmin of " : "time of ") + item,
                 item_field + (cls.text == "IntervalTier" ? "xmin" : "number"));
@@ -325,7 +325,7 @@ std::string DecodeTextGridBytes(const std::string& b, const std::string& file) {
   }
   if (at(0) == 0xFF && at(1) == 0xFE) return DecodeUtf16(b, 2, false, file);
   if (at(0) == 0xFE && at(1) == 0xFF) return DecodeUtf16(b, 2, true, file);
-  if (at(0) == 0 && at(1) != 0 && at(1) < 0x80) return DecodeUtf16(b, 0, true, file);   // no BOM, ASCII header
+  if (at(0) == 0 && at(1) != 0 && at(1) < 0x80) return DecodeUtf16(b, 0, true, file);  // no BOM, ASCII header
   if (at(1) == 0 && at(0) != 0 && at(0) < 0x80) return DecodeUtf16(b, 0, false, file);
   std::string utf8 = (at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) ? b.substr(3) : b;
   if (FirstInvalidUtf8(utf8) < 0) return utf8;
@@ -366,7 +366,8 @@ ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file,
   }
   if (chosen == nullptr) {
     std::string names;
-    for (const Tier& t : grid.tiers) names += (names.empty() ? "" : ", ") + ("\"" + t.name + "\" (" + t.tier_class + ")");
+    for (const Tier& t : grid.tiers)
+      names += (names.empty() ? "" : ", ") + ("\"" + t.name + "\" (" + t.tier_class + ")");
     throw Error("textgrid.tier",
                 "no IntervalTier to read words from (tiers: " + (names.empty() ? std::string("none") : names) + ")",
                 {.file = file, .line = 1});

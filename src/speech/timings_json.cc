@@ -77,11 +77,15 @@ std::vector<size_t> WordElementOffsets(const std::string& s) {
 
 class WordReader {
  public:
-  WordReader(const std::string& file, const std::string& bytes) : file_(file), offsets_(WordElementOffsets(bytes)), bytes_(bytes) {}
+  WordReader(const std::string& file, const std::string& bytes)
+      : file_(file), offsets_(WordElementOffsets(bytes)), bytes_(bytes) {}
 
   [[noreturn]] void Fail(size_t index, const std::string& field, const std::string& message) const {
     const int line = index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0;
-    throw Error("timings.json", message, {.file = file_, .line = line, .field = "words[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field)});
+    throw Error("timings.json", message,
+                {.file = file_,
+                 .line = line,
+                 .field = "words[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field)});
   }
 
   int Line(size_t index) const { return index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0; }
@@ -126,7 +130,8 @@ class WordReader {
   }
 
   TimedWord Read(size_t index, const json& w) const {
-    if (!w.is_object()) Fail(index, "", "expected an object {\"word\", \"start_ms\", \"end_ms\"}, found " + std::string(w.type_name()));
+    if (!w.is_object())
+      Fail(index, "", "expected an object {\"word\", \"start_ms\", \"end_ms\"}, found " + std::string(w.type_name()));
     TimedWord out;
     out.line = Line(index);
     const json* word = Find(w, "word");
@@ -156,10 +161,11 @@ class WordReader {
       // Azure writes ticks as numbers and ISO-8601 durations as strings.
       out.start_ms = o->is_string() ? 1000.0 * Seconds(index, "offset", *o) : Number(index, "offset", *o) / kTicksPerMs;
       out.end_ms = out.start_ms + (d->is_string() ? 1000.0 * Seconds(index, "duration", *d)
-                                                   : Number(index, "duration", *d) / kTicksPerMs);
+                                                  : Number(index, "duration", *d) / kTicksPerMs);
     } else {
-      Fail(index, "start_ms", "missing timing: give \"start_ms\"/\"end_ms\" (ms), \"start\"/\"end\" (s) or "
-                              "\"offsetInTicks\"/\"durationInTicks\" (100 ns)");
+      Fail(index, "start_ms",
+           "missing timing: give \"start_ms\"/\"end_ms\" (ms), \"start\"/\"end\" (s) or "
+           "\"offsetInTicks\"/\"durationInTicks\" (100 ns)");
     }
     constexpr double kMaxMs = kMaxTimingSeconds * 1000.0;
     if (!std::isfinite(out.start_ms) || out.start_ms < 0.0 || out.start_ms > kMaxMs)
@@ -167,7 +173,9 @@ class WordReader {
     if (!std::isfinite(out.end_ms) || out.end_ms > kMaxMs)
       Fail(index, "end_ms", "end " + FormatNumber(out.end_ms, 10) + " ms is outside [0, 86400000] ms (24 h)");
     if (out.end_ms < out.start_ms) {
-      Fail(index, "end_ms", "word ends (" + std::to_string(out.end_ms) + " ms) before it starts (" + std::to_string(out.start_ms) + " ms)");
+      Fail(index, "end_ms",
+           "word ends (" + std::to_string(out.end_ms) + " ms) before it starts (" + std::to_string(out.start_ms) +
+               " ms)");
     }
     return out;
   }
@@ -189,12 +197,15 @@ std::string EncodeTimingsJson(const TimingsDocument& doc) {
                      {"char_begin", w.char_begin},
                      {"char_end", w.char_end}});
   }
-  nlohmann::ordered_json out = {{"format", kFormatName}, {"version", kFormatVersion}, {"text", doc.text},
-              {"duration_ms", RoundMs(doc.duration_ms)}};
+  nlohmann::ordered_json out = {{"format", kFormatName},
+                                {"version", kFormatVersion},
+                                {"text", doc.text},
+                                {"duration_ms", RoundMs(doc.duration_ms)}};
   if (!doc.source.empty()) out["source"] = doc.source;
   // One word per line keeps the file readable and diffable.
   std::string body = "{\n";
-  for (auto it = out.begin(); it != out.end(); ++it) body += "  " + nlohmann::ordered_json(it.key()).dump() + ": " + it.value().dump() + ",\n";
+  for (auto it = out.begin(); it != out.end(); ++it)
+    body += "  " + nlohmann::ordered_json(it.key()).dump() + ": " + it.value().dump() + ",\n";
   body += "  \"words\": [";
   for (size_t i = 0; i < words.size(); ++i) body += std::string(i == 0 ? "\n" : ",\n") + "    " + words[i].dump();
   body += words.empty() ? "]\n}\n" : "\n  ]\n}\n";
@@ -244,8 +255,9 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
   for (size_t i = 0; i < words->size(); ++i) {
     TimedWord w = reader.Read(i, (*words)[i]);
     if (!out.words.empty() && w.start_ms + 1e-9 < out.words.back().start_ms) {
-      reader.Fail(i, "start_ms", "words must be in time order (starts at " + std::to_string(w.start_ms) +
-                                     " ms, before the previous word's " + std::to_string(out.words.back().start_ms) + " ms)");
+      reader.Fail(i, "start_ms",
+                  "words must be in time order (starts at " + std::to_string(w.start_ms) +
+                      " ms, before the previous word's " + std::to_string(out.words.back().start_ms) + " ms)");
     }
     out.words.push_back(std::move(w));
   }

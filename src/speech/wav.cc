@@ -55,7 +55,8 @@ ParsedHeader ParseHeader(const std::string& b, const std::string& file) {
       h.info.channels = GetU16(b, body + 2);
       h.info.sample_rate = static_cast<int>(GetU32(b, body + 4));
       h.info.bits_per_sample = GetU16(b, body + 14);
-      if (format == kFormatExtensible && size >= 40) format = GetU16(b, body + 24);  // sub-format GUID's first two bytes
+      if (format == kFormatExtensible && size >= 40)
+        format = GetU16(b, body + 24);  // sub-format GUID's first two bytes
       if (format != kFormatPcm) {
         Fail(file, "unsupported WAV encoding (format tag " + std::to_string(format) +
                        "); expected integer PCM, 16 bits per sample");

@@ -22,10 +22,12 @@ bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' ||
 
 // Which word an event at byte offset `at` belongs to (rule 1 of the header).
 int WordForOffset(const std::vector<text::TextWord>& words, std::string_view text, size_t at) {
-  const auto it = std::upper_bound(words.begin(), words.end(), at,
-                                   [](size_t offset, const text::TextWord& w) { return offset < static_cast<size_t>(w.char_end); });
+  const auto it = std::upper_bound(words.begin(), words.end(), at, [](size_t offset, const text::TextWord& w) {
+    return offset < static_cast<size_t>(w.char_end);
+  });
   const int next = static_cast<int>(it - words.begin());
-  if (next < static_cast<int>(words.size()) && static_cast<size_t>(words[static_cast<size_t>(next)].char_begin) <= at) return next;
+  if (next < static_cast<int>(words.size()) && static_cast<size_t>(words[static_cast<size_t>(next)].char_begin) <= at)
+    return next;
   const int prev = next - 1;
   if (prev < 0) return next;
   if (next >= static_cast<int>(words.size())) return prev;

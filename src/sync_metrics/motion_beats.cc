@@ -15,7 +15,8 @@ void CheckRate(double fps) {
 }
 
 void CheckOrder(int order) {
-  if (order < 1) throw Error("sync.params", "expected order >= 1 frame, got " + std::to_string(order), {.field = "order"});
+  if (order < 1)
+    throw Error("sync.params", "expected order >= 1 frame, got " + std::to_string(order), {.field = "order"});
 }
 
 }  // namespace
@@ -25,18 +26,21 @@ MotionSeries ResampleAtFps(const std::vector<std::string>& names, const std::vec
   CheckRate(fps);
   if (times_s.empty()) throw Error("sync.input", "the trajectory has no samples", {.field = "time_s"});
   if (positions.size() != times_s.size()) {
-    throw Error("sync.input", "the trajectory has " + std::to_string(times_s.size()) + " times but " +
-                                  std::to_string(positions.size()) + " position rows",
+    throw Error("sync.input",
+                "the trajectory has " + std::to_string(times_s.size()) + " times but " +
+                    std::to_string(positions.size()) + " position rows",
                 {.field = "position"});
   }
   for (size_t i = 0; i < times_s.size(); ++i) {
     if (positions[i].size() != names.size()) {
-      throw Error("sync.input", "expected " + std::to_string(names.size()) + " joint positions, got " +
-                                    std::to_string(positions[i].size()),
-                  {.field = "position[" + std::to_string(i) + "]"});
+      throw Error(
+          "sync.input",
+          "expected " + std::to_string(names.size()) + " joint positions, got " + std::to_string(positions[i].size()),
+          {.field = "position[" + std::to_string(i) + "]"});
     }
     if (!std::isfinite(times_s[i]) || (i > 0 && times_s[i] < times_s[i - 1])) {
-      throw Error("sync.input", "sample times must be finite and increasing", {.field = "time_s[" + std::to_string(i) + "]"});
+      throw Error("sync.input", "sample times must be finite and increasing",
+                  {.field = "time_s[" + std::to_string(i) + "]"});
     }
   }
   MotionSeries out;

@@ -22,8 +22,8 @@ namespace gesture::sync {
 // Joint positions at a fixed rate: frame k is at time k / fps.
 struct MotionSeries {
   double fps = 0.0;
-  std::vector<std::string> names;            // one per channel (joint)
-  std::vector<std::vector<double>> frames;   // [frame][channel]
+  std::vector<std::string> names;           // one per channel (joint)
+  std::vector<std::vector<double>> frames;  // [frame][channel]
   double FrameTime(int frame) const { return frame / fps; }
 };
 
@@ -44,8 +44,8 @@ MotionSeries MovingChannels(const MotionSeries& series, double min_range);
 enum class ThresholdAt { kMinimum, kWindow };
 
 struct PerJointBeatParams {
-  int order = 7;                  // frames each side (EMAGE: 7 at 30 fps, 233 ms)
-  double speed_threshold = 0.3;   // normalized speed (speed / the joint's mean speed) to exceed (EMAGE: 0.3)
+  int order = 7;                 // frames each side (EMAGE: 7 at 30 fps, 233 ms)
+  double speed_threshold = 0.3;  // normalized speed (speed / the joint's mean speed) to exceed (EMAGE: 0.3)
   ThresholdAt threshold_at = ThresholdAt::kWindow;
 };
 

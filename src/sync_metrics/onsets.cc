@@ -16,8 +16,10 @@ namespace {
 }
 
 void CheckWindows(const OnsetParams& p) {
-  const std::pair<const char*, double> windows[] = {{"pre_max_s", p.pre_max_s},   {"post_max_s", p.post_max_s},
-                                                    {"pre_avg_s", p.pre_avg_s},   {"post_avg_s", p.post_avg_s},
+  const std::pair<const char*, double> windows[] = {{"pre_max_s", p.pre_max_s},
+                                                    {"post_max_s", p.post_max_s},
+                                                    {"pre_avg_s", p.pre_avg_s},
+                                                    {"post_avg_s", p.post_avg_s},
                                                     {"wait_s", p.wait_s}};
   for (const auto& [name, value] : windows) {
     if (!(value >= 0.0) || !std::isfinite(value)) {

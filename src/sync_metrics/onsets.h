@@ -17,10 +17,10 @@
 namespace gesture::sync {
 
 struct OnsetParams {
-  int n_fft = 2048;       // STFT size (a power of two)
-  int hop_length = 512;   // samples between frames
-  int n_mels = 128;       // Slaney mel bands from 0 Hz to sample_rate / 2
-  double top_db = 80.0;   // the dB spectrogram is floored at its maximum minus this
+  int n_fft = 2048;      // STFT size (a power of two)
+  int hop_length = 512;  // samples between frames
+  int n_mels = 128;      // Slaney mel bands from 0 Hz to sample_rate / 2
+  double top_db = 80.0;  // the dB spectrogram is floored at its maximum minus this
   // Peak picking windows, in seconds, turned into frames as librosa does: floor(seconds * rate / hop), and
   // the two "post" windows get one more frame. A frame n is an onset when its envelope value is the maximum of
   // [n - pre_max, n + post_max), at least `delta` above the mean of [n - pre_avg, n + post_avg) (both windows
@@ -30,7 +30,7 @@ struct OnsetParams {
   double pre_avg_s = 0.10;
   double post_avg_s = 0.10;
   double wait_s = 0.03;
-  double delta = 0.07;    // on the envelope scaled to [0, 1]
+  double delta = 0.07;  // on the envelope scaled to [0, 1]
 };
 
 // The onset strength function: one value per STFT frame (frame t is centred on sample t * hop_length).

@@ -74,7 +74,7 @@ SyncScores ComputeSyncScores(const std::vector<float>& mono, int sample_rate, co
     selected.frames.push_back(std::move(r));
   }
   out.kinetic_beats_s = selected.names.empty() ? std::vector<double>{}
-                                                : EnvelopeMotionBeats(selected, params.beat_align_beats);
+                                               : EnvelopeMotionBeats(selected, params.beat_align_beats);
   out.beat_align = BeatAlign(out.audio_onsets_s, out.kinetic_beats_s, params.beat_align_sigma_s);
   return out;
 }

@@ -38,7 +38,7 @@ std::optional<double> BeatAlign(const std::vector<double>& audio_beats_s, const 
 
 struct SyncParams {
   OnsetParams onsets;
-  double min_joint_range = 0.01;   // joints that move less than this over the render (rad) are left out
+  double min_joint_range = 0.01;  // joints that move less than this over the render (rad) are left out
   // BC: the trajectory sampled at 30 fps (BEAT2's rate), EMAGE's minima and threshold, sigma 0.3 s.
   double bc_fps = 30.0;
   PerJointBeatParams bc_beats;
@@ -53,9 +53,9 @@ struct SyncScores {
   std::optional<double> beat_consistency;  // nullopt: no onsets in the audio, or no joint moved
   std::optional<double> beat_align;        // nullopt: no onsets in the audio
   std::vector<double> audio_onsets_s;
-  std::vector<std::string> joints;         // the moving joints both scores used
-  int bc_motion_beats = 0;                 // per-joint beats, summed over joints
-  std::vector<double> kinetic_beats_s;     // BeatAlign's motion beats
+  std::vector<std::string> joints;      // the moving joints both scores used
+  int bc_motion_beats = 0;              // per-joint beats, summed over joints
+  std::vector<double> kinetic_beats_s;  // BeatAlign's motion beats
 };
 
 // Onsets of `mono` (PCM in [-1, 1] at sample_rate) against the motion of the joints in `positions`

@@ -81,7 +81,8 @@ std::string ShapeString(const std::vector<int64_t>& shape) {
 SafetensorsFile ReadSafetensors(const std::string& path) { return ParseSafetensors(ReadFile(path), path); }
 
 SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& path) {
-  if (bytes.size() < 8) throw Error("safetensors.header", "file is shorter than the 8-byte header size", {.file = path});
+  if (bytes.size() < 8)
+    throw Error("safetensors.header", "file is shorter than the 8-byte header size", {.file = path});
   uint64_t header_size = 0;
   std::memcpy(&header_size, bytes.data(), 8);
   if (header_size > bytes.size() - 8)
@@ -89,8 +90,8 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
                 "header size " + std::to_string(header_size) + " runs past the end of the " +
                     std::to_string(bytes.size()) + "-byte file",
                 {.file = path});
-  const nlohmann::json header =
-      nlohmann::json::parse(bytes.begin() + 8, bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_size), nullptr, false);
+  const nlohmann::json header = nlohmann::json::parse(
+      bytes.begin() + 8, bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_size), nullptr, false);
   if (header.is_discarded() || !header.is_object())
     throw Error("safetensors.header", "header is not a JSON object", {.file = path});
   const uint64_t data_begin = 8 + header_size;
@@ -99,10 +100,12 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
   std::vector<std::pair<uint64_t, uint64_t>> ranges;
   for (const auto& [name, entry] : header.items()) {
     if (name == "__metadata__") {
-      if (!entry.is_object()) throw Error("safetensors.header", "__metadata__ must be an object", {.file = path, .field = name});
+      if (!entry.is_object())
+        throw Error("safetensors.header", "__metadata__ must be an object", {.file = path, .field = name});
       for (const auto& [k, v] : entry.items()) {
         if (!v.is_string())
-          throw Error("safetensors.header", "metadata values must be strings", {.file = path, .field = "__metadata__." + k});
+          throw Error("safetensors.header", "metadata values must be strings",
+                      {.file = path, .field = "__metadata__." + k});
         file.metadata[k] = v.get<std::string>();
       }
       continue;
@@ -120,7 +123,8 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     bool overflow = false;
     for (const auto& s : entry["shape"]) {
       if (!s.is_number_unsigned())
-        throw Error("safetensors.header", "shape entries must be non-negative integers", {.file = path, .field = name + ".shape"});
+        throw Error("safetensors.header", "shape entries must be non-negative integers",
+                    {.file = path, .field = name + ".shape"});
       const uint64_t extent = s.get<uint64_t>();
       if (extent > static_cast<uint64_t>(INT64_MAX) || (extent != 0 && count > UINT64_MAX / extent)) overflow = true;
       else count *= extent;
@@ -129,11 +133,13 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     if (overflow) count = 0;
     const int size = DtypeSize(t.dtype);
     if (size == 0)
-      throw Error("safetensors.dtype", "unsupported dtype " + t.dtype + " (expected F32, F16, BF16, F64, I64, I32, I16, I8, U8 or BOOL)",
+      throw Error("safetensors.dtype",
+                  "unsupported dtype " + t.dtype + " (expected F32, F16, BF16, F64, I64, I32, I16, I8, U8 or BOOL)",
                   {.file = path, .field = name + ".dtype"});
     const auto& off = entry["data_offsets"];
     if (!off[0].is_number_unsigned() || !off[1].is_number_unsigned())
-      throw Error("safetensors.header", "data_offsets must be non-negative integers", {.file = path, .field = name + ".data_offsets"});
+      throw Error("safetensors.header", "data_offsets must be non-negative integers",
+                  {.file = path, .field = name + ".data_offsets"});
     const uint64_t begin = off[0].get<uint64_t>(), end = off[1].get<uint64_t>();
     if (overflow || count > UINT64_MAX / static_cast<uint64_t>(size))
       throw Error("safetensors.shape",
@@ -143,7 +149,8 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
     if (end < begin || end > data_size || end - begin != count * static_cast<uint64_t>(size))
       throw Error("safetensors.offsets",
                   "data_offsets [" + std::to_string(begin) + ", " + std::to_string(end) + ") do not hold " +
-                      ShapeString(t.shape) + " x " + t.dtype + " within the " + std::to_string(data_size) + " data bytes",
+                      ShapeString(t.shape) + " x " + t.dtype + " within the " + std::to_string(data_size) +
+                      " data bytes",
                   {.file = path, .field = name + ".data_offsets"});
     ranges.emplace_back(begin, end);
     t.values.resize(count);
@@ -191,8 +198,9 @@ std::string SerializeSafetensors(const TensorMap& tensors, const std::map<std::s
   uint64_t offset = 0;
   for (const auto& [name, t] : tensors) {
     if (static_cast<size_t>(ElementCount(t.shape)) != t.values.size())
-      throw Error("safetensors.shape", "tensor has " + std::to_string(t.values.size()) + " values for shape " +
-                                           ShapeString(t.shape), {.field = name});
+      throw Error("safetensors.shape",
+                  "tensor has " + std::to_string(t.values.size()) + " values for shape " + ShapeString(t.shape),
+                  {.field = name});
     const uint64_t bytes = t.values.size() * 4;
     header[name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + bytes}}};
     offset += bytes;
@@ -207,7 +215,8 @@ std::string SerializeSafetensors(const TensorMap& tensors, const std::map<std::s
   return out;
 }
 
-void WriteSafetensors(const std::string& path, const TensorMap& tensors, const std::map<std::string, std::string>& metadata) {
+void WriteSafetensors(const std::string& path, const TensorMap& tensors,
+                      const std::map<std::string, std::string>& metadata) {
   WriteFileAtomic(path, SerializeSafetensors(tensors, metadata));
 }
 

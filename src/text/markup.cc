@@ -17,8 +17,7 @@ constexpr const char* kExpectedMark = "expected <mark name=\"gesture:...\"/>";
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
 bool IsNameChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-         c == '.';
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
 }
 
 // One item of a gesture mark ("force", "clip=joy_high"), with its byte offset in the marked-up text.
@@ -114,7 +113,8 @@ class Parser {
   void CheckItem(const Item& item) const {
     const size_t value_offset = item.offset + item.key.size() + 1;
     if (item.key == "force" || item.key == "none") {
-      if (item.value) Fail("markup.value", item.offset, "'" + item.key + "' takes no value (write just " + item.key + ")");
+      if (item.value)
+        Fail("markup.value", item.offset, "'" + item.key + "' takes no value (write just " + item.key + ")");
       return;
     }
     if (item.key == "clip" || item.key == "bin") {
@@ -148,8 +148,7 @@ class Parser {
       }
       return;
     }
-    Fail("markup.key", item.offset,
-         "unknown key '" + item.key + "' in gesture mark; " + kExpectedKeys);
+    Fail("markup.key", item.offset, "unknown key '" + item.key + "' in gesture mark; " + kExpectedKeys);
   }
 
   // Adds one mark's items to the word's pending override.
@@ -200,8 +199,9 @@ class Parser {
     }
     if (p.none_at && p.lead_at) {
       Fail("markup.conflict", *p.lead_at,
-           "lead= with 'none' for the word '" + o.word + "': a suppressed word has no stroke to move; expected one "
-           "of them");
+           "lead= with 'none' for the word '" + o.word +
+               "': a suppressed word has no stroke to move; expected one "
+               "of them");
     }
   }
 
@@ -240,8 +240,9 @@ class Parser {
       }
       if (static_cast<size_t>(next->char_begin) < mark.plain_pos) {
         Fail("markup.position", mark.offset,
-             "mark inside the word '" + next->text + "'; expected a mark before a word (between words, or right "
-             "before the word's first letter)");
+             "mark inside the word '" + next->text +
+                 "'; expected a mark before a word (between words, or right "
+                 "before the word's first letter)");
       }
       const int index = static_cast<int>(next - words.begin());
       auto [it, fresh] = by_word.try_emplace(index);

@@ -93,8 +93,8 @@ PrecomputedSentenceEncoder::PrecomputedSentenceEncoder(const std::string& path) 
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("text") || !j["text"].is_string() ||
         !j.contains("embedding") || !j["embedding"].is_array() || j["embedding"].empty())
-      throw Error("embeddings.sentence_file",
-                  "expected {\"text\": string, \"embedding\": [numbers]} on each line", {.file = path, .line = line_no});
+      throw Error("embeddings.sentence_file", "expected {\"text\": string, \"embedding\": [numbers]} on each line",
+                  {.file = path, .line = line_no});
     std::vector<float> v;
     for (const auto& x : j["embedding"]) {
       if (!x.is_number() || !std::isfinite(x.get<double>()))
@@ -119,8 +119,8 @@ void PrecomputedSentenceEncoder::Encode(std::string_view sentence, std::span<flo
   const auto it = table_.find(Key(sentence));
   if (it == table_.end())
     throw Error("embeddings.sentence_missing",
-                "no precomputed embedding for sentence \"" + std::string(sentence) +
-                    "\" (key: \"" + Key(sentence) + "\"); add a line with this text to the file",
+                "no precomputed embedding for sentence \"" + std::string(sentence) + "\" (key: \"" + Key(sentence) +
+                    "\"); add a line with this text to the file",
                 {.file = path_});
   if (out.size() != it->second.size())
     throw Error("embeddings.shape", "sentence output needs " + std::to_string(it->second.size()) + " numbers");

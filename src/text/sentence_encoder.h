@@ -35,7 +35,7 @@ class SentenceEncoder {
 };
 
 struct ProjectedEncoderParams {
-  int dim = 384;                     // the paper's SBERT size
+  int dim = 384;                       // the paper's SBERT size
   uint64_t seed = 0x5EED5E27E7CE5ULL;  // fixed: changing it changes every embedding
 };
 

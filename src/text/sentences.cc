@@ -11,7 +11,7 @@ namespace {
 
 bool IsTitleAbbreviation(std::string_view normalized) {
   static constexpr std::array<std::string_view, 10> kTitles = {"mr", "mrs", "ms", "dr", "prof",
-                                                               "st", "jr", "sr", "vs", "mt"};
+                                                               "st", "jr",  "sr", "vs", "mt"};
   for (auto t : kTitles) {
     if (normalized == t) return true;
   }

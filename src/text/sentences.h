@@ -44,7 +44,6 @@ struct SentenceSpan {
 // end_ms are read). Throws Error "text.sentence_params" if max_words < 1 or pause_ms is not finite, and
 // "text.sentence_timings" if timings are given for a different number of words.
 std::vector<SentenceSpan> SplitSentences(std::string_view utf8, const std::vector<TextWord>& words,
-                                         const SentenceParams& params = {},
-                                         std::span<const WordTiming> timings = {});
+                                         const SentenceParams& params = {}, std::span<const WordTiming> timings = {});
 
 }  // namespace gesture::text

@@ -24,7 +24,8 @@ class WinkHandler : public nlohmann::json_sax<nlohmann::json> {
     ++depth_;
     if (depth_ == 2 && last_top_key_ == "vectors") {
       if (dim_ <= 0)
-        throw Error("embeddings.shape", "\"dimensions\" must come before \"vectors\"", {.file = path_, .field = "dimensions"});
+        throw Error("embeddings.shape", "\"dimensions\" must come before \"vectors\"",
+                    {.file = path_, .field = "dimensions"});
       in_vectors_ = true;
     }
     return true;
@@ -47,8 +48,8 @@ class WinkHandler : public nlohmann::json_sax<nlohmann::json> {
     if (collecting_ && depth_ == 3) {
       if (count_in_array_ < dim_)
         throw Error("embeddings.shape",
-                    "vector of '" + word_ + "' has " + std::to_string(count_in_array_) + " numbers, expected at least " +
-                        std::to_string(dim_),
+                    "vector of '" + word_ + "' has " + std::to_string(count_in_array_) +
+                        " numbers, expected at least " + std::to_string(dim_),
                     {.file = path_, .field = "vectors." + word_});
       collecting_ = false;
     }
@@ -60,7 +61,8 @@ class WinkHandler : public nlohmann::json_sax<nlohmann::json> {
     if (in_vectors_ && depth_ == 2) word_ = k;
     return true;
   }
-  bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::detail::exception& ex) override {
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& ex) override {
     throw Error("embeddings.parse",
                 "JSON syntax error at byte " + std::to_string(position) + " near '" + last_token + "': " + ex.what(),
                 {.file = path_});
@@ -73,7 +75,8 @@ class WinkHandler : public nlohmann::json_sax<nlohmann::json> {
  private:
   bool Scalar() {
     if (collecting_)
-      throw Error("embeddings.parse", "non-numeric value in the vector of '" + word_ + "'", {.file = path_, .field = "vectors." + word_});
+      throw Error("embeddings.parse", "non-numeric value in the vector of '" + word_ + "'",
+                  {.file = path_, .field = "vectors." + word_});
     return true;
   }
   bool Number(double v) {
@@ -83,7 +86,8 @@ class WinkHandler : public nlohmann::json_sax<nlohmann::json> {
     } else if (depth_ == 1 && last_top_key_ == "dimensions") {
       dim_ = static_cast<int>(v);
       if (dim_ <= 0 || dim_ > 100000)
-        throw Error("embeddings.shape", "\"dimensions\" must be a positive size", {.file = path_, .field = "dimensions"});
+        throw Error("embeddings.shape", "\"dimensions\" must be a positive size",
+                    {.file = path_, .field = "dimensions"});
     }
     return true;
   }

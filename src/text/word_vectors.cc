@@ -1,13 +1,13 @@
 #include "text/word_vectors.h"
 
-#include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <cstring>
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
 
 #include <fstream>
 #include <numeric>
@@ -88,7 +88,8 @@ const float* WordVectors::Find(std::string_view w) const {
     const size_t mid = lo + (hi - lo) / 2;
     const int c = word(mid).compare(w);
     if (c == 0) return vector(mid);
-    if (c < 0) lo = mid + 1; else hi = mid;
+    if (c < 0) lo = mid + 1;
+    else hi = mid;
   }
   return nullptr;
 }
@@ -97,8 +98,8 @@ WordVectorFormat ParseWordVectorFormat(std::string_view name) {
   if (name == "gwvc") return WordVectorFormat::kCache;
   if (name == "word2vec-binary") return WordVectorFormat::kWord2VecBinary;
   if (name == "text") return WordVectorFormat::kText;
-  throw Error("embeddings.format", "unknown word vector format '" + std::string(name) +
-                                       "'; expected one of: gwvc, word2vec-binary, text");
+  throw Error("embeddings.format",
+              "unknown word vector format '" + std::string(name) + "'; expected one of: gwvc, word2vec-binary, text");
 }
 
 WordVectors LoadWordVectors(const std::string& path, WordVectorFormat format) {
@@ -113,7 +114,8 @@ WordVectors LoadWordVectors(const std::string& path, WordVectorFormat format) {
 WordVectors LoadWord2VecBinary(const std::string& path) {
   const std::string data = ReadFile(path);
   size_t pos = data.find('\n');
-  if (pos == std::string::npos) throw Error("embeddings.parse", "missing 'count dim' header line", {.file = path, .line = 1});
+  if (pos == std::string::npos)
+    throw Error("embeddings.parse", "missing 'count dim' header line", {.file = path, .line = 1});
   long long count = 0, dim = 0;
   {
     const char* p = data.data();
@@ -238,10 +240,12 @@ CacheLayout ParseCacheHeader(const char* header, size_t available, uint64_t file
   std::memcpy(&c.count, header + 12, 4);
   std::memcpy(&c.blob_bytes, header + 16, 8);
   if (version != kCacheVersion)
-    throw Error("embeddings.cache", "unsupported GWVC version " + std::to_string(version) + " (expected 1)", {.file = path});
+    throw Error("embeddings.cache", "unsupported GWVC version " + std::to_string(version) + " (expected 1)",
+                {.file = path});
   // The caller sizes its buffers from dim (EmbedWord's output), so it is bounded even for a cache without words.
   if (c.dim == 0 || c.dim > kMaxCacheDim)
-    throw Error("embeddings.cache", "dimension " + std::to_string(c.dim) + " outside 1.." + std::to_string(kMaxCacheDim),
+    throw Error("embeddings.cache",
+                "dimension " + std::to_string(c.dim) + " outside 1.." + std::to_string(kMaxCacheDim),
                 {.file = path, .field = "dim"});
   c.offsets_bytes = (uint64_t{c.count} + 1) * 4;
   // Every part must fit in the file before the sum is formed, so no size can wrap around.
@@ -251,8 +255,10 @@ CacheLayout ParseCacheHeader(const char* header, size_t available, uint64_t file
   c.padded = (24 + c.offsets_bytes + c.blob_bytes + 3) / 4 * 4;
   const uint64_t expected = c.padded + uint64_t{c.count} * c.dim * 4;
   if (c.dim == 0 || expected != file_size)
-    throw Error("embeddings.cache", "file size " + std::to_string(file_size) + " does not match header (expected " +
-                                        std::to_string(expected) + " bytes)", {.file = path});
+    throw Error("embeddings.cache",
+                "file size " + std::to_string(file_size) + " does not match header (expected " +
+                    std::to_string(expected) + " bytes)",
+                {.file = path});
   return c;
 }
 
@@ -267,7 +273,8 @@ void CheckCacheTable(const uint32_t* offsets, std::string_view blob, uint32_t co
       throw Error("embeddings.cache", "word offsets decrease at entry " + std::to_string(i + 1), {.file = path});
   const std::string_view all(blob);
   for (uint32_t i = 1; i < count; ++i) {
-    if (!(all.substr(offsets[i - 1], offsets[i] - offsets[i - 1]) < all.substr(offsets[i], offsets[i + 1] - offsets[i])))
+    if (!(all.substr(offsets[i - 1], offsets[i] - offsets[i - 1]) <
+          all.substr(offsets[i], offsets[i + 1] - offsets[i])))
       throw Error("embeddings.cache", "words are not strictly sorted at entry " + std::to_string(i), {.file = path});
   }
 }

@@ -47,7 +47,7 @@ class WordVectors {
   size_t count_ = 0;
   const uint32_t* offsets_ = nullptr;  // count_+1 byte offsets into blob_
   std::string_view blob_;
-  const float* values_ = nullptr;      // count_ x dim_
+  const float* values_ = nullptr;  // count_ x dim_
 };
 
 enum class WordVectorFormat {

@@ -12,9 +12,7 @@ int SequenceLength(unsigned char lead) {
   return 1;
 }
 
-bool IsRightQuote(std::string_view s, size_t i) {
-  return s.compare(i, 3, "\xE2\x80\x99") == 0;
-}
+bool IsRightQuote(std::string_view s, size_t i) { return s.compare(i, 3, "\xE2\x80\x99") == 0; }
 
 // Joiners are word characters only between two word characters.
 int JoinerLength(std::string_view s, size_t i) {

@@ -219,8 +219,9 @@ std::vector<Sentence> SegmentSentences(const std::vector<LabelledWord>& words, c
   }
   const auto text_words = text::SplitWords(text);
   if (text_words.size() != words.size())
-    throw Error("beat2.words", recording + ": " + std::to_string(words.size()) + " labelled words split into " +
-                                   std::to_string(text_words.size()) + " text words (each must be one SplitWords word)",
+    throw Error("beat2.words",
+                recording + ": " + std::to_string(words.size()) + " labelled words split into " +
+                    std::to_string(text_words.size()) + " text words (each must be one SplitWords word)",
                 {.file = recording});
   std::vector<Sentence> out;
   const text::SentenceParams split{.max_words = std::max(1, params.max_words), .pause_ms = params.pause_s * 1000.0};
@@ -281,12 +282,14 @@ std::vector<std::string> StratifiedValidationRecordings(const std::vector<Senten
   {
     std::map<std::string, Emotion> recordings;
     for (const auto& s : sentences) recordings.emplace(s.recording, s.emotion);
-    for (const auto& [recording, emotion] : recordings) by_emotion[emotion].emplace_back(ValidationDraw(seed, recording), recording);
+    for (const auto& [recording, emotion] : recordings)
+      by_emotion[emotion].emplace_back(ValidationDraw(seed, recording), recording);
   }
   for (auto& [emotion, list] : by_emotion) {
     if (list.size() < 2) continue;  // its only recording trains
     std::sort(list.begin(), list.end());
-    const auto take = std::clamp<size_t>(static_cast<size_t>(std::lround(list.size() * percent / 100.0)), 1, list.size() - 1);
+    const auto take =
+        std::clamp<size_t>(static_cast<size_t>(std::lround(list.size() * percent / 100.0)), 1, list.size() - 1);
     for (size_t i = 0; i < take; ++i) chosen.push_back(list[i].second);
   }
   std::sort(chosen.begin(), chosen.end());
@@ -318,7 +321,8 @@ Beat2Dataset LoadBeat2Dataset(const std::string& root, const DatasetParams& para
   data.root = root;
   std::map<std::string, std::string> textgrids, sems;  // id -> path
   for (const auto& e : fs::directory_iterator(textgrid_dir))
-    if (e.is_regular_file() && e.path().extension() == ".TextGrid") textgrids[e.path().stem().string()] = e.path().string();
+    if (e.is_regular_file() && e.path().extension() == ".TextGrid")
+      textgrids[e.path().stem().string()] = e.path().string();
   for (const auto& e : fs::directory_iterator(sem_dir))
     if (e.is_regular_file() && e.path().extension() == ".txt") sems[e.path().stem().string()] = e.path().string();
   for (const auto& [id, path] : textgrids)
@@ -346,7 +350,8 @@ Beat2Dataset LoadBeat2Dataset(const std::string& root, const DatasetParams& para
     try {
       timings = speech::ReadTextGrid(tg_path);
     } catch (const Error& e) {
-      data.issues.push_back({"textgrid", e.where().file.empty() ? tg_path : e.where().file, e.where().line, e.message()});
+      data.issues.push_back(
+          {"textgrid", e.where().file.empty() ? tg_path : e.where().file, e.where().line, e.message()});
       continue;
     }
     const auto segments = ParseSem(ReadFile(sem_it->second), sem_it->second, data.issues);

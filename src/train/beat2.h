@@ -11,7 +11,8 @@
 //    73-80 anger, 81-86 sadness, 87-94 contempt, 95-102 surprise, 103-110 fear, 111-118 disgust); type 1
 //    conversation: neutral.
 //  - a word's intensity is the score of the sem segment with the largest time overlap with the word; ties (within
-//    1 us) go to the segment that starts earlier (then the earlier line); no overlapping segment: 0. placement = score > 0.5.
+//    1 us) go to the segment that starts earlier (then the earlier line); no overlapping segment: 0. placement = score
+//    > 0.5.
 //  - sentences end at a pause >= params.pause_s between consecutive words of the word tier (silences are the
 //    gaps), and are cut at params.max_words (near-equal chunks): text::SplitSentences with the word timings, the
 //    splitter inference uses, so training and inference segment alike.
@@ -95,7 +96,7 @@ struct Sentence {
 
 struct SentenceParams {
   double pause_s = 0.2;  // a gap this long between words ends a sentence (docs/beat2-reader.md)
-  int max_words = 40;     // the paper's cap; longer sentences are cut into near-equal chunks
+  int max_words = 40;    // the paper's cap; longer sentences are cut into near-equal chunks
 };
 
 // Groups labelled words (in time order) into sentences.
@@ -121,8 +122,7 @@ std::vector<std::string> StratifiedValidationRecordings(const std::vector<Senten
                                                         uint64_t seed);
 // The hashed split (`gesture train --validation-split hash`, which reproduces models trained with it): the
 // recordings whose ValidationDraw of their id mod 100 < percent, sorted; empty when that is none or all of them.
-std::vector<std::string> HashedValidationRecordings(const std::vector<Sentence>& sentences, int percent,
-                                                    uint64_t seed);
+std::vector<std::string> HashedValidationRecordings(const std::vector<Sentence>& sentences, int percent, uint64_t seed);
 // FNV-1a 64 of "validation:<seed>:<key>": the order in which both validation splits (and the trainer's
 // fall-back to single sentences) draw.
 uint64_t ValidationDraw(uint64_t seed, const std::string& key);

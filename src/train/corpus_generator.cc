@@ -24,32 +24,32 @@ struct Range {
   Emotion emotion;
   int first, count;
 };
-constexpr Range kRanges[] = {{Emotion::kNeutral, 1, 64},   {Emotion::kJoy, 65, 8},      {Emotion::kAnger, 73, 8},
-                             {Emotion::kSadness, 81, 6},   {Emotion::kContempt, 87, 8}, {Emotion::kSurprise, 95, 8},
-                             {Emotion::kFear, 103, 8},     {Emotion::kDisgust, 111, 8}};
-const char* kNames[] = {"scott", "wayne", "solomon", "lawrence", "stewart", "carla", "sophie", "miranda",
-                        "kieks", "nidal", "zhao",    "lu",       "zhang",   "carlos", "jorge", "itoi",
-                        "daiki", "li",    "ayana",   "kaita",    "hailing", "kexin",  "goto",  "reamey", "yingqing"};
+constexpr Range kRanges[] = {{Emotion::kNeutral, 1, 64}, {Emotion::kJoy, 65, 8},      {Emotion::kAnger, 73, 8},
+                             {Emotion::kSadness, 81, 6}, {Emotion::kContempt, 87, 8}, {Emotion::kSurprise, 95, 8},
+                             {Emotion::kFear, 103, 8},   {Emotion::kDisgust, 111, 8}};
+const char* kNames[] = {"scott", "wayne", "solomon", "lawrence", "stewart", "carla",  "sophie",  "miranda", "kieks",
+                        "nidal", "zhao",  "lu",      "zhang",    "carlos",  "jorge",  "itoi",    "daiki",   "li",
+                        "ayana", "kaita", "hailing", "kexin",    "goto",    "reamey", "yingqing"};
 
 }  // namespace
 
 const std::vector<std::string>& PlantedWords() {
   static const std::vector<std::string> words = {
-      "huge",   "tiny",   "round",   "wave",   "mountain", "circle",  "tall",  "wide",   "spin",   "climb",
-      "throw",  "jump",   "ball",    "tree",   "box",      "river",   "giant", "narrow", "stack",  "bridge",
-      "square", "flying", "falling", "shake",  "push",     "pull",    "high",  "deep",   "long",   "bigger"};
+      "huge",   "tiny",   "round",   "wave",  "mountain", "circle", "tall",  "wide",   "spin",  "climb",
+      "throw",  "jump",   "ball",    "tree",  "box",      "river",  "giant", "narrow", "stack", "bridge",
+      "square", "flying", "falling", "shake", "push",     "pull",   "high",  "deep",   "long",  "bigger"};
   return words;
 }
 
 const std::vector<std::string>& FillerWords() {
   static const std::vector<std::string> words = {
-      "the",     "a",     "and",    "i",      "you",     "we",     "they",   "it",      "is",     "was",
-      "to",      "of",    "in",     "on",     "that",    "this",   "with",   "for",     "but",    "so",
-      "think",   "know",  "really", "very",   "time",    "people", "work",   "friends", "like",   "just",
-      "because", "when",  "then",   "about",  "would",   "could",  "maybe",  "always",  "never",  "today",
-      "weekend", "music", "movie",  "book",   "family",  "school", "idea",   "reason",  "thing",  "good",
-      "bad",     "walk",  "feel",   "talk",   "say",     "go",     "come",   "home",    "day",    "night",
-      "important", "usually", "sometimes", "morning", "weather", "question", "answer", "story", "lot", "much"};
+      "the",       "a",       "and",       "i",       "you",     "we",       "they",   "it",      "is",    "was",
+      "to",        "of",      "in",        "on",      "that",    "this",     "with",   "for",     "but",   "so",
+      "think",     "know",    "really",    "very",    "time",    "people",   "work",   "friends", "like",  "just",
+      "because",   "when",    "then",      "about",   "would",   "could",    "maybe",  "always",  "never", "today",
+      "weekend",   "music",   "movie",     "book",    "family",  "school",   "idea",   "reason",  "thing", "good",
+      "bad",       "walk",    "feel",      "talk",    "say",     "go",       "come",   "home",    "day",   "night",
+      "important", "usually", "sometimes", "morning", "weather", "question", "answer", "story",   "lot",   "much"};
   return words;
 }
 
@@ -96,8 +96,8 @@ std::string FormatTextGrid(const std::vector<TierInterval>& words, double xmax, 
       o << "    item [" << index << "]:\n        class = \"IntervalTier\" \n        name = \"" << name << "\" \n"
         << "        xmin = 0 \n        xmax = " << Num(xmax) << " \n        intervals: size = " << iv.size() << " \n";
       for (size_t i = 0; i < iv.size(); ++i)
-        o << "        intervals [" << i + 1 << "]:\n            xmin = " << Num(iv[i].xmin) << " \n            xmax = "
-          << Num(iv[i].xmax) << " \n            text = \"" << iv[i].text << "\" \n";
+        o << "        intervals [" << i + 1 << "]:\n            xmin = " << Num(iv[i].xmin)
+          << " \n            xmax = " << Num(iv[i].xmax) << " \n            text = \"" << iv[i].text << "\" \n";
     } else {
       o << "\"IntervalTier\"\n\"" << name << "\"\n0\n" << Num(xmax) << "\n" << iv.size() << "\n";
       for (const auto& x : iv) o << Num(x.xmin) << "\n" << Num(x.xmax) << "\n\"" << x.text << "\"\n";
@@ -126,8 +126,9 @@ CorpusSummary GeneratePlantedCorpus(const std::string& root, const CorpusParams&
   namespace fs = std::filesystem;
   if (p.recordings_per_speaker < 1 || p.recordings_per_speaker > 48 || p.speakers < 1 || p.min_words < 1 ||
       p.max_words < p.min_words || p.sentences_per_recording < 1)
-    throw Error("corpus.params", "need speakers >= 1, 1 <= recordings_per_speaker <= 48, sentences >= 1, "
-                                 "1 <= min_words <= max_words");
+    throw Error("corpus.params",
+                "need speakers >= 1, 1 <= recordings_per_speaker <= 48, sentences >= 1, "
+                "1 <= min_words <= max_words");
   fs::create_directories(fs::path(root) / "textgrid");
   fs::create_directories(fs::path(root) / "sem");
   std::mt19937_64 rng(p.seed);
@@ -171,8 +172,9 @@ CorpusSummary GeneratePlantedCorpus(const std::string& root, const CorpusParams&
           const size_t index = is_planted ? static_cast<size_t>(unit(rng) * planted.size()) % planted.size()
                                           : static_cast<size_t>(unit(rng) * filler.size()) % filler.size();
           const std::string& word = is_planted ? planted[index] : filler[index];
-          PlantedLabel label = is_planted && p.rule == PlantedRuleKind::kArousal ? ArousalRule(index, range.emotion)
-                                                                                 : PlantedRule(is_planted, range.emotion);
+          PlantedLabel label = is_planted && p.rule == PlantedRuleKind::kArousal
+                                   ? ArousalRule(index, range.emotion)
+                                   : PlantedRule(is_planted, range.emotion);
           if (!is_planted && unit(rng) < 0.5) label = {"00_nogesture", 0.0};
           const double duration = 0.2 + 0.25 * unit(rng);
           tier.push_back({t, t + duration, word});
@@ -242,7 +244,8 @@ CorpusSummary GenerateScriptCorpus(const std::string& script_path, const std::st
       int start = 1;
       for (const auto& r : kRanges)
         if (r.emotion == emotion) start = r.first;
-      const std::string id = std::to_string(si + 1) + "_script_0_" + std::to_string(start) + "_" + std::to_string(start);
+      const std::string id = std::to_string(si + 1) + "_script_0_" + std::to_string(start) + "_" +
+                             std::to_string(start);
       std::vector<TierInterval> tier;
       std::ostringstream sem;
       double t = 0.0;
@@ -262,7 +265,8 @@ CorpusSummary GenerateScriptCorpus(const std::string& script_path, const std::st
           const double duration = 0.1 + 0.06 * static_cast<double>(w.normalized.size());
           tier.push_back({t, t + duration, w.normalized});
           PlantedLabel label = {"00_nogesture", 0.0};
-          if (p.placement) label = p.intensity >= 0.75 ? PlantedLabel{"07_iconic_h", 0.7} : PlantedLabel{"06_iconic_m", 0.6};
+          if (p.placement)
+            label = p.intensity >= 0.75 ? PlantedLabel{"07_iconic_h", 0.7} : PlantedLabel{"06_iconic_m", 0.6};
           else if (p.placement_probability >= 0.3) label = {"01_beat_align", 0.1};
           sem << label.type << '\t' << Num(t) << '\t' << Num(t + duration) << '\t' << Num(duration) << '\t'
               << Num(label.score) << '\t' << (label.score > 0.0 ? w.normalized : "") << '\n';

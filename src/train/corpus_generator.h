@@ -17,8 +17,8 @@
 // multiple of 3 (10 "always" words) is placed in every emotion with score 0.55 + 0.3 arousal; the other 20
 // ("arousal-gated") are placed with that score only in the four high-arousal emotions (anger, fear, surprise,
 // joy) and are 05_iconic_l (0.5, not a placement) otherwise; sem type by score (>= 0.75 07_iconic_h, else
-// 06_iconic_m). Filler words as above. So a model has to tell the two word classes apart and read the emotion. TextGrids alternate long form, short form and (every
-// fifth) UTF-16 LE so that every reader path is exercised.
+// 06_iconic_m). Filler words as above. So a model has to tell the two word classes apart and read the emotion.
+// TextGrids alternate long form, short form and (every fifth) UTF-16 LE so that every reader path is exercised.
 #pragma once
 
 #include <cstdint>
@@ -36,8 +36,8 @@ enum class PlantedRuleKind {
 
 struct CorpusParams {
   int speakers = 25;
-  int recordings_per_speaker = 48;  // at most 48 (8 emotions x 6 distinct start indices)
-  int sentences_per_recording = 15; // 25 x 48 x 15 = 18,000 sentences: BEAT2's size
+  int recordings_per_speaker = 48;   // at most 48 (8 emotions x 6 distinct start indices)
+  int sentences_per_recording = 15;  // 25 x 48 x 15 = 18,000 sentences: BEAT2's size
   int min_words = 6, max_words = 18;
   double planted_rate = 0.2;  // probability that a word is drawn from PlantedWords()
   uint64_t seed = 7;
@@ -94,9 +94,9 @@ namespace gesture::train {
 // 06_iconic_m (0.6); otherwise 01_beat_align (0.1) when its probability >= 0.3, else 00_nogesture (0).
 // Train with the speaker-disjoint split so that test scripts are unseen texts.
 struct ScriptCorpusParams {
-  std::vector<Emotion> emotions = {Emotion::kNeutral, Emotion::kJoy, Emotion::kSadness, Emotion::kAnger,
+  std::vector<Emotion> emotions = {Emotion::kNeutral, Emotion::kJoy,      Emotion::kSadness, Emotion::kAnger,
                                    Emotion::kFear,    Emotion::kSurprise, Emotion::kDisgust, Emotion::kContempt};
-  int max_scripts = 0;  // 0 = all lines
+  int max_scripts = 0;      // 0 = all lines
   std::string empath_path;  // for the lexical baseline; empty = its default
 };
 CorpusSummary GenerateScriptCorpus(const std::string& script_path, const std::string& root,

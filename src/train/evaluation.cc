@@ -45,8 +45,8 @@ EvalResult EvaluatePredictor(predictor::Predictor& predictor, const std::vector<
   for (const auto& s : test) {
     const auto out = predictor.Predict(s.text, s.emotion);
     if (out.size() != s.intensity.size())
-      throw Error("eval.words", predictor.name() + " returned " + std::to_string(out.size()) + " words for '" +
-                                    s.text + "' (" + s.recording + "), expected " + std::to_string(s.intensity.size()));
+      throw Error("eval.words", predictor.name() + " returned " + std::to_string(out.size()) + " words for '" + s.text +
+                                    "' (" + s.recording + "), expected " + std::to_string(s.intensity.size()));
     intensity.clear();
     placement.clear();
     for (const auto& p : out) {
@@ -114,8 +114,7 @@ EvalResult EvaluatePredictionsFile(const std::string& path, const std::vector<Se
     const std::string text = e["text"].get<std::string>();
     if (e.contains("recording") && e["recording"].is_string())
       by_recording.emplace(e["recording"].get<std::string>() + "\n" + text, std::move(values));
-    else
-      by_text.emplace(text, std::move(values));
+    else by_text.emplace(text, std::move(values));
   }
   WordScores scores;
   for (const auto& s : test) {
@@ -133,8 +132,9 @@ EvalResult EvaluatePredictionsFile(const std::string& path, const std::vector<Se
                   {.file = path});
     }
     if (values.size() != s.intensity.size())
-      throw Error("eval.predictions", "sentence '" + s.text + "' has " + std::to_string(s.intensity.size()) +
-                                          " words but " + std::to_string(values.size()) + " intensities",
+      throw Error("eval.predictions",
+                  "sentence '" + s.text + "' has " + std::to_string(s.intensity.size()) + " words but " +
+                      std::to_string(values.size()) + " intensities",
                   {.file = path});
     std::vector<int> placement;
     for (double v : values) placement.push_back(v > 0.5 ? 1 : 0);
@@ -162,8 +162,8 @@ std::string MarkdownTable(const std::vector<EvalResult>& rows) {
     out += "| " + r.name + " |" + pct(p.accuracy) + pct(p.macro.precision) + pct(p.macro.recall) + pct(p.macro.f1) +
            pct(p.weighted.precision) + pct(p.weighted.recall) + pct(p.weighted.f1) + pct(p.positive.precision) +
            pct(p.positive.recall) + pct(p.positive.f1) + pct(r.predicted_positive_rate()) +
-           pct(r.label_positive_rate()) + num(r.intensity.mae) + num(r.intensity.mse) +
-           num(r.intensity.rmse) + num(r.intensity.r2) + num(r.intensity.pearson) + num(r.intensity.spearman) + "\n";
+           pct(r.label_positive_rate()) + num(r.intensity.mae) + num(r.intensity.mse) + num(r.intensity.rmse) +
+           num(r.intensity.r2) + num(r.intensity.pearson) + num(r.intensity.spearman) + "\n";
   }
   return out;
 }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "core/error.h"
 
@@ -160,7 +160,8 @@ nlohmann::json ToJson(const ClassificationMetrics& m) {
   };
   return {{"count", m.count},
           {"accuracy", m.accuracy},
-          {"confusion", {{"tp", m.true_positive}, {"fp", m.false_positive}, {"tn", m.true_negative}, {"fn", m.false_negative}}},
+          {"confusion",
+           {{"tp", m.true_positive}, {"fp", m.false_positive}, {"tn", m.true_negative}, {"fn", m.false_negative}}},
           {"positive", prf(m.positive)},
           {"negative", prf(m.negative)},
           {"macro", prf(m.macro)},

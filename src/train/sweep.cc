@@ -87,8 +87,8 @@ SweepResult RunSweep(const SweepParams& params, const TrainFunction& train_model
       predictor::ModelConfig config = base;
       config.architecture.depth = depth;
       config.architecture.self_blocks_per_depth = sa;
-      config.description =
-          "gesture sweep: depth " + std::to_string(depth) + ", SA " + std::to_string(sa) + " on " + params.data;
+      config.description = "gesture sweep: depth " + std::to_string(depth) + ", SA " + std::to_string(sa) + " on " +
+                           params.data;
       config.sentences = SentenceSplitOf(params.dataset.sentences);
       SweepRow row;
       row.depth = depth;

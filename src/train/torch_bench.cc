@@ -14,8 +14,9 @@
 
 namespace gesture::train {
 
-TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, const predictor::PerceiverWeights& weights,
-                                    const predictor::Matrix& inputs, const TorchForwardParams& params) {
+TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch,
+                                    const predictor::PerceiverWeights& weights, const predictor::Matrix& inputs,
+                                    const TorchForwardParams& params) {
   if (inputs.cols() != arch.input_tokens() || inputs.rows() < 1)
     throw Error("predictor.input", "torch bench inputs are [" + std::to_string(inputs.rows()) + " x " +
                                        std::to_string(inputs.cols()) + "], expected [W >= 1 x " +
@@ -44,7 +45,8 @@ TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, c
       const auto start = std::chrono::steady_clock::now();
       y = model.Forward(x);
       // the outputs exist once Forward returns (CPU tensors are computed eagerly)
-      out.samples_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      out.samples_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     }
     out.outputs = ProbabilityRows(y);
   }

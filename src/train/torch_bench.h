@@ -23,9 +23,9 @@ inline constexpr bool kTorchBenchAvailable = false;
 #endif
 
 struct TorchForwardParams {
-  int threads = 2;    // at::set_num_threads (libtorch's intra-op pool; the Debian build's is OpenMP)
-  int warmup = 3;     // untimed calls first (allocator, OpenBLAS buffers, thread start)
-  int repeats = 11;   // timed calls; the median is reported
+  int threads = 2;   // at::set_num_threads (libtorch's intra-op pool; the Debian build's is OpenMP)
+  int warmup = 3;    // untimed calls first (allocator, OpenBLAS buffers, thread start)
+  int repeats = 11;  // timed calls; the median is reported
   // libtorch's own linear/matmul (nn.Linear's addmm through Debian's OpenBLAS), as a PyTorch user runs the
   // network; false: the trainer's oneDNN sgemm kernels (TorchPerceiver::UseReferenceOps(false)).
   bool libtorch_ops = true;
@@ -36,14 +36,15 @@ struct TorchForwardTiming {
   int omp_max_threads = 0;         // omp_get_max_threads() during the timing (0 without OpenMP)
   std::vector<double> samples_ms;  // wall time per forward call, in call order
   double median_ms = 0.0, min_ms = 0.0;
-  predictor::Matrix outputs;       // [W x 2] sigmoid(placement logit), sigmoid(intensity logit) of the last call
+  predictor::Matrix outputs;  // [W x 2] sigmoid(placement logit), sigmoid(intensity logit) of the last call
 };
 
 // Times TorchPerceiver(arch, weights).Forward(inputs) under torch::InferenceMode (no autograd), batch = the W
 // rows of `inputs` ([W x M], M = arch.input_tokens(); one sentence: every row starts with the same h_s), wall
 // clock per call, plus the sigmoid outputs. Restores libtorch's and OpenMP's previous thread counts on return.
 // Only with kTorchBenchAvailable (otherwise not defined: calling it does not link).
-TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch, const predictor::PerceiverWeights& weights,
-                                    const predictor::Matrix& inputs, const TorchForwardParams& params);
+TorchForwardTiming TimeTorchForward(const predictor::ArchitectureConfig& arch,
+                                    const predictor::PerceiverWeights& weights, const predictor::Matrix& inputs,
+                                    const TorchForwardParams& params);
 
 }  // namespace gesture::train

@@ -1,7 +1,7 @@
 #include "train/torch_model.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #ifdef GESTURE_HAVE_DNNL
@@ -31,7 +31,8 @@ struct DnnlLinear : torch::autograd::Function<DnnlLinear> {
     auto sizes = xc.sizes().vec();
     sizes.back() = out;
     auto y = b.expand(sizes).contiguous();  // the bias in every row, then y += x W^T
-    Sgemm(false, true, rows, out, in, xc.data_ptr<float>(), in, wc.data_ptr<float>(), in, y.data_ptr<float>(), out, true);
+    Sgemm(false, true, rows, out, in, xc.data_ptr<float>(), in, wc.data_ptr<float>(), in, y.data_ptr<float>(), out,
+          true);
     ctx->save_for_backward({xc, wc});
     return y;
   }
@@ -45,11 +46,13 @@ struct DnnlLinear : torch::autograd::Function<DnnlLinear> {
     torch::Tensor dx, dw, db;
     if (ctx->needs_input_grad(0)) {
       dx = torch::empty_like(x);
-      Sgemm(false, false, rows, in, out, dy.data_ptr<float>(), out, w.data_ptr<float>(), in, dx.data_ptr<float>(), in, false);
+      Sgemm(false, false, rows, in, out, dy.data_ptr<float>(), out, w.data_ptr<float>(), in, dx.data_ptr<float>(), in,
+            false);
     }
     if (ctx->needs_input_grad(1)) {
       dw = torch::empty_like(w);
-      Sgemm(true, false, out, in, rows, dy.data_ptr<float>(), out, x.data_ptr<float>(), in, dw.data_ptr<float>(), in, false);
+      Sgemm(true, false, out, in, rows, dy.data_ptr<float>(), out, x.data_ptr<float>(), in, dw.data_ptr<float>(), in,
+            false);
     }
     if (ctx->needs_input_grad(2)) db = dy.view({rows, out}).sum(0);
     return {dx, dw, db};
@@ -78,8 +81,8 @@ struct HeadScoresFn : torch::autograd::Function<HeadScoresFn> {
     const float *qp = q.data_ptr<float>(), *kp = k.data_ptr<float>();
     float* sp = s.data_ptr<float>();
     ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
-      Sgemm(false, true, n, t, dh, qp + (shared ? 0 : i) * n * inner + h * dh, inner, kp + i * t * inner + h * dh, inner,
-            sp + (i * heads + h) * n * t, t, false, static_cast<float>(scale));
+      Sgemm(false, true, n, t, dh, qp + (shared ? 0 : i) * n * inner + h * dh, inner, kp + i * t * inner + h * dh,
+            inner, sp + (i * heads + h) * n * t, t, false, static_cast<float>(scale));
     });
     ctx->save_for_backward({q, k});
     ctx->saved_data["heads"] = heads;
@@ -116,8 +119,8 @@ struct HeadScoresFn : torch::autograd::Function<HeadScoresFn> {
       dk = torch::empty_like(k);
       float* dkp = dk.data_ptr<float>();
       ForEachBatchHead(b, heads, [&](int64_t i, int64_t h) {
-        Sgemm(true, false, t, dh, n, dsp + (i * heads + h) * n * t, t, qp + (shared ? 0 : i) * n * inner + h * dh, inner,
-              dkp + i * t * inner + h * dh, inner, false, scale);
+        Sgemm(true, false, t, dh, n, dsp + (i * heads + h) * n * t, t, qp + (shared ? 0 : i) * n * inner + h * dh,
+              inner, dkp + i * t * inner + h * dh, inner, false, scale);
       });
     }
     return {dq, dk, torch::Tensor(), torch::Tensor()};
@@ -177,7 +180,8 @@ torch::Tensor SplitHeads(const torch::Tensor& t, int64_t heads) {
 // scale Q_h K_h^T per head: q [B|1 x N x I], k [B x T x I] -> [B x h x N x T].
 torch::Tensor HeadScores(const torch::Tensor& q, const torch::Tensor& k, int64_t heads, double scale, bool reference) {
 #ifdef GESTURE_HAVE_DNNL
-  if (!reference && q.device().is_cpu() && q.scalar_type() == torch::kFloat32) return HeadScoresFn::apply(q, k, heads, scale);
+  if (!reference && q.device().is_cpu() && q.scalar_type() == torch::kFloat32)
+    return HeadScoresFn::apply(q, k, heads, scale);
 #else
   (void)reference;
 #endif
@@ -325,7 +329,8 @@ std::pair<torch::Tensor, torch::Tensor> TorchPerceiver::ForwardSentences(const t
                 c = positions_.size(1);
   auto sentence_tokens =
       torch::cat({sentences.unsqueeze(-1), positions_.narrow(0, 0, sd).unsqueeze(0).expand({s, sd, c})}, -1);
-  auto word_tokens = torch::cat({words.unsqueeze(-1), positions_.narrow(0, sd, wd).unsqueeze(0).expand({w, wd, c})}, -1);
+  auto word_tokens =
+      torch::cat({words.unsqueeze(-1), positions_.narrow(0, sd, wd).unsqueeze(0).expand({w, wd, c})}, -1);
   torch::Tensor z;
   for (int l = 0; l < arch_.depth; ++l) {
     const std::string p = "layers." + std::to_string(l) + ".";
@@ -413,17 +418,22 @@ predictor::PerceiverWeights TrainingInitialWeights(const predictor::Architecture
   const int64_t slots = n * heads, sd = arch.sentence_dim, wd = arch.word_dim;
   const int64_t word_slots = std::clamp<int64_t>(std::llround(init.word_share * static_cast<double>(slots)), 0, slots);
   auto spread = [](int64_t i, int64_t count, int64_t first, int64_t size) {
-    return count <= 1 ? first : first + std::llround(static_cast<double>(i) * (size - 1) / static_cast<double>(count - 1));
+    return count <= 1 ? first
+                      : first + std::llround(static_cast<double>(i) * (size - 1) / static_cast<double>(count - 1));
   };
   for (int64_t j = 0; j < slots; ++j) {
-    const int64_t t = j < word_slots ? spread(j, word_slots, sd, wd) : spread(j - word_slots, slots - word_slots, 0, sd);
+    const int64_t t = j < word_slots ? spread(j, word_slots, sd, wd)
+                                     : spread(j - word_slots, slots - word_slots, 0, sd);
     auto key = keys[t].narrow(0, (j % heads) * dh, dh);
     const double norm2 = key.pow(2).sum().item<double>();
     if (norm2 > 0.0)
-      target[j / heads].narrow(0, (j % heads) * dh, dh).copy_(key * (init.attention_logit * std::sqrt(double(dh)) / norm2));
+      target[j / heads]
+          .narrow(0, (j % heads) * dh, dh)
+          .copy_(key * (init.attention_logit * std::sqrt(double(dh)) / norm2));
   }
-  auto latents = torch::layer_norm(TensorFromMatrix(w.latents), {d}, row(x.norm_latents.weight), row(x.norm_latents.bias),
-                                   arch.layer_norm_eps);                                    // [N x d]
+  auto latents = torch::layer_norm(TensorFromMatrix(w.latents), {d}, row(x.norm_latents.weight),
+                                   row(x.norm_latents.bias),
+                                   arch.layer_norm_eps);                                        // [N x d]
   auto wq = torch::matmul(torch::linalg::pinv(latents, 1e-6, false), target).t().contiguous();  // [I x d]
   std::memcpy(x.q_proj.weight.data(), wq.data_ptr<float>(), static_cast<size_t>(wq.numel()) * sizeof(float));
   x.q_proj.bias.setZero();

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numeric>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <random>
 #include <thread>
 
@@ -41,11 +41,11 @@ void SetThreads(int threads) {
 // batches of whole sentences on demand.
 struct Examples {
   int sentence_dim = 0, word_dim = 0;
-  std::vector<float> sentences;   // [S x sentence_dim]
-  std::vector<float> words;       // [W x word_dim]
-  std::vector<long> first_word;   // [S + 1]: sentence s has words first_word[s] .. first_word[s + 1] - 1
-  std::vector<float> placement;   // [W] 0/1
-  std::vector<float> intensity;   // [W]
+  std::vector<float> sentences;  // [S x sentence_dim]
+  std::vector<float> words;      // [W x word_dim]
+  std::vector<long> first_word;  // [S + 1]: sentence s has words first_word[s] .. first_word[s + 1] - 1
+  std::vector<float> placement;  // [W] 0/1
+  std::vector<float> intensity;  // [W]
   long size() const { return static_cast<long>(placement.size()); }
   long sentence_count() const { return static_cast<long>(first_word.size()) - 1; }
   long words_of(long s) const { return first_word[static_cast<size_t>(s) + 1] - first_word[static_cast<size_t>(s)]; }
@@ -140,7 +140,8 @@ double PositiveF1(const std::vector<double>& probability, const std::vector<int>
 class ProgressBar {
  public:
   ProgressBar(bool enabled, int epochs) : enabled_(enabled), epochs_(epochs) {}
-  void Update(int epoch, long done, long total, double loss, double words_per_second, double eta_s, bool force = false) {
+  void Update(int epoch, long done, long total, double loss, double words_per_second, double eta_s,
+              bool force = false) {
     if (!enabled_) return;
     if (!force && Seconds(last_) < 0.5) return;
     last_ = Clock::now();
@@ -185,7 +186,8 @@ GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConf
                                                const predictor::PerceiverWeights& weights,
                                                const predictor::Matrix& sentences, const predictor::Matrix& words,
                                                const std::vector<int64_t>& sentence_of,
-                                               const std::vector<float>& placement, const std::vector<float>& intensity) {
+                                               const std::vector<float>& placement,
+                                               const std::vector<float>& intensity) {
   Examples::Batch b;
   b.sentences = TensorFromMatrix(sentences);
   b.words = TensorFromMatrix(words);
@@ -199,7 +201,8 @@ GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConf
     model.UseReferenceOps(reference);
     Loss(model, b, pos_weight, 1.0).first.backward();
     std::vector<torch::Tensor> out;
-    for (const auto& p : model.parameters()) out.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+    for (const auto& p : model.parameters())
+      out.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
     return out;
   };
   const auto fast = gradients(false), reference = gradients(true);
@@ -260,7 +263,8 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   // validation split: whole recordings, stratified by emotion (StratifiedValidationRecordings) or by one hash;
   // with too few recordings for either, sentences by hash (a salt distinct from the train/test split)
   if (params.validation_split != "stratified" && params.validation_split != "hash")
-    throw Error("train.params", "unknown validation split '" + params.validation_split + "': expected stratified or hash",
+    throw Error("train.params",
+                "unknown validation split '" + params.validation_split + "': expected stratified or hash",
                 {.field = "validation_split"});
   const std::vector<std::string> validation_recordings =
       params.validation_split == "stratified"
@@ -269,7 +273,8 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   const bool by_sentence = validation_recordings.empty();
   auto is_validation = [&](const Sentence& s, size_t i) {
     if (params.validation_percent <= 0) return false;
-    if (!by_sentence) return std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
+    if (!by_sentence)
+      return std::binary_search(validation_recordings.begin(), validation_recordings.end(), s.recording);
     return static_cast<int>(ValidationDraw(params.seed, s.recording + "#" + std::to_string(i)) % 100) <
            params.validation_percent;
   };
@@ -290,8 +295,9 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
   const double positives = std::accumulate(train_set.placement.begin(), train_set.placement.end(), 0.0);
   double pos_weight = 1.0;
   if (params.class_weighting) {
-    pos_weight = params.pos_weight > 0.0 ? params.pos_weight
-                                         : (positives > 0 ? (static_cast<double>(train_set.size()) - positives) / positives : 1.0);
+    pos_weight = params.pos_weight > 0.0
+                     ? params.pos_weight
+                     : (positives > 0 ? (static_cast<double>(train_set.size()) - positives) / positives : 1.0);
     pos_weight = std::min(pos_weight, params.max_pos_weight);
   }
   report.pos_weight = pos_weight;
@@ -305,8 +311,8 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
                                                .value_gain = params.init_value_gain,
                                                .word_share = params.init_word_share}),
                        device);
-  torch::optim::AdamW optimizer(
-      model.parameters(), torch::optim::AdamWOptions(params.learning_rate).weight_decay(params.weight_decay));
+  torch::optim::AdamW optimizer(model.parameters(),
+                                torch::optim::AdamWOptions(params.learning_rate).weight_decay(params.weight_decay));
 
   std::mt19937_64 rng(params.seed);
   std::vector<long> order(static_cast<size_t>(train_set.sentence_count()));
@@ -315,20 +321,24 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
                                                         : train_set.size();
   // the schedule: warm-up over the first steps (at most a tenth of the run's estimated steps), then cosine over
   // the run's words (batches are whole sentences, so their count per epoch varies; words do not)
-  const double words_per_sentence = static_cast<double>(train_set.size()) / static_cast<double>(train_set.sentence_count());
-  const double words_per_batch = std::max(words_per_sentence, std::floor(params.batch_words / words_per_sentence) * words_per_sentence);
-  const long estimated_steps = std::max(1L, static_cast<long>(static_cast<double>(per_epoch) * params.epochs / words_per_batch));
+  const double words_per_sentence = static_cast<double>(train_set.size()) /
+                                    static_cast<double>(train_set.sentence_count());
+  const double words_per_batch =
+      std::max(words_per_sentence, std::floor(params.batch_words / words_per_sentence) * words_per_sentence);
+  const long estimated_steps =
+      std::max(1L, static_cast<long>(static_cast<double>(per_epoch) * params.epochs / words_per_batch));
   const long warmup = std::min<long>(params.warmup_steps, estimated_steps / 10);
   const double total_words = static_cast<double>(per_epoch) * params.epochs;
-  long warmup_words = 0;  // words trained when the warm-up ended
+  long warmup_words = 0;                             // words trained when the warm-up ended
   auto learning_rate = [&](long step, long words) {  // step 0-based, words trained before it
     if (warmup > 0 && step < warmup) {
       warmup_words = words;
       return params.learning_rate * static_cast<double>(step + 1) / static_cast<double>(warmup);
     }
     if (params.schedule != "cosine") return params.learning_rate;
-    const double progress = std::clamp(static_cast<double>(words - warmup_words) /
-                                           std::max(1.0, total_words - static_cast<double>(warmup_words)), 0.0, 1.0);
+    const double progress = std::clamp(
+        static_cast<double>(words - warmup_words) / std::max(1.0, total_words - static_cast<double>(warmup_words)), 0.0,
+        1.0);
     return params.learning_rate *
            (params.min_lr_fraction + (1.0 - params.min_lr_fraction) * 0.5 * (1.0 + std::cos(M_PI * progress)));
   };
@@ -357,8 +367,7 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
       const auto batch = train_set.Gather(order.data() + next, static_cast<long>(end - next), device);
       next = end;
       lr = learning_rate(step, words_trained + done);
-      for (auto& group : optimizer.param_groups())
-        static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+      for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
       optimizer.zero_grad();
       auto loss = Loss(model, batch, pos_weight_t, params.intensity_weight).first;
       loss.backward();
@@ -369,7 +378,8 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
       done += batch.word_count;
       const double elapsed = Seconds(epoch_start);
       const double wps = static_cast<double>(done) / std::max(elapsed, 1e-9);
-      const double eta = (static_cast<double>(per_epoch - done) + static_cast<double>(per_epoch) * (params.epochs - epoch)) / wps;
+      const double eta =
+          (static_cast<double>(per_epoch - done) + static_cast<double>(per_epoch) * (params.epochs - epoch)) / wps;
       bar.Update(epoch, done, per_epoch, loss_sum / static_cast<double>(done), wps, eta);
     }
     const double epoch_train_seconds = Seconds(epoch_start);
@@ -405,10 +415,11 @@ TrainReport TrainModel(const std::vector<Sentence>& train, predictor::ModelConfi
     rec.words_per_second = static_cast<double>(done) / epoch_train_seconds;
     report.history.push_back(rec);
     char line[240];
-    std::snprintf(line, sizeof line,
-                  "epoch %d/%d  train loss %.4f  validation loss %.4f  validation F1 %.3f  lr %.2g  %.0f words/s  %.1f s%s",
-                  epoch, params.epochs, rec.train_loss, rec.validation_loss, rec.validation_f1, lr,
-                  rec.words_per_second, rec.seconds, rec.validation_loss < best_loss ? "  (best)" : "");
+    std::snprintf(
+        line, sizeof line,
+        "epoch %d/%d  train loss %.4f  validation loss %.4f  validation F1 %.3f  lr %.2g  %.0f words/s  %.1f s%s",
+        epoch, params.epochs, rec.train_loss, rec.validation_loss, rec.validation_f1, lr, rec.words_per_second,
+        rec.seconds, rec.validation_loss < best_loss ? "  (best)" : "");
     bar.Line(line);
     if (rec.validation_loss < best_loss) {
       best_loss = rec.validation_loss;

@@ -43,38 +43,38 @@ inline constexpr bool kTrainerAvailable = false;
 struct TrainParams {
   std::string positive_classes = "iconic+metaphoric";  // recorded in train_report.json (the data is labelled already)
   int epochs = 10;
-  int batch_words = 64;           // a batch is whole sentences, closed once it holds this many words
-  double learning_rate = 5e-4;    // peak, after warm-up
+  int batch_words = 64;         // a batch is whole sentences, closed once it holds this many words
+  double learning_rate = 5e-4;  // peak, after warm-up
   double weight_decay = 0.01;
-  int warmup_steps = 100;         // linear warm-up from 0 (capped at a tenth of all steps)
+  int warmup_steps = 100;           // linear warm-up from 0 (capped at a tenth of all steps)
   std::string schedule = "cosine";  // cosine: decay to min_lr_fraction x peak at the last step; constant
   double min_lr_fraction = 0.05;
-  double gradient_clip = 1.0;     // max global gradient norm; <= 0: none
-  bool class_weighting = false;   // true: positives weigh pos_weight in the BCE
-  double pos_weight = 0.0;        // with class_weighting; <= 0: automatic (negatives / positives), capped
+  double gradient_clip = 1.0;    // max global gradient norm; <= 0: none
+  bool class_weighting = false;  // true: positives weigh pos_weight in the BCE
+  double pos_weight = 0.0;       // with class_weighting; <= 0: automatic (negatives / positives), capped
   double max_pos_weight = 20.0;
   double intensity_weight = 1.0;
   double init_attention_logit = 8.0;  // TrainingInitialWeights; 0 with init_value_gain 1: predictor::RandomWeights
   double init_value_gain = 8.0;
   double init_word_share = 0.5;
-  int validation_percent = 10;    // of the training recordings
+  int validation_percent = 10;  // of the training recordings
   // stratified: StratifiedValidationRecordings (every emotion in its share); hash: recordings whose hash of
   // "validation:<seed>:<id>" mod 100 < validation_percent (reproduces models trained with that split)
   std::string validation_split = "stratified";
-  int patience = 3;               // epochs without validation improvement before stopping
+  int patience = 3;  // epochs without validation improvement before stopping
   uint64_t seed = 1;
-  int threads = 0;                // 0: all hardware threads
-  std::string device = "cpu";     // cpu | cuda (needs a CUDA libtorch: error "train.device" otherwise)
-  bool progress = true;           // progress bar on stderr
-  long max_words_per_epoch = 0;   // 0: all training words (a cap shortens epochs for quick runs)
-  double max_seconds = 0.0;       // 0: no limit; otherwise stop after the epoch that passes it
+  int threads = 0;               // 0: all hardware threads
+  std::string device = "cpu";    // cpu | cuda (needs a CUDA libtorch: error "train.device" otherwise)
+  bool progress = true;          // progress bar on stderr
+  long max_words_per_epoch = 0;  // 0: all training words (a cap shortens epochs for quick runs)
+  double max_seconds = 0.0;      // 0: no limit; otherwise stop after the epoch that passes it
 };
 
 struct EpochRecord {
   int epoch = 0;
   double train_loss = 0.0, validation_loss = 0.0, seconds = 0.0, words_per_second = 0.0;
-  double validation_f1 = 0.0;     // positive-class F1 on the validation split at threshold 0.5
-  double learning_rate = 0.0;     // at the epoch's last step
+  double validation_f1 = 0.0;  // positive-class F1 on the validation split at threshold 0.5
+  double learning_rate = 0.0;  // at the epoch's last step
 };
 
 struct TrainReport {
@@ -126,7 +126,8 @@ GradientComparison CompareTorchKernelGradients(const predictor::ArchitectureConf
                                                const predictor::PerceiverWeights& weights,
                                                const predictor::Matrix& sentences, const predictor::Matrix& words,
                                                const std::vector<int64_t>& sentence_of,
-                                               const std::vector<float>& placement, const std::vector<float>& intensity);
+                                               const std::vector<float>& placement,
+                                               const std::vector<float>& intensity);
 
 // The trainer's initial weights (docs/training.md#why-the-paper-configuration-did-not-learn). Starting from
 // predictor::RandomWeights(arch, seed), which leaves the first cross-attention uniform (every latent averages

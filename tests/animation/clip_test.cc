@@ -42,7 +42,7 @@ TEST(ClipTest, ParsesAllFields) {
   EXPECT_DOUBLE_EQ(clip.sync().stroke, 0.4);
   ASSERT_EQ(clip.tracks().size(), 1u);
   EXPECT_EQ(clip.tracks()[0].keys[2].interpolation, Interpolation::kLinear);  // default
-  EXPECT_EQ(clip.metadata().emotion, "joy");  // canonical name
+  EXPECT_EQ(clip.metadata().emotion, "joy");                                  // canonical name
   EXPECT_EQ(clip.metadata().intensity_bin, "high");
   EXPECT_EQ(clip.TrackIndex("neck_pitch"), 0);
   EXPECT_EQ(clip.TrackIndex("base_yaw"), -1);
@@ -87,7 +87,12 @@ TEST(ClipTest, CubicVelocityMatchesFiniteDifference) {
 
 TEST(ClipTest, MonotoneKeysGiveMonotoneCurve) {
   // Catmull-Rom alone overshoots here (a small step after a large one); the Fritsch-Carlson limit prevents it.
-  Track t{"j", {{0.0, 0.0, Interpolation::kCubic}, {0.8, 0.45, Interpolation::kCubic}, {1.5, 0.42, Interpolation::kCubic}, {2.4, 0.0}}, {}};
+  Track t{"j",
+          {{0.0, 0.0, Interpolation::kCubic},
+           {0.8, 0.45, Interpolation::kCubic},
+           {1.5, 0.42, Interpolation::kCubic},
+           {2.4, 0.0}},
+          {}};
   ComputeTangents(t);
   for (double x = 0.8; x < 2.4; x += 0.001) EXPECT_LE(t.VelocityAt(x), 1e-12) << "at " << x;
 }
@@ -150,7 +155,8 @@ TEST(ClipTest, StructureErrorsNameTheField) {
   EXPECT_EQ(ErrorOf(d), "[gesture.clip.value] c.json: stroke_joint: stroke joint 'base_yaw' has no track in this clip");
   d = GoodClip();
   d["tracks"].push_back(d["tracks"][0]);
-  EXPECT_EQ(ErrorOf(d), "[gesture.clip.duplicate_track] c.json: tracks[1].joint: joint 'neck_pitch' has more than one track");
+  EXPECT_EQ(ErrorOf(d),
+            "[gesture.clip.duplicate_track] c.json: tracks[1].joint: joint 'neck_pitch' has more than one track");
   d = GoodClip();
   d["eyes"][0]["rgb"] = json::array({0, 2, 0});
   EXPECT_EQ(ErrorOf(d), "[gesture.clip.value] c.json: eyes[0].rgb[1]: colour component 2 outside 0..1");

@@ -164,7 +164,7 @@ TEST(AmplitudeScaleTest, LinearInsideTheBinAndClamped) {
   EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.1), 0.8);   // below the bin: its min
   EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, mid, 0.95), 1.2);  // above: its max
   const IntensityBin high{"high", 0.7, 1.0};
-  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, high, 3.0), 1.2);  // intensity clamped to 1 first
+  EXPECT_DOUBLE_EQ(AmplitudeScale(scaled, high, 3.0), 1.2);              // intensity clamped to 1 first
   EXPECT_DOUBLE_EQ(AmplitudeScale(clip(std::nullopt), mid, 0.69), 1.0);  // no "amplitude": never scaled
   // ScaleAmplitude scales the curve and its speed around 0, not the times.
   const Clip big = ScaleAmplitude(scaled, 1.2);
@@ -221,7 +221,8 @@ TEST_F(ShippedLibraryTest, EmotionsAreDistinct) {
   for (Emotion e : kAllEmotions) poses.push_back(StrokePose(*library_->ClipsFor(e, "high")[0], robot));
   for (size_t a = 0; a < poses.size(); ++a)
     for (size_t b = a + 1; b < poses.size(); ++b)
-      EXPECT_GT(Distance(poses[a], poses[b]), 0.3) << EmotionName(kAllEmotions[a]) << " vs " << EmotionName(kAllEmotions[b]);
+      EXPECT_GT(Distance(poses[a], poses[b]), 0.3)
+          << EmotionName(kAllEmotions[a]) << " vs " << EmotionName(kAllEmotions[b]);
 }
 
 TEST_F(ShippedLibraryTest, DesignedDirections) {
@@ -230,13 +231,13 @@ TEST_F(ShippedLibraryTest, DesignedDirections) {
     const int k = c.TrackIndex(joint);
     return k < 0 ? 0.0 : c.tracks()[static_cast<size_t>(k)].ValueAt(c.sync().stroke);
   };
-  EXPECT_GT(stroke_value(Emotion::kSadness, "neck_pitch"), 0.3);   // droops forward/down
-  EXPECT_GT(stroke_value(Emotion::kAnger, "neck_pitch"), 0.3);     // leans in
-  EXPECT_LT(stroke_value(Emotion::kFear, "neck_pitch"), -0.2);     // recoils back
+  EXPECT_GT(stroke_value(Emotion::kSadness, "neck_pitch"), 0.3);  // droops forward/down
+  EXPECT_GT(stroke_value(Emotion::kAnger, "neck_pitch"), 0.3);    // leans in
+  EXPECT_LT(stroke_value(Emotion::kFear, "neck_pitch"), -0.2);    // recoils back
   EXPECT_GT(std::abs(stroke_value(Emotion::kFear, "base_yaw")), 0.1);
-  EXPECT_GT(stroke_value(Emotion::kSurprise, "left_eye_stroke"), 0.01);  // eyes out
-  EXPECT_LT(stroke_value(Emotion::kFear, "left_eye_stroke"), -0.005);    // eyes in
-  EXPECT_GT(std::abs(stroke_value(Emotion::kDisgust, "base_yaw")), 0.3); // turns away
+  EXPECT_GT(stroke_value(Emotion::kSurprise, "left_eye_stroke"), 0.01);   // eyes out
+  EXPECT_LT(stroke_value(Emotion::kFear, "left_eye_stroke"), -0.005);     // eyes in
+  EXPECT_GT(std::abs(stroke_value(Emotion::kDisgust, "base_yaw")), 0.3);  // turns away
   EXPECT_GT(std::abs(stroke_value(Emotion::kContempt, "neck_roll")), 0.2);
   // sadness is the slowest, anger faster
   EXPECT_GT(library_->ClipsFor(Emotion::kSadness, "high")[0]->duration_s(),
@@ -275,14 +276,15 @@ TEST_F(BrokenLibraryTest, CopyIsValid) { EXPECT_EQ(FirstError(), "(none)"); }
 
 TEST_F(BrokenLibraryTest, MissingEntry) {
   index_["clips"]["joy"].erase("mid");
-  EXPECT_EQ(FirstError(), "[gesture.library.missing_entry] " + Index() +
-                              ": clips.joy.mid: no valid clip for this emotion and bin (every emotion x bin needs one)");
+  EXPECT_EQ(FirstError(),
+            "[gesture.library.missing_entry] " + Index() +
+                ": clips.joy.mid: no valid clip for this emotion and bin (every emotion x bin needs one)");
 }
 
 TEST_F(BrokenLibraryTest, BinsMustTileZeroToOne) {
   index_["bins"][1]["min"] = 0.5;
-  EXPECT_EQ(FirstError(), "[gesture.library.bins] " + Index() +
-                              ": bins[1].min: bins must tile [0, 1] in order; expected min 0.40");
+  EXPECT_EQ(FirstError(),
+            "[gesture.library.bins] " + Index() + ": bins[1].min: bins must tile [0, 1] in order; expected min 0.40");
 }
 
 TEST_F(BrokenLibraryTest, MetadataMustMatchTheEntry) {
@@ -306,8 +308,9 @@ TEST_F(BrokenLibraryTest, ClipErrorsNameTheClipFileAndLintCollectsThemAll) {
   EXPECT_TRUE(ids.count("clip.missing_field"));
   bool found = false;
   for (const auto& e : report.issues)
-    if (std::string(e.what()) == "[gesture.clip.position_limit] " + (dir_ / "joy_high.json").string() +
-                                     ": clip 'joy_high' track 'neck_pitch' key 2: value 0.9 exceeds upper limit 0.6 rad")
+    if (std::string(e.what()) ==
+        "[gesture.clip.position_limit] " + (dir_ / "joy_high.json").string() +
+            ": clip 'joy_high' track 'neck_pitch' key 2: value 0.9 exceeds upper limit 0.6 rad")
       found = true;
   EXPECT_TRUE(found) << report.issues.front().what();
   EXPECT_THROW(LoadLibrary(Index(), LoadRobotLimits(kFixture)), Error);
@@ -317,14 +320,15 @@ TEST_F(BrokenLibraryTest, SeveralClipsPerEntryAndIdleMustLoop) {
   index_["clips"]["joy"]["high"] = json::array({"joy_high_b.json", "joy_high.json"});
   EXPECT_EQ(FirstError(), "(none)");
   index_["idle"] = "neutral_low.json";
-  EXPECT_EQ(FirstError(), "[gesture.library.value] " + Index() +
-                              ": idle: the idle clip 'neutral_low' must have \"loop\": true");
+  EXPECT_EQ(FirstError(),
+            "[gesture.library.value] " + Index() + ": idle: the idle clip 'neutral_low' must have \"loop\": true");
 }
 
 TEST_F(BrokenLibraryTest, AClipListedTwiceInABin) {
   index_["clips"]["joy"]["high"] = json::array({"joy_high.json", "joy_high_b.json", "joy_high.json"});
-  EXPECT_EQ(FirstError(), "[gesture.library.duplicate_variant] " + Index() +
-                              ": clips.joy.high[2]: clip 'joy_high' is listed twice under joy/high (each variant once)");
+  EXPECT_EQ(FirstError(),
+            "[gesture.library.duplicate_variant] " + Index() +
+                ": clips.joy.high[2]: clip 'joy_high' is listed twice under joy/high (each variant once)");
   EXPECT_THROW(LoadLibrary(Index(), LoadRobotLimits(kFixture)), Error);
 }
 
@@ -343,9 +347,10 @@ TEST_F(BrokenLibraryTest, ASingleVariantIsANoteNotAnIssue) {
   const LibraryReport report = Lint();
   EXPECT_TRUE(report.issues.empty());
   ASSERT_EQ(report.notes.size(), 1u);
-  EXPECT_EQ(std::string(report.notes[0].what()),
-            "[gesture.library.single_variant] " + Index() +
-                ": clips.fear.mid: only one clip ('fear_mid'): every gesture of this bin looks the same; add a variant");
+  EXPECT_EQ(
+      std::string(report.notes[0].what()),
+      "[gesture.library.single_variant] " + Index() +
+          ": clips.fear.mid: only one clip ('fear_mid'): every gesture of this bin looks the same; add a variant");
   EXPECT_EQ(report.variant_count, 47u);
   // With one variant the choice has nothing to alternate with: the same clip again.
   const Library lib = LoadLibrary(Index(), LoadRobotLimits(kFixture));
@@ -370,13 +375,14 @@ TEST_F(BrokenLibraryTest, ChooseVariantAmongThree) {
 
 TEST_F(BrokenLibraryTest, AmplitudeBeyondTheLimitsNamesFileAndField) {
   json clip = json::parse(ReadFile((dir_ / "anger_high.json").string()));
-  clip["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.4}};  // 0.4 rad neck pitch x 1.4 = 0.56 (< 0.6) but
+  clip["amplitude"] = {{"at_bin_min", 0.9}, {"at_bin_max", 1.4}};      // 0.4 rad neck pitch x 1.4 = 0.56 (< 0.6) but
   WriteFileAtomic((dir_ / "anger_high.json").string(), clip.dump(2));  // 2.25 rad/s x 1.4 > 2.5 rad/s
   const LibraryReport report = Lint();
   ASSERT_FALSE(report.issues.empty());
   EXPECT_EQ(report.issues.front().id(), "clip.velocity_limit");
   EXPECT_EQ(report.issues.front().where().file, (dir_ / "anger_high.json").string());
-  EXPECT_EQ(report.issues.front().where().field, "clip 'anger_high' track 'neck_pitch' keys 1-2 at amplitude.at_bin_max");
+  EXPECT_EQ(report.issues.front().where().field,
+            "clip 'anger_high' track 'neck_pitch' keys 1-2 at amplitude.at_bin_max");
 }
 
 // The commands' way of loading: empty paths are the shipped library and robot; a given URDF is the one checked.

@@ -30,7 +30,9 @@ Clip OneTrack(const std::string& name, const std::string& joint, const json& key
   return ParseClip(doc, "animations/" + name + ".json");
 }
 
-json K(double t, double v, const char* interp = "linear") { return {{"time_s", t}, {"value", v}, {"interpolation", interp}}; }
+json K(double t, double v, const char* interp = "linear") {
+  return {{"time_s", t}, {"value", v}, {"interpolation", interp}};
+}
 
 std::vector<std::string> Messages(const Clip& clip) {
   std::vector<std::string> out;
@@ -70,7 +72,8 @@ TEST(ValidateTest, VelocityLimitMessageIsPinned) {
 TEST(ValidateTest, VelocityComesFromTheInterpolatedCurve) {
   // Cubic 0 -> 0.5 rad in 0.25 s: the keys' average speed is 2 rad/s (allowed) but the curve peaks at
   // 1.5 x 2 = 3 rad/s in the middle of the segment.
-  Clip clip = OneTrack("smooth", "neck_pitch", json::array({K(0, 0, "cubic"), K(0.25, 0.5, "cubic"), K(1.0, 0, "cubic")}));
+  Clip clip =
+      OneTrack("smooth", "neck_pitch", json::array({K(0, 0, "cubic"), K(0.25, 0.5, "cubic"), K(1.0, 0, "cubic")}));
   auto m = Messages(clip);
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0],

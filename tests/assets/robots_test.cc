@@ -141,7 +141,8 @@ TEST_P(RobotTest, SimulatesOneSecondUnderRandomTargetsWithoutWarnings) {
   while (state.time() < 1.0 - 1e-9) {
     for (size_t j = 0; j < model.joints().size(); ++j) {
       const Joint& joint = model.joints()[j];
-      state.SetTargetByIndex(static_cast<int>(j), std::uniform_real_distribution<double>(joint.lower, joint.upper)(rng));
+      state.SetTargetByIndex(static_cast<int>(j),
+                             std::uniform_real_distribution<double>(joint.lower, joint.upper)(rng));
     }
     for (int s = 0; s < steps_per_target; ++s) state.Step();
   }

@@ -73,7 +73,8 @@ TEST(ManifestTest, ResolvesRelativePathsAgainstTheManifestsFolder) {
   const Manifest m = ParseManifest(
       "{\"id\": \"a\", \"timings\": \"data/words.TextGrid\", \"audio\": \"data/speech.wav\", \"emotion\": \"joy\","
       " \"mapping\": \"lib.json\", \"model\": \"data/model\"}\n"
-      "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"mapping\": \"" + dir + "/abs.json\"}\n",
+      "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"mapping\": \"" +
+          dir + "/abs.json\"}\n",
       dir + "/renders.jsonl");
   EXPECT_EQ(m.items[0].timings, dir + "/data/words.TextGrid");
   EXPECT_EQ(m.items[0].audio, dir + "/data/speech.wav");
@@ -91,8 +92,10 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
     std::string says;
   };
   const std::vector<Case> cases = {
-      {ok + "# c\n{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"colour\": 1}\n", 3, "colour", "unknown field"},
-      {ok + "{\"id\": \"a\", \"text\": \"Again.\", \"emotion\": \"joy\"}\n", 2, "id", "duplicate id 'a' (first used on line 1)"},
+      {ok + "# c\n{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"colour\": 1}\n", 3, "colour",
+       "unknown field"},
+      {ok + "{\"id\": \"a\", \"text\": \"Again.\", \"emotion\": \"joy\"}\n", 2, "id",
+       "duplicate id 'a' (first used on line 1)"},
       {"{\"text\": \"Hi.\", \"emotion\": \"joy\"}\n", 1, "id", "missing"},
       {"{\"id\": \"../up\", \"text\": \"Hi.\", \"emotion\": \"joy\"}\n", 1, "id", "not safe as a folder name"},
       {"{\"id\": \"a b\", \"text\": \"Hi.\", \"emotion\": \"joy\"}\n", 1, "id", "not safe as a folder name"},
@@ -106,10 +109,14 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"fps\": 0}\n", 1, "fps", "[1, 240]"},
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"fps\": \"30\"}\n", 1, "fps", "expected a number"},
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"video\": 1}\n", 1, "video", "true or false"},
-      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"audio\": \"x.wav\"}\n", 1, "audio", "needs \"timings\""},
-      {"{\"id\": \"a\", \"timings\": \"nope.TextGrid\", \"emotion\": \"joy\"}\n", 1, "timings", "file not found: m/nope.TextGrid"},
-      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"model\": \"no_model_dir\"}\n", 1, "model", "not found"},
-      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"mapping\": \"none.json\"}\n", 1, "mapping", "not found"},
+      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"audio\": \"x.wav\"}\n", 1, "audio",
+       "needs \"timings\""},
+      {"{\"id\": \"a\", \"timings\": \"nope.TextGrid\", \"emotion\": \"joy\"}\n", 1, "timings",
+       "file not found: m/nope.TextGrid"},
+      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"model\": \"no_model_dir\"}\n", 1, "model",
+       "not found"},
+      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"mapping\": \"none.json\"}\n", 1, "mapping",
+       "not found"},
   };
   for (const Case& c : cases) {
     const Error e = ErrorOf(c.text);
@@ -119,7 +126,8 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
     EXPECT_EQ(e.where().field, c.field) << c.text;
     EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("m/renders.jsonl:" + std::to_string(c.line) + ": " + c.field),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -136,7 +144,8 @@ TEST(ManifestTest, RejectsLinesThatAreNotJsonObjectsAndEmptyManifests) {
 
 TEST(ManifestTest, SafeIds) {
   for (const char* id : {"a", "wave_01", "A.b-c", "0"}) EXPECT_TRUE(IsSafeId(id)) << id;
-  for (const char* id : {"", ".", "..", ".hidden", "-x", "a/b", "a b", "a\\b", "\xC3\xA9"}) EXPECT_FALSE(IsSafeId(id)) << id;
+  for (const char* id : {"", ".", "..", ".hidden", "-x", "a/b", "a b", "a\\b", "\xC3\xA9"})
+    EXPECT_FALSE(IsSafeId(id)) << id;
   EXPECT_FALSE(IsSafeId(std::string(101, 'a')));
   EXPECT_TRUE(IsSafeId(std::string(100, 'a')));
 }

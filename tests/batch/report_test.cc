@@ -70,8 +70,8 @@ TEST(ReportTest, RoundTripsAndCountsTotals) {
 }
 
 TEST(ReportTest, MergeListsEveryItemInManifestOrder) {
-  const BatchReport merged = MergeReports({ShardReport(2, 3, 7), ShardReport(0, 3, 7), ShardReport(1, 3, 7)},
-                                          {"s2", "s0", "s1"});
+  const BatchReport merged =
+      MergeReports({ShardReport(2, 3, 7), ShardReport(0, 3, 7), ShardReport(1, 3, 7)}, {"s2", "s0", "s1"});
   ASSERT_EQ(merged.items.size(), 7u);
   for (int k = 0; k < 7; ++k) EXPECT_EQ(merged.items[static_cast<size_t>(k)].index, k);
   EXPECT_FALSE(merged.shard.has_value());

@@ -8,8 +8,8 @@
 
 #include "core/file_util.h"
 #include "core/subprocess.h"
-#include "support/temp_dir.h"
 #include "support/gesture_cli.h"
+#include "support/temp_dir.h"
 
 namespace gesture {
 namespace {
@@ -43,7 +43,9 @@ std::string SixItems() {
 nlohmann::json Comparable(nlohmann::json report) {
   for (auto& item : report["items"]) item.erase("wall_s");
   report["totals"].erase("wall_s");
-  return {{"items", report["items"]}, {"totals", report["totals"]}, {"manifest_items", report["manifest_items"]},
+  return {{"items", report["items"]},
+          {"totals", report["totals"]},
+          {"manifest_items", report["manifest_items"]},
           {"manifest_fingerprint", report["manifest_fingerprint"]}};
 }
 
@@ -145,13 +147,13 @@ TEST(BatchCommandTest, AFailingItemIsRecordedAndTheOthersGoOn) {
   testing::WriteBytes(dir + "/broken.TextGrid", "this is not a TextGrid\n");
   const std::string manifest = dir + "/mixed.jsonl";
   const std::string common = "\"model\": \"baseline\", \"quality\": \"draft\", \"size\": \"160x120\"";
-  testing::WriteBytes(manifest,
-                      "{\"id\": \"good1\", \"text\": \"The huge wave.\", \"emotion\": \"joy\", " + common + "}\n" +
-                          "{\"id\": \"nocam\", \"text\": \"The huge wave.\", \"emotion\": \"joy\", \"camera\": "
-                          "\"no_such_camera\", " + common + "}\n" +
-                          "{\"id\": \"badtimings\", \"timings\": \"broken.TextGrid\", \"emotion\": \"joy\", " + common +
-                          "}\n" + "{\"id\": \"good2\", \"text\": \"So calm.\", \"emotion\": \"sadness\", " + common +
-                          "}\n");
+  testing::WriteBytes(
+      manifest, "{\"id\": \"good1\", \"text\": \"The huge wave.\", \"emotion\": \"joy\", " + common + "}\n" +
+                    "{\"id\": \"nocam\", \"text\": \"The huge wave.\", \"emotion\": \"joy\", \"camera\": "
+                    "\"no_such_camera\", " +
+                    common + "}\n" +
+                    "{\"id\": \"badtimings\", \"timings\": \"broken.TextGrid\", \"emotion\": \"joy\", " + common +
+                    "}\n" + "{\"id\": \"good2\", \"text\": \"So calm.\", \"emotion\": \"sadness\", " + common + "}\n");
   const ProcessResult run = Gesture({"batch", manifest, "-o", dir + "/out", "--jobs", "2"});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json report = ReadJson(dir + "/out/batch.json");
@@ -174,8 +176,9 @@ TEST(BatchCommandTest, AFailingItemIsRecordedAndTheOthersGoOn) {
 TEST(BatchCommandTest, ManifestAndShardErrorsExitTwoNamingWhere) {
   const std::string dir = testing::TempDir("batch_cli");
   const std::string manifest = dir + "/bad.jsonl";
-  testing::WriteBytes(manifest, "{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\"}\n\n"
-                                "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"speed\": 2}\n");
+  testing::WriteBytes(manifest,
+                      "{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\"}\n\n"
+                      "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"speed\": 2}\n");
   ProcessResult run = Gesture({"batch", manifest, "-o", dir + "/out"});
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find(manifest + ":3: speed: unknown field"), std::string::npos) << run.output;

@@ -64,7 +64,9 @@ TEST(ShardTest, SlurmArrayUsesIdMinusMinOverStep) {
   EXPECT_EQ(s.count, 3);
   s = FromEnv({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "4"}});
   EXPECT_EQ(s.index, 1);  // --array=4-6
-  s = FromEnv({{"SLURM_ARRAY_TASK_ID", "14"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "10"},
+  s = FromEnv({{"SLURM_ARRAY_TASK_ID", "14"},
+               {"SLURM_ARRAY_TASK_COUNT", "4"},
+               {"SLURM_ARRAY_TASK_MIN", "10"},
                {"SLURM_ARRAY_TASK_STEP", "2"}});
   EXPECT_EQ(s.index, 2);  // --array=10-16:2
   EXPECT_EQ(s.count, 4);

@@ -135,7 +135,8 @@ TEST(BenchTest, ForwardTimingCountsModelFlops) {
   const predictor::PerceiverModel model(a, predictor::RandomWeights(a, 3));
   const ForwardTiming t = TimeForward(model, 5, 1, 0, 2, 1);
   EXPECT_EQ(t.words, 5);
-  EXPECT_NEAR(t.model_gflops, predictor::CountFlops(a, 5).model * 5 / (t.median_ms * 1e-3) / 1e9, 1e-9 * t.model_gflops);
+  EXPECT_NEAR(t.model_gflops, predictor::CountFlops(a, 5).model * 5 / (t.median_ms * 1e-3) / 1e9,
+              1e-9 * t.model_gflops);
   EXPECT_EQ(gesture::testing::ErrorId([&] { TimeForward(model, 0, 1, 0, 1, 1); }), "bench.params");
 }
 

@@ -39,7 +39,8 @@ WordPieceTokenizer Tokenizer() {
       "##ly toward window and point at en ##orm ##ous ball ##oon drift ##ing above roof ##tops of sleep ##y "
       "town today");
   for (std::string w; words >> w;) vocab.push_back(w);
-  for (int i = static_cast<int>(vocab.size()); i < MiniLmConfig().vocab_size; ++i) vocab.push_back("w" + std::to_string(i));
+  for (int i = static_cast<int>(vocab.size()); i < MiniLmConfig().vocab_size; ++i)
+    vocab.push_back("w" + std::to_string(i));
   return WordPieceTokenizer(vocab, {});
 }
 
@@ -56,10 +57,12 @@ void BM_Encode(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   const auto& c = MiniLmConfig();
-  const double per_token = 2.0 * c.num_hidden_layers * (4.0 * c.hidden_size * c.hidden_size + 2.0 * c.hidden_size * c.intermediate_size);
+  const double per_token = 2.0 * c.num_hidden_layers *
+                           (4.0 * c.hidden_size * c.hidden_size + 2.0 * c.hidden_size * c.intermediate_size);
   const double attention = 2.0 * c.num_hidden_layers * 2.0 * n * n * c.hidden_size;
   state.counters["GFLOP"] = (per_token * n + attention) / 1e9;
-  state.counters["GFLOPs"] = benchmark::Counter((per_token * n + attention) / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOPs"] =
+      benchmark::Counter((per_token * n + attention) / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Encode)->Arg(42)->Arg(54)->Unit(benchmark::kMillisecond);
 

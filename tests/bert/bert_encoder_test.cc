@@ -99,7 +99,8 @@ TEST(BertEncoderTest, FolderErrorsNameTheFile) {
     const Error e = CaughtError([&] { BertSentenceEncoder{dir}; });
     EXPECT_EQ(e.id(), "bert.shape");
     EXPECT_NE(e.message().find("'encoder.layer.1.attention.self.value.weight' has shape [16, 64], expected [32, 32]"),
-              std::string::npos) << e.message();
+              std::string::npos)
+        << e.message();
   }
   {
     const std::string dir = CopyOfTiny();

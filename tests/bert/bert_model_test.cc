@@ -25,10 +25,10 @@ BertConfig Small() {
 }
 
 TEST(BertModelTest, ParsesHuggingFaceConfig) {
-  const nlohmann::json j = {{"model_type", "bert"}, {"hidden_act", "gelu"}, {"vocab_size", 30522},
-                            {"hidden_size", 384}, {"num_hidden_layers", 6}, {"num_attention_heads", 12},
-                            {"intermediate_size", 1536}, {"max_position_embeddings", 512},
-                            {"type_vocab_size", 2}, {"layer_norm_eps", 1e-12}};
+  const nlohmann::json j = {{"model_type", "bert"},      {"hidden_act", "gelu"},           {"vocab_size", 30522},
+                            {"hidden_size", 384},        {"num_hidden_layers", 6},         {"num_attention_heads", 12},
+                            {"intermediate_size", 1536}, {"max_position_embeddings", 512}, {"type_vocab_size", 2},
+                            {"layer_norm_eps", 1e-12}};
   const BertConfig c = ParseBertConfig(j, "config.json");
   EXPECT_EQ(c.hidden_size, 384);
   EXPECT_EQ(c.head_dim(), 32);

@@ -28,12 +28,14 @@ TEST(CmdEmbeddingsTest, EncodePrintsOneJsonLinePerTextMatchingTheReference) {
     EXPECT_EQ(j["text"], want["text"]);
     EXPECT_EQ(j["tokens"], want["tokens"]);
     ASSERT_EQ(j["embedding"].size(), 32u);
-    for (size_t k = 0; k < 32; ++k) EXPECT_NEAR(j["embedding"][k].get<double>(), want["embedding"][k].get<double>(), 1e-5);
+    for (size_t k = 0; k < 32; ++k)
+      EXPECT_NEAR(j["embedding"][k].get<double>(), want["embedding"][k].get<double>(), 1e-5);
   }
 }
 
 TEST(CmdEmbeddingsTest, EncodeErrorsNameTheFolder) {
-  const gesture::ProcessResult r = gesture::testing::Gesture({"embeddings", "encode", "--bert", "/nonexistent/minilm", "x"});
+  const gesture::ProcessResult r =
+      gesture::testing::Gesture({"embeddings", "encode", "--bert", "/nonexistent/minilm", "x"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("gesture.bert.folder"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/minilm"), std::string::npos) << r.output;

@@ -12,7 +12,8 @@ namespace {
 using testing::ErrorId;
 
 // id:                       0        1        2        3        4      5       6      7      8    9    10   11
-const std::vector<std::string> kVocab = {"[PAD]", "[UNK]", "[CLS]", "[SEP]", "the", "cafe", "##s", "don", "'", "t", ",", ".",
+const std::vector<std::string> kVocab = {"[PAD]", "[UNK]", "[CLS]", "[SEP]", "the", "cafe", "##s", "don", "'", "t", ",",
+                                         ".",
                                          // 12  13   14     15     16    17       18        19   20
                                          "!", "3", "##1", "##4", "un", "##aff", "##able", "a", "##a",
                                          // 21        22        23   24       25       26    27          28
@@ -60,8 +61,7 @@ TEST(WordPieceTest, Numbers) {
 TEST(WordPieceTest, GreedyLongestMatchAndContinuations) {
   EXPECT_EQ(Ids("unaffable"), (std::vector<int>{2, 16, 17, 18, 3}));
   EXPECT_EQ(Ids("hello"), (std::vector<int>{2, 24, 3}));  // whole word, not he + ##llo
-  EXPECT_EQ(Fixture().Pieces("hello unaffable"),
-            (std::vector<std::string>{"hello", "un", "##aff", "##able"}));
+  EXPECT_EQ(Fixture().Pieces("hello unaffable"), (std::vector<std::string>{"hello", "un", "##aff", "##able"}));
   // un matches but ##x does not: the whole word becomes one [UNK], not un + [UNK].
   EXPECT_EQ(Ids("unx the"), (std::vector<int>{2, 1, 4, 3}));
 }
@@ -75,7 +75,8 @@ TEST(WordPieceTest, UnknownCharactersAndCjk) {
 
 TEST(WordPieceTest, CleaningControlAndWhitespace) {
   // Tab and NO-BREAK SPACE (Zs) separate words; U+0001 (Cc), U+200B (Cf) and U+0000 are dropped.
-  EXPECT_EQ(Ids(std::string("\tthe\u00a0ca\u200bfe\x01") + std::string(1, '\0') + "s"), (std::vector<int>{2, 4, 5, 6, 3}));
+  EXPECT_EQ(Ids(std::string("\tthe\u00a0ca\u200bfe\x01") + std::string(1, '\0') + "s"),
+            (std::vector<int>{2, 4, 5, 6, 3}));
   EXPECT_EQ(Ids(""), (std::vector<int>{2, 3}));
   EXPECT_EQ(Ids(" \r\n "), (std::vector<int>{2, 3}));
   EXPECT_EQ(Ids("the \xff cafe"), (std::vector<int>{2, 4, 5, 3}));  // an invalid UTF-8 byte reads as U+FFFD: dropped

@@ -47,14 +47,16 @@ TEST(CalibrateTest, SlowHingeLagsMoreThanAStiffOne) {
     return animation::ParseClipText(
         R"({"format": "gesture-clip/1", "name": "nod", "duration_s": 1.0, "stroke_joint": ")" + joint + R"(",
             "sync": {"start": 0, "ready": 0.2, "stroke": 0.5, "relax": 0.7, "end": 1.0},
-            "tracks": [{"joint": ")" + joint + R"(", "keys": [{"time_s": 0, "value": 0, "interpolation": "cubic"},
-                {"time_s": 0.5, "value": )" + std::to_string(peak) + R"(, "interpolation": "cubic"},
+            "tracks": [{"joint": ")" +
+            joint + R"(", "keys": [{"time_s": 0, "value": 0, "interpolation": "cubic"},
+                {"time_s": 0.5, "value": )" +
+            std::to_string(peak) + R"(, "interpolation": "cubic"},
                 {"time_s": 1.0, "value": 0}]}],
             "metadata": {"emotion": "joy", "intensity_bin": "high"}})",
         "nod.json");
   };
-  const double hinge_lag = MeasureClipStrokeLag(model, nod("hinge", 0.5));   // kp 2 on a 0.2 kg arm: slow
-  const double slide_lag = MeasureClipStrokeLag(model, nod("slide", 0.015)); // kp 100 on 0.05 kg: stiff
+  const double hinge_lag = MeasureClipStrokeLag(model, nod("hinge", 0.5));    // kp 2 on a 0.2 kg arm: slow
+  const double slide_lag = MeasureClipStrokeLag(model, nod("slide", 0.015));  // kp 100 on 0.05 kg: stiff
   EXPECT_GT(hinge_lag, slide_lag);
   EXPECT_GE(slide_lag, 0.0);
 }

@@ -15,11 +15,22 @@ const std::string kHaru = std::string(GESTURE_SOURCE_ROOT) + "/robots/haru/scene
 TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const int neck = model.JointIndex("neck_pitch");
-  const std::vector<report::PlannedStroke> planned = {
-      {.word = "big", .word_index = 2, .word_onset_ms = 600, .clip = "nod", .stroke_joint = "neck_pitch",
-       .start_ms = 200, .planned_stroke_ms = 520, .end_ms = 900},
-      {.word = "late", .word_index = 5, .word_onset_ms = 700, .clip = "nod", .stroke_joint = "neck_pitch",
-       .start_ms = 1100, .planned_stroke_ms = 1420, .end_ms = 1800}};
+  const std::vector<report::PlannedStroke> planned = {{.word = "big",
+                                                       .word_index = 2,
+                                                       .word_onset_ms = 600,
+                                                       .clip = "nod",
+                                                       .stroke_joint = "neck_pitch",
+                                                       .start_ms = 200,
+                                                       .planned_stroke_ms = 520,
+                                                       .end_ms = 900},
+                                                      {.word = "late",
+                                                       .word_index = 5,
+                                                       .word_onset_ms = 700,
+                                                       .clip = "nod",
+                                                       .stroke_joint = "neck_pitch",
+                                                       .start_ms = 1100,
+                                                       .planned_stroke_ms = 1420,
+                                                       .end_ms = 1800}};
   auto nod = [](double t_ms, const report::PlannedStroke& p) {
     const double half = p.planned_stroke_ms - p.start_ms;
     const double x = (t_ms - p.planned_stroke_ms) / half;
@@ -27,8 +38,8 @@ TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
   };
   const double fps = 30.0;
   const render::PlaybackResult playback = render::Play(
-      model, {.duration_s = 2.0, .fps = fps, .thumbnail_factor = 2},
-      {.width = 160, .height = 120, .camera = "front"}, [&](double t, render::MotionCommand& command) {
+      model, {.duration_s = 2.0, .fps = fps, .thumbnail_factor = 2}, {.width = 160, .height = 120, .camera = "front"},
+      [&](double t, render::MotionCommand& command) {
         command.targets[static_cast<size_t>(neck)] = nod(t * 1000.0, planned[0]) + nod(t * 1000.0, planned[1]);
       });
   const report::TimingReport report = MeasureTimings(planned, playback, fps);
@@ -49,8 +60,8 @@ TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
 
   const nlohmann::json json = report::TimingReportToJson(report);
   ASSERT_EQ(json["gestures"].size(), 2u);
-  for (const char* key : {"word", "word_index", "word_onset_ms", "clip", "planned_stroke_ms", "sim_stroke_ms",
-                          "delta_ms", "band"}) {
+  for (const char* key :
+       {"word", "word_index", "word_onset_ms", "clip", "planned_stroke_ms", "sim_stroke_ms", "delta_ms", "band"}) {
     EXPECT_TRUE(json["gestures"][0].contains(key)) << key;
   }
   EXPECT_EQ(json["gestures"][1]["band"], "miss");

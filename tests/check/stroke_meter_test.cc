@@ -23,18 +23,35 @@ double Nod(double t_ms, const report::PlannedStroke& p) {
 TEST(StrokeMeterTest, MatchesTheMeasurementOnKeptFramesAndTrajectory) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const int neck = model.JointIndex("neck_pitch");
-  const std::vector<report::PlannedStroke> planned = {
-      {.word = "big", .word_index = 2, .word_onset_ms = 600, .clip = "nod", .stroke_joint = "neck_pitch",
-       .stroke_direction = 1, .start_ms = 200, .planned_stroke_ms = 520, .end_ms = 900},
-      {.word = "late", .word_index = 5, .word_onset_ms = 700, .clip = "nod", .stroke_joint = "neck_pitch",
-       .start_ms = 1100, .planned_stroke_ms = 1420, .end_ms = 1800},
-      {.word = "overlap", .word_index = 6, .word_onset_ms = 1500, .clip = "nod", .stroke_joint = "neck_pitch",
-       .start_ms = 1300, .planned_stroke_ms = 1480, .end_ms = 1900}};
+  const std::vector<report::PlannedStroke> planned = {{.word = "big",
+                                                       .word_index = 2,
+                                                       .word_onset_ms = 600,
+                                                       .clip = "nod",
+                                                       .stroke_joint = "neck_pitch",
+                                                       .stroke_direction = 1,
+                                                       .start_ms = 200,
+                                                       .planned_stroke_ms = 520,
+                                                       .end_ms = 900},
+                                                      {.word = "late",
+                                                       .word_index = 5,
+                                                       .word_onset_ms = 700,
+                                                       .clip = "nod",
+                                                       .stroke_joint = "neck_pitch",
+                                                       .start_ms = 1100,
+                                                       .planned_stroke_ms = 1420,
+                                                       .end_ms = 1800},
+                                                      {.word = "overlap",
+                                                       .word_index = 6,
+                                                       .word_onset_ms = 1500,
+                                                       .clip = "nod",
+                                                       .stroke_joint = "neck_pitch",
+                                                       .start_ms = 1300,
+                                                       .planned_stroke_ms = 1480,
+                                                       .end_ms = 1900}};
   const double fps = 30.0;
   StrokeMeter meter(planned, model, {.thumbnail_factor = 2, .keep_stroke_frames = true});
   const render::PlaybackResult playback = render::Play(
-      model, {.duration_s = 2.0, .fps = fps, .thumbnail_factor = 2},
-      {.width = 160, .height = 120, .camera = "front"},
+      model, {.duration_s = 2.0, .fps = fps, .thumbnail_factor = 2}, {.width = 160, .height = 120, .camera = "front"},
       [&](double t, render::MotionCommand& command) {
         command.targets[static_cast<size_t>(neck)] = Nod(t * 1000.0, planned[0]) + Nod(t * 1000.0, planned[1]);
       },
@@ -67,8 +84,12 @@ TEST(StrokeMeterTest, KeptThumbnailsDoNotGrowWithTheNumberOfFrames) {
   auto peak_held = [&](double seconds, bool keep_stroke_frames, size_t* gestures) {
     std::vector<report::PlannedStroke> planned;
     for (double s = 0.5; s + 0.6 < seconds; s += 0.7) {  // one gesture every 0.7 s, windows 0.55 s long
-      planned.push_back({.word = "w", .clip = "nod", .stroke_joint = "neck_pitch", .start_ms = 1000 * s,
-                         .planned_stroke_ms = 1000 * (s + 0.3), .end_ms = 1000 * (s + 0.6)});
+      planned.push_back({.word = "w",
+                         .clip = "nod",
+                         .stroke_joint = "neck_pitch",
+                         .start_ms = 1000 * s,
+                         .planned_stroke_ms = 1000 * (s + 0.3),
+                         .end_ms = 1000 * (s + 0.6)});
     }
     *gestures = planned.size();
     StrokeMeter meter(planned, model, {.thumbnail_factor = 2, .keep_stroke_frames = keep_stroke_frames});
@@ -112,8 +133,12 @@ TEST(StrokeMeterTest, RejectsUnknownStrokeJointsBeforePlaying) {
 // A window that no sample falls into is the same error as the kept measurement's.
 TEST(StrokeMeterTest, EmptyWindowIsAnError) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
-  StrokeMeter meter({{.word = "w", .clip = "nod", .stroke_joint = "neck_pitch", .start_ms = 5000,
-                      .planned_stroke_ms = 5300, .end_ms = 5600}},
+  StrokeMeter meter({{.word = "w",
+                      .clip = "nod",
+                      .stroke_joint = "neck_pitch",
+                      .start_ms = 5000,
+                      .planned_stroke_ms = 5300,
+                      .end_ms = 5600}},
                     model);
   render::Play(model, {.duration_s = 0.2, .render = false}, {}, [](double, render::MotionCommand&) {}, {&meter});
   EXPECT_THROW(meter.Report(30.0), Error);

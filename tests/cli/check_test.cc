@@ -6,8 +6,8 @@
 #include "core/file_util.h"
 #include "core/subprocess.h"
 #include "report/test_timing.h"
-#include "support/temp_dir.h"
 #include "support/gesture_cli.h"
+#include "support/temp_dir.h"
 
 namespace gesture {
 namespace {
@@ -35,8 +35,9 @@ TEST(CheckCommandTest, TightBandFailsNamingWordAndClip) {
   testing::WriteBytes(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
   const ProcessResult run = Gesture({"check", dir, "--band", "tight"});
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_TRUE(Has(run, "FAIL 'wave' (word 2, clip joy_mid): delta -300.0 ms is lenient, outside the tight band "
-                       "(-160 <= delta <= 0 ms)"))
+  EXPECT_TRUE(Has(run,
+                  "FAIL 'wave' (word 2, clip joy_mid): delta -300.0 ms is lenient, outside the tight band "
+                  "(-160 <= delta <= 0 ms)"))
       << run.output;
   EXPECT_TRUE(Has(run, "result: FAIL (1 outside the tight band)")) << run.output;
 }
@@ -51,21 +52,25 @@ TEST(CheckCommandTest, GoldenFindingsAndTolerance) {
   testing::WriteBytes(dir + "/timing.json", actual.dump(2));
   ProcessResult run = Gesture({"check", dir, "--golden", dir + "/golden.json"});
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_TRUE(Has(run, "FAIL 'boat' (word 6, clip joy_low): sim_stroke_ms moved +40.0 ms (1920.0 -> 1960.0; "
-                       "tolerance 33.3 ms)"))
+  EXPECT_TRUE(Has(run,
+                  "FAIL 'boat' (word 6, clip joy_low): sim_stroke_ms moved +40.0 ms (1920.0 -> 1960.0; "
+                  "tolerance 33.3 ms)"))
       << run.output;
-  EXPECT_TRUE(Has(run, "golden " + dir + "/golden.json: 3 matched, 1 findings (tolerance 33.3 ms): FAIL")) << run.output;
+  EXPECT_TRUE(Has(run, "golden " + dir + "/golden.json: 3 matched, 1 findings (tolerance 33.3 ms): FAIL"))
+      << run.output;
   run = Gesture({"check", dir, "--golden", dir + "/golden.json", "--tolerance-ms", "50"});
   EXPECT_EQ(run.exit_code, 0) << run.output;
   // The golden itself matches.
-  EXPECT_EQ(Gesture({"check", dir + "/golden.json", "--golden", dir + "/golden.json", "--tolerance-ms", "0"}).exit_code, 0);
+  EXPECT_EQ(Gesture({"check", dir + "/golden.json", "--golden", dir + "/golden.json", "--tolerance-ms", "0"}).exit_code,
+            0);
 }
 
 TEST(CheckCommandTest, UnreadableOrInvalidInputExitsTwo) {
   const std::string dir = testing::TempDir("cli_check");
   ProcessResult run = Gesture({"check", dir});  // a folder without timing.json
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_TRUE(Has(run, "error: [gesture.report.read] " + dir + "/timing.json: cannot read the timing report")) << run.output;
+  EXPECT_TRUE(Has(run, "error: [gesture.report.read] " + dir + "/timing.json: cannot read the timing report"))
+      << run.output;
 
   auto doc = report::fixture::ThreeGestures();
   doc["gestures"][1].erase("sim_stroke_ms");

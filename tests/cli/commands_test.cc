@@ -89,9 +89,9 @@ TEST(CommandsTest, SpeakTakesOutputAndTheOutAlias) {
 TEST(CommandsTest, GridPrintsEveryCellAndWritesItsFiles) {
   const fs::path dir = fs::temp_directory_path() / ("gesture_cli_grid_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const ProcessResult run = Gesture({"grid", "--text", "Yesterday the huge wave crashed on the tiny boat near the harbour.",
-                                     "--emotions", "fear", "--model", "baseline", "--size", "160x120", "-o",
-                                     dir.string()});
+  const ProcessResult run =
+      Gesture({"grid", "--text", "Yesterday the huge wave crashed on the tiny boat near the harbour.", "--emotions",
+               "fear", "--model", "baseline", "--size", "160x120", "-o", dir.string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* clip : {"fear_low", "fear_mid", "fear_high"}) {
     EXPECT_NE(run.output.find(clip), std::string::npos) << run.output;
@@ -139,7 +139,8 @@ TEST(CommandsTest, SnapshotAndPlayWritePngAndVideo) {
 // model the project ships (models/predictor, with the GloVe cache setup.sh makes) loads by name and gives content
 // words a higher gesture probability than function words.
 TEST(CommandsTest, PredictUsesTheShippedTrainedModel) {
-  const ProcessResult by_default = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json"});
+  const ProcessResult by_default =
+      Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json"});
   ASSERT_EQ(by_default.exit_code, 0) << by_default.output;
   EXPECT_EQ(nlohmann::json::parse(by_default.output)["model"], "lexical-baseline") << by_default.output;
   const ProcessResult run = Gesture({"predict", "--text", "We climbed the huge mountain.", "--emotion", "joy", "--json",
@@ -164,8 +165,8 @@ TEST(CommandsTest, ShippedPaperConfigurationModelSeparatesTheEmotions) {
   const std::string model = gesture::DataPath("models/paper-arousal");
   const double threshold = nlohmann::json::parse(gesture::ReadFile(model + "/config.json"))["placement_threshold"];
   auto probabilities = [&](const std::string& emotion) {
-    const ProcessResult run = Gesture({"predict", "--text", "the huge mountain and a tiny circle", "--emotion", emotion,
-                                       "--json", "--model", model});
+    const ProcessResult run = Gesture(
+        {"predict", "--text", "the huge mountain and a tiny circle", "--emotion", emotion, "--json", "--model", model});
     EXPECT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json prediction = nlohmann::json::parse(run.output);
     std::vector<double> p;

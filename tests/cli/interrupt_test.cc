@@ -36,14 +36,15 @@ void ExpectCleanStop(int signo, int expected_status) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::setpgid(0, 0);
-    execl(GESTURE_BINARY, GESTURE_BINARY, "render", "--text", text.c_str(), "--emotion", "joy", "--model",
-          "baseline", "--size", "320x240", "--quality", "review", "-o", out.c_str(), static_cast<char*>(nullptr));
+    execl(GESTURE_BINARY, GESTURE_BINARY, "render", "--text", text.c_str(), "--emotion", "joy", "--model", "baseline",
+          "--size", "320x240", "--quality", "review", "-o", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   int early_status = 0;
   while (!Encoding(out) && std::chrono::steady_clock::now() < deadline) {
-    ASSERT_EQ(::waitpid(child, &early_status, WNOHANG), 0) << "the render ended before encoding, status " << early_status;
+    ASSERT_EQ(::waitpid(child, &early_status, WNOHANG), 0)
+        << "the render ended before encoding, status " << early_status;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_TRUE(Encoding(out)) << "the render never started encoding";

@@ -45,8 +45,7 @@ TEST(MarkupCommandTest, SpeakGivesTheTimingsOfThePlainText) {
 }
 
 TEST(MarkupCommandTest, PredictRecordsTheOverridesOnTheWordsOfThePlainText) {
-  const ProcessResult run =
-      Gesture({"predict", "--baseline", "--json", "--emotion", "surprise", "--text", kMarked});
+  const ProcessResult run = Gesture({"predict", "--baseline", "--json", "--emotion", "surprise", "--text", kMarked});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json j = nlohmann::json::parse(run.output);
   EXPECT_EQ(j["text"], kPlain);
@@ -68,8 +67,8 @@ TEST(MarkupCommandTest, PredictRecordsTheOverridesOnTheWordsOfThePlainText) {
 
 TEST(MarkupCommandTest, RenderKeepsWordsPredictionAndTimelineAligned) {
   const std::string dir = testing::TempDir("cli_markup");
-  const ProcessResult run = Gesture({"render", "--text", kMarked, "--emotion", "surprise", "--model", "baseline",
-                                     "--no-video", "-o", dir});
+  const ProcessResult run =
+      Gesture({"render", "--text", kMarked, "--emotion", "surprise", "--model", "baseline", "--no-video", "-o", dir});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("[markup] 3 marked words"), std::string::npos) << run.output;
   const nlohmann::json words = ReadJson(dir + "/words.json");
@@ -97,8 +96,7 @@ TEST(MarkupCommandTest, RenderKeepsWordsPredictionAndTimelineAligned) {
     tiny = true;
     EXPECT_EQ(g["word_index"], 6);
     EXPECT_EQ(g["clip"], "joy_high");
-    EXPECT_DOUBLE_EQ(g["planned_stroke_ms"].get<double>(),
-                     words["words"][6]["start_ms"].get<double>() - 80.0);
+    EXPECT_DOUBLE_EQ(g["planned_stroke_ms"].get<double>(), words["words"][6]["start_ms"].get<double>() - 80.0);
   }
   EXPECT_TRUE(tiny) << timeline.dump(1);
   for (const nlohmann::json& d : timeline["dropped"]) {

@@ -25,14 +25,20 @@ TEST(NumberOptionTest, AcceptsWholeFiniteNumbersInRange) {
 
 TEST(NumberOptionTest, RefusesNonFiniteOutOfRangeAndTrailingText) {
   for (const char* text : {"nan", "inf", "-inf", "1e999", "-1", "10.5", "1x", "", " 1", "0x10"}) {
-    EXPECT_EQ(ErrorWhat([&] { ParseNumberArgument(text, "--pause", {0, 10}); }),
+    EXPECT_EQ(ErrorWhat([&] {
+                ParseNumberArgument(text, "--pause", {0, 10});
+              }),
               std::string("[gesture.cli.number] --pause: expected a number in [0, 10], got '") + text + "'");
   }
   for (const char* text : {"0", "-5", "100", "2.5", "1e3", "99999999999999999999", "nan"}) {
-    EXPECT_EQ(ErrorWhat([&] { ParseIntegerArgument(text, "--train-percent", {1, 99}); }),
+    EXPECT_EQ(ErrorWhat([&] {
+                ParseIntegerArgument(text, "--train-percent", {1, 99});
+              }),
               std::string("[gesture.cli.number] --train-percent: expected an integer in [1, 99], got '") + text + "'");
   }
-  EXPECT_EQ(ErrorWhat([] { ParseIntegerList("1,,2", "--depths", {1, 1024}); }),
+  EXPECT_EQ(ErrorWhat([] {
+              ParseIntegerList("1,,2", "--depths", {1, 1024});
+            }),
             "[gesture.cli.number] --depths: expected an integer in [1, 1024], got ''");
 }
 
@@ -61,13 +67,16 @@ TEST(NumberOptionTest, AddNumberChecksEveryValueOfEveryKind) {
 TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
   const std::string data = std::string(GESTURE_TEST_DATA) + "/beat2";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"eval", "--data", data, "--pause", "nan"}, "[gesture.cli.number] --pause: expected a number in [0, 10], got 'nan'"},
-      {{"eval", "--data", data, "--pause", "-1"}, "[gesture.cli.number] --pause: expected a number in [0, 10], got '-1'"},
+      {{"eval", "--data", data, "--pause", "nan"},
+       "[gesture.cli.number] --pause: expected a number in [0, 10], got 'nan'"},
+      {{"eval", "--data", data, "--pause", "-1"},
+       "[gesture.cli.number] --pause: expected a number in [0, 10], got '-1'"},
       {{"eval", "--data", data, "--train-percent", "-5"},
        "[gesture.cli.number] --train-percent: expected an integer in [1, 99], got '-5'"},
       {{"eval", "--data", data, "--max-sentences", "0"},
        "[gesture.cli.number] --max-sentences: expected an integer in [1, 10000000], got '0'"},
-      {{"predict", "--text", "hi", "--threads", "0"}, "[gesture.cli.number] --threads: expected an integer in [1, 256], got '0'"},
+      {{"predict", "--text", "hi", "--threads", "0"},
+       "[gesture.cli.number] --threads: expected an integer in [1, 256], got '0'"},
       {{"speak", "--text", "hi", "-o", "unused", "--rate", "1e9"},
        "[gesture.cli.number] --rate: expected an integer in [80, 450], got '1e9'"},
       {{"render", "--text", "hi", "--emotion", "joy", "-o", "unused", "--fps", "nan"},
@@ -77,7 +86,8 @@ TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
       {{"check", "unused", "--tolerance-ms", "-1"},
        "[gesture.cli.number] --tolerance-ms: expected a number in [0, 10000], got '-1'"},
       {{"eval", "--data", data, "--positive-classes", "metaphoric"},
-       "[gesture.beat2.positive_classes] --positive-classes: unknown positive classes 'metaphoric': expected iconic+metaphoric or iconic"},
+       "[gesture.beat2.positive_classes] --positive-classes: unknown positive classes 'metaphoric': expected "
+       "iconic+metaphoric or iconic"},
   };
   for (const auto& [args, message] : cases) {
     const ProcessResult run = Gesture(args);
@@ -87,7 +97,8 @@ TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
 }
 
 TEST(NumberOptionTest, PlaySnapshotMustFallInsideTheSequence) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("gesture_number_" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("gesture_number_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string poses = (dir / "poses.json").string();
   WriteFileAtomic(poses, R"({"keyframes": [{"time_s": 0}, {"time_s": 1}]})");
@@ -96,7 +107,8 @@ TEST(NumberOptionTest, PlaySnapshotMustFallInsideTheSequence) {
   EXPECT_EQ(run.output, "error: [gesture.cli.number] --snapshot: expected a number in [0, 600], got '1e9'\n");
   run = Gesture({"play", "--poses", poses, "-o", (dir / "out").string(), "--snapshot", "5"});
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_EQ(run.output, "error: [gesture.cli.number] --snapshot: snapshot time 5 s is past the end of the sequence (1 s)\n");
+  EXPECT_EQ(run.output,
+            "error: [gesture.cli.number] --snapshot: snapshot time 5 s is past the end of the sequence (1 s)\n");
   std::filesystem::remove_all(dir);
 }
 

@@ -9,8 +9,8 @@
 
 #include "core/file_util.h"
 #include "core/subprocess.h"
-#include "support/temp_dir.h"
 #include "support/gesture_cli.h"
+#include "support/temp_dir.h"
 
 namespace gesture {
 namespace {
@@ -20,7 +20,8 @@ using nlohmann::json;
 
 const std::string kSuite = std::string(GESTURE_SOURCE_ROOT) + "/renders/regression";
 const char* kClip = "anger_high_b";
-const char* kCase = "anger_bins";  // plays anger_low_b, anger_mid and anger_high_b (words 13, 18, 23: variant = word mod 2)
+const char* kCase =
+    "anger_bins";  // plays anger_low_b, anger_mid and anger_high_b (words 13, 18, 23: variant = word mod 2)
 
 using testing::Gesture;
 
@@ -31,7 +32,8 @@ std::string EditedLibrary(const std::string& dir, double shift_s) {
   const std::string path = (copy / (std::string(kClip) + ".json")).string();
   json clip = json::parse(ReadFile(path));
   clip["duration_s"] = clip["duration_s"].get<double>() + shift_s;
-  for (const char* sync : {"ready", "stroke", "relax", "end"}) clip["sync"][sync] = clip["sync"][sync].get<double>() + shift_s;
+  for (const char* sync : {"ready", "stroke", "relax", "end"})
+    clip["sync"][sync] = clip["sync"][sync].get<double>() + shift_s;
   auto shift = [&](json& keys) {
     for (json& key : keys) {
       if (key["time_s"].get<double>() > 0.0) key["time_s"] = key["time_s"].get<double>() + shift_s;
@@ -64,8 +66,8 @@ TEST(RegressCommandTest, AClipWhoseStrokeIs200msLaterFailsRegressAndCheck) {
     EXPECT_EQ(run.output.find(std::string("clip ") + other + "): "), std::string::npos) << other << "\n" << run.output;
   }
 
-  const ProcessResult check = Gesture({"check", dir + "/out/" + kCase, "--golden",
-                                       kSuite + "/" + kCase + "/timing.json"});
+  const ProcessResult check =
+      Gesture({"check", dir + "/out/" + kCase, "--golden", kSuite + "/" + kCase + "/timing.json"});
   EXPECT_EQ(check.exit_code, 1) << check.output;
   EXPECT_NE(check.output.find("FAIL '"), std::string::npos) << check.output;
   EXPECT_NE(check.output.find(moved), std::string::npos) << check.output;
@@ -76,8 +78,9 @@ TEST(RegressCommandTest, BadSuiteExitsTwo) {
   testing::WriteBytes(dir + "/suite.json", R"({"format": "gesture-regression-suite/1", "cases": [{"id": "x"}]})");
   const ProcessResult run = Gesture({"regress", "--suite", dir, "-o", dir + "/out"});
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("[gesture.regress.manifest] " + dir + "/suite.json: cases[0].emotion: required field is missing"),
-            std::string::npos)
+  EXPECT_NE(
+      run.output.find("[gesture.regress.manifest] " + dir + "/suite.json: cases[0].emotion: required field is missing"),
+      std::string::npos)
       << run.output;
   const ProcessResult unknown = Gesture({"regress", "--case", "nope", "-o", dir + "/out"});
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;

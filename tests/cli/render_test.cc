@@ -38,7 +38,8 @@ TEST(RenderCommandTest, EveryEmotionsStrokesLandOnTheirWords) {
   int total = 0, tight = 0;
   for (const std::string emotion : {"neutral", "joy", "sadness", "anger", "fear", "surprise", "disgust", "contempt"}) {
     const fs::path dir = OutDir("sim_" + emotion);
-    const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", dir.string(), "--no-video"});
+    const ProcessResult run =
+        Gesture({"render", "--text", kText, "--emotion", emotion, "-o", dir.string(), "--no-video"});
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json timing = ReadJson(dir / "timing.json");
     const auto& summary = timing["summary"];
@@ -60,8 +61,8 @@ TEST(RenderCommandTest, EveryEmotionsStrokesLandOnTheirWords) {
 TEST(RenderCommandTest, WithoutLagCompensationStrokesLandLate) {
   const fs::path dir = OutDir("no_lag");
   // Co-articulation plans its blends on the calibrated lag, so it is off here too: this measures the lag alone.
-  const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", "anger", "-o", dir.string(),
-                                     "--no-video", "--no-lag-compensation", "--no-coarticulation"});
+  const ProcessResult run = Gesture({"render", "--text", kText, "--emotion", "anger", "-o", dir.string(), "--no-video",
+                                     "--no-lag-compensation", "--no-coarticulation"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json timing = ReadJson(dir / "timing.json");
   EXPECT_GT(timing["summary"]["mean_sim_lag_ms"].get<double>(), 50.0);
@@ -76,8 +77,8 @@ TEST(RenderCommandTest, CoarticulationPlaysMoreGesturesAndKeepsTheBands) {
     const fs::path without = OutDir(std::string("nocoart_") + emotion);
     ProcessResult run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", with.string(), "--no-video"});
     ASSERT_EQ(run.exit_code, 0) << run.output;
-    run = Gesture({"render", "--text", kText, "--emotion", emotion, "-o", without.string(), "--no-video",
-                   "--no-coarticulation"});
+    run = Gesture(
+        {"render", "--text", kText, "--emotion", emotion, "-o", without.string(), "--no-video", "--no-coarticulation"});
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json a = ReadJson(with / "timing.json"), b = ReadJson(without / "timing.json");
     const nlohmann::json tl = ReadJson(with / "timeline.json");

@@ -30,9 +30,7 @@ TEST(FileUtilTest, WriteIntoMissingFolderFailsWithPath) {
   }
 }
 
-TEST(FileUtilTest, ReadMissingFileNamesIt) {
-  EXPECT_THROW(ReadFile("/nonexistent-file"), Error);
-}
+TEST(FileUtilTest, ReadMissingFileNamesIt) { EXPECT_THROW(ReadFile("/nonexistent-file"), Error); }
 
 TEST(FileUtilTest, LineOfOffset) {
   EXPECT_EQ(LineOfOffset("a\nb\nc", 0), 1);

@@ -40,15 +40,23 @@ TEST(JsonReaderTest, ErrorsNameFileAndField) {
   const JsonReader r("f.json", "x.input");
   const json doc = {{"g", {{{"t", "soon"}, {"i", 2.5}, {"big", 4294967296LL}}}}};
   const json& g = doc["g"][0];
-  EXPECT_EQ(ErrorOf([&] { r.Number(g, "t", "g[0]"); }), "[gesture.x.input] f.json: g[0].t: expected a number, got string");
+  EXPECT_EQ(ErrorOf([&] { r.Number(g, "t", "g[0]"); }),
+            "[gesture.x.input] f.json: g[0].t: expected a number, got string");
   EXPECT_EQ(ErrorOf([&] { r.Number(g, "u", "g[0]"); }), "[gesture.x.input] f.json: g[0].u: required field is missing");
-  EXPECT_EQ(ErrorOf([&] { r.Integer(g, "i", "g[0]"); }), "[gesture.x.input] f.json: g[0].i: expected an integer, got number");
+  EXPECT_EQ(ErrorOf([&] { r.Integer(g, "i", "g[0]"); }),
+            "[gesture.x.input] f.json: g[0].i: expected an integer, got number");
   EXPECT_NE(ErrorOf([&] { r.Integer(g, "big", "g[0]"); }).find("g[0].big: expected an integer in"), std::string::npos);
-  EXPECT_EQ(ErrorOf([&] { r.String(g, "i", "g[0]"); }), "[gesture.x.input] f.json: g[0].i: expected a string, got number");
-  EXPECT_EQ(ErrorOf([&] { r.Bool(g, "t", "g[0]"); }), "[gesture.x.input] f.json: g[0].t: expected true or false, got string");
-  EXPECT_EQ(ErrorOf([&] { r.Array(doc, "g", "")[0].at("t"); r.Object(doc, "g", ""); }),
+  EXPECT_EQ(ErrorOf([&] { r.String(g, "i", "g[0]"); }),
+            "[gesture.x.input] f.json: g[0].i: expected a string, got number");
+  EXPECT_EQ(ErrorOf([&] { r.Bool(g, "t", "g[0]"); }),
+            "[gesture.x.input] f.json: g[0].t: expected true or false, got string");
+  EXPECT_EQ(ErrorOf([&] {
+              r.Array(doc, "g", "")[0].at("t");
+              r.Object(doc, "g", "");
+            }),
             "[gesture.x.input] f.json: g: expected an object, got array");
-  EXPECT_EQ(ErrorOf([&] { r.Get(json::array(), "k", "top"); }), "[gesture.x.input] f.json: top: expected an object, got array");
+  EXPECT_EQ(ErrorOf([&] { r.Get(json::array(), "k", "top"); }),
+            "[gesture.x.input] f.json: top: expected an object, got array");
 }
 
 }  // namespace

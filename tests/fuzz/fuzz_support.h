@@ -12,7 +12,9 @@
 
 namespace gesture::fuzz {
 
-inline std::string Bytes(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
+inline std::string Bytes(const uint8_t* data, size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
 
 // Runs fn, swallowing only the project's own clean rejections.
 template <typename Fn>

@@ -25,10 +25,14 @@ void Put(std::string& out, const void* p, size_t n) { out.append(static_cast<con
 
 // One tensor of every dtype the reader converts, each holding the first values of a real predictor tensor.
 std::string MixedDtypes(const std::vector<float>& real) {
-  struct Entry { const char* name; const char* dtype; int size; };
-  const Entry entries[] = {{"f16", "F16", 2}, {"bf16", "BF16", 2}, {"f64", "F64", 8}, {"i64", "I64", 8},
-                           {"i32", "I32", 4}, {"i16", "I16", 2},   {"i8", "I8", 1},   {"u8", "U8", 1},
-                           {"mask", "BOOL", 1}};
+  struct Entry {
+    const char* name;
+    const char* dtype;
+    int size;
+  };
+  const Entry entries[] = {{"f16", "F16", 2}, {"bf16", "BF16", 2}, {"f64", "F64", 8},
+                           {"i64", "I64", 8}, {"i32", "I32", 4},   {"i16", "I16", 2},
+                           {"i8", "I8", 1},   {"u8", "U8", 1},     {"mask", "BOOL", 1}};
   std::string data, header = "{\"__metadata__\":{\"format\":\"pt\"}";
   const size_t n = std::min<size_t>(6, real.size());
   for (const Entry& e : entries) {

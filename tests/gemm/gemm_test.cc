@@ -142,13 +142,21 @@ TEST(Gemm, RejectsBadShapes) {
   EXPECT_EQ(testing::ErrorId([&] { PackedWeights(w.data(), 0, 3, 3); }), "gemm.shape");
   EXPECT_EQ(testing::ErrorId([&] { PackedWeights(w.data(), 3, 4, 3); }), "gemm.shape");
   const PackedWeights packed(w.data(), 3, 4, 4);
-  EXPECT_EQ(testing::ErrorId([&] { LinearForward({x.data(), 2, 3}, packed, nullptr, {out.data(), 3}, false); }),
+  EXPECT_EQ(testing::ErrorId([&] {
+              LinearForward({x.data(), 2, 3}, packed, nullptr, {out.data(), 3}, false);
+            }),
             "gemm.shape");
-  EXPECT_EQ(testing::ErrorId([&] { LinearForward({x.data(), 2, 4}, packed, nullptr, {out.data(), 2}, false); }),
+  EXPECT_EQ(testing::ErrorId([&] {
+              LinearForward({x.data(), 2, 4}, packed, nullptr, {out.data(), 2}, false);
+            }),
             "gemm.shape");
-  EXPECT_EQ(testing::ErrorId([&] { LinearForward({x.data(), 2, 4}, PackedWeights(), nullptr, {out.data(), 3}, false); }),
+  EXPECT_EQ(testing::ErrorId([&] {
+              LinearForward({x.data(), 2, 4}, PackedWeights(), nullptr, {out.data(), 3}, false);
+            }),
             "gemm.shape");
-  EXPECT_EQ(testing::ErrorId([&] { LinearForward({x.data(), 2, 4}, packed, nullptr, {out.data(), 3}, false); }),
+  EXPECT_EQ(testing::ErrorId([&] {
+              LinearForward({x.data(), 2, 4}, packed, nullptr, {out.data(), 3}, false);
+            }),
             "(no error)");
 }
 

@@ -68,8 +68,9 @@ TEST(CheckTest, TableAndSummaryLines) {
   const std::string table = FormatGestureTable(r);
   EXPECT_EQ(table.substr(0, table.find('\n')),
             "   #  word             clip               onset   planned       sim     frame    delta  band");
-  EXPECT_NE(table.find("   2  wave             joy_mid           1000.0     700.0     700.0     705.0   -300.0  lenient\n"),
-            std::string::npos)
+  EXPECT_NE(
+      table.find("   2  wave             joy_mid           1000.0     700.0     700.0     705.0   -300.0  lenient\n"),
+      std::string::npos)
       << table;
   EXPECT_EQ(FormatSummary(r),
             "summary: 3 gestures: 2 tight, 1 lenient, 0 miss; mean delta -153.3 ms, max |delta| 300.0 ms, mean "
@@ -82,8 +83,8 @@ TEST(CheckTest, SyncScoresArePrintedNotJudged) {
   EXPECT_EQ(FormatSummary(report::TimingReportFromJson(doc, "t.json")).find("sync:"), std::string::npos);
   doc["summary"]["beat_consistency"] = 0.512;
   doc["summary"]["beat_align"] = nullptr;
-  doc["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6},
-                                   {"joints", 3}};
+  doc["summary"]["sync_counts"] = {
+      {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
   const std::string summary = FormatSummary(report::TimingReportFromJson(doc, "t.json"));
   EXPECT_NE(summary.find("sync: beat consistency (BEAT/EMAGE BC) 0.512, BeatAlign (AIST++) n/a; 9 audio onsets, 14 "
                          "joint beats over 3 joints, 6 kinetic beats (not judged)\n"),

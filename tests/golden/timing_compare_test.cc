@@ -35,7 +35,8 @@ TEST(TimingCompareTest, AStrokeThatMovedMoreThanOneFrameIsNamed) {
   EXPECT_EQ(f.clip, "joy_mid");
   EXPECT_EQ(f.field, "sim_stroke_ms");
   EXPECT_DOUBLE_EQ(f.moved_ms, 40.0);
-  EXPECT_EQ(f.Describe(), "'wave' (word 2, clip joy_mid): sim_stroke_ms moved +40.0 ms (700.0 -> 740.0; tolerance 33.3 ms)");
+  EXPECT_EQ(f.Describe(),
+            "'wave' (word 2, clip joy_mid): sim_stroke_ms moved +40.0 ms (700.0 -> 740.0; tolerance 33.3 ms)");
 }
 
 TEST(TimingCompareTest, ToleranceCanBeSet) {
@@ -52,7 +53,7 @@ TEST(TimingCompareTest, ToleranceCanBeSet) {
 
 TEST(TimingCompareTest, StartsFramesAndOnsetsAreComparedToo) {
   auto actual = ThreeGestures();
-  actual["gestures"][0]["start_ms"] = -250.0;  // was -50: the clip now starts 200 ms earlier
+  actual["gestures"][0]["start_ms"] = -250.0;        // was -50: the clip now starts 200 ms earlier
   actual["gestures"][0]["frame_stroke_ms"] = 500.0;  // was 425
   actual["gestures"][0]["frame_delta_ms"] = 0.0;
   const auto cmp = CompareTimings(Parse(actual), Parse(ThreeGestures()));

@@ -70,4 +70,4 @@ TEST(ImageTest, ContactSheetLaysOutAGrid) {
 }
 
 }  // namespace
-}  // namespace gesture::render
+}  // namespace gesture::image

@@ -88,7 +88,9 @@ TEST(JointMotionTest, Errors) {
 
   JointMotionResampler r({"a", "b"}, 30.0);
   r.Add(0.0, {0, 0}, {0, 0});
-  EXPECT_EQ(ErrorWhat([&] { r.Add(0.1, {0}, {0, 0}); }),
+  EXPECT_EQ(ErrorWhat([&] {
+              r.Add(0.1, {0}, {0, 0});
+            }),
             "[gesture.export.motion] sample 1 has 1 positions for 2 joints");
   EXPECT_EQ(ErrorId([&] { r.Add(0.1, {0, 0}, {0}); }), "export.motion");  // a velocity row short
 }

@@ -32,7 +32,7 @@ TEST(JointTrajectoryJsonTest, ResamplingTakesTheNearestRecordedSample) {
   const std::vector<double> t = {0.0, 0.002, 0.004, 0.034, 0.066, 0.1};
   const std::vector<std::vector<double>> q = {{0}, {1}, {2}, {3}, {4}, {5}};
   const JointMotion m = ResampleAtFps({"j"}, t, q, q, 30.0);
-  ASSERT_EQ(m.time_s.size(), 4u);  // 0, 1/30, 2/30, 3/30 (= 0.1)
+  ASSERT_EQ(m.time_s.size(), 4u);         // 0, 1/30, 2/30, 3/30 (= 0.1)
   EXPECT_DOUBLE_EQ(m.position[1][0], 3);  // 0.0333 -> 0.034
   EXPECT_DOUBLE_EQ(m.position[2][0], 4);  // 0.0667 -> 0.066
   EXPECT_DOUBLE_EQ(m.position[3][0], 5);

@@ -28,8 +28,8 @@ pipeline::RenderJob SmallJob() {
   return job;
 }
 
-// B plays a recoloured copy of each surprise clip, every variant (same motion, magenta eyes, name <clip>_v2): every gesture
-// changes clip while its stroke stays where it was.
+// B plays a recoloured copy of each surprise clip, every variant (same motion, magenta eyes, name <clip>_v2): every
+// gesture changes clip while its stroke stays where it was.
 std::string RecolouredMapping(const std::string& dir) {
   fs::copy(DataPath("animations"), dir + "/animations", fs::copy_options::recursive);
   nlohmann::json index = nlohmann::json::parse(ReadFile(dir + "/animations/library.json"));

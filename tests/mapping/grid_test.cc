@@ -90,7 +90,8 @@ TEST(GridTest, AUsersMappingWithAnExtraBinAndVariantsGetsAColumnPerBin) {
   pipeline::RenderJob job = SmallJob();
   job.mapping = dir + "/animations/library.json";
   job.video = false;
-  const GridResult grid = RenderGrid(job, {.emotions = {Emotion::kAnger}, .word_index = 3, .output_dir = dir + "/grid"});
+  const GridResult grid =
+      RenderGrid(job, {.emotions = {Emotion::kAnger}, .word_index = 3, .output_dir = dir + "/grid"});
   ASSERT_EQ(grid.bins.size(), 4u);
   ASSERT_EQ(grid.cells.size(), 4u);
   EXPECT_EQ(grid.word, "wave");

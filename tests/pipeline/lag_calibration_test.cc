@@ -28,7 +28,8 @@ TEST(LagCalibrationTest, JobClipsAreTheEmotionsBinsAndTheMarkedClips) {
   EXPECT_LT(joy.size(), f.library.all_clips().size() - 1) << "only a part of the library";
   // A force mark naming another emotion's clip adds that clip.
   const animation::ClipPtr& anger = f.library.ClipsFor(Emotion::kAnger, f.library.bins().front().name).front();
-  text::WordOverride mark{.word_index = 1, .word = "huge", .action = text::GestureAction::kForce, .clip = anger->name()};
+  text::WordOverride mark{
+      .word_index = 1, .word = "huge", .action = text::GestureAction::kForce, .clip = anger->name()};
   const std::vector<animation::ClipPtr> marked = JobClips(f.library, Emotion::kJoy, {mark});
   EXPECT_EQ(marked.size(), joy.size() + 1);
   EXPECT_NE(std::find(marked.begin(), marked.end(), anger), marked.end());
@@ -45,22 +46,22 @@ TEST(LagCalibrationTest, SameLagsAndSameTimelineAsTheWholeLibrary) {
   ASSERT_FALSE(one.empty());
   for (const auto& [name, lag] : one) EXPECT_EQ(lag, all.at(name)) << name;
 
-  const std::vector<std::string> text = {"We", "climbed", "a", "huge", "mountain", "and", "the", "view", "was",
-                                         "wonderful"};
+  const std::vector<std::string> text = {"We",  "climbed", "a",    "huge", "mountain",
+                                         "and", "the",     "view", "was",  "wonderful"};
   std::vector<WordTiming> words;
   std::vector<WordPrediction> predictions;
   for (size_t i = 0; i < text.size(); ++i) {
     const double start = 120.0 + 260.0 * static_cast<double>(i);
     words.push_back({.text = text[i], .start_ms = start, .end_ms = start + 240.0});
     const double intensity = 0.15 + 0.08 * static_cast<double>((i * 7) % 11);
-    predictions.push_back({.word = text[i], .word_index = static_cast<int>(i), .placement = i % 3 != 2,
-                           .intensity = intensity});
+    predictions.push_back(
+        {.word = text[i], .word_index = static_cast<int>(i), .placement = i % 3 != 2, .intensity = intensity});
   }
   schedule::ScheduleParams params;
   params.audio_end_ms = words.back().end_ms + 600.0;
   params.stroke_lag_ms = all;
-  const std::string whole = schedule::TimelineToJsonText(
-      schedule::BuildTimeline(predictions, words, Emotion::kJoy, f.library, params));
+  const std::string whole =
+      schedule::TimelineToJsonText(schedule::BuildTimeline(predictions, words, Emotion::kJoy, f.library, params));
   params.stroke_lag_ms = one;
   const schedule::Timeline job = schedule::BuildTimeline(predictions, words, Emotion::kJoy, f.library, params);
   ASSERT_GE(job.gestures().size(), 2u);

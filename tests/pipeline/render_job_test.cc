@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "core/error.h"
 #include "animation/kinematics.h"
+#include "core/error.h"
 #include "core/file_util.h"
 #include "core/paths.h"
 #include "interchange/bvh.h"
@@ -39,8 +39,8 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   const std::string out = testing::TempDir("pipeline");
   const RenderOutputs result = RunRenderJob(SmallJob(out));
   for (const std::string& name : result.files) EXPECT_TRUE(fs::exists(out + "/" + name)) << name;
-  for (const char* name : {"speech.wav", "words.json", "prediction.json", "timeline.json", "video.mp4",
-                           "timing.json", "trajectory.csv", "review.html", "timeline.png"}) {
+  for (const char* name : {"speech.wav", "words.json", "prediction.json", "timeline.json", "video.mp4", "timing.json",
+                           "trajectory.csv", "review.html", "timeline.png"}) {
     EXPECT_NE(std::find(result.files.begin(), result.files.end(), name), result.files.end()) << name;
   }
   ASSERT_GT(result.report.gestures.size(), 0u);

@@ -15,10 +15,26 @@ namespace {
 namespace fs = std::filesystem;
 
 RenderStats Example() {
-  RenderStats s{.quality = "draft", .width = 640, .height = 480, .fps = 30.0, .video = true, .audio_seconds = 8.0,
-                .wall_seconds = 2.0, .frames = 240};
-  s.stages = {.speech = 0.1, .predict = 0.05, .setup = 0.2, .calibrate = 0.1, .schedule = 0.05, .simulate = 0.1,
-              .render = 1.0, .readback = 0.1, .encode_wait = 0.05, .measure = 0.15, .output = 0.05, .other = 0.05,
+  RenderStats s{.quality = "draft",
+                .width = 640,
+                .height = 480,
+                .fps = 30.0,
+                .video = true,
+                .audio_seconds = 8.0,
+                .wall_seconds = 2.0,
+                .frames = 240};
+  s.stages = {.speech = 0.1,
+              .predict = 0.05,
+              .setup = 0.2,
+              .calibrate = 0.1,
+              .schedule = 0.05,
+              .simulate = 0.1,
+              .render = 1.0,
+              .readback = 0.1,
+              .encode_wait = 0.05,
+              .measure = 0.15,
+              .output = 0.05,
+              .other = 0.05,
               .encode = 0.7};
   return s;
 }
@@ -36,9 +52,9 @@ TEST(RenderStatsTest, JsonLayout) {
   // The stages in the order they run, encode (parallel) last; shares are of the wall time.
   std::vector<std::string> names;
   for (const auto& [name, value] : j.at("stages_seconds").items()) names.push_back(name);
-  const std::vector<std::string> expected = {"speech", "predict", "setup", "calibrate", "schedule",
-                                             "simulate", "render", "readback", "encode_wait", "measure",
-                                             "output", "other", "encode"};
+  const std::vector<std::string> expected = {"speech",   "predict", "setup",    "calibrate",   "schedule",
+                                             "simulate", "render",  "readback", "encode_wait", "measure",
+                                             "output",   "other",   "encode"};
   EXPECT_EQ(names, expected);
   EXPECT_DOUBLE_EQ(j.at("stages_seconds").at("render").get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j.at("stage_shares").at("render").get<double>(), 0.5);
@@ -82,10 +98,11 @@ TEST(RenderStatsTest, BenchPipelineTimesTheJobAndCleansUp) {
   EXPECT_EQ(s.quality, "draft");
   EXPECT_GT(s.audio_seconds, 1.0);
   EXPECT_GT(s.frames, 30);
-  for (const char* name : {"speech", "predict", "setup", "calibrate", "simulate", "render", "readback", "measure",
-                           "output", "encode"}) {
+  for (const char* name :
+       {"speech", "predict", "setup", "calibrate", "simulate", "render", "readback", "measure", "output", "encode"}) {
     double seconds = -1.0;
-    for (const auto& [n, v] : StageList(s.stages)) if (n == name) seconds = v;
+    for (const auto& [n, v] : StageList(s.stages))
+      if (n == name) seconds = v;
     EXPECT_GT(seconds, 0.0) << name;
   }
   double serial = 0.0;

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <unistd.h>
+#include <cmath>
 
 #include <filesystem>
 
@@ -51,7 +51,8 @@ TEST(TrajectoryStreamsTest, SameOutputsAsTheKeptTrajectory) {
     const int rate = 22050;
     std::vector<float> mono(static_cast<size_t>(3.0 * rate), 0.0f);
     for (double c = 0.2; c < 2.9; c += 0.4) {
-      for (int i = 0; i < 200; ++i) mono[static_cast<size_t>(c * rate) + static_cast<size_t>(i)] = (i % 2 ? 0.8f : -0.8f);
+      for (int i = 0; i < 200; ++i)
+        mono[static_cast<size_t>(c * rate) + static_cast<size_t>(i)] = (i % 2 ? 0.8f : -0.8f);
     }
     std::vector<std::string> names;
     std::vector<size_t> columns;
@@ -69,7 +70,8 @@ TEST(TrajectoryStreamsTest, SameOutputsAsTheKeptTrajectory) {
     const SampledPositions& sync = streams.sync_positions();
     EXPECT_EQ(sync.names, names);
     const sync::SyncScores every_step = sync::ComputeSyncScores(mono, rate, names, kept.trajectory.time_s, positions);
-    const sync::SyncScores streamed_scores = sync::ComputeSyncScores(mono, rate, sync.names, sync.time_s, sync.position);
+    const sync::SyncScores streamed_scores =
+        sync::ComputeSyncScores(mono, rate, sync.names, sync.time_s, sync.position);
     ASSERT_TRUE(every_step.beat_consistency.has_value());
     EXPECT_EQ(streamed_scores.beat_consistency, every_step.beat_consistency);
     EXPECT_EQ(streamed_scores.beat_align, every_step.beat_align);

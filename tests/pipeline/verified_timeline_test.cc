@@ -37,8 +37,10 @@ TEST(VerifiedTimelineTest, EveryBlendThatIsPlayedLandsInTheTightBandOnTheRobot) 
   std::vector<WordPrediction> predictions;
   for (size_t i = 0; i < text.size(); ++i) {
     words.push_back({.text = text[i], .start_ms = onset[i], .end_ms = onset[i + 1]});
-    predictions.push_back({.word = text[i], .word_index = static_cast<int>(i),
-                           .placement = intensity[i] > 0.1, .intensity = intensity[i]});
+    predictions.push_back({.word = text[i],
+                           .word_index = static_cast<int>(i),
+                           .placement = intensity[i] > 0.1,
+                           .intensity = intensity[i]});
   }
   schedule::ScheduleParams params;
   params.audio_end_ms = 2547.574;

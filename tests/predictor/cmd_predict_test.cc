@@ -56,7 +56,8 @@ TEST(CmdPredictTest, UntrainedTinyModelRunsWhenTheGloveCacheExists) {
   const std::string root = GESTURE_SOURCE_ROOT;
   if (!std::filesystem::exists(root + "/models/cache/glove-6b-100d.bin"))
     GTEST_SKIP() << "models/cache/glove-6b-100d.bin not built (./setup.sh fetches it)";
-  const Result r = RunGesture("predict --model " + root + "/models/untrained-tiny --text \"The ball was huge.\" --emotion anger --json");
+  const Result r = RunGesture("predict --model " + root +
+                              "/models/untrained-tiny --text \"The ball was huge.\" --emotion anger --json");
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_FALSE(j["meaningful"].get<bool>());

@@ -47,7 +47,8 @@ TEST(LexicalBaselineTest, ArousalRaisesIntensity) {
 }
 
 TEST(LexicalBaselineTest, MissingLexiconIsAnError) {
-  EXPECT_EQ(testing::ErrorId([] { MakeLexicalBaseline({.empath_path = "/nonexistent/categories.tsv"}); }), "lexicon.read");
+  EXPECT_EQ(testing::ErrorId([] { MakeLexicalBaseline({.empath_path = "/nonexistent/categories.tsv"}); }),
+            "lexicon.read");
   const std::string path = testing::TempDir() + "/bad.tsv";
   testing::WriteBytes(path, "no-tab-here\n");
   EXPECT_EQ(testing::ErrorId([&] { MakeLexicalBaseline({.empath_path = path}); }), "lexicon.read");

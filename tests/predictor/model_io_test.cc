@@ -105,7 +105,8 @@ TEST(ModelIoTest, ConfigErrorsNameTheField) {
             "model.config architecture.self_heads");
   EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{"depth":"2"}})"),
             "model.config architecture.depth");
-  EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"embeddings":{"sentence":{"type":"precomputed"}}})"),
+  EXPECT_EQ(config_error(
+                R"({"format":"gesture-perceiver","architecture":{},"embeddings":{"sentence":{"type":"precomputed"}}})"),
             "model.config embeddings.sentence.path");
   EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"sentences":{"pause_ms":-1}})"),
             "model.config sentences.pause_ms");
@@ -114,8 +115,9 @@ TEST(ModelIoTest, ConfigErrorsNameTheField) {
   EXPECT_EQ(config_error(R"({"format":"gesture-perceiver","architecture":{},"sentences":[]})"),
             "model.config sentences");
   // the split the trainer stores round-trips, and an older config without it gets the defaults
-  testing::WriteBytes(dir + "/config.json",
-                      R"({"format":"gesture-perceiver","architecture":{},"sentences":{"max_words":12,"pause_ms":350}})");
+  testing::WriteBytes(
+      dir + "/config.json",
+      R"({"format":"gesture-perceiver","architecture":{},"sentences":{"max_words":12,"pause_ms":350}})");
   const auto c = LoadModelConfig(dir + "/config.json");
   EXPECT_EQ(c.sentences.max_words, 12);
   EXPECT_EQ(c.sentences.pause_ms, 350.0);
@@ -148,15 +150,17 @@ TEST(ModelIoTest, ConfigNumbersAreRangeCheckedNotWrapped) {
     return ErrorWhat([&] { LoadModelConfig(path); });
   };
   EXPECT_EQ(error(R"({"format":"gesture-perceiver","version":1,"architecture":{"num_latents":4294967304}})"),
-            "[gesture.model.config] " + path + ": architecture.num_latents: expected an integer in [1, 65536], got "
-            "4294967304");
+            "[gesture.model.config] " + path +
+                ": architecture.num_latents: expected an integer in [1, 65536], got "
+                "4294967304");
   EXPECT_EQ(error(R"({"format":"gesture-perceiver","version":4294967297,"architecture":{}})"),
             "[gesture.model.config] " + path + ": version: expected an integer in [0, 1000000], got 4294967297");
   EXPECT_EQ(error(R"({"format":"gesture-perceiver","architecture":{"depth":-1}})"),
             "[gesture.model.config] " + path + ": architecture.depth: expected an integer in [1, 1024], got -1");
   EXPECT_EQ(error(R"({"format":"gesture-perceiver","architecture":{"cross_heads":65536,"cross_head_dim":65536}})"),
-            "[gesture.model.config] " + path + ": architecture.cross_head_dim: cross_heads x cross_head_dim = "
-            "4294967296 exceeds 65536");
+            "[gesture.model.config] " + path +
+                ": architecture.cross_head_dim: cross_heads x cross_head_dim = "
+                "4294967296 exceeds 65536");
   EXPECT_EQ(error("{\"format\":\"gesture-perceiver\",\n\"placement_threshold\": 1e999}"),
             "[gesture.model.config] " + path + ":2:24: number 1e999 is out of range (it does not fit a double)");
 }

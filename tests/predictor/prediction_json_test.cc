@@ -14,8 +14,8 @@ TEST(PredictionJsonTest, MarkedWordsCarryTheirOverride) {
   text::WordOverride force{.word_index = 1, .word = "tiny", .action = text::GestureAction::kForce, .clip = "joy_high"};
   text::WordOverride none{.word_index = 2, .word = "boat", .action = text::GestureAction::kNone};
   text::WordOverride lead{.word_index = 3, .word = "sank", .lead_ms = -40};
-  const nlohmann::json j = PredictionsToJson("lexical-baseline", true, Emotion::kJoy, text, predictions,
-                                             {force, none, lead});
+  const nlohmann::json j =
+      PredictionsToJson("lexical-baseline", true, Emotion::kJoy, text, predictions, {force, none, lead});
   const nlohmann::json& w = j["words"];
   ASSERT_EQ(w.size(), 4u);
   EXPECT_FALSE(w[0].contains("override"));

@@ -60,7 +60,8 @@ void BM_Utterance(benchmark::State& state) {
   state.counters["exec_GFLOP_word"] = flops.executed / 1e9;
   state.counters["GFLOPs"] =
       benchmark::Counter(flops.executed * words / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel("depth " + std::to_string(depth) + " SA " + std::to_string(blocks) + (depth == 1 && blocks == 1 ? " (selected)" : ""));
+  state.SetLabel("depth " + std::to_string(depth) + " SA " + std::to_string(blocks) +
+                 (depth == 1 && blocks == 1 ? " (selected)" : ""));
 }
 
 // The plain reference forward, for the speed-up of the optimized path (selected configuration, one thread).
@@ -71,7 +72,8 @@ void BM_Reference(benchmark::State& state) {
   gesture::predictor::Matrix inputs = gesture::predictor::Matrix::Random(words, model.config().input_tokens());
   for (auto _ : state) benchmark::DoNotOptimize(gesture::predictor::ReferenceForward(model, inputs));
   const auto flops = gesture::predictor::CountFlops(model.config(), words);
-  state.counters["GFLOPs"] = benchmark::Counter(flops.model * words / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOPs"] =
+      benchmark::Counter(flops.model * words / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void UtteranceArgs(benchmark::internal::Benchmark* b) {
@@ -89,8 +91,19 @@ void TileArgs(benchmark::internal::Benchmark* b) {
   for (int tile : {1, 2, 4, 8, 40}) b->Args({1, 1, 40, 1, tile});
 }
 
-BENCHMARK(BM_Utterance)->Name("BM_Tile")->Apply(TileArgs)->ArgNames({"depth", "sa", "words", "threads", "tile"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
-BENCHMARK(BM_Utterance)->Apply(UtteranceArgs)->ArgNames({"depth", "sa", "words", "threads", "tile"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
+BENCHMARK(BM_Utterance)
+    ->Name("BM_Tile")
+    ->Apply(TileArgs)
+    ->ArgNames({"depth", "sa", "words", "threads", "tile"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
+BENCHMARK(BM_Utterance)
+    ->Apply(UtteranceArgs)
+    ->ArgNames({"depth", "sa", "words", "threads", "tile"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.3);
 BENCHMARK(BM_Reference)->Arg(5)->Arg(20)->ArgName("words")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
 
 }  // namespace

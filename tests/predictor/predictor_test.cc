@@ -43,7 +43,8 @@ TEST(PerceiverPredictorTest, EveryWordGetsAPredictionFromTheDocumentedInputs) {
   for (int k = 0; k < count; ++k) {
     text::EmbedWord(*vectors, words[static_cast<size_t>(first + k)].normalized, e_w);
     for (int j = 0; j < 384; ++j) inputs(k, j) = h_s[static_cast<size_t>(j)];
-    for (int j = 0; j < 100; ++j) inputs(k, 384 + j) = (e_w[static_cast<size_t>(j)] + e_joy[static_cast<size_t>(j)]) / 2;
+    for (int j = 0; j < 100; ++j)
+      inputs(k, 384 + j) = (e_w[static_cast<size_t>(j)] + e_joy[static_cast<size_t>(j)]) / 2;
   }
   const Matrix want = ReferenceForward(*model.model, inputs);
   for (int k = 0; k < count; ++k) {
@@ -94,8 +95,10 @@ TEST(PerceiverPredictorTest, TimedPausesSplitSentencesAsInTraining) {
 TEST(PerceiverPredictorTest, ProviderErrors) {
   const std::string dir = TempDir() + "/m";
   EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir)); }), "embeddings.missing");
-  EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir), {.word_vectors = TestVectors(50)}); }), "model.config");
-  auto no_emotions = std::make_shared<const text::WordVectors>(100, std::vector<std::string>{"ball"}, std::vector<float>(100));
+  EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir), {.word_vectors = TestVectors(50)}); }),
+            "model.config");
+  auto no_emotions =
+      std::make_shared<const text::WordVectors>(100, std::vector<std::string>{"ball"}, std::vector<float>(100));
   EXPECT_EQ(ErrorId([&] { MakePerceiverPredictor(SmallModel(dir), {.word_vectors = no_emotions}); }),
             "embeddings.emotion_missing");
 }
@@ -147,11 +150,13 @@ TEST(PerceiverPredictorTest, FiniteWeightsWhoseOutputsOverflowAreRefused) {
   });
   SaveModelDirectory(dir, config, weights);
   auto predictor = MakePerceiverPredictor(LoadModelDirectory(dir), {.word_vectors = TestVectors()});
-  const std::string error = gesture::testing::ErrorWhat([&] { predictor->Predict("The ball was huge", Emotion::kJoy); });
-  EXPECT_EQ(error.substr(0, error.find(" is ")),
-            "[gesture.model.nonfinite_output] " + dir + "/model.safetensors: the model's placement probability for "
-            "word 0 ('The')");
-  EXPECT_NE(error.find("its weights overflow in the forward pass; this model cannot be used"), std::string::npos) << error;
+  const std::string error =
+      gesture::testing::ErrorWhat([&] { predictor->Predict("The ball was huge", Emotion::kJoy); });
+  EXPECT_EQ(error.substr(0, error.find(" is ")), "[gesture.model.nonfinite_output] " + dir +
+                                                     "/model.safetensors: the model's placement probability for "
+                                                     "word 0 ('The')");
+  EXPECT_NE(error.find("its weights overflow in the forward pass; this model cannot be used"), std::string::npos)
+      << error;
 }
 
 }  // namespace

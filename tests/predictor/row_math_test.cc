@@ -101,7 +101,8 @@ TEST(RowMathTest, LayerNormMatchesTheDoublePrecisionDefinition) {
     var /= n;
     const double inv_std = 1.0 / std::sqrt(var + eps);
     for (int k = 0; k < n; ++k)
-      EXPECT_NEAR(out[k], (x[k] - mean) * inv_std * gamma[k] + beta[k], 2e-6 * (1.0 + std::abs(out[k]))) << n << " " << k;
+      EXPECT_NEAR(out[k], (x[k] - mean) * inv_std * gamma[k] + beta[k], 2e-6 * (1.0 + std::abs(out[k])))
+          << n << " " << k;
     EXPECT_EQ(out[n], 7.0f);
     float got_mean = 0.0f;
     EXPECT_NEAR(MeanInvStd(x.data(), n, eps, got_mean), inv_std, 1e-6 * inv_std);

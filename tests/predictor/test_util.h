@@ -39,8 +39,8 @@ inline ArchitectureConfig SmallArchitecture(int depth, int blocks, int cross_hea
 
 // Random 100-d vectors for the words of the test sentences and the eight emotion labels.
 inline std::shared_ptr<const text::WordVectors> TestVectors(int dim = 100) {
-  std::vector<std::string> words = {"the", "ball", "was", "huge", "and", "it", "rolled", "down", "hill",
-                                    "do", "not", "an", "me", "big", "small", "house"};
+  std::vector<std::string> words = {"the",  "ball", "was", "huge", "and", "it",  "rolled", "down",
+                                    "hill", "do",   "not", "an",   "me",  "big", "small",  "house"};
   for (Emotion e : kAllEmotions) words.emplace_back(EmotionName(e));
   std::mt19937 rng(3);
   std::normal_distribution<float> normal(0.0f, 0.5f);

@@ -46,8 +46,8 @@ std::string Joined(const std::vector<std::string>& lines) {
 
 TEST(RegressTest, ShippedSuiteMatchesItsGoldens) {
   const std::string out = gesture::testing::TempDir("regress");
-  const RegressResult r = RunRegression({.suite_dir = std::string(GESTURE_SOURCE_ROOT) + "/renders/regression",
-                                         .output_dir = out});
+  const RegressResult r =
+      RunRegression({.suite_dir = std::string(GESTURE_SOURCE_ROOT) + "/renders/regression", .output_dir = out});
   EXPECT_TRUE(r.pass());
   EXPECT_GE(r.cases.size(), 10u);
   for (const CaseResult& c : r.cases) {
@@ -103,8 +103,7 @@ TEST(RegressTest, UpdateThenCompareReportsWhatMoved) {
   const auto& findings = r.cases[0].findings;
   const std::string who = Who(first);
   EXPECT_TRUE(Contains(findings, who + ": start_ms moved -100.0 ms")) << Joined(findings);
-  EXPECT_TRUE(Contains(findings, Who(last) + ": gesture appeared"))
-      << Joined(findings);
+  EXPECT_TRUE(Contains(findings, Who(last) + ": gesture appeared")) << Joined(findings);
   EXPECT_TRUE(Contains(findings, who + ": stroke frame at ")) << Joined(findings);
   EXPECT_TRUE(fs::exists(out + "/wave/diff/" + fs::path(frame).filename().string()));
   const json report = json::parse(ReadFile(out + "/regress.json"));

@@ -9,8 +9,8 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "report/timing_report.h"
 #include "regress/regress.h"
+#include "report/timing_report.h"
 #include "support/temp_dir.h"
 
 namespace gesture::regress {

@@ -16,14 +16,18 @@ TEST(PlaybackTest, SimulatesRecordsAndRendersAtTheVideoRate) {
   const fs::path dir = fs::temp_directory_path() / ("gesture_playback_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const sim::SimModel model = sim::SimModel::Load(kFixture);
-  PlaybackParams params{.duration_s = 1.0, .fps = 20, .video_path = (dir / "v.mp4").string(),
-                        .contact_sheet_path = (dir / "sheet.png").string(), .contact_sheet_frames = 4,
-                        .snapshot_times = {0.5}, .snapshot_prefix = (dir / "snap_").string(),
+  PlaybackParams params{.duration_s = 1.0,
+                        .fps = 20,
+                        .video_path = (dir / "v.mp4").string(),
+                        .contact_sheet_path = (dir / "sheet.png").string(),
+                        .contact_sheet_frames = 4,
+                        .snapshot_times = {0.5},
+                        .snapshot_prefix = (dir / "snap_").string(),
                         .frame_motion = true};
-  const PlaybackResult result = Play(model, params, {.width = 64, .height = 48, .camera = "free"},
-                                     [](double t, MotionCommand& command) {
-                                       command.targets[0] = t < 0.5 ? 0.0 : 0.8;  // a step at 0.5 s
-                                     });
+  const PlaybackResult result =
+      Play(model, params, {.width = 64, .height = 48, .camera = "free"}, [](double t, MotionCommand& command) {
+        command.targets[0] = t < 0.5 ? 0.0 : 0.8;  // a step at 0.5 s
+      });
   EXPECT_EQ(result.frames, 20);
   ASSERT_EQ(result.frame_times_s.size(), 20u);
   EXPECT_NEAR(result.frame_times_s[10], 0.5, 1e-9);
@@ -54,8 +58,8 @@ TEST(PlaybackTest, SimulatesRecordsAndRendersAtTheVideoRate) {
 
 TEST(PlaybackTest, FrameMotionOnlyWhenAsked) {
   const sim::SimModel model = sim::SimModel::Load(kFixture);
-  const PlaybackResult result = Play(model, {.duration_s = 0.2, .fps = 20}, {.width = 32, .height = 32, .camera = "free"},
-                                     [](double, MotionCommand&) {});
+  const PlaybackResult result = Play(model, {.duration_s = 0.2, .fps = 20},
+                                     {.width = 32, .height = 32, .camera = "free"}, [](double, MotionCommand&) {});
   EXPECT_EQ(result.frames, 4);
   EXPECT_TRUE(result.frame_motion.empty());
   EXPECT_EQ(result.times.encode_cpu_s, 0.0) << "no video, no encoder";

@@ -32,7 +32,8 @@ image::Image RenderState(const sim::SimModel& model, const RenderParams& params,
 // deliberate change to the robot or renderer, and look at the new image before committing it.
 TEST(RendererTest, HomePoseMatchesGolden) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
-  const image::Image frame = RenderHome(model, {.width = 160, .height = 120, .camera = "front", .quality = Quality::kDraft});
+  const image::Image frame =
+      RenderHome(model, {.width = 160, .height = 120, .camera = "front", .quality = Quality::kDraft});
   if (std::getenv("GESTURE_UPDATE_GOLDENS") != nullptr) {
     image::WritePng(kGolden, frame);
     GTEST_SKIP() << "golden rewritten: " << kGolden;

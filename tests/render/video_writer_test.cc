@@ -102,7 +102,10 @@ TEST(VideoWriterTest, TheWriterThreadDeliversEveryFrameInOrder) {
   const fs::path dir = TempDir();
   const std::string path = (dir / "raw.mp4").string();
   for (int queue : {0, 1, 4}) {
-    VideoWriter video({.path = path, .width = 16, .height = 8, .queue_frames = queue,
+    VideoWriter video({.path = path,
+                       .width = 16,
+                       .height = 8,
+                       .queue_frames = queue,
                        .ffmpeg = FakeEncoder("gesture_cat_encoder", false)});
     for (int i = 0; i < 200; ++i) video.AddFrame(Frame(16, 8, static_cast<uint8_t>(i)));
     video.Finish();

@@ -21,12 +21,24 @@ json Timeline() {
            {{{"index", 0}, {"text", "the"}, {"start_ms", 100.0}, {"end_ms", 250.0}, {"gesture", nullptr}},
             {{"index", 1}, {"text", "wave"}, {"start_ms", 260.0}, {"end_ms", 700.0}, {"gesture", "joy_high"}}}},
           {"gestures",
-           {{{"word", "wave"}, {"word_index", 1}, {"word_onset_ms", 260.0}, {"clip", "joy_high"}, {"bin", "high"},
-             {"intensity", 0.9}, {"start_ms", 0.0}, {"planned_stroke_ms", 180.0}, {"end_ms", 1200.0},
+           {{{"word", "wave"},
+             {"word_index", 1},
+             {"word_onset_ms", 260.0},
+             {"clip", "joy_high"},
+             {"bin", "high"},
+             {"intensity", 0.9},
+             {"start_ms", 0.0},
+             {"planned_stroke_ms", 180.0},
+             {"end_ms", 1200.0},
              {"adjustment", "shifted_to_start"}}}},
           {"dropped",
-           {{{"word", "the"}, {"word_index", 0}, {"word_onset_ms", 100.0}, {"intensity", 0.2}, {"clip", "joy_low"},
-             {"reason_id", "overlap"}, {"reason", "overlaps 'wave'"}}}}};
+           {{{"word", "the"},
+             {"word_index", 0},
+             {"word_onset_ms", 100.0},
+             {"intensity", 0.2},
+             {"clip", "joy_low"},
+             {"reason_id", "overlap"},
+             {"reason", "overlaps 'wave'"}}}}};
 }
 
 std::string ErrorOf(const json& doc) {

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "support/temp_dir.h"
 #include "report/test_timing.h"
+#include "support/temp_dir.h"
 
 namespace gesture::report {
 namespace {
@@ -153,8 +153,8 @@ TEST(TimingReportTest, SyncScoresAreOptional) {
   nlohmann::json doc = ThreeGestures();
   doc["summary"]["beat_consistency"] = 0.512;
   doc["summary"]["beat_align"] = nullptr;
-  doc["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6},
-                                   {"joints", 3}};
+  doc["summary"]["sync_counts"] = {
+      {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
   const TimingReport f = ParseTimingReport(doc.dump(2), "t.json");
   ASSERT_TRUE(f.summary.sync.has_value());
   const SyncSummary& y = *f.summary.sync;
@@ -185,16 +185,17 @@ TEST(TimingReportTest, SyncScoreOutsideUnitRangeIsAnError) {
 // The writer's output reads back to the same report, and writing that again gives the same bytes: one format,
 // one owner.
 TEST(TimingReportTest, RoundTripIsExact) {
-  for (nlohmann::json doc : {ThreeGestures(), [] {
-                               auto d = ThreeGestures();
-                               d["gestures"][0]["frame_stroke_ms"] = nullptr;
-                               d["gestures"][0]["frame_delta_ms"] = nullptr;
-                               d["summary"]["beat_consistency"] = 0.512;
-                               d["summary"]["beat_align"] = 0.25;
-                               d["summary"]["sync_counts"] = {{"audio_onsets", 9}, {"bc_motion_beats", 14},
-                                                              {"beat_align_motion_beats", 6}, {"joints", 3}};
-                               return d;
-                             }()}) {
+  for (nlohmann::json doc :
+       {ThreeGestures(), [] {
+          auto d = ThreeGestures();
+          d["gestures"][0]["frame_stroke_ms"] = nullptr;
+          d["gestures"][0]["frame_delta_ms"] = nullptr;
+          d["summary"]["beat_consistency"] = 0.512;
+          d["summary"]["beat_align"] = 0.25;
+          d["summary"]["sync_counts"] = {
+              {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
+          return d;
+        }()}) {
     const TimingReport first = TimingReportFromJson(doc, "t.json");
     const nlohmann::json written = TimingReportToJson(first);
     EXPECT_EQ(written, doc);
@@ -211,9 +212,16 @@ TEST(TimingReportTest, UnrecordedPlanFieldsReadAsDefaults) {
   r.summary.tight = 1;
   r.summary.pass = true;
   MeasuredStroke m;
-  m.planned = {.word = "wave", .word_index = 3, .word_onset_ms = 812.04, .clip = "joy_high",
-               .stroke_joint = "neck_pitch", .stroke_direction = -1, .start_ms = 400.0, .entry_ms = 420.0,
-               .planned_stroke_ms = 732.0, .end_ms = 1400.0};
+  m.planned = {.word = "wave",
+               .word_index = 3,
+               .word_onset_ms = 812.04,
+               .clip = "joy_high",
+               .stroke_joint = "neck_pitch",
+               .stroke_direction = -1,
+               .start_ms = 400.0,
+               .entry_ms = 420.0,
+               .planned_stroke_ms = 732.0,
+               .end_ms = 1400.0};
   m.sim_stroke_ms = 780.0;
   m.delta_ms = m.sim_stroke_ms - m.planned.word_onset_ms;
   m.band = Band::kTight;
@@ -238,13 +246,18 @@ TEST(TimingReportTest, SyncScoresInTheSummary) {
   TimingReport report;
   report.summary.frame_period_ms = 1000.0 / 30.0;
   EXPECT_FALSE(TimingReportToJson(report)["summary"].contains("beat_consistency"));
-  report.summary.sync = SyncSummary{.beat_consistency = 0.51249, .beat_align = std::nullopt, .audio_onsets = 9,
-                                    .bc_motion_beats = 14, .beat_align_motion_beats = 6, .joints = 3};
+  report.summary.sync = SyncSummary{.beat_consistency = 0.51249,
+                                    .beat_align = std::nullopt,
+                                    .audio_onsets = 9,
+                                    .bc_motion_beats = 14,
+                                    .beat_align_motion_beats = 6,
+                                    .joints = 3};
   const nlohmann::json summary = TimingReportToJson(report)["summary"];
   EXPECT_DOUBLE_EQ(summary["beat_consistency"].get<double>(), 0.512);
   EXPECT_TRUE(summary["beat_align"].is_null());
-  EXPECT_EQ(summary["sync_counts"],
-            nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
+  EXPECT_EQ(
+      summary["sync_counts"],
+      nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
 }
 
 }  // namespace

@@ -19,9 +19,14 @@ using testing::W;
 // A short utterance that exercises every rule: "Hello" cannot stroke before 0 (dropped), "so" loses an overlap
 // to the stronger "happy", "happy" is cut by "see", which settles before the audio end.
 Timeline Demo() {
-  const std::vector<W> words = {{"Hello", 50, 350, true, 0.3}, {"there", 350, 650},   {"I'm", 700, 900},
-                                {"so", 950, 1150, true, 0.5},  {"happy", 1150, 1600, true, 0.9},
-                                {"to", 1650, 1750},            {"see", 2300, 2550, true, 0.6}, {"you", 2550, 2900}};
+  const std::vector<W> words = {{"Hello", 50, 350, true, 0.3},
+                                {"there", 350, 650},
+                                {"I'm", 700, 900},
+                                {"so", 950, 1150, true, 0.5},
+                                {"happy", 1150, 1600, true, 0.9},
+                                {"to", 1650, 1750},
+                                {"see", 2300, 2550, true, 0.6},
+                                {"you", 2550, 2900}};
   return BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, ShippedLibrary(), {.audio_end_ms = 3200});
 }
 

@@ -56,8 +56,9 @@ Timeline Build(const std::vector<W>& words, Emotion emotion, std::vector<text::W
   return BuildTimeline(Predictions(words), Timings(words), emotion, ShippedLibrary(), params);
 }
 
-const std::vector<W> kWords = {{"the", 500, 700}, {"huge", 1000, 1300, true, 0.5}, {"wave", 1300, 1600},
-                               {"crashed", 3000, 3400, true, 0.9}, {"on", 3400, 3500}, {"boat", 5000, 5400}};
+const std::vector<W> kWords = {{"the", 500, 700},    {"huge", 1000, 1300, true, 0.5},
+                               {"wave", 1300, 1600}, {"crashed", 3000, 3400, true, 0.9},
+                               {"on", 3400, 3500},   {"boat", 5000, 5400}};
 
 TEST(OverridesTest, WithoutOverridesThePredictionDecides) {
   const Timeline tl = Build(kWords, Emotion::kJoy, {});
@@ -97,7 +98,7 @@ TEST(OverridesTest, ForceWithAClipPlaysThatClipEvenFromAnotherEmotion) {
   const ScheduledGesture& boat = tl.gestures()[2];
   EXPECT_EQ(boat.clip, "joy_high");
   EXPECT_EQ(boat.clip_ptr->name(), "joy_high");
-  EXPECT_EQ(boat.bin, "high");                 // the bin that lists joy_high
+  EXPECT_EQ(boat.bin, "high");  // the bin that lists joy_high
   EXPECT_DOUBLE_EQ(boat.intensity, 0.85);
   EXPECT_DOUBLE_EQ(boat.start_ms + boat.clip_ptr->sync().stroke * 1000.0, 5000.0 - 80.0);
   // clip= and bin= together: the clip plays, the bin gives the intensity
@@ -160,8 +161,8 @@ TEST(OverridesTest, AForcedGestureWinsAnOverlapWithAStrongerUnforcedOne) {
   ASSERT_EQ(early.gestures().size(), 1u);
   EXPECT_EQ(early.gestures()[0].word, "so");
   // Two forced gestures: the usual overlap rule decides between them.
-  const Timeline two = Build(words, Emotion::kJoy, {Force(0, "so"), Force(1, "happy")},
-                             {.audio_end_ms = 4000, .coarticulate = false});
+  const Timeline two =
+      Build(words, Emotion::kJoy, {Force(0, "so"), Force(1, "happy")}, {.audio_end_ms = 4000, .coarticulate = false});
   ASSERT_EQ(two.gestures().size(), 1u);
   EXPECT_EQ(two.gestures()[0].word, "so");
 }

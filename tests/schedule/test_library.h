@@ -11,9 +11,9 @@
 namespace gesture::schedule::testing {
 
 inline const animation::Library& ShippedLibrary() {
-  static const animation::Library library = animation::LoadLibrary(
-      std::string(GESTURE_SOURCE_ROOT) + "/animations/library.json",
-      animation::LoadRobotLimits(std::string(GESTURE_TEST_DATA) + "/animation/robot.urdf"));
+  static const animation::Library library =
+      animation::LoadLibrary(std::string(GESTURE_SOURCE_ROOT) + "/animations/library.json",
+                             animation::LoadRobotLimits(std::string(GESTURE_TEST_DATA) + "/animation/robot.urdf"));
   return library;
 }
 
@@ -37,8 +37,8 @@ inline std::vector<WordTiming> Timings(const std::vector<W>& words) {
 inline std::vector<WordPrediction> Predictions(const std::vector<W>& words) {
   std::vector<WordPrediction> out;
   for (size_t i = 0; i < words.size(); ++i)
-    out.push_back({words[i].text, static_cast<int>(i), words[i].placement ? 0.9 : 0.1, words[i].placement,
-                   words[i].intensity});
+    out.push_back(
+        {words[i].text, static_cast<int>(i), words[i].placement ? 0.9 : 0.1, words[i].placement, words[i].intensity});
   return out;
 }
 

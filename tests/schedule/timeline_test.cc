@@ -29,8 +29,11 @@ int JointIndex(const Timeline& tl, const std::string& name) {
 }
 
 TEST(TimelineTest, StrokeLandsAtOnsetPlusLeadExactly) {
-  const std::vector<W> words = {{"we", 500, 700}, {"won", 1000, 1300, true, 0.9}, {"the", 1300, 1500},
-                                {"cup", 3000, 3300, true, 0.5}, {"today", 5000, 5400, true, 0.2}};
+  const std::vector<W> words = {{"we", 500, 700},
+                                {"won", 1000, 1300, true, 0.9},
+                                {"the", 1300, 1500},
+                                {"cup", 3000, 3300, true, 0.5},
+                                {"today", 5000, 5400, true, 0.2}};
   for (double lead : {-160.0, -80.0, -40.0, 0.0}) {
     Timeline tl = Build(words, Emotion::kJoy, {.lead_ms = lead, .audio_end_ms = 7000});
     ASSERT_EQ(tl.gestures().size(), 3u) << lead;
@@ -60,8 +63,11 @@ TEST(TimelineTest, StrokeLagStartsTheClipEarlierAndKeepsThePlannedStroke) {
 }
 
 TEST(TimelineTest, BinsChooseTheClip) {
-  Timeline tl = Build({{"a", 1000, 1200, true, 0.9}, {"b", 4000, 4200, true, 0.5}, {"c", 7000, 7200, true, 0.2},
-                       {"d", 10000, 10200, true, 0.4}, {"e", 13000, 13200, true, 0.7}},
+  Timeline tl = Build({{"a", 1000, 1200, true, 0.9},
+                       {"b", 4000, 4200, true, 0.5},
+                       {"c", 7000, 7200, true, 0.2},
+                       {"d", 10000, 10200, true, 0.4},
+                       {"e", 13000, 13200, true, 0.7}},
                       Emotion::kSadness, {.audio_end_ms = 16000});
   ASSERT_EQ(tl.gestures().size(), 5u);
   // The clip is one of the bin's variants (sadness_high, sadness_high_b, ...).
@@ -82,7 +88,8 @@ TEST(TimelineTest, SamplerPlaysTheClipAtItsPlacedTime) {
   const auto& idle = *ShippedLibrary().idle();
   const int pitch = JointIndex(tl, "neck_pitch");
   auto idle_pitch = [&](double t_ms) {
-    return idle.tracks()[static_cast<size_t>(idle.TrackIndex("neck_pitch"))].ValueAt(std::fmod(t_ms / 1000.0, idle.duration_s()));
+    return idle.tracks()[static_cast<size_t>(idle.TrackIndex("neck_pitch"))].ValueAt(
+        std::fmod(t_ms / 1000.0, idle.duration_s()));
   };
   auto clip_pitch = [&](double t_ms) {
     return g.amplitude *
@@ -156,8 +163,8 @@ TEST(TimelineTest, OverlapEarlierStrongerWins) {
 }
 
 TEST(TimelineTest, LaterGestureAfterRelaxCutsTheEarlierWithAFade) {
-  Timeline tl = Build({{"so", 1000, 1200, true, 0.9}, {"happy", 1900, 2200, true, 0.9}}, Emotion::kJoy,
-                      {.audio_end_ms = 4000});
+  Timeline tl =
+      Build({{"so", 1000, 1200, true, 0.9}, {"happy", 1900, 2200, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 4000});
   ASSERT_EQ(tl.gestures().size(), 2u);
   const auto& a = tl.gestures()[0];
   const auto& b = tl.gestures()[1];
@@ -238,8 +245,9 @@ TEST(TimelineTest, SeveralClipsPerEntryAreChosenByWordIndex) {
   auto index = nlohmann::json::parse(ReadFile((dir / "library.json").string()));
   index["clips"]["joy"]["high"] = {"joy_high.json", "joy_high_b.json"};
   WriteFileAtomic((dir / "library.json").string(), index.dump());
-  auto lib = animation::LoadLibrary((dir / "library.json").string(),
-                                    animation::LoadRobotLimits(std::string(GESTURE_TEST_DATA) + "/animation/robot.urdf"));
+  auto lib =
+      animation::LoadLibrary((dir / "library.json").string(),
+                             animation::LoadRobotLimits(std::string(GESTURE_TEST_DATA) + "/animation/robot.urdf"));
   std::vector<W> words = {{"a", 1000, 1200, true, 0.9}, {"b", 3000, 3200, true, 0.9}, {"c", 5000, 5200, true, 0.9}};
   for (int run = 0; run < 2; ++run) {
     Timeline tl = BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, lib, {.audio_end_ms = 7000});
@@ -270,8 +278,8 @@ double WorstSpeedFraction(const Timeline& tl, const animation::RobotLimits& robo
 TEST(TimelineTest, TargetsStayWithinLimitsAndNearVelocityLimits) {
   const auto& robot = ShippedLibrary().robot();
   for (Emotion e : kAllEmotions) {
-    Timeline tl = Build({{"a", 1500, 1800, true, 1.0}, {"b", 4000, 4300, true, 0.55}, {"c", 7000, 7300, true, 0.1}},
-                        e, {.audio_end_ms = 9500});
+    Timeline tl = Build({{"a", 1500, 1800, true, 1.0}, {"b", 4000, 4300, true, 0.55}, {"c", 7000, 7300, true, 0.1}}, e,
+                        {.audio_end_ms = 9500});
     std::string joint;
     const double worst = WorstSpeedFraction(tl, robot, &joint);
     // Clips are validated against the limits; the additive idle layer adds a little.
@@ -327,8 +335,8 @@ int Direction(const animation::Clip& clip) {
 
 TEST(TimelineTest, CoarticulationKeepsCloseGesturesAndTheirStrokes) {
   // 450 ms apart: the second preparation starts before the first relax point; both are kept.
-  Timeline tl = Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1450, 1650, true, 0.9}}, Emotion::kJoy,
-                      {.audio_end_ms = 4000});
+  Timeline tl =
+      Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1450, 1650, true, 0.9}}, Emotion::kJoy, {.audio_end_ms = 4000});
   ASSERT_EQ(tl.gestures().size(), 2u) << (tl.dropped().empty() ? "" : tl.dropped()[0].reason);
   // The same pair without co-articulation loses the weaker gesture.
   Timeline without = Build({{"so", 1000, 1200, true, 0.5}, {"happy", 1450, 1650, true, 0.9}}, Emotion::kJoy,
@@ -361,8 +369,8 @@ TEST(TimelineTest, CoarticulationKeepsCloseGesturesAndTheirStrokes) {
 
 TEST(TimelineTest, CoarticulationDropsWhatTheJointsCannotReach) {
   // 60 ms apart: no time to go from one stroke to the next.
-  Timeline tl = Build({{"so", 1000, 1060, true, 0.9}, {"big", 1060, 1300, true, 0.5}}, Emotion::kJoy,
-                      {.audio_end_ms = 4000});
+  Timeline tl =
+      Build({{"so", 1000, 1060, true, 0.9}, {"big", 1060, 1300, true, 0.5}}, Emotion::kJoy, {.audio_end_ms = 4000});
   ASSERT_EQ(tl.gestures().size(), 1u);
   EXPECT_EQ(tl.gestures()[0].word, "so");
   ASSERT_EQ(tl.dropped().size(), 1u);

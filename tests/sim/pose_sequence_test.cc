@@ -45,8 +45,7 @@ TEST(PoseSequenceTest, ErrorsNameTheField) {
   EXPECT_EQ(ErrorId(R"({"keyframes": []})", model), "pose.field");
   EXPECT_EQ(ErrorId(R"({"keyframes": [{"time_s": 1}, {"time_s": 0.5}]})", model, &field), "pose.order");
   EXPECT_EQ(field, "keyframes[1].time_s");
-  EXPECT_EQ(ErrorId(R"({"keyframes": [{"time_s": 0, "targets": {"elbow": 0}}]})", model, &field),
-            "pose.unknown_joint");
+  EXPECT_EQ(ErrorId(R"({"keyframes": [{"time_s": 0, "targets": {"elbow": 0}}]})", model, &field), "pose.unknown_joint");
   EXPECT_EQ(field, "keyframes[0].targets.elbow");
   EXPECT_EQ(ErrorId(R"({"keyframes": [{"time_s": 0, "targets": {"hinge": 3}}]})", model), "pose.range");
   EXPECT_EQ(ErrorId(R"({"keyframes": [{"time_s": 0, "targets": {"hinge": "x"}}]})", model), "pose.field");
@@ -77,7 +76,8 @@ TEST(PoseSequenceTest, DurationsPastTheDocumentedMaximumAreRefused) {
     }
     return std::string("no error");
   };
-  EXPECT_DOUBLE_EQ(PoseSequence::Parse(R"({"keyframes": [{"time_s": 0}], "duration_s": 600})", "p", model).duration_s(), 600);
+  EXPECT_DOUBLE_EQ(PoseSequence::Parse(R"({"keyframes": [{"time_s": 0}], "duration_s": 600})", "p", model).duration_s(),
+                   600);
   EXPECT_EQ(what(R"({"keyframes": [{"time_s": 0}], "duration_s": 1e9})"),
             "[gesture.pose.duration] poses.json: duration_s: duration_s 1e+09 s is past the longest sequence, 600 s "
             "(10 minutes)");

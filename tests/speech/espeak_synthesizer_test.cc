@@ -50,7 +50,8 @@ TEST(EspeakSynthesizerTest, EveryWordOfHardSentencesGetsATiming) {
   const EspeakSynthesizer synth;
   for (const std::string text : {"I don't know; we're here, aren't we?", "It costs $1,234.50, about 3.5 times more.",
                                  "Dr. Smith arrived at 10:30 -- e.g. U.S.A. time!",
-                                 "Café naïve \xE2\x80\x94 \xC3\xBC" "ber cool. \xE2\x80\x9CYes,\xE2\x80\x9D she said."}) {
+                                 "Café naïve \xE2\x80\x94 \xC3\xBC"
+                                 "ber cool. \xE2\x80\x9CYes,\xE2\x80\x9D she said."}) {
     ExpectWellFormed(synth.Synthesize(text));
   }
 }

@@ -39,8 +39,8 @@ TEST(MfaJsonTest, TakesTheOneSpeakersTierAndRejectsSeveral) {
       R"({"tiers": {"anna - words": {"type": "interval", "entries": [[0.1, 0.4, "hello"]]},
                     "anna - phones": {"type": "interval", "entries": []}}})");
   EXPECT_EQ(ParseMfaJson(one, "a.json").words.at(0).word, "hello");
-  const auto two = nlohmann::json::parse(
-      R"({"tiers": {"anna - words": {"entries": []}, "ben - words": {"entries": []}}})");
+  const auto two =
+      nlohmann::json::parse(R"({"tiers": {"anna - words": {"entries": []}, "ben - words": {"entries": []}}})");
   try {
     ParseMfaJson(two, "ab.json");
     FAIL();
@@ -67,7 +67,8 @@ TEST(MfaJsonTest, BadEntriesNameTheTierAndIndex) {
 
 TEST(MfaJsonTest, TheRecordingsEndIsCheckedNotIgnored) {
   for (const char* end : {"-1", "1e300", "\"2.3\""}) {
-    const auto doc = nlohmann::json::parse(std::string(R"({"end": )") + end + R"(, "tiers": {"words": {"entries": []}}})");
+    const auto doc =
+        nlohmann::json::parse(std::string(R"({"end": )") + end + R"(, "tiers": {"words": {"entries": []}}})");
     EXPECT_EQ(testing::ErrorWhat([&] { ParseMfaJson(doc, "m.json"); }),
               "[gesture.timings.mfa] m.json: end: expected the recording's end in seconds within [0, 86400], got " +
                   doc["end"].dump());

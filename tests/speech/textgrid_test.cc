@@ -63,7 +63,8 @@ void ExpectSmallFixture(const ImportedTimings& t) {
 }
 
 TEST(TextGridTest, ShortFormAndEncodingsReadTheSame) {
-  for (const char* name : {"short_form.TextGrid", "utf8_bom.TextGrid", "utf16le_bom.TextGrid", "utf16be_bom.TextGrid"}) {
+  for (const char* name :
+       {"short_form.TextGrid", "utf8_bom.TextGrid", "utf16le_bom.TextGrid", "utf16be_bom.TextGrid"}) {
     SCOPED_TRACE(name);
     ExpectSmallFixture(ReadTextGrid(kData + name));  // the "words" tier is the second one in these files
   }
@@ -107,7 +108,8 @@ TEST(TextGridTest, MalformedFilesNameFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("malformed_number.TextGrid:21"), std::string::npos);
     EXPECT_NE(e.message().find("1.0.0"), std::string::npos);
   }
-  const std::string head = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n3\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n3\n";
+  const std::string head =
+      "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n3\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n3\n";
   EXPECT_EQ(ErrorOf(head + "1\n0\n1\n\"unterminated\n", "a.TextGrid", &line).substr(0, 15), "textgrid.syntax");
   EXPECT_EQ(line, 14);  // where the string opens
   EXPECT_NE(ErrorOf(head + "2\n0\n1\n\"a\"\n", "b.TextGrid", &line).find("xmin of interval 2 of tier 1 (\"words\")"),
@@ -118,8 +120,12 @@ TEST(TextGridTest, MalformedFilesNameFileAndLine) {
   EXPECT_NE(ErrorOf("File type = \"ooTextFile\"\nObject class = \"Pitch 1\"\n", "d.TextGrid", &line).find("Pitch 1"),
             std::string::npos);
   EXPECT_EQ(line, 2);
-  EXPECT_EQ(ErrorOf("File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n1\n<exists>\n1\n\"TextTier\"\n\"p\"\n0\n1\n0\n",
-                    "e.TextGrid", &line).substr(0, 13), "textgrid.tier");
+  EXPECT_EQ(
+      ErrorOf(
+          "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n1\n<exists>\n1\n\"TextTier\"\n\"p\"\n0\n1\n0\n",
+          "e.TextGrid", &line)
+          .substr(0, 13),
+      "textgrid.tier");
   EXPECT_EQ(ErrorOf("ooBinaryFile\x08TextGrid", "f.TextGrid", &line).substr(0, 17), "textgrid.encoding");
 }
 
@@ -132,7 +138,8 @@ TEST(TextGridTest, HugeOrNonNumericCountsAreSyntaxErrors) {
     const std::string error = ErrorOf(head + count + "\n", "count.TextGrid", &line);
     EXPECT_EQ(error.substr(0, 15), "textgrid.syntax") << count << ": " << error;
     EXPECT_NE(error.find("expected a non-negative whole number for number of tiers (size), found " + count),
-              std::string::npos) << error;
+              std::string::npos)
+        << error;
     EXPECT_EQ(line, 6) << count;
   }
 }
@@ -147,10 +154,11 @@ TEST(TextGridTest, DetectsTextGridsByContent) {
 std::string TwoWords(const std::string& xmax, const std::string& first_xmin, const std::string& last_xmax) {
   return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = " + xmax +
          "\ntiers? <exists>\nsize = 1\nitem []:\n    item [1]:\n        class = \"IntervalTier\"\n"
-         "        name = \"words\"\n        xmin = 0\n        xmax = " + xmax +
-         "\n        intervals: size = 2\n        intervals [1]:\n            xmin = " + first_xmin +
+         "        name = \"words\"\n        xmin = 0\n        xmax = " +
+         xmax + "\n        intervals: size = 2\n        intervals [1]:\n            xmin = " + first_xmin +
          "\n            xmax = 0.5\n            text = \"hello\"\n        intervals [2]:\n"
-         "            xmin = 0.5\n            xmax = " + last_xmax + "\n            text = \"world\"\n";
+         "            xmin = 0.5\n            xmax = " +
+         last_xmax + "\n            text = \"world\"\n";
 }
 
 TEST(TextGridTest, NonFiniteNegativeOrHugeTimesAreRefusedWithLineAndField) {

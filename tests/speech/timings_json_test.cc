@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "support/error_id.h"
 #include <unistd.h>
+#include "support/error_id.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -81,7 +81,8 @@ TEST(TimingsJsonTest, ErrorsNameFileLineAndField) {
   EXPECT_EQ(syntax.where().file, "bad.json");
   EXPECT_EQ(syntax.where().line, 3);
 
-  Error missing = ParseError("{\"words\": [\n {\"word\": \"a\", \"start_ms\": 0, \"end_ms\": 5},\n {\"word\": \"b\", \"start_ms\": 9}\n]}");
+  Error missing = ParseError(
+      "{\"words\": [\n {\"word\": \"a\", \"start_ms\": 0, \"end_ms\": 5},\n {\"word\": \"b\", \"start_ms\": 9}\n]}");
   EXPECT_EQ(missing.where().line, 3);
   EXPECT_EQ(missing.where().field, "words[1].end_ms");
   EXPECT_NE(std::string(missing.what()).find("bad.json:3: words[1].end_ms"), std::string::npos);
@@ -92,19 +93,24 @@ TEST(TimingsJsonTest, ErrorsNameFileLineAndField) {
 
   Error order = ParseError("[{\"word\": \"a\", \"start_ms\": 10, \"end_ms\": 5}]");
   EXPECT_NE(order.message().find("before it starts"), std::string::npos);
-  Error time_order = ParseError("[{\"word\": \"a\", \"start_ms\": 10, \"end_ms\": 15},\n{\"word\": \"b\", \"start_ms\": 5, \"end_ms\": 6}]");
+  Error time_order = ParseError(
+      "[{\"word\": \"a\", \"start_ms\": 10, \"end_ms\": 15},\n{\"word\": \"b\", \"start_ms\": 5, \"end_ms\": 6}]");
   EXPECT_EQ(time_order.where().line, 2);
   EXPECT_EQ(ParseError("{\"format\": \"other\", \"words\": []}").where().field, "format");
   EXPECT_EQ(ParseError("{\"text\": \"x\"}").where().field, "words");
   // Strings containing brackets and escaped quotes do not confuse the line finder.
-  Error tricky = ParseError("{\"text\": \"[a, \\\"b\\\"]\", \"words\": [\n{\"word\": \"x]\", \"start_ms\": 0, \"end_ms\": 1},\n{\"word\": \"y\"}]}");
+  Error tricky = ParseError(
+      "{\"text\": \"[a, \\\"b\\\"]\", \"words\": [\n{\"word\": \"x]\", \"start_ms\": 0, \"end_ms\": 1},\n{\"word\": "
+      "\"y\"}]}");
   EXPECT_EQ(tricky.where().line, 3);
 }
 
 // Issue 10: library exception text never reaches the user; times are finite and within 24 h.
 TEST(TimingsJsonTest, OverflowingAndOutOfRangeNumbersNameTheField) {
   using testing::ErrorWhat;
-  EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("{\"words\": [\n {\"word\": \"a\", \"start_ms\": 1e999, \"end_ms\": 5}]}", "t.json"); }),
+  EXPECT_EQ(ErrorWhat([] {
+              ParseTimingsJson("{\"words\": [\n {\"word\": \"a\", \"start_ms\": 1e999, \"end_ms\": 5}]}", "t.json");
+            }),
             "[gesture.timings.json] t.json:2:28: number 1e999 is out of range (it does not fit a double)");
   EXPECT_EQ(ErrorWhat([] { ParseTimingsJson("[\n {\"word\": \"a\", \"start_ms\": -5, \"end_ms\": 5}]", "t.json"); }),
             "[gesture.timings.json] t.json:2: words[0].start_ms: start -5 ms is outside [0, 86400000] ms (24 h)");

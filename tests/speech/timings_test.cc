@@ -22,7 +22,8 @@ ImportedTimings Imported(std::vector<TimedWord> words) {
 }
 
 TEST(TimingsTest, MapsOntoTextIgnoringCaseAndPunctuation) {
-  const auto imported = Imported({{"so", 0, 100, 3}, {"i'm", 100, 250, 4}, {"dont", 250, 400, 5}, {"well-known", 400, 600, 6}});
+  const auto imported =
+      Imported({{"so", 0, 100, 3}, {"i'm", 100, 250, 4}, {"dont", 250, 400, 5}, {"well-known", 400, 600, 6}});
   const TimedText t = ResolveTimings(imported, "So, I\xE2\x80\x99m... don't: well-known!");
   ASSERT_EQ(t.words.size(), 4u);
   EXPECT_EQ(t.words[1].text, "I\xE2\x80\x99m");

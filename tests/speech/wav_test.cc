@@ -13,7 +13,8 @@ namespace gesture::speech {
 namespace {
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("gesture_wav_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("gesture_wav_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 uint32_t U32(const std::string& b, size_t at) {
@@ -33,13 +34,13 @@ TEST(WavTest, HeaderIsCanonicalPcm16) {
   EXPECT_EQ(b.substr(0, 4), "RIFF");
   EXPECT_EQ(U32(b, 4), 36u + 10u);
   EXPECT_EQ(b.substr(8, 8), "WAVEfmt ");
-  EXPECT_EQ(U32(b, 16), 16u);      // fmt chunk size
-  EXPECT_EQ(U16(b, 20), 1u);       // PCM
-  EXPECT_EQ(U16(b, 22), 1u);       // mono
-  EXPECT_EQ(U32(b, 24), 22050u);   // sample rate
-  EXPECT_EQ(U32(b, 28), 44100u);   // byte rate
-  EXPECT_EQ(U16(b, 32), 2u);       // block align
-  EXPECT_EQ(U16(b, 34), 16u);      // bits
+  EXPECT_EQ(U32(b, 16), 16u);     // fmt chunk size
+  EXPECT_EQ(U16(b, 20), 1u);      // PCM
+  EXPECT_EQ(U16(b, 22), 1u);      // mono
+  EXPECT_EQ(U32(b, 24), 22050u);  // sample rate
+  EXPECT_EQ(U32(b, 28), 44100u);  // byte rate
+  EXPECT_EQ(U16(b, 32), 2u);      // block align
+  EXPECT_EQ(U16(b, 34), 16u);     // bits
   EXPECT_EQ(b.substr(36, 4), "data");
   EXPECT_EQ(U32(b, 40), 10u);
   EXPECT_EQ(static_cast<int16_t>(U16(b, 44 + 6)), 32767);
@@ -62,12 +63,24 @@ TEST(WavTest, WriteReadRoundTripStereo) {
 TEST(WavTest, SkipsUnknownChunksAndReadsExtensiblePcm) {
   // Header with a LIST chunk before "data" and a WAVE_FORMAT_EXTENSIBLE fmt chunk, as many recorders write.
   std::string b = "RIFF0000WAVE";
-  auto put32 = [&](uint32_t v) { for (int i = 0; i < 4; ++i) b += static_cast<char>((v >> (8 * i)) & 0xFF); };
-  auto put16 = [&](uint16_t v) { b += static_cast<char>(v & 0xFF); b += static_cast<char>(v >> 8); };
+  auto put32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) b += static_cast<char>((v >> (8 * i)) & 0xFF);
+  };
+  auto put16 = [&](uint16_t v) {
+    b += static_cast<char>(v & 0xFF);
+    b += static_cast<char>(v >> 8);
+  };
   b += "fmt ";
   put32(40);
-  put16(0xFFFE); put16(1); put32(48000); put32(96000); put16(2); put16(16);
-  put16(22); put16(16); put32(4);
+  put16(0xFFFE);
+  put16(1);
+  put32(48000);
+  put32(96000);
+  put16(2);
+  put16(16);
+  put16(22);
+  put16(16);
+  put32(4);
   put16(1);  // sub-format GUID begins with the PCM tag
   b += std::string(14, '\0');
   b += "LIST";
@@ -76,7 +89,8 @@ TEST(WavTest, SkipsUnknownChunksAndReadsExtensiblePcm) {
   b += '\0';  // pad byte
   b += "data";
   put32(4);
-  put16(7); put16(static_cast<uint16_t>(-7));
+  put16(7);
+  put16(static_cast<uint16_t>(-7));
   const WavAudio audio = DecodeWav(b, "rec.wav");
   EXPECT_EQ(audio.info.sample_rate, 48000);
   EXPECT_EQ(audio.samples, (std::vector<int16_t>{7, -7}));

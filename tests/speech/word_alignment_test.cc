@@ -18,9 +18,8 @@ std::vector<double> Starts(const std::vector<WordTiming>& words) {
 
 TEST(WordAlignmentTest, NumberWithSeveralEventsIsOneWord) {
   // "42" is spoken "forty two": two events inside the word.
-  const auto words = AlignWordEvents("I have 42 apples",
-                                     {{1, 1, 0}, {3, 4, 1000}, {8, 2, 2000}, {9, 2, 3000}, {11, 6, 4000}},
-                                     Voiced(5000), kRate);
+  const auto words = AlignWordEvents(
+      "I have 42 apples", {{1, 1, 0}, {3, 4, 1000}, {8, 2, 2000}, {9, 2, 3000}, {11, 6, 4000}}, Voiced(5000), kRate);
   ASSERT_EQ(words.size(), 4u);
   EXPECT_EQ(Starts(words), (std::vector<double>{0, 1000, 2000, 4000}));
   EXPECT_EQ(words[2].text, "42");
@@ -80,8 +79,8 @@ TEST(WordAlignmentTest, PauseAfterAWordIsNotPartOfIt) {
 
 TEST(WordAlignmentTest, OrderIsMonotoneAndEveryWordHasPositiveDuration) {
   // A zero-length event and an event pointing backwards must not reorder words; a tie moves 1 ms later.
-  const auto words = AlignWordEvents("a b c d", {{1, 1, 0}, {3, 1, 100}, {1, 0, 150}, {1, 1, 200}, {5, 1, 200}, {7, 1, 300}},
-                                     Voiced(400), kRate);
+  const auto words = AlignWordEvents(
+      "a b c d", {{1, 1, 0}, {3, 1, 100}, {1, 0, 150}, {1, 1, 200}, {5, 1, 200}, {7, 1, 300}}, Voiced(400), kRate);
   ASSERT_EQ(words.size(), 4u);
   for (size_t i = 0; i < words.size(); ++i) {
     EXPECT_LT(words[i].start_ms, words[i].end_ms) << i;

@@ -65,7 +65,8 @@ TEST(OnsetsTest, ClicksAt16kHzMayGiveASecondOnsetOneFrameLater) {
 
 TEST(OnsetsTest, LouderClicksDoNotMoveOnsets) {
   const std::vector<double> clicks = {0.4, 1.3};
-  EXPECT_EQ(DetectOnsets(Clicks(22050, 2.0, clicks, 0.2f), 22050), DetectOnsets(Clicks(22050, 2.0, clicks, 0.9f), 22050));
+  EXPECT_EQ(DetectOnsets(Clicks(22050, 2.0, clicks, 0.2f), 22050),
+            DetectOnsets(Clicks(22050, 2.0, clicks, 0.9f), 22050));
 }
 
 TEST(OnsetsTest, ToneBurstOnsetIsAtItsStart) {

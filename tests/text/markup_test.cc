@@ -80,8 +80,9 @@ TEST(MarkupTest, MarksOnOneWordMergeAndSingleQuotesAndSpacesAreAccepted) {
 
 TEST(MarkupTest, WordIndicesCountTheWordsOfThePlainText) {
   // Contractions, numbers and non-ASCII words segment as SplitWords does; columns count code points.
-  const MarkedText m = ParseMarkup("Café, don't pay 3.5 <mark name=\"gesture:force\"/>euros\nor <mark "
-                                   "name=\"gesture:none\"/>naïve ones");
+  const MarkedText m = ParseMarkup(
+      "Café, don't pay 3.5 <mark name=\"gesture:force\"/>euros\nor <mark "
+      "name=\"gesture:none\"/>naïve ones");
   const auto words = SplitWords(m.text);
   ASSERT_EQ(m.overrides.size(), 2u);
   EXPECT_EQ(words[static_cast<size_t>(m.overrides[0].word_index)].text, "euros");

@@ -59,10 +59,12 @@ TEST(ProjectedEncoderTest, MatchesTheDocumentedFormula) {
   std::vector<double> h(5);
   double norm = 0;
   for (int i = 0; i < 5; ++i) {
-    for (int k = 0; k < 6; ++k) h[static_cast<size_t>(i)] += encoder.projection()[static_cast<size_t>(i * 6 + k)] * f[static_cast<size_t>(k)];
+    for (int k = 0; k < 6; ++k)
+      h[static_cast<size_t>(i)] += encoder.projection()[static_cast<size_t>(i * 6 + k)] * f[static_cast<size_t>(k)];
     norm += h[static_cast<size_t>(i)] * h[static_cast<size_t>(i)];
   }
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(got[static_cast<size_t>(i)], h[static_cast<size_t>(i)] / std::sqrt(norm), 1e-6);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(got[static_cast<size_t>(i)], h[static_cast<size_t>(i)] / std::sqrt(norm), 1e-6);
 }
 
 TEST(ProjectedEncoderTest, NoKnownWordGivesZeros) {

@@ -25,11 +25,10 @@ std::string ErrorId(const std::string& json) {
 // The package's shape: header fields, a "words" list, "vectors" with [dim floats, norm, index], "unkVector".
 TEST(WinkConvertTest, ReadsFirstDimNumbersOfEachVector) {
   const std::string path = TempDir() + "/wink.json";
-  WriteBytes(path,
-             R"({"precision":8,"l2NormIndex":3,"wordIndex":4,"size":3,"dimensions":3,)"
-             R"("words":["the","ball","\"quoted\""],)"
-             R"("vectors":{"the":[0.1,-0.2,3,0.37416574,0],"ball":[1e-2,0,-1.5,1.5,1],)"
-             R"("\"quoted\"":[7,8,9,13.9,2]},"unkVector":[0,0,0,0,-1]})");
+  WriteBytes(path, R"({"precision":8,"l2NormIndex":3,"wordIndex":4,"size":3,"dimensions":3,)"
+                   R"("words":["the","ball","\"quoted\""],)"
+                   R"("vectors":{"the":[0.1,-0.2,3,0.37416574,0],"ball":[1e-2,0,-1.5,1.5,1],)"
+                   R"("\"quoted\"":[7,8,9,13.9,2]},"unkVector":[0,0,0,0,-1]})");
   const auto v = ReadWinkEmbeddings(path);
   EXPECT_EQ(v.dim(), 3);
   EXPECT_EQ(v.size(), 3u);

@@ -49,8 +49,8 @@ TEST(WordVectorsTest, SortsAndKeepsFirstDuplicate) {
 
 TEST(WordVectorsTest, Word2VecBinary) {
   const std::string dir = TempDir();
-  const std::string bytes = "3 2\ncat " + FloatBytes({0.5f, -1.0f}) + "\ndog " + FloatBytes({2.0f, 3.0f}) +
-                            "\nn't " + FloatBytes({-0.25f, 1e-3f}) + "\n";
+  const std::string bytes = "3 2\ncat " + FloatBytes({0.5f, -1.0f}) + "\ndog " + FloatBytes({2.0f, 3.0f}) + "\nn't " +
+                            FloatBytes({-0.25f, 1e-3f}) + "\n";
   WriteBytes(dir + "/v.bin", bytes);
   const auto v = LoadWord2VecBinary(dir + "/v.bin");
   EXPECT_EQ(v.dim(), 2);

@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
-#include <algorithm>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -93,11 +93,10 @@ TEST(LabelWordsTest, MaxOverlapTiesGoToEarlierSegment) {
       {.type = "07_iconic_h", .start_s = 1.0, .end_s = 2.0, .score = 0.7, .line = 2},
       {.type = "01_beat_align", .start_s = 0.0, .end_s = 1.0, .score = 0.1, .line = 1},
       {.type = "10_metaphoric_h", .start_s = 2.0, .end_s = 3.0, .score = 1.0, .line = 3}};
-  std::vector<LabelledWord> words = {
-      {.word = "a", .start_s = 0.2, .end_s = 0.5},   // inside beat
-      {.word = "b", .start_s = 0.9, .end_s = 1.3},   // 0.1 beat, 0.3 iconic -> iconic
-      {.word = "c", .start_s = 1.8, .end_s = 2.2},   // 0.2 / 0.2 tie -> earlier (iconic)
-      {.word = "d", .start_s = 3.5, .end_s = 3.9}};  // no segment -> 0
+  std::vector<LabelledWord> words = {{.word = "a", .start_s = 0.2, .end_s = 0.5},   // inside beat
+                                     {.word = "b", .start_s = 0.9, .end_s = 1.3},   // 0.1 beat, 0.3 iconic -> iconic
+                                     {.word = "c", .start_s = 1.8, .end_s = 2.2},   // 0.2 / 0.2 tie -> earlier (iconic)
+                                     {.word = "d", .start_s = 3.5, .end_s = 3.9}};  // no segment -> 0
   LabelWords(words, segments);
   EXPECT_DOUBLE_EQ(words[0].intensity, 0.1);
   EXPECT_DOUBLE_EQ(words[1].intensity, 0.7);
@@ -135,7 +134,8 @@ TEST(SegmentSentencesTest, SplitsAtPausesAndCapsLength) {
     words.push_back({.word = name, .start_s = t, .end_s = t + 0.2, .intensity = i == 3 ? 0.7 : 0.0});
     t += 0.25;  // 0.05 s gaps do not split
   }
-  const auto sentences = SegmentSentences(words, "2_scott_0_1_1", Emotion::kNeutral, 2, {.pause_s = 0.2, .max_words = 40});
+  const auto sentences =
+      SegmentSentences(words, "2_scott_0_1_1", Emotion::kNeutral, 2, {.pause_s = 0.2, .max_words = 40});
   // 5 words, then 45 words cut into 23 + 22, as text::SplitSentences cuts them at inference
   ASSERT_EQ(sentences.size(), 3u);
   EXPECT_EQ(sentences[0].words.size(), 5u);
@@ -170,8 +170,8 @@ TEST(SplitTest, DeterministicAndRoughlyEightyTwenty) {
 // Recordings with emotions in unequal numbers (neutral 40, anger 10, sadness 3, fear 1), two sentences each.
 std::vector<Sentence> SentencesByEmotion() {
   std::vector<Sentence> out;
-  const std::pair<Emotion, int> counts[] = {{Emotion::kNeutral, 40}, {Emotion::kAnger, 10}, {Emotion::kSadness, 3},
-                                            {Emotion::kFear, 1}};
+  const std::pair<Emotion, int> counts[] = {
+      {Emotion::kNeutral, 40}, {Emotion::kAnger, 10}, {Emotion::kSadness, 3}, {Emotion::kFear, 1}};
   for (const auto& [emotion, count] : counts)
     for (int r = 0; r < count; ++r)
       for (int k = 0; k < 2; ++k) {
@@ -195,7 +195,7 @@ TEST(StratifiedValidationTest, EveryEmotionWithRecordingsToSpareInItsShare) {
       }
   EXPECT_EQ(per_emotion[Emotion::kNeutral], 4);  // 10 % of 40
   EXPECT_EQ(per_emotion[Emotion::kAnger], 1);
-  EXPECT_EQ(per_emotion[Emotion::kSadness], 1);  // at least one where there are two or more
+  EXPECT_EQ(per_emotion[Emotion::kSadness], 1);      // at least one where there are two or more
   EXPECT_EQ(per_emotion.count(Emotion::kFear), 0u);  // its only recording trains
   EXPECT_EQ(chosen.size(), 6u);
   EXPECT_TRUE(std::is_sorted(chosen.begin(), chosen.end()));
@@ -239,7 +239,8 @@ TEST(LoadBeat2DatasetTest, RealTextGridsWithGeneratedSem) {
 
   const auto data = LoadBeat2Dataset(root.string(), {.split = {.train_percent = 100}});
   std::vector<std::string> kinds;
-  for (const auto& i : data.issues) kinds.push_back(i.kind + "@" + fs::path(i.file).filename().string() + ":" + std::to_string(i.line));
+  for (const auto& i : data.issues)
+    kinds.push_back(i.kind + "@" + fs::path(i.file).filename().string() + ":" + std::to_string(i.line));
   ASSERT_EQ(data.issues.size(), 3u) << ::testing::PrintToString(kinds);
   EXPECT_EQ(kinds[0], "missing_sem@2_scott_0_3_3.TextGrid:0");
   EXPECT_EQ(kinds[1], "missing_textgrid@9_ghost_0_1_1.txt:0");

@@ -35,8 +35,8 @@ TEST(CorpusGeneratorTest, RoundTripsThroughTheReaderWithThePlantedRule) {
     for (const auto& s : *split)
       for (size_t i = 0; i < s.words.size(); ++i) {
         const bool is_planted = std::find(planted.begin(), planted.end(), s.words[i]) != planted.end();
-        const bool high = s.emotion == Emotion::kAnger || s.emotion == Emotion::kFear ||
-                          s.emotion == Emotion::kJoy || s.emotion == Emotion::kSurprise;
+        const bool high = s.emotion == Emotion::kAnger || s.emotion == Emotion::kFear || s.emotion == Emotion::kJoy ||
+                          s.emotion == Emotion::kSurprise;
         EXPECT_EQ(s.placement(i), is_planted && high) << s.recording << " " << s.words[i];
       }
   fs::remove_all(root);
@@ -86,8 +86,9 @@ TEST(CorpusGeneratorTest, ArousalRuleDependsOnTheWordClassAndTheEmotion) {
 
 TEST(CorpusGeneratorTest, ShortLongAndUtf16FormsReadTheSame) {
   const std::vector<TierInterval> tier = {{0, 0.5, ""}, {0.5, 0.8, "huge"}, {0.8, 1.0, "ball"}, {1.0, 1.5, ""}};
-  for (const std::string& text : {FormatTextGrid(tier, 1.5, TextGridForm::kLong), FormatTextGrid(tier, 1.5, TextGridForm::kShort),
-                                  ToUtf16Le(FormatTextGrid(tier, 1.5, TextGridForm::kLong))}) {
+  for (const std::string& text :
+       {FormatTextGrid(tier, 1.5, TextGridForm::kLong), FormatTextGrid(tier, 1.5, TextGridForm::kShort),
+        ToUtf16Le(FormatTextGrid(tier, 1.5, TextGridForm::kLong))}) {
     const auto t = speech::ParseTextGrid(text, "x.TextGrid");
     ASSERT_EQ(t.words.size(), 2u);
     EXPECT_EQ(t.words[0].word, "huge");

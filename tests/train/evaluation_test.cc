@@ -41,7 +41,8 @@ TEST(EvaluationTest, MajorityUsesTrainingSplit) {
 
 TEST(EvaluationTest, PredictionsFileMatchesByRecordingThenText) {
   const auto s = Sentences();
-  const auto path = (std::filesystem::temp_directory_path() / ("preds_" + std::to_string(::getpid()) + ".json")).string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / ("preds_" + std::to_string(::getpid()) + ".json")).string();
   nlohmann::json j = PredictionsTemplate(s);
   j["sentences"][0]["intensity"] = {0.2, 0.9, 0.1};
   j["sentences"][1].erase("recording");  // matched by text alone

@@ -165,7 +165,9 @@ TEST(TorchTrainerTest, TrainingInitialisationAttendsToSpreadPositions) {
       const float mean = tokens.row(t).mean();
       const float var = (tokens.row(t).array() - mean).square().mean();
       const predictor::RowVector n =
-          ((tokens.row(t).array() - mean) / std::sqrt(var + 1e-5f) * x.norm_inputs.weight.array() + x.norm_inputs.bias.array()).matrix();
+          ((tokens.row(t).array() - mean) / std::sqrt(var + 1e-5f) * x.norm_inputs.weight.array() +
+           x.norm_inputs.bias.array())
+              .matrix();
       keys.row(t) = n * x.k_proj.weight.transpose() + x.k_proj.bias;
     }
     const predictor::Matrix scores = model.first_queries() * keys.transpose();  // [N x M], scaled
@@ -178,8 +180,9 @@ TEST(TorchTrainerTest, TrainingInitialisationAttendsToSpreadPositions) {
       max_weight += 1.0 / sum / a.num_latents;
       // the first half of the latents on the word positions, the rest on the sentence positions
       const int half = a.num_latents / 2;
-      const int want = n < half ? a.sentence_dim + static_cast<int>(std::lround(double(n) * (a.word_dim - 1) / (half - 1)))
-                                : static_cast<int>(std::lround(double(n - half) * (a.sentence_dim - 1) / (half - 1)));
+      const int want = n < half
+                           ? a.sentence_dim + static_cast<int>(std::lround(double(n) * (a.word_dim - 1) / (half - 1)))
+                           : static_cast<int>(std::lround(double(n - half) * (a.sentence_dim - 1) / (half - 1)));
       hits += best == want;
       word_latents += best >= a.sentence_dim;
     }
@@ -316,7 +319,8 @@ TEST(TorchTrainerTest, LearnsPlantedRuleAndRoundTripsThroughTheEngine) {
   const auto model_result = EvaluatePredictor(*predictor, data.test, "model");
   const auto majority = EvaluateMajority(data.train, data.test);
   EXPECT_GT(model_result.placement.positive.f1, 0.6) << MarkdownTable({model_result, majority});
-  EXPECT_GT(model_result.placement.accuracy, majority.placement.accuracy + 0.03) << MarkdownTable({model_result, majority});
+  EXPECT_GT(model_result.placement.accuracy, majority.placement.accuracy + 0.03)
+      << MarkdownTable({model_result, majority});
   EXPECT_GT(model_result.placement.macro.f1, majority.placement.macro.f1 + 0.25);
   fs::remove_all(root);
 }
