@@ -52,110 +52,63 @@ struct BinVariant {
   // is lowered per clip where the URDF limits leave less room).
   double at_bin_min, at_bin_max;
 };
-const BinVariant kBins[] = {
-    {"low", 0.45, 0.7, 0.8, 1.2}, {"mid", 0.7, 0.85, 0.85, 1.15}, {"high", 1.0, 1.0, 0.85, 1.15}};
+// The clip designs are tables: one clip per block, its numbers on a line, as an animator reads them.
+// clang-format off
+const BinVariant kBins[] = {{"low", 0.45, 0.7, 0.8, 1.2}, {"mid", 0.7, 0.85, 0.85, 1.15}, {"high", 1.0, 1.0, 0.85, 1.15}};
 
 std::vector<Design> Designs() {
   std::vector<Design> d;
-  d.push_back({"neutral",
-               "",
-               "neck_pitch",
-               0.2,
-               0.35,
-               0.55,
-               0.9,
+  d.push_back({"neutral", "", "neck_pitch", 0.2, 0.35, 0.55, 0.9,
                {{"neck_pitch", {{0, 0}, {0.2, 0.06}, {0.35, 0.15}, {0.55, 0.03}, {0.9, 0}}}},
-               {0.95, 0.95, 0.95},
-               {0.95, 0.95, 0.95},
+               {0.95, 0.95, 0.95}, {0.95, 0.95, 0.95},
                "A small acknowledging nod (neck pitch forward and back); eyes brighten to white."});
-  d.push_back({"joy",
-               "",
-               "neck_pitch",
-               0.2,
-               0.4,
-               0.8,
-               1.2,
+  d.push_back({"joy", "", "neck_pitch", 0.2, 0.4, 0.8, 1.2,
                {{"neck_pitch", {{0, 0}, {0.2, -0.12}, {0.4, 0.18}, {0.6, -0.05}, {0.8, 0.12}, {1.2, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.3, 0.012}, {0.8, 0.011}, {1.2, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.3, 0.012}, {0.8, 0.011}, {1.2, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.35, -0.2}, {0.8, -0.18}, {1.2, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.35, 0.2}, {0.8, 0.18}, {1.2, 0}}},
                 {"base_yaw", {{0, 0}, {0.3, 0.08}, {0.6, -0.06}, {0.9, 0.04}, {1.2, 0}}}},
-               {1.0, 0.80, 0.15},
-               {1.0, 0.80, 0.15},
+               {1.0, 0.80, 0.15}, {1.0, 0.80, 0.15},
                "Bounces up: chin lifts, then two nods (the first, deepest one is the stroke); eyes slide out and "
                "roll into a smile; base wiggles; warm yellow eyes."});
-  d.push_back({"sadness",
-               "",
-               "neck_pitch",
-               0.35,
-               0.8,
-               1.5,
-               2.4,
+  d.push_back({"sadness", "", "neck_pitch", 0.35, 0.8, 1.5, 2.4,
                {{"neck_pitch", {{0, 0}, {0.35, 0.15}, {0.8, 0.45}, {1.5, 0.42}, {2.4, 0}}},
                 {"neck_roll", {{0, 0}, {0.8, 0.10}, {1.5, 0.08}, {2.4, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.7, 0.35}, {1.5, 0.33}, {2.4, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.7, -0.35}, {1.5, -0.33}, {2.4, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.6, -0.010}, {1.5, -0.010}, {2.4, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.6, -0.010}, {1.5, -0.010}, {2.4, 0}}}},
-               {0.15, 0.30, 0.90},
-               {0.15, 0.30, 0.90},
+               {0.15, 0.30, 0.90}, {0.15, 0.30, 0.90},
                "Droops slowly: head sinks forward and tilts, eyes roll down at the outer corners and withdraw; blue."});
-  d.push_back({"anger",
-               "",
-               "neck_pitch",
-               0.2,
-               0.5,
-               0.9,
-               1.5,
+  d.push_back({"anger", "", "neck_pitch", 0.2, 0.5, 0.9, 1.5,
                {{"neck_pitch", {{0, 0}, {0.2, -0.05}, {0.5, 0.40}, {0.9, 0.36}, {1.5, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.2, 0}, {0.4, 0.013}, {0.9, 0.013}, {1.5, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.2, 0}, {0.4, 0.013}, {0.9, 0.013}, {1.5, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.45, -0.30}, {0.9, -0.28}, {1.5, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.45, 0.30}, {0.9, 0.28}, {1.5, 0}}}},
-               {1.0, 0.08, 0.04},
-               {1.0, 0.08, 0.04},
+               {1.0, 0.08, 0.04}, {1.0, 0.08, 0.04},
                "Leans in sharply: a short wind-up back, then a fast lean forward held; eyes thrust out and "
                "roll into a frown; red."});
-  d.push_back({"fear",
-               "",
-               "neck_pitch",
-               0.05,
-               0.3,
-               1.0,
-               1.6,
+  d.push_back({"fear", "", "neck_pitch", 0.05, 0.3, 1.0, 1.6,
                {{"neck_pitch", {{0, 0}, {0.05, 0}, {0.3, -0.35}, {1.0, -0.30}, {1.6, 0}}},
                 {"base_yaw", {{0, 0}, {0.05, 0}, {0.4, 0.35}, {1.0, 0.30}, {1.6, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.3, -0.012}, {1.0, -0.012}, {1.6, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.3, -0.012}, {1.0, -0.012}, {1.6, 0}}},
                 {"left_eye_yaw", {{0, 0}, {0.3, -0.20}, {1.0, -0.18}, {1.6, 0}}},
                 {"right_eye_yaw", {{0, 0}, {0.3, -0.20}, {1.0, -0.18}, {1.6, 0}}}},
-               {0.60, 0.25, 0.90},
-               {0.60, 0.25, 0.90},
+               {0.60, 0.25, 0.90}, {0.60, 0.25, 0.90},
                "Recoils: head pulls back and the base turns away to the left while the eyes keep watching to the "
                "right and withdraw into the head; violet."});
-  d.push_back({"surprise",
-               "",
-               "neck_pitch",
-               0.05,
-               0.3,
-               0.8,
-               1.4,
+  d.push_back({"surprise", "", "neck_pitch", 0.05, 0.3, 0.8, 1.4,
                {{"neck_pitch", {{0, 0}, {0.05, 0}, {0.3, -0.30}, {0.8, -0.25}, {1.4, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.15, 0.014}, {0.8, 0.013}, {1.4, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.15, 0.014}, {0.8, 0.013}, {1.4, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.3, 0.10}, {0.8, 0.08}, {1.4, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.3, -0.10}, {0.8, -0.08}, {1.4, 0}}}},
-               {0.30, 0.90, 1.00},
-               {0.30, 0.90, 1.00},
+               {0.30, 0.90, 1.00}, {0.30, 0.90, 1.00},
                "Pops up: eyes shoot out first, then the head snaps back and holds; cyan."});
-  d.push_back({"disgust",
-               "",
-               "base_yaw",
-               0.1,
-               0.5,
-               1.1,
-               1.8,
+  d.push_back({"disgust", "", "base_yaw", 0.1, 0.5, 1.1, 1.8,
                {{"base_yaw", {{0, 0}, {0.1, 0}, {0.5, -0.45}, {1.1, -0.40}, {1.8, 0}}},
                 {"neck_roll", {{0, 0}, {0.55, 0.20}, {1.1, 0.17}, {1.8, 0}}},
                 {"neck_pitch", {{0, 0}, {0.5, -0.08}, {1.1, -0.06}, {1.8, 0}}},
@@ -163,51 +116,30 @@ std::vector<Design> Designs() {
                 {"right_eye_yaw", {{0, 0}, {0.5, 0.15}, {1.1, 0.13}, {1.8, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.5, -0.006}, {1.1, -0.006}, {1.8, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.5, -0.006}, {1.1, -0.006}, {1.8, 0}}}},
-               {0.40, 0.80, 0.10},
-               {0.40, 0.80, 0.10},
+               {0.40, 0.80, 0.10}, {0.40, 0.80, 0.10},
                "Turns away: base turns to the right with a head roll and chin up, eyes glance back sideways and "
                "narrow in; green."});
-  d.push_back({"contempt",
-               "",
-               "neck_roll",
-               0.2,
-               0.7,
-               1.5,
-               2.2,
+  d.push_back({"contempt", "", "neck_roll", 0.2, 0.7, 1.5, 2.2,
                {{"neck_roll", {{0, 0}, {0.2, -0.04}, {0.7, -0.25}, {1.5, -0.22}, {2.2, 0}}},
                 {"neck_pitch", {{0, 0}, {0.7, -0.08}, {1.5, -0.07}, {2.2, 0}}},
                 {"left_eye_yaw", {{0, 0}, {0.6, 0.20}, {1.5, 0.18}, {2.2, 0}}},
                 {"right_eye_yaw", {{0, 0}, {0.6, 0.20}, {1.5, 0.18}, {2.2, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.7, 0.20}, {1.5, 0.18}, {2.2, 0}}}},
-               {0.85, 0.50, 0.10},
-               {0.50, 0.30, 0.06},
+               {0.85, 0.50, 0.10}, {0.50, 0.30, 0.06},
                "A slow sideways head tilt with the chin up and a sideways look; one eye rolls (asymmetric), the "
                "eyes glow amber, the right one dimmer."});
 
   // Variant b of each emotion: same character, same sync times (start < ready < stroke < relax < end) and the same
   // stroke-joint peak and hold as variant a (so a gesture blended after the other variant still peaks at its own
   // stroke), a different motion around it.
-  d.push_back({"neutral",
-               "_b",
-               "neck_pitch",
-               0.2,
-               0.35,
-               0.55,
-               0.9,
+  d.push_back({"neutral", "_b", "neck_pitch", 0.2, 0.35, 0.55, 0.9,
                {{"neck_pitch", {{0, 0}, {0.2, 0.05}, {0.35, 0.15}, {0.55, 0.03}, {0.9, 0}}},
                 {"neck_roll", {{0, 0}, {0.3, 0.06}, {0.55, 0.04}, {0.9, 0}}},
                 {"left_eye_yaw", {{0, 0}, {0.3, 0.08}, {0.55, 0.06}, {0.9, 0}}},
                 {"right_eye_yaw", {{0, 0}, {0.3, 0.08}, {0.55, 0.06}, {0.9, 0}}}},
-               {0.95, 0.95, 0.95},
-               {0.95, 0.95, 0.95},
+               {0.95, 0.95, 0.95}, {0.95, 0.95, 0.95},
                "Variant b: the nod with the head tilting to the side and a short sideways glance; white."});
-  d.push_back({"joy",
-               "_b",
-               "neck_pitch",
-               0.2,
-               0.4,
-               0.8,
-               1.2,
+  d.push_back({"joy", "_b", "neck_pitch", 0.2, 0.4, 0.8, 1.2,
                {{"neck_pitch", {{0, 0}, {0.2, -0.08}, {0.4, 0.18}, {0.6, 0.02}, {0.8, 0.10}, {1.2, 0}}},
                 {"neck_roll", {{0, 0}, {0.4, 0.15}, {0.8, 0.12}, {1.2, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.3, 0.010}, {0.8, 0.009}, {1.2, 0}}},
@@ -215,17 +147,10 @@ std::vector<Design> Designs() {
                 {"left_eye_roll", {{0, 0}, {0.35, -0.25}, {0.8, -0.22}, {1.2, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.35, 0.25}, {0.8, 0.22}, {1.2, 0}}},
                 {"base_yaw", {{0, 0}, {0.3, -0.08}, {0.6, 0.06}, {0.9, -0.04}, {1.2, 0}}}},
-               {1.0, 0.80, 0.15},
-               {1.0, 0.80, 0.15},
+               {1.0, 0.80, 0.15}, {1.0, 0.80, 0.15},
                "Variant b: chin up and a nod with a happy head tilt; the base wiggles the other way first; eyes "
                "roll into a wider smile; warm yellow."});
-  d.push_back({"sadness",
-               "_b",
-               "neck_pitch",
-               0.35,
-               0.8,
-               1.5,
-               2.4,
+  d.push_back({"sadness", "_b", "neck_pitch", 0.35, 0.8, 1.5, 2.4,
                {{"neck_pitch", {{0, 0}, {0.35, 0.12}, {0.8, 0.45}, {1.5, 0.42}, {2.4, 0}}},
                 {"neck_roll", {{0, 0}, {0.8, -0.12}, {1.5, -0.10}, {2.4, 0}}},
                 {"base_yaw", {{0, 0}, {0.8, 0.15}, {1.5, 0.13}, {2.4, 0}}},
@@ -233,17 +158,10 @@ std::vector<Design> Designs() {
                 {"right_eye_roll", {{0, 0}, {0.7, -0.30}, {1.5, -0.28}, {2.4, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.6, -0.012}, {1.5, -0.011}, {2.4, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.6, -0.012}, {1.5, -0.011}, {2.4, 0}}}},
-               {0.15, 0.30, 0.90},
-               {0.15, 0.30, 0.90},
+               {0.15, 0.30, 0.90}, {0.15, 0.30, 0.90},
                "Variant b: sinks forward while turning slightly away, the head tilting the other way; eyes roll down "
                "and withdraw further; blue."});
-  d.push_back({"anger",
-               "_b",
-               "neck_pitch",
-               0.2,
-               0.5,
-               0.9,
-               1.5,
+  d.push_back({"anger", "_b", "neck_pitch", 0.2, 0.5, 0.9, 1.5,
                {{"neck_pitch", {{0, 0}, {0.2, -0.08}, {0.5, 0.40}, {0.9, 0.36}, {1.5, 0}}},
                 {"base_yaw", {{0, 0}, {0.2, -0.10}, {0.5, 0.30}, {0.9, 0.25}, {1.5, 0}}},
                 {"neck_roll", {{0, 0}, {0.5, 0.12}, {0.9, 0.10}, {1.5, 0}}},
@@ -251,17 +169,10 @@ std::vector<Design> Designs() {
                 {"right_eye_stroke", {{0, 0}, {0.2, 0}, {0.4, 0.012}, {0.9, 0.012}, {1.5, 0}}},
                 {"left_eye_roll", {{0, 0}, {0.45, -0.25}, {0.9, -0.24}, {1.5, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.45, 0.25}, {0.9, 0.24}, {1.5, 0}}}},
-               {1.0, 0.08, 0.04},
-               {1.0, 0.08, 0.04},
+               {1.0, 0.08, 0.04}, {1.0, 0.08, 0.04},
                "Variant b: a deeper wind-up back with the base turning away, then lean in and turn to face the "
                "listener, the head rolling into it; eyes thrust out and frown; red."});
-  d.push_back({"fear",
-               "_b",
-               "neck_pitch",
-               0.05,
-               0.3,
-               1.0,
-               1.6,
+  d.push_back({"fear", "_b", "neck_pitch", 0.05, 0.3, 1.0, 1.6,
                {{"neck_pitch", {{0, 0}, {0.05, 0}, {0.3, -0.35}, {1.0, -0.30}, {1.6, 0}}},
                 {"base_yaw", {{0, 0}, {0.05, 0}, {0.4, -0.35}, {1.0, -0.30}, {1.6, 0}}},
                 {"neck_roll", {{0, 0}, {0.3, -0.08}, {1.0, -0.07}, {1.6, 0}}},
@@ -269,17 +180,10 @@ std::vector<Design> Designs() {
                 {"right_eye_stroke", {{0, 0}, {0.3, -0.012}, {1.0, -0.012}, {1.6, 0}}},
                 {"left_eye_yaw", {{0, 0}, {0.3, 0.20}, {1.0, 0.18}, {1.6, 0}}},
                 {"right_eye_yaw", {{0, 0}, {0.3, 0.20}, {1.0, 0.18}, {1.6, 0}}}},
-               {0.60, 0.25, 0.90},
-               {0.60, 0.25, 0.90},
+               {0.60, 0.25, 0.90}, {0.60, 0.25, 0.90},
                "Variant b (mirrored): head pulls back and the base turns away to the right, the head cowering "
                "sideways, while the eyes keep watching to the left and withdraw; violet."});
-  d.push_back({"surprise",
-               "_b",
-               "neck_pitch",
-               0.05,
-               0.3,
-               0.8,
-               1.4,
+  d.push_back({"surprise", "_b", "neck_pitch", 0.05, 0.3, 0.8, 1.4,
                {{"neck_pitch", {{0, 0}, {0.05, 0}, {0.3, -0.30}, {0.8, -0.25}, {1.4, 0}}},
                 // The tilt and turn ease off during the hold, so the picture changes most at the stroke (the
                 // slower base would otherwise keep turning and move the frame-measured peak ~100 ms late).
@@ -287,18 +191,10 @@ std::vector<Design> Designs() {
                 {"base_yaw", {{0, 0}, {0.3, 0.10}, {0.8, 0.03}, {1.4, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.15, 0.013}, {0.8, 0.012}, {1.4, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.15, 0.013}, {0.8, 0.012}, {1.4, 0}}}},
-               {0.30, 0.90, 1.00},
-               {0.30, 0.90, 1.00},
-               "Variant b: eyes shoot out first, then the head snaps back with a quizzical tilt and a small turn (no "
-               "eye roll); "
+               {0.30, 0.90, 1.00}, {0.30, 0.90, 1.00},
+               "Variant b: eyes shoot out first, then the head snaps back with a quizzical tilt and a small turn (no eye roll); "
                "cyan."});
-  d.push_back({"disgust",
-               "_b",
-               "base_yaw",
-               0.1,
-               0.5,
-               1.1,
-               1.8,
+  d.push_back({"disgust", "_b", "base_yaw", 0.1, 0.5, 1.1, 1.8,
                {{"base_yaw", {{0, 0}, {0.1, 0}, {0.5, 0.45}, {1.1, 0.40}, {1.8, 0}}},
                 {"neck_roll", {{0, 0}, {0.55, -0.20}, {1.1, -0.17}, {1.8, 0}}},
                 {"neck_pitch", {{0, 0}, {0.5, -0.10}, {1.1, -0.08}, {1.8, 0}}},
@@ -306,28 +202,21 @@ std::vector<Design> Designs() {
                 {"right_eye_yaw", {{0, 0}, {0.5, -0.15}, {1.1, -0.13}, {1.8, 0}}},
                 {"left_eye_stroke", {{0, 0}, {0.5, -0.006}, {1.1, -0.006}, {1.8, 0}}},
                 {"right_eye_stroke", {{0, 0}, {0.5, -0.006}, {1.1, -0.006}, {1.8, 0}}}},
-               {0.40, 0.80, 0.10},
-               {0.40, 0.80, 0.10},
+               {0.40, 0.80, 0.10}, {0.40, 0.80, 0.10},
                "Variant b (mirrored): the base turns away to the left with a head roll the other way and the chin "
                "up, eyes glance back sideways and narrow in; green."});
-  d.push_back({"contempt",
-               "_b",
-               "neck_roll",
-               0.2,
-               0.7,
-               1.5,
-               2.2,
+  d.push_back({"contempt", "_b", "neck_roll", 0.2, 0.7, 1.5, 2.2,
                {{"neck_roll", {{0, 0}, {0.2, 0.04}, {0.7, 0.25}, {1.5, 0.22}, {2.2, 0}}},
                 {"neck_pitch", {{0, 0}, {0.7, -0.08}, {1.5, -0.07}, {2.2, 0}}},
                 {"left_eye_yaw", {{0, 0}, {0.6, -0.20}, {1.5, -0.18}, {2.2, 0}}},
                 {"right_eye_yaw", {{0, 0}, {0.6, -0.20}, {1.5, -0.18}, {2.2, 0}}},
                 {"right_eye_roll", {{0, 0}, {0.7, -0.20}, {1.5, -0.18}, {2.2, 0}}}},
-               {0.50, 0.30, 0.06},
-               {0.85, 0.50, 0.10},
+               {0.50, 0.30, 0.06}, {0.85, 0.50, 0.10},
                "Variant b (mirrored): a slow tilt to the other side with the chin up and a sideways look the other "
                "way; the other eye rolls; amber, the left one dimmer."});
   return d;
 }
+// clang-format on
 
 // The largest amplitude scale (to 0.01) at which the clip still passes ValidateClip, searched up to `cap`.
 double ScaleHeadroom(const Clip& clip, const RobotLimits& robot, double cap) {
@@ -370,9 +259,8 @@ Rgb Mix(const Rgb& a, const Rgb& b, double s) {
   return {a.r + (b.r - a.r) * s, a.g + (b.g - a.g) * s, a.b + (b.b - a.b) * s};
 }
 
-double R(double v, double q) {
-  return std::round(v / q) / std::round(1.0 / q);
-}  // q = 10^-n  // round to keep the JSON readable
+// Rounds to q = 10^-n, to keep the JSON readable.
+double R(double v, double q) { return std::round(v / q) / std::round(1.0 / q); }
 
 Clip MakeClip(const Design& d, const BinVariant& bin, const RobotLimits& robot) {
   const double tq = 0.001, vq = 1e-4;

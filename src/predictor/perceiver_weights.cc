@@ -4,17 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "core/random.h"
 #include "predictor/perceiver.h"
 
 namespace gesture::predictor {
 namespace {
-
-uint64_t SplitMix64(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
 
 float Uniform(uint64_t& state, float bound) {
   const float u = static_cast<float>(SplitMix64(state) >> 40) * (1.0f / 16777216.0f);

@@ -7,19 +7,10 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/random.h"
 #include "text/words.h"
 
 namespace gesture::text {
-namespace {
-
-uint64_t SplitMix64(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 ProjectedWordVectorEncoder::ProjectedWordVectorEncoder(std::shared_ptr<const WordVectors> vectors,
                                                        ProjectedEncoderParams params)
