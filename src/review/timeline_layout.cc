@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.h"
+
 namespace gesture::review {
 
 double TimelineLayout::XOf(double ms) const { return plot_left + (plot_right - plot_left) * (ms / duration_ms); }
@@ -64,23 +66,13 @@ std::string SummaryText(const report::TimingSummary& summary) {
 
 std::string FormatMs(std::optional<double> ms) {
   if (!ms) return "-";
-  char buf[32];
   // -0.04 would print "-0.0"
-  const double v = std::fabs(*ms) < 0.05 ? 0.0 : *ms;
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
+  return FormatFixed(std::fabs(*ms) < 0.05 ? 0.0 : *ms, 1);
 }
 
 std::string FormatAxisSeconds(double ms, double step_ms) {
-  char buf[32];
-  if (step_ms >= 1000.0) {
-    std::snprintf(buf, sizeof buf, "%.0f s", ms / 1000.0);
-  } else if (step_ms >= 100.0 && std::fmod(step_ms, 100.0) == 0.0) {
-    std::snprintf(buf, sizeof buf, "%.1f s", ms / 1000.0);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.2f s", ms / 1000.0);
-  }
-  return buf;
+  const int decimals = step_ms >= 1000.0 ? 0 : (step_ms >= 100.0 && std::fmod(step_ms, 100.0) == 0.0) ? 1 : 2;
+  return FormatFixed(ms / 1000.0, decimals) + " s";
 }
 
 double TickStepMs(double duration_ms, int plot_width) {
