@@ -13,6 +13,7 @@ constexpr std::array kFieldFlags = {
     FieldFlag{"render.params", "fps", "--fps"},
     FieldFlag{"grid.params", "output_dir", "--output"},
     FieldFlag{"grid.params", "word_index", "--word"},
+    FieldFlag{"golden.params", "tolerance_ms", "--tolerance-ms"},
     FieldFlag{"regress.case", "cases", "--case"},
     FieldFlag{"batch.params", "jobs", "--jobs"},
     FieldFlag{"batch.params", "output_dir", "--output"},

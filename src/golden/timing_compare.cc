@@ -2,20 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <utility>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::golden {
 namespace {
-
-std::string Fmt(double v, bool sign = false) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, sign ? "%+.1f" : "%.1f", v);
-  return buf;
-}
 
 using Key = std::pair<int, std::string>;  // (word_index, word)
 
@@ -25,11 +19,13 @@ std::string TimingFinding::Describe() const {
   const std::string who = "'" + word + "' (word " + std::to_string(word_index) + ", clip " + clip + ")";
   switch (kind) {
     case Kind::kMoved:
-      return who + ": " + field + " moved " + Fmt(moved_ms, true) + " ms (" + Fmt(golden_ms) + " -> " + Fmt(actual_ms) +
-             "; tolerance " + Fmt(tolerance_ms) + " ms)";
+      return who + ": " + field + " moved " + FormatSignedFixed(moved_ms, 1) + " ms (" + FormatFixed(golden_ms, 1) +
+             " -> " + FormatFixed(actual_ms, 1) + "; tolerance " + FormatFixed(tolerance_ms, 1) + " ms)";
     case Kind::kAppeared:
-      return who + ": gesture appeared (stroke at " + Fmt(actual_ms) + " ms; the golden has no gesture here)";
-    case Kind::kVanished: return who + ": gesture vanished (the golden's stroke was at " + Fmt(golden_ms) + " ms)";
+      return who + ": gesture appeared (stroke at " + FormatFixed(actual_ms, 1) +
+             " ms; the golden has no gesture here)";
+    case Kind::kVanished:
+      return who + ": gesture vanished (the golden's stroke was at " + FormatFixed(golden_ms, 1) + " ms)";
     case Kind::kClipChanged:
       return "'" + word + "' (word " + std::to_string(word_index) + "): clip changed " + golden_clip + " -> " + clip;
   }
@@ -41,7 +37,8 @@ TimingComparison CompareTimings(const report::TimingReport& actual, const report
   TimingComparison out;
   out.tolerance_ms = params.tolerance_ms.value_or(golden.summary.frame_period_ms);
   if (!std::isfinite(out.tolerance_ms) || out.tolerance_ms < 0.0) {
-    throw Error("golden.params", "tolerance must be a finite number of ms >= 0, got " + Fmt(out.tolerance_ms),
+    throw Error("golden.params",
+                "tolerance must be a finite number of ms >= 0, got " + FormatFixed(out.tolerance_ms, 1),
                 {.field = "tolerance_ms"});
   }
   // Gestures of each file by key, in file order (several on one word pair up in order).

@@ -1,11 +1,11 @@
 #include "report/timing_report.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/json_reader.h"
 #include "core/json_util.h"
 
@@ -19,12 +19,6 @@ constexpr const char* kInput = "report.input";
 double Round1(double v) { return std::round(v * 10.0) / 10.0; }
 json Round3OrNull(const std::optional<double>& v) { return v ? json(std::round(*v * 1000.0) / 1000.0) : json(); }
 json Round1OrNull(const std::optional<double>& v) { return v ? json(Round1(*v)) : json(); }
-
-std::string Fmt1(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
 
 BandLimits ReadBands(const JsonReader& r, const json& summary) {
   const json& bands = r.Object(summary, "bands", "summary");
@@ -107,7 +101,7 @@ MeasuredStroke ReadGesture(const JsonReader& r, const json& g, const std::string
   const Band expected = Classify(m.delta_ms, bands);
   if (expected != m.band) {
     r.Fail(JsonField(path, "band"), "recorded band \"" + std::string(BandName(m.band)) + "\" but delta_ms " +
-                                        Fmt1(m.delta_ms) + " is \"" + std::string(BandName(expected)) +
+                                        FormatFixed(m.delta_ms, 1) + " is \"" + std::string(BandName(expected)) +
                                         "\" under summary.bands");
   }
   return m;

@@ -28,6 +28,7 @@ TEST(FlagWordingTest, OtherErrorsAreUnchanged) {
   const Error untabled("render.params", "x", {.field = "speech.voice"});
   EXPECT_EQ(FlagWording(untabled), untabled.what());
   EXPECT_EQ(FlagOfField("batch.params", "jobs"), "--jobs");
+  EXPECT_EQ(FlagOfField("golden.params", "tolerance_ms"), "--tolerance-ms");
   EXPECT_EQ(FlagOfField("batch.params", "text"), "");
 }
 
