@@ -23,9 +23,9 @@ Error UnknownStrokeJoint(const report::PlannedStroke& p) {
 
 report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStroke>& planned,
                                           const std::vector<double>& sim_stroke_s,
-                                          const std::vector<double>& frame_stroke_s, double fps,
+                                          const std::vector<FrameStroke>& frame_strokes, double fps,
                                           const MeasureParams& params) {
-  if (sim_stroke_s.size() != planned.size() || (!frame_stroke_s.empty() && frame_stroke_s.size() != planned.size())) {
+  if (sim_stroke_s.size() != planned.size() || (!frame_strokes.empty() && frame_strokes.size() != planned.size())) {
     throw Error("check.window", "expected one measured stroke per planned stroke (" + std::to_string(planned.size()) +
                                     "), got " + std::to_string(sim_stroke_s.size()));
   }
@@ -41,12 +41,17 @@ report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStrok
     m.sim_stroke_ms = 1000.0 * sim_stroke_s[i];
     m.delta_ms = m.sim_stroke_ms - p.word_onset_ms;
     m.band = report::Classify(m.delta_ms, params.bands);
-    if (!frame_stroke_s.empty()) {
-      m.frame_stroke_ms = 1000.0 * frame_stroke_s[i];
+    if (frame_strokes.empty()) {
+      m.frame_reason = report::kFrameReasonNoVideo;
+    } else if (frame_strokes[i].time_s) {
+      m.frame_stroke_ms = 1000.0 * *frame_strokes[i].time_s;
       m.frame_delta_ms = *m.frame_stroke_ms - p.word_onset_ms;
       const double disagreement = std::abs(*m.frame_stroke_ms - m.sim_stroke_ms);
       summary.max_sim_frame_disagreement_ms =
           std::max(summary.max_sim_frame_disagreement_ms.value_or(0.0), disagreement);
+    } else {
+      m.frame_reason = frame_strokes[i].reason;
+      ++summary.frames_unmeasured;
     }
     switch (m.band) {
       case report::Band::kTight: ++summary.tight; break;
@@ -69,16 +74,14 @@ report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStrok
 
 report::TimingReport MeasureTimings(const std::vector<report::PlannedStroke>& planned,
                                     const render::PlaybackResult& playback, double fps, const MeasureParams& params) {
-  const bool have_frames = !playback.thumbnails.empty();
-  std::vector<double> sim_s, frame_s;
+  std::vector<double> sim_s;
   for (const report::PlannedStroke& p : planned) {
     const int column = playback.trajectory.JointColumn(p.stroke_joint);
     if (column < 0) throw UnknownStrokeJoint(p);
     const StrokeWindow window = MeasureWindow(p, params);
     sim_s.push_back(SimStrokeTime(playback.trajectory, column, window));
-    if (have_frames) frame_s.push_back(FrameStrokeTime(playback.frame_times_s, playback.thumbnails, window));
   }
-  return AssembleTimingReport(planned, sim_s, frame_s, fps, params);
+  return AssembleTimingReport(planned, sim_s, {}, fps, params);
 }
 
 }  // namespace gesture::check

@@ -6,6 +6,8 @@
 //   WriteFileAtomic("timing.json", report::TimingReportToJson(r).dump(2) + "\n");
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "check/stroke.h"
@@ -27,8 +29,8 @@ struct MeasureParams {
   double rest_time_s = 0.0;
 };
 
-// From a playback that kept its trajectory (and its frames, PlaybackParams::thumbnail_factor > 0). Long renders
-// measure while they play instead (check/stroke_meter.h), with the same windows and the same results.
+// From a playback that kept its trajectory: the simulated strokes only (the frames are measured while they are
+// rendered, check/stroke_meter.h, which gives the same simulated strokes with the same windows).
 report::TimingReport MeasureTimings(const std::vector<report::PlannedStroke>& planned,
                                     const render::PlaybackResult& playback, double fps,
                                     const MeasureParams& params = {});
@@ -38,11 +40,18 @@ report::TimingReport MeasureTimings(const std::vector<report::PlannedStroke>& pl
 StrokeWindow MeasureWindow(const report::PlannedStroke& planned, const MeasureParams& params);
 // Error "check.stroke_joint": the clip names a stroke joint the robot does not have.
 Error UnknownStrokeJoint(const report::PlannedStroke& planned);
-// The report from stroke times measured elsewhere, in seconds, one per planned stroke (frame_stroke_s empty when
-// no frames were measured). Throws Error "check.window" when the counts differ.
+// One gesture's stroke as the frames show it: its time, or why the frames cannot time it (report::kFrameReason*).
+struct FrameStroke {
+  std::optional<double> time_s;
+  std::string reason;
+};
+
+// The report from stroke times measured elsewhere, in seconds, one per planned stroke (frame_strokes empty when
+// no frames were measured: every frame stroke is then null for report::kFrameReasonNoVideo). Throws Error
+// "check.window" when the counts differ.
 report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStroke>& planned,
                                           const std::vector<double>& sim_stroke_s,
-                                          const std::vector<double>& frame_stroke_s, double fps,
+                                          const std::vector<FrameStroke>& frame_strokes, double fps,
                                           const MeasureParams& params = {});
 
 }  // namespace gesture::check

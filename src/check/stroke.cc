@@ -17,32 +17,30 @@ size_t NearestIndex(const std::vector<double>& times, double t) {
 
 namespace {
 
-// Vertex of the parabola through (t-1, y-1), (t0, y0), (t+1, y+1) on a uniform grid, clamped to one step.
-double RefinePeak(const std::vector<double>& times, const std::vector<double>& values, size_t peak) {
-  if (peak == 0 || peak + 1 >= values.size()) return times[peak];
-  const double y0 = values[peak - 1], y1 = values[peak], y2 = values[peak + 1];
-  const double denominator = y0 - 2.0 * y1 + y2;
-  if (denominator >= 0.0) return times[peak];  // not a strict maximum
-  const double offset = std::clamp(0.5 * (y0 - y2) / denominator, -0.5, 0.5);
-  const double step = offset >= 0 ? times[peak + 1] - times[peak] : times[peak] - times[peak - 1];
-  return times[peak] + offset * step;
-}
+bool InWindow(double t, const StrokeWindow& w) { return t >= w.begin_s - 1e-9 && t <= w.end_s + 1e-9; }
 
-double PeakTime(const std::vector<double>& times, const std::vector<double>& values, const StrokeWindow& window,
-                bool refine) {
+}  // namespace
+
+double StrokeInstant(const std::vector<double>& times, const std::vector<double>& value, const StrokeWindow& window) {
   size_t best = times.size();
   for (size_t i = 0; i < times.size(); ++i) {
-    if (times[i] < window.begin_s - 1e-9 || times[i] > window.end_s + 1e-9) continue;
-    if (best == times.size() || values[i] > values[best]) best = i;
+    if (!InWindow(times[i], window)) continue;
+    if (best == times.size() || value[i] > value[best]) best = i;
   }
   if (best == times.size()) {
     throw Error("check.window",
                 "no samples in [" + std::to_string(window.begin_s) + ", " + std::to_string(window.end_s) + "] s");
   }
-  return refine ? RefinePeak(times, values, best) : times[best];
+  const double peak = value[best];
+  if (!(peak > 0.0) || !(window.top_share > 0.0)) return times[best];
+  const double threshold = peak * (1.0 - window.top_share);
+  size_t arrival = best;
+  while (arrival > 0 && InWindow(times[arrival - 1], window) && value[arrival - 1] >= threshold) --arrival;
+  if (arrival == 0 || value[arrival - 1] >= threshold) return times[arrival];
+  const double before = value[arrival - 1], at = value[arrival];
+  const double t = times[arrival - 1] + (threshold - before) / (at - before) * (times[arrival] - times[arrival - 1]);
+  return std::clamp(t, window.begin_s, times[arrival]);
 }
-
-}  // namespace
 
 double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window) {
   if (joint_column < 0 || trajectory.time_s.empty()) throw Error("check.window", "no trajectory for the stroke joint");
@@ -53,32 +51,18 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
     const double d = trajectory.position[i][column] - reference;
     displacement[i] = window.direction == 0 ? std::abs(d) : window.direction * d;
   }
-  return PeakTime(trajectory.time_s, displacement, window, /*refine=*/false);
+  return StrokeInstant(trajectory.time_s, displacement, window);
 }
 
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<image::Image>& frames,
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& value,
                        const StrokeWindow& window) {
-  if (frames.empty() || frames.size() != frame_times_s.size()) throw Error("check.window", "no frames to measure");
-  const image::Image& reference = frames[NearestIndex(frame_times_s, window.reference_s)];
-  std::vector<double> difference(frames.size(), 0.0);
-  for (size_t i = 0; i < frames.size(); ++i) {
+  if (value.empty() || value.size() != frame_times_s.size()) throw Error("check.window", "no frames to measure");
+  std::vector<double> displacement(value.size(), 0.0);
+  for (size_t i = 0; i < value.size(); ++i) {
     if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
-    difference[i] = image::CompareImages(reference, frames[i]).mean_abs;
+    displacement[i] = value[i];
   }
-  return FrameStrokeTime(frame_times_s, difference, window);
-}
-
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& rest_difference,
-                       const StrokeWindow& window) {
-  if (rest_difference.empty() || rest_difference.size() != frame_times_s.size()) {
-    throw Error("check.window", "no frames to measure");
-  }
-  std::vector<double> displacement(rest_difference.size(), 0.0);
-  for (size_t i = 0; i < rest_difference.size(); ++i) {
-    if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
-    displacement[i] = rest_difference[i];
-  }
-  return PeakTime(frame_times_s, displacement, window, /*refine=*/true);
+  return StrokeInstant(frame_times_s, displacement, window);
 }
 
 }  // namespace gesture::check

@@ -1,17 +1,19 @@
 // Module check: when strokes really happen (from the simulation and the frames), as a timing report; lag calibration.
-// When does a gesture's stroke really happen? Two independent measurements of the played motion:
-//  - from the simulation: the time of peak displacement of the clip's stroke joint from the rest pose, in the
-//    direction of the clip's stroke (a nod down peaks at its lowest point, whatever the wind-up before it), the
-//    same definition the clips use for their stroke sync point;
-//  - from the rendered frames: the time of peak pixel displacement (mean absolute difference to the frame of the
-//    rest pose), refined between frames with a parabola through the peak and its neighbours.
+// When does a gesture's stroke really happen? Two independent measurements of the played motion, one rule:
+//  - from the simulation: the stroke joint's displacement from the rest pose, in the direction of the clip's
+//    stroke (a nod down peaks at its lowest point, whatever the wind-up before it);
+//  - from the rendered frames: the same displacement as the pixels show it (check/pixel_pose.h: estimated from
+//    segmentation images, never from the simulation state).
+// The stroke is when the displacement arrives at its extreme: the first moment, on the rise to its largest value
+// in the window, that it comes within StrokeWindow::top_share of that value (linear between samples). For a
+// nod that is a few ms before the turning point; for a stroke that holds its pose it is the arrival, where the
+// bare maximum would fall anywhere on the hold (the actuator creeps by 1e-5 rad there, and the pixels not at all).
 // The bands a measured stroke is judged by are report/bands.h.
 #pragma once
 
 #include <string_view>
 #include <vector>
 
-#include "image/image.h"
 #include "sim/sim.h"
 
 namespace gesture::check {
@@ -21,20 +23,22 @@ struct StrokeWindow {
   double reference_s = 0.0;  // when the robot showed the rest pose the displacement is measured from
   double begin_s = 0.0;      // search the peak in [begin_s, end_s]
   double end_s = 0.0;
-  int direction = 0;  // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
+  int direction = 0;       // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
+  double top_share = 0.1;  // the stroke is the arrival within this share of the peak displacement; 0: the peak
 };
 
-// Peak of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column of the trajectory.
-// Throws Error "check.window" when the window holds no samples.
+// The stroke instant of a displacement signal (value[i] at times[i], increasing times, already in the stroke's
+// direction and measured from rest): the arrival rule above. Samples outside the window are only used to
+// interpolate the arrival at the window's start. Throws Error "check.window" when the window holds no samples.
+double StrokeInstant(const std::vector<double>& times, const std::vector<double>& value, const StrokeWindow& window);
+
+// The stroke instant of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column
+// of the trajectory. Throws Error "check.window" when the window holds no samples.
 double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const StrokeWindow& window);
 
-// Peak mean-abs pixel difference to the frame at the reference time; frames[i] was shown at frame_times_s[i].
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<image::Image>& frames,
-                       const StrokeWindow& window);
-// The same from each frame's mean-abs pixel difference to the reference frame (rest_difference[i] for the frame
-// shown at frame_times_s[i]), so frames can be compared as they are rendered and then dropped. Only the
-// differences within 0.1 s of the window are used.
-double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& rest_difference,
+// The stroke instant of a per-frame signal (value[i] for the frame shown at frame_times_s[i], already in the
+// stroke's direction and from rest). Only the values within 0.1 s of the window are used.
+double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& value,
                        const StrokeWindow& window);
 // Index of the time nearest t in increasing times (the earlier one on a tie); times must not be empty.
 size_t NearestIndex(const std::vector<double>& times, double t);

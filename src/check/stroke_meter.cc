@@ -15,10 +15,6 @@ namespace {
 bool Before(double t, const StrokeWindow& w) { return t < w.begin_s - 1e-9; }
 bool After(double t, const StrokeWindow& w) { return t > w.end_s + 1e-9; }
 
-Error NoSamples(const StrokeWindow& w) {
-  return Error("check.window", "no samples in [" + std::to_string(w.begin_s) + ", " + std::to_string(w.end_s) + "] s");
-}
-
 }  // namespace
 
 StrokeMeter::StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::SimModel& model,
@@ -31,22 +27,22 @@ StrokeMeter::StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::
     if (it == joints.end()) throw UnknownStrokeJoint(p);
     sim_.push_back({.window = MeasureWindow(p, params_.measure), .column = static_cast<size_t>(it - joints.begin())});
   }
+  for (size_t g = 0; g < planned_.size(); ++g) {
+    const int joint = static_cast<int>(sim_[g].column);
+    const PixelPose* pose = params_.pixel_witness ? &params_.pixel_witness->ForClip(planned_[g].clip) : nullptr;
+    auto it =
+        std::find_if(slots_.begin(), slots_.end(), [&](const Slot& s) { return s.pose == pose && s.joint == joint; });
+    if (it == slots_.end()) it = slots_.insert(slots_.end(), {.pose = pose, .joint = joint});
+    slot_of_gesture_.push_back(static_cast<size_t>(it - slots_.begin()));
+  }
+  estimate_.resize(slots_.size());
+  moved_pixels_.resize(slots_.size());
   frames_.resize(planned_.size());
   by_begin_.resize(planned_.size());
   for (size_t i = 0; i < by_begin_.size(); ++i) by_begin_[i] = i;
   std::stable_sort(by_begin_.begin(), by_begin_.end(),
                    [&](size_t a, size_t b) { return sim_[a].window.begin_s < sim_[b].window.begin_s; });
   q_.resize(joints.size());
-}
-
-void StrokeMeter::SimSample(SimWindow& w, double t, double q) const {
-  const double d = q - reference_q_[w.column];
-  const double value = w.window.direction == 0 ? std::abs(d) : w.window.direction * d;
-  if (!w.found || value > w.best_value) {
-    w.found = true;
-    w.best_t = t;
-    w.best_value = value;
-  }
 }
 
 void StrokeMeter::OnStep(const sim::SimState& state) {
@@ -57,13 +53,14 @@ void StrokeMeter::OnStep(const sim::SimState& state) {
     // NearestIndex: the first sample at or after the rest time, or the one before it when not farther.
     reference_q_ = (steps_ > 0 && rest - previous_t_ <= t - rest) ? previous_q_ : q_;
     sim_reference_known_ = true;
-    for (SimWindow& w : sim_) {
-      for (const auto& [pt, pq] : w.pending) SimSample(w, pt, pq);
-      w.pending = {};
-    }
   }
   while (sim_next_ < by_begin_.size() && !Before(t, sim_[by_begin_[sim_next_]].window)) {
-    sim_open_.push_back(by_begin_[sim_next_++]);
+    SimWindow& w = sim_[by_begin_[sim_next_++]];
+    if (steps_ > 0) {  // the sample before the window, to interpolate an arrival at its start
+      w.times.push_back(previous_t_);
+      w.q.push_back(previous_q_[w.column]);
+    }
+    sim_open_.push_back(by_begin_[sim_next_ - 1]);
   }
   for (size_t k = 0; k < sim_open_.size();) {
     SimWindow& w = sim_[sim_open_[k]];
@@ -71,11 +68,8 @@ void StrokeMeter::OnStep(const sim::SimState& state) {
       sim_open_.erase(sim_open_.begin() + static_cast<long>(k));
       continue;
     }
-    if (sim_reference_known_) {
-      SimSample(w, t, q_[w.column]);
-    } else {
-      w.pending.emplace_back(t, q_[w.column]);
-    }
+    w.times.push_back(t);
+    w.q.push_back(q_[w.column]);
     ++k;
   }
   previous_q_.swap(q_);
@@ -84,13 +78,42 @@ void StrokeMeter::OnStep(const sim::SimState& state) {
   ++steps_;
 }
 
-void StrokeMeter::OnFrame(double t, const image::Image& frame) {
-  if (params_.thumbnail_factor <= 0) return;
-  auto thumbnail = std::make_shared<const image::Image>(image::Downscale(frame, params_.thumbnail_factor));
-  const size_t index = frame_times_s_.size();
+double StrokeMeter::SimStroke(const SimWindow& w) const {
+  std::vector<double> value(w.q.size());
+  for (size_t i = 0; i < value.size(); ++i) {
+    const double d = w.q[i] - reference_q_[w.column];
+    value[i] = w.window.direction == 0 ? std::abs(d) : w.window.direction * d;
+  }
+  return StrokeInstant(w.times, value, w.window);
+}
+
+void StrokeMeter::OnLabels(double t, const image::LabelImage& labels) {
+  if (!params_.pixel_witness) return;
+  const PixelWitness& witness = *params_.pixel_witness;
+  if (labels.width != witness.rest().width() || labels.height != witness.rest().height()) {
+    throw Error("check.pixel_pose", "a " + std::to_string(labels.width) + "x" + std::to_string(labels.height) +
+                                        " label image against a calibration at " +
+                                        std::to_string(witness.rest().width()) + "x" +
+                                        std::to_string(witness.rest().height()));
+  }
   frame_times_s_.push_back(t);
-  rest_difference_.push_back(0.0);
-  if (reference_) {
+  moments_.push_back(witness.parts().Measure(labels));
+  for (size_t slot = 0; slot < slots_.size(); ++slot) {
+    estimate_[slot].push_back(0.0);
+    moved_pixels_[slot].push_back(witness.parts().MovedPixels(moments_.back(), slots_[slot].joint));
+  }
+  labels_waiting_ = true;
+}
+
+void StrokeMeter::OnFrame(double t, const image::Image& frame) {
+  if (!labels_waiting_) return;  // frames are measured from their label images
+  labels_waiting_ = false;
+  Thumbnail thumbnail;
+  if (params_.keep_stroke_frames) {
+    thumbnail = std::make_shared<const image::Image>(image::Downscale(frame, std::max(1, params_.thumbnail_factor)));
+  }
+  const size_t index = frame_times_s_.size() - 1;
+  if (frame_reference_known_) {
     ProcessFrame(index, thumbnail);
     return;
   }
@@ -99,62 +122,100 @@ void StrokeMeter::OnFrame(double t, const image::Image& frame) {
     pending_.emplace_back(index, std::move(thumbnail));
     return;
   }
-  reference_ = (index > 0 && rest - frame_times_s_[index - 1] <= t - rest) ? pending_.back().second : thumbnail;
+  // NearestIndex: this frame, or the one before it when not farther from the rest time.
+  const size_t reference = (index > 0 && rest - frame_times_s_[index - 1] <= t - rest) ? index - 1 : index;
+  SetFrameReference(reference);
   auto pending = std::move(pending_);
   pending_ = {};
   for (const auto& [i, th] : pending) ProcessFrame(i, th);
   ProcessFrame(index, thumbnail);
 }
 
+void StrokeMeter::SetFrameReference(size_t index) {
+  for (Slot& slot : slots_) slot.reference = params_.pixel_witness->rest().Estimate(moments_[index], slot.joint);
+  frame_reference_known_ = true;
+}
+
+double StrokeMeter::FrameValue(size_t gesture, size_t index) const {
+  const double d = estimate_[slot_of_gesture_[gesture]][index] - slots_[slot_of_gesture_[gesture]].reference;
+  const int direction = sim_[gesture].window.direction;
+  return direction == 0 ? std::abs(d) : direction * d;
+}
+
 void StrokeMeter::ProcessFrame(size_t index, const Thumbnail& thumbnail) {
-  rest_difference_[index] = image::CompareImages(*reference_, *thumbnail).mean_abs;
+  for (size_t slot = 0; slot < slots_.size(); ++slot) {
+    estimate_[slot][index] = slots_[slot].pose->Estimate(moments_[index], slots_[slot].joint);
+  }
+  moments_[index] = {};
   const double t = frame_times_s_[index];
+  if (thumbnail) recent_.emplace_back(index, thumbnail);
   while (frame_next_ < by_begin_.size() && !Before(t, sim_[by_begin_[frame_next_]].window)) {
     frame_open_.push_back(by_begin_[frame_next_++]);
   }
   for (size_t k = 0; k < frame_open_.size();) {
     const size_t g = frame_open_[k];
     FrameWindow& w = frames_[g];
-    if (w.found && index == w.best + 1) w.after = thumbnail;
     if (After(t, sim_[g].window)) {
       CloseFrameWindow(g);
       frame_open_.erase(frame_open_.begin() + static_cast<long>(k));
       continue;
     }
-    if (!w.found || rest_difference_[index] > w.best_value) {
+    const double value = FrameValue(g, index);
+    if (!w.found || value > w.best_value) {
       w.found = true;
       w.best = index;
-      w.best_value = rest_difference_[index];
-      w.before = previous_;
-      w.at = thumbnail;
-      w.after = nullptr;
+      w.best_value = value;
     }
     ++k;
   }
-  previous_ = thumbnail;
+  // Thumbnails only while a window that is open or yet to open may pick them (a stroke frame is within half a
+  // frame of its window), and the newest.
+  double needed_from = frame_next_ < by_begin_.size() ? sim_[by_begin_[frame_next_]].window.begin_s : t;
+  for (const size_t g : frame_open_) needed_from = std::min(needed_from, sim_[g].window.begin_s);
+  while (recent_.size() > 1 && frame_times_s_[recent_[1].first] <= needed_from) recent_.pop_front();
+}
+
+bool StrokeMeter::HiddenInWindow(size_t g) const {
+  // Anywhere in the window, not only at the peak: a part that hides near its extreme drags the estimate's peak to
+  // where it was last seen.
+  const size_t slot = slot_of_gesture_[g];
+  const double least = params_.min_visible_share * slots_[slot].pose->pose_moved_pixels(slots_[slot].joint);
+  for (size_t i = 0; i < frame_times_s_.size(); ++i) {
+    if (Before(frame_times_s_[i], sim_[g].window) || After(frame_times_s_[i], sim_[g].window)) continue;
+    if (moved_pixels_[slot][i] < least) return true;
+  }
+  return false;
 }
 
 void StrokeMeter::CloseFrameWindow(size_t g) {
   FrameWindow& w = frames_[g];
   w.closed = true;
-  if (!w.found) return;
-  w.stroke_s = FrameStrokeTime(frame_times_s_, rest_difference_, sim_[g].window);
-  if (params_.keep_stroke_frames) {
-    // The frame nearest the measured stroke as the pipeline picks it (from the stroke in ms; the earlier on a
-    // tie only when strictly nearer): it is best - 1, best or best + 1, since the refined peak moves by at most
-    // half a frame.
-    std::vector<std::pair<size_t, Thumbnail>> candidates;
-    if (w.best > 0 && w.before) candidates.emplace_back(w.best - 1, w.before);
-    candidates.emplace_back(w.best, w.at);
-    if (w.after) candidates.emplace_back(w.best + 1, w.after);
-    const double t = (1000.0 * w.stroke_s) / 1000.0;
-    size_t c = 0;
-    while (c + 1 < candidates.size() && frame_times_s_[candidates[c].first] < t) ++c;
-    if (c > 0 && t - frame_times_s_[candidates[c - 1].first] < frame_times_s_[candidates[c].first] - t) --c;
-    w.stroke_frame = candidates[c].second;
-    w.stroke_frame_t = frame_times_s_[candidates[c].first];
+  const PixelPose& pose = *slots_[slot_of_gesture_[g]].pose;
+  const int joint = slots_[slot_of_gesture_[g]].joint;
+  if (!pose.visible(joint)) {
+    w.stroke.reason = report::kFrameReasonNotVisible;
+  } else if (!w.found) {
+    w.stroke.reason = report::kFrameReasonNoFrame;
+  } else if (HiddenInWindow(g)) {
+    w.stroke.reason = report::kFrameReasonOccluded;
+  } else if (std::abs(pose.band_gain() - 1.0) > params_.max_band_error ||
+             sim_[g].window.top_share * w.best_value * pose.separable_per_unit(joint) < params_.min_arrival_px) {
+    w.stroke.reason = report::kFrameReasonBelowResolution;
+  } else {
+    std::vector<double> value(frame_times_s_.size());
+    for (size_t i = 0; i < value.size(); ++i) value[i] = FrameValue(g, i);
+    w.stroke.time_s = StrokeInstant(frame_times_s_, value, sim_[g].window);
   }
-  w.before = w.at = w.after = nullptr;
+  if (params_.keep_stroke_frames && w.found && !recent_.empty()) {
+    // The frame nearest the measured stroke (the window's peak frame when there is none) as the pipeline picks
+    // it: from the stroke in ms, the earlier on a tie only when strictly nearer.
+    const double t = (1000.0 * w.stroke.time_s.value_or(frame_times_s_[w.best])) / 1000.0;
+    size_t c = 0;
+    while (c + 1 < recent_.size() && frame_times_s_[recent_[c].first] < t) ++c;
+    if (c > 0 && t - frame_times_s_[recent_[c - 1].first] < frame_times_s_[recent_[c].first] - t) --c;
+    w.stroke_frame = recent_[c].second;
+    w.stroke_frame_t = frame_times_s_[recent_[c].first];
+  }
 }
 
 void StrokeMeter::OnEnd() {
@@ -163,39 +224,34 @@ void StrokeMeter::OnEnd() {
   if (!sim_reference_known_ && steps_ > 0) {  // every sample before the rest time: the last one is nearest
     reference_q_ = previous_q_;
     sim_reference_known_ = true;
-    for (SimWindow& w : sim_) {
-      for (const auto& [pt, pq] : w.pending) SimSample(w, pt, pq);
-      w.pending = {};
-    }
   }
-  if (!reference_ && !pending_.empty()) {
-    reference_ = pending_.back().second;
+  if (!frame_reference_known_ && !pending_.empty()) {  // every frame before the rest time: the last is nearest
+    SetFrameReference(pending_.back().first);
     auto pending = std::move(pending_);
     pending_ = {};
     for (const auto& [i, th] : pending) ProcessFrame(i, th);
   }
-  for (size_t g = 0; g < frames_.size(); ++g) {
-    if (!frames_[g].closed) CloseFrameWindow(g);
+  if (params_.pixel_witness) {
+    for (size_t g = 0; g < frames_.size(); ++g) {
+      if (!frames_[g].closed) CloseFrameWindow(g);
+    }
   }
   frame_open_.clear();
   sim_open_.clear();
-  previous_ = nullptr;
+  recent_.clear();
 }
 
 report::TimingReport StrokeMeter::Report(double fps) const {
   if (!ended_) throw Error("check.window", "the playback has not ended");
   const bool have_frames = !frame_times_s_.empty();
-  std::vector<double> sim_s, frame_s;
+  std::vector<double> sim_s;
+  std::vector<FrameStroke> frame_strokes;
   for (size_t g = 0; g < planned_.size(); ++g) {
     if (steps_ == 0) throw Error("check.window", "no trajectory for the stroke joint");
-    if (!sim_[g].found) throw NoSamples(sim_[g].window);
-    sim_s.push_back(sim_[g].best_t);
-    if (have_frames) {
-      if (!frames_[g].found) throw NoSamples(sim_[g].window);
-      frame_s.push_back(frames_[g].stroke_s);
-    }
+    sim_s.push_back(SimStroke(sim_[g]));
+    if (have_frames) frame_strokes.push_back(frames_[g].stroke);
   }
-  return AssembleTimingReport(planned_, sim_s, frame_s, fps, params_.measure);
+  return AssembleTimingReport(planned_, sim_s, frame_strokes, fps, params_.measure);
 }
 
 const image::Image* StrokeMeter::stroke_frame(size_t gesture) const {
@@ -211,15 +267,9 @@ size_t StrokeMeter::held_thumbnails() const {
   auto add = [&](const Thumbnail& t) {
     if (t) held.insert(t.get());
   };
-  add(reference_);
-  add(previous_);
+  for (const auto& p : recent_) add(p.second);
   for (const auto& p : pending_) add(p.second);
-  for (const FrameWindow& w : frames_) {
-    add(w.before);
-    add(w.at);
-    add(w.after);
-    add(w.stroke_frame);
-  }
+  for (const FrameWindow& w : frames_) add(w.stroke_frame);
   return held.size();
 }
 

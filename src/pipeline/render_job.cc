@@ -224,10 +224,17 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // The GL context, MuJoCo's render context, the static background and llvmpipe's shaders (the first frame) are
   // made on another thread while this one calibrates and schedules (espeak-ng forked in stage 1, before any GL
   // thread exists). The job waits for it before the playback; that wait counts in `setup`.
+  // The pixel witness's calibration (check/pixel_pose.h) renders there too: the rest pose and the stroke pose of
+  // every clip the schedule can choose, each with its joints probed.
+  const int thumbnail_factor = std::max(1, job.render.width / kThumbnailWidth);
+  std::shared_ptr<const check::PixelWitness> pixel_witness;
   std::future<std::unique_ptr<render::Renderer>> renderer_ready;
   if (job.video) {
-    renderer_ready = std::async(std::launch::async, [&model, &job] {
+    const std::vector<animation::ClipPtr> clips = JobClips(library, job.emotion, prepared.overrides);
+    renderer_ready = std::async(std::launch::async, [&model, &job, &pixel_witness, clips, thumbnail_factor] {
       auto renderer = std::make_unique<render::Renderer>(model, job.render);
+      pixel_witness = std::make_shared<const check::PixelWitness>(check::CalibratePixelWitness(
+          model, clips, [&](sim::SimState& state) { return renderer->RenderLabels(state, thumbnail_factor); }));
       renderer->WarmUpAndRelease();
       return renderer;
     });
@@ -273,10 +280,12 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // playback runs, and the trajectory is written and resampled step by step.
   playback.record_trajectory = false;
   const std::vector<report::PlannedStroke> planned = PlannedStrokes(timeline);
-  // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
+  // Pixel timing works on label images about 160 px wide: enough to see the eyes move, cheap to render.
   check::StrokeMeter meter(planned, model,
-                           {.thumbnail_factor = job.video ? std::max(1, job.render.width / kThumbnailWidth) : 0,
+                           {.pixel_witness = pixel_witness,
+                            .thumbnail_factor = thumbnail_factor,
                             .keep_stroke_frames = job.keep_stroke_frames});
+  if (job.video) playback.label_factor = thumbnail_factor;
   TrajectoryStreams streams(model, dir + "trajectory.csv", job.fps);
   const render::PlaybackResult result = PlayTimeline(model, timeline, playback, job.render, {&meter, &streams});
   if (job.video) {

@@ -61,6 +61,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   }
   const double draw_before = renderer ? renderer->times().draw_s : 0.0;
   const double readback_before = renderer ? renderer->times().readback_s : 0.0;
+  const double labels_before = renderer ? renderer->times().labels_s : 0.0;
   const bool has_eyes = model.GeomId("left_eye_screen") >= 0 && model.GeomId("right_eye_screen") >= 0;
   times.setup_s = since(t_start);
 
@@ -92,7 +93,12 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
         image::Image frame = renderer->Render(state);
+        image::LabelImage labels;
+        if (params.label_factor > 0) labels = renderer->RenderLabels(state, params.label_factor);
         mark = Clock::now();
+        if (params.label_factor > 0) {
+          for (PlaybackObserver* o : observers) o->OnLabels(t, labels);
+        }
         if (params.frame_motion) {
           image::Image small = image::Downscale(frame, kMotionDownscale);
           result.frame_motion.push_back(previous_small.width > 0 ? image::CompareImages(previous_small, small).mean_abs
@@ -155,6 +161,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   if (renderer) {  // a given renderer may have rendered before: count this playback's frames only
     times.render_s = renderer->times().draw_s - draw_before;
     times.readback_s = renderer->times().readback_s - readback_before;
+    times.labels_s = renderer->times().labels_s - labels_before;
   }
   if (video) {
     times.encode_wait_s = video->wait_seconds();

@@ -31,7 +31,9 @@ class PlaybackObserver {
   virtual ~PlaybackObserver() = default;
   virtual void OnStep(const sim::SimState& /*state*/) {}                // the initial state, then each step
   virtual void OnFrame(double /*t*/, const image::Image& /*frame*/) {}  // each rendered frame, shown at t
-  virtual void OnEnd() {}                                               // after the last step
+  // With PlaybackParams::label_factor > 0: the frame's segmentation (Renderer::RenderLabels), just before OnFrame.
+  virtual void OnLabels(double /*t*/, const image::LabelImage& /*labels*/) {}
+  virtual void OnEnd() {}  // after the last step
 };
 
 // How video_path is encoded (render::VideoParams without the per-video fields).
@@ -62,6 +64,7 @@ struct PlaybackParams {
                                   // for long clips measure through a PlaybackObserver, check::StrokeMeter)
   bool record_trajectory = true;  // false: PlaybackResult::trajectory stays empty (observers see each step)
   bool frame_motion = false;      // fill PlaybackResult::frame_motion (one more downscale per frame)
+  int label_factor = 0;           // > 0: a segmentation render per frame at the frame size / this, to observers
   VideoEncoding encoding;         // x264 settings and the writer queue for video_path
   // A renderer made beforehand (e.g. on another thread while the job schedules, Renderer::WarmUpAndRelease),
   // used instead of making one from render_params; not owned. Its size must be render_params' size.
@@ -75,6 +78,7 @@ struct PlaybackTimes {
   double simulate_s = 0.0;     // the motion source and the physics steps
   double render_s = 0.0;       // Renderer::Times::draw_s
   double readback_s = 0.0;     // Renderer::Times::readback_s
+  double labels_s = 0.0;       // Renderer::Times::labels_s (the segmentation renders for observers)
   double observe_s = 0.0;      // the observers' OnStep/OnFrame/OnEnd, trajectory, frame_motion, thumbnails
   double write_s = 0.0;        // snapshots, the contact sheet's frames and PNG
   double encode_wait_s = 0.0;  // blocked on the encoder: a full frame queue, and its final flush (Finish)

@@ -151,6 +151,22 @@ struct Renderer::Impl {
     glFinish();
   }
 
+  // The segmentation pass (Renderer::RenderLabels): MuJoCo's IDCOLOR mode draws a geom in the colour segid + 1,
+  // so each geom's segid is set to its geom id and mjr_render's flat colours encode the geom.
+  void DrawLabels(mjData* data, const mjrRect& viewport) {
+    UpdateScene(data);
+    for (int g = 0; g < scene.ngeom; ++g) {
+      mjvGeom& geom = scene.geoms[g];
+      geom.segid = geom.objtype == mjOBJ_GEOM ? geom.objid : -1;
+    }
+    scene.flags[mjRND_SEGMENT] = 1;
+    scene.flags[mjRND_IDCOLOR] = 1;
+    mjr_render(viewport, &scene, &context);
+    glFinish();
+    scene.flags[mjRND_SEGMENT] = 0;
+    scene.flags[mjRND_IDCOLOR] = 0;
+  }
+
   // Reads the frame back into `pixels`; with a static background, a pixel shows a moving geom where one was
   // drawn no farther than the background's depth there (MuJoCo draws the static geoms first and tests depth
   // with GL_LEQUAL, so a tie goes to the moving geom as in the whole scene), else the background.
@@ -295,6 +311,35 @@ image::Image Renderer::Render(sim::SimState& state) {
   times_.readback_s += std::chrono::duration<double>(t2 - t1).count();
   ++times_.frames;
   return image;
+}
+
+image::LabelImage Renderer::RenderLabels(sim::SimState& state, int factor) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int width = factor > 0 ? params_.width / factor : 0;
+  const int height = factor > 0 ? params_.height / factor : 0;
+  if (width <= 0 || height <= 0) {
+    throw Error("render.size", "a label factor of " + std::to_string(factor) + " leaves no pixel of " +
+                                   std::to_string(params_.width) + "x" + std::to_string(params_.height));
+  }
+  Impl& r = *impl_;
+  if (r.model->ngeom >= 0xFFFF) {
+    throw Error("render.labels", "the model has " + std::to_string(r.model->ngeom) + " geoms; labels hold 65534");
+  }
+  r.gl.MakeCurrent();
+  const mjrRect viewport = {0, 0, width, height};
+  r.DrawLabels(state.data(), viewport);
+  std::vector<unsigned char> rgb(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
+  mjr_readPixels(rgb.data(), nullptr, viewport, &r.context);
+  image::LabelImage labels(width, height);
+  for (int y = 0; y < height; ++y) {
+    const unsigned char* in = rgb.data() + static_cast<size_t>(height - 1 - y) * static_cast<size_t>(width) * 3;
+    uint16_t* out = labels.labels.data() + static_cast<size_t>(y) * static_cast<size_t>(width);
+    for (int x = 0; x < width; ++x) out[x] = static_cast<uint16_t>(in[3 * x] | (in[3 * x + 1] << 8));
+  }
+  times_.labels_s += std::chrono::duration<double>(Clock::now() - t0).count();
+  ++times_.label_frames;
+  return labels;
 }
 
 }  // namespace gesture::render

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "image/image.h"
+#include "image/label_image.h"
 #include "sim/sim.h"
 
 namespace gesture::render {
@@ -97,6 +98,8 @@ class Renderer {
                               // rasterizer threads work during it)
     double readback_s = 0.0;  // mjr_readPixels (the MSAA resolve with samples) and the flip to top-down rows
     long frames = 0;
+    double labels_s = 0.0;  // RenderLabels: drawing and reading back
+    long label_frames = 0;
   };
   const Times& times() const { return times_; }
 
@@ -106,6 +109,13 @@ class Renderer {
   void ClearGeomColors();
 
   image::Image Render(sim::SimState& state);
+
+  // A segmentation render of the same view at (width / factor) x (height / factor): each pixel holds the MuJoCo
+  // geom id + 1 of the geom seen there, 0 where no geom is. Flat colours, no lighting, textures, shadows or
+  // reflection, so a pixel's label depends only on the geometry. Counted in times().labels_s. Throws Error
+  // "render.size" when the factor leaves no pixel, "render.labels" when the model has more geoms than a label
+  // holds.
+  image::LabelImage RenderLabels(sim::SimState& state, int factor = 1);
 
  private:
   struct Impl;

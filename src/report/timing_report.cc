@@ -69,6 +69,10 @@ TimingSummary ReadSummary(const JsonReader& r, const json& summary) {
   s.max_abs_delta_ms = r.Number(summary, "max_abs_delta_ms", "summary");
   s.mean_sim_lag_ms = r.Number(summary, "mean_sim_lag_ms", "summary");
   s.max_sim_frame_disagreement_ms = r.OptionalNumber(summary, "max_sim_frame_disagreement_ms", "summary");
+  if (r.Find(summary, "frames_unmeasured") != nullptr) {
+    s.frames_unmeasured = r.Integer(summary, "frames_unmeasured", "summary");
+    if (s.frames_unmeasured < 0) r.Fail("summary.frames_unmeasured", "expected a count >= 0");
+  }
   s.frame_period_ms = r.Number(summary, "frame_period_ms", "summary");
   if (!(s.frame_period_ms > 0.0)) r.Fail("summary.frame_period_ms", "expected a positive frame period");
   s.pass = r.Bool(summary, "pass", "summary");
@@ -96,6 +100,7 @@ MeasuredStroke ReadGesture(const JsonReader& r, const json& g, const std::string
   m.band = *parsed;
   m.frame_stroke_ms = r.OptionalNumber(g, "frame_stroke_ms", path);
   m.frame_delta_ms = r.OptionalNumber(g, "frame_delta_ms", path);
+  if (!m.frame_stroke_ms) m.frame_reason = r.OptionalString(g, "frame_reason", path);
   // The writer rounds every time to 0.1 ms, so delta_ms may differ from the difference of the rounded times by up
   // to 0.1 ms; its band must be the one the recorded limits give.
   const Band expected = Classify(m.delta_ms, bands);
@@ -124,6 +129,7 @@ json TimingReportToJson(const TimingReport& report) {
                         {"band", BandName(m.band)},
                         {"frame_stroke_ms", Round1OrNull(m.frame_stroke_ms)},
                         {"frame_delta_ms", m.frame_stroke_ms ? Round1OrNull(m.frame_delta_ms) : json()}});
+    if (!m.frame_stroke_ms && !m.frame_reason.empty()) gestures.back()["frame_reason"] = m.frame_reason;
   }
   const TimingSummary& s = report.summary;
   json summary = {{"gestures", s.gestures},
@@ -134,6 +140,7 @@ json TimingReportToJson(const TimingReport& report) {
                   {"max_abs_delta_ms", Round1(s.max_abs_delta_ms)},
                   {"mean_sim_lag_ms", Round1(s.mean_sim_lag_ms)},
                   {"max_sim_frame_disagreement_ms", Round1OrNull(s.max_sim_frame_disagreement_ms)},
+                  {"frames_unmeasured", s.frames_unmeasured},
                   {"frame_period_ms", Round1(s.frame_period_ms)},
                   {"pass", s.pass},
                   {"bands",
@@ -194,6 +201,17 @@ std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand re
     if (!Reaches(Classify(report.gestures[i].delta_ms, report.bands), required)) outside.push_back(static_cast<int>(i));
   }
   return outside;
+}
+
+std::vector<int> GesturesDisagreeing(const TimingReport& report, double max_ms) {
+  std::vector<int> disagreeing;
+  for (size_t i = 0; i < report.gestures.size(); ++i) {
+    const MeasuredStroke& m = report.gestures[i];
+    if (m.frame_stroke_ms && std::abs(*m.frame_stroke_ms - m.sim_stroke_ms) > max_ms) {
+      disagreeing.push_back(static_cast<int>(i));
+    }
+  }
+  return disagreeing;
 }
 
 }  // namespace gesture::report

@@ -40,9 +40,21 @@ struct MeasuredStroke {
   double sim_stroke_ms = 0.0;
   double delta_ms = 0.0;  // sim_stroke_ms - word_onset_ms
   Band band = Band::kMiss;
-  std::optional<double> frame_stroke_ms;  // from the rendered frames; null in a --no-video render
+  std::optional<double> frame_stroke_ms;  // from the rendered frames (the pixel witness); null with a reason
   std::optional<double> frame_delta_ms;
+  std::string frame_reason;  // why frame_stroke_ms is null (kFrameReason*); empty when it is set
 };
+
+// Why a gesture has no frame stroke (timing.json's frame_reason, docs/timing-checks.md).
+inline constexpr const char* kFrameReasonNoVideo = "no_video";  // no frames were rendered (--no-video)
+// The camera cannot see the stroke joint move at this size (its calibration probe moved its parts less than
+// check::PixelPoseParams::visible_probe_px).
+inline constexpr const char* kFrameReasonNotVisible = "not_visible";
+inline constexpr const char* kFrameReasonOccluded = "occluded";  // the stroke joint's parts hidden at the peak
+// The top of the stroke, where its arrival is decided, moves the stroke joint's parts by less than
+// check::StrokeMeterParams::min_arrival_px.
+inline constexpr const char* kFrameReasonBelowResolution = "below_resolution";
+inline constexpr const char* kFrameReasonNoFrame = "no_frame";  // no frame was shown inside the search window
 
 // The render's speech/motion synchrony scores (docs/timing-checks.md, "Synchrony metrics"): reported, never a
 // pass/fail criterion.
@@ -62,8 +74,9 @@ struct TimingSummary {
   int miss = 0;
   double mean_delta_ms = 0.0;
   double max_abs_delta_ms = 0.0;
-  double mean_sim_lag_ms = 0.0;  // mean sim_stroke - planned_stroke (actuator tracking lag)
-  std::optional<double> max_sim_frame_disagreement_ms;
+  double mean_sim_lag_ms = 0.0;                         // mean sim_stroke - planned_stroke (actuator tracking lag)
+  std::optional<double> max_sim_frame_disagreement_ms;  // over the gestures with a frame stroke
+  int frames_unmeasured = 0;  // gestures whose frames were rendered but give no frame stroke (frame_reason)
   double frame_period_ms = 0.0;
   bool pass = false;                // every gesture within the lenient band
   std::optional<SyncSummary> sync;  // written as beat_consistency, beat_align, sync_counts when set
@@ -96,5 +109,8 @@ std::string ReadReportFile(const std::string& path, const std::string& what);
 
 // Indices into report.gestures of the gestures outside the required band under the report's own limits.
 std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand required);
+// Indices of the gestures whose frame stroke is more than max_ms from their simulated stroke (the two witnesses
+// disagree); a gesture without a frame stroke never counts.
+std::vector<int> GesturesDisagreeing(const TimingReport& report, double max_ms);
 
 }  // namespace gesture::report

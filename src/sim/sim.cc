@@ -46,6 +46,7 @@ SimModel::SimModel(std::unique_ptr<mjModel, ModelDeleter> model, std::string pat
     joint.joint_id = j;
     joint.qpos_address = m->jnt_qposadr[j];
     joint.dof_address = m->jnt_dofadr[j];
+    joint.body_id = m->jnt_bodyid[j];
     joint.lower = m->jnt_range[2 * j];
     joint.upper = m->jnt_range[2 * j + 1];
     for (int k = 0; k < 3; ++k) joint.axis[k] = m->jnt_axis[3 * j + k];
@@ -54,6 +55,13 @@ SimModel::SimModel(std::unique_ptr<mjModel, ModelDeleter> model, std::string pat
     }
     joints_.push_back(std::move(joint));
   }
+  for (int b = 0; b < m->nbody; ++b) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    bodies_.push_back({.name = name != nullptr ? name : "body" + std::to_string(b),
+                       .parent = b == 0 ? -1 : m->body_parentid[b],
+                       .joint_count = m->body_jntnum[b]});
+  }
+  geom_bodies_.assign(m->geom_bodyid, m->geom_bodyid + m->ngeom);
 }
 
 double SimModel::timestep() const { return model_->opt.timestep; }

@@ -33,9 +33,17 @@ struct Joint {
   int qpos_address = -1;
   int dof_address = -1;
   int actuator_id = -1;  // position actuator driving it, -1 if none
+  int body_id = -1;      // the body it moves (an index into SimModel::bodies())
   double lower = 0.0;    // joint range (rad or m)
   double upper = 0.0;
   double axis[3] = {0, 0, 0};  // in the parent body frame
+};
+
+// One body of the kinematic tree, in MuJoCo's order (a parent comes before its children).
+struct Body {
+  std::string name;
+  int parent = -1;      // -1 for the world (bodies()[0])
+  int joint_count = 0;  // joints of any type that move it relative to its parent
 };
 
 class SimModel {
@@ -49,6 +57,9 @@ class SimModel {
 
   // The hinge and slide joints, in model order.
   const std::vector<Joint>& joints() const { return joints_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  // The body of each geom (indexed by geom id).
+  const std::vector<int>& geom_bodies() const { return geom_bodies_; }
   // Index into joints(); throws Error "sim.unknown_joint" listing the valid names.
   int JointIndex(std::string_view name) const;
   const Joint& joint(std::string_view name) const { return joints_[static_cast<size_t>(JointIndex(name))]; }
@@ -65,6 +76,8 @@ class SimModel {
   std::shared_ptr<mjModel> model_;  // shared so SimModel copies stay cheap and immutable
   std::string path_;
   std::vector<Joint> joints_;
+  std::vector<Body> bodies_;
+  std::vector<int> geom_bodies_;
 };
 
 class SimState {

@@ -9,10 +9,10 @@ namespace {
 
 const std::string kHaru = std::string(GESTURE_SOURCE_ROOT) + "/robots/haru/scene.xml";
 
-// A raised-cosine nod of neck_pitch centred on the planned stroke, played on the real robot and rendered:
-// the simulated stroke lags the command by the actuator's tracking delay, and the frame measurement agrees
-// with the simulation within one frame.
-TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
+// A raised-cosine nod of neck_pitch centred on the planned stroke, played on the real robot: the simulated
+// stroke lags the command by the actuator's tracking delay. The kept trajectory gives no frame strokes (the
+// frames are measured as they are rendered, stroke_meter_test), and says so.
+TEST(MeasureTest, MeasuresSimulatedStrokes) {
   const sim::SimModel model = sim::SimModel::Load(kHaru);
   const int neck = model.JointIndex("neck_pitch");
   const std::vector<report::PlannedStroke> planned = {{.word = "big",
@@ -38,8 +38,7 @@ TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
   };
   const double fps = 30.0;
   const render::PlaybackResult playback = render::Play(
-      model, {.duration_s = 2.0, .fps = fps, .thumbnail_factor = 2}, {.width = 160, .height = 120, .camera = "front"},
-      [&](double t, render::MotionCommand& command) {
+      model, {.duration_s = 2.0, .fps = fps, .render = false}, {}, [&](double t, render::MotionCommand& command) {
         command.targets[static_cast<size_t>(neck)] = nod(t * 1000.0, planned[0]) + nod(t * 1000.0, planned[1]);
       });
   const report::TimingReport report = MeasureTimings(planned, playback, fps);
@@ -48,8 +47,8 @@ TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
     const double lag = m.sim_stroke_ms - m.planned.planned_stroke_ms;
     EXPECT_GE(lag, 0.0) << m.planned.word;
     EXPECT_LT(lag, 120.0) << m.planned.word;
-    ASSERT_TRUE(m.frame_stroke_ms.has_value());
-    EXPECT_LE(std::abs(*m.frame_stroke_ms - m.sim_stroke_ms), 1000.0 / fps) << m.planned.word;
+    EXPECT_FALSE(m.frame_stroke_ms.has_value());
+    EXPECT_EQ(m.frame_reason, report::kFrameReasonNoVideo);
     EXPECT_DOUBLE_EQ(m.delta_ms, m.sim_stroke_ms - m.planned.word_onset_ms);
   }
   EXPECT_EQ(report.gestures[0].band, report::Band::kTight);  // ~ -80 + lag
@@ -66,6 +65,8 @@ TEST(MeasureTest, MeasuresSimulatedAndRenderedStrokes) {
   }
   EXPECT_EQ(json["gestures"][1]["band"], "miss");
   EXPECT_EQ(json["summary"]["gestures"], 2);
+  EXPECT_EQ(json["gestures"][0]["frame_reason"], "no_video");
+  EXPECT_EQ(json["summary"]["frames_unmeasured"], 0);  // only gestures whose frames were rendered count
 }
 
 }  // namespace

@@ -47,19 +47,21 @@ TEST(SimStrokeTest, DirectionIgnoresALargerWindUpTheOtherWay) {
 }
 
 TEST(FrameStrokeTest, RefinesThePeakBetweenFrames) {
-  std::vector<double> times;
-  std::vector<image::Image> frames;
+  std::vector<double> times, value;
   const double true_peak = 0.51;  // between frames at 0.5 and 0.533
   for (int f = 0; f < 30; ++f) {
     const double t = f / 30.0;
     times.push_back(t);
-    image::Image image(8, 8);
-    const double level = 200.0 * std::max(0.0, 1.0 - std::abs(t - true_peak) / 0.3);
-    std::fill(image.rgb.begin(), image.rgb.end(), static_cast<uint8_t>(std::lround(level * level / 200.0)));
-    frames.push_back(image);
+    const double level = std::max(0.0, 1.0 - std::abs(t - true_peak) / 0.3);
+    value.push_back(level * level);
   }
-  const double measured = FrameStrokeTime(times, frames, {.reference_s = 0.0, .begin_s = 0.2, .end_s = 0.9});
+  const double measured = FrameStrokeTime(times, value, {.reference_s = 0.0, .begin_s = 0.2, .end_s = 0.9});
   EXPECT_NEAR(measured, true_peak, 1.0 / 60.0);
+  EXPECT_NE(measured, 0.5);  // refined, not the nearest frame
+  // Only the window counts: a larger value outside it is not the peak.
+  value[3] = 10.0;
+  EXPECT_NEAR(FrameStrokeTime(times, value, {.reference_s = 0.0, .begin_s = 0.2, .end_s = 0.9}), measured, 1e-12);
+  EXPECT_THROW(FrameStrokeTime(times, {}, {.begin_s = 0.2, .end_s = 0.9}), Error);
 }
 
 }  // namespace
