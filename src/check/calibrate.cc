@@ -25,7 +25,8 @@ double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& c
   const StrokeWindow window{.reference_s = 0.0,
                             .begin_s = std::max(params.lead_in_s, planned_s - 0.25),
                             .end_s = std::min(params.lead_in_s + clip.duration_s(), planned_s + params.search_after_s),
-                            .direction = StrokeDirection(clip)};
+                            .direction = StrokeDirection(clip),
+                            .top_share = params.top_share};
   return 1000.0 * (SimStrokeTime(result.trajectory, stroke_column, window) - planned_s);
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "animation/library.h"
+#include "check/stroke.h"
 #include "sim/sim.h"
 
 namespace gesture::check {
@@ -21,6 +22,7 @@ struct CalibrationParams {
   double tail_s = 0.5;     // after the clip ends
   // Peak search from the commanded stroke to this much after it: slow clips (a droop that holds) peak late.
   double search_after_s = 0.8;
+  double top_share = StrokeWindow{}.top_share;  // the stroke's arrival rule (check/stroke.h)
 };
 
 // animation::Clip::StrokeDirection (+1 maximum, -1 minimum, 0 neither), as the stroke window wants it.

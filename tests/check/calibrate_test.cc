@@ -10,18 +10,25 @@ namespace {
 const std::string kRoot = GESTURE_SOURCE_ROOT;
 
 // Every shipped clip peaks after its commanded stroke (position actuators lag), by less than the longest clip
-// lead the scheduler can afford; the fast joy/neutral nods lag less than the slow sadness droops.
+// lead the scheduler can afford; the fast joy/neutral nods lag less than the slow sadness droops. The arrival
+// (within 10% of the peak, what the scheduler calibrates) comes earlier than the peak, before the commanded
+// stroke for a clip that eases into it.
 TEST(CalibrateTest, ShippedClipsLagTheirCommandedStroke) {
   const sim::SimModel model = sim::SimModel::Load(kRoot + "/robots/haru/scene.xml");
   const animation::Library library = animation::LoadLibrary(
       kRoot + "/animations/library.json", animation::LoadRobotLimits(kRoot + "/robots/haru/haru.urdf"));
-  const auto lag = CalibrateStrokeLag(model, library);
-  EXPECT_EQ(lag.size(), library.all_clips().size() - 1);  // all but idle
-  for (const auto& [clip, ms] : lag) {
+  const auto peak = CalibrateStrokeLag(model, library, {.top_share = 0.0});
+  EXPECT_EQ(peak.size(), library.all_clips().size() - 1);  // all but idle
+  for (const auto& [clip, ms] : peak) {
     EXPECT_GT(ms, 20.0) << clip;
     EXPECT_LT(ms, 800.0) << clip;
   }
-  EXPECT_LT(lag.at("joy_high"), lag.at("sadness_low"));
+  EXPECT_LT(peak.at("joy_high"), peak.at("sadness_low"));
+  const auto arrival = CalibrateStrokeLag(model, library);
+  for (const auto& [clip, ms] : arrival) {
+    EXPECT_LT(ms, peak.at(clip)) << clip;
+    EXPECT_GT(ms, -250.0) << clip;  // within the scheduler's search window before the stroke
+  }
 }
 
 TEST(CalibrateTest, ClipForAnotherRobotIsAnError) {
@@ -58,7 +65,9 @@ TEST(CalibrateTest, SlowHingeLagsMoreThanAStiffOne) {
   const double hinge_lag = MeasureClipStrokeLag(model, nod("hinge", 0.5));    // kp 2 on a 0.2 kg arm: slow
   const double slide_lag = MeasureClipStrokeLag(model, nod("slide", 0.015));  // kp 100 on 0.05 kg: stiff
   EXPECT_GT(hinge_lag, slide_lag);
-  EXPECT_GE(slide_lag, 0.0);
+  // Its peak lags the commanded one; its arrival within 10% of it comes before (the cubic eases in).
+  EXPECT_GE(MeasureClipStrokeLag(model, nod("slide", 0.015), {.top_share = 0.0}), 0.0);
+  EXPECT_LT(slide_lag, 0.0);
 }
 
 }  // namespace

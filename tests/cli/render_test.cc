@@ -65,7 +65,7 @@ TEST(RenderCommandTest, WithoutLagCompensationStrokesLandLate) {
                                      "--no-lag-compensation", "--no-coarticulation"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json timing = ReadJson(dir / "timing.json");
-  EXPECT_GT(timing["summary"]["mean_sim_lag_ms"].get<double>(), 50.0);
+  EXPECT_GT(timing["summary"]["mean_sim_lag_ms"].get<double>(), 20.0);
   for (const auto& g : timing["gestures"]) {
     EXPECT_GT(g["sim_stroke_ms"].get<double>(), g["planned_stroke_ms"].get<double>()) << g.dump();
   }

@@ -185,17 +185,18 @@ TEST(TimingReportTest, SyncScoreOutsideUnitRangeIsAnError) {
 // The writer's output reads back to the same report, and writing that again gives the same bytes: one format,
 // one owner.
 TEST(TimingReportTest, RoundTripIsExact) {
-  for (nlohmann::json doc :
-       {ThreeGestures(), [] {
-          auto d = ThreeGestures();
-          d["gestures"][0]["frame_stroke_ms"] = nullptr;
-          d["gestures"][0]["frame_delta_ms"] = nullptr;
-          d["summary"]["beat_consistency"] = 0.512;
-          d["summary"]["beat_align"] = 0.25;
-          d["summary"]["sync_counts"] = {
-              {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
-          return d;
-        }()}) {
+  nlohmann::json measured = ThreeGestures();
+  measured["summary"]["frames_unmeasured"] = 0;
+  nlohmann::json unmeasured = ThreeGestures();
+  unmeasured["gestures"][0]["frame_stroke_ms"] = nullptr;
+  unmeasured["gestures"][0]["frame_delta_ms"] = nullptr;
+  unmeasured["gestures"][0]["frame_reason"] = "occluded";
+  unmeasured["summary"]["frames_unmeasured"] = 1;
+  unmeasured["summary"]["beat_consistency"] = 0.512;
+  unmeasured["summary"]["beat_align"] = 0.25;
+  unmeasured["summary"]["sync_counts"] = {
+      {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
+  for (const nlohmann::json& doc : {measured, unmeasured}) {
     const TimingReport first = TimingReportFromJson(doc, "t.json");
     const nlohmann::json written = TimingReportToJson(first);
     EXPECT_EQ(written, doc);
