@@ -1,3 +1,3 @@
-add_library(gesture_check STATIC stroke.cc stroke_meter.cc measure.cc calibrate.cc)
-target_link_libraries(gesture_check PUBLIC gesture_report gesture_render gesture_sim gesture_animation gesture_image
-                      gesture_core nlohmann_json::nlohmann_json)
+add_library(gesture_check STATIC stroke.cc stroke_meter.cc measure.cc calibrate.cc video_check.cc)
+target_link_libraries(gesture_check PUBLIC gesture_report gesture_render gesture_sim gesture_animation gesture_sync_metrics
+                      gesture_speech gesture_image gesture_core nlohmann_json::nlohmann_json)

@@ -63,7 +63,7 @@ report::TimingReport AssembleTimingReport(const std::vector<report::PlannedStrok
     summary.mean_delta_ms = delta_sum / summary.gestures;
     summary.mean_sim_lag_ms = lag_sum / summary.gestures;
   }
-  summary.pass = summary.miss == 0;
+  summary.pass = report::TimingReportPasses(report);
   return report;
 }
 

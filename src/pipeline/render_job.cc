@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <optional>
 
 #include "animation/kinematics.h"
 #include "animation/library.h"
 #include "check/calibrate.h"
 #include "check/stroke_meter.h"
+#include "check/video_check.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/format.h"
@@ -98,6 +100,38 @@ report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPosit
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   return out;
+}
+
+// The delivered video.mp4 read back (check/video_check.h) against speech.wav, the playback's frame count and the
+// stroke thumbnails the meter kept.
+report::VideoCheck CheckVideo(const RenderJob& job, const std::string& dir, const check::StrokeMeter& meter,
+                              size_t gestures, int frames, check::DeliveredVideoCheck& video_check) {
+  const auto start = Clock::now();
+  check::VideoCheckInput input{.video_path = dir + "video.mp4",
+                               .speech_wav_path = dir + "speech.wav",
+                               .fps = job.fps,
+                               .width = job.render.width,
+                               .height = job.render.height,
+                               .expected_frames = frames,
+                               .thumbnail_factor = std::max(1, job.render.width / kThumbnailWidth)};
+  for (size_t i = 0; i < gestures; ++i) {
+    if (const image::Image* frame = meter.stroke_frame(i)) {
+      input.stroke_frames.push_back(
+          {.gesture = static_cast<int>(i), .time_s = meter.stroke_frame_time_s(i), .image = frame});
+    }
+  }
+  const report::VideoCheck v = video_check.Run(input);
+  if (job.progress) {
+    auto ms = [](const std::optional<double>& x) { return x ? FormatSignedFixed(*x, 1) + " ms" : std::string("n/a"); };
+    std::fprintf(stderr,
+                 "[video] av offset %s, audio lag %s, %d/%d frames, %d stroke frames (worst diff %.2f), %d/%d onsets: "
+                 "%s %.1f ms\n",
+                 ms(v.av_offset_ms).c_str(), ms(v.audio_lag_ms).c_str(), v.frames, v.expected_frames, v.stroke_frames,
+                 v.max_stroke_frame_diff, v.matched_onsets, v.speech_onsets, v.pass ? "PASS" : "FAIL",
+                 std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    for (const std::string& failure : v.failures) std::fprintf(stderr, "[video] FAIL %s\n", failure.c_str());
+  }
+  return v;
 }
 
 }  // namespace
@@ -276,8 +310,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // Pixel timing works on frames about 160 px wide: enough to see the eyes move, cheap to compare.
   check::StrokeMeter meter(planned, model,
                            {.thumbnail_factor = job.video ? std::max(1, job.render.width / kThumbnailWidth) : 0,
-                            .keep_stroke_frames = job.keep_stroke_frames});
+                            .keep_stroke_frames = job.keep_stroke_frames || job.video});  // the video check's
   TrajectoryStreams streams(model, dir + "trajectory.csv", job.fps);
+  // Its ffmpeg starts now and waits, so its start-up overlaps the playback.
+  std::optional<check::DeliveredVideoCheck> video_check;
+  if (job.video) video_check.emplace(speech::ReadWavInfo(dir + "speech.wav").sample_rate);
   const render::PlaybackResult result = PlayTimeline(model, timeline, playback, job.render, {&meter, &streams});
   if (job.video) {
     out.files.push_back("video.mp4");
@@ -299,6 +336,10 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
 
   out.report = meter.Report(job.fps);
   out.report.summary.sync = MeasureSync(prepared.wav_bytes, streams.sync_positions(), job.progress);
+  if (video_check) {
+    out.report.video = CheckVideo(job, dir, meter, out.report.gestures.size(), result.frames, *video_check);
+    out.report.summary.pass = report::TimingReportPasses(out.report);
+  }
   stages.measure += lap.Lap();
   write("timing.json", report::TimingReportToJson(out.report).dump(2) + "\n");
   out.files.push_back("trajectory.csv");  // written by `streams` as the simulation ran
@@ -316,7 +357,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
                  review_files.png_ms);
   }
 
-  for (size_t i = 0; i < out.report.gestures.size(); ++i) {
+  for (size_t i = 0; job.keep_stroke_frames && i < out.report.gestures.size(); ++i) {
     if (const image::Image* frame = meter.stroke_frame(i)) {
       out.stroke_frames.push_back(*frame);
       out.stroke_frame_times_ms.push_back(meter.stroke_frame_time_s(i) * 1000.0);

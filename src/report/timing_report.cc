@@ -107,7 +107,76 @@ MeasuredStroke ReadGesture(const JsonReader& r, const json& g, const std::string
   return m;
 }
 
+double Round2(double v) { return std::round(v * 100.0) / 100.0; }
+json Round2OrNull(const std::optional<double>& v) { return v ? json(Round2(*v)) : json(); }
+
+json VideoCheckToJson(const VideoCheck& v) {
+  return {{"pass", v.pass},
+          {"av_offset_ms", Round2OrNull(v.av_offset_ms)},
+          {"audio_lag_ms", Round2OrNull(v.audio_lag_ms)},
+          {"audio_correlation", Round3OrNull(v.audio_correlation)},
+          {"frames", v.frames},
+          {"expected_frames", v.expected_frames},
+          {"stroke_frames_match", v.stroke_frames_match},
+          {"stroke_frames", v.stroke_frames},
+          {"max_stroke_frame_diff", Round2(v.max_stroke_frame_diff)},
+          {"audio_onsets_match", v.audio_onsets_match},
+          {"speech_onsets", v.speech_onsets},
+          {"matched_onsets", v.matched_onsets},
+          {"limits",
+           {{"av_offset_ms", v.limits.av_offset_ms},
+            {"audio_lag_ms", v.limits.audio_lag_ms},
+            {"stroke_frame_diff", v.limits.stroke_frame_diff},
+            {"onset_tolerance_ms", Round2(v.limits.onset_tolerance_ms)},
+            {"onset_match", v.limits.onset_match}}},
+          {"failures", v.failures}};
+}
+
+VideoCheck ReadVideoCheck(const JsonReader& r, const json& doc) {
+  const json& section = r.Object(doc, "video", "");
+  VideoCheck v;
+  v.pass = r.Bool(section, "pass", "video");
+  v.av_offset_ms = r.OptionalNumber(section, "av_offset_ms", "video");
+  v.audio_lag_ms = r.OptionalNumber(section, "audio_lag_ms", "video");
+  v.audio_correlation = r.OptionalNumber(section, "audio_correlation", "video");
+  if (v.audio_correlation && !(*v.audio_correlation >= -1.0 && *v.audio_correlation <= 1.0)) {
+    r.Fail("video.audio_correlation", "expected a correlation in [-1, 1]");
+  }
+  for (auto [key, count] : {std::pair{"frames", &v.frames}, std::pair{"expected_frames", &v.expected_frames},
+                            std::pair{"stroke_frames", &v.stroke_frames}, std::pair{"speech_onsets", &v.speech_onsets},
+                            std::pair{"matched_onsets", &v.matched_onsets}}) {
+    *count = r.Integer(section, key, "video");
+    if (*count < 0) r.Fail(JsonField("video", key), "expected a count >= 0");
+  }
+  if (v.matched_onsets > v.speech_onsets) {
+    r.Fail("video.matched_onsets", "says " + std::to_string(v.matched_onsets) + " matched of " +
+                                       std::to_string(v.speech_onsets) + " speech onsets");
+  }
+  v.stroke_frames_match = r.Bool(section, "stroke_frames_match", "video");
+  v.max_stroke_frame_diff = r.Number(section, "max_stroke_frame_diff", "video");
+  v.audio_onsets_match = r.Bool(section, "audio_onsets_match", "video");
+  const json& limits = r.Object(section, "limits", "video");
+  v.limits.av_offset_ms = r.Number(limits, "av_offset_ms", "video.limits");
+  v.limits.audio_lag_ms = r.Number(limits, "audio_lag_ms", "video.limits");
+  v.limits.stroke_frame_diff = r.Number(limits, "stroke_frame_diff", "video.limits");
+  v.limits.onset_tolerance_ms = r.Number(limits, "onset_tolerance_ms", "video.limits");
+  v.limits.onset_match = r.Number(limits, "onset_match", "video.limits");
+  const json& failures = r.Array(section, "failures", "video");
+  for (size_t i = 0; i < failures.size(); ++i) {
+    if (!failures[i].is_string()) r.Fail(JsonField("video.failures", i), "expected a string");
+    v.failures.push_back(failures[i].get<std::string>());
+  }
+  if (v.pass != v.failures.empty()) {
+    r.Fail("video.pass", v.pass ? "is true but failures are listed" : "is false but no failure is listed");
+  }
+  return v;
+}
+
 }  // namespace
+
+bool TimingReportPasses(const TimingReport& report) {
+  return report.summary.miss == 0 && (!report.video || report.video->pass);
+}
 
 json TimingReportToJson(const TimingReport& report) {
   json gestures = json::array();
@@ -147,7 +216,9 @@ json TimingReportToJson(const TimingReport& report) {
                               {"beat_align_motion_beats", s.sync->beat_align_motion_beats},
                               {"joints", s.sync->joints}};
   }
-  return {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
+  json doc = {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
+  if (report.video) doc["video"] = VideoCheckToJson(*report.video);
+  return doc;
 }
 
 TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
@@ -165,6 +236,7 @@ TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
     r.Fail("summary.gestures", "says " + std::to_string(report.summary.gestures) + " gestures but \"gestures\" lists " +
                                    std::to_string(report.gestures.size()));
   }
+  if (doc.contains("video")) report.video = ReadVideoCheck(r, doc);
   return report;
 }
 

@@ -1,8 +1,8 @@
 // Module report: the render folder's read-back formats (timing.json, timeline.json's plan), bands, stroke window.
 // timing.json: for every scheduled gesture, the word onset, the planned stroke, and the stroke measured from
 // the simulation (and from the frames when they were rendered), with its band; a summary with the bands the
-// report was judged by and the synchrony scores. One struct, one writer, one reader (format:
-// docs/timing-checks.md). check fills it; golden, review, regress, mapping and batch read it back.
+// report was judged by and the synchrony scores; the check of the delivered video. One struct, one writer, one reader
+// (format: docs/timing-checks.md). check fills it; golden, review, regress, mapping and batch read it back.
 //
 //   report::TimingReport r = check::MeasureTimings(planned, playback, fps);
 //   WriteFileAtomic("timing.json", report::TimingReportToJson(r).dump(2) + "\n");
@@ -69,13 +69,48 @@ struct TimingSummary {
   std::optional<SyncSummary> sync;  // written as beat_consistency, beat_align, sync_counts when set
 };
 
+// The limits a VideoCheck was judged by (check::VideoCheckParams), recorded with it.
+struct VideoCheckLimits {
+  double av_offset_ms = 0.0;        // |av_offset_ms| allowed
+  double audio_lag_ms = 0.0;        // |audio_lag_ms| allowed
+  double stroke_frame_diff = 0.0;   // mean abs difference (0..255) allowed per stroke frame
+  double onset_tolerance_ms = 0.0;  // a speech.wav onset matches a decoded onset this close
+  double onset_match = 0.0;         // the fraction of speech.wav's onsets that must match
+};
+
+// The delivered video.mp4 read back (check::CheckDeliveredVideo; docs/timing-checks.md, "Delivered video"):
+// written as timing.json's "video" section, absent in a --no-video render.
+struct VideoCheck {
+  std::optional<double> av_offset_ms;       // audio start - video start as presented (edit lists applied); null:
+                                            // the video has no audio track
+  std::optional<double> audio_lag_ms;       // the decoded audio against speech.wav (cross-correlation) relative to
+                                            // the first frame; null: no audio track, or speech.wav is silent
+  std::optional<double> audio_correlation;  // normalized cross-correlation at audio_lag_ms
+  int frames = 0;                           // frames decoded from the video
+  int expected_frames = 0;                  // frames the playback rendered
+  int stroke_frames = 0;                    // stroke thumbnails compared with their decoded frames
+  double max_stroke_frame_diff = 0.0;       // the worst one's mean abs difference (0..255)
+  bool stroke_frames_match = true;
+  int speech_onsets = 0;   // audio onsets of speech.wav
+  int matched_onsets = 0;  // of those, with a decoded onset within limits.onset_tolerance_ms
+  bool audio_onsets_match = true;
+  VideoCheckLimits limits;
+  std::vector<std::string> failures;  // one message per failed criterion
+  bool pass = true;                   // failures is empty
+};
+
 struct TimingReport {
   std::vector<MeasuredStroke> gestures;
   TimingSummary summary;
   BandLimits bands;
+  std::optional<VideoCheck> video;  // written as "video"
 };
 
-// The report's JSON: times rounded to 0.1 ms, synchrony scores to 0.001.
+// The report's verdict (summary.pass), one rule for every writer: no gesture missed the lenient band, and the
+// delivered video passed its check when there is one.
+bool TimingReportPasses(const TimingReport& report);
+
+// The report's JSON: times rounded to 0.1 ms (the video's offset and lag to 0.01 ms), synchrony scores to 0.001.
 nlohmann::json TimingReportToJson(const TimingReport& report);
 
 // Reads a report back with one strictness for every reader. Error "report.input" names `file` and the field
@@ -84,7 +119,9 @@ nlohmann::json TimingReportToJson(const TimingReport& report);
 // positive, a word index or a synchrony count is negative, a recorded band is not the band its delta_ms falls in
 // under summary.bands, summary.gestures is not the number of gestures, or a synchrony score is outside [0, 1].
 // The synchrony fields are optional (summary.sync is set when any of beat_consistency, beat_align and sync_counts
-// is present).
+// is present). The "video" section is optional; when present every field but the three nullable ones is
+// required, counts are >= 0, matched_onsets <= speech_onsets, audio_correlation is in [-1, 1], and pass must be
+// true exactly when failures is empty.
 TimingReport TimingReportFromJson(const nlohmann::json& doc, const std::string& file);
 TimingReport ParseTimingReport(const std::string& text, const std::string& file);
 // Error "report.read" when `path` is a folder or cannot be read; then ParseTimingReport's errors.

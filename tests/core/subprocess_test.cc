@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -51,6 +52,40 @@ TEST(SubprocessTest, FailuresToStartAndSignalsGiveMinusOne) {
   const ProcessResult killed = RunProcess({"sh", "-c", "echo before; kill -9 $$"});
   EXPECT_EQ(killed.exit_code, -1);
   EXPECT_EQ(killed.output, "before\n");
+}
+
+TEST(StartedProcessTest, WaitsForItsInputAndCapturesBothStreams) {
+  StartedProcess p({"sh", "-c", "read line; echo \"got $line\"; echo err >&2; exit 4"});
+  const ProcessResult r = p.Finish("hello\n");
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_EQ(r.output, "got hello\nerr\n");
+  EXPECT_EQ(p.Finish("again").exit_code, -1) << "once";
+}
+
+// Input and output both larger than a pipe's buffer: Finish writes and reads as the child allows.
+TEST(StartedProcessTest, LargeInputAndOutputDoNotDeadlock) {
+  const std::string input(300000, 'x');
+  StartedProcess p({"cat"});
+  const ProcessResult r = p.Finish(input);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, input);
+}
+
+// A program that ends without reading its input: the write fails (EPIPE), the caller lives on.
+TEST(StartedProcessTest, AProgramThatIgnoresItsInputIsNoProblem) {
+  StartedProcess p({"sh", "-c", "echo done"});
+  const ProcessResult r = p.Finish(std::string(1 << 20, 'y'));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "done\n");
+}
+
+TEST(StartedProcessTest, AnUnfinishedProgramIsStoppedAndAMissingOneFails) {
+  const auto start = std::chrono::steady_clock::now();
+  { StartedProcess waiting({"sleep", "30"}); }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  StartedProcess missing({"gesture-no-such-program-7f3a"});
+  EXPECT_EQ(missing.Finish("x").exit_code, -1);
+  EXPECT_EQ(StartedProcess({}).Finish().exit_code, -1);
 }
 
 // Restores PATH when the test ends, whatever it set.

@@ -45,4 +45,34 @@ inline nlohmann::json ThreeGestures() {
   return doc;
 }
 
+// timing.json's "video" section of a render whose delivered video passed its check, or (pass = false) whose audio
+// is 40 ms late.
+inline nlohmann::json VideoSection(bool pass = true) {
+  nlohmann::json v = {{"pass", pass},
+                      {"av_offset_ms", 0.0},
+                      {"audio_lag_ms", pass ? 0.02 : 40.0},
+                      {"audio_correlation", 0.998},
+                      {"frames", 178},
+                      {"expected_frames", 178},
+                      {"stroke_frames_match", true},
+                      {"stroke_frames", 3},
+                      {"max_stroke_frame_diff", 0.51},
+                      {"audio_onsets_match", pass},
+                      {"speech_onsets", 35},
+                      {"matched_onsets", pass ? 32 : 6},
+                      {"limits",
+                       {{"av_offset_ms", 1.0},
+                        {"audio_lag_ms", 1.0},
+                        {"stroke_frame_diff", 3.0},
+                        {"onset_tolerance_ms", 23.22},
+                        {"onset_match", 0.8}}},
+                      {"failures", nlohmann::json::array()}};
+  if (!pass) {
+    v["failures"] = {
+        "audio lag +40.0 ms against speech.wav (cross-correlation, relative to the first frame; limit 1.0 ms)",
+        "only 6 of 35 speech.wav onsets have an onset in the video's audio within 23.2 ms (limit 80%)"};
+  }
+  return v;
+}
+
 }  // namespace gesture::report::fixture

@@ -204,6 +204,66 @@ TEST(TimingReportTest, RoundTripIsExact) {
   }
 }
 
+// The delivered video's section: absent in a --no-video render, every field read back, the same bytes written.
+TEST(TimingReportTest, VideoSectionRoundTrip) {
+  EXPECT_FALSE(ParseTimingReport(ThreeGestures().dump(), "t.json").video.has_value());
+  EXPECT_FALSE(TimingReportToJson(ParseTimingReport(ThreeGestures().dump(), "t.json")).contains("video"));
+  for (bool pass : {true, false}) {
+    nlohmann::json doc = ThreeGestures();
+    doc["video"] = fixture::VideoSection(pass);
+    doc["video"]["audio_correlation"] = nullptr;  // a silent speech.wav
+    const TimingReport r = ParseTimingReport(doc.dump(2), "t.json");
+    ASSERT_TRUE(r.video.has_value());
+    const VideoCheck& v = *r.video;
+    EXPECT_EQ(v.pass, pass);
+    ASSERT_TRUE(v.av_offset_ms && v.audio_lag_ms);
+    EXPECT_DOUBLE_EQ(*v.audio_lag_ms, pass ? 0.02 : 40.0);
+    EXPECT_FALSE(v.audio_correlation.has_value());
+    EXPECT_EQ(v.frames, 178);
+    EXPECT_EQ(v.expected_frames, 178);
+    EXPECT_EQ(v.stroke_frames, 3);
+    EXPECT_DOUBLE_EQ(v.max_stroke_frame_diff, 0.51);
+    EXPECT_EQ(v.matched_onsets, pass ? 32 : 6);
+    EXPECT_EQ(v.speech_onsets, 35);
+    EXPECT_EQ(v.audio_onsets_match, pass);
+    EXPECT_DOUBLE_EQ(v.limits.stroke_frame_diff, 3.0);
+    EXPECT_DOUBLE_EQ(v.limits.onset_match, 0.8);
+    EXPECT_EQ(v.failures.size(), pass ? 0u : 2u);
+    EXPECT_EQ(TimingReportToJson(r), doc);
+    // The verdict: a video that failed fails the report like a missed stroke.
+    EXPECT_EQ(TimingReportPasses(r), pass);
+  }
+}
+
+TEST(TimingReportTest, VideoSectionErrorsNameTheField) {
+  auto with = [](const char* key, nlohmann::json value) {
+    nlohmann::json doc = ThreeGestures();
+    doc["video"] = fixture::VideoSection();
+    doc["video"][key] = std::move(value);
+    return doc.dump();
+  };
+  EXPECT_EQ(ErrorOf(with("frames", "178")),
+            "[gesture.report.input] out/timing.json: video.frames: expected an integer, got string");
+  EXPECT_EQ(ErrorOf(with("stroke_frames_match", 1)),
+            "[gesture.report.input] out/timing.json: video.stroke_frames_match: expected true or false, got number");
+  EXPECT_EQ(ErrorOf(with("failures", {"late", 3})),
+            "[gesture.report.input] out/timing.json: video.failures[1]: expected a string");
+  EXPECT_EQ(ErrorOf(with("failures", {"audio lag +40.0 ms"})),
+            "[gesture.report.input] out/timing.json: video.pass: is true but failures are listed");
+  EXPECT_EQ(ErrorOf(with("matched_onsets", 36)),
+            "[gesture.report.input] out/timing.json: video.matched_onsets: says 36 matched of 35 speech onsets");
+  EXPECT_EQ(ErrorOf(with("frames", -1)), "[gesture.report.input] out/timing.json: video.frames: expected a count >= 0");
+  EXPECT_EQ(ErrorOf(with("audio_correlation", 1.5)),
+            "[gesture.report.input] out/timing.json: video.audio_correlation: expected a correlation in [-1, 1]");
+  nlohmann::json doc = ThreeGestures();
+  doc["video"] = fixture::VideoSection();
+  doc["video"]["limits"].erase("onset_match");
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "[gesture.report.input] out/timing.json: video.limits.onset_match: required field is missing");
+  doc["video"] = "passed";
+  EXPECT_EQ(ErrorOf(doc.dump()), "[gesture.report.input] out/timing.json: video: expected an object, got string");
+}
+
 // What the measurement fills in but timing.json does not record stays at its default when read back.
 TEST(TimingReportTest, UnrecordedPlanFieldsReadAsDefaults) {
   TimingReport r;
