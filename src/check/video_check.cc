@@ -235,7 +235,11 @@ void CheckStrokeFrames(const VideoCheckInput& in, const VideoCheckParams& params
     }
     image::Image frame(in.width, in.height);
     std::copy_n(decoded.stroke_rgb.begin() + static_cast<long>(it->second), frame_bytes, frame.rgb.begin());
-    const double diff = image::CompareImages(image::Downscale(frame, in.thumbnail_factor), *t.image).mean_abs;
+    // Full-size thumbnails are compared at half size, as larger ones are in effect: yuv420p's chroma is 2x2.
+    const int half = in.thumbnail_factor == 1 ? 2 : 1;
+    const double diff = image::CompareImages(image::Downscale(image::Downscale(frame, in.thumbnail_factor), half),
+                                             image::Downscale(*t.image, half))
+                            .mean_abs;
     ++v.stroke_frames;
     v.max_stroke_frame_diff = std::max(v.max_stroke_frame_diff, diff);
     if (diff > params.max_stroke_frame_diff) {

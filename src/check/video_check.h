@@ -44,19 +44,21 @@ struct VideoCheckParams {
   double max_av_offset_ms = 1.0;  // |audio start - video start| as presented
   double max_audio_lag_ms = 1.0;  // |cross-correlation lag| of the decoded audio against speech.wav
   double lag_search_ms = 200.0;   // the lag is searched in [-this, +this]
-  // Mean abs difference (0..255) of a decoded stroke frame, downscaled as the thumbnail was, to the thumbnail.
-  // x264's loss at crf 23, measured: the demo sentence at 640x480 (thumbnails 160 px, factor 4) 0.51 ultrafast
-  // (draft), 0.82 veryfast (review); tests/check's two nods (front camera) 0.5 / 0.8 at 640x480, 0.8 / 1.3 at
-  // 320x240 and 1.5 / 2.4 at 160x120 (factor 1, where chroma subsampling shows most). The frame 3 frames off a
-  // stroke differs by 2.7 to 4.8, 5 frames off by 6 and more: 3.0 passes every encoding above and fails a picture
-  // that is not the rendered one.
+  // Mean abs difference (0..255) of a decoded stroke frame, downscaled as the thumbnail was, to the thumbnail
+  // (full-size thumbnails, factor 1, both at half size). x264's loss at crf 23, worst stroke of a render, measured
+  // (draft = ultrafast / review = veryfast): the demo sentence 0.51 / 0.82 at 640x480, 0.41 / 0.56 at 1280x720,
+  // 0.77 / 1.38 at 320x240, 0.95 / 1.97 at 160x120; three more sentences (surprise, anger, sadness) 0.47-0.54
+  // draft at 640x480 and 1.69-1.80 review at 160x120. A frame three frames off a stroke differs by 2.7 to 4.8,
+  // five off by 6 and more (tests/check's two nods): 3.0 passes every encoding above and fails a picture that is
+  // not the rendered one.
   double max_stroke_frame_diff = 3.0;
   // A speech.wav onset matches a decoded one this many onset hops away (sync::OnsetParams::hop_length; one hop
   // is 23.2 ms at 22050 Hz).
   double onset_tolerance_hops = 1.0;
   // The fraction of speech.wav's onsets that must match. AAC makes weak onsets vanish: on the demo sentence 32 of
-  // 35 match as delivered, 31 and 30 with the audio 10 and 20 ms late, 6 at 40 ms. (The lag itself is judged by
-  // the cross-correlation, to a fraction of a millisecond; the onsets say the track is the speech at all.)
+  // 35 match as delivered (three more sentences: 20 of 21, 24 of 24, 27 of 27), 31 and 30 with the audio 10 and
+  // 20 ms late, 6 at 40 ms. (The lag itself is judged by the cross-correlation, to a fraction of a millisecond;
+  // the onsets say the track is the speech at all.)
   double min_onset_match = 0.8;
   std::string ffmpeg = "ffmpeg";
 };

@@ -1,5 +1,5 @@
 // gesture check: a render folder's timing.json judged against a band and, optionally, a golden timing.json.
-// Exit 0 pass, 1 a gesture outside the band or a golden finding, 2 unreadable or invalid input
+// Exit 0 pass, 1 a gesture outside the band, a failed video check or a golden finding, 2 unreadable or invalid input
 // (docs/regression.md).
 #include <cstdio>
 #include <optional>
@@ -40,9 +40,10 @@ void RunCheckCommand(const CheckOptions& o) {
 void AddCheckOptions(CLI::App& command, CheckOptions& o) {
   command.description(
       "Check a render's timing: print every gesture (word, onset, planned, simulated and frame stroke, delta,\n"
-      "band) and the summary. Exit 1 when a gesture is outside the band, or when against --golden a stroke moved\n"
-      "by more than the tolerance, a gesture appeared or vanished or changed clip; exit 2 on unreadable input.\n"
-      "Format and exit codes: docs/regression.md.");
+      "band), the summary and the delivered video's check. Exit 1 when a gesture is outside the band, when the\n"
+      "video failed its check (audio/video offset, frames, stroke frames, audio), or when against --golden a\n"
+      "stroke moved by more than the tolerance, a gesture appeared or vanished or changed clip; exit 2 on\n"
+      "unreadable input. Format and exit codes: docs/regression.md.");
   command.add_option("DIR", o.input, "Render folder (its timing.json) or a timing.json file")->required();
   command.add_option("--band", o.band, "Band every gesture must reach")
       ->capture_default_str()

@@ -79,10 +79,22 @@ std::string FormatSummary(const report::TimingReport& report) {
   return out;
 }
 
+std::string FormatVideo(const report::TimingReport& report) {
+  if (!report.video) return "";
+  const report::VideoCheck& v = *report.video;
+  auto ms = [](const std::optional<double>& x) { return x ? Printf("%+.2f ms", *x) : std::string("n/a"); };
+  std::string out = Printf("video: av offset %s, audio lag %s", ms(v.av_offset_ms).c_str(), ms(v.audio_lag_ms).c_str());
+  if (v.audio_correlation) out += Printf(" (correlation %.3f)", *v.audio_correlation);
+  return out + Printf(", %d of %d frames, %d stroke frames (worst diff %.2f, limit %.2f), %d of %d onsets: %s\n",
+                      v.frames, v.expected_frames, v.stroke_frames, v.max_stroke_frame_diff, v.limits.stroke_frame_diff,
+                      v.matched_onsets, v.speech_onsets, v.pass ? "PASS" : "FAIL");
+}
+
 std::string FormatCheck(const CheckResult& r) {
   std::string out = "timing " + r.timing_path + "\n";
   out += FormatGestureTable(r.report);
   out += FormatSummary(r.report);
+  out += FormatVideo(r.report);
   const std::string band(report::RequiredBandName(r.params.band));
   out += Printf("band %s (%s): %s\n", band.c_str(), BandRule(r.report, r.params.band).c_str(),
                 r.outside_band.empty() ? "PASS" : Printf("FAIL, %zu outside", r.outside_band.size()).c_str());
@@ -98,12 +110,19 @@ std::string FormatCheck(const CheckResult& r) {
                   std::string(report::BandName(g.band)).c_str(), band.c_str(),
                   BandRule(r.report, r.params.band).c_str());
   }
+  if (r.video_failed()) {
+    for (const std::string& failure : r.report.video->failures) out += "FAIL video: " + failure + "\n";
+  }
   if (r.comparison) {
-    for (const TimingFinding& f : r.comparison->findings) out += "FAIL " + f.Describe() + "\n";
+    for (const TimingFinding& f : r.comparison->findings) {
+      // The video's own failures are listed above.
+      if (f.kind != TimingFinding::Kind::kVideoFailed) out += "FAIL " + f.Describe() + "\n";
+    }
   }
   if (r.pass()) return out + "result: PASS\n";
   std::string why;
   if (!r.outside_band.empty()) why = Printf("%zu outside the %s band", r.outside_band.size(), band.c_str());
+  if (r.video_failed()) why += std::string(why.empty() ? "" : ", ") + "video check failed";
   if (r.comparison && !r.comparison->ok()) {
     why += (why.empty() ? "" : ", ") + Printf("%zu golden findings", r.comparison->findings.size());
   }

@@ -1,6 +1,6 @@
 // Module golden: a timing report judged against a band, and compared with golden timings and frames (`gesture check`).
-// `gesture check` as a function: a render folder's timing.json judged against a band and, optionally, a golden
-// timing.json; the printed report as text.
+// `gesture check` as a function: a render folder's timing.json judged against a band, by its delivered video's
+// check and, optionally, against a golden timing.json; the printed report as text.
 //
 //   gesture::golden::CheckResult r = gesture::golden::RunCheck({.input = "renders/wave", .golden = "g.json"});
 //   std::fputs(gesture::golden::FormatCheck(r).c_str(), stdout);
@@ -30,7 +30,8 @@ struct CheckResult {
   std::vector<int> outside_band;  // indices into report.gestures
   std::optional<report::TimingReport> golden;
   std::optional<TimingComparison> comparison;
-  bool pass() const { return outside_band.empty() && (!comparison || comparison->ok()); }
+  bool video_failed() const { return report.video && !report.video->pass; }
+  bool pass() const { return outside_band.empty() && (!comparison || comparison->ok()) && !video_failed(); }
 };
 
 // The input is `input/timing.json` when `input` is a folder. Throws the errors of report::ReadTimingReport
@@ -42,8 +43,11 @@ CheckResult RunCheck(const CheckParams& params);
 std::string FormatGestureTable(const report::TimingReport& report);
 // One line: counts per band, mean and largest |delta|, actuator lag, sim/frame disagreement.
 std::string FormatSummary(const report::TimingReport& report);
-// The whole report of `gesture check`: table, summary, band verdict, golden verdict, one "FAIL ..." line per
-// problem, and a last line "result: PASS" or "result: FAIL (...)".
+// One line on the delivered video's check (offset, lag, frames, stroke frames, onsets, verdict); "" when the
+// report has none (a --no-video render).
+std::string FormatVideo(const report::TimingReport& report);
+// The whole report of `gesture check`: table, summary, video, band verdict, golden verdict, one "FAIL ..." line
+// per problem, and a last line "result: PASS" or "result: FAIL (...)".
 std::string FormatCheck(const CheckResult& result);
 
 }  // namespace gesture::golden

@@ -28,6 +28,7 @@ std::string TimingFinding::Describe() const {
       return who + ": gesture vanished (the golden's stroke was at " + FormatFixed(golden_ms, 1) + " ms)";
     case Kind::kClipChanged:
       return "'" + word + "' (word " + std::to_string(word_index) + "): clip changed " + golden_clip + " -> " + clip;
+    case Kind::kVideoFailed: return "video: the delivered video failed its check: " + detail;
   }
   return who;
 }
@@ -102,6 +103,11 @@ TimingComparison CompareTimings(const report::TimingReport& actual, const report
       moved("sim_stroke_ms", g.sim_stroke_ms, a.sim_stroke_ms);
       if (g.frame_stroke_ms && a.frame_stroke_ms) moved("frame_stroke_ms", *g.frame_stroke_ms, *a.frame_stroke_ms);
     }
+  }
+  if (actual.video && !actual.video->pass && (!golden.video || golden.video->pass)) {
+    TimingFinding f{.kind = TimingFinding::Kind::kVideoFailed};
+    for (const std::string& failure : actual.video->failures) f.detail += (f.detail.empty() ? "" : "; ") + failure;
+    out.findings.push_back(std::move(f));
   }
   return out;
 }

@@ -7,7 +7,9 @@
 //   for (const auto& f : cmp.findings) std::puts(f.Describe().c_str());
 //   // 'wave' (word 3, clip joy_high): start_ms moved -200.0 ms (812.0 -> 612.0; tolerance 33.3 ms)
 //
-// Gestures are matched by (word_index, word); several gestures on one word are matched in order.
+// Gestures are matched by (word_index, word); several gestures on one word are matched in order. The delivered
+// video's figures (its offsets, frame differences) are not compared, they vary by fractions of a millisecond or a
+// level: a video that stopped passing its check is the finding.
 #pragma once
 
 #include <optional>
@@ -30,6 +32,7 @@ struct TimingFinding {
     kAppeared,     // a gesture the golden does not have
     kVanished,     // a golden gesture that is gone
     kClipChanged,  // the word plays another clip
+    kVideoFailed,  // the delivered video failed its check, and the golden's did not (or it has none)
   };
   Kind kind = Kind::kMoved;
   std::string word;
@@ -41,8 +44,9 @@ struct TimingFinding {
   double actual_ms = 0.0;
   double moved_ms = 0.0;  // actual - golden (kMoved)
   double tolerance_ms = 0.0;
+  std::string detail;  // kVideoFailed: the video check's failures, "; "-separated
 
-  // One line naming the word, the clip and how far it moved.
+  // One line naming the word, the clip and how far it moved (kVideoFailed: what failed).
   std::string Describe() const;
 };
 

@@ -122,7 +122,9 @@ report::VideoCheck CheckVideo(const RenderJob& job, const std::string& dir, cons
   }
   const report::VideoCheck v = video_check.Run(input);
   if (job.progress) {
-    auto ms = [](const std::optional<double>& x) { return x ? FormatSignedFixed(*x, 1) + " ms" : std::string("n/a"); };
+    auto ms = [](const std::optional<double>& x) {
+      return x ? FormatSignedFixed(std::round(*x * 10.0) / 10.0 + 0.0, 1) + " ms" : std::string("n/a");
+    };
     std::fprintf(stderr,
                  "[video] av offset %s, audio lag %s, %d/%d frames, %d stroke frames (worst diff %.2f), %d/%d onsets: "
                  "%s %.1f ms\n",

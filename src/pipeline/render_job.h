@@ -8,7 +8,7 @@
 //   job.emotion = gesture::Emotion::kSurprise;
 //   job.output_dir = "renders/wave";
 //   gesture::pipeline::RenderOutputs out = gesture::pipeline::RunRenderJob(job);
-//   out.report.summary.pass;  // every stroke inside the lenient band
+//   out.report.summary.pass;  // every stroke inside the lenient band, and video.mp4 passed its check
 //
 // It runs in two stages, because speech must come first: espeak-ng synthesizes in a forked child, and a child
 // should be forked before the process holds GL contexts or render threads.
@@ -61,7 +61,8 @@ struct RenderJob {
   double fps = 30.0;
   bool progress = true;  // progress lines on stderr
   // Keep RenderOutputs::stroke_frames (one thumbnail per gesture, for regress and grid); false for long renders
-  // that do not need them, so memory stays flat with the clip's length (docs/rendering.md, "Memory").
+  // that do not need them (docs/rendering.md, "Memory"). With video the stroke meter keeps its own, one per
+  // gesture, for the delivered video's check.
   bool keep_stroke_frames = true;
 
   std::string output_dir;
@@ -97,7 +98,7 @@ struct StageSeconds {
   double readback = 0.0;     // reading them back (render::Renderer::Times::readback_s)
   double encode_wait = 0.0;  // blocked on the encoder (a full frame queue, the final flush)
   double measure = 0.0;      // stroke meter and trajectory streams during the playback, the report, synchrony
-                             // scores, motion exports, review page
+                             // scores, the delivered video's check, motion exports, review page
   double output = 0.0;       // writing the input files, timing.json, the contact sheet, committing the folder
   double other = 0.0;        // the job's wall time not in the stages above
   double encode = 0.0;       // ffmpeg's CPU time (user + system), in parallel

@@ -107,7 +107,7 @@ MeasuredStroke ReadGesture(const JsonReader& r, const json& g, const std::string
   return m;
 }
 
-double Round2(double v) { return std::round(v * 100.0) / 100.0; }
+double Round2(double v) { return std::round(v * 100.0) / 100.0 + 0.0; }  // + 0.0: no "-0.0"
 json Round2OrNull(const std::optional<double>& v) { return v ? json(Round2(*v)) : json(); }
 
 json VideoCheckToJson(const VideoCheck& v) {

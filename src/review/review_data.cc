@@ -75,6 +75,7 @@ ReviewData ReviewDataFromJson(const RenderJson& in, const ReviewParams& params) 
   }
   data.summary = measured.summary;
   data.bands = measured.bands;
+  data.video_check = measured.video;
 
   // words.json and prediction.json only label the page.
   if (!in.words.is_null()) {

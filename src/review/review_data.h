@@ -44,9 +44,10 @@ struct ReviewData {
   std::vector<ReviewWord> words;
   std::vector<ReviewGesture> gestures;  // timeline order (by start)
   std::vector<ReviewDropped> dropped;
-  report::TimingSummary summary;  // timing.json's summary
-  report::BandLimits bands;       // the bands the report was judged by
-  int lanes = 1;                  // rows of the gesture track (max lane + 1)
+  report::TimingSummary summary;                  // timing.json's summary
+  report::BandLimits bands;                       // the bands the report was judged by
+  std::optional<report::VideoCheck> video_check;  // timing.json's "video": the delivered video read back
+  int lanes = 1;                                  // rows of the gesture track (max lane + 1)
 };
 
 // The parsed files of one render; `prediction` and `words` may be null (the page then says "unknown" and takes

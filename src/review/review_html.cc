@@ -359,6 +359,41 @@ void Row(std::string& h, const std::string& term, const std::string& escaped_val
   h += "<dt>" + EscapeHtml(term) + "</dt><dd>" + escaped_value + "</dd>\n";
 }
 
+// The delivered video read back (docs/timing-checks.md, "Delivered video"): one row per criterion, its failures.
+void AppendVideoCheck(std::string& h, const report::VideoCheck& v) {
+  auto row = [&h](const char* what, const std::string& measured, const std::string& limit, bool ok) {
+    h += std::string("<tr class=\"") + (ok ? "band-tight" : "band-miss") + "\"><td class=\"text\">" + what +
+         "</td><td>" + measured + "</td><td>" + limit + "</td><td class=\"text band\"><span>" + (ok ? "pass" : "fail") +
+         "</span></td></tr>\n";
+  };
+  auto within = [](const std::optional<double>& ms, double limit) { return !ms || std::fabs(*ms) <= limit; };
+  h += std::string("<section id=\"video-check\">\n<h2>Delivered video: ") + (v.pass ? "PASS" : "FAIL") +
+       "</h2>\n<table>\n<thead><tr><th class=\"text\">check</th><th>measured</th><th>limit</th>"
+       "<th class=\"text\">result</th></tr></thead>\n<tbody>\n";
+  row("audio/video start offset", v.av_offset_ms ? Num(*v.av_offset_ms, 2) + " ms" : "- (no audio)",
+      "&plusmn;" + Num(v.limits.av_offset_ms, 1) + " ms", within(v.av_offset_ms, v.limits.av_offset_ms));
+  row("audio lag against speech.wav",
+      v.audio_lag_ms ? Num(*v.audio_lag_ms, 2) + " ms (correlation " + Num(v.audio_correlation.value_or(0.0), 3) + ")"
+                     : "- (silent)",
+      "&plusmn;" + Num(v.limits.audio_lag_ms, 1) + " ms", within(v.audio_lag_ms, v.limits.audio_lag_ms));
+  row("frames decoded", std::to_string(v.frames), std::to_string(v.expected_frames) + " rendered",
+      v.frames == v.expected_frames);
+  row("stroke frames (worst mean abs difference)",
+      std::to_string(v.stroke_frames) + " compared, " + Num(v.max_stroke_frame_diff, 2),
+      Num(v.limits.stroke_frame_diff, 2), v.stroke_frames_match);
+  row("speech.wav onsets found in the video's audio",
+      std::to_string(v.matched_onsets) + " of " + std::to_string(v.speech_onsets),
+      Num(100.0 * v.limits.onset_match, 0) + "% within " + Num(v.limits.onset_tolerance_ms, 1) + " ms",
+      v.audio_onsets_match);
+  h += "</tbody>\n</table>\n";
+  if (!v.failures.empty()) {
+    h += "<ul>\n";
+    for (const std::string& failure : v.failures) h += "<li>" + EscapeHtml(failure) + "</li>\n";
+    h += "</ul>\n";
+  }
+  h += "</section>\n";
+}
+
 }  // namespace
 
 std::string EscapeHtml(std::string_view text) {
@@ -458,6 +493,7 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
       s.max_sim_frame_disagreement_ms ? FormatMs(s.max_sim_frame_disagreement_ms) + " ms" : "- (no frames measured)");
   if (s.frame_period_ms > 0) Row(h, "frame period", FormatMs(s.frame_period_ms) + " ms");
   h += "</dl>\n</section>\n";
+  if (data.video_check) AppendVideoCheck(h, *data.video_check);
 
   h += "<section id=\"dropped\">\n<h2>Dropped gestures (" + std::to_string(data.dropped.size()) + ")</h2>\n";
   if (data.dropped.empty()) {

@@ -53,7 +53,8 @@ inline constexpr Color kOnsetColor = {110, 110, 110};  // word onset
 inline constexpr Color kDroppedColor = {150, 150, 150};
 inline constexpr Color kTightWindowColor = {214, 240, 214};  // where a tight stroke would land
 
-// "3 gestures: 2 tight, 1 lenient, 0 miss, PASS" (FAIL when any gesture missed the lenient band).
+// "3 gestures: 2 tight, 1 lenient, 0 miss, PASS" (FAIL when summary.pass is not: a gesture missed the lenient
+// band, or the delivered video failed its check).
 std::string SummaryText(const report::TimingSummary& summary);
 // Milliseconds with one decimal ("-80.7"); "-" for null.
 std::string FormatMs(std::optional<double> ms);

@@ -92,6 +92,44 @@ TEST(CheckTest, SyncScoresArePrintedNotJudged) {
       << summary;
 }
 
+// The delivered video's check: one line when it passed, and a failed one fails the check (exit 1) like a missed
+// stroke, each of its failures on a FAIL line.
+TEST(CheckTest, TheVideoCheckIsPrintedAndAFailureFails) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  auto doc = ThreeGestures();
+  EXPECT_EQ(FormatVideo(report::TimingReportFromJson(doc, "t.json")), "") << "a --no-video render";
+  doc["video"] = report::fixture::VideoSection();
+  CheckResult r = RunCheck({.input = WriteReport(dir, "passed.json", doc)});
+  EXPECT_TRUE(r.pass());
+  std::string text = FormatCheck(r);
+  EXPECT_NE(text.find("video: av offset +0.00 ms, audio lag +0.02 ms (correlation 0.998), 178 of 178 frames, 3 "
+                      "stroke frames (worst diff 0.51, limit 3.00), 32 of 35 onsets: PASS\n"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(text.ends_with("result: PASS\n")) << text;
+
+  doc["video"] = report::fixture::VideoSection(/*pass=*/false);
+  doc["summary"]["pass"] = false;
+  const std::string failed = WriteReport(dir, "failed.json", doc);
+  r = RunCheck({.input = failed});
+  EXPECT_FALSE(r.pass());
+  EXPECT_TRUE(r.outside_band.empty()) << "every stroke is in the band";
+  text = FormatCheck(r);
+  EXPECT_NE(text.find("6 of 35 onsets: FAIL\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("FAIL video: audio lag +40.0 ms against speech.wav (cross-correlation, relative to the first "
+                      "frame; limit 1.0 ms)\n"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(text.ends_with("result: FAIL (video check failed)\n")) << text;
+  // Against a golden whose video passed, the failure is also the comparison's one finding, listed once.
+  r = RunCheck({.input = failed, .golden = WriteReport(dir, "golden.json", ThreeGestures())});
+  ASSERT_TRUE(r.comparison.has_value());
+  EXPECT_EQ(r.comparison->findings.size(), 1u);
+  text = FormatCheck(r);
+  EXPECT_EQ(text.find("FAIL video: the delivered"), std::string::npos) << text;
+  EXPECT_TRUE(text.ends_with("result: FAIL (video check failed, 1 golden findings)\n")) << text;
+}
+
 TEST(CheckTest, ErrorsOfTheReaderAndTheTolerance) {
   const std::string dir = gesture::testing::TempDir("golden_check");
   try {

@@ -84,6 +84,32 @@ TEST(TimingCompareTest, AppearedVanishedAndChangedClip) {
             "'rocks' (word 9, clip joy_low): gesture appeared (stroke at 2950.0 ms; the golden has no gesture here)");
 }
 
+// A video that stopped passing its check is a finding; its measured figures moving is not, nor a video that
+// failed in the golden too, nor a golden without a video section.
+TEST(TimingCompareTest, AVideoThatStoppedPassingIsAFinding) {
+  auto passed = ThreeGestures(), failed = ThreeGestures(), noisy = ThreeGestures();
+  passed["video"] = report::fixture::VideoSection();
+  failed["video"] = report::fixture::VideoSection(/*pass=*/false);
+  noisy["video"] = report::fixture::VideoSection();
+  noisy["video"]["audio_lag_ms"] = -0.4;
+  noisy["video"]["av_offset_ms"] = 0.3;
+  noisy["video"]["max_stroke_frame_diff"] = 1.7;
+  noisy["video"]["matched_onsets"] = 30;
+
+  const TimingComparison cmp = CompareTimings(Parse(failed), Parse(passed));
+  ASSERT_EQ(cmp.findings.size(), 1u);
+  EXPECT_EQ(cmp.findings[0].kind, TimingFinding::Kind::kVideoFailed);
+  EXPECT_EQ(cmp.findings[0].Describe(),
+            "video: the delivered video failed its check: audio lag +40.0 ms against speech.wav (cross-correlation, "
+            "relative to the first frame; limit 1.0 ms); only 6 of 35 speech.wav onsets have an onset in the video's "
+            "audio within 23.2 ms (limit 80%)");
+  EXPECT_EQ(CompareTimings(Parse(failed), Parse(ThreeGestures())).findings.size(), 1u);
+  EXPECT_TRUE(CompareTimings(Parse(noisy), Parse(passed)).ok());
+  EXPECT_TRUE(CompareTimings(Parse(failed), Parse(failed)).ok());
+  EXPECT_TRUE(CompareTimings(Parse(passed), Parse(ThreeGestures())).ok());
+  EXPECT_TRUE(CompareTimings(Parse(ThreeGestures()), Parse(failed)).ok()) << "a --no-video render";
+}
+
 TEST(TimingCompareTest, MatchesByWordIndexAndWord) {
   // Same word at another index is another gesture.
   auto actual = ThreeGestures();

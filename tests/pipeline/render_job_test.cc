@@ -60,6 +60,31 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   EXPECT_EQ(result.stroke_frames[0].width, 160);
   EXPECT_GT(result.frames, 30);
   EXPECT_EQ(result.library_name, "haru-basic");
+  // The delivered video read back (docs/timing-checks.md, "Delivered video"), and written into timing.json.
+  ASSERT_TRUE(result.report.video.has_value());
+  const report::VideoCheck& video = *result.report.video;
+  EXPECT_TRUE(video.pass) << (video.failures.empty() ? "" : video.failures[0]);
+  EXPECT_EQ(video.frames, result.frames);
+  EXPECT_EQ(video.expected_frames, result.frames);
+  EXPECT_EQ(video.stroke_frames, static_cast<int>(result.report.gestures.size()));
+  ASSERT_TRUE(video.audio_lag_ms.has_value());
+  EXPECT_LT(std::abs(*video.audio_lag_ms), 1.0);
+  const report::TimingReport written = report::ReadTimingReport(out + "/timing.json");
+  ASSERT_TRUE(written.video.has_value());
+  EXPECT_EQ(written.video->frames, result.frames);
+}
+
+// A job that does not keep the stroke frames still has them checked against the video: the meter keeps one
+// thumbnail per gesture whenever there is a video.
+TEST(RenderJobTest, TheVideoCheckComparesStrokeFramesTheJobDoesNotKeep) {
+  const std::string out = testing::TempDir("pipeline");
+  RenderJob job = SmallJob(out);
+  job.keep_stroke_frames = false;
+  const RenderOutputs result = RunRenderJob(job);
+  EXPECT_TRUE(result.stroke_frames.empty());
+  ASSERT_TRUE(result.report.video.has_value());
+  EXPECT_EQ(result.report.video->stroke_frames, static_cast<int>(result.report.gestures.size()));
+  EXPECT_TRUE(result.report.summary.pass);
 }
 
 TEST(RenderJobTest, PreparedInputsRenderTheSameWayTwice) {
@@ -75,6 +100,7 @@ TEST(RenderJobTest, PreparedInputsRenderTheSameWayTwice) {
   EXPECT_EQ(ReadFile(out + "/a/review.html"), ReadFile(out + "/b/review.html"));
   EXPECT_EQ(ReadFile(out + "/a/timeline.png"), ReadFile(out + "/b/timeline.png"));
   EXPECT_TRUE(a.stroke_frames.empty()) << "no frames without video";
+  EXPECT_FALSE(a.report.video.has_value()) << "no video to check";
   EXPECT_FALSE(fs::exists(out + "/a/video.mp4"));
 }
 

@@ -4,6 +4,7 @@
 
 #include <regex>
 
+#include "report/test_timing.h"
 #include "review_fixture.h"
 
 namespace gesture::review {
@@ -54,6 +55,26 @@ TEST(ReviewHtmlTest, ListsDroppedGesturesWithTheirReasons) {
   EXPECT_NE(html.find("Dropped gestures (1)"), std::string::npos);
   EXPECT_NE(html.find("<li><b>tall</b> (word 4, onset 1400.0 ms, joy_mid): &#39;&lt;huge&gt;&#39; (intensity 90%) is "
                       "still playing <span class=\"reason-id\">[overlap_weaker]</span></li>"),
+            std::string::npos);
+}
+
+// The delivered video's check: a table with one row per criterion and the failures, only when timing.json has it.
+TEST(ReviewHtmlTest, ShowsTheDeliveredVideoCheck) {
+  EXPECT_EQ(ReviewHtml(Data()).find("id=\"video-check\""), std::string::npos) << "a timing.json without one";
+  RenderJson in = SmallRender();
+  in.timing["video"] = report::fixture::VideoSection(/*pass=*/false);
+  const std::string html = ReviewHtml(ReviewDataFromJson(in, {.video = "video.mp4"}));
+  EXPECT_NE(html.find("<section id=\"video-check\">\n<h2>Delivered video: FAIL</h2>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<tr class=\"band-tight\"><td class=\"text\">audio/video start offset</td><td>0.00 ms</td>"
+                      "<td>&plusmn;1.0 ms</td><td class=\"text band\"><span>pass</span></td></tr>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"band-miss\"><td class=\"text\">audio lag against speech.wav</td><td>40.00 ms "
+                      "(correlation 0.998)</td><td>&plusmn;1.0 ms</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td>178</td><td>178 rendered</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>6 of 35</td><td>80% within 23.2 ms</td>"), std::string::npos);
+  EXPECT_NE(html.find("<li>only 6 of 35 speech.wav onsets have an onset in the video&#39;s audio within 23.2 ms "
+                      "(limit 80%)</li>"),
             std::string::npos);
 }
 
