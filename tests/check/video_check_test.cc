@@ -155,6 +155,12 @@ TEST_F(VideoCheckTest, TheRenderedVideoPasses) {
   EXPECT_EQ(v.matched_onsets, v.speech_onsets);
   EXPECT_TRUE(v.audio_onsets_match);
   EXPECT_NEAR(v.limits.onset_tolerance_ms, 1000.0 * 512 / 22050, 1e-9);
+  // A render without gestures has no stroke frame to compare.
+  VideoCheckInput none = render_->Input(render_->video);
+  none.stroke_frames.clear();
+  const report::VideoCheck without = CheckDeliveredVideo(none);
+  EXPECT_TRUE(without.pass) << Failures(without);
+  EXPECT_EQ(without.stroke_frames, 0);
 }
 
 // As the pipeline runs it: ffmpeg started before the video exists, given its name once it is there; once only.

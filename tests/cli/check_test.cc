@@ -1,5 +1,5 @@
-// gesture check, end to end on timing.json files: the table and summary, exit 1 for a band or golden failure
-// naming word and clip, exit 2 with the documented error id for unreadable or invalid input.
+// gesture check, end to end on timing.json files: the table and summary, exit 1 for a band, video or golden
+// failure naming what failed, exit 2 with the documented error id for unreadable or invalid input.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -40,6 +40,24 @@ TEST(CheckCommandTest, TightBandFailsNamingWordAndClip) {
                   "(-160 <= delta <= 0 ms)"))
       << run.output;
   EXPECT_TRUE(Has(run, "result: FAIL (1 outside the tight band)")) << run.output;
+}
+
+// A delivered video that failed its check fails `gesture check` with exit 1, every stroke in the band or not.
+TEST(CheckCommandTest, AFailedVideoCheckExitsOne) {
+  const std::string dir = testing::TempDir("cli_check");
+  auto doc = report::fixture::ThreeGestures();
+  doc["video"] = report::fixture::VideoSection(/*pass=*/false);
+  doc["summary"]["pass"] = false;
+  testing::WriteBytes(dir + "/timing.json", doc.dump(2));
+  const ProcessResult run = Gesture({"check", dir});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_TRUE(Has(run, "band lenient (|delta| <= 500 ms): PASS")) << run.output;
+  EXPECT_TRUE(Has(run, "FAIL video: audio lag +40.0 ms against speech.wav")) << run.output;
+  EXPECT_TRUE(Has(run, "result: FAIL (video check failed)")) << run.output;
+  doc["video"] = report::fixture::VideoSection();
+  doc["summary"]["pass"] = true;
+  testing::WriteBytes(dir + "/timing.json", doc.dump(2));
+  EXPECT_EQ(Gesture({"check", dir}).exit_code, 0);
 }
 
 TEST(CheckCommandTest, GoldenFindingsAndTolerance) {
