@@ -75,9 +75,20 @@ void RunRender(const RenderJobOptions& o) {
     std::printf("%d frames at %.0f fps, %.1f s rendering+encoding (%.1f fps)\n", out.frames, job.fps,
                 out.render_seconds, out.frames / std::max(1e-9, out.render_seconds));
   }
-  if (o.strict && !s.pass) {
+  // The two witnesses within one frame period (0.1 ms for the report's rounding), as `gesture check` judges it.
+  const std::vector<int> apart = report::GesturesDisagreeing(out.report, s.frame_period_ms + 0.1);
+  if (s.max_sim_frame_disagreement_ms || s.frames_unmeasured > 0) {
+    std::printf("frame witness: max %.1f ms from the simulation, %zu more than a frame apart, %d without a frame "
+                "stroke (timing.json frame_reason)\n",
+                s.max_sim_frame_disagreement_ms.value_or(0.0), apart.size(), s.frames_unmeasured);
+  }
+  if (o.strict && (!s.pass || !apart.empty())) {
     std::fflush(stdout);
-    throw ExitCode{1, "timing check failed: a stroke is outside the lenient band (--strict); see timing.json"};
+    throw ExitCode{1, !s.pass ? "timing check failed: a stroke is outside the lenient band or the video failed its "
+                                "check (--strict); see timing.json"
+                              : "timing check failed: the frame and simulated strokes of " +
+                                    std::to_string(apart.size()) + " gesture(s) are more than a frame apart "
+                                    "(--strict); see timing.json"};
   }
 }
 
@@ -115,8 +126,8 @@ void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
   AddNumber(command, "--lead-ms", o.job.lead_ms, "Planned stroke - word onset, inside the tight band", {-160, 0});
   command.add_flag("--no-video", o.no_video, "Simulate and measure only (no frames, no video)");
   command.add_flag("--strict", o.strict,
-                   "Exit 1 when any stroke falls outside the lenient band "
-                   "(the timing check of `gesture check`)");
+                   "Exit 1 when any stroke falls outside the lenient band, the frame and simulated strokes of a "
+                   "gesture are more than a frame apart, or the video fails its check (those of `gesture check`)");
   command.add_flag("--no-lag-compensation", o.no_lag_compensation,
                    "Start clips at onset + lead - stroke without compensating the actuators' measured tracking "
                    "lag (docs/scheduling.md)");

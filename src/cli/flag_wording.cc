@@ -14,6 +14,7 @@ constexpr std::array kFieldFlags = {
     FieldFlag{"grid.params", "output_dir", "--output"},
     FieldFlag{"grid.params", "word_index", "--word"},
     FieldFlag{"golden.params", "tolerance_ms", "--tolerance-ms"},
+    FieldFlag{"golden.params", "max_disagreement_ms", "--max-disagreement-ms"},
     FieldFlag{"regress.case", "cases", "--case"},
     FieldFlag{"batch.params", "jobs", "--jobs"},
     FieldFlag{"batch.params", "output_dir", "--output"},

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/error.h"
+
 namespace gesture::golden {
 namespace {
 
@@ -37,6 +39,13 @@ CheckResult RunCheck(const CheckParams& params) {
                       : params.input;
   r.report = report::ReadTimingReport(r.timing_path);
   r.outside_band = report::GesturesOutsideBand(r.report, params.band);
+  if (params.max_disagreement_ms && !(*params.max_disagreement_ms >= 0.0)) {
+    throw Error("golden.params", "the largest sim/frame disagreement must be >= 0 ms",
+                {.field = "max_disagreement_ms"});
+  }
+  // A 0.1 ms allowance: the report's times are rounded to 0.1 ms, its frame period too.
+  r.max_disagreement_ms = params.max_disagreement_ms.value_or(r.report.summary.frame_period_ms + 0.1);
+  r.disagreeing = report::GesturesDisagreeing(r.report, r.max_disagreement_ms);
   if (!params.golden.empty()) {
     r.golden = report::ReadTimingReport(params.golden);
     r.comparison = CompareTimings(r.report, *r.golden, {.tolerance_ms = params.tolerance_ms});
@@ -49,7 +58,9 @@ std::string FormatGestureTable(const report::TimingReport& report) {
                            PadRight("clip", 14).c_str(), "onset", "planned", "sim", "frame", "delta", "band");
   for (const report::MeasuredStroke& g : report.gestures) {
     const report::PlannedStroke& p = g.planned;
-    const std::string frame = g.frame_stroke_ms ? Printf("%9.1f", *g.frame_stroke_ms) : Printf("%9s", "-");
+    // A missing frame stroke shows its reason's first letters (docs/timing-checks.md, frame_reason).
+    const std::string frame = g.frame_stroke_ms ? Printf("%9.1f", *g.frame_stroke_ms)
+                                                : Printf("%9s", g.frame_reason.empty() ? "-" : g.frame_reason.substr(0, 9).c_str());
     out += Printf("%4d  %s %s %9.1f %9.1f %9.1f %s %+8.1f  %s\n", p.word_index, PadRight(p.word, 16).c_str(),
                   PadRight(p.clip, 14).c_str(), p.word_onset_ms, p.planned_stroke_ms, g.sim_stroke_ms, frame.c_str(),
                   g.delta_ms, std::string(report::BandName(g.band)).c_str());
@@ -95,6 +106,13 @@ std::string FormatCheck(const CheckResult& r) {
   out += FormatGestureTable(r.report);
   out += FormatSummary(r.report);
   out += FormatVideo(r.report);
+  int measured = 0;
+  for (const report::MeasuredStroke& g : r.report.gestures) measured += g.frame_stroke_ms ? 1 : 0;
+  if (measured > 0 || r.report.summary.frames_unmeasured > 0) {
+    out += Printf("witnesses (frame vs simulation, at most %.1f ms apart): %d measured, %d without a frame stroke: %s\n",
+                  r.max_disagreement_ms, measured, r.report.summary.frames_unmeasured,
+                  r.disagreeing.empty() ? "PASS" : Printf("FAIL, %zu apart", r.disagreeing.size()).c_str());
+  }
   const std::string band(report::RequiredBandName(r.params.band));
   out += Printf("band %s (%s): %s\n", band.c_str(), BandRule(r.report, r.params.band).c_str(),
                 r.outside_band.empty() ? "PASS" : Printf("FAIL, %zu outside", r.outside_band.size()).c_str());
@@ -110,6 +128,13 @@ std::string FormatCheck(const CheckResult& r) {
                   std::string(report::BandName(g.band)).c_str(), band.c_str(),
                   BandRule(r.report, r.params.band).c_str());
   }
+  for (int i : r.disagreeing) {
+    const report::MeasuredStroke& g = r.report.gestures[i];
+    out += Printf("FAIL '%s' (word %d, clip %s): the frames put the stroke at %.1f ms, the simulation at %.1f ms: "
+                  "%.1f ms apart, more than %.1f ms\n",
+                  g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), *g.frame_stroke_ms,
+                  g.sim_stroke_ms, std::abs(*g.frame_stroke_ms - g.sim_stroke_ms), r.max_disagreement_ms);
+  }
   if (r.video_failed()) {
     for (const std::string& failure : r.report.video->failures) out += "FAIL video: " + failure + "\n";
   }
@@ -122,6 +147,9 @@ std::string FormatCheck(const CheckResult& r) {
   if (r.pass()) return out + "result: PASS\n";
   std::string why;
   if (!r.outside_band.empty()) why = Printf("%zu outside the %s band", r.outside_band.size(), band.c_str());
+  if (!r.disagreeing.empty()) {
+    why += (why.empty() ? "" : ", ") + Printf("%zu sim/frame disagreements", r.disagreeing.size());
+  }
   if (r.video_failed()) why += std::string(why.empty() ? "" : ", ") + "video check failed";
   if (r.comparison && !r.comparison->ok()) {
     why += (why.empty() ? "" : ", ") + Printf("%zu golden findings", r.comparison->findings.size());

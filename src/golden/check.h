@@ -21,6 +21,9 @@ struct CheckParams {
   report::RequiredBand band = report::RequiredBand::kLenient;
   std::string golden;                  // golden timing.json; empty: no golden comparison
   std::optional<double> tolerance_ms;  // unset: one frame period of the golden
+  // The two witnesses may disagree by this much (|frame_stroke_ms - sim_stroke_ms|); unset: one frame period of
+  // the report (summary.frame_period_ms).
+  std::optional<double> max_disagreement_ms;
 };
 
 struct CheckResult {
@@ -28,14 +31,19 @@ struct CheckResult {
   std::string timing_path;  // the file read
   report::TimingReport report;
   std::vector<int> outside_band;  // indices into report.gestures
+  double max_disagreement_ms = 0.0;  // the limit applied
+  std::vector<int> disagreeing;      // indices of gestures whose witnesses disagree by more
   std::optional<report::TimingReport> golden;
   std::optional<TimingComparison> comparison;
   bool video_failed() const { return report.video && !report.video->pass; }
-  bool pass() const { return outside_band.empty() && (!comparison || comparison->ok()) && !video_failed(); }
+  bool pass() const {
+    return outside_band.empty() && disagreeing.empty() && (!comparison || comparison->ok()) && !video_failed();
+  }
 };
 
 // The input is `input/timing.json` when `input` is a folder. Throws the errors of report::ReadTimingReport
-// ("report.read", "report.input"), for the input and the golden, and "golden.params" for a bad tolerance.
+// ("report.read", "report.input"), for the input and the golden, and "golden.params" for a bad tolerance or
+// disagreement limit (field tolerance_ms / max_disagreement_ms).
 CheckResult RunCheck(const CheckParams& params);
 
 // The gesture table: a header and one line per gesture (word index, word, clip, onset, planned, simulated and

@@ -13,6 +13,7 @@
 #include "core/random.h"
 #include "core/subprocess.h"
 #include "render/playback.h"
+#include "render/renderer.h"
 #include "speech/wav.h"
 #include "support/temp_dir.h"
 
@@ -85,12 +86,18 @@ Render MakeRender(const std::string& dir, const std::string& preset) {
                        .planned_stroke_ms = stroke_ms,
                        .end_ms = stroke_ms + 300.0});
   }
-  StrokeMeter meter(planned, model, {.thumbnail_factor = kFactor, .keep_stroke_frames = true});
+  render::Renderer renderer(model, {.width = kWidth, .height = kHeight, .camera = "front"});
+  // The stroke frames are those the pixel witness picks, as in a render.
+  const auto witness = std::make_shared<const PixelWitness>(
+      CalibratePixelWitness(model, {}, [&](sim::SimState& s) { return renderer.RenderLabels(s, kFactor); }));
+  StrokeMeter meter(planned, model, {.pixel_witness = witness, .thumbnail_factor = kFactor, .keep_stroke_frames = true});
   render::PlaybackParams params{.duration_s = 2.0, .fps = kFps, .video_path = r.video, .audio_path = r.wav};
   params.encoding = render::EncodingOf(render::Quality::kDraft);
   params.encoding.preset = preset;
+  params.label_factor = kFactor;
+  params.renderer = &renderer;
   const render::PlaybackResult played =
-      render::Play(model, params, {.width = kWidth, .height = kHeight, .camera = "front"},
+      render::Play(model, params, renderer.params(),
                    [&](double t, render::MotionCommand& command) {
                      command.targets[static_cast<size_t>(neck)] = Nod(t * 1000.0, 600.0) + Nod(t * 1000.0, 1400.0);
                    },

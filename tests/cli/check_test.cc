@@ -67,6 +67,8 @@ TEST(CheckCommandTest, GoldenFindingsAndTolerance) {
   auto actual = golden;
   actual["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms
   actual["gestures"][2]["delta_ms"] = -40.0;
+  actual["gestures"][2]["frame_stroke_ms"] = nullptr;  // so that the witnesses cannot disagree
+  actual["gestures"][2]["frame_delta_ms"] = nullptr;
   testing::WriteBytes(dir + "/timing.json", actual.dump(2));
   ProcessResult run = Gesture({"check", dir, "--golden", dir + "/golden.json"});
   EXPECT_EQ(run.exit_code, 1) << run.output;

@@ -58,8 +58,12 @@ TEST(RegressCommandTest, AClipWhoseStrokeIs200msLaterFailsRegressAndCheck) {
   const std::string library = EditedLibrary(dir, 0.2);
   const ProcessResult run = Gesture({"regress", "--mapping", library, "--case", kCase, "-o", dir + "/out"});
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  const std::string moved = std::string("clip ") + kClip + "): start_ms moved -200.0 ms";
-  EXPECT_NE(run.output.find(moved), std::string::npos) << run.output;
+  // The scheduler starts the clip about 200 ms earlier (its calibrated lag moved with it; the arrival is
+  // interpolated between physics steps, so the shift is 200 +- 1 ms).
+  const std::string moved = std::string("clip ") + kClip + "): start_ms moved -";
+  const size_t at = run.output.find(moved);
+  ASSERT_NE(at, std::string::npos) << run.output;
+  EXPECT_NEAR(std::stod(run.output.substr(at + moved.size())), 200.0, 1.0) << run.output;
   EXPECT_NE(run.output.find("FAIL " + std::string(kCase)), std::string::npos) << run.output;
   // Only the edited clip moved.
   for (const char* other : {"anger_low_b", "anger_mid"}) {

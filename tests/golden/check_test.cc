@@ -50,6 +50,9 @@ TEST(CheckTest, AGoldenFindingFailsTheCheck) {
   auto moved = ThreeGestures();
   moved["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms, still tight
   moved["gestures"][2]["delta_ms"] = -40.0;
+  // No frame stroke there, so the two witnesses cannot disagree (CheckTest.WitnessesApartFailTheCheck).
+  moved["gestures"][2]["frame_stroke_ms"] = nullptr;
+  moved["gestures"][2]["frame_delta_ms"] = nullptr;
   const std::string actual = WriteReport(dir, "actual.json", moved);
   const std::string golden = WriteReport(dir, "golden.json", ThreeGestures());
   const CheckResult r = RunCheck({.input = actual, .golden = golden});
@@ -61,6 +64,34 @@ TEST(CheckTest, AGoldenFindingFailsTheCheck) {
       << text;
   EXPECT_TRUE(text.ends_with("result: FAIL (1 golden findings)\n")) << text;
   EXPECT_TRUE(RunCheck({.input = actual, .golden = golden, .tolerance_ms = 40.0}).pass());
+}
+
+// The frame and simulated strokes of a gesture further apart than a frame period (by default) fail the check,
+// named with both times; --max-disagreement-ms moves the limit.
+TEST(CheckTest, WitnessesApartFailTheCheck) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  auto apart = ThreeGestures();
+  apart["gestures"][1]["frame_stroke_ms"] = 740.0;  // the simulation says 700.0
+  apart["gestures"][1]["frame_delta_ms"] = -260.0;
+  const std::string input = WriteReport(dir, "apart.json", apart);
+  const CheckResult r = RunCheck({.input = input});
+  EXPECT_EQ(r.disagreeing, std::vector<int>{1});
+  EXPECT_NEAR(r.max_disagreement_ms, 33.4, 1e-9);
+  EXPECT_FALSE(r.pass());
+  const std::string text = FormatCheck(r);
+  EXPECT_NE(text.find("FAIL 'wave' (word 2, clip joy_mid): the frames put the stroke at 740.0 ms, the simulation at "
+                      "700.0 ms: 40.0 ms apart, more than 33.4 ms\n"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(text.ends_with("result: FAIL (1 sim/frame disagreements)\n")) << text;
+  EXPECT_TRUE(RunCheck({.input = input, .max_disagreement_ms = 40.0}).pass());
+  try {
+    RunCheck({.input = input, .max_disagreement_ms = -1.0});
+    FAIL() << "expected golden.params";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "golden.params");
+    EXPECT_EQ(e.where().field, "max_disagreement_ms");
+  }
 }
 
 TEST(CheckTest, TableAndSummaryLines) {

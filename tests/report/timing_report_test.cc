@@ -211,6 +211,7 @@ TEST(TimingReportTest, VideoSectionRoundTrip) {
   EXPECT_FALSE(TimingReportToJson(ParseTimingReport(ThreeGestures().dump(), "t.json")).contains("video"));
   for (bool pass : {true, false}) {
     nlohmann::json doc = ThreeGestures();
+    doc["summary"]["frames_unmeasured"] = 0;
     doc["video"] = fixture::VideoSection(pass);
     doc["video"]["audio_correlation"] = nullptr;  // a silent speech.wav
     const TimingReport r = ParseTimingReport(doc.dump(2), "t.json");
