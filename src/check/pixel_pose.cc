@@ -74,7 +74,7 @@ void PixelPose::CheckSize(const image::LabelImage& labels) const {
 }
 
 PixelPose PixelPose::Calibrate(const PixelParts& parts, sim::SimState& state, const LabelRenderer& render,
-                               const PixelPoseParams& params) {
+                               const PixelPoseParams& params, const std::vector<bool>& skip) {
   PixelPose pose;
   pose.params_ = params;
   const std::vector<sim::Joint>& joints = state.model().joints();
@@ -100,7 +100,7 @@ PixelPose PixelPose::Calibrate(const PixelParts& parts, sim::SimState& state, co
   for (size_t j = 0; j < joints.size(); ++j)
     pose.pose_moved_pixels_.push_back(parts.MovedPixels(m, static_cast<int>(j)));
 
-  // The image Jacobian by central differences about the pose.
+  // The image Jacobian by finite differences about the pose.
   auto features_of = [&](const image::LabelImage& labels) {
     pose.CheckSize(labels);
     return pose.Features(parts.Measure(labels));
@@ -109,15 +109,20 @@ PixelPose PixelPose::Calibrate(const PixelParts& parts, sim::SimState& state, co
   const auto n = static_cast<Eigen::Index>(joints.size());
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(features, n);
   for (Eigen::Index j = 0; j < n; ++j) {
+    if (static_cast<size_t>(j) < skip.size() && skip[static_cast<size_t>(j)]) continue;
     const sim::Joint& joint = joints[static_cast<size_t>(j)];
     const double q0 = pose.pose_[static_cast<size_t>(j)];
     const double probe = joint.type == sim::JointType::kRevolute ? params.probe_rad : params.probe_m;
     state.SetJointPosition(joint.name, q0 + probe);
     const double q_plus = state.JointPosition(joint.name);
     const std::vector<double> plus = features_of(render(state));
-    state.SetJointPosition(joint.name, q0 - probe);
-    const double q_minus = state.JointPosition(joint.name);
-    const std::vector<double> minus = features_of(render(state));
+    double q_minus = q0;
+    std::vector<double> minus = pose.pose_features_;
+    if (params.central_differences) {
+      state.SetJointPosition(joint.name, q0 - probe);
+      q_minus = state.JointPosition(joint.name);
+      minus = features_of(render(state));
+    }
     state.SetJointPosition(joint.name, q0);
     if (!(q_plus - q_minus > 0.0)) continue;  // a joint with no range cannot be probed
     for (Eigen::Index f = 0; f < features; ++f) {
@@ -189,6 +194,10 @@ PixelWitness CalibratePixelWitness(const sim::SimModel& model, const std::vector
   };
   reset();
   PixelPose rest = PixelPose::Calibrate(parts, state, render, params.pose);
+  std::vector<bool> unseen;
+  for (size_t j = 0; j < model.joints().size(); ++j) {
+    unseen.push_back(!rest.visible(static_cast<int>(j)));
+  }
   std::map<std::string, PixelPose> by_clip;
   for (const animation::ClipPtr& clip : clips) {
     if (by_clip.count(clip->name()) > 0) continue;
@@ -197,7 +206,7 @@ PixelWitness CalibratePixelWitness(const sim::SimModel& model, const std::vector
     for (size_t i = 0; i < clip->tracks().size(); ++i) {
       state.SetJointPosition(clip->tracks()[i].joint, sample.values[i]);
     }
-    PixelPose pose = PixelPose::Calibrate(parts, state, render, params.pose);
+    PixelPose pose = PixelPose::Calibrate(parts, state, render, params.pose, unseen);
     // Can the model read the top of this clip's stroke, where the arrival is decided? The pose a band below the
     // stroke (every track moved back toward rest by band_share of its way there) must read as that much lower.
     const int stroke = model.JointIndex(clip->stroke_joint());

@@ -60,7 +60,9 @@ class PixelParts {
 struct PixelPoseParams {
   double probe_rad = 0.05;  // a hinge is probed this far each way
   double probe_m = 0.003;   // a slide this far
-  int min_pixels = 4;       // a part seen by fewer pixels at the pose gives no features
+  // Probe each way (2 renders per joint) or only forward (1: half the calibration's cost).
+  bool central_differences = true;
+  int min_pixels = 4;  // a part seen by fewer pixels at the pose gives no features
   // A joint whose probe moves its parts by less than this many pixels cannot be seen from the camera at this
   // size: its stroke is reported as not visible instead of timed from noise.
   double visible_probe_px = 0.2;
@@ -74,10 +76,11 @@ class PixelPose {
  public:
   using LabelRenderer = std::function<image::LabelImage(sim::SimState& state)>;
 
-  // Calibrates about the pose `state` holds (the state is probed and put back). Throws Error "check.pixel_pose"
-  // when the render shows no part of the robot or the label images change size.
+  // Calibrates about the pose `state` holds (the state is probed and put back). Joints `skip` says are not seen
+  // (a model about another pose found so) are not probed: their columns stay zero. Throws Error
+  // "check.pixel_pose" when the render shows no part of the robot or the label images change size.
   static PixelPose Calibrate(const PixelParts& parts, sim::SimState& state, const LabelRenderer& render,
-                             const PixelPoseParams& params = {});
+                             const PixelPoseParams& params = {}, const std::vector<bool>& skip = {});
 
   // Joint `joint`'s position (rad or m; an index into SimModel::joints()) that best explains the moments.
   double Estimate(const PartMoments& moments, int joint) const;
@@ -143,7 +146,9 @@ struct PixelWitnessParams {
 };
 
 // Calibrates about the rest pose and each clip's stroke pose (the rest pose with every track of the clip set to
-// its value at the clip's stroke sync point): 2 * joints + 1 label renders per pose (19 for Haru). Throws what
+// its value at the clip's stroke sync point): 2 * joints + 1 label renders for the rest pose (19 for Haru), and
+// for a clip's pose 2 per joint the rest pose's model sees (PixelPose::visible; 15 for
+// Haru at 160x120: an eye's roll about its own axis shows no pixel). Throws what
 // PixelPose::Calibrate throws, and Error "sim.unknown_joint" for a clip track the robot does not have.
 PixelWitness CalibratePixelWitness(const sim::SimModel& model, const std::vector<animation::ClipPtr>& clips,
                                    const PixelPose::LabelRenderer& render, const PixelWitnessParams& params = {});

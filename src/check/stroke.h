@@ -1,5 +1,6 @@
-// Module check: when strokes really happen (the simulation and a pixel witness of the frames), the delivered video read back; lag calibration.
-// When does a gesture's stroke really happen? Two independent measurements of the played motion, one rule:
+// Module check: when strokes really happen (the simulation and a pixel witness of the frames), the delivered video read
+// back; lag calibration. When does a gesture's stroke really happen? Two independent measurements of the played motion,
+// one rule:
 //  - from the simulation: the stroke joint's displacement from the rest pose, in the direction of the clip's
 //    stroke (a nod down peaks at its lowest point, whatever the wind-up before it);
 //  - from the rendered frames: the same displacement as the pixels show it (check/pixel_pose.h: estimated from

@@ -87,6 +87,17 @@ double StrokeMeter::SimStroke(const SimWindow& w) const {
   return StrokeInstant(w.times, value, w.window);
 }
 
+bool StrokeMeter::WantsLabels(double t) const {
+  if (!params_.pixel_witness) return false;
+  if (!frame_reference_known_) return true;
+  // The window's frames and the one before it (an arrival at the window's start is interpolated from it):
+  // 50 ms covers a frame period down to 20 fps.
+  for (const SimWindow& w : sim_) {
+    if (t >= w.window.begin_s - 0.05 - 1e-9 && t <= w.window.end_s + 1e-9) return true;
+  }
+  return false;
+}
+
 void StrokeMeter::OnLabels(double t, const image::LabelImage& labels) {
   if (!params_.pixel_witness) return;
   const PixelWitness& witness = *params_.pixel_witness;

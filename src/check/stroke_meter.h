@@ -55,6 +55,8 @@ class StrokeMeter : public render::PlaybackObserver {
   StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::SimModel& model, StrokeMeterParams params = {});
 
   void OnStep(const sim::SimState& state) override;
+  // The frames it measures: the rest frame (and those before it), those in a window and within 50 ms before one.
+  bool WantsLabels(double t) const override;
   void OnLabels(double t, const image::LabelImage& labels) override;
   void OnFrame(double t, const image::Image& frame) override;
   void OnEnd() override;

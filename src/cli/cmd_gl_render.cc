@@ -78,17 +78,19 @@ void RunRender(const RenderJobOptions& o) {
   // The two witnesses within one frame period (0.1 ms for the report's rounding), as `gesture check` judges it.
   const std::vector<int> apart = report::GesturesDisagreeing(out.report, s.frame_period_ms + 0.1);
   if (s.max_sim_frame_disagreement_ms || s.frames_unmeasured > 0) {
-    std::printf("frame witness: max %.1f ms from the simulation, %zu more than a frame apart, %d without a frame "
-                "stroke (timing.json frame_reason)\n",
-                s.max_sim_frame_disagreement_ms.value_or(0.0), apart.size(), s.frames_unmeasured);
+    std::printf(
+        "frame witness: max %.1f ms from the simulation, %zu more than a frame apart, %d without a frame "
+        "stroke (timing.json frame_reason)\n",
+        s.max_sim_frame_disagreement_ms.value_or(0.0), apart.size(), s.frames_unmeasured);
   }
   if (o.strict && (!s.pass || !apart.empty())) {
     std::fflush(stdout);
-    throw ExitCode{1, !s.pass ? "timing check failed: a stroke is outside the lenient band or the video failed its "
-                                "check (--strict); see timing.json"
-                              : "timing check failed: the frame and simulated strokes of " +
-                                    std::to_string(apart.size()) + " gesture(s) are more than a frame apart "
-                                    "(--strict); see timing.json"};
+    throw ExitCode{1, !s.pass
+                          ? "timing check failed: a stroke is outside the lenient band or the video failed its "
+                            "check (--strict); see timing.json"
+                          : "timing check failed: the frame and simulated strokes of " + std::to_string(apart.size()) +
+                                " gesture(s) are more than a frame apart "
+                                "(--strict); see timing.json"};
   }
 }
 

@@ -59,8 +59,9 @@ std::string FormatGestureTable(const report::TimingReport& report) {
   for (const report::MeasuredStroke& g : report.gestures) {
     const report::PlannedStroke& p = g.planned;
     // A missing frame stroke shows its reason's first letters (docs/timing-checks.md, frame_reason).
-    const std::string frame = g.frame_stroke_ms ? Printf("%9.1f", *g.frame_stroke_ms)
-                                                : Printf("%9s", g.frame_reason.empty() ? "-" : g.frame_reason.substr(0, 9).c_str());
+    const std::string frame = g.frame_stroke_ms
+                                  ? Printf("%9.1f", *g.frame_stroke_ms)
+                                  : Printf("%9s", g.frame_reason.empty() ? "-" : g.frame_reason.substr(0, 9).c_str());
     out += Printf("%4d  %s %s %9.1f %9.1f %9.1f %s %+8.1f  %s\n", p.word_index, PadRight(p.word, 16).c_str(),
                   PadRight(p.clip, 14).c_str(), p.word_onset_ms, p.planned_stroke_ms, g.sim_stroke_ms, frame.c_str(),
                   g.delta_ms, std::string(report::BandName(g.band)).c_str());
@@ -109,9 +110,10 @@ std::string FormatCheck(const CheckResult& r) {
   int measured = 0;
   for (const report::MeasuredStroke& g : r.report.gestures) measured += g.frame_stroke_ms ? 1 : 0;
   if (measured > 0 || r.report.summary.frames_unmeasured > 0) {
-    out += Printf("witnesses (frame vs simulation, at most %.1f ms apart): %d measured, %d without a frame stroke: %s\n",
-                  r.max_disagreement_ms, measured, r.report.summary.frames_unmeasured,
-                  r.disagreeing.empty() ? "PASS" : Printf("FAIL, %zu apart", r.disagreeing.size()).c_str());
+    out +=
+        Printf("witnesses (frame vs simulation, at most %.1f ms apart): %d measured, %d without a frame stroke: %s\n",
+               r.max_disagreement_ms, measured, r.report.summary.frames_unmeasured,
+               r.disagreeing.empty() ? "PASS" : Printf("FAIL, %zu apart", r.disagreeing.size()).c_str());
   }
   const std::string band(report::RequiredBandName(r.params.band));
   out += Printf("band %s (%s): %s\n", band.c_str(), BandRule(r.report, r.params.band).c_str(),
@@ -130,10 +132,11 @@ std::string FormatCheck(const CheckResult& r) {
   }
   for (int i : r.disagreeing) {
     const report::MeasuredStroke& g = r.report.gestures[i];
-    out += Printf("FAIL '%s' (word %d, clip %s): the frames put the stroke at %.1f ms, the simulation at %.1f ms: "
-                  "%.1f ms apart, more than %.1f ms\n",
-                  g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), *g.frame_stroke_ms,
-                  g.sim_stroke_ms, std::abs(*g.frame_stroke_ms - g.sim_stroke_ms), r.max_disagreement_ms);
+    out += Printf(
+        "FAIL '%s' (word %d, clip %s): the frames put the stroke at %.1f ms, the simulation at %.1f ms: "
+        "%.1f ms apart, more than %.1f ms\n",
+        g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), *g.frame_stroke_ms, g.sim_stroke_ms,
+        std::abs(*g.frame_stroke_ms - g.sim_stroke_ms), r.max_disagreement_ms);
   }
   if (r.video_failed()) {
     for (const std::string& failure : r.report.video->failures) out += "FAIL video: " + failure + "\n";

@@ -30,7 +30,7 @@ struct CheckResult {
   CheckParams params;
   std::string timing_path;  // the file read
   report::TimingReport report;
-  std::vector<int> outside_band;  // indices into report.gestures
+  std::vector<int> outside_band;     // indices into report.gestures
   double max_disagreement_ms = 0.0;  // the limit applied
   std::vector<int> disagreeing;      // indices of gestures whose witnesses disagree by more
   std::optional<report::TimingReport> golden;

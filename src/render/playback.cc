@@ -93,11 +93,17 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
         image::Image frame = renderer->Render(state);
-        image::LabelImage labels;
-        if (params.label_factor > 0) labels = renderer->RenderLabels(state, params.label_factor);
-        mark = Clock::now();
+        bool labelled = false;
         if (params.label_factor > 0) {
-          for (PlaybackObserver* o : observers) o->OnLabels(t, labels);
+          for (const PlaybackObserver* o : observers) labelled = labelled || o->WantsLabels(t);
+        }
+        image::LabelImage labels;
+        if (labelled) labels = renderer->RenderLabels(state, params.label_factor);
+        mark = Clock::now();
+        if (labelled) {
+          for (PlaybackObserver* o : observers) {
+            if (o->WantsLabels(t)) o->OnLabels(t, labels);
+          }
         }
         if (params.frame_motion) {
           image::Image small = image::Downscale(frame, kMotionDownscale);

@@ -31,7 +31,9 @@ class PlaybackObserver {
   virtual ~PlaybackObserver() = default;
   virtual void OnStep(const sim::SimState& /*state*/) {}                // the initial state, then each step
   virtual void OnFrame(double /*t*/, const image::Image& /*frame*/) {}  // each rendered frame, shown at t
-  // With PlaybackParams::label_factor > 0: the frame's segmentation (Renderer::RenderLabels), just before OnFrame.
+  // With PlaybackParams::label_factor > 0: the frame's segmentation (Renderer::RenderLabels), just before OnFrame,
+  // for the frames an observer wants it for (a segmentation render costs about half a draft frame).
+  virtual bool WantsLabels(double /*t*/) const { return false; }
   virtual void OnLabels(double /*t*/, const image::LabelImage& /*labels*/) {}
   virtual void OnEnd() {}  // after the last step
 };
@@ -64,7 +66,7 @@ struct PlaybackParams {
                                   // for long clips measure through a PlaybackObserver, check::StrokeMeter)
   bool record_trajectory = true;  // false: PlaybackResult::trajectory stays empty (observers see each step)
   bool frame_motion = false;      // fill PlaybackResult::frame_motion (one more downscale per frame)
-  int label_factor = 0;           // > 0: a segmentation render per frame at the frame size / this, to observers
+  int label_factor = 0;           // > 0: a segmentation render at the frame size / this, to observers that want it
   VideoEncoding encoding;         // x264 settings and the writer queue for video_path
   // A renderer made beforehand (e.g. on another thread while the job schedules, Renderer::WarmUpAndRelease),
   // used instead of making one from render_params; not owned. Its size must be render_params' size.

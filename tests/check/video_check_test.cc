@@ -90,18 +90,19 @@ Render MakeRender(const std::string& dir, const std::string& preset) {
   // The stroke frames are those the pixel witness picks, as in a render.
   const auto witness = std::make_shared<const PixelWitness>(
       CalibratePixelWitness(model, {}, [&](sim::SimState& s) { return renderer.RenderLabels(s, kFactor); }));
-  StrokeMeter meter(planned, model, {.pixel_witness = witness, .thumbnail_factor = kFactor, .keep_stroke_frames = true});
+  StrokeMeter meter(planned, model,
+                    {.pixel_witness = witness, .thumbnail_factor = kFactor, .keep_stroke_frames = true});
   render::PlaybackParams params{.duration_s = 2.0, .fps = kFps, .video_path = r.video, .audio_path = r.wav};
   params.encoding = render::EncodingOf(render::Quality::kDraft);
   params.encoding.preset = preset;
   params.label_factor = kFactor;
   params.renderer = &renderer;
-  const render::PlaybackResult played =
-      render::Play(model, params, renderer.params(),
-                   [&](double t, render::MotionCommand& command) {
-                     command.targets[static_cast<size_t>(neck)] = Nod(t * 1000.0, 600.0) + Nod(t * 1000.0, 1400.0);
-                   },
-                   {&meter});
+  const render::PlaybackResult played = render::Play(model, params, renderer.params(),
+                                                     [&](double t, render::MotionCommand& command) {
+                                                       command.targets[static_cast<size_t>(neck)] =
+                                                           Nod(t * 1000.0, 600.0) + Nod(t * 1000.0, 1400.0);
+                                                     },
+                                                     {&meter});
   r.frames = played.frames;
   for (size_t i = 0; i < planned.size(); ++i) {
     r.thumbnails.push_back(*meter.stroke_frame(i));
