@@ -1,13 +1,12 @@
-// Module check: when strokes really happen (the simulation and a pixel witness of the frames), the delivered video read
-// back; lag calibration. When does a gesture's stroke really happen? Two independent measurements of the played motion,
-// one rule:
+// Module check: when strokes really happen (simulation, pixel witness), the delivered video read back; lag calibration.
+// When does a gesture's stroke really happen? Two independent measurements of the played motion, one rule:
 //  - from the simulation: the stroke joint's displacement from the rest pose, in the direction of the clip's
 //    stroke (a nod down peaks at its lowest point, whatever the wind-up before it);
 //  - from the rendered frames: the same displacement as the pixels show it (check/pixel_pose.h: estimated from
 //    segmentation images, never from the simulation state).
 // The stroke is when the displacement arrives at its extreme: the first moment, on the rise to its largest value
 // in the window, that it comes within StrokeWindow::top_share of that value (linear between samples). For a
-// nod that is a few ms before the turning point; for a stroke that holds its pose it is the arrival, where the
+// nod that is a little before its turning point; for a stroke that holds its pose it is the arrival, where the
 // bare maximum would fall anywhere on the hold (the actuator creeps by 1e-5 rad there, and the pixels not at all).
 // The bands a measured stroke is judged by are report/bands.h.
 #pragma once

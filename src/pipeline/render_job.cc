@@ -338,7 +338,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   stages.simulate += played.simulate_s;
   stages.render += played.render_s;
   stages.readback += played.readback_s;
-  stages.measure += played.observe_s;
+  stages.measure += played.observe_s + played.labels_s;  // the pixel witness's segmentation renders too
   stages.output += played.write_s;
   stages.encode_wait += played.encode_wait_s;
   stages.encode += played.encode_cpu_s;

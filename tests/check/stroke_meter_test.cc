@@ -65,7 +65,14 @@ TEST(StrokeMeterTest, TimesTheStrokeJointFromLabelImagesWithinAFrame) {
       {&meter});
   const report::TimingReport report = meter.Report(fps);
   ASSERT_EQ(report.gestures.size(), planned.size());
-  EXPECT_EQ(meter.frame_times_s().size(), playback.frame_times_s.size());
+  // Only the frames of the windows (and the rest frame) were segmented and measured.
+  EXPECT_LT(meter.frame_times_s().size(), playback.frame_times_s.size());
+  EXPECT_EQ(meter.frame_times_s().front(), 0.0);
+  for (const double t : meter.frame_times_s()) {
+    EXPECT_TRUE(std::find(playback.frame_times_s.begin(), playback.frame_times_s.end(), t) !=
+                playback.frame_times_s.end())
+        << t;
+  }
   for (size_t i = 0; i < report.gestures.size(); ++i) {
     const report::MeasuredStroke& m = report.gestures[i];
     ASSERT_TRUE(m.frame_stroke_ms.has_value()) << m.planned.word << ": " << m.frame_reason;
