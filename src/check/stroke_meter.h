@@ -2,7 +2,7 @@
 // trajectory nor its frames for it (docs/rendering.md, "Memory"). A render::PlaybackObserver that keeps
 //  - of the simulation: the stroke joint's samples inside each gesture's window (a window is at most
 //    search_before_ms + search_after_ms long, 275 samples at Haru's 2 ms step);
-//  - of the frames (with a PixelPose): per frame, the stroke joints' displacements estimated from the frame's
+//  - of the frames (with a PixelWitness): per frame, the stroke joints' displacements estimated from the frame's
 //    label image (check/pixel_pose.h), a few numbers; with keep_stroke_frames, the thumbnails of the frames an
 //    open (or the next) window may pick as its stroke frame, and the one each gesture picked.
 // It holds thumbnails for the span of the windows open at once and one per gesture: never one per frame.
@@ -38,7 +38,8 @@ struct StrokeMeterParams {
   std::shared_ptr<const PixelWitness> pixel_witness;
   int thumbnail_factor = 1;         // the kept stroke frames are the frames downscaled by this factor
   bool keep_stroke_frames = false;  // keep the thumbnail nearest each gesture's measured frame stroke
-  // In a frame of the window, fewer of the stroke joint's pixels than this share of those at rest: "occluded".
+  // In a frame of the window, fewer of the stroke joint's pixels than this share of those at its clip's stroke
+  // pose: "occluded".
   double min_visible_share = 0.25;
   // The arrival is decided within the top StrokeWindow::top_share of the stroke's excursion; when that band moves
   // the stroke joint's parts by less than this many pixels (PixelPose::separable_per_unit), the pixels cannot
