@@ -133,7 +133,6 @@ PixelPose PixelPose::Calibrate(const PixelParts& parts, sim::SimState& state, co
   for (Eigen::Index j = 0; j < n; ++j) {
     const double norm = jacobian.col(j).norm();
     const sim::Joint& joint = joints[static_cast<size_t>(j)];
-    pose.column_norm_.push_back(norm);
     pose.probe_pixels_.push_back(norm * (joint.type == sim::JointType::kRevolute ? params.probe_rad : params.probe_m));
     largest = std::max(largest, norm * norm);
   }

@@ -90,14 +90,15 @@ class PixelPose {
   // enough to time it.
   double probe_pixels(int joint) const { return probe_pixels_[static_cast<size_t>(joint)]; }
   bool visible(int joint) const { return probe_pixels(joint) >= params_.visible_probe_px; }
-  double pixels_per_unit(int joint) const { return column_norm_[static_cast<size_t>(joint)]; }  // px/rad or px/m
-  // The part of that motion no other joint's can explain (1 / the norm of the joint's row of the solution): what
-  // the estimate of this joint can be read from.
+  // The part of the joint's pixel motion (px/rad or px/m) that no other joint's can explain (1 / the norm of the
+  // joint's row of the solution): what the estimate of this joint can be read from.
   double separable_per_unit(int joint) const { return separable_per_unit_[static_cast<size_t>(joint)]; }
   // Pixels of the parts the joint moves, in the pose's render.
   int pose_moved_pixels(int joint) const { return pose_moved_pixels_[static_cast<size_t>(joint)]; }
   int width() const { return width_; }
   int height() const { return height_; }
+  // Throws Error "check.pixel_pose" for a label image of another size than the calibration's.
+  void CheckSize(const image::LabelImage& labels) const;
   // For a clip's model: how the stroke joint's estimate reads the top band of the stroke (PixelWitnessParams::
   // band_share): its drop from the stroke pose to the band's pose over the true drop. 1 reads it exactly; far from
   // 1 the linear model cannot place the arrival. 1 for the rest pose's model.
@@ -108,7 +109,6 @@ class PixelPose {
                                             const LabelRenderer&, const PixelWitnessParams&);
   PixelPose() = default;
   std::vector<double> Features(const PartMoments& moments) const;
-  void CheckSize(const image::LabelImage& labels) const;
 
   PixelPoseParams params_;
   int width_ = 0, height_ = 0;
@@ -117,7 +117,7 @@ class PixelPose {
   std::vector<double> pose_features_;               // the features of the pose's own render
   std::vector<double> pose_;
   std::vector<double> solve_;  // joints x features, row-major: dq = solve (f - f(pose))
-  std::vector<double> probe_pixels_, column_norm_, separable_per_unit_;
+  std::vector<double> probe_pixels_, separable_per_unit_;
   std::vector<int> pose_moved_pixels_;
   double band_gain_ = 1.0;
 };

@@ -49,7 +49,7 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
   std::vector<double> displacement(trajectory.time_s.size());
   for (size_t i = 0; i < displacement.size(); ++i) {
     const double d = trajectory.position[i][column] - reference;
-    displacement[i] = window.direction == 0 ? std::abs(d) : window.direction * d;
+    displacement[i] = InStrokeDirection(d, window.direction);
   }
   return StrokeInstant(trajectory.time_s, displacement, window);
 }

@@ -11,6 +11,7 @@
 // The bands a measured stroke is judged by are report/bands.h.
 #pragma once
 
+#include <cmath>
 #include <string_view>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct StrokeWindow {
   int direction = 0;       // +1: the stroke is a maximum of the joint, -1: a minimum, 0: either (|displacement|)
   double top_share = 0.1;  // the stroke is the arrival within this share of the peak displacement; 0: the peak
 };
+
+// A displacement from rest as the stroke's direction counts it: direction * d, |d| for direction 0.
+inline double InStrokeDirection(double displacement, int direction) {
+  return direction == 0 ? std::abs(displacement) : direction * displacement;
+}
 
 // The stroke instant of a displacement signal (value[i] at times[i], increasing times, already in the stroke's
 // direction and measured from rest): the arrival rule above. Samples outside the window are only used to

@@ -82,7 +82,7 @@ double StrokeMeter::SimStroke(const SimWindow& w) const {
   std::vector<double> value(w.q.size());
   for (size_t i = 0; i < value.size(); ++i) {
     const double d = w.q[i] - reference_q_[w.column];
-    value[i] = w.window.direction == 0 ? std::abs(d) : w.window.direction * d;
+    value[i] = InStrokeDirection(d, w.window.direction);
   }
   return StrokeInstant(w.times, value, w.window);
 }
@@ -101,12 +101,7 @@ bool StrokeMeter::WantsLabels(double t) const {
 void StrokeMeter::OnLabels(double t, const image::LabelImage& labels) {
   if (!params_.pixel_witness) return;
   const PixelWitness& witness = *params_.pixel_witness;
-  if (labels.width != witness.rest().width() || labels.height != witness.rest().height()) {
-    throw Error("check.pixel_pose", "a " + std::to_string(labels.width) + "x" + std::to_string(labels.height) +
-                                        " label image against a calibration at " +
-                                        std::to_string(witness.rest().width()) + "x" +
-                                        std::to_string(witness.rest().height()));
-  }
+  witness.rest().CheckSize(labels);  // every model of a witness is calibrated at one size
   frame_times_s_.push_back(t);
   moments_.push_back(witness.parts().Measure(labels));
   for (size_t slot = 0; slot < slots_.size(); ++slot) {
@@ -148,9 +143,8 @@ void StrokeMeter::SetFrameReference(size_t index) {
 }
 
 double StrokeMeter::FrameValue(size_t gesture, size_t index) const {
-  const double d = estimate_[slot_of_gesture_[gesture]][index] - slots_[slot_of_gesture_[gesture]].reference;
-  const int direction = sim_[gesture].window.direction;
-  return direction == 0 ? std::abs(d) : direction * d;
+  const size_t slot = slot_of_gesture_[gesture];
+  return InStrokeDirection(estimate_[slot][index] - slots_[slot].reference, sim_[gesture].window.direction);
 }
 
 void StrokeMeter::ProcessFrame(size_t index, const Thumbnail& thumbnail) {

@@ -75,8 +75,8 @@ void RunRender(const RenderJobOptions& o) {
     std::printf("%d frames at %.0f fps, %.1f s rendering+encoding (%.1f fps)\n", out.frames, job.fps,
                 out.render_seconds, out.frames / std::max(1e-9, out.render_seconds));
   }
-  // The two witnesses within one frame period (0.1 ms for the report's rounding), as `gesture check` judges it.
-  const std::vector<int> apart = report::GesturesDisagreeing(out.report, s.frame_period_ms + 0.1);
+  // The two witnesses judged as `gesture check` judges them by default.
+  const std::vector<int> apart = report::GesturesDisagreeing(out.report, report::DefaultMaxDisagreementMs(out.report));
   if (s.max_sim_frame_disagreement_ms || s.frames_unmeasured > 0) {
     std::printf(
         "frame witness: max %.1f ms from the simulation, %zu more than a frame apart, %d without a frame "

@@ -43,8 +43,7 @@ CheckResult RunCheck(const CheckParams& params) {
     throw Error("golden.params", "the largest sim/frame disagreement must be >= 0 ms",
                 {.field = "max_disagreement_ms"});
   }
-  // A 0.1 ms allowance: the report's times are rounded to 0.1 ms, its frame period too.
-  r.max_disagreement_ms = params.max_disagreement_ms.value_or(r.report.summary.frame_period_ms + 0.1);
+  r.max_disagreement_ms = params.max_disagreement_ms.value_or(report::DefaultMaxDisagreementMs(r.report));
   r.disagreeing = report::GesturesDisagreeing(r.report, r.max_disagreement_ms);
   if (!params.golden.empty()) {
     r.golden = report::ReadTimingReport(params.golden);

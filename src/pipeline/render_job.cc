@@ -102,6 +102,9 @@ report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPosit
   return out;
 }
 
+// The stroke thumbnails and the pixel witness's label images are the frame downscaled by this: about 160 px wide.
+int ThumbnailFactor(const RenderJob& job) { return std::max(1, job.render.width / kThumbnailWidth); }
+
 // The delivered video.mp4 read back (check/video_check.h) against speech.wav, the playback's frame count and the
 // stroke thumbnails the meter kept.
 report::VideoCheck CheckVideo(const RenderJob& job, const std::string& dir, const check::StrokeMeter& meter,
@@ -113,7 +116,7 @@ report::VideoCheck CheckVideo(const RenderJob& job, const std::string& dir, cons
                                .width = job.render.width,
                                .height = job.render.height,
                                .expected_frames = frames,
-                               .thumbnail_factor = std::max(1, job.render.width / kThumbnailWidth)};
+                               .thumbnail_factor = ThumbnailFactor(job)};
   for (size_t i = 0; i < gestures; ++i) {
     if (const image::Image* frame = meter.stroke_frame(i)) {
       input.stroke_frames.push_back(
@@ -262,7 +265,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // thread exists). The job waits for it before the playback; that wait counts in `setup`.
   // The pixel witness's calibration (check/pixel_pose.h) renders there too: the rest pose and the stroke pose of
   // every clip the schedule can choose, each with its joints probed.
-  const int thumbnail_factor = std::max(1, job.render.width / kThumbnailWidth);
+  const int thumbnail_factor = ThumbnailFactor(job);
   std::shared_ptr<const check::PixelWitness> pixel_witness;
   std::future<std::unique_ptr<render::Renderer>> renderer_ready;
   if (job.video) {

@@ -73,6 +73,7 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
   std::vector<double> snapshots = params.snapshot_times;
   image::Image previous_small;  // the previous frame at kMotionDownscale, so each frame is downscaled once
   MotionCommand command;
+  std::vector<PlaybackObserver*> labelled;  // the observers that want this frame's segmentation
   command.targets.assign(model.joints().size(), 0.0);
   long next_frame = 0;
   double render_seconds = 0.0;
@@ -93,18 +94,16 @@ PlaybackResult Play(const sim::SimModel& model, const PlaybackParams& params, co
           renderer->SetGeomColor("right_eye_screen", *command.eye_color);
         }
         image::Image frame = renderer->Render(state);
-        bool labelled = false;
+        labelled.clear();
         if (params.label_factor > 0) {
-          for (const PlaybackObserver* o : observers) labelled = labelled || o->WantsLabels(t);
-        }
-        image::LabelImage labels;
-        if (labelled) labels = renderer->RenderLabels(state, params.label_factor);
-        mark = Clock::now();
-        if (labelled) {
           for (PlaybackObserver* o : observers) {
-            if (o->WantsLabels(t)) o->OnLabels(t, labels);
+            if (o->WantsLabels(t)) labelled.push_back(o);
           }
         }
+        image::LabelImage labels;
+        if (!labelled.empty()) labels = renderer->RenderLabels(state, params.label_factor);
+        mark = Clock::now();
+        for (PlaybackObserver* o : labelled) o->OnLabels(t, labels);
         if (params.frame_motion) {
           image::Image small = image::Downscale(frame, kMotionDownscale);
           result.frame_motion.push_back(previous_small.width > 0 ? image::CompareImages(previous_small, small).mean_abs

@@ -149,5 +149,7 @@ std::vector<int> GesturesOutsideBand(const TimingReport& report, RequiredBand re
 // Indices of the gestures whose frame stroke is more than max_ms from their simulated stroke (the two witnesses
 // disagree); a gesture without a frame stroke never counts.
 std::vector<int> GesturesDisagreeing(const TimingReport& report, double max_ms);
+// The default limit of that: one frame period, plus 0.1 ms for the file's rounding.
+inline double DefaultMaxDisagreementMs(const TimingReport& report) { return report.summary.frame_period_ms + 0.1; }
 
 }  // namespace gesture::report
