@@ -5,7 +5,7 @@
 # #include under src/ against it, and generates docs/architecture.md's module table from the same data
 # (cmake --build build --target module_table). Modules are added in this order.
 set(GESTURE_MODULES
-  core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics train
+  core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics beats train
   bench
   sim render check pipeline regress mapping batch
   cli)

@@ -45,6 +45,11 @@ const ClipPtr& Library::ChooseVariant(Emotion emotion, const std::string& bin, i
   return clips[static_cast<size_t>(first)];
 }
 
+const BeatStyle* Library::BeatStyleFor(Emotion emotion) const {
+  const size_t e = static_cast<size_t>(emotion);
+  return e < beat_styles_.size() && beat_styles_[e] ? &*beat_styles_[e] : nullptr;
+}
+
 double AmplitudeScale(const Clip& clip, const IntensityBin& bin, double intensity) {
   const auto& amplitude = clip.amplitude();
   if (!amplitude) return 1.0;
@@ -149,6 +154,75 @@ struct LibraryBuilder {
     return n;
   }
 
+  // "beats": emotion -> style (docs/animation-format.md "Beat styles"); an emotion left out plays no beats.
+  void ReadBeats(const json& beats) {
+    if (!beats.is_object()) return Add("library.type", "beats", "expected an object emotion -> beat style");
+    lib.beat_styles_.assign(kAllEmotions.size(), std::nullopt);
+    for (auto e = beats.begin(); e != beats.end(); ++e) {
+      const std::string field = "beats." + e.key();
+      Emotion emotion;
+      try {
+        emotion = ParseEmotion(e.key());
+      } catch (const Error& err) {
+        Add("library.value", field, err.message());
+        continue;
+      }
+      if (std::optional<BeatStyle> style = ReadBeatStyle(*e, field)) {
+        std::vector<Error> style_issues = ValidateBeatStyle(*style, robot, index_path, field);
+        if (style_issues.empty()) lib.beat_styles_[static_cast<size_t>(emotion)] = std::move(style);
+        issues.insert(issues.end(), style_issues.begin(), style_issues.end());
+      }
+    }
+    for (Emotion emotion : kAllEmotions)
+      if (!lib.beat_styles_[static_cast<size_t>(emotion)] && !beats.contains(EmotionName(emotion)))
+        notes.emplace_back("library.no_beats", "no beat style: this emotion plays no beat layer",
+                           Location{.file = index_path, .field = "beats." + std::string(EmotionName(emotion))});
+  }
+
+  std::optional<BeatStyle> ReadBeatStyle(const json& s, const std::string& field) {
+    if (!s.is_object()) return Add("library.type", field, "expected a beat style object"), std::nullopt;
+    BeatStyle style;
+    const std::pair<const char*, double*> numbers[] = {{"min_spacing_ms", &style.min_spacing_ms},
+                                                       {"min_strength", &style.min_strength},
+                                                       {"rebound", &style.rebound},
+                                                       {"min_scale", &style.min_scale},
+                                                       {"settle_ms", &style.settle_ms},
+                                                       {"max_gap_ms", &style.max_gap_ms}};
+    bool ok = true;
+    for (auto it = s.begin(); it != s.end(); ++it) {
+      const std::string f = field + "." + it.key();
+      if (it.key() == "joints") {
+        if (!it->is_object() || it->empty()) {
+          Add("library.type", f, "expected an object joint -> amplitude (rad, or m for a slide)"), ok = false;
+          continue;
+        }
+        for (auto j = it->begin(); j != it->end(); ++j) {
+          if (!j->is_number()) {
+            Add("library.type", f + "." + j.key(), "expected an amplitude (a number)"), ok = false;
+            continue;
+          }
+          style.joints.push_back({j.key(), j->get<double>()});
+        }
+        continue;
+      }
+      const auto n =
+          std::find_if(std::begin(numbers), std::end(numbers), [&](const auto& x) { return it.key() == x.first; });
+      if (n == std::end(numbers)) {
+        Add("library.unknown_field", f,
+            "unknown field (expected joints, min_spacing_ms, min_strength, rebound, min_scale, settle_ms, "
+            "max_gap_ms)");
+        ok = false;
+      } else if (!it->is_number()) {
+        Add("library.type", f, "expected a number"), ok = false;
+      } else {
+        *n->second = it->get<double>();
+      }
+    }
+    if (!s.contains("joints"))
+      Add("library.missing_field", field + ".joints", "required: joint -> amplitude"), ok = false;
+    return ok ? std::optional<BeatStyle>(std::move(style)) : std::nullopt;
+  }
+
   void Build(const std::string& text) {
     lib.source_ = index_path;
     lib.robot_ = robot;
@@ -162,8 +236,9 @@ struct LibraryBuilder {
     if (!doc.is_object()) return Add("library.type", "(document)", "expected an object");
     for (auto it = doc.begin(); it != doc.end(); ++it)
       if (it.key() != "$schema" && it.key() != "format" && it.key() != "name" && it.key() != "bins" &&
-          it.key() != "idle" && it.key() != "clips" && it.key() != "notes")
-        Add("library.unknown_field", it.key(), "unknown field (expected format, name, bins, idle, clips, notes)");
+          it.key() != "idle" && it.key() != "clips" && it.key() != "notes" && it.key() != "beats")
+        Add("library.unknown_field", it.key(),
+            "unknown field (expected format, name, bins, idle, clips, beats, notes)");
     // compared as JSON, not read with value(): a number there must be this error, not a bare type_error
     if (!doc.contains("format") || doc["format"] != kLibraryFormat)
       return Add("library.value", "format", std::string("expected \"format\": \"") + kLibraryFormat + "\"");
@@ -239,6 +314,7 @@ struct LibraryBuilder {
         }
       }
     }
+    if (doc.contains("beats")) ReadBeats(doc["beats"]);
     for (Emotion emotion : kAllEmotions) {
       for (size_t b = 0; b < lib.bins_.size(); ++b) {
         const auto& slot = lib.entries_[static_cast<size_t>(emotion)][b];

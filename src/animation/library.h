@@ -13,9 +13,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "animation/beat_style.h"
 #include "animation/clip.h"
 #include "animation/robot_limits.h"
 #include "core/emotion.h"
@@ -52,6 +54,8 @@ class Library {
   const ClipPtr& ChooseVariant(Emotion emotion, const std::string& bin, int word_index,
                                const std::string& previous_clip) const;
   const ClipPtr& idle() const { return idle_; }
+  // The emotion's beat style ("beats" section, docs/animation-format.md "Beat styles"); nullptr: no beats.
+  const BeatStyle* BeatStyleFor(Emotion emotion) const;
   const RobotLimits& robot() const { return robot_; }
   // Every distinct clip, idle first, then in index order.
   const std::vector<ClipPtr>& all_clips() const { return all_clips_; }
@@ -63,6 +67,7 @@ class Library {
   std::vector<IntensityBin> bins_;
   std::vector<std::vector<std::vector<ClipPtr>>> entries_;  // [emotion][bin] -> clips
   ClipPtr idle_;
+  std::vector<std::optional<BeatStyle>> beat_styles_;  // [emotion]; empty without a "beats" section
   RobotLimits robot_;
   std::vector<ClipPtr> all_clips_;
 };
@@ -87,7 +92,8 @@ struct LibraryReport {
   size_t variant_count = 0;             // clips listed over all entries (each (emotion, bin, clip) once)
   std::vector<std::string> clip_files;  // every clip file the index names (normalized paths), valid or not
   // Remarks that are not problems (LoadLibrary accepts them): "library.single_variant" for each emotion x bin with
-  // only one clip (every gesture of that bin looks the same).
+  // only one clip (every gesture of that bin looks the same); "library.no_beats" for each emotion a "beats" section
+  // leaves out (it plays no beat layer).
   std::vector<Error> notes;
 };
 // Same checks as LoadLibrary, but collects every problem instead of stopping at the first (gesture lint).

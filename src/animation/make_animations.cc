@@ -318,6 +318,28 @@ Clip MakeIdle() {
 
 }  // namespace
 
+// The beat layer's styles (docs/animation-format.md, "Beat styles"): high arousal (anger, joy, surprise, fear)
+// larger and quicker, sadness small and slow, neutral between; contempt and disgust tilt to one side (a rebound
+// of the same sign: the head comes back only part of the way).
+json BeatStyles() {
+  auto style = [](json joints, double spacing_ms, double min_strength, double rebound, double settle_ms) {
+    return json{{"joints", std::move(joints)},  {"min_spacing_ms", spacing_ms},
+                {"min_strength", min_strength}, {"rebound", rebound},
+                {"settle_ms", settle_ms},       {"max_gap_ms", std::max(900.0, 2.0 * settle_ms)}};
+  };
+  return {
+      {"anger", style({{"neck_pitch", 0.09}, {"base_yaw", 0.025}}, 260, 0.15, -0.6, 160)},
+      {"joy", style({{"neck_pitch", 0.07}, {"neck_roll", 0.035}}, 280, 0.15, -0.7, 170)},
+      {"surprise",
+       style({{"neck_pitch", -0.07}, {"left_eye_stroke", 0.004}, {"right_eye_stroke", 0.004}}, 300, 0.2, -0.6, 180)},
+      {"fear", style({{"neck_pitch", 0.05}, {"base_yaw", -0.02}}, 260, 0.2, -0.8, 150)},
+      {"neutral", style({{"neck_pitch", 0.05}}, 380, 0.25, -0.5, 220)},
+      {"sadness", style({{"neck_pitch", 0.025}}, 650, 0.35, -0.3, 380)},
+      {"contempt", style({{"neck_roll", 0.06}, {"neck_pitch", -0.025}}, 450, 0.3, 0.35, 260)},
+      {"disgust", style({{"neck_roll", -0.05}, {"base_yaw", -0.03}}, 420, 0.3, 0.4, 240)},
+  };
+}
+
 int main(int argc, char** argv) {
   if (argc != 3) {
     std::cerr << "usage: gesture_make_animations OUT_DIR URDF\n";
@@ -358,6 +380,7 @@ int main(int argc, char** argv) {
         files.push_back(clip.name() + ".json");
       }
     }
+    index["beats"] = BeatStyles();
     // keep the index in the designs' order (nlohmann sorts object keys; that is fine and deterministic)
     gesture::WriteFileAtomic(out + "/library.json", Pretty(index));
     if (failures) {

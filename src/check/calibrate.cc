@@ -1,6 +1,11 @@
 #include "check/calibrate.h"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "check/stroke.h"
+#include "core/error.h"
 #include "render/playback.h"
 
 namespace gesture::check {
@@ -38,6 +43,46 @@ std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, con
     lag[clip->name()] = MeasureClipStrokeLag(model, *clip, params);
   }
   return lag;
+}
+
+double MeasureBeatLag(const sim::SimModel& model, const animation::BeatStyle& style, const BeatLagParams& params) {
+  std::vector<animation::BeatInstant> instants;
+  const double first_ms = 1000.0 * params.lead_in_s + style.settle_ms;
+  for (int k = 0; k < params.beats; ++k) instants.push_back({.time_ms = first_ms + k * style.min_spacing_ms});
+  const animation::BeatCurve curve = animation::BuildBeatCurve(style, instants);
+  std::vector<int> joints;
+  for (const animation::BeatJoint& b : style.joints) joints.push_back(model.JointIndex(b.joint));
+  const double end_s = (instants.back().time_ms + style.settle_ms) / 1000.0 + params.tail_s;
+  const auto result =
+      render::Play(model, {.duration_s = end_s, .render = false}, {}, [&](double t, render::MotionCommand& command) {
+        std::fill(command.targets.begin(), command.targets.end(), 0.0);
+        const double w = curve.WeightAt(1000.0 * t);
+        for (size_t k = 0; k < joints.size(); ++k)
+          command.targets[static_cast<size_t>(joints[k])] = w * style.joints[k].amplitude;
+      });
+  const sim::Trajectory& tr = result.trajectory;
+  std::vector<int> columns;
+  for (const animation::BeatJoint& b : style.joints) columns.push_back(tr.JointColumn(b.joint));
+  auto speed = [&](size_t i) {
+    double s = 0.0;
+    for (size_t k = 0; k < columns.size(); ++k)
+      s += std::abs(tr.velocity[i][static_cast<size_t>(columns[k])] / style.joints[k].amplitude);
+    return s;
+  };
+  double sum = 0.0;
+  for (const animation::BeatInstant& b : instants) {
+    const double half = 0.5 * style.min_spacing_ms;
+    double best = 1e300, best_ms = -1.0;
+    for (size_t i = 0; i < tr.time_s.size(); ++i) {
+      const double t_ms = 1000.0 * tr.time_s[i];
+      if (t_ms < b.time_ms - half || t_ms > b.time_ms + half) continue;
+      if (const double s = speed(i); s < best) best = s, best_ms = t_ms;
+    }
+    if (best_ms < 0.0)
+      throw Error("check.beat_lag", "the beat at " + std::to_string(b.time_ms) + " ms shows no turn in the simulation");
+    sum += best_ms - b.time_ms;
+  }
+  return sum / static_cast<double>(instants.size());
 }
 
 }  // namespace gesture::check

@@ -34,4 +34,17 @@ double MeasureClipStrokeLag(const sim::SimModel& model, const animation::Clip& c
 std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, const animation::Library& library,
                                                  const CalibrationParams& params = {});
 
+struct BeatLagParams {
+  int beats = 8;           // beats played, min_spacing_ms apart, strength 1
+  double lead_in_s = 0.5;  // home pose before the first
+  double tail_s = 0.6;     // after the last one's settle
+};
+
+// How much later than commanded the robot's motion turns on a beat of `style` (the beat layer's actuator lag,
+// docs/scheduling.md "Beat layer"): the style's beats played alone; at each, the minimum of the summed speed of
+// the style's joints (each divided by its amplitude) nearest the key, within half the spacing; the mean of those
+// minus the keys, in ms. Throws Error "sim.unknown_joint" for a joint the model does not have, "check.beat_lag"
+// when a beat shows no turn.
+double MeasureBeatLag(const sim::SimModel& model, const animation::BeatStyle& style, const BeatLagParams& params = {});
+
 }  // namespace gesture::check

@@ -23,6 +23,7 @@ struct RenderJobOptions {
   bool no_video = false;
   bool no_lag_compensation = false;
   bool no_coarticulation = false;
+  bool no_beats = false;
   bool strict = false;
   std::string compare;     // a second mapping: render both on the same speech and predictions
   std::string stats_json;  // speed figures (docs/rendering.md, "Stage times")
@@ -34,6 +35,7 @@ struct RenderJobOptions {
     out.lag_compensation = !no_lag_compensation;
     out.coarticulate = !no_coarticulation;
     out.video = !no_video;
+    out.beats = !no_beats;
     render.ApplyTo(out);
     out.keep_stroke_frames = false;  // only regress and grid use them; a long render stays flat in memory
     return out;
@@ -136,6 +138,9 @@ void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
   command.add_flag("--no-coarticulation", o.no_coarticulation,
                    "Drop the weaker of two overlapping gestures instead of blending one stroke into the next "
                    "(docs/scheduling.md, rule 5)");
+  command.add_flag("--no-beats", o.no_beats,
+                   "Play the iconic gestures over the idle layer only, without the beat layer that moves the head "
+                   "on the speech's rhythm (docs/scheduling.md, \"Beat layer\")");
   command
       .add_option("--compare", o.compare,
                   "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "

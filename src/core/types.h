@@ -26,4 +26,12 @@ struct WordPrediction {
   double intensity = 0.0;              // predicted gesture intensity, 0..1
 };
 
+// A moment of the speech where a rhythmic beat can land (beats module output, schedule input).
+struct BeatEvent {
+  double time_ms = 0.0;   // from the start of the audio
+  double strength = 0.0;  // 0..1: how strongly the speech marks it
+  std::string source;     // "onset" (audio onset), "stress" (a stressed syllable), "word" (a word onset)
+  int word_index = -1;    // the word it falls in; -1 in a pause
+};
+
 }  // namespace gesture

@@ -26,6 +26,7 @@
 #include "interchange/bvh.h"
 #include "interchange/joint_trajectory_json.h"
 #include "pipeline/lag_calibration.h"
+#include "pipeline/speech_beats.h"
 #include "pipeline/staging.h"
 #include "pipeline/trajectory_streams.h"
 #include "pipeline/verified_timeline.h"
@@ -70,21 +71,10 @@ const std::vector<std::string> kKnownOutputs = {
 // BEAT/EMAGE Beat Consistency and AIST++ BeatAlign of the speech against the simulated motion of the revolute
 // joints (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the revolute joints at
 // 60 fps (TrajectoryStreams), which the scores resample at their 30 and 60 fps as they would every step.
-report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositions& motion, bool progress) {
+report::SyncSummary MeasureSync(const MonoAudio& audio, const SampledPositions& motion, bool progress) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<float> mono;
-  int sample_rate = 0;
-  {  // the 16-bit samples are released before the onset detection allocates its spectrogram
-    const speech::WavAudio wav = speech::DecodeWav(wav_bytes, "speech.wav");
-    const int channels = std::max(1, wav.info.channels);
-    sample_rate = wav.info.sample_rate;
-    mono.resize(wav.samples.size() / static_cast<size_t>(channels));
-    for (size_t i = 0; i < mono.size(); ++i) {
-      double sum = 0.0;
-      for (int c = 0; c < channels; ++c) sum += wav.samples[i * static_cast<size_t>(channels) + static_cast<size_t>(c)];
-      mono[i] = static_cast<float>(sum / channels / 32768.0);
-    }
-  }
+  const std::vector<float>& mono = audio.samples;
+  const int sample_rate = audio.sample_rate;
   const sync::SyncScores scores =
       sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
   report::SyncSummary out{.beat_consistency = scores.beat_consistency,
@@ -260,6 +250,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   schedule_params.coarticulate = job.coarticulate;
   schedule_params.audio_end_ms = prepared.speech.duration_ms;
   schedule_params.overrides = prepared.overrides;
+  schedule_params.beats = job.beats;
+  // The samples are not kept through the playback (docs/rendering.md, "Memory"): decoded again for the scores.
+  if (job.beats)
+    schedule_params.beat_events =
+        SpeechBeatEvents(DecodeMono(prepared.wav_bytes), prepared.speech.words, prepared.stresses);
   // The GL context, MuJoCo's render context, the static background and llvmpipe's shaders (the first frame) are
   // made on another thread while this one calibrates and schedules (espeak-ng forked in stage 1, before any GL
   // thread exists). The job waits for it before the playback; that wait counts in `setup`.
@@ -282,6 +277,8 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // The lags of the clips this emotion and these marks can play (the timeline is that of the whole library's).
   if (job.lag_compensation) {
     schedule_params.stroke_lag_ms = CalibrateJobClips(model, library, job.emotion, prepared.overrides);
+    if (const animation::BeatStyle* style = library.BeatStyleFor(job.emotion); style && job.beats)
+      schedule_params.beat_lag_ms = check::MeasureBeatLag(model, *style);
   }
   stages.calibrate += lap.Lap();
   const VerifiedTimeline verified =
@@ -294,6 +291,14 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
     std::fprintf(stderr, "[schedule] %zu gestures, %zu dropped (%zu after %d blend check%s in the simulation)\n",
                  timeline.gestures().size(), timeline.dropped().size(), verified.unreachable.size(), verified.rounds,
                  verified.rounds == 1 ? "" : "s");
+    const schedule::BeatLayer& beats = timeline.beat_layer();
+    if (!job.beats) std::fprintf(stderr, "[beats] off (--no-beats)\n");
+    else if (!library.BeatStyleFor(job.emotion))
+      std::fprintf(stderr, "[beats] none: the mapping has no beat style for %s\n",
+                   std::string(EmotionName(job.emotion)).c_str());
+    else
+      std::fprintf(stderr, "[beats] %zu beats on %zu speech events (%d inside iconic gestures), lag %.1f ms\n",
+                   beats.beats().size(), schedule_params.beat_events.size(), beats.suppressed(), beats.lag_ms());
   }
   stages.schedule += lap.Lap();
 
@@ -349,7 +354,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   lap.Lap();
 
   out.report = meter.Report(job.fps);
-  out.report.summary.sync = MeasureSync(prepared.wav_bytes, streams.sync_positions(), job.progress);
+  out.report.summary.sync = MeasureSync(DecodeMono(prepared.wav_bytes), streams.sync_positions(), job.progress);
   if (video_check) {
     out.report.video = CheckVideo(job, dir, meter, out.report.gestures.size(), result.frames, *video_check);
     out.report.summary.pass = report::TimingReportPasses(out.report);

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "animation/library.h"
+#include "beats/beat_events.h"
 #include "check/measure.h"
 #include "core/emotion.h"
 #include "core/types.h"
@@ -57,6 +58,7 @@ struct RenderJob {
   bool lag_compensation = true;  // start clips earlier by their calibrated actuator lag (docs/scheduling.md)
   bool coarticulate = true;      // blend close gestures instead of dropping one (docs/scheduling.md, rule 5)
   bool video = true;             // false: simulate and measure only (no frames, no video, no contact sheet)
+  bool beats = true;             // the beat layer under the iconic gestures (docs/scheduling.md, "Beat layer")
   render::RenderParams render;   // size, camera, quality
   double fps = 30.0;
   bool progress = true;  // progress lines on stderr
@@ -80,8 +82,9 @@ struct PreparedInputs {
   // (forced clip or bin, per-word lead, forced gestures win overlaps). A caller that replaces the predictions
   // wholesale (the mapping grid) clears them.
   std::vector<text::WordOverride> overrides;
-  double speech_seconds = 0.0;   // synthesis (or reading the imported timings and audio)
-  double predict_seconds = 0.0;  // loading the predictor and predicting (overrides included)
+  std::vector<beats::Stress> stresses;  // the stressed syllables espeak-ng reported (none for imported timings)
+  double speech_seconds = 0.0;          // synthesis (or reading the imported timings and audio)
+  double predict_seconds = 0.0;         // loading the predictor and predicting (overrides included)
 };
 
 // Where a job's time went, in seconds of the steady clock (docs/rendering.md, "Stage times"). All but encode

@@ -1,5 +1,6 @@
 #include "schedule/export.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -16,6 +17,8 @@ namespace {
 
 // Times are written in ms rounded to 1 us, so goldens do not depend on the last bits of a double.
 double Ms(double v) { return std::round(v * 1000.0) / 1000.0; }
+// Joint values to 1 urad (1 um for a slide).
+double Micro(double v) { return std::round(v * 1e6) / 1e6; }
 
 // "s1:w3-0.080" / "s1:w3+0.120": a BML sync-point reference to word mark w<index> with an offset in seconds.
 std::string SyncRef(int word_index, double offset_ms) {
@@ -113,6 +116,26 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
                        {"reason_id", d.reason_id},
                        {"reason", d.reason}});
   doc["dropped"] = dropped;
+  // The beat layer (docs/timeline-format.md "beats"): each beat's joint values at its key; null when it is off.
+  const BeatLayer& layer = tl.beat_layer();
+  ordered_json beats = ordered_json::array();
+  for (const ScheduledBeat& b : layer.beats()) {
+    ordered_json joints = ordered_json::object();
+    for (size_t k = 0; k < layer.joints().size(); ++k)
+      joints[layer.joint_names()[k]] = Micro(b.weight * layer.amplitudes()[k]);
+    beats.push_back({{"time_ms", Ms(b.time_ms)},
+                     {"commanded_ms", Ms(b.commanded_ms)},
+                     {"amplitude", Micro(b.weight * layer.amplitudes().front())},
+                     {"joint", layer.joint_names().front()},
+                     {"joints", std::move(joints)},
+                     {"strength", Ms(b.strength)},
+                     {"source", b.source},
+                     {"word_index", b.word_index}});
+  }
+  doc["beat_layer"] = layer.joints().empty()
+                          ? ordered_json(nullptr)
+                          : ordered_json{{"lag_ms", Ms(layer.lag_ms())}, {"suppressed", layer.suppressed()}};
+  doc["beats"] = std::move(beats);
   return doc;
 }
 
@@ -138,6 +161,21 @@ std::string TimelineToBml(const Timeline& tl) {
            ref(s.start) + "\" ready=\"" + ref(s.ready) + "\" stroke=\"" + ref(s.stroke) + "\" relax=\"" +
            ref(std::min(s.relax, (g.end_ms - g.start_ms) / 1000.0)) + "\" end=\"" +
            SyncRef(g.word_index, g.end_ms - g.word_onset_ms) + "\"/>\n";
+  }
+  // Beats as BML beat gestures: the stroke is where the motion turns, on the word it falls in (or the last word
+  // before a pause); start and end are where the beat's move begins and ends.
+  const std::vector<ScheduledBeat>& beats = tl.beat_layer().beats();
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const ScheduledBeat& b = beats[i];
+    int word = b.word_index;
+    if (word < 0)
+      for (size_t w = 0; w < tl.words().size() && tl.words()[w].start_ms <= b.time_ms; ++w) word = static_cast<int>(w);
+    if (word < 0) continue;  // before the first word: nothing to refer to
+    const double onset = tl.words()[static_cast<size_t>(word)].start_ms;
+    const double from = i > 0 ? std::max(beats[i - 1].time_ms, b.time_ms - 500.0) : b.time_ms - 300.0;
+    const double to = i + 1 < beats.size() ? std::min(beats[i + 1].time_ms, b.time_ms + 500.0) : b.time_ms + 300.0;
+    out += "  <gesture id=\"b" + std::to_string(i + 1) + "\" lexeme=\"BEAT\" start=\"" + SyncRef(word, from - onset) +
+           "\" stroke=\"" + SyncRef(word, b.time_ms - onset) + "\" end=\"" + SyncRef(word, to - onset) + "\"/>\n";
   }
   out += "</bml>\n";
   return out;

@@ -407,7 +407,12 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
         by_word[k]->clip == by_word[k - 1]->clip)
       repeats = true;
   }
-  return repeats ? build(&kept_previous) : first;
+  Timeline timeline = repeats ? build(&kept_previous) : first;
+  if (params.beats && !params.beat_events.empty())
+    if (const animation::BeatStyle* style = library.BeatStyleFor(emotion))
+      timeline.beat_layer_ = BuildBeatLayer(*style, params.beat_events, timeline.gestures_, timeline.audio_end_ms_,
+                                            timeline.joint_names_, {.lag_ms = params.beat_lag_ms});
+  return timeline;
 }
 
 TimelineSample Timeline::Sample(double time_s) const {
@@ -441,6 +446,7 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
     }
     if (auto e = idle_->EyesAt(time_s)) eyes = *e;
   }
+  beat_layer_.AddTo(t_ms, out.positions);  // between the idle layer and the gestures
   auto lerp = [](const animation::Rgb& a, const animation::Rgb& b, double w) {
     return animation::Rgb{a.r + (b.r - a.r) * w, a.g + (b.g - a.g) * w, a.b + (b.b - a.b) * w};
   };

@@ -1,7 +1,7 @@
 // Module schedule: predictions + word timings + library -> Timeline, its sampler, overrides, JSON/BML/WebVTT.
 // Scheduling: per-word predictions + word timings + emotion + animation library -> a Timeline of gestures whose
 // strokes land at word onset + lead, and a sampler that gives joint targets for every control step.
-// Rules (stroke alignment, overlaps, start/end of audio, idle layer): docs/scheduling.md.
+// Rules (stroke alignment, overlaps, start/end of audio, idle and beat layers): docs/scheduling.md.
 //
 // Usage:
 //   gesture::schedule::Timeline timeline =
@@ -22,6 +22,7 @@
 #include "core/emotion.h"
 #include "core/types.h"
 #include "report/bands.h"
+#include "schedule/beat_layer.h"
 #include "text/markup.h"
 
 namespace gesture::schedule {
@@ -52,6 +53,12 @@ struct ScheduleParams {
   // Word index -> why its gesture cannot be played: it is dropped (stroke_unreachable) with that reason. The
   // pipeline fills it when the simulated robot misses the tight band on a blend (pipeline::BuildVerifiedTimeline).
   std::map<int, std::string> unreachable_words;
+  // The beat layer (docs/scheduling.md "Beat layer"): the speech's beat events (beats::DetectBeatEvents) and the
+  // emotion's beat style from the library. Off when `beats` is false, the events are empty or the library has no
+  // style for the emotion.
+  bool beats = true;
+  std::vector<BeatEvent> beat_events;
+  double beat_lag_ms = 0.0;  // BeatLayerParams::lag_ms
 };
 
 // Why a gesture is not in the timeline (DroppedGesture::reason_id); stable strings, see docs/scheduling.md.
@@ -131,6 +138,7 @@ class Timeline {
   double duration_s() const { return audio_end_ms_ / 1000.0; }
   const std::string& idle_clip() const { return idle_ ? idle_->name() : empty_; }
   const std::string& library_source() const { return library_source_; }
+  const BeatLayer& beat_layer() const { return beat_layer_; }
 
   // Joint targets and eye colours at time_s seconds from the start of the audio.
   TimelineSample Sample(double time_s) const;
@@ -146,6 +154,7 @@ class Timeline {
   animation::RobotLimits robot_;
   animation::ClipPtr idle_;
   std::vector<int> idle_joint_of_track_;
+  BeatLayer beat_layer_;
   Emotion emotion_ = Emotion::kNeutral;
   ScheduleParams params_;
   double audio_end_ms_ = 0.0;

@@ -17,7 +17,9 @@ using testing::Timings;
 using testing::W;
 
 // A short utterance that exercises every rule: "Hello" cannot stroke before 0 (dropped), "so" loses an overlap
-// to the stronger "happy", "happy" is cut by "see", which settles before the audio end.
+// to the stronger "happy", "happy" is cut by "see", which settles before the audio end. Of its beat events, the
+// one at 250 ms plays, the weaker one 150 ms later is too close to it, the one at 560 ms plays, and the one at
+// 2200 ms lies inside "see"'s stroke window.
 Timeline Demo() {
   const std::vector<W> words = {{"Hello", 50, 350, true, 0.3},
                                 {"there", 350, 650},
@@ -27,7 +29,11 @@ Timeline Demo() {
                                 {"to", 1650, 1750},
                                 {"see", 2300, 2550, true, 0.6},
                                 {"you", 2550, 2900}};
-  return BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, ShippedLibrary(), {.audio_end_ms = 3200});
+  ScheduleParams params{.audio_end_ms = 3200};
+  params.beat_events = {
+      {250, 0.9, "stress", 0}, {400, 0.4, "onset", 1}, {560, 0.5, "onset", 1}, {2200, 1.0, "onset", 6}};
+  params.beat_lag_ms = 40;
+  return BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, ShippedLibrary(), params);
 }
 
 std::string Portable(std::string text) {

@@ -1,0 +1,71 @@
+// The beat layer: which of the speech's beat events get a beat, and the curve that moves the robot through them
+// (docs/scheduling.md, "Beat layer"). Layers, bottom first: idle, beats, iconic gestures. A beat never moves the
+// robot inside an iconic gesture's window or its stroke search window, so it can never be the peak the timing
+// check measures.
+//
+//   BeatLayer layer = BuildBeatLayer(*library.BeatStyleFor(emotion), events, gestures, audio_end_ms, joint_names,
+//                                    {.lag_ms = 35});
+//   double q = layer.Offset(joint, t_ms);   // added to the joint's target
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "animation/beat_style.h"
+#include "core/types.h"
+
+namespace gesture::schedule {
+
+struct ScheduledGesture;
+
+struct BeatLayerParams {
+  // How much later than commanded the robot's motion turns (actuator lag of the beat motion, measured by
+  // check::MeasureBeatLag): each beat is commanded this much before its event.
+  double lag_ms = 0.0;
+};
+
+struct ScheduledBeat {
+  double time_ms = 0.0;       // the event: where the robot's motion should turn
+  double commanded_ms = 0.0;  // time_ms - lag_ms: the curve's key
+  double strength = 0.0;      // the event's, 0..1
+  double weight = 0.0;        // the key's weight: x each style joint's amplitude
+  std::string source;         // the event's ("onset", "stress", "word")
+  int word_index = -1;
+};
+
+class BeatLayer {
+ public:
+  const std::vector<ScheduledBeat>& beats() const { return beats_; }  // by time
+  int suppressed() const { return suppressed_; }  // events strong enough but inside an iconic gesture's window
+  const animation::BeatCurve& curve() const { return curve_; }
+  // The style's joints as indices into the timeline's joint names, and their amplitudes.
+  const std::vector<int>& joints() const { return joints_; }
+  const std::vector<double>& amplitudes() const { return amplitudes_; }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  double lag_ms() const { return lag_ms_; }
+  bool empty() const { return beats_.empty(); }
+  // Adds the layer's targets at t_ms to q (one entry per timeline joint).
+  void AddTo(double t_ms, std::vector<double>& q) const;
+
+ private:
+  friend BeatLayer BuildBeatLayer(const animation::BeatStyle&, const std::vector<BeatEvent>&,
+                                  const std::vector<ScheduledGesture>&, double, const std::vector<std::string>&,
+                                  const BeatLayerParams&);
+  std::vector<ScheduledBeat> beats_;
+  int suppressed_ = 0;
+  animation::BeatCurve curve_;
+  std::vector<int> joints_;
+  std::vector<double> amplitudes_;
+  std::vector<std::string> joint_names_;
+  double lag_ms_ = 0.0;
+};
+
+// Chooses beats: events at least style.min_strength strong, strongest first, no two closer than
+// style.min_spacing_ms, each with its motion ([commanded - settle, time + settle]) inside the audio and outside
+// every gesture's window [min(entry, planned stroke - 250 ms), max(end, planned stroke + 300 ms)]. A gesture's
+// window also ends a run of beats. `joint_names` are the timeline's; a style joint not among them is skipped.
+BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<BeatEvent>& events,
+                         const std::vector<ScheduledGesture>& gestures, double audio_end_ms,
+                         const std::vector<std::string>& joint_names, const BeatLayerParams& params = {});
+
+}  // namespace gesture::schedule
