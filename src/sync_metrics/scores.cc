@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/error.h"
 
@@ -13,6 +14,17 @@ void CheckSigma(double sigma, const char* field) {
     throw Error("sync.params", "expected sigma > 0 s, got " + std::to_string(sigma), {.field = field});
   }
 }
+
+void CheckShuffles(int shuffles) {
+  if (shuffles < 1) {
+    throw Error("sync.params", "expected at least 1 shuffle, got " + std::to_string(shuffles),
+                {.field = "control_shuffles"});
+  }
+}
+
+// Uniform in [0, 1) from the top 53 bits of one raw output: exact in a double, and the same on every standard
+// library (std::uniform_real_distribution's algorithm is left to the implementation).
+double UnitInterval(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -46,11 +58,44 @@ std::optional<double> BeatAlign(const std::vector<double>& audio_beats_s, const 
   return MeanGaussianMatch(motion_beats_s, audio_beats_s, sigma_s);
 }
 
+ChanceScores ChanceSyncScores(int audio_onsets, double duration_s,
+                              const std::vector<std::vector<double>>& joint_beats_s,
+                              const std::vector<double>& kinetic_beats_s, const SyncParams& params) {
+  CheckSigma(params.bc_sigma_s, "bc_sigma_s");
+  CheckSigma(params.beat_align_sigma_s, "beat_align_sigma_s");
+  CheckShuffles(params.control_shuffles);
+  if (audio_onsets < 0) {
+    throw Error("sync.params", "expected an onset count >= 0, got " + std::to_string(audio_onsets),
+                {.field = "audio_onsets"});
+  }
+  if (!(duration_s >= 0.0) || !std::isfinite(duration_s)) {
+    throw Error("sync.params", "expected a duration >= 0 s, got " + std::to_string(duration_s),
+                {.field = "duration_s"});
+  }
+  ChanceScores out;
+  if (audio_onsets == 0) return out;  // both scores are undefined without onsets
+  double bc_sum = 0.0;
+  double align_sum = 0.0;
+  std::vector<double> onsets(static_cast<size_t>(audio_onsets));
+  for (int k = 0; k < params.control_shuffles; ++k) {
+    std::mt19937_64 rng(params.control_seed + static_cast<uint64_t>(k));
+    for (double& t : onsets) t = UnitInterval(rng) * duration_s;
+    std::sort(onsets.begin(), onsets.end());
+    if (!joint_beats_s.empty()) bc_sum += *BeatConsistency(onsets, joint_beats_s, params.bc_sigma_s);
+    align_sum += *BeatAlign(onsets, kinetic_beats_s, params.beat_align_sigma_s);
+  }
+  const double n = static_cast<double>(params.control_shuffles);
+  if (!joint_beats_s.empty()) out.beat_consistency = bc_sum / n;
+  out.beat_align = align_sum / n;
+  return out;
+}
+
 SyncScores ComputeSyncScores(const std::vector<float>& mono, int sample_rate, const std::vector<std::string>& names,
                              const std::vector<double>& times_s, const std::vector<std::vector<double>>& positions,
                              const SyncParams& params) {
   CheckSigma(params.bc_sigma_s, "bc_sigma_s");
   CheckSigma(params.beat_align_sigma_s, "beat_align_sigma_s");
+  CheckShuffles(params.control_shuffles);  // before the onsets, so a bad count fails on every input
   SyncScores out;
   out.audio_onsets_s = DetectOnsets(mono, sample_rate, params.onsets);
 
@@ -76,6 +121,13 @@ SyncScores ComputeSyncScores(const std::vector<float>& mono, int sample_rate, co
   out.kinetic_beats_s = selected.names.empty() ? std::vector<double>{}
                                                : EnvelopeMotionBeats(selected, params.beat_align_beats);
   out.beat_align = BeatAlign(out.audio_onsets_s, out.kinetic_beats_s, params.beat_align_sigma_s);
+
+  // The motion beats are found once; only the onsets change from draw to draw.
+  const double duration_s = sample_rate > 0 ? static_cast<double>(mono.size()) / sample_rate : 0.0;
+  const ChanceScores chance = ChanceSyncScores(static_cast<int>(out.audio_onsets_s.size()), duration_s, joint_beats,
+                                               out.kinetic_beats_s, params);
+  out.beat_consistency_control = chance.beat_consistency;
+  out.beat_align_control = chance.beat_align;
   return out;
 }
 
