@@ -1,5 +1,7 @@
 #include "report/timing_report.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -37,13 +39,18 @@ BandLimits ReadBands(const JsonReader& r, const json& summary) {
   return limits;
 }
 
+// Any of these in the summary makes it a report with synchrony fields.
+constexpr std::array kSyncKeys = {"beat_consistency", "beat_align", "beat_consistency_control", "beat_align_control",
+                                  "sync_counts",      "beats",      "beats_per_second"};
+
 std::optional<SyncSummary> ReadSync(const JsonReader& r, const json& summary) {
-  if (!summary.contains("beat_consistency") && !summary.contains("beat_align") && !summary.contains("sync_counts")) {
-    return std::nullopt;
-  }
+  const bool any = std::ranges::any_of(kSyncKeys, [&summary](const char* key) { return summary.contains(key); });
+  if (!any) return std::nullopt;
   SyncSummary sync;
   for (auto [key, score] :
-       {std::pair{"beat_consistency", &sync.beat_consistency}, std::pair{"beat_align", &sync.beat_align}}) {
+       {std::pair{"beat_consistency", &sync.beat_consistency}, std::pair{"beat_align", &sync.beat_align},
+        std::pair{"beat_consistency_control", &sync.beat_consistency_control},
+        std::pair{"beat_align_control", &sync.beat_align_control}}) {
     *score = r.OptionalNumber(summary, key, "summary");
     if (*score && !(**score >= 0.0 && **score <= 1.0)) r.Fail(JsonField("summary", key), "expected a score in [0, 1]");
   }
@@ -55,6 +62,14 @@ std::optional<SyncSummary> ReadSync(const JsonReader& r, const json& summary) {
       *count = r.Integer(counts, key, "summary.sync_counts");
       if (*count < 0) r.Fail(JsonField("summary.sync_counts", key), "expected a count >= 0");
     }
+  }
+  if (r.Find(summary, "beats") != nullptr) {
+    sync.beats = r.Integer(summary, "beats", "summary");
+    if (*sync.beats < 0) r.Fail("summary.beats", "expected a count >= 0");
+  }
+  sync.beats_per_second = r.OptionalNumber(summary, "beats_per_second", "summary");
+  if (sync.beats_per_second && !(*sync.beats_per_second >= 0.0)) {
+    r.Fail("summary.beats_per_second", "expected a rate >= 0");
   }
   return sync;
 }
@@ -218,10 +233,14 @@ json TimingReportToJson(const TimingReport& report) {
   if (s.sync) {
     summary["beat_consistency"] = Round3OrNull(s.sync->beat_consistency);
     summary["beat_align"] = Round3OrNull(s.sync->beat_align);
+    summary["beat_consistency_control"] = Round3OrNull(s.sync->beat_consistency_control);
+    summary["beat_align_control"] = Round3OrNull(s.sync->beat_align_control);
     summary["sync_counts"] = {{"audio_onsets", s.sync->audio_onsets},
                               {"bc_motion_beats", s.sync->bc_motion_beats},
                               {"beat_align_motion_beats", s.sync->beat_align_motion_beats},
                               {"joints", s.sync->joints}};
+    if (s.sync->beats) summary["beats"] = *s.sync->beats;
+    if (s.sync->beats_per_second) summary["beats_per_second"] = Round2(*s.sync->beats_per_second);
   }
   json doc = {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
   if (report.video) doc["video"] = VideoCheckToJson(*report.video);

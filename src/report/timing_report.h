@@ -61,10 +61,16 @@ inline constexpr const char* kFrameReasonNoFrame = "no_frame";  // no frame was 
 struct SyncSummary {
   std::optional<double> beat_consistency;  // BEAT/EMAGE BC; nullopt when the audio has no onsets or no joint moved
   std::optional<double> beat_align;        // AIST++ BeatAlign; nullopt when the audio has no onsets
+  // Their chance level: the same motion against random onsets (sync::ChanceSyncScores); nullopt in files written
+  // before it, and exactly when the score is nullopt.
+  std::optional<double> beat_consistency_control;
+  std::optional<double> beat_align_control;
   int audio_onsets = 0;
-  int bc_motion_beats = 0;          // per-joint motion beats, summed over the joints
-  int beat_align_motion_beats = 0;  // kinetic-envelope motion beats
-  int joints = 0;                   // moving joints both scores used
+  int bc_motion_beats = 0;                 // per-joint motion beats, summed over the joints
+  int beat_align_motion_beats = 0;         // kinetic-envelope motion beats
+  int joints = 0;                          // moving joints both scores used
+  std::optional<int> beats;                // beat-layer events the render played; nullopt: not recorded
+  std::optional<double> beats_per_second;  // their rate over the utterance; nullopt: not recorded
 };
 
 struct TimingSummary {
@@ -78,8 +84,10 @@ struct TimingSummary {
   std::optional<double> max_sim_frame_disagreement_ms;  // over the gestures with a frame stroke
   int frames_unmeasured = 0;  // gestures whose frames were rendered but give no frame stroke (frame_reason)
   double frame_period_ms = 0.0;
-  bool pass = false;                // every gesture within the lenient band
-  std::optional<SyncSummary> sync;  // written as beat_consistency, beat_align, sync_counts when set
+  bool pass = false;  // every gesture within the lenient band
+  // Written as beat_consistency, beat_align, their _control, sync_counts (and beats, beats_per_second when set)
+  // when set.
+  std::optional<SyncSummary> sync;
 };
 
 // The limits a VideoCheck was judged by (check::VideoCheckParams), recorded with it.
@@ -123,16 +131,18 @@ struct TimingReport {
 // delivered video passed its check when there is one.
 bool TimingReportPasses(const TimingReport& report);
 
-// The report's JSON: times rounded to 0.1 ms (the video's offset and lag to 0.01 ms), synchrony scores to 0.001.
+// The report's JSON: times rounded to 0.1 ms (the video's offset and lag to 0.01 ms), synchrony scores and their
+// controls to 0.001, the beat rate to 0.01.
 nlohmann::json TimingReportToJson(const TimingReport& report);
 
 // Reads a report back with one strictness for every reader. Error "report.input" names `file` and the field
 // (e.g. "gestures[2].sim_stroke_ms"), with the line for JSON syntax errors, when: a required field is missing or
 // has the wrong type, a number is not finite, summary.bands has tight min > max, summary.frame_period_ms is not
 // positive, a word index or a synchrony count is negative, a recorded band is not the band its delta_ms falls in
-// under summary.bands, summary.gestures is not the number of gestures, or a synchrony score is outside [0, 1].
-// The synchrony fields are optional (summary.sync is set when any of beat_consistency, beat_align and sync_counts
-// is present). The "video" section is optional; when present every field but the three nullable ones is
+// under summary.bands, summary.gestures is not the number of gestures, a synchrony score or control is outside
+// [0, 1], or summary.beats or beats_per_second is negative. The synchrony fields are optional each (summary.sync
+// is set when any of beat_consistency, beat_align, their _control, sync_counts, beats and beats_per_second is
+// present). The "video" section is optional; when present every field but the three nullable ones is
 // required, counts are >= 0, matched_onsets <= speech_onsets, audio_correlation is in [-1, 1], and pass must be
 // true exactly when failures is empty.
 TimingReport TimingReportFromJson(const nlohmann::json& doc, const std::string& file);

@@ -165,6 +165,30 @@ TEST(TimingReportTest, SyncScoresAreOptional) {
   EXPECT_EQ(y.bc_motion_beats, 14);
   EXPECT_EQ(y.beat_align_motion_beats, 6);
   EXPECT_EQ(y.joints, 3);
+  // Written before the chance level and the beat count: those read as not recorded.
+  EXPECT_FALSE(y.beat_consistency_control.has_value());
+  EXPECT_FALSE(y.beat_align_control.has_value());
+  EXPECT_FALSE(y.beats.has_value());
+  EXPECT_FALSE(y.beats_per_second.has_value());
+
+  doc["summary"]["beat_consistency_control"] = 0.478;
+  doc["summary"]["beat_align_control"] = nullptr;
+  doc["summary"]["beats"] = 7;
+  doc["summary"]["beats_per_second"] = 1.19;
+  const SyncSummary z = *ParseTimingReport(doc.dump(2), "t.json").summary.sync;
+  ASSERT_TRUE(z.beat_consistency_control.has_value());
+  EXPECT_DOUBLE_EQ(*z.beat_consistency_control, 0.478);
+  EXPECT_FALSE(z.beat_align_control.has_value());
+  EXPECT_EQ(z.beats, 7);
+  EXPECT_EQ(z.beats_per_second, 1.19);
+
+  // Any synchrony field alone makes a sync summary (the writer never drops one it read).
+  nlohmann::json only_beats = ThreeGestures();
+  only_beats["summary"]["beats"] = 0;
+  const TimingReport b = ParseTimingReport(only_beats.dump(2), "t.json");
+  ASSERT_TRUE(b.summary.sync.has_value());
+  EXPECT_EQ(b.summary.sync->beats, 0);
+  EXPECT_FALSE(b.summary.sync->beat_consistency.has_value());
 }
 
 TEST(TimingReportTest, SyncScoreOutsideUnitRangeIsAnError) {
@@ -182,6 +206,28 @@ TEST(TimingReportTest, SyncScoreOutsideUnitRangeIsAnError) {
   EXPECT_THROW(ParseTimingReport(doc.dump(2), "t.json"), Error);
 }
 
+// The chance levels are scores like the scores; the beat count and rate are counts and rates.
+TEST(TimingReportTest, BadControlOrBeatCountIsAnError) {
+  struct Case {
+    const char* key;
+    nlohmann::json value;
+    const char* error;
+  };
+  for (const Case& c : {Case{"beat_consistency_control", -0.1,
+                             "summary.beat_consistency_control: expected a score "
+                             "in [0, 1]"},
+                        Case{"beat_align_control", 1.2, "summary.beat_align_control: expected a score in [0, 1]"},
+                        Case{"beats", -3, "summary.beats: expected a count >= 0"},
+                        Case{"beats", 2.5, "summary.beats: expected an integer, got number"},
+                        Case{"beats_per_second", -0.5, "summary.beats_per_second: expected a rate >= 0"},
+                        Case{"beats_per_second", "fast", "summary.beats_per_second: expected a number, got string"}}) {
+    nlohmann::json doc = ThreeGestures();
+    doc["summary"]["beat_consistency"] = 0.5;
+    doc["summary"][c.key] = c.value;
+    EXPECT_EQ(ErrorOf(doc.dump(2)), "[gesture.report.input] out/timing.json: " + std::string(c.error)) << c.key;
+  }
+}
+
 // The writer's output reads back to the same report, and writing that again gives the same bytes: one format,
 // one owner.
 TEST(TimingReportTest, RoundTripIsExact) {
@@ -194,9 +240,16 @@ TEST(TimingReportTest, RoundTripIsExact) {
   unmeasured["summary"]["frames_unmeasured"] = 1;
   unmeasured["summary"]["beat_consistency"] = 0.512;
   unmeasured["summary"]["beat_align"] = 0.25;
+  unmeasured["summary"]["beat_consistency_control"] = 0.478;
+  unmeasured["summary"]["beat_align_control"] = 0.105;
   unmeasured["summary"]["sync_counts"] = {
       {"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}};
-  for (const nlohmann::json& doc : {measured, unmeasured}) {
+  nlohmann::json with_beats = unmeasured;
+  with_beats["summary"]["beat_align"] = nullptr;
+  with_beats["summary"]["beat_align_control"] = nullptr;
+  with_beats["summary"]["beats"] = 7;
+  with_beats["summary"]["beats_per_second"] = 1.19;
+  for (const nlohmann::json& doc : {measured, unmeasured, with_beats}) {
     const TimingReport first = TimingReportFromJson(doc, "t.json");
     const nlohmann::json written = TimingReportToJson(first);
     EXPECT_EQ(written, doc);
@@ -310,6 +363,8 @@ TEST(TimingReportTest, SyncScoresInTheSummary) {
   EXPECT_FALSE(TimingReportToJson(report)["summary"].contains("beat_consistency"));
   report.summary.sync = SyncSummary{.beat_consistency = 0.51249,
                                     .beat_align = std::nullopt,
+                                    .beat_consistency_control = 0.47751,
+                                    .beat_align_control = std::nullopt,
                                     .audio_onsets = 9,
                                     .bc_motion_beats = 14,
                                     .beat_align_motion_beats = 6,
@@ -317,9 +372,19 @@ TEST(TimingReportTest, SyncScoresInTheSummary) {
   const nlohmann::json summary = TimingReportToJson(report)["summary"];
   EXPECT_DOUBLE_EQ(summary["beat_consistency"].get<double>(), 0.512);
   EXPECT_TRUE(summary["beat_align"].is_null());
+  EXPECT_DOUBLE_EQ(summary["beat_consistency_control"].get<double>(), 0.478);
+  EXPECT_TRUE(summary["beat_align_control"].is_null());
   EXPECT_EQ(
       summary["sync_counts"],
       nlohmann::json({{"audio_onsets", 9}, {"bc_motion_beats", 14}, {"beat_align_motion_beats", 6}, {"joints", 3}}));
+  // The beat count and rate only when recorded; the rate to 0.01.
+  EXPECT_FALSE(summary.contains("beats"));
+  EXPECT_FALSE(summary.contains("beats_per_second"));
+  report.summary.sync->beats = 7;
+  report.summary.sync->beats_per_second = 7 / 5.876;
+  const nlohmann::json with_beats = TimingReportToJson(report)["summary"];
+  EXPECT_EQ(with_beats["beats"], 7);
+  EXPECT_DOUBLE_EQ(with_beats["beats_per_second"].get<double>(), 1.19);
 }
 
 }  // namespace
