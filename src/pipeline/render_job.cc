@@ -68,8 +68,9 @@ const std::vector<std::string> kKnownOutputs = {
     "trajectory.bvh", "trajectory.json", "review.html",       "timeline.png"};
 
 // BEAT/EMAGE Beat Consistency and AIST++ BeatAlign of the speech against the simulated motion of the revolute
-// joints (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the revolute joints at
-// 60 fps (TrajectoryStreams), which the scores resample at their 30 and 60 fps as they would every step.
+// joints, with their chance level (docs/timing-checks.md, "Synchrony metrics"); reported, not judged. `motion` is the
+// revolute joints at 60 fps (TrajectoryStreams), which the scores resample at their 30 and 60 fps as they would every
+// step.
 report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPositions& motion, bool progress) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<float> mono;
@@ -89,14 +90,17 @@ report::SyncSummary MeasureSync(const std::string& wav_bytes, const SampledPosit
       sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
   report::SyncSummary out{.beat_consistency = scores.beat_consistency,
                           .beat_align = scores.beat_align,
+                          .beat_consistency_control = scores.beat_consistency_control,
+                          .beat_align_control = scores.beat_align_control,
                           .audio_onsets = static_cast<int>(scores.audio_onsets_s.size()),
                           .bc_motion_beats = scores.bc_motion_beats,
                           .beat_align_motion_beats = static_cast<int>(scores.kinetic_beats_s.size()),
                           .joints = static_cast<int>(scores.joints.size())};
   if (progress) {
     auto fmt = [](const std::optional<double>& v) { return v ? FormatFixed(*v, 3) : std::string("n/a"); };
-    std::fprintf(stderr, "[sync] BC %s, BeatAlign %s (%d onsets, %d joints) %.1f ms\n",
-                 fmt(out.beat_consistency).c_str(), fmt(out.beat_align).c_str(), out.audio_onsets, out.joints,
+    std::fprintf(stderr, "[sync] BC %s (chance %s), BeatAlign %s (chance %s) (%d onsets, %d joints) %.1f ms\n",
+                 fmt(out.beat_consistency).c_str(), fmt(out.beat_consistency_control).c_str(),
+                 fmt(out.beat_align).c_str(), fmt(out.beat_align_control).c_str(), out.audio_onsets, out.joints,
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   return out;

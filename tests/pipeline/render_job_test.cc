@@ -56,6 +56,14 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   ASSERT_TRUE(sync.beat_align.has_value());
   EXPECT_GE(*sync.beat_align, 0.0);
   EXPECT_LE(*sync.beat_align, 1.0);
+  // Their chance level, defined as the scores are; a render's beat count is not recorded yet.
+  ASSERT_TRUE(sync.beat_consistency_control.has_value());
+  EXPECT_GT(*sync.beat_consistency_control, 0.0);
+  EXPECT_LE(*sync.beat_consistency_control, 1.0);
+  ASSERT_TRUE(sync.beat_align_control.has_value());
+  EXPECT_GE(*sync.beat_align_control, 0.0);
+  EXPECT_LE(*sync.beat_align_control, 1.0);
+  EXPECT_FALSE(sync.beats.has_value());
   ASSERT_EQ(result.stroke_frames.size(), result.report.gestures.size());
   EXPECT_EQ(result.stroke_frames[0].width, 160);
   EXPECT_GT(result.frames, 30);

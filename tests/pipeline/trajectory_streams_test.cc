@@ -77,6 +77,9 @@ TEST(TrajectoryStreamsTest, SameOutputsAsTheKeptTrajectory) {
     EXPECT_EQ(streamed_scores.beat_align, every_step.beat_align);
     EXPECT_EQ(streamed_scores.kinetic_beats_s, every_step.kinetic_beats_s);
     EXPECT_EQ(streamed_scores.bc_motion_beats, every_step.bc_motion_beats);
+    ASSERT_TRUE(every_step.beat_align_control.has_value());
+    EXPECT_EQ(streamed_scores.beat_consistency_control, every_step.beat_consistency_control);
+    EXPECT_EQ(streamed_scores.beat_align_control, every_step.beat_align_control);
     // 60 fps, not 500 Hz: what is kept grows with the video rate.
     EXPECT_EQ(sync.time_s.size(), 181u);
   }
