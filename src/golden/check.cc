@@ -80,11 +80,19 @@ std::string FormatSummary(const report::TimingReport& report) {
   if (s.sync) {
     // Informational (docs/timing-checks.md, "Synchrony metrics"): never part of the verdict.
     const report::SyncSummary& y = *s.sync;
-    auto score = [](const std::optional<double>& v) { return v ? Printf("%.3f", *v) : std::string("n/a"); };
+    // With its chance level (files written before it have none): the score, the chance, and the lift over it.
+    auto score = [](const std::optional<double>& v, const std::optional<double>& chance) {
+      if (!v) return std::string("n/a");
+      if (!chance) return Printf("%.3f", *v);
+      // The lift of the figures as printed (timing.json holds them to 0.001), so the three add up.
+      auto round3 = [](double x) { return std::round(x * 1000.0) / 1000.0; };
+      return Printf("%.3f, chance %.3f, lift %+.3f", round3(*v), round3(*chance), round3(*v) - round3(*chance));
+    };
     out += Printf(
         "sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "
         "over %d joints, %d kinetic beats (not judged)\n",
-        score(y.beat_consistency).c_str(), score(y.beat_align).c_str(), y.audio_onsets, y.bc_motion_beats, y.joints,
+        score(y.beat_consistency, y.beat_consistency_control).c_str(),
+        score(y.beat_align, y.beat_align_control).c_str(), y.audio_onsets, y.bc_motion_beats, y.joints,
         y.beat_align_motion_beats);
   }
   return out;

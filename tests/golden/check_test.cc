@@ -123,6 +123,33 @@ TEST(CheckTest, SyncScoresArePrintedNotJudged) {
       << summary;
 }
 
+// With the chance level (sync::ChanceSyncScores) each score shows its lift over chance; a score that is undefined
+// has no lift.
+TEST(CheckTest, SyncScoresShowTheirLiftOverChance) {
+  auto doc = ThreeGestures();
+  doc["summary"]["beat_consistency"] = 0.813;
+  doc["summary"]["beat_align"] = 0.648;
+  doc["summary"]["beat_consistency_control"] = 0.778;
+  doc["summary"]["beat_align_control"] = 0.505;
+  doc["summary"]["sync_counts"] = {
+      {"audio_onsets", 35}, {"bc_motion_beats", 56}, {"beat_align_motion_beats", 17}, {"joints", 5}};
+  std::string summary = FormatSummary(report::TimingReportFromJson(doc, "t.json"));
+  EXPECT_NE(summary.find("sync: beat consistency (BEAT/EMAGE BC) 0.813, chance 0.778, lift +0.035, BeatAlign "
+                         "(AIST++) 0.648, chance 0.505, lift +0.143; 35 audio onsets, 56 joint beats over 5 joints, "
+                         "17 kinetic beats (not judged)\n"),
+            std::string::npos)
+      << summary;
+  // Below chance the lift is negative; an undefined score prints n/a.
+  doc["summary"]["beat_consistency"] = 0.700;
+  doc["summary"]["beat_align"] = nullptr;
+  doc["summary"]["beat_align_control"] = nullptr;
+  summary = FormatSummary(report::TimingReportFromJson(doc, "t.json"));
+  EXPECT_NE(summary.find("sync: beat consistency (BEAT/EMAGE BC) 0.700, chance 0.778, lift -0.078, BeatAlign "
+                         "(AIST++) n/a; "),
+            std::string::npos)
+      << summary;
+}
+
 // The delivered video's check: one line when it passed, and a failed one fails the check (exit 1) like a missed
 // stroke, each of its failures on a FAIL line.
 TEST(CheckTest, TheVideoCheckIsPrintedAndAFailureFails) {
