@@ -301,8 +301,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
       std::fprintf(stderr, "[beats] none: the mapping has no beat style for %s\n",
                    std::string(EmotionName(job.emotion)).c_str());
     else
-      std::fprintf(stderr, "[beats] %zu beats on %zu speech events (%d inside iconic gestures), lag %.1f ms\n",
-                   beats.beats().size(), schedule_params.beat_events.size(), beats.suppressed(), beats.lag_ms());
+      std::fprintf(stderr,
+                   "[beats] %zu beats on %zu speech events (%d inside iconic gestures, %d too fast on a gesture), "
+                   "lag %.1f ms\n",
+                   beats.beats().size(), schedule_params.beat_events.size(), beats.suppressed(), beats.too_fast(),
+                   beats.lag_ms());
   }
   stages.schedule += lap.Lap();
 

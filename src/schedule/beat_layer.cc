@@ -1,7 +1,9 @@
 #include "schedule/beat_layer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
+#include <optional>
 #include <set>
 
 #include "report/bands.h"
@@ -42,7 +44,45 @@ bool WindowBetween(const std::vector<Window>& windows, double a_ms, double b_ms)
                      [&](const Window& w) { return w.from_ms < b_ms && w.to_ms > a_ms; });
 }
 
+constexpr double kSpeedStepMs = 2.0;  // the control step of the simulation
+
+// The first time (ms, commanded) at which the beat curve, added to the gestures' targets, moves a joint faster
+// than its limit allows while the curve itself moves that joint; nullopt when none (or no robot is given).
+std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams& params, size_t joints) {
+  const auto& keys = layer.curve().keys();
+  if (!params.robot || keys.empty()) return std::nullopt;
+  std::vector<double> q(joints), q_prev(joints), beat(joints), beat_prev(joints);
+  auto targets = [&](double t, std::vector<double>& out, std::vector<double>& beat_only) {
+    std::fill(out.begin(), out.end(), 0.0);
+    std::fill(beat_only.begin(), beat_only.end(), 0.0);
+    if (params.gesture_targets) params.gesture_targets(t, out);
+    layer.AddTo(t, beat_only);
+    for (size_t j = 0; j < joints; ++j) out[j] += beat_only[j];
+  };
+  const double from = keys.front().time_ms, to = keys.back().time_ms;
+  targets(from, q_prev, beat_prev);
+  for (double t = from + kSpeedStepMs; t <= to + 1e-9; t += kSpeedStepMs) {
+    targets(t, q, beat);
+    for (const int j : layer.joints()) {
+      const size_t k = static_cast<size_t>(j);
+      if (beat[k] == beat_prev[k]) continue;
+      const double speed = std::abs(q[k] - q_prev[k]) / (kSpeedStepMs / 1000.0);
+      if (speed > params.robot->joints[k].velocity * params.velocity_fraction) return t;
+    }
+    std::swap(q, q_prev);
+    std::swap(beat, beat_prev);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+size_t BeatLayer::primary() const {
+  size_t best = 0;
+  for (size_t k = 1; k < amplitudes_.size(); ++k)
+    if (std::abs(amplitudes_[k]) > std::abs(amplitudes_[best])) best = k;
+  return best;
+}
 
 void BeatLayer::AddTo(double t_ms, std::vector<double>& q) const {
   if (beats_.empty()) return;
@@ -92,18 +132,28 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
   std::stable_sort(picked.begin(), picked.end(),
                    [](const BeatEvent* a, const BeatEvent* b) { return a->time_ms < b->time_ms; });
 
-  std::vector<animation::BeatInstant> instants;
-  for (size_t i = 0; i < picked.size(); ++i) {
-    const double t = picked[i]->time_ms - params.lag_ms;
-    const bool new_run = i == 0 || picked[i]->time_ms - picked[i - 1]->time_ms > style.max_gap_ms ||
-                         WindowBetween(windows, picked[i - 1]->time_ms, picked[i]->time_ms);
-    instants.push_back({.time_ms = t, .strength = picked[i]->strength, .new_run = new_run});
+  for (;;) {
+    std::vector<animation::BeatInstant> instants;
+    for (size_t i = 0; i < picked.size(); ++i) {
+      const double t = picked[i]->time_ms - params.lag_ms;
+      const bool new_run = i == 0 || picked[i]->time_ms - picked[i - 1]->time_ms > style.max_gap_ms ||
+                           WindowBetween(windows, picked[i - 1]->time_ms, picked[i]->time_ms);
+      instants.push_back({.time_ms = t, .strength = picked[i]->strength, .new_run = new_run});
+    }
+    layer.curve_ = animation::BuildBeatCurve(style, instants);
+    const std::optional<double> too_fast_ms = FirstTooFast(layer, params, joint_names.size());
+    if (!too_fast_ms) break;
+    // Drop the beat nearest to where the limit is exceeded, and build again.
+    const auto nearest = std::min_element(picked.begin(), picked.end(), [&](const BeatEvent* a, const BeatEvent* b) {
+      return std::abs(a->time_ms - params.lag_ms - *too_fast_ms) < std::abs(b->time_ms - params.lag_ms - *too_fast_ms);
+    });
+    picked.erase(nearest);
+    ++layer.too_fast_;
   }
-  layer.curve_ = animation::BuildBeatCurve(style, instants);
   // The keys in the same order as the beats, skipping the home keys of run starts and ends.
   size_t beat = 0;
   for (const animation::BeatKey& k : layer.curve_.keys()) {
-    if (beat < picked.size() && k.time_ms == instants[beat].time_ms) {
+    if (beat < picked.size() && k.time_ms == picked[beat]->time_ms - params.lag_ms) {
       const BeatEvent& e = *picked[beat];
       layer.beats_.push_back({e.time_ms, k.time_ms, e.strength, k.weight, e.source, e.word_index});
       ++beat;

@@ -8,10 +8,12 @@
 //   double q = layer.Offset(joint, t_ms);   // added to the joint's target
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "animation/beat_style.h"
+#include "animation/robot_limits.h"
 #include "core/types.h"
 
 namespace gesture::schedule {
@@ -22,6 +24,12 @@ struct BeatLayerParams {
   // How much later than commanded the robot's motion turns (actuator lag of the beat motion, measured by
   // check::MeasureBeatLag): each beat is commanded this much before its event.
   double lag_ms = 0.0;
+  // With `robot`: the iconic gestures' commanded targets at t_ms, added into q (one entry per timeline joint). A
+  // beat whose move, added to them, would drive a joint faster than velocity_fraction x its velocity limit (a beat
+  // riding on a gesture's preparation or retraction) is dropped (BeatLayer::too_fast).
+  const animation::RobotLimits* robot = nullptr;
+  std::function<void(double t_ms, std::vector<double>& q)> gesture_targets;
+  double velocity_fraction = 1.0;
 };
 
 struct ScheduledBeat {
@@ -37,11 +45,14 @@ class BeatLayer {
  public:
   const std::vector<ScheduledBeat>& beats() const { return beats_; }  // by time
   int suppressed() const { return suppressed_; }  // events strong enough but inside an iconic gesture's window
+  int too_fast() const { return too_fast_; }      // beats dropped for a joint's velocity limit
   const animation::BeatCurve& curve() const { return curve_; }
   // The style's joints as indices into the timeline's joint names, and their amplitudes.
   const std::vector<int>& joints() const { return joints_; }
   const std::vector<double>& amplitudes() const { return amplitudes_; }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
+  // The joint that moves most (largest |amplitude|; the first such): what a beat's "joint" and "amplitude" name.
+  size_t primary() const;
   double lag_ms() const { return lag_ms_; }
   bool empty() const { return beats_.empty(); }
   // Adds the layer's targets at t_ms to q (one entry per timeline joint).
@@ -53,6 +64,7 @@ class BeatLayer {
                                   const BeatLayerParams&);
   std::vector<ScheduledBeat> beats_;
   int suppressed_ = 0;
+  int too_fast_ = 0;
   animation::BeatCurve curve_;
   std::vector<int> joints_;
   std::vector<double> amplitudes_;

@@ -125,16 +125,17 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
       joints[layer.joint_names()[k]] = Micro(b.weight * layer.amplitudes()[k]);
     beats.push_back({{"time_ms", Ms(b.time_ms)},
                      {"commanded_ms", Ms(b.commanded_ms)},
-                     {"amplitude", Micro(b.weight * layer.amplitudes().front())},
-                     {"joint", layer.joint_names().front()},
+                     {"amplitude", Micro(b.weight * layer.amplitudes()[layer.primary()])},
+                     {"joint", layer.joint_names()[layer.primary()]},
                      {"joints", std::move(joints)},
                      {"strength", Ms(b.strength)},
                      {"source", b.source},
                      {"word_index", b.word_index}});
   }
-  doc["beat_layer"] = layer.joints().empty()
-                          ? ordered_json(nullptr)
-                          : ordered_json{{"lag_ms", Ms(layer.lag_ms())}, {"suppressed", layer.suppressed()}};
+  doc["beat_layer"] = layer.joints().empty() ? ordered_json(nullptr)
+                                             : ordered_json{{"lag_ms", Ms(layer.lag_ms())},
+                                                            {"suppressed", layer.suppressed()},
+                                                            {"too_fast", layer.too_fast()}};
   doc["beats"] = std::move(beats);
   return doc;
 }

@@ -409,9 +409,17 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
   }
   Timeline timeline = repeats ? build(&kept_previous) : first;
   if (params.beats && !params.beat_events.empty())
-    if (const animation::BeatStyle* style = library.BeatStyleFor(emotion))
+    if (const animation::BeatStyle* style = library.BeatStyleFor(emotion)) {
+      std::vector<const ScheduledGesture*> gestures;
+      for (const ScheduledGesture& g : timeline.gestures_) gestures.push_back(&g);
+      BeatLayerParams beat_params{
+          .lag_ms = params.beat_lag_ms,
+          .robot = &timeline.robot_,
+          .gesture_targets = [&](double t_ms, std::vector<double>& q) { AddGestures(gestures, t_ms, q); },
+          .velocity_fraction = params.velocity_fraction};
       timeline.beat_layer_ = BuildBeatLayer(*style, params.beat_events, timeline.gestures_, timeline.audio_end_ms_,
-                                            timeline.joint_names_, {.lag_ms = params.beat_lag_ms});
+                                            timeline.joint_names_, beat_params);
+    }
   return timeline;
 }
 
