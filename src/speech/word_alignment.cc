@@ -129,6 +129,52 @@ std::vector<size_t> CodePointByteOffsets(std::string_view utf8) {
   return offsets;
 }
 
+std::vector<int> WordsAtEventPositions(std::string_view text, const std::vector<SynthWordEvent>& events) {
+  const std::vector<text::TextWord> words = text::SplitWords(text);
+  std::vector<int> word_at(events.size(), -1);
+  if (words.empty()) return word_at;
+  const std::vector<size_t> offsets = CodePointByteOffsets(text);
+  for (size_t k = 0; k < events.size(); ++k) {
+    const size_t cp =
+        static_cast<size_t>(std::clamp(events[k].text_position - 1, 0, static_cast<int>(offsets.size()) - 1));
+    word_at[k] = WordForOffset(words, text, offsets[cp]);
+  }
+  return word_at;
+}
+
+std::vector<int> AssignWordEvents(std::string_view text, const std::vector<SynthWordEvent>& events) {
+  const size_t n = text::SplitWords(text).size();
+  std::vector<int> word_of_event(events.size(), -1);
+  if (n == 0) return word_of_event;
+
+  // Rule 1: events -> words (event indices in arrival order).
+  const std::vector<int> word_at = WordsAtEventPositions(text, events);
+  std::vector<std::vector<size_t>> groups(n);
+  int last_word = 0;
+  for (size_t k = 0; k < events.size(); ++k) {
+    if (events[k].length <= 0) continue;
+    const int word = std::max(last_word, word_at[k]);
+    last_word = word;
+    groups[static_cast<size_t>(word)].push_back(k);
+  }
+
+  // Rule 2: hand surplus events to the eventless words that follow.
+  for (size_t i = 0; i < n; ++i) {
+    size_t j = i + 1;
+    while (j < n && groups[j].empty()) ++j;
+    const size_t empties = j - i - 1;
+    if (empties == 0 || groups[i].size() < 2) continue;
+    const size_t give = std::min(empties, groups[i].size() - 1);
+    const size_t keep = groups[i].size() - give;
+    for (size_t k = 0; k < give; ++k) groups[i + 1 + k].push_back(groups[i][keep + k]);
+    groups[i].resize(keep);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t k : groups[i]) word_of_event[k] = static_cast<int>(i);
+  }
+  return word_of_event;
+}
+
 std::vector<WordTiming> AlignWordEvents(std::string_view text, const std::vector<SynthWordEvent>& events,
                                         const std::vector<int16_t>& samples, int sample_rate,
                                         const VoicingParams& voicing) {
@@ -144,28 +190,12 @@ std::vector<WordTiming> AlignWordEvents(std::string_view text, const std::vector
   const double sr = static_cast<double>(sample_rate);
   const double total_ms = 1000.0 * static_cast<double>(samples.size()) / sr;
 
-  // Rule 1: events -> words (onsets in ms, in arrival order).
-  const std::vector<size_t> offsets = CodePointByteOffsets(text);
+  // Rules 1 and 2: each word's first event (events arrive in speaking order, so the lowest index is the first).
+  const std::vector<int> word_of_event = AssignWordEvents(text, events);
   std::vector<std::vector<double>> groups(n);
-  int last_word = 0;
-  for (const SynthWordEvent& e : events) {
-    if (e.length <= 0) continue;
-    const size_t cp = static_cast<size_t>(std::clamp(e.text_position - 1, 0, static_cast<int>(offsets.size()) - 1));
-    const int word = std::max(last_word, WordForOffset(words, text, offsets[cp]));
-    last_word = word;
-    groups[static_cast<size_t>(word)].push_back(1000.0 * static_cast<double>(e.sample) / sr);
-  }
-
-  // Rule 2: hand surplus events to the eventless words that follow.
-  for (size_t i = 0; i < n; ++i) {
-    size_t j = i + 1;
-    while (j < n && groups[j].empty()) ++j;
-    const size_t empties = j - i - 1;
-    if (empties == 0 || groups[i].size() < 2) continue;
-    const size_t give = std::min(empties, groups[i].size() - 1);
-    const size_t keep = groups[i].size() - give;
-    for (size_t k = 0; k < give; ++k) groups[i + 1 + k].push_back(groups[i][keep + k]);
-    groups[i].resize(keep);
+  for (size_t k = 0; k < events.size(); ++k) {
+    if (word_of_event[k] < 0) continue;
+    groups[static_cast<size_t>(word_of_event[k])].push_back(1000.0 * static_cast<double>(events[k].sample) / sr);
   }
 
   // Rule 3: interpolate the words that still have no event.

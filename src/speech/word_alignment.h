@@ -45,6 +45,13 @@ struct VoicingParams {
   double onset_slack_ms = 20.0;  // voicing this close before the next word's start belongs to that word
 };
 
+// Rules 1 and 2 alone: the index of the text word each event times, -1 for the events rule 1 ignores (length
+// 0). Size = events.size(). Stressed syllables take their word from here (stress_alignment.h).
+std::vector<int> AssignWordEvents(std::string_view text, const std::vector<SynthWordEvent>& events);
+
+// Rule 1's position -> word mapping alone, for every event (length 0 included; no ordering applied).
+std::vector<int> WordsAtEventPositions(std::string_view text, const std::vector<SynthWordEvent>& events);
+
 std::vector<WordTiming> AlignWordEvents(std::string_view text, const std::vector<SynthWordEvent>& events,
                                         const std::vector<int16_t>& samples, int sample_rate,
                                         const VoicingParams& voicing = {});

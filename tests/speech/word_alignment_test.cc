@@ -94,6 +94,15 @@ TEST(WordAlignmentTest, OrderIsMonotoneAndEveryWordHasPositiveDuration) {
   EXPECT_EQ(Starts(tie), (std::vector<double>{0, 1}));
 }
 
+TEST(WordAlignmentTest, EventWordsAreTheOnesTheTimingsUse) {
+  // "3.5 ok": rule 2 hands "five" (reported at '.') to "5"; the zero-length event is ignored (-1) by the
+  // timings but still has a word at its position.
+  const std::vector<SynthWordEvent> events = {{1, 3, 0}, {2, 3, 100}, {2, 3, 200}, {5, 0, 250}, {5, 2, 300}};
+  EXPECT_EQ(AssignWordEvents("3.5 ok", events), (std::vector<int>{0, 0, 1, -1, 2}));
+  EXPECT_EQ(WordsAtEventPositions("3.5 ok", events), (std::vector<int>{0, 0, 0, 2, 2}));
+  EXPECT_EQ(AssignWordEvents("", events), (std::vector<int>(5, -1)));
+}
+
 TEST(WordAlignmentTest, InvalidUtf8IsFound) {
   EXPECT_EQ(FirstInvalidUtf8("ok café"), -1);
   EXPECT_EQ(FirstInvalidUtf8("ab\xC3"), 2);
