@@ -5,6 +5,7 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 add_library(gesture_speech STATIC
   espeak_synthesizer.cc
   mfa_json.cc
+  stress_alignment.cc
   textgrid.cc
   timings.cc
   timings_json.cc

@@ -7,9 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/error.h"
@@ -18,14 +20,18 @@
 namespace gesture::speech {
 namespace {
 
-// Child -> parent stream: magic, status; on success sample rate, events, samples; on failure an error id and
-// message. All integers are native-endian (same machine).
+// Child -> parent stream: magic, version, status; on success sample rate, word events, phoneme events, the
+// phoneme string, samples; on failure a message. All integers are native-endian (same machine). The parent
+// checks magic and version and that nothing follows the samples.
 constexpr uint32_t kMagic = 0x4B505347;  // "GSPK"
+constexpr uint32_t kStreamVersion = 2;   // 2: phoneme events and the phoneme string
+constexpr size_t kPhonemeNameBytes = 8;  // espeak_EVENT::id.string, not NUL-terminated when full
 enum class ChildStatus : int32_t { kOk = 0, kInitFailed = 1, kUnknownVoice = 2, kSynthFailed = 3 };
 
 struct Collector {
   std::vector<int16_t> samples;
   std::vector<SynthWordEvent> events;
+  std::vector<SynthPhonemeEvent> phonemes;
 };
 
 int OnSynth(short* wav, int count, espeak_EVENT* events) {
@@ -34,6 +40,12 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
     collector = static_cast<Collector*>(e->user_data);
     if (collector != nullptr && e->type == espeakEVENT_WORD) {
       collector->events.push_back({.text_position = e->text_position, .length = e->length, .sample = e->sample});
+    }
+    if (collector != nullptr && e->type == espeakEVENT_PHONEME) {
+      collector->phonemes.push_back({.word_event = static_cast<int>(collector->events.size()) - 1,
+                                     .text_position = e->text_position,
+                                     .sample = e->sample,
+                                     .name = std::string(e->id.string, strnlen(e->id.string, kPhonemeNameBytes))});
     }
   }
   if (collector == nullptr) collector = static_cast<Collector*>(events->user_data);
@@ -62,6 +74,7 @@ void WriteValue(int fd, const T& value) {
 
 void WriteFailure(int fd, ChildStatus status, const std::string& message) {
   WriteValue(fd, kMagic);
+  WriteValue(fd, kStreamVersion);
   WriteValue(fd, static_cast<int32_t>(status));
   WriteValue(fd, static_cast<uint32_t>(message.size()));
   WriteAll(fd, message.data(), message.size());
@@ -69,7 +82,10 @@ void WriteFailure(int fd, ChildStatus status, const std::string& message) {
 
 // Runs in the forked child; never returns.
 [[noreturn]] void ChildMain(int fd, const std::string& text, const SpeechParams& params) {
-  const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
+  // Phoneme events (IPA names) leave samples and word events as they are (docs/speech.md, "Stressed syllables").
+  const int rate =
+      espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+                        espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
   if (rate <= 0) {
     WriteFailure(fd, ChildStatus::kInitFailed,
                  "espeak-ng could not be initialized (is the espeak-ng-data package installed?)");
@@ -96,6 +112,17 @@ void WriteFailure(int fd, ChildStatus status, const std::string& message) {
   espeak_SetParameter(espeakVOLUME, params.volume, 0);
   espeak_SetParameter(espeakWORDGAP, (params.word_gap_ms + 5) / 10, 0);
   espeak_SetSynthCallback(&OnSynth);
+  // The phoneme string with stress marks, written by the synthesis itself for each clause it speaks (not
+  // espeak_TextToPhonemes: called before espeak_Synth it changes the word events, called after it translates
+  // again from a later state).
+  char* trace_buffer = nullptr;
+  size_t trace_size = 0;
+  FILE* trace = ::open_memstream(&trace_buffer, &trace_size);
+  if (trace == nullptr) {
+    WriteFailure(fd, ChildStatus::kSynthFailed, std::string("open_memstream failed: ") + std::strerror(errno));
+    ::_exit(1);
+  }
+  espeak_SetPhonemeTrace(espeakPHONEMES_IPA | (static_cast<unsigned char>(kPhonemeSeparator) << 8), trace);
   Collector collector;
   const espeak_ERROR err = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0,
                                         espeakCHARS_UTF8 | espeakENDPAUSE, nullptr, &collector);
@@ -103,7 +130,10 @@ void WriteFailure(int fd, ChildStatus status, const std::string& message) {
     WriteFailure(fd, ChildStatus::kSynthFailed, "espeak_Synth failed with code " + std::to_string(err));
     ::_exit(1);
   }
+  std::fclose(trace);
+  const std::string phoneme_string(trace_buffer, trace_size);
   WriteValue(fd, kMagic);
+  WriteValue(fd, kStreamVersion);
   WriteValue(fd, static_cast<int32_t>(ChildStatus::kOk));
   WriteValue(fd, static_cast<int32_t>(rate));
   WriteValue(fd, static_cast<uint32_t>(collector.events.size()));
@@ -112,6 +142,17 @@ void WriteFailure(int fd, ChildStatus status, const std::string& message) {
     WriteValue(fd, static_cast<int32_t>(e.length));
     WriteValue(fd, static_cast<int64_t>(e.sample));
   }
+  WriteValue(fd, static_cast<uint32_t>(collector.phonemes.size()));
+  for (const SynthPhonemeEvent& p : collector.phonemes) {
+    WriteValue(fd, static_cast<int32_t>(p.word_event));
+    WriteValue(fd, static_cast<int32_t>(p.text_position));
+    WriteValue(fd, static_cast<int64_t>(p.sample));
+    char name[kPhonemeNameBytes] = {};
+    std::memcpy(name, p.name.data(), std::min(p.name.size(), kPhonemeNameBytes));
+    WriteAll(fd, name, sizeof(name));
+  }
+  WriteValue(fd, static_cast<uint64_t>(phoneme_string.size()));
+  WriteAll(fd, phoneme_string.data(), phoneme_string.size());
   WriteValue(fd, static_cast<uint64_t>(collector.samples.size()));
   WriteAll(fd, collector.samples.data(), collector.samples.size() * sizeof(int16_t));
   ::close(fd);
@@ -160,11 +201,12 @@ class StreamReader {
     return value;
   }
   std::string ReadBytes(size_t n) {
-    if (at_ + n > data_.size()) throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
+    if (n > data_.size() - at_) throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
     std::string out = data_.substr(at_, n);
     at_ += n;
     return out;
   }
+  bool AtEnd() const { return at_ == data_.size(); }
 
  private:
   const std::string& data_;
@@ -235,6 +277,10 @@ RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
     throw Error("speech.synth", "espeak-ng child process " + how + " without output");
   }
   if (in.Read<uint32_t>() != kMagic) throw Error("speech.synth", "espeak-ng child process wrote garbage");
+  if (const uint32_t version = in.Read<uint32_t>(); version != kStreamVersion) {
+    throw Error("speech.synth", "espeak-ng child process wrote stream version " + std::to_string(version) +
+                                    ", expected " + std::to_string(kStreamVersion));
+  }
   const auto child_status = static_cast<ChildStatus>(in.Read<int32_t>());
   if (child_status != ChildStatus::kOk) {
     const std::string message = in.ReadBytes(in.Read<uint32_t>());
@@ -252,10 +298,26 @@ RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
     e.sample = in.Read<int64_t>();
     raw.word_events.push_back(e);
   }
+  const uint32_t phoneme_count = in.Read<uint32_t>();
+  raw.phoneme_events.reserve(phoneme_count);
+  for (uint32_t i = 0; i < phoneme_count; ++i) {
+    SynthPhonemeEvent p;
+    p.word_event = in.Read<int32_t>();
+    p.text_position = in.Read<int32_t>();
+    p.sample = in.Read<int64_t>();
+    const std::string name = in.ReadBytes(kPhonemeNameBytes);
+    p.name = name.substr(0, strnlen(name.data(), kPhonemeNameBytes));
+    raw.phoneme_events.push_back(std::move(p));
+  }
+  raw.phoneme_string = in.ReadBytes(in.Read<uint64_t>());
   const auto sample_count = in.Read<uint64_t>();
+  if (sample_count > data.size() / sizeof(int16_t)) {
+    throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
+  }
   const std::string bytes = in.ReadBytes(sample_count * sizeof(int16_t));
   raw.samples.resize(sample_count);
   std::memcpy(raw.samples.data(), bytes.data(), bytes.size());
+  if (!in.AtEnd()) throw Error("speech.synth", "espeak-ng child process wrote more than its stream holds");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error("speech.synth", "espeak-ng child process failed after writing its output");
   }
@@ -272,6 +334,10 @@ Utterance EspeakSynthesizer::Synthesize(const std::string& text) const {
   u.text = text;
   u.sample_rate = raw.sample_rate;
   u.words = AlignWordEvents(text, raw.word_events, raw.samples, raw.sample_rate);
+  StressAlignment stress =
+      AlignStress(text, raw.word_events, u.words, raw.phoneme_string, raw.phoneme_events, raw.sample_rate);
+  u.stressed_syllables = std::move(stress.syllables);
+  u.unaligned_stress_words = stress.unaligned_words;
   u.samples = std::move(raw.samples);
   return u;
 }

@@ -7,7 +7,8 @@
 //
 // Reproducibility: espeak-ng keeps global state that makes a second synthesis in the same process differ (onsets
 // shift by up to ~50 ms) and it cannot be re-initialized. So each Synthesize() call forks a child process that
-// initializes espeak-ng, synthesizes the one utterance and streams samples and word events back over a pipe; the
+// initializes espeak-ng, synthesizes the one utterance and streams samples, word and phoneme events and the
+// phoneme string (stress marks: Utterance::stressed_syllables, stress_alignment.h) back over a pipe; the
 // calling process never initializes espeak-ng. Every call therefore starts from the same state and gives
 // byte-identical samples and identical timings.
 // Fork caveat: the child of a multi-threaded process may only rely on what fork makes safe (glibc keeps malloc
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "speech/stress_alignment.h"
 #include "speech/synthesizer.h"
 #include "speech/word_alignment.h"
 
@@ -29,6 +31,8 @@ struct RawSynthesis {
   int sample_rate = 0;
   std::vector<int16_t> samples;
   std::vector<SynthWordEvent> word_events;
+  std::vector<SynthPhonemeEvent> phoneme_events;
+  std::string phoneme_string;  // what espeak-ng spoke, one line per clause, IPA with stress marks (stress_alignment.h)
 };
 
 class EspeakSynthesizer : public Synthesizer {
@@ -38,7 +42,7 @@ class EspeakSynthesizer : public Synthesizer {
   Utterance Synthesize(const std::string& text) const override;
   std::string Describe() const override;
 
-  // One synthesis in a fresh child process (see above); no word mapping.
+  // One synthesis in a fresh child process (see above); no mapping onto words or stresses.
   RawSynthesis SynthesizeRaw(const std::string& text) const;
 
   const SpeechParams& params() const { return params_; }

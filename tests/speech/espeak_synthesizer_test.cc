@@ -26,6 +26,34 @@ void ExpectWellFormed(const Utterance& u) {
       EXPECT_LE(u.words[i - 1].end_ms, u.words[i].start_ms + 1e-9) << u.words[i].text;
     }
   }
+  EXPECT_EQ(u.unaligned_stress_words, 0) << u.text;
+  for (size_t i = 0; i < u.stressed_syllables.size(); ++i) {
+    const StressedSyllable& s = u.stressed_syllables[i];
+    EXPECT_GE(s.word_index, 0);
+    EXPECT_LT(s.word_index, static_cast<int>(u.words.size()));
+    EXPECT_TRUE(s.level == 1 || s.level == 2) << s.level;
+    EXPECT_GE(s.time_ms, 0.0);
+    EXPECT_LT(s.time_ms, u.duration_ms());
+    if (i > 0) {
+      EXPECT_LE(u.stressed_syllables[i - 1].time_ms, s.time_ms);
+      EXPECT_LE(u.stressed_syllables[i - 1].word_index, s.word_index);
+    }
+  }
+}
+
+// The stressed syllables of word `word`, in time order.
+std::vector<StressedSyllable> StressesOf(const Utterance& u, int word) {
+  std::vector<StressedSyllable> out;
+  for (const auto& s : u.stressed_syllables) {
+    if (s.word_index == word) out.push_back(s);
+  }
+  return out;
+}
+
+void ExpectInsideWord(const Utterance& u, const StressedSyllable& s) {
+  const WordTiming& w = u.words[static_cast<size_t>(s.word_index)];
+  EXPECT_GE(s.time_ms, w.start_ms) << w.text;
+  EXPECT_LT(s.time_ms, w.end_ms) << w.text;
 }
 
 TEST(EspeakSynthesizerTest, SameTextGivesIdenticalAudioAndTimings) {
@@ -74,6 +102,89 @@ TEST(EspeakSynthesizerTest, NumberSpansItsSpokenWordsAndUtf8WordsGetTheirOwnEven
     if (e.text_position == 13) test_event_ms = 1000.0 * static_cast<double>(e.sample) / raw.sample_rate;  // "test"
   }
   EXPECT_DOUBLE_EQ(v.words[2].start_ms, test_event_ms);
+}
+
+TEST(EspeakSynthesizerTest, ContentWordsGetOnePrimaryStressOnTheirStressedVowel) {
+  const Utterance u = EspeakSynthesizer().Synthesize("The enormous elephant walked into the kitchen.");
+  ExpectWellFormed(u);
+  ASSERT_EQ(u.words.size(), 7u);
+  EXPECT_TRUE(StressesOf(u, 0).empty());    // "The"
+  EXPECT_TRUE(StressesOf(u, 5).empty());    // "the"
+  for (const int content : {1, 2, 3, 6}) {  // enormous elephant walked kitchen
+    const auto stresses = StressesOf(u, content);
+    ASSERT_EQ(stresses.size(), 1u) << u.words[static_cast<size_t>(content)].text;
+    EXPECT_EQ(stresses[0].level, 2);
+    ExpectInsideWord(u, stresses[0]);
+  }
+  // The time is the vowel's, not the word's: "enormous" is stressed on its second syllable (ɪnˈoːɹməs), "walked"
+  // after its w; "elephant" starts with its stressed vowel.
+  EXPECT_GT(StressesOf(u, 1)[0].time_ms - u.words[1].start_ms, 80.0);
+  EXPECT_GT(StressesOf(u, 3)[0].time_ms - u.words[3].start_ms, 40.0);
+  EXPECT_NEAR(StressesOf(u, 2)[0].time_ms, u.words[2].start_ms, 5.0);
+  // "into" carries espeak-ng's secondary mark (ˌɪntʊ).
+  const auto into = StressesOf(u, 4);
+  ASSERT_EQ(into.size(), 1u);
+  EXPECT_EQ(into[0].level, 1);
+  ASSERT_EQ(u.stressed_syllables.size(), 5u);
+  for (size_t i = 1; i < u.stressed_syllables.size(); ++i) {
+    EXPECT_LT(u.stressed_syllables[i - 1].time_ms, u.stressed_syllables[i].time_ms);
+  }
+}
+
+TEST(EspeakSynthesizerTest, SecondaryStressPrecedesPrimaryInsideAWord) {
+  // "photographic" is fˌoʊɾəɡɹˈæfɪk: secondary on the first syllable, primary on the third.
+  const Utterance u = EspeakSynthesizer().Synthesize("A photographic memory.");
+  ExpectWellFormed(u);
+  ASSERT_EQ(u.words.size(), 3u);
+  const auto stresses = StressesOf(u, 1);
+  ASSERT_EQ(stresses.size(), 2u);
+  EXPECT_EQ(stresses[0].level, 1);
+  EXPECT_EQ(stresses[1].level, 2);
+  EXPECT_GT(stresses[1].time_ms - stresses[0].time_ms, 150.0);  // two syllables apart
+  for (const auto& s : stresses) ExpectInsideWord(u, s);
+}
+
+TEST(EspeakSynthesizerTest, NumberGetsTheStressesOfItsSpokenWords) {
+  const Utterance u = EspeakSynthesizer().Synthesize("I have 42 apples");
+  ExpectWellFormed(u);
+  ASSERT_EQ(u.words.size(), 4u);
+  EXPECT_TRUE(StressesOf(u, 1).empty());  // "have"
+  const auto number = StressesOf(u, 2);   // fˈoːɹɾi tˈuː
+  ASSERT_EQ(number.size(), 2u);
+  for (const auto& s : number) {
+    EXPECT_EQ(s.level, 2);
+    ExpectInsideWord(u, s);
+  }
+  EXPECT_GT(number[1].time_ms - number[0].time_ms, 150.0);
+  ASSERT_EQ(StressesOf(u, 3).size(), 1u);  // "apples"
+}
+
+TEST(EspeakSynthesizerTest, SameTextGivesIdenticalStresses) {
+  const EspeakSynthesizer synth;
+  const std::string text = "Honestly, the photographer arrived at 10:30, didn't she?";
+  const Utterance a = synth.Synthesize(text);
+  synth.Synthesize("Something else entirely, to disturb any state.");
+  const Utterance b = synth.Synthesize(text);
+  ASSERT_FALSE(a.stressed_syllables.empty());
+  ASSERT_EQ(a.stressed_syllables.size(), b.stressed_syllables.size());
+  for (size_t i = 0; i < a.stressed_syllables.size(); ++i) {
+    EXPECT_EQ(a.stressed_syllables[i].word_index, b.stressed_syllables[i].word_index);
+    EXPECT_EQ(a.stressed_syllables[i].time_ms, b.stressed_syllables[i].time_ms);
+    EXPECT_EQ(a.stressed_syllables[i].level, b.stressed_syllables[i].level);
+  }
+}
+
+TEST(EspeakSynthesizerTest, RawSynthesisCarriesThePhonemesOfWhatWasSpoken) {
+  const RawSynthesis raw = EspeakSynthesizer().SynthesizeRaw("The kitchen.");
+  // One line per clause, with the separator and stress marks; phoneme events follow their word events.
+  EXPECT_EQ(raw.phoneme_string, "ð_ə k_ˈɪ_tʃ_ə_n\n");
+  ASSERT_EQ(raw.word_events.size(), 2u);
+  std::string kitchen;
+  for (const auto& p : raw.phoneme_events) {
+    EXPECT_GE(p.word_event, 0);
+    if (p.word_event == 1 && !p.name.empty()) kitchen += p.name + " ";
+  }
+  EXPECT_EQ(kitchen, "k ɪ tʃ ə n ");
 }
 
 TEST(EspeakSynthesizerTest, PauseAtCommaEndsTheWordEarly) {
