@@ -46,9 +46,10 @@ std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, con
 }
 
 double MeasureBeatLag(const sim::SimModel& model, const animation::BeatStyle& style, const BeatLagParams& params) {
+  const double spacing_ms = params.spacing_factor * style.min_spacing_ms;
   std::vector<animation::BeatInstant> instants;
   const double first_ms = 1000.0 * params.lead_in_s + style.settle_ms;
-  for (int k = 0; k < params.beats; ++k) instants.push_back({.time_ms = first_ms + k * style.min_spacing_ms});
+  for (int k = 0; k < std::max(3, params.beats); ++k) instants.push_back({.time_ms = first_ms + k * spacing_ms});
   const animation::BeatCurve curve = animation::BuildBeatCurve(style, instants);
   std::vector<int> joints;
   for (const animation::BeatJoint& b : style.joints) joints.push_back(model.JointIndex(b.joint));
@@ -69,20 +70,22 @@ double MeasureBeatLag(const sim::SimModel& model, const animation::BeatStyle& st
       s += std::abs(tr.velocity[i][static_cast<size_t>(columns[k])] / style.joints[k].amplitude);
     return s;
   };
-  double sum = 0.0;
-  for (const animation::BeatInstant& b : instants) {
-    const double half = 0.5 * style.min_spacing_ms;
+  // The run's first and last beats leave and reach home, where the robot rests: only the turns between count.
+  std::vector<double> lags;
+  for (size_t b = 1; b + 1 < instants.size(); ++b) {
+    const double key = instants[b].time_ms;
     double best = 1e300, best_ms = -1.0;
     for (size_t i = 0; i < tr.time_s.size(); ++i) {
       const double t_ms = 1000.0 * tr.time_s[i];
-      if (t_ms < b.time_ms - half || t_ms > b.time_ms + half) continue;
+      if (t_ms < key - 0.25 * spacing_ms || t_ms > key + 0.5 * spacing_ms) continue;
       if (const double s = speed(i); s < best) best = s, best_ms = t_ms;
     }
     if (best_ms < 0.0)
-      throw Error("check.beat_lag", "the beat at " + std::to_string(b.time_ms) + " ms shows no turn in the simulation");
-    sum += best_ms - b.time_ms;
+      throw Error("check.beat_lag", "the beat at " + std::to_string(key) + " ms shows no turn in the simulation");
+    lags.push_back(best_ms - key);
   }
-  return sum / static_cast<double>(instants.size());
+  std::sort(lags.begin(), lags.end());
+  return lags[lags.size() / 2];
 }
 
 }  // namespace gesture::check

@@ -35,16 +35,17 @@ std::map<std::string, double> CalibrateStrokeLag(const sim::SimModel& model, con
                                                  const CalibrationParams& params = {});
 
 struct BeatLagParams {
-  int beats = 8;           // beats played, min_spacing_ms apart, strength 1
-  double lead_in_s = 0.5;  // home pose before the first
-  double tail_s = 0.6;     // after the last one's settle
+  int beats = 8;                // beats played (at least 3), strength 1
+  double spacing_factor = 1.5;  // x the style's min_spacing_ms apart: a typical spacing (the lag grows with it)
+  double lead_in_s = 0.5;       // home pose before the first
+  double tail_s = 0.6;          // after the last one's settle
 };
 
 // How much later than commanded the robot's motion turns on a beat of `style` (the beat layer's actuator lag,
-// docs/scheduling.md "Beat layer"): the style's beats played alone; at each, the minimum of the summed speed of
-// the style's joints (each divided by its amplitude) nearest the key, within half the spacing; the mean of those
-// minus the keys, in ms. Throws Error "sim.unknown_joint" for a joint the model does not have, "check.beat_lag"
-// when a beat shows no turn.
+// docs/scheduling.md "Beat layer"): the style's beats played alone; at each beat but the run's first and last
+// (which leave and reach home), the minimum of the summed speed of the style's joints (each divided by its
+// amplitude) from a quarter spacing before the key to half a spacing after it; the median of those minus the keys,
+// in ms. Throws Error "sim.unknown_joint" for a joint the model does not have.
 double MeasureBeatLag(const sim::SimModel& model, const animation::BeatStyle& style, const BeatLagParams& params = {});
 
 }  // namespace gesture::check

@@ -177,6 +177,8 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
     prepared.wav_bytes = speech::EncodeWav(utterance.samples, utterance.sample_rate);
     prepared.speech_source = synthesizer->Describe();
     prepared.speech = {utterance.text, utterance.words, utterance.duration_ms()};
+    for (const speech::StressedSyllable& s : utterance.stressed_syllables)
+      prepared.stresses.push_back({.word_index = s.word_index, .time_ms = s.time_ms, .level = s.level});
   }
   prepared.speech_seconds = lap.Lap();
   if (job.progress) {
