@@ -29,8 +29,57 @@ std::string TimingFinding::Describe() const {
     case Kind::kClipChanged:
       return "'" + word + "' (word " + std::to_string(word_index) + "): clip changed " + golden_clip + " -> " + clip;
     case Kind::kVideoFailed: return "video: the delivered video failed its check: " + detail;
+    case Kind::kBeatAppeared: return "beat at " + FormatFixed(actual_ms, 1) + " ms (" + clip + "): appeared";
+    case Kind::kBeatVanished: return "beat at " + FormatFixed(golden_ms, 1) + " ms (" + clip + "): vanished";
+    case Kind::kBeatAmplitude: return "beat at " + FormatFixed(actual_ms, 1) + " ms (" + clip + "): " + detail;
   }
   return who;
+}
+
+// The beat layers (TimingReport::beats): a golden without beats accepts none; one with beats wants each within
+// the tolerance in time and amplitude.
+static void CompareBeats(const report::TimingReport& actual, const report::TimingReport& golden,
+                         const TimingCompareParams& params, TimingComparison& out) {
+  const std::vector<report::BeatRecord> none;
+  const auto& gs = golden.beats ? *golden.beats : none;
+  const auto& as = actual.beats ? *actual.beats : none;
+  std::vector<bool> used(as.size(), false);
+  std::vector<TimingFinding> found;
+  for (const report::BeatRecord& g : gs) {
+    size_t match = as.size();
+    for (size_t i = 0; i < as.size() && match == as.size(); ++i)
+      if (!used[i] && std::abs(std::round((as[i].time_ms - g.time_ms) * 10.0) / 10.0) <= out.tolerance_ms + 1e-9)
+        match = i;
+    TimingFinding f{
+        .word_index = g.word_index, .clip = g.joint, .golden_ms = g.time_ms, .tolerance_ms = out.tolerance_ms};
+    if (match == as.size()) {
+      f.kind = TimingFinding::Kind::kBeatVanished;
+      found.push_back(f);
+      continue;
+    }
+    used[match] = true;
+    const report::BeatRecord& a = as[match];
+    f.actual_ms = a.time_ms;
+    f.moved_ms = a.time_ms - g.time_ms;
+    const double limit = params.beat_amplitude_tolerance * std::abs(g.amplitude) + 1e-4;
+    if (a.joint != g.joint || std::abs(a.amplitude - g.amplitude) > limit) {
+      f.kind = TimingFinding::Kind::kBeatAmplitude;
+      f.detail = "amplitude " + g.joint + " " + FormatNumber(g.amplitude, 4) + " -> " + a.joint + " " +
+                 FormatNumber(a.amplitude, 4) + " (tolerance " + FormatNumber(limit, 3) + ")";
+      found.push_back(f);
+    }
+  }
+  for (size_t i = 0; i < as.size(); ++i)
+    if (!used[i])
+      found.push_back({.kind = TimingFinding::Kind::kBeatAppeared,
+                       .word_index = as[i].word_index,
+                       .clip = as[i].joint,
+                       .actual_ms = as[i].time_ms,
+                       .tolerance_ms = out.tolerance_ms});
+  std::stable_sort(found.begin(), found.end(), [](const TimingFinding& a, const TimingFinding& b) {
+    return std::max(a.golden_ms, a.actual_ms) < std::max(b.golden_ms, b.actual_ms);
+  });
+  out.findings.insert(out.findings.end(), found.begin(), found.end());
 }
 
 TimingComparison CompareTimings(const report::TimingReport& actual, const report::TimingReport& golden,
@@ -104,6 +153,7 @@ TimingComparison CompareTimings(const report::TimingReport& actual, const report
       if (g.frame_stroke_ms && a.frame_stroke_ms) moved("frame_stroke_ms", *g.frame_stroke_ms, *a.frame_stroke_ms);
     }
   }
+  CompareBeats(actual, golden, params, out);
   if (actual.video && !actual.video->pass && (!golden.video || golden.video->pass)) {
     TimingFinding f{.kind = TimingFinding::Kind::kVideoFailed};
     for (const std::string& failure : actual.video->failures) f.detail += (f.detail.empty() ? "" : "; ") + failure;

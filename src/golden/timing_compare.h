@@ -7,7 +7,8 @@
 //   for (const auto& f : cmp.findings) std::puts(f.Describe().c_str());
 //   // 'wave' (word 3, clip joy_high): start_ms moved -200.0 ms (812.0 -> 612.0; tolerance 33.3 ms)
 //
-// Gestures are matched by (word_index, word); several gestures on one word are matched in order. The delivered
+// Gestures are matched by (word_index, word); several gestures on one word are matched in order. Beats are matched
+// in time order, each golden beat with the first unmatched one within the tolerance. The delivered
 // video's figures (its offsets, frame differences) are not compared, they vary by fractions of a millisecond or a
 // level: a video that stopped passing its check is the finding.
 #pragma once
@@ -24,6 +25,8 @@ struct TimingCompareParams {
   // A time that differs from the golden by more than this is a finding; unset: one frame period of the golden
   // (its summary.frame_period_ms).
   std::optional<double> tolerance_ms;
+  // A matched beat's amplitude may differ by this share of the golden's (plus 1e-4 rad for rounding).
+  double beat_amplitude_tolerance = 0.1;
 };
 
 struct TimingFinding {
@@ -33,6 +36,10 @@ struct TimingFinding {
     kVanished,     // a golden gesture that is gone
     kClipChanged,  // the word plays another clip
     kVideoFailed,  // the delivered video failed its check, and the golden's did not (or it has none)
+    // Beats (report::TimingReport::beats), matched by time within the tolerance: time_ms is golden_ms/actual_ms.
+    kBeatAppeared,   // a beat the golden does not have (or the whole layer, when the golden has none)
+    kBeatVanished,   // a golden beat that is gone
+    kBeatAmplitude,  // a matched beat's amplitude differs by more than beat_amplitude_tolerance (detail says)
   };
   Kind kind = Kind::kMoved;
   std::string word;

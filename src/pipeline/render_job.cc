@@ -364,7 +364,15 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
 
   out.report = meter.Report(job.fps);
   out.report.summary.sync = MeasureSync(DecodeMono(prepared.wav_bytes), streams.sync_positions(), job.progress);
-  if (job.beats) {  // the beat layer's count and rate; absent with --no-beats, as in renders made before it
+  if (job.beats) {  // the beat layer's beats, count and rate; absent with --no-beats, as in renders made before it
+    const schedule::BeatLayer& layer = timeline.beat_layer();
+    out.report.beats.emplace();
+    for (const schedule::ScheduledBeat& b : layer.beats())
+      out.report.beats->push_back({.time_ms = b.time_ms,
+                                   .amplitude = b.weight * layer.amplitudes()[layer.primary()],
+                                   .joint = layer.joint_names()[layer.primary()],
+                                   .source = b.source,
+                                   .word_index = b.word_index});
     const size_t beats = timeline.beat_layer().beats().size();
     out.report.summary.sync->beats = static_cast<int>(beats);
     out.report.summary.sync->beats_per_second =

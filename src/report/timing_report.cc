@@ -244,7 +244,39 @@ json TimingReportToJson(const TimingReport& report) {
   }
   json doc = {{"gestures", std::move(gestures)}, {"summary", std::move(summary)}};
   if (report.video) doc["video"] = VideoCheckToJson(*report.video);
+  if (report.beats) {
+    json beats = json::array();
+    for (const BeatRecord& b : *report.beats)
+      beats.push_back({{"time_ms", Round1(b.time_ms)},
+                       {"amplitude", std::round(b.amplitude * 1e6) / 1e6},
+                       {"joint", b.joint},
+                       {"source", b.source},
+                       {"word_index", b.word_index}});
+    doc["beats"] = std::move(beats);
+  }
   return doc;
+}
+
+static std::vector<BeatRecord> ReadBeats(const JsonReader& r, const json& doc) {
+  const json& beats = r.Array(doc, "beats", "");
+  std::vector<BeatRecord> out;
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const std::string field = JsonField("beats", i);
+    if (!beats[i].is_object()) r.Fail(field, "expected a beat object");
+    BeatRecord b;
+    b.time_ms = r.Number(beats[i], "time_ms", field);
+    if (b.time_ms < 0.0) r.Fail(JsonField(field, "time_ms"), "expected a time >= 0");
+    b.amplitude = r.Number(beats[i], "amplitude", field);
+    b.joint = r.String(beats[i], "joint", field);
+    if (b.joint.empty()) r.Fail(JsonField(field, "joint"), "expected a joint name");
+    b.source = r.String(beats[i], "source", field);
+    if (b.source != "onset" && b.source != "stress" && b.source != "word")
+      r.Fail(JsonField(field, "source"), "expected \"onset\", \"stress\" or \"word\"");
+    b.word_index = r.Integer(beats[i], "word_index", field);
+    if (b.word_index < -1) r.Fail(JsonField(field, "word_index"), "expected a word index, or -1 in a pause");
+    out.push_back(std::move(b));
+  }
+  return out;
 }
 
 TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
@@ -263,6 +295,7 @@ TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
                                    std::to_string(report.gestures.size()));
   }
   if (doc.contains("video")) report.video = ReadVideoCheck(r, doc);
+  if (doc.contains("beats")) report.beats = ReadBeats(r, doc);
   return report;
 }
 

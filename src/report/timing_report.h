@@ -120,11 +120,22 @@ struct VideoCheck {
   bool pass = true;                   // failures is empty
 };
 
+// One beat of the beat layer as played (timeline.json's beats, docs/timing-checks.md "beats"): what a golden
+// compares, so that a change to a beat style is caught like a clip edit.
+struct BeatRecord {
+  double time_ms = 0.0;    // where the robot's motion should turn (the speech event)
+  double amplitude = 0.0;  // the style's largest joint at the beat (rad, or m for a slide)
+  std::string joint;
+  std::string source;   // "onset", "stress" or "word"
+  int word_index = -1;  // -1 in a pause
+};
+
 struct TimingReport {
   std::vector<MeasuredStroke> gestures;
   TimingSummary summary;
   BandLimits bands;
-  std::optional<VideoCheck> video;  // written as "video"
+  std::optional<VideoCheck> video;               // written as "video"
+  std::optional<std::vector<BeatRecord>> beats;  // written as "beats"; unset: the render played no beat layer
 };
 
 // The report's verdict (summary.pass), one rule for every writer: no gesture missed the lenient band, and the
