@@ -332,11 +332,11 @@ json BeatStyles() {
       {"joy", style({{"neck_pitch", 0.07}, {"neck_roll", 0.035}}, 280, 0.15, -0.7, 170)},
       {"surprise",
        style({{"neck_pitch", -0.07}, {"left_eye_stroke", 0.004}, {"right_eye_stroke", 0.004}}, 300, 0.2, -0.6, 180)},
-      {"fear", style({{"neck_pitch", 0.05}, {"base_yaw", -0.02}}, 260, 0.2, -0.8, 150)},
+      {"fear", style({{"neck_pitch", 0.06}, {"base_yaw", -0.02}}, 260, 0.2, -0.8, 150)},
       {"neutral", style({{"neck_pitch", 0.05}}, 380, 0.25, -0.5, 220)},
-      {"sadness", style({{"neck_pitch", 0.025}}, 650, 0.35, -0.3, 380)},
-      {"contempt", style({{"neck_roll", 0.06}, {"neck_pitch", -0.025}}, 450, 0.3, 0.35, 260)},
-      {"disgust", style({{"neck_roll", -0.05}, {"base_yaw", -0.03}}, 420, 0.3, 0.4, 240)},
+      {"sadness", style({{"neck_pitch", 0.04}}, 600, 0.3, -0.3, 350)},
+      {"contempt", style({{"neck_roll", 0.08}, {"neck_pitch", -0.03}}, 420, 0.25, 0.35, 240)},
+      {"disgust", style({{"neck_roll", -0.07}, {"base_yaw", -0.04}}, 400, 0.25, 0.4, 230)},
   };
 }
 
