@@ -85,7 +85,6 @@ size_t BeatLayer::primary() const {
 }
 
 void BeatLayer::AddTo(double t_ms, std::vector<double>& q) const {
-  if (beats_.empty()) return;
   const double w = curve_.WeightAt(t_ms);
   if (w == 0.0) return;
   for (size_t k = 0; k < joints_.size(); ++k) q[static_cast<size_t>(joints_[k])] += w * amplitudes_[k];
