@@ -12,6 +12,41 @@ using nlohmann::json;
 
 constexpr const char* kInput = "report.input";
 
+TimelineBeatLayer ReadBeatLayer(const JsonReader& r, const json& doc) {
+  const json& layer = r.Object(doc, "beat_layer", "");
+  TimelineBeatLayer out;
+  out.lag_ms = r.Number(layer, "lag_ms", "beat_layer");
+  out.suppressed = r.Integer(layer, "suppressed", "beat_layer");
+  if (out.suppressed < 0) r.Fail("beat_layer.suppressed", "expected a count >= 0");
+  return out;
+}
+
+TimelineBeat ReadBeat(const JsonReader& r, const json& b, const std::string& path) {
+  TimelineBeat out;
+  out.time_ms = r.Number(b, "time_ms", path);
+  if (out.time_ms < 0.0) r.Fail(JsonField(path, "time_ms"), "expected a time >= 0");
+  out.commanded_ms = r.Number(b, "commanded_ms", path);
+  out.amplitude = r.Number(b, "amplitude", path);
+  out.joint = r.String(b, "joint", path);
+  if (out.joint.empty()) r.Fail(JsonField(path, "joint"), "expected a joint name, got an empty string");
+  const std::string joints_path = JsonField(path, "joints");
+  const json& joints = r.Object(b, "joints", path);
+  for (const auto& [name, value] : joints.items()) {
+    if (name.empty()) r.Fail(joints_path, "expected joint names, got an empty one");
+    out.joints[name] = r.Number(joints, name, joints_path);
+  }
+  if (!out.joints.contains(out.joint)) r.Fail(joints_path, "has no value for the beat's joint \"" + out.joint + "\"");
+  out.strength = r.Number(b, "strength", path);
+  if (!(out.strength >= 0.0 && out.strength <= 1.0))
+    r.Fail(JsonField(path, "strength"), "expected a strength in [0, 1]");
+  out.source = r.String(b, "source", path);
+  if (out.source != "onset" && out.source != "stress" && out.source != "word")
+    r.Fail(JsonField(path, "source"), "expected \"onset\", \"stress\" or \"word\", got \"" + out.source + "\"");
+  out.word_index = r.Integer(b, "word_index", path);
+  if (out.word_index < -1) r.Fail(JsonField(path, "word_index"), "expected a word index >= -1 (-1: in a pause)");
+  return out;
+}
+
 }  // namespace
 
 TimelineFile TimelineFileFromJson(const json& doc, const std::string& file) {
@@ -64,6 +99,13 @@ TimelineFile TimelineFileFromJson(const json& doc, const std::string& file) {
       d.reason = r.OptionalString(dropped[i], "reason", path);
       out.dropped.push_back(std::move(d));
     }
+  }
+
+  // Files written before the beat layer have neither key.
+  if (r.Find(doc, "beat_layer") != nullptr) out.beat_layer = ReadBeatLayer(r, doc);
+  if (doc.contains("beats")) {
+    const json& beats = r.Array(doc, "beats", "");
+    for (size_t i = 0; i < beats.size(); ++i) out.beats.push_back(ReadBeat(r, beats[i], JsonField("beats", i)));
   }
   return out;
 }

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,24 @@ struct TimelineDropped {
   std::string reason;
 };
 
+// The beat layer's settings, when it played (docs/timeline-format.md, "beats").
+struct TimelineBeatLayer {
+  double lag_ms = 0.0;  // each beat is commanded this much before its event (the beat motion's actuator lag)
+  int suppressed = 0;   // events strong enough for a beat but inside an iconic gesture's window
+};
+
+// One beat of the beat layer: a small head/neck motion that turns on a speech event.
+struct TimelineBeat {
+  double time_ms = 0.0;                  // the speech event: where the robot's motion should turn
+  double commanded_ms = 0.0;             // the curve's key: time_ms - the layer's lag_ms
+  double amplitude = 0.0;                // the primary joint's value at the key (rad, signed)
+  std::string joint;                     // the primary joint (the style's first)
+  std::map<std::string, double> joints;  // every style joint's value at the key (rad, signed)
+  double strength = 0.0;                 // the event's, 0..1
+  std::string source;                    // "onset", "stress" or "word"
+  int word_index = -1;                   // the word the event falls in; -1 in a pause
+};
+
 struct TimelineFile {
   std::string emotion;
   std::string library;  // the mapping it was scheduled with; "" when the file does not say
@@ -48,12 +68,19 @@ struct TimelineFile {
   std::vector<TimelineWord> words;
   std::vector<TimelineGesture> gestures;  // by start
   std::vector<TimelineDropped> dropped;
+  // nullopt: the layer was off or the mapping has no beat style for the emotion ("beat_layer": null), or the
+  // file was written before the beat layer
+  std::optional<TimelineBeatLayer> beat_layer;
+  std::vector<TimelineBeat> beats;  // by time
 };
 
 // Error "report.input" naming `file` and the field (e.g. "gestures[1].start_ms") when a required field is missing
 // or has the wrong type; with the line for JSON syntax errors. Required: emotion, audio_end_ms, words[] (index,
 // text, start_ms, end_ms), gestures[] (word, word_index, word_onset_ms, clip, start_ms, planned_stroke_ms,
-// end_ms); optional: library, dropped[], and a gesture's bin, intensity and adjustment.
+// end_ms); optional: library, dropped[], a gesture's bin, intensity and adjustment, beat_layer (an object or null)
+// and beats[]. When present, beat_layer needs a finite lag_ms and a suppressed count >= 0; each beat a time_ms
+// >= 0, a finite commanded_ms and amplitude, a non-empty joint, joints (an object of finite numbers that names
+// joint), a strength in [0, 1], a source "onset", "stress" or "word" and a word_index >= -1.
 TimelineFile TimelineFileFromJson(const nlohmann::json& doc, const std::string& file);
 TimelineFile ParseTimelineFile(const std::string& text, const std::string& file);
 // Error "report.read" when `path` is a folder or cannot be read; then ParseTimelineFile's errors.

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "core/error.h"
 #include "support/temp_dir.h"
 
@@ -39,6 +42,29 @@ json Timeline() {
              {"clip", "joy_low"},
              {"reason_id", "overlap"},
              {"reason", "overlaps 'wave'"}}}}};
+}
+
+// The beat layer's keys as schedule/export.cc writes them: a beat on a word and one in a pause.
+json WithBeats() {
+  json doc = Timeline();
+  doc["beat_layer"] = {{"lag_ms", 83.0}, {"suppressed", 2}};
+  doc["beats"] = {{{"time_ms", 310.5},
+                   {"commanded_ms", 227.5},
+                   {"amplitude", 0.052},
+                   {"joint", "neck_pitch"},
+                   {"joints", {{"neck_pitch", 0.052}, {"neck_roll", 0.026}}},
+                   {"strength", 0.348},
+                   {"source", "onset"},
+                   {"word_index", 1}},
+                  {{"time_ms", 900.0},
+                   {"commanded_ms", 817.0},
+                   {"amplitude", -0.03},
+                   {"joint", "neck_pitch"},
+                   {"joints", {{"neck_pitch", -0.03}, {"neck_roll", -0.015}}},
+                   {"strength", 1.0},
+                   {"source", "word"},
+                   {"word_index", -1}}};
+  return doc;
 }
 
 std::string ErrorOf(const json& doc) {
@@ -100,6 +126,105 @@ TEST(TimelineFileTest, ErrorsNameFileAndField) {
   } catch (const Error& e) {
     EXPECT_EQ(e.where().line, 2);
   }
+}
+
+TEST(TimelineFileTest, ReadsTheBeatLayerBackFromAWrittenFile) {
+  const std::string dir = gesture::testing::TempDir("report_timeline");
+  gesture::testing::WriteBytes(dir + "/timeline.json", WithBeats().dump(2));
+  const TimelineFile t = ReadTimelineFile(dir + "/timeline.json");
+  ASSERT_TRUE(t.beat_layer.has_value());
+  EXPECT_DOUBLE_EQ(t.beat_layer->lag_ms, 83.0);
+  EXPECT_EQ(t.beat_layer->suppressed, 2);
+  ASSERT_EQ(t.beats.size(), 2u);
+  const TimelineBeat& b = t.beats[0];
+  EXPECT_DOUBLE_EQ(b.time_ms, 310.5);
+  EXPECT_DOUBLE_EQ(b.commanded_ms, 227.5);
+  EXPECT_DOUBLE_EQ(b.amplitude, 0.052);
+  EXPECT_EQ(b.joint, "neck_pitch");
+  EXPECT_EQ(b.joints, (std::map<std::string, double>{{"neck_pitch", 0.052}, {"neck_roll", 0.026}}));
+  EXPECT_DOUBLE_EQ(b.strength, 0.348);
+  EXPECT_EQ(b.source, "onset");
+  EXPECT_EQ(b.word_index, 1);
+  EXPECT_DOUBLE_EQ(t.beats[1].amplitude, -0.03);
+  EXPECT_EQ(t.beats[1].source, "word");
+  EXPECT_EQ(t.beats[1].word_index, -1);  // in a pause
+}
+
+// The writer's own output (the export golden, tests/schedule/export_test.cc) reads back.
+TEST(TimelineFileTest, ReadsTheExportGolden) {
+  const TimelineFile t = ReadTimelineFile(std::string(GESTURE_TEST_DATA) + "/schedule/timeline.json");
+  ASSERT_TRUE(t.beat_layer.has_value());
+  EXPECT_DOUBLE_EQ(t.beat_layer->lag_ms, 40.0);
+  EXPECT_EQ(t.beat_layer->suppressed, 1);
+  ASSERT_EQ(t.beats.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.beats[0].time_ms, 250.0);
+  EXPECT_DOUBLE_EQ(t.beats[0].commanded_ms, 210.0);
+  EXPECT_DOUBLE_EQ(t.beats[1].amplitude, -0.0392);
+  EXPECT_DOUBLE_EQ(t.beats[1].joints.at("neck_roll"), -0.0196);
+  EXPECT_EQ(t.beats[0].source, "stress");
+}
+
+TEST(TimelineFileTest, FilesWithoutTheBeatLayerStillRead) {
+  const TimelineFile before = TimelineFileFromJson(Timeline(), "timeline.json");  // written before the layer
+  EXPECT_FALSE(before.beat_layer.has_value());
+  EXPECT_TRUE(before.beats.empty());
+  json off = Timeline();  // --no-beats, or no beat style for the emotion
+  off["beat_layer"] = nullptr;
+  off["beats"] = json::array();
+  const TimelineFile t = TimelineFileFromJson(off, "timeline.json");
+  EXPECT_FALSE(t.beat_layer.has_value());
+  EXPECT_TRUE(t.beats.empty());
+  EXPECT_EQ(t.gestures.size(), 1u);
+}
+
+TEST(TimelineFileTest, BadBeatValuesNameFileAndField) {
+  struct Case {
+    const char* field;  // of beats[1], or of beat_layer with "beat_layer."
+    json value;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"time_ms", -0.5, "beats[1].time_ms: expected a time >= 0"},
+      {"time_ms", "900", "beats[1].time_ms: expected a number, got string"},
+      {"commanded_ms", nullptr, "beats[1].commanded_ms: expected a number, got null"},
+      {"amplitude", true, "beats[1].amplitude: expected a number, got boolean"},
+      {"amplitude", std::numeric_limits<double>::infinity(), "beats[1].amplitude: expected a finite number"},
+      {"time_ms", std::nan(""), "beats[1].time_ms: expected a finite number"},
+      {"strength", 1.5, "beats[1].strength: expected a strength in [0, 1]"},
+      {"strength", -0.01, "beats[1].strength: expected a strength in [0, 1]"},
+      {"source", "clap", "beats[1].source: expected \"onset\", \"stress\" or \"word\", got \"clap\""},
+      {"word_index", -2, "beats[1].word_index: expected a word index >= -1 (-1: in a pause)"},
+      {"word_index", 1.5, "beats[1].word_index: expected an integer, got number"},
+      {"joint", "", "beats[1].joint: expected a joint name, got an empty string"},
+      {"joint", 3, "beats[1].joint: expected a string, got number"},
+      {"joint", "neck_yaw", "beats[1].joints: has no value for the beat's joint \"neck_yaw\""},
+      {"joints", json::array(), "beats[1].joints: expected an object, got array"},
+      {"joints", {{"neck_pitch", "up"}}, "beats[1].joints.neck_pitch: expected a number, got string"},
+      {"beat_layer.lag_ms", "83", "beat_layer.lag_ms: expected a number, got string"},
+      {"beat_layer.suppressed", -1, "beat_layer.suppressed: expected a count >= 0"},
+  };
+  for (const Case& c : cases) {
+    json doc = WithBeats();
+    const std::string field = c.field;
+    if (field.starts_with("beat_layer.")) doc["beat_layer"][field.substr(11)] = c.value;
+    else doc["beats"][1][field] = c.value;
+    EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: " + std::string(c.message)) << c.field;
+  }
+  json doc = WithBeats();
+  doc["beats"][0].erase("source");
+  EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: beats[0].source: required field is missing");
+  doc = WithBeats();
+  doc["beats"][0] = 5;
+  EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: beats[0]: expected an object, got number");
+  doc = WithBeats();
+  doc["beats"] = json::object();
+  EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: beats: expected an array, got object");
+  doc = WithBeats();
+  doc["beat_layer"] = 83.0;
+  EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: beat_layer: expected an object, got number");
+  doc = WithBeats();
+  doc["beat_layer"].erase("lag_ms");
+  EXPECT_EQ(ErrorOf(doc), "[gesture.report.input] r/timeline.json: beat_layer.lag_ms: required field is missing");
 }
 
 TEST(TimelineFileTest, UnreadableFileIsAReadError) {
