@@ -44,6 +44,8 @@ ReviewData ReviewDataFromJson(const RenderJson& in, const ReviewParams& params) 
   data.video = params.video;
   data.words = plan.words;
   data.dropped = plan.dropped;
+  data.beat_layer = plan.beat_layer;
+  data.beats = plan.beats;
   for (const report::TimelineGesture& g : plan.gestures) {
     ReviewGesture r;
     static_cast<report::TimelineGesture&>(r) = g;

@@ -19,6 +19,7 @@ namespace gesture::review {
 
 using ReviewWord = report::TimelineWord;
 using ReviewDropped = report::TimelineDropped;
+using ReviewBeat = report::TimelineBeat;
 
 // One kept gesture: the plan (timeline.json) joined with its measurement (timing.json).
 struct ReviewGesture : report::TimelineGesture {
@@ -44,10 +45,16 @@ struct ReviewData {
   std::vector<ReviewWord> words;
   std::vector<ReviewGesture> gestures;  // timeline order (by start)
   std::vector<ReviewDropped> dropped;
-  report::TimingSummary summary;                  // timing.json's summary
-  report::BandLimits bands;                       // the bands the report was judged by
-  std::optional<report::VideoCheck> video_check;  // timing.json's "video": the delivered video read back
-  int lanes = 1;                                  // rows of the gesture track (max lane + 1)
+  std::optional<report::TimelineBeatLayer> beat_layer;  // timeline.json's; nullopt: no beat layer played
+  std::vector<ReviewBeat> beats;                        // by time
+  report::TimingSummary summary;                        // timing.json's summary
+  report::BandLimits bands;                             // the bands the report was judged by
+  std::optional<report::VideoCheck> video_check;        // timing.json's "video": the delivered video read back
+  int lanes = 1;                                        // rows of the gesture track (max lane + 1)
+
+  // The timeline has a beat lane when the beat layer played (even if it chose no beat); renders without one
+  // (--no-beats, no beat style, made before the layer) look as they did before it.
+  bool HasBeatLane() const { return beat_layer.has_value() || !beats.empty(); }
 };
 
 // The parsed files of one render; `prediction` and `words` may be null (the page then says "unknown" and takes

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "review/review_beats.h"
 #include "review/timeline_layout.h"
 
 namespace gesture::review {
@@ -334,6 +335,7 @@ void AppendSvg(std::string& h, const ReviewData& data, const TimelineLayout& l) 
     }
     h += "</g>\n";
   }
+  h += BeatLaneSvg(data, l);
 
   h += "<line class=\"axis\" x1=\"" + std::to_string(l.plot_left) + "\" x2=\"" + std::to_string(l.plot_right) +
        "\" y1=\"" + std::to_string(l.axis_top) + "\" y2=\"" + std::to_string(l.axis_top) + "\"/>\n";
@@ -424,7 +426,7 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   h += "<title>Gesture review: " + EscapeHtml(CutLabel(data.text, 80 * 6.6)) + "</title>\n";
   h += "<script>" + std::string(kErrorHook) + "</script>\n";
-  h += "<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
+  h += "<style>" + std::string(kStyle) + BeatLaneCss(data) + "</style>\n</head>\n<body>\n";
 
   h += "<header>\n<h1>Gesture review</h1>\n<p class=\"utterance\">&ldquo;" + EscapeHtml(data.text) + "&rdquo;</p>\n";
   h += "<div class=\"badges\"><span>emotion: " + EscapeHtml(data.emotion) +
@@ -449,8 +451,9 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
       "<span><i class=\"l-miss\"></i>miss</span><span><i class=\"l-window\"></i>tight window (" +
       FormatMs(data.bands.tight_min_ms) + " to " + FormatMs(data.bands.tight_max_ms) +
       " ms from onset)</span><span><i class=\"l-planned\"></i>planned stroke</span>"
-      "<span><i class=\"l-sim\"></i>sim stroke</span><span><i class=\"l-frame\"></i>frame stroke</span>"
-      "<span><i class=\"l-cursor\"></i>playback</span><span>dashed: word onset, &times;: dropped</span></div>\n";
+      "<span><i class=\"l-sim\"></i>sim stroke</span><span><i class=\"l-frame\"></i>frame stroke</span>";
+  if (data.HasBeatLane()) h += "<span><i class=\"l-beat\"></i>beat (up: + amplitude, down: &minus;)</span>";
+  h += "<span><i class=\"l-cursor\"></i>playback</span><span>dashed: word onset, &times;: dropped</span></div>\n";
   h += "<p class=\"hint\">Click the timeline to seek; click a gesture bar or a table row to jump to its stroke.</p>\n";
   h += "</section>\n";
 
@@ -492,6 +495,7 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
   Row(h, "max sim/frame disagreement",
       s.max_sim_frame_disagreement_ms ? FormatMs(s.max_sim_frame_disagreement_ms) + " ms" : "- (no frames measured)");
   if (s.frame_period_ms > 0) Row(h, "frame period", FormatMs(s.frame_period_ms) + " ms");
+  for (const auto& [term, value] : BeatSummaryRows(data)) Row(h, term, value);
   h += "</dl>\n</section>\n";
   if (data.video_check) AppendVideoCheck(h, *data.video_check);
 

@@ -152,6 +152,20 @@ image::Image DrawTimeline(const ReviewData& data, const TimelineImageParams& par
     }
   }
 
+  // beat lane: a zero line and a stem per beat at its event, up for a positive amplitude, down for a negative one,
+  // its length relative to the largest |amplitude|
+  if (data.HasBeatLane()) {
+    Text(img, 8, l.beats_mid() - 7 * s / 2, "beats", kMutedText, s);
+    image::FillRect(img, l.plot_left, l.beats_mid(), l.plot_right - l.plot_left + 1, 1, kBeatBaseColor);
+    const double max_abs = MaxAbsBeatAmplitude(data.beats);
+    for (const ReviewBeat& b : data.beats) {
+      const int x = X(l, b.time_ms);
+      const int tip = l.beats_mid() - static_cast<int>(std::lround(l.BeatTick(b.amplitude, max_abs)));
+      VLine(img, x, std::min(tip, l.beats_mid()), std::max(tip, l.beats_mid()) + 1, kBeatColor, 2);
+      Diamond(img, x, tip, 2, kBeatColor);
+    }
+  }
+
   // time axis
   image::FillRect(img, l.plot_left, l.axis_top, l.plot_right - l.plot_left + 1, 1, kText);
   const double step = TickStepMs(l.duration_ms, l.plot_right - l.plot_left);
@@ -187,6 +201,12 @@ image::Image DrawTimeline(const ReviewData& data, const TimelineImageParams& par
   item("sim stroke", [&](int sx, int sy) { VLine(img, sx + 6, sy - 1, sy + 8 * s, kSimColor, 2); });
   item("frame stroke", [&](int sx, int sy) { Diamond(img, sx + 6, sy + 3, 4, kFrameColor); });
   item("dropped", [&](int sx, int sy) { Cross(img, sx + 6, sy + 3, 3, kDroppedColor); });
+  if (data.HasBeatLane()) {
+    item("beat (+ up, - down)", [&](int sx, int sy) {
+      VLine(img, sx + 6, sy, sy + 8 * s, kBeatColor, 2);
+      Diamond(img, sx + 6, sy, 2, kBeatColor);
+    });
+  }
   return img;
 }
 

@@ -2,7 +2,8 @@
 // counts, PASS/FAIL); the word track (a box per word from onset to end, labels in two staggered rows); the
 // gesture track (a bar per gesture from clip start to end in its band's colour, its clip name, the tight window
 // before its word's onset shaded, and markers: word onset dashed grey, planned stroke blue, simulated stroke
-// black, frame stroke magenta); dropped gestures as grey crosses on their word; a time axis; a legend.
+// black, frame stroke magenta); dropped gestures as grey crosses on their word; the beat lane when the render has
+// a beat layer (a purple stem per beat at its event, up or down by its amplitude's sign); a time axis; a legend.
 //
 //   image::WritePng("timeline.png", review::DrawTimeline(review::LoadRenderFolder("renders/demo")));
 #pragma once

@@ -10,7 +10,13 @@ namespace gesture::review {
 
 double TimelineLayout::XOf(double ms) const { return plot_left + (plot_right - plot_left) * (ms / duration_ms); }
 
-int TimelineLayout::tracks_bottom() const { return gestures_top + lane_height * lanes; }
+int TimelineLayout::tracks_bottom() const { return beats_top + beats_height; }
+
+double TimelineLayout::BeatTick(double amplitude, double max_abs_amplitude) const {
+  const double reach = beats_height / 2.0 - 2.0;
+  const double length = max_abs_amplitude > 0.0 ? std::fabs(amplitude) / max_abs_amplitude * reach : reach;
+  return std::copysign(std::max(2.0, length), amplitude);
+}
 
 TimelineLayout LayoutTimeline(const ReviewData& data, const LayoutParams& params) {
   const int s = std::max(1, params.text_scale);
@@ -31,6 +37,8 @@ TimelineLayout LayoutTimeline(const ReviewData& data, const LayoutParams& params
   l.bar_inset = 8 * s;
   l.bar_height = 14 * s;
   l.lanes = std::max(1, data.lanes);
+  l.beats_top = l.gestures_top + l.lanes * l.lane_height;
+  l.beats_height = data.HasBeatLane() ? l.lane_height : 0;
   l.axis_top = l.tracks_bottom() + 6;
   l.legend_top = l.axis_top + line + 14;
   l.height = l.legend_top + line + 10;
@@ -68,6 +76,20 @@ std::string FormatMs(std::optional<double> ms) {
   if (!ms) return "-";
   // -0.04 would print "-0.0"
   return FormatFixed(std::fabs(*ms) < 0.05 ? 0.0 : *ms, 1);
+}
+
+double MaxAbsBeatAmplitude(const std::vector<report::TimelineBeat>& beats) {
+  double out = 0.0;
+  for (const report::TimelineBeat& b : beats) out = std::max(out, std::fabs(b.amplitude));
+  return out;
+}
+
+std::string ScoreWithChance(double score, double chance) {
+  const auto round3 = [](double x) { return std::round(x * 1000.0) / 1000.0; };
+  double lift = round3(round3(score) - round3(chance));
+  if (lift == 0.0) lift = 0.0;  // "+0.000", never "-0.000"
+  return FormatFixed(round3(score), 3) + " (chance " + FormatFixed(round3(chance), 3) + ", lift " +
+         FormatSignedFixed(lift, 3) + ")";
 }
 
 std::string FormatAxisSeconds(double ms, double step_ms) {

@@ -1,5 +1,6 @@
 // The geometry and colours the review page's timeline (SVG) and timeline.png share: one time axis from 0 to the
-// end of the audio, a word track, a gesture track with one row per lane, and the axis below.
+// end of the audio, a word track, a gesture track with one row per lane, the beat lane when the render has a beat
+// layer, and the axis below.
 #pragma once
 
 #include <array>
@@ -25,12 +26,18 @@ struct TimelineLayout {
   int lanes = 1;
   int bar_inset = 0;  // bar top inside its lane
   int bar_height = 0;
-  int axis_top = 0;  // axis line; tick labels below
+  int beats_top = 0;     // the beat lane, under the gesture lanes: [beats_top, beats_top + beats_height)
+  int beats_height = 0;  // 0 when the render has no beat layer (no lane)
+  int axis_top = 0;      // axis line; tick labels below
   int legend_top = 0;
 
   double XOf(double ms) const;  // unclamped
   int LaneTop(int lane) const { return gestures_top + lane * lane_height; }
-  int tracks_bottom() const;  // bottom of the last lane
+  int tracks_bottom() const;  // bottom of the last lane (the beat lane when there is one)
+  int beats_mid() const { return beats_top + beats_height / 2; }  // the beat lane's baseline
+  // A beat's tick from the baseline in pixels, by its amplitude relative to the largest |amplitude| of the
+  // render: positive (up) for a positive amplitude, negative (down) for a negative one; at least 2 px long.
+  double BeatTick(double amplitude, double max_abs_amplitude) const;
 };
 
 struct LayoutParams {
@@ -52,12 +59,19 @@ inline constexpr Color kFrameColor = {192, 32, 144};   // stroke measured from t
 inline constexpr Color kOnsetColor = {110, 110, 110};  // word onset
 inline constexpr Color kDroppedColor = {150, 150, 150};
 inline constexpr Color kTightWindowColor = {214, 240, 214};  // where a tight stroke would land
+inline constexpr Color kBeatColor = {106, 79, 176};          // a beat of the beat layer
+inline constexpr Color kBeatBaseColor = {200, 200, 200};     // the beat lane's zero line
 
 // "3 gestures: 2 tight, 1 lenient, 0 miss, PASS" (FAIL when summary.pass is not: a gesture missed the lenient
 // band, or the delivered video failed its check).
 std::string SummaryText(const report::TimingSummary& summary);
 // Milliseconds with one decimal ("-80.7"); "-" for null.
 std::string FormatMs(std::optional<double> ms);
+// The largest |amplitude| of the beats (0 when there are none).
+double MaxAbsBeatAmplitude(const std::vector<report::TimelineBeat>& beats);
+// A synchrony score with its chance level and the lift over it, from the figures as timing.json holds them
+// (0.001), so the three add up: "0.652 (chance 0.543, lift +0.109)".
+std::string ScoreWithChance(double score, double chance);
 // Seconds on the axis: "1.5 s".
 std::string FormatAxisSeconds(double ms, double step_ms);
 

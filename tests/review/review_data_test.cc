@@ -44,6 +44,28 @@ TEST(ReviewDataTest, JoinsThePlanWithItsMeasurement) {
   EXPECT_DOUBLE_EQ(*data.summary.max_sim_frame_disagreement_ms, 10.0);
 }
 
+TEST(ReviewDataTest, CarriesTheBeatLayer) {
+  const ReviewData data = ReviewDataFromJson(testing::SmallRenderWithBeats());
+  ASSERT_TRUE(data.beat_layer.has_value());
+  EXPECT_DOUBLE_EQ(data.beat_layer->lag_ms, 83.0);
+  EXPECT_EQ(data.beat_layer->suppressed, 2);
+  ASSERT_EQ(data.beats.size(), 3u);
+  EXPECT_DOUBLE_EQ(data.beats[1].amplitude, -0.03);
+  EXPECT_EQ(data.beats[1].word_index, -1);
+  EXPECT_TRUE(data.HasBeatLane());
+  ASSERT_TRUE(data.summary.sync.has_value());
+  EXPECT_EQ(data.summary.sync->beats, 3);
+
+  // a render without the layer (made before it, or --no-beats) has no beat lane; a layer without beats has one
+  EXPECT_FALSE(ReviewDataFromJson(SmallRender()).HasBeatLane());
+  RenderJson in = SmallRender();
+  in.timeline["beat_layer"] = nullptr;
+  in.timeline["beats"] = nlohmann::json::array();
+  EXPECT_FALSE(ReviewDataFromJson(in).HasBeatLane());
+  in.timeline["beat_layer"] = {{"lag_ms", 50.0}, {"suppressed", 4}};
+  EXPECT_TRUE(ReviewDataFromJson(in).HasBeatLane());
+}
+
 TEST(ReviewDataTest, WithoutAMappingNameShowsTheLibraryPath) {
   EXPECT_EQ(ReviewDataFromJson(SmallRender()).mapping, "/x/animations/library.json");
 }

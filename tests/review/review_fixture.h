@@ -50,6 +50,32 @@ inline RenderJson SmallRender() {
   return in;
 }
 
+// The same render with a beat layer: a beat on "a" (the largest amplitude), one in the pause before "tall"
+// (negative), a small one on "mountain"; and timing.json's beat count, rate and synchrony scores with their chance
+// levels.
+inline RenderJson SmallRenderWithBeats() {
+  using nlohmann::json;
+  RenderJson in = SmallRender();
+  in.timeline["beat_layer"] = json::parse(R"({"lag_ms": 83.0, "suppressed": 2})");
+  in.timeline["beats"] = json::parse(R"([
+    {"time_ms": 750.0, "commanded_ms": 667.0, "amplitude": 0.06, "joint": "neck_pitch",
+     "joints": {"neck_pitch": 0.06, "neck_roll": 0.03}, "strength": 0.9, "source": "stress", "word_index": 2},
+    {"time_ms": 1350.0, "commanded_ms": 1267.0, "amplitude": -0.03, "joint": "neck_pitch",
+     "joints": {"neck_pitch": -0.03, "neck_roll": -0.015}, "strength": 0.5, "source": "onset", "word_index": -1},
+    {"time_ms": 2400.0, "commanded_ms": 2317.0, "amplitude": 0.012, "joint": "neck_pitch",
+     "joints": {"neck_pitch": 0.012, "neck_roll": 0.006}, "strength": 0.25, "source": "word", "word_index": 5}])");
+  nlohmann::json& s = in.timing["summary"];
+  s["beat_consistency"] = 0.61;
+  s["beat_consistency_control"] = 0.548;
+  s["beat_align"] = 0.652;
+  s["beat_align_control"] = 0.543;
+  s["sync_counts"] = json::parse(R"({"audio_onsets": 12, "bc_motion_beats": 9, "beat_align_motion_beats": 5,
+                                     "joints": 2})");
+  s["beats"] = 3;
+  s["beats_per_second"] = 1.0;
+  return in;
+}
+
 // The same render with no gesture scheduled (timing.json's summary then counts none).
 inline RenderJson SmallRenderWithoutGestures() {
   RenderJson in = SmallRender();

@@ -5,12 +5,14 @@
 #include <regex>
 
 #include "report/test_timing.h"
+#include "review/timeline_layout.h"
 #include "review_fixture.h"
 
 namespace gesture::review {
 namespace {
 
 using testing::SmallRender;
+using testing::SmallRenderWithBeats;
 using testing::SmallRenderWithoutGestures;
 
 size_t Count(const std::string& haystack, const std::string& needle) {
@@ -133,6 +135,90 @@ TEST(ReviewHtmlTest, SameInputsSameBytes) {
   RenderJson moved = SmallRender();
   moved.timing["gestures"][0]["sim_stroke_ms"] = 141.0;
   EXPECT_NE(a, ReviewHtml(ReviewDataFromJson(moved, {.mapping = "haru-basic", .video = "video.mp4"})));
+}
+
+// The beat lane: one marker per beat at its event, a stem up or down from the lane's zero line by its amplitude's
+// sign, its length relative to the largest amplitude, and a tooltip with the beat's numbers.
+TEST(ReviewHtmlTest, DrawsOneMarkerPerBeatWithItsTooltip) {
+  const ReviewData data = ReviewDataFromJson(SmallRenderWithBeats(), {.mapping = "haru-basic", .video = "video.mp4"});
+  const std::string html = ReviewHtml(data);
+  const TimelineLayout l = LayoutTimeline(data);
+  const std::string mid = std::to_string(l.beats_mid());
+  EXPECT_EQ(Count(html, "<g class=\"beat\""), 3u);
+  EXPECT_NE(html.find("<text class=\"track-name\" x=\"8\" y=\"" + std::to_string(l.beats_mid() + 4) +
+                      "\">beats</text>\n<line class=\"beat-base\" x1=\"70\" x2=\"1264\" y1=\"" + mid + "\" y2=\"" +
+                      mid + "\"/>"),
+            std::string::npos)
+      << html;
+  // 750 ms on a 3000 ms axis from x 70 to 1264: x 368.5; the largest amplitude reaches 13 px up
+  EXPECT_NE(
+      html.find("<g class=\"beat\" data-time-ms=\"750.0\"><title>beat at 750.0 ms (commanded 667.0 ms): "
+                "neck_pitch +0.060 rad (neck_roll +0.030), stress, strength 0.90, on &#39;a&#39;</title>"
+                "<rect class=\"beat-hit\" x=\"364.5\" y=\"" +
+                std::to_string(l.beats_top) + "\" width=\"8\" height=\"30\"/><line x1=\"368.5\" x2=\"368.5\" y1=\"" +
+                mid + "\" y2=\"" + std::to_string(l.beats_mid() - 13) + ".0\"/><circle cx=\"368.5\" cy=\"" +
+                std::to_string(l.beats_mid() - 13) + ".0\" r=\"2.5\"/></g>"),
+      std::string::npos)
+      << html;
+  // half the largest amplitude, negative: 6.5 px down; in a pause
+  EXPECT_NE(html.find("<title>beat at 1350.0 ms (commanded 1267.0 ms): neck_pitch -0.030 rad (neck_roll -0.015), "
+                      "onset, strength 0.50, in a pause</title>"),
+            std::string::npos);
+  EXPECT_NE(html.find("y1=\"" + mid + "\" y2=\"" + std::to_string(l.beats_mid() + 6) + ".5\"/>"), std::string::npos);
+  EXPECT_NE(html.find("word, strength 0.25, on &#39;mountain&#39;</title>"), std::string::npos);
+  // its legend entry and style
+  EXPECT_NE(html.find("<span><i class=\"l-beat\"></i>beat (up: + amplitude, down: &minus;)</span>"), std::string::npos);
+  EXPECT_NE(html.find("svg .beat line { stroke: #6a4fb0; stroke-width: 2; }"), std::string::npos);
+  EXPECT_EQ(Count(html, "<style>"), 1u);
+}
+
+TEST(ReviewHtmlTest, BeatTextIsEscaped) {
+  RenderJson in = SmallRenderWithBeats();
+  in.timeline["beats"][0]["joint"] = "neck<b>";
+  in.timeline["beats"][0]["joints"] = {{"neck<b>", 0.06}, {"roll\"&", 0.03}};
+  const std::string html = ReviewHtml(ReviewDataFromJson(in));
+  EXPECT_EQ(html.find("neck<b>"), std::string::npos);
+  EXPECT_NE(html.find("neck&lt;b&gt; +0.060 rad (roll&quot;&amp; +0.030)"), std::string::npos) << html;
+}
+
+// The summary's beat count and rate, and each synchrony score with its chance level and the lift over it.
+TEST(ReviewHtmlTest, SummaryShowsTheBeatsAndTheSynchronyScoresOverChance) {
+  const std::string html = ReviewHtml(ReviewDataFromJson(SmallRenderWithBeats()));
+  EXPECT_NE(html.find("<dt>frame period</dt><dd>33.3 ms</dd>\n"
+                      "<dt>beat layer</dt><dd>each beat commanded 83.0 ms before its event (actuator lag); 2 events "
+                      "skipped inside iconic gestures</dd>\n"
+                      "<dt>beats</dt><dd>3 (1.00 per second)</dd>\n"
+                      "<dt>Beat Consistency</dt><dd>0.610 (chance 0.548, lift +0.062)</dd>\n"
+                      "<dt>BeatAlign</dt><dd>0.652 (chance 0.543, lift +0.109)</dd>\n</dl>"),
+            std::string::npos)
+      << html;
+  // each figure only when timing.json has it: scores without their chance level (files written before it) and a
+  // count without its rate
+  RenderJson in = SmallRenderWithBeats();
+  in.timing["summary"].erase("beat_align_control");
+  in.timing["summary"].erase("beat_consistency_control");
+  in.timing["summary"].erase("beats_per_second");
+  const std::string partial = ReviewHtml(ReviewDataFromJson(in));
+  EXPECT_NE(partial.find("<dt>beats</dt><dd>3</dd>\n</dl>"), std::string::npos) << partial;
+  EXPECT_EQ(partial.find("BeatAlign"), std::string::npos);
+  EXPECT_EQ(partial.find("Beat Consistency"), std::string::npos);
+}
+
+// A render without a beat layer (made before it, --no-beats, no beat style) gets the page it had before.
+TEST(ReviewHtmlTest, WithoutABeatLayerThePageHasNoBeatLane) {
+  const std::string before = ReviewHtml(Data());
+  for (const char* beat_text : {"beat", "Beat", "lift"})
+    EXPECT_EQ(before.find(beat_text), std::string::npos) << beat_text;
+  RenderJson off = SmallRender();
+  off.timeline["beat_layer"] = nullptr;
+  off.timeline["beats"] = nlohmann::json::array();
+  EXPECT_EQ(ReviewHtml(ReviewDataFromJson(off, {.mapping = "haru-basic", .video = "video.mp4"})), before);
+  // a layer that chose no beat still has its (empty) lane and its row
+  off.timeline["beat_layer"] = {{"lag_ms", 50.0}, {"suppressed", 4}};
+  const std::string empty = ReviewHtml(ReviewDataFromJson(off));
+  EXPECT_NE(empty.find(">beats</text>"), std::string::npos);
+  EXPECT_EQ(Count(empty, "<g class=\"beat\""), 0u);
+  EXPECT_NE(empty.find("4 events skipped inside iconic gestures"), std::string::npos);
 }
 
 TEST(ReviewHtmlTest, NoGestures) {

@@ -11,6 +11,7 @@ namespace gesture::review {
 namespace {
 
 using testing::SmallRender;
+using testing::SmallRenderWithBeats;
 using testing::SmallRenderWithoutGestures;
 
 bool IsWhite(const image::Image& img, int x, int y) {
@@ -86,6 +87,51 @@ TEST(TimelineImageTest, SameInputsSamePixelsAndPng) {
   const image::Image back = image::ReadPng(dir + "/timeline.png");
   EXPECT_EQ(back.width, a.width);
   EXPECT_EQ(back.rgb, a.rgb);
+}
+
+int CountColor(const image::Image& img, const Color& color) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) n += At(img, x, y) == color ? 1 : 0;
+  }
+  return n;
+}
+
+// A stem per beat from the lane's zero line: up for a positive amplitude, down for a negative one, the largest
+// amplitude reaching 13 px.
+TEST(TimelineImageTest, DrawsTheBeatLaneUnderTheGestures) {
+  const ReviewData data = ReviewDataFromJson(SmallRenderWithBeats());
+  const image::Image img = DrawTimeline(data);
+  const TimelineLayout l = LayoutTimeline(data);
+  EXPECT_EQ(img.height, DrawTimeline(ReviewDataFromJson(SmallRender())).height + l.lane_height);
+  const int mid = l.beats_mid();
+  const int up = static_cast<int>(std::lround(l.XOf(750.0)));     // +0.06, the largest
+  const int down = static_cast<int>(std::lround(l.XOf(1350.0)));  // -0.03: half as long, downwards
+  EXPECT_EQ(At(img, up, mid - 1), kBeatColor);
+  EXPECT_EQ(At(img, up, mid - 10), kBeatColor);
+  EXPECT_EQ(At(img, up, mid - 13), kBeatColor);  // its tip
+  EXPECT_TRUE(IsWhite(img, up, mid - 16));
+  EXPECT_TRUE(IsWhite(img, up, mid + 4));
+  EXPECT_EQ(At(img, down, mid + 5), kBeatColor);
+  EXPECT_TRUE(IsWhite(img, down, mid + 10));
+  EXPECT_TRUE(IsWhite(img, down, mid - 4));
+  // the zero line between beats, and nothing of the lane above it
+  EXPECT_EQ(At(img, static_cast<int>(std::lround(l.XOf(1800.0))), mid), kBeatBaseColor);
+  EXPECT_TRUE(IsWhite(img, static_cast<int>(std::lround(l.XOf(1800.0))), mid - 5));
+}
+
+// A render without a beat layer (made before it, --no-beats, no beat style) gets the still it had before.
+TEST(TimelineImageTest, WithoutABeatLayerThereIsNoBeatLane) {
+  const image::Image before = DrawTimeline(ReviewDataFromJson(SmallRender()));
+  EXPECT_EQ(CountColor(before, kBeatColor), 0);
+  EXPECT_EQ(CountColor(before, kBeatBaseColor), 0);
+  RenderJson off = SmallRender();
+  off.timeline["beat_layer"] = nullptr;
+  off.timeline["beats"] = nlohmann::json::array();
+  const image::Image img = DrawTimeline(ReviewDataFromJson(off));
+  EXPECT_EQ(img.height, before.height);
+  EXPECT_EQ(img.rgb, before.rgb);
+  EXPECT_GT(CountColor(DrawTimeline(ReviewDataFromJson(SmallRenderWithBeats())), kBeatColor), 0);
 }
 
 TEST(TimelineImageTest, DrawsWithoutGestures) {

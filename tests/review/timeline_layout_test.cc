@@ -35,6 +35,42 @@ TEST(TimelineLayoutTest, MoreLanesMakeATallerTimelineAndTheWidthHasAFloor) {
   EXPECT_EQ(LayoutTimeline(data, {.text_scale = 2}).lane_height, 2 * three.lane_height);
 }
 
+TEST(TimelineLayoutTest, TheBeatLaneSitsUnderTheGestureLanes) {
+  const ReviewData without = ReviewDataFromJson(testing::SmallRender());
+  const ReviewData with = ReviewDataFromJson(testing::SmallRenderWithBeats());
+  const TimelineLayout a = LayoutTimeline(without);
+  const TimelineLayout b = LayoutTimeline(with);
+  EXPECT_EQ(a.beats_height, 0);  // no lane: the timeline of a render without a beat layer is as it was
+  EXPECT_EQ(a.tracks_bottom(), a.gestures_top + a.lanes * a.lane_height);
+  EXPECT_EQ(b.beats_top, b.gestures_top + b.lanes * b.lane_height);
+  EXPECT_EQ(b.beats_height, b.lane_height);
+  EXPECT_EQ(b.tracks_bottom(), b.beats_top + b.beats_height);
+  EXPECT_EQ(b.beats_mid(), b.beats_top + b.lane_height / 2);
+  EXPECT_EQ(b.axis_top - a.axis_top, b.lane_height);
+  EXPECT_EQ(b.height - a.height, b.lane_height);
+}
+
+TEST(TimelineLayoutTest, BeatTicksScaleWithTheLargestAmplitudeAndKeepTheSign) {
+  const TimelineLayout l = LayoutTimeline(ReviewDataFromJson(testing::SmallRenderWithBeats()));
+  const double reach = l.beats_height / 2.0 - 2.0;  // 13 px
+  EXPECT_DOUBLE_EQ(reach, 13.0);
+  EXPECT_DOUBLE_EQ(l.BeatTick(0.06, 0.06), reach);
+  EXPECT_DOUBLE_EQ(l.BeatTick(-0.03, 0.06), -reach / 2);
+  EXPECT_DOUBLE_EQ(l.BeatTick(0.001, 0.06), 2.0);  // never shorter than 2 px
+  EXPECT_DOUBLE_EQ(l.BeatTick(-0.001, 0.06), -2.0);
+  EXPECT_DOUBLE_EQ(l.BeatTick(0.0, 0.0), reach);  // all zero: full length, up
+  const ReviewData data = ReviewDataFromJson(testing::SmallRenderWithBeats());
+  EXPECT_DOUBLE_EQ(MaxAbsBeatAmplitude(data.beats), 0.06);
+  EXPECT_DOUBLE_EQ(MaxAbsBeatAmplitude({}), 0.0);
+}
+
+TEST(TimelineLayoutTest, ScoresPrintWithTheirChanceAndLift) {
+  EXPECT_EQ(ScoreWithChance(0.652, 0.543), "0.652 (chance 0.543, lift +0.109)");
+  EXPECT_EQ(ScoreWithChance(0.5, 0.548), "0.500 (chance 0.548, lift -0.048)");
+  EXPECT_EQ(ScoreWithChance(0.6524, 0.5426), "0.652 (chance 0.543, lift +0.109)");  // the lift of the printed figures
+  EXPECT_EQ(ScoreWithChance(0.61, 0.61), "0.610 (chance 0.610, lift +0.000)");
+}
+
 TEST(TimelineLayoutTest, TickStepsKeepLabelsSeventyPixelsApart) {
   EXPECT_DOUBLE_EQ(TickStepMs(3000.0, 2100), 100.0);  // 100 ms = 70 px
   EXPECT_DOUBLE_EQ(TickStepMs(3000.0, 2000), 250.0);  // 100 ms would be 66.7 px
