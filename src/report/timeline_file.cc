@@ -18,6 +18,11 @@ TimelineBeatLayer ReadBeatLayer(const JsonReader& r, const json& doc) {
   out.lag_ms = r.Number(layer, "lag_ms", "beat_layer");
   out.suppressed = r.Integer(layer, "suppressed", "beat_layer");
   if (out.suppressed < 0) r.Fail("beat_layer.suppressed", "expected a count >= 0");
+  // Files written before the velocity check have no too_fast.
+  if (r.Find(layer, "too_fast")) {
+    out.too_fast = r.Integer(layer, "too_fast", "beat_layer");
+    if (out.too_fast < 0) r.Fail("beat_layer.too_fast", "expected a count >= 0");
+  }
   return out;
 }
 

@@ -47,6 +47,7 @@ struct TimelineDropped {
 struct TimelineBeatLayer {
   double lag_ms = 0.0;  // each beat is commanded this much before its event (the beat motion's actuator lag)
   int suppressed = 0;   // events strong enough for a beat but inside an iconic gesture's window
+  int too_fast = 0;     // beats dropped because, on a gesture's preparation or retraction, they exceeded a limit
 };
 
 // One beat of the beat layer: a small head/neck motion that turns on a speech event.
