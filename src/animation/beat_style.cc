@@ -61,10 +61,13 @@ std::vector<Error> ValidateBeatStyle(const BeatStyle& style, const RobotLimits& 
     const double vmax = limit->velocity * velocity_fraction;
     const double beat_speed = BeatStyle::PeakSpeed((1.0 - style.rebound) * b.amplitude, style.min_spacing_ms);
     const double settle_speed = BeatStyle::PeakSpeed(b.amplitude, style.settle_ms);
-    for (auto [speed, what] : {std::pair{beat_speed, "min_spacing_ms"}, std::pair{settle_speed, "settle_ms"}}) {
+    const std::pair<double, std::string> moves[] = {
+        {beat_speed, "a beat-to-beat move at min_spacing_ms (" + FormatNumber(style.min_spacing_ms, 6) + " ms)"},
+        {settle_speed, "the move from home at settle_ms (" + FormatNumber(style.settle_ms, 6) + " ms)"}};
+    for (const auto& [speed, what] : moves) {
       if (speed > vmax)
-        add(f, std::string("beats ") + what + " apart move " + b.joint + " at " + FormatNumber(speed, 3) + " " +
-                   limit->VelocityUnit() + ", above " + FormatNumber(vmax, 3) + " " + limit->VelocityUnit() + " (" +
+        add(f, what + " drives " + b.joint + " at " + FormatNumber(speed, 3) + " " + limit->VelocityUnit() +
+                   ", above " + FormatNumber(vmax, 3) + " " + limit->VelocityUnit() + " (" +
                    FormatNumber(velocity_fraction * 100.0, 3) + "% of its velocity limit)");
     }
   }
