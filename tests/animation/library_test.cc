@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -413,6 +414,133 @@ TEST(LibraryTextTest, LintsTextAndReportsNumberOverflowWithLine) {
   EXPECT_EQ(report.issues[0].id(), "library.parse");
   EXPECT_EQ(report.issues[0].where().line, 2);
   EXPECT_NE(report.issues[0].message().find("1e999"), std::string::npos) << report.issues[0].what();
+}
+
+// ---- the "beats" section (docs/animation-format.md "Beat styles") ---------------------------------------------
+
+TEST_F(ShippedLibraryTest, EveryEmotionHasABeatStyle) {
+  for (Emotion e : kAllEmotions) {
+    const BeatStyle* style = library_->BeatStyleFor(e);
+    ASSERT_NE(style, nullptr) << EmotionName(e);
+    EXPECT_FALSE(style->joints.empty()) << EmotionName(e);
+  }
+  const BeatStyle& anger = *library_->BeatStyleFor(Emotion::kAnger);
+  ASSERT_EQ(anger.joints.size(), 2u);
+  EXPECT_EQ(anger.joints[0].joint, "base_yaw");
+  EXPECT_DOUBLE_EQ(anger.joints[0].amplitude, 0.025);
+  EXPECT_EQ(anger.joints[1].joint, "neck_pitch");
+  EXPECT_DOUBLE_EQ(anger.joints[1].amplitude, 0.09);
+  EXPECT_DOUBLE_EQ(anger.min_spacing_ms, 260.0);
+  EXPECT_DOUBLE_EQ(anger.min_strength, 0.15);
+  EXPECT_DOUBLE_EQ(anger.rebound, -0.6);
+  EXPECT_DOUBLE_EQ(anger.settle_ms, 160.0);
+  EXPECT_DOUBLE_EQ(anger.max_gap_ms, 900.0);
+  EXPECT_DOUBLE_EQ(anger.min_scale, BeatStyle{}.min_scale) << "left out: the default";
+}
+
+// The shipped index with its "beats" section changed, linted from memory: "id field: message" of each issue.
+std::vector<std::string> BeatIssues(const std::function<void(json&)>& change, LibraryReport* report_out = nullptr) {
+  json index = json::parse(ReadFile(kShippedIndex));
+  change(index["beats"]);
+  const LibraryReport report = LintLibraryText(index.dump(2), kShippedIndex, LoadRobotLimits(kFixture));
+  std::vector<std::string> out;
+  for (const Error& e : report.issues) {
+    EXPECT_EQ(e.where().file, kShippedIndex) << e.what();
+    out.push_back(e.id() + " " + e.where().field + ": " + e.message());
+  }
+  if (report_out) *report_out = report;
+  return out;
+}
+
+using Strings = std::vector<std::string>;
+
+TEST(LibraryBeatsTest, TypeErrorsNameTheField) {
+  EXPECT_EQ(BeatIssues([](json& b) { b = 3; }),
+            Strings{"library.type beats: expected an object emotion -> beat style"});
+  EXPECT_EQ(BeatIssues([](json& b) { b["anger"] = 5; }),
+            Strings{"library.type beats.anger: expected a beat style object"});
+  for (const json& joints : {json::array({1}), json::object(), json("neck_pitch")})
+    EXPECT_EQ(BeatIssues([&](json& b) { b["anger"]["joints"] = joints; }),
+              Strings{"library.type beats.anger.joints: expected an object joint -> amplitude (rad, or m for a slide)"})
+        << joints.dump();
+  EXPECT_EQ(BeatIssues([](json& b) { b["anger"]["joints"]["neck_pitch"] = "0.1"; }),
+            Strings{"library.type beats.anger.joints.neck_pitch: expected an amplitude (a number)"});
+  EXPECT_EQ(BeatIssues([](json& b) { b["fear"]["rebound"] = "-0.5"; }),
+            Strings{"library.type beats.fear.rebound: expected a number"});
+}
+
+TEST(LibraryBeatsTest, UnknownAndMissingFields) {
+  EXPECT_EQ(BeatIssues([](json& b) { b["joy"]["tempo_bpm"] = 120; }),
+            Strings{"library.unknown_field beats.joy.tempo_bpm: unknown field (expected joints, min_spacing_ms, "
+                    "min_strength, rebound, min_scale, settle_ms, max_gap_ms)"});
+  EXPECT_EQ(BeatIssues([](json& b) { b["joy"].erase("joints"); }),
+            Strings{"library.missing_field beats.joy.joints: required: joint -> amplitude"});
+  // Every broken style is reported, not just the first.
+  EXPECT_EQ(BeatIssues([](json& b) {
+              b["joy"].erase("joints");
+              b["sadness"]["rebound"] = true;
+            }),
+            (Strings{"library.missing_field beats.joy.joints: required: joint -> amplitude",
+                     "library.type beats.sadness.rebound: expected a number"}));
+}
+
+TEST(LibraryBeatsTest, AnUnknownEmotionIsAValueError) {
+  const Strings issues = BeatIssues([](json& b) { b["glee"] = b["joy"]; });
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].rfind("library.value beats.glee: unknown emotion 'glee'; expected one of ", 0), 0u) << issues[0];
+}
+
+// The style's values go through ValidateBeatStyle against the robot (library.beats, its fields under beats.<emotion>).
+TEST(LibraryBeatsTest, StylesAreValidatedAgainstTheRobot) {
+  EXPECT_EQ(BeatIssues([](json& b) { b["anger"]["min_spacing_ms"] = 50; }),
+            Strings{"library.beats beats.anger.min_spacing_ms: expected 100..5000 ms, got 50"});
+  EXPECT_EQ(BeatIssues([](json& b) { b["anger"]["joints"]["tail"] = 0.1; }),
+            Strings{"library.beats beats.anger.joints.tail: joint 'tail' is not a movable joint of robot "
+                    "'haru_fixture'"});
+}
+
+TEST(LibraryBeatsTest, AnEmotionLeftOutIsANoteAndAnAliasCounts) {
+  LibraryReport report;
+  EXPECT_EQ(BeatIssues([](json& b) { b.erase("sadness"); }, &report), Strings{});
+  ASSERT_EQ(report.notes.size(), 1u);
+  EXPECT_EQ(report.notes[0].id(), "library.no_beats");
+  EXPECT_EQ(report.notes[0].where().file, kShippedIndex);
+  EXPECT_EQ(report.notes[0].where().field, "beats.sadness");
+  EXPECT_EQ(report.notes[0].message(), "no beat style: this emotion plays no beat layer");
+  EXPECT_EQ(BeatIssues(
+                [](json& b) {
+                  b["happiness"] = b["joy"];
+                  b.erase("joy");
+                },
+                &report),
+            Strings{});
+  EXPECT_TRUE(report.notes.empty()) << report.notes[0].what();
+  // Without a "beats" section no emotion plays beats, and nothing is noted: the section is optional.
+  json index = json::parse(ReadFile(kShippedIndex));
+  index.erase("beats");
+  const LibraryReport none = LintLibraryText(index.dump(2), kShippedIndex, LoadRobotLimits(kFixture));
+  EXPECT_TRUE(none.issues.empty());
+  EXPECT_TRUE(none.notes.empty());
+}
+
+TEST_F(BrokenLibraryTest, BeatStyleForFollowsTheSection) {
+  const json joy = index_["beats"]["joy"];
+  index_["beats"].erase("joy");
+  index_["beats"]["happiness"] = joy;
+  index_["beats"].erase("sadness");
+  EXPECT_EQ(FirstError(), "(none)");
+  const Library lib = LoadLibrary(Index(), LoadRobotLimits(kFixture));
+  EXPECT_EQ(lib.BeatStyleFor(Emotion::kSadness), nullptr);
+  const BeatStyle* style = lib.BeatStyleFor(Emotion::kJoy);
+  ASSERT_NE(style, nullptr);
+  EXPECT_DOUBLE_EQ(style->min_spacing_ms, joy["min_spacing_ms"].get<double>());
+  EXPECT_DOUBLE_EQ(style->rebound, joy["rebound"].get<double>());
+  ASSERT_EQ(style->joints.size(), joy["joints"].size());
+  EXPECT_NE(lib.BeatStyleFor(Emotion::kAnger), nullptr);
+  index_.erase("beats");
+  EXPECT_EQ(FirstError(), "(none)");
+  const Library bare = LoadLibrary(Index(), LoadRobotLimits(kFixture));
+  for (Emotion e : kAllEmotions) EXPECT_EQ(bare.BeatStyleFor(e), nullptr) << EmotionName(e);
 }
 
 }  // namespace
