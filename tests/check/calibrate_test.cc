@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/emotion.h"
 #include "core/error.h"
 
 namespace gesture::check {
@@ -68,6 +69,41 @@ TEST(CalibrateTest, SlowHingeLagsMoreThanAStiffOne) {
   // Its peak lags the commanded one; its arrival within 10% of it comes before (the cubic eases in).
   EXPECT_GE(MeasureClipStrokeLag(model, nod("slide", 0.015), {.top_share = 0.0}), 0.0);
   EXPECT_LT(slide_lag, 0.0);
+}
+
+// The shipped anger style's beats, played alone on Haru: its motion turns later than commanded, by a few
+// control steps' worth of position-actuator lag, and the same on every run.
+TEST(CalibrateTest, BeatLagOfTheShippedAngerStyle) {
+  const sim::SimModel model = sim::SimModel::Load(kRoot + "/robots/haru/scene.xml");
+  const animation::Library library = animation::LoadLibrary(
+      kRoot + "/animations/library.json", animation::LoadRobotLimits(kRoot + "/robots/haru/haru.urdf"));
+  const animation::BeatStyle* anger = library.BeatStyleFor(Emotion::kAnger);
+  ASSERT_NE(anger, nullptr);
+  const double lag = MeasureBeatLag(model, *anger);
+  EXPECT_GT(lag, 20.0);
+  EXPECT_LT(lag, 200.0);
+  EXPECT_EQ(MeasureBeatLag(model, *anger), lag) << "deterministic";
+}
+
+TEST(CalibrateTest, BeatLagFollowsTheActuatorAndNamesAnUnknownJoint) {
+  const sim::SimModel model = sim::SimModel::Load(std::string(GESTURE_TEST_DATA) + "/sim/two_joint.xml");
+  animation::BeatStyle style;
+  style.min_spacing_ms = 500;
+  style.settle_ms = 300;
+  style.max_gap_ms = 900;
+  style.joints = {{"hinge", 0.2}};  // kp 2 on a 0.2 kg arm: slow
+  const double hinge = MeasureBeatLag(model, style);
+  style.joints = {{"slide", 0.01}};  // kp 100 on 0.05 kg: stiff
+  const double slide = MeasureBeatLag(model, style);
+  EXPECT_GT(hinge, slide);
+  EXPECT_GE(slide, 0.0);
+  style.joints = {{"elbow", 0.1}};
+  try {
+    MeasureBeatLag(model, style);
+    FAIL() << "elbow is not a joint of the model";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "sim.unknown_joint");
+  }
 }
 
 }  // namespace
