@@ -56,14 +56,18 @@ TEST(RenderJobTest, WritesTheWholeOutputSetAndOneStrokeFramePerGesture) {
   ASSERT_TRUE(sync.beat_align.has_value());
   EXPECT_GE(*sync.beat_align, 0.0);
   EXPECT_LE(*sync.beat_align, 1.0);
-  // Their chance level, defined as the scores are; a render's beat count is not recorded yet.
+  // Their chance level, defined as the scores are; and the beat layer's count (on by default), as the timeline
+  // lists its beats.
   ASSERT_TRUE(sync.beat_consistency_control.has_value());
   EXPECT_GT(*sync.beat_consistency_control, 0.0);
   EXPECT_LE(*sync.beat_consistency_control, 1.0);
   ASSERT_TRUE(sync.beat_align_control.has_value());
   EXPECT_GE(*sync.beat_align_control, 0.0);
   EXPECT_LE(*sync.beat_align_control, 1.0);
-  EXPECT_FALSE(sync.beats.has_value());
+  ASSERT_TRUE(sync.beats.has_value());
+  EXPECT_EQ(*sync.beats, static_cast<int>(nlohmann::json::parse(ReadFile(out + "/timeline.json"))["beats"].size()));
+  ASSERT_TRUE(sync.beats_per_second.has_value());
+  EXPECT_GE(*sync.beats_per_second, 0.0);
   ASSERT_EQ(result.stroke_frames.size(), result.report.gestures.size());
   EXPECT_EQ(result.stroke_frames[0].width, 160);
   EXPECT_GT(result.frames, 30);
@@ -191,6 +195,72 @@ TEST(RenderJobTest, NeitherTextNorTimingsNamesTheTextField) {
               "[gesture.render.params] text: give a text to speak, or word timings (with an optional text to check "
               "them against)");
   }
+}
+
+// The largest |value| of a trajectory.csv column.
+double ColumnMaxAbs(const std::string& csv_text, const std::string& column) {
+  std::istringstream csv(csv_text);
+  std::string header;
+  std::getline(csv, header);
+  std::istringstream names(header);
+  int index = -1, k = 0;
+  for (std::string name; std::getline(names, name, ','); ++k)
+    if (name == column) index = k;
+  EXPECT_GE(index, 0) << column;
+  double largest = 0.0;
+  for (std::string line; std::getline(csv, line);) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int c = 0; c <= index && std::getline(cells, cell, ','); ++c) {
+    }
+    largest = std::max(largest, std::abs(std::stod(cell)));
+  }
+  return largest;
+}
+
+// A sentence without iconic gestures (its placements cleared): what moves the robot is the idle layer and the
+// beat layer. With beats the anger style's joints nod on the speech's onsets and the render records them; with
+// beats off the timeline has none, timing.json has no beat count, and the joints stay within the idle layer
+// (breathing moves neck_pitch 0 to 0.02 rad and base_yaw not at all).
+TEST(RenderJobTest, TheBeatLayerMovesAGestureFreeSentenceAndBeatsOffLeavesTheIdleLayer) {
+  const std::string out = testing::TempDir("pipeline");
+  RenderJob job = SmallJob(out + "/on");
+  job.video = false;
+  job.emotion = Emotion::kAnger;
+  PreparedInputs prepared = PrepareSpeechAndPrediction(job);
+  for (WordPrediction& p : prepared.predictions) p.placement = false;
+  const RenderOutputs on = RenderPrepared(job, prepared);
+  EXPECT_TRUE(on.report.gestures.empty());
+  const nlohmann::json timeline = nlohmann::json::parse(ReadFile(out + "/on/timeline.json"));
+  EXPECT_TRUE(timeline["gestures"].empty());
+  ASSERT_FALSE(timeline["beats"].empty());
+  ASSERT_TRUE(timeline["beat_layer"].is_object());
+  EXPECT_GT(timeline["beat_layer"]["lag_ms"].get<double>(), 0.0) << "lag compensation measured the beat lag";
+  ASSERT_TRUE(on.report.summary.sync.has_value());
+  ASSERT_TRUE(on.report.summary.sync->beats.has_value());
+  EXPECT_EQ(*on.report.summary.sync->beats, static_cast<int>(timeline["beats"].size()));
+  const nlohmann::json timing_on = nlohmann::json::parse(ReadFile(out + "/on/timing.json"));
+  EXPECT_EQ(timing_on["summary"]["beats"], timeline["beats"].size());
+  EXPECT_GT(timing_on["summary"]["beats_per_second"].get<double>(), 0.0);
+  const std::string csv_on = ReadFile(out + "/on/trajectory.csv");
+  EXPECT_GT(ColumnMaxAbs(csv_on, "neck_pitch_pos"), 0.04);
+  EXPECT_GT(ColumnMaxAbs(csv_on, "base_yaw_pos"), 0.01);
+
+  job.beats = false;
+  job.output_dir = out + "/off";
+  const RenderOutputs off = RenderPrepared(job, prepared);
+  const nlohmann::json timeline_off = nlohmann::json::parse(ReadFile(out + "/off/timeline.json"));
+  EXPECT_TRUE(timeline_off["beats"].is_array());
+  EXPECT_TRUE(timeline_off["beats"].empty());
+  EXPECT_TRUE(timeline_off["beat_layer"].is_null());
+  ASSERT_TRUE(off.report.summary.sync.has_value());
+  EXPECT_FALSE(off.report.summary.sync->beats.has_value());
+  const nlohmann::json timing_off = nlohmann::json::parse(ReadFile(out + "/off/timing.json"));
+  EXPECT_FALSE(timing_off["summary"].contains("beats"));
+  EXPECT_FALSE(timing_off["summary"].contains("beats_per_second"));
+  const std::string csv_off = ReadFile(out + "/off/trajectory.csv");
+  EXPECT_LE(ColumnMaxAbs(csv_off, "neck_pitch_pos"), 0.021);
+  EXPECT_LE(ColumnMaxAbs(csv_off, "base_yaw_pos"), 0.001);
 }
 
 }  // namespace
