@@ -46,7 +46,9 @@ void MakeDirs(const fs::path& dir) {
   if (ec) throw Error("io.write", "cannot create folder: " + ec.message(), {.file = dir.string()});
 }
 
-pipeline::RenderJob JobFor(const Suite& suite, const SuiteCase& c, const RegressParams& params) {
+}  // namespace
+
+pipeline::RenderJob CaseJob(const Suite& suite, const SuiteCase& c, const RegressParams& params) {
   pipeline::RenderJob job;
   job.text = c.text;
   job.timings_path = c.timings_path;
@@ -59,10 +61,13 @@ pipeline::RenderJob JobFor(const Suite& suite, const SuiteCase& c, const Regress
   job.render = suite.render.params;
   job.fps = suite.render.fps;
   job.video = true;
+  job.beats = c.beats;
   job.progress = false;
   job.output_dir = (fs::path(params.output_dir) / c.id).string();
   return job;
 }
+
+namespace {
 
 // The case's intensity override: the k-th placed word gets intensity[k % n].
 void OverrideIntensities(const SuiteCase& c, pipeline::PreparedInputs& prepared) {
@@ -230,7 +235,7 @@ RegressResult RunRegression(const RegressParams& params) {
   std::vector<std::optional<pipeline::PreparedInputs>> prepared(selected.size());
   for (size_t i = 0; i < selected.size(); ++i) {
     const SuiteCase& c = *selected[i];
-    jobs.push_back(JobFor(suite, c, params));
+    jobs.push_back(CaseJob(suite, c, params));
     CaseResult cr;
     cr.id = c.id;
     const auto t0 = Clock::now();

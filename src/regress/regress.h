@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/render_job.h"
 #include "regress/suite.h"
 
 namespace gesture::regress {
@@ -53,6 +54,10 @@ struct RegressResult {
 // "io.write" when the output folder cannot be made. A case that fails to render is recorded (error) and the
 // others go on. Writes <output_dir>/regress.json.
 RegressResult RunRegression(const RegressParams& params);
+
+// The render job of a case: the suite's render settings, the case's speech, emotion, model and beats, the run's
+// mapping, its folder <output_dir>/<case id>. With video, without progress lines.
+pipeline::RenderJob CaseJob(const Suite& suite, const SuiteCase& c, const RegressParams& params);
 
 // File name of a gesture's golden stroke frame: "w<word index, 3 digits>_<word, a-z0-9 only>.png".
 std::string StrokeFrameName(int word_index, const std::string& word);

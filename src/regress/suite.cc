@@ -114,7 +114,7 @@ Suite LoadSuite(const std::string& dir) {
     const std::string prefix = "cases[" + std::to_string(i) + "].";
     const json& cj = (*cases)[i];
     if (!cj.is_object()) r.Fail("cases[" + std::to_string(i) + "]", "expected an object");
-    r.Allow(cj, {"id", "emotion", "text", "timings", "audio", "model", "intensity", "notes"}, prefix);
+    r.Allow(cj, {"id", "emotion", "text", "timings", "audio", "model", "intensity", "beats", "notes"}, prefix);
     SuiteCase c;
     c.id = r.String(cj, "id", prefix + "id", true);
     if (!std::regex_match(c.id, kId)) r.Fail(prefix + "id", "expected lowercase letters, digits, '_' or '-'");
@@ -150,6 +150,10 @@ Suite LoadSuite(const std::string& dir) {
         if (!(v >= 0.0 && v <= 1.0)) r.Fail(field, "expected a number in [0, 1]");
         c.intensity.push_back(v);
       }
+    }
+    if (auto it = cj.find("beats"); it != cj.end()) {
+      if (!it->is_boolean()) r.Fail(prefix + "beats", "expected true or false, got " + std::string(it->type_name()));
+      c.beats = it->get<bool>();
     }
     suite.cases.push_back(std::move(c));
   }

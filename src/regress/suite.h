@@ -38,6 +38,8 @@ struct SuiteCase {
   // Optional intensity override: the k-th word the predictor places a gesture on gets intensity[k % n], so a
   // case can exercise chosen intensity bins whatever the predictor's intensities; empty keeps the predictor's.
   std::vector<double> intensity;
+  bool beats =
+      true;  // the beat layer (pipeline::RenderJob::beats); false renders the gestures over the idle layer only
   std::string notes;
 };
 
@@ -54,8 +56,8 @@ struct Suite {
 };
 
 // Reads <dir>/suite.json. Throws Error "regress.manifest" naming the file and field (unknown field, wrong
-// type, missing id/emotion/text-or-timings, duplicate id, bad size or quality, intensity outside [0, 1],
-// a timings or audio file that does not exist), "io.read" when it cannot be read.
+// type, missing id/emotion/text-or-timings, duplicate id, bad size or quality, intensity outside [0, 1], beats
+// not a boolean, a timings or audio file that does not exist), "io.read" when it cannot be read.
 Suite LoadSuite(const std::string& dir);
 
 }  // namespace gesture::regress

@@ -31,7 +31,7 @@ TEST(SuiteTest, ReadsRenderSettingsAndCases) {
     "render": {"model": "baseline", "size": "320x240", "quality": "review", "fps": 25},
     "tolerance_ms": 10, "frames": {"pixel_threshold": 8, "max_fraction_over": 0.05},
     "cases": [{"id": "a", "emotion": "joy", "text": "Hi there.", "intensity": [0.2, 0.9]},
-              {"id": "b", "emotion": "happiness", "timings": "take.TextGrid", "intensity": 0.5}]})"));
+              {"id": "b", "emotion": "happiness", "timings": "take.TextGrid", "intensity": 0.5, "beats": false}]})"));
   EXPECT_EQ(s.render.params.width, 320);
   EXPECT_EQ(s.render.params.height, 240);
   EXPECT_EQ(s.render.params.quality, render::Quality::kReview);
@@ -45,6 +45,23 @@ TEST(SuiteTest, ReadsRenderSettingsAndCases) {
   EXPECT_EQ(s.cases[1].intensity, std::vector<double>{0.5});
   EXPECT_EQ(s.cases[1].timings_path, s.dir + "/take.TextGrid");
   EXPECT_EQ(s.GoldenDir(s.cases[0]), s.dir + "/a");
+  EXPECT_TRUE(s.cases[0].beats);
+  EXPECT_FALSE(s.cases[1].beats);
+  // The case's settings reach its render job.
+  const RegressParams params{.suite_dir = s.dir, .mapping = "lib.json", .output_dir = "run"};
+  const pipeline::RenderJob a = CaseJob(s, s.cases[0], params);
+  EXPECT_TRUE(a.beats);
+  EXPECT_EQ(a.text, "Hi there.");
+  EXPECT_EQ(a.model, "baseline");
+  EXPECT_EQ(a.mapping, "lib.json");
+  EXPECT_EQ(a.render.width, 320);
+  EXPECT_EQ(a.fps, 25.0);
+  EXPECT_TRUE(a.video);
+  EXPECT_EQ(a.output_dir, "run/a");
+  const pipeline::RenderJob b = CaseJob(s, s.cases[1], params);
+  EXPECT_FALSE(b.beats);
+  EXPECT_EQ(b.emotion, Emotion::kJoy);
+  EXPECT_EQ(b.timings_path, s.dir + "/take.TextGrid");
 }
 
 std::string ErrorOf(const std::string& cases) {
@@ -69,6 +86,12 @@ TEST(SuiteTest, BadManifestsNameTheField) {
   EXPECT_EQ(ErrorOf(R"([{"id": "a", "emotion": "joy", "text": "x", "intensity": [0.2, 1.5]}])"),
             "cases[0].intensity[1]: expected a number in [0, 1]");
   EXPECT_EQ(ErrorOf(R"([{"id": "a", "emotion": "joy", "text": "x", "speed": 2}])"), "cases[0].speed: unknown field");
+  EXPECT_EQ(ErrorOf(R"([{"id": "a", "emotion": "joy", "text": "x", "beats": "no"}])"),
+            "cases[0].beats: expected true or false, got string");
+  EXPECT_EQ(
+      ErrorOf(
+          R"([{"id": "a", "emotion": "joy", "text": "x"}, {"id": "b", "emotion": "joy", "text": "x", "beats": 0}])"),
+      "cases[1].beats: expected true or false, got number");
   EXPECT_NE(ErrorOf(R"([{"id": "a", "emotion": "glee", "text": "x"}])").find("cases[0].emotion: "), std::string::npos);
   EXPECT_NE(ErrorOf(R"([{"id": "a", "emotion": "joy", "timings": "missing.TextGrid"}])")
                 .find("cases[0].timings: no such file: "),
