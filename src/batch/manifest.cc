@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::set<std::string> kKeys = {"id",      "text", "timings", "audio", "emotion", "mapping", "model",
-                                     "quality", "size", "camera",  "fps",   "lead_ms", "video"};
+                                     "quality", "size", "camera",  "fps",   "lead_ms", "video",   "beats"};
 
 std::string KeyList() {
   std::string out;
@@ -138,6 +138,11 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
       at.Fail("video", std::string("expected true or false, got ") + obj.at("video").type_name());
     item.video = obj.at("video").get<bool>();
   }
+  if (obj.contains("beats")) {
+    if (!obj.at("beats").is_boolean())
+      at.Fail("beats", std::string("expected true or false, got ") + obj.at("beats").type_name());
+    item.beats = obj.at("beats").get<bool>();
+  }
   return item;
 }
 
@@ -145,9 +150,12 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
 
 nlohmann::json BatchItem::Spec() const {
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
-  return {{"id", id},           {"text", text},       {"timings", timings}, {"audio", audio}, {"emotion", emotion},
-          {"mapping", mapping}, {"model", model},     {"quality", quality}, {"size", size},   {"camera", camera},
-          {"fps", fps},         {"lead_ms", lead_ms}, {"video", video}};
+  nlohmann::json spec = {{"id", id},           {"text", text},       {"timings", timings}, {"audio", audio},
+                         {"emotion", emotion}, {"mapping", mapping}, {"model", model},     {"quality", quality},
+                         {"size", size},       {"camera", camera},   {"fps", fps},         {"lead_ms", lead_ms},
+                         {"video", video}};
+  if (!beats) spec["beats"] = false;
+  return spec;
 }
 
 bool IsSafeId(const std::string& id) {

@@ -36,9 +36,11 @@ struct BatchItem {
   double fps = 30.0;
   double lead_ms = -80.0;
   bool video = true;
+  bool beats = true;  // the beat layer (pipeline::RenderJob::beats)
 
   // Every setting above (except index/line) as one JSON object with defaults filled in: what a render folder
-  // records so that resume can tell whether it was rendered from the same settings.
+  // records so that resume can tell whether it was rendered from the same settings. "beats" is written only when
+  // false, so the records of folders rendered before the setting existed still match their items.
   nlohmann::json Spec() const;
 };
 

@@ -41,7 +41,9 @@ struct Pending {
   double prepare_s = 0.0;
 };
 
-pipeline::RenderJob ToJob(const BatchItem& item, const std::string& output_dir, bool verbose) {
+}  // namespace
+
+pipeline::RenderJob ItemJob(const BatchItem& item, const std::string& output_dir, bool verbose) {
   pipeline::RenderJob job;
   job.text = item.text;
   job.timings_path = item.timings;
@@ -51,6 +53,7 @@ pipeline::RenderJob ToJob(const BatchItem& item, const std::string& output_dir, 
   job.mapping = item.mapping;
   job.lead_ms = item.lead_ms;
   job.video = item.video;
+  job.beats = item.beats;
   job.render.width = item.width;
   job.render.height = item.height;
   job.render.camera = item.camera;
@@ -60,6 +63,8 @@ pipeline::RenderJob ToJob(const BatchItem& item, const std::string& output_dir, 
   job.output_dir = (fs::path(output_dir) / item.id).string();
   return job;
 }
+
+namespace {
 
 ItemResult ErrorResult(const BatchItem& item, const std::string& error, double wall_s) {
   ItemResult r;
@@ -331,7 +336,7 @@ BatchReport RunBatch(const BatchParams& params) {
     Pending p;
     p.item = item;
     try {
-      p.job = ToJob(*item, params.output_dir, params.verbose);
+      p.job = ItemJob(*item, params.output_dir, params.verbose);
       p.prepared = pipeline::PrepareSpeechAndPrediction(p.job);
     } catch (const std::exception& e) {
       record(ErrorResult(*item, std::string("prepare: ") + e.what(), SecondsSince(start)));

@@ -17,8 +17,10 @@
 
 #include <string>
 
+#include "batch/manifest.h"
 #include "batch/report.h"
 #include "batch/shard.h"
+#include "pipeline/render_job.h"
 
 namespace gesture::batch {
 
@@ -31,6 +33,10 @@ struct BatchParams {
   bool progress = true;  // one line per item on stderr
   bool verbose = false;  // also the pipeline's own progress lines ([speech], [render], ...)
 };
+
+// The render job of an item: its settings (speech, emotion, mapping, model, size, quality, camera, fps, lead,
+// video, beats) into <output_dir>/<item id>; `verbose` keeps the pipeline's progress lines.
+pipeline::RenderJob ItemJob(const BatchItem& item, const std::string& output_dir, bool verbose = false);
 
 // Throws Error "batch.manifest" (bad manifest), "batch.params", "io.write"; item failures are results, not throws.
 BatchReport RunBatch(const BatchParams& params);

@@ -2,7 +2,7 @@
 gesture_add_test(batch manifest LIBS gesture_batch_data)
 gesture_add_test(batch shard LIBS gesture_batch_data)
 gesture_add_test(batch report LIBS gesture_batch_data)
-gesture_add_test(batch run_batch LIBS gesture_batch_data gesture_core nlohmann_json::nlohmann_json)
+gesture_add_test(batch run_batch LIBS gesture_batch gesture_batch_data gesture_core nlohmann_json::nlohmann_json)
 target_compile_definitions(test_batch_run_batch PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_batch_run_batch gesture)
 # A real single-node Slurm cluster running docs/slurm/render-array.sbatch (needs root and Debian's slurm-wlm +

@@ -30,7 +30,7 @@ TEST(ManifestTest, ParsesItemsWithDefaultsSkippingBlankLinesAndComments) {
       "   # indented comment\n"
       "{\"id\": \"calm-2\", \"text\": \"All calm.\", \"emotion\": \"sadness\", \"model\": \"baseline\","
       " \"quality\": \"draft\", \"size\": \"160x120\", \"camera\": \"front\", \"fps\": 25, \"lead_ms\": -60,"
-      " \"video\": false}\r\n",
+      " \"video\": false, \"beats\": false}\r\n",
       "renders.jsonl");
   ASSERT_EQ(m.items.size(), 2u);
   const BatchItem& a = m.items[0];
@@ -45,6 +45,7 @@ TEST(ManifestTest, ParsesItemsWithDefaultsSkippingBlankLinesAndComments) {
   EXPECT_EQ(a.fps, 30.0);
   EXPECT_EQ(a.lead_ms, -80.0);
   EXPECT_TRUE(a.video);
+  EXPECT_TRUE(a.beats);
   EXPECT_EQ(a.model, "");
   const BatchItem& b = m.items[1];
   EXPECT_EQ(b.index, 1);
@@ -57,7 +58,15 @@ TEST(ManifestTest, ParsesItemsWithDefaultsSkippingBlankLinesAndComments) {
   EXPECT_EQ(b.fps, 25.0);
   EXPECT_EQ(b.lead_ms, -60.0);
   EXPECT_FALSE(b.video);
+  EXPECT_FALSE(b.beats);
   EXPECT_EQ(b.Spec()["size"], "160x120");
+  // "beats" is recorded only when off: a default item's record is what it was before the setting existed.
+  EXPECT_FALSE(a.Spec().contains("beats"));
+  EXPECT_EQ(b.Spec()["beats"], false);
+  BatchItem with_beats = b;
+  with_beats.beats = true;
+  EXPECT_NE(with_beats.Spec(), b.Spec());
+  EXPECT_EQ(a.Spec().size(), 13u);
   EXPECT_NE(a.Spec(), b.Spec());
   EXPECT_EQ(m.fingerprint.rfind("fnv1a64:", 0), 0u);
   EXPECT_EQ(m.fingerprint.size(), 8u + 16u);
@@ -109,6 +118,10 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"fps\": 0}\n", 1, "fps", "[1, 240]"},
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"fps\": \"30\"}\n", 1, "fps", "expected a number"},
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"video\": 1}\n", 1, "video", "true or false"},
+      {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"beats\": \"off\"}\n", 1, "beats",
+       "expected true or false, got string"},
+      {ok + "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"beats\": null}\n", 2, "beats",
+       "expected true or false, got null"},
       {"{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"audio\": \"x.wav\"}\n", 1, "audio",
        "needs \"timings\""},
       {"{\"id\": \"a\", \"timings\": \"nope.TextGrid\", \"emotion\": \"joy\"}\n", 1, "timings",
@@ -129,6 +142,14 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(ManifestTest, TheUnknownFieldMessageListsEveryKey) {
+  const Error e = ErrorOf("{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"beat\": false}\n");
+  EXPECT_EQ(e.where().field, "beat");
+  EXPECT_EQ(e.message(),
+            "unknown field; expected one of audio, beats, camera, emotion, fps, id, lead_ms, mapping, model, quality, "
+            "size, text, timings, video");
 }
 
 TEST(ManifestTest, RejectsLinesThatAreNotJsonObjectsAndEmptyManifests) {

@@ -123,6 +123,9 @@ TEST(ReportTest, ResumeNeedsTheRecordItsFilesAndTheSameSettings) {
   BatchItem changed = item;
   changed.fps = 25.0;
   EXPECT_FALSE(CompleteResult(changed, dir));  // settings changed: render again
+  changed = item;
+  changed.beats = false;
+  EXPECT_FALSE(CompleteResult(changed, dir)) << "rendered with beats, asked without";
   fs::remove(dir + "/speech.wav");
   EXPECT_FALSE(CompleteResult(item, dir));  // a listed file is missing
 }

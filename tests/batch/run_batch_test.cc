@@ -1,5 +1,8 @@
 // gesture batch end to end (the real CLI, shipped robot, library and lexical baseline): three shards plus a merge
-// give the same report as one run; resume skips complete items; a failing item does not stop the others.
+// give the same report as one run; resume skips complete items; a failing item does not stop the others. And the
+// render job each item becomes.
+#include "batch/run_batch.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -47,6 +50,36 @@ nlohmann::json Comparable(nlohmann::json report) {
           {"totals", report["totals"]},
           {"manifest_items", report["manifest_items"]},
           {"manifest_fingerprint", report["manifest_fingerprint"]}};
+}
+
+// Every setting of a manifest line reaches the item's render job.
+TEST(ItemJobTest, CarriesTheItemsSettings) {
+  const batch::Manifest m = batch::ParseManifest(
+      "{\"id\": \"a\", \"text\": \"Hi there.\", \"emotion\": \"happiness\"}\n"
+      "{\"id\": \"b\", \"text\": \"Go.\", \"emotion\": \"anger\", \"model\": \"baseline\", \"quality\": \"draft\","
+      " \"size\": \"160x120\", \"camera\": \"front\", \"fps\": 25, \"lead_ms\": -60, \"video\": false,"
+      " \"beats\": false}\n",
+      "m.jsonl");
+  const pipeline::RenderJob a = batch::ItemJob(m.items[0], "out");
+  EXPECT_EQ(a.text, "Hi there.");
+  EXPECT_EQ(a.emotion, Emotion::kJoy);
+  EXPECT_TRUE(a.video);
+  EXPECT_TRUE(a.beats);
+  EXPECT_FALSE(a.progress);
+  EXPECT_EQ(a.output_dir, "out/a");
+  const pipeline::RenderJob b = batch::ItemJob(m.items[1], "out", /*verbose=*/true);
+  EXPECT_EQ(b.emotion, Emotion::kAnger);
+  EXPECT_EQ(b.model, "baseline");
+  EXPECT_EQ(b.render.quality, render::Quality::kDraft);
+  EXPECT_EQ(b.render.width, 160);
+  EXPECT_EQ(b.render.height, 120);
+  EXPECT_EQ(b.render.camera, "front");
+  EXPECT_EQ(b.fps, 25.0);
+  EXPECT_EQ(b.lead_ms, -60.0);
+  EXPECT_FALSE(b.video);
+  EXPECT_FALSE(b.beats);
+  EXPECT_TRUE(b.progress);
+  EXPECT_EQ(b.output_dir, "out/b");
 }
 
 TEST(BatchCommandTest, ThreeShardsPlusMergeGiveTheReportOfOneRun) {
