@@ -254,21 +254,21 @@ TEST(ValidateBeatStyleTest, MovesAtMinSpacingOrSettleMustStayUnderHalfTheVelocit
   s.rebound = -1.0;
   s.min_spacing_ms = 500;  // 1.875 x 0.4 rad / 0.5 s = 1.5 rad/s
   s.settle_ms = 400;       // 1.875 x 0.2 rad / 0.4 s = 0.94 rad/s
-  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.neck_pitch: beats min_spacing_ms apart move neck_pitch at 1.5 "
-                               "rad/s, above 1.25 rad/s (50% of its velocity limit)"});
+  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.neck_pitch: a beat-to-beat move at min_spacing_ms (500 ms) drives "
+                               "neck_pitch at 1.5 rad/s, above 1.25 rad/s (50% of its velocity limit)"});
   s.min_spacing_ms = 700;  // 1.07 rad/s
   EXPECT_EQ(Issues(s), Strings{});
   s.settle_ms = 250;  // 1.5 rad/s
-  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.neck_pitch: beats settle_ms apart move neck_pitch at 1.5 rad/s, "
-                               "above 1.25 rad/s (50% of its velocity limit)"});
+  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.neck_pitch: the move from home at settle_ms (250 ms) drives "
+                               "neck_pitch at 1.5 rad/s, above 1.25 rad/s (50% of its velocity limit)"});
   // The share of the limit is a parameter.
   EXPECT_TRUE(ValidateBeatStyle(s, Fixture(), "lib.json", "beats.joy", 0.7).empty());
   // A slide's speed is in m/s.
   s.joints = {{"left_eye_stroke", 0.01}};
   s.rebound = -0.5;
   s.settle_ms = 120;  // 1.875 x 0.01 m / 0.12 s = 0.156 m/s, above 0.075
-  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.left_eye_stroke: beats settle_ms apart move left_eye_stroke at "
-                               "0.156 m/s, above 0.075 m/s (50% of its velocity limit)"});
+  EXPECT_EQ(Issues(s), Strings{"beats.joy.joints.left_eye_stroke: the move from home at settle_ms (120 ms) drives "
+                               "left_eye_stroke at 0.156 m/s, above 0.075 m/s (50% of its velocity limit)"});
 }
 
 TEST(ValidateBeatStyleTest, TheShippedLibrarysEightStylesPass) {

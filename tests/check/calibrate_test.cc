@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/emotion.h"
 #include "core/error.h"
 
@@ -71,8 +73,9 @@ TEST(CalibrateTest, SlowHingeLagsMoreThanAStiffOne) {
   EXPECT_LT(slide_lag, 0.0);
 }
 
-// The shipped anger style's beats, played alone on Haru: its motion turns later than commanded, by a few
-// control steps' worth of position-actuator lag, and the same on every run.
+// The shipped anger style's beats, played alone on Haru: its motion turns later than commanded (the position
+// actuators' lag), the same on every run and however many beats are played (the run's first and last, which
+// leave and reach home, do not count).
 TEST(CalibrateTest, BeatLagOfTheShippedAngerStyle) {
   const sim::SimModel model = sim::SimModel::Load(kRoot + "/robots/haru/scene.xml");
   const animation::Library library = animation::LoadLibrary(
@@ -83,6 +86,8 @@ TEST(CalibrateTest, BeatLagOfTheShippedAngerStyle) {
   EXPECT_GT(lag, 20.0);
   EXPECT_LT(lag, 200.0);
   EXPECT_EQ(MeasureBeatLag(model, *anger), lag) << "deterministic";
+  for (int beats : {3, 12})
+    EXPECT_NEAR(MeasureBeatLag(model, *anger, {.beats = beats}), lag, 1e-6) << beats << " beats";
 }
 
 TEST(CalibrateTest, BeatLagFollowsTheActuatorAndNamesAnUnknownJoint) {
@@ -96,7 +101,7 @@ TEST(CalibrateTest, BeatLagFollowsTheActuatorAndNamesAnUnknownJoint) {
   style.joints = {{"slide", 0.01}};  // kp 100 on 0.05 kg: stiff
   const double slide = MeasureBeatLag(model, style);
   EXPECT_GT(hinge, slide);
-  EXPECT_GE(slide, 0.0);
+  EXPECT_LT(std::abs(slide), 2.0) << "the stiff slide turns within a simulation step (2 ms) of its key";
   style.joints = {{"elbow", 0.1}};
   try {
     MeasureBeatLag(model, style);
