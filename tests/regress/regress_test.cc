@@ -11,6 +11,7 @@
 
 #include "core/file_util.h"
 #include "image/image.h"
+#include "report/timing_report.h"
 #include "support/temp_dir.h"
 
 namespace gesture::regress {
@@ -52,7 +53,9 @@ TEST(RegressTest, ShippedSuiteMatchesItsGoldens) {
   EXPECT_GE(r.cases.size(), 10u);
   for (const CaseResult& c : r.cases) {
     EXPECT_TRUE(c.pass()) << c.id << ": " << c.error << "\n" << Joined(c.findings);
-    EXPECT_GT(c.gestures, 0) << c.id;
+    // Every case plays something: iconic gestures, or (the beat-layer cases) beats.
+    const report::TimingReport played = report::ReadTimingReport(out + "/" + c.id + "/timing.json");
+    EXPECT_TRUE(c.gestures > 0 || (played.beats && !played.beats->empty())) << c.id;
     EXPECT_EQ(c.frames_compared, c.gestures) << c.id;
     EXPECT_FALSE(fs::exists(out + "/" + c.id + "/diff")) << c.id;
   }

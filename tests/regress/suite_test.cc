@@ -124,7 +124,8 @@ TEST(SuiteTest, ShippedGoldensCoverEveryClip) {
   bool textgrid = false, long_utterance = false;
   for (const SuiteCase& c : suite.cases) {
     const report::TimingReport golden = report::ReadTimingReport(suite.GoldenDir(c) + "/timing.json");
-    EXPECT_GT(golden.gestures.size(), 0u) << c.id;
+    // Every case plays something: iconic gestures, or (the beat-layer cases) beats.
+    EXPECT_TRUE(!golden.gestures.empty() || (golden.beats && !golden.beats->empty())) << c.id;
     for (const auto& measured : golden.gestures) {
       const report::PlannedStroke& g = measured.planned;
       played.insert(g.clip);
