@@ -84,6 +84,19 @@ size_t BeatLayer::primary() const {
   return best;
 }
 
+double BeatLayer::Envelope(double t_ms, double blend_ms) const {
+  auto smooth = [](double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+  };
+  double e = 0.0;
+  for (const auto& [from, to] : runs_) {
+    if (from > t_ms) break;
+    if (t_ms < to) e = std::max(e, std::min(smooth((t_ms - from) / blend_ms), smooth((to - t_ms) / blend_ms)));
+  }
+  return e;
+}
+
 void BeatLayer::AddTo(double t_ms, std::vector<double>& q) const {
   const double w = curve_.WeightAt(t_ms);
   if (w == 0.0) return;
@@ -131,8 +144,9 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
   std::stable_sort(picked.begin(), picked.end(),
                    [](const BeatEvent* a, const BeatEvent* b) { return a->time_ms < b->time_ms; });
 
+  std::vector<animation::BeatInstant> instants;
   for (;;) {
-    std::vector<animation::BeatInstant> instants;
+    instants.clear();
     for (size_t i = 0; i < picked.size(); ++i) {
       const double t = picked[i]->time_ms - params.lag_ms;
       const bool new_run = i == 0 || picked[i]->time_ms - picked[i - 1]->time_ms > style.max_gap_ms ||
@@ -148,6 +162,12 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     });
     picked.erase(nearest);
     ++layer.too_fast_;
+  }
+  // Runs: settle_ms before a run's first beat to settle_ms after its last (BuildBeatCurve's home keys).
+  for (size_t i = 0; i < picked.size(); ++i) {
+    const double t = picked[i]->time_ms - params.lag_ms;
+    if (i == 0 || instants[i].new_run) layer.runs_.push_back({t - style.settle_ms, t + style.settle_ms});
+    layer.runs_.back().second = t + style.settle_ms;
   }
   // The keys in the same order as the beats, skipping the home keys of run starts and ends.
   size_t beat = 0;

@@ -55,6 +55,9 @@ class BeatLayer {
   size_t primary() const;
   double lag_ms() const { return lag_ms_; }
   bool empty() const { return beats_.empty(); }
+  // 0..1: how much the layer holds the robot at t_ms, rising over blend_ms from each run's first key and falling
+  // over blend_ms to its last; the idle layer is crossfaded out under it as under a gesture.
+  double Envelope(double t_ms, double blend_ms) const;
   // Adds the layer's targets at t_ms to q (one entry per timeline joint).
   void AddTo(double t_ms, std::vector<double>& q) const;
 
@@ -63,6 +66,7 @@ class BeatLayer {
                                   const std::vector<ScheduledGesture>&, double, const std::vector<std::string>&,
                                   const BeatLayerParams&);
   std::vector<ScheduledBeat> beats_;
+  std::vector<std::pair<double, double>> runs_;  // each run's first and last key (commanded ms)
   int suppressed_ = 0;
   int too_fast_ = 0;
   animation::BeatCurve curve_;

@@ -443,6 +443,8 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
     const double ramp_out = SmoothStep((g.end_ms - t_ms) / params_.blend_ms);
     gesture_envelope = std::max(gesture_envelope, std::min({ramp_in, ramp_out, w}));
   }
+  // The beat layer takes the idle layer's place too: breathing under a run of beats would blur where it turns.
+  gesture_envelope = std::max(gesture_envelope, beat_layer_.Envelope(t_ms, params_.blend_ms));
   const double idle_weight = params_.idle_weight * (1.0 - gesture_envelope);
   animation::EyeColors eyes{{0.8, 0.85, 1.0}, {0.8, 0.85, 1.0}};
   if (idle_) {

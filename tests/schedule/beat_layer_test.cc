@@ -216,6 +216,7 @@ Timeline Gestureless(ScheduleParams params, const animation::Library& library = 
 
 TEST(BeatLayerTimelineTest, SampleAddsTheCurveTimesAmplitudeOnTheStyleJointsOnly) {
   ScheduleParams params;
+  params.idle_weight = 0.0;  // the idle layer fades under the beats (the next test); here only the curve differs
   params.beat_events = EveryMs(400, 400, 3200, 0.8);
   params.beat_lag_ms = 30;
   const Timeline on = Gestureless(params);
@@ -241,6 +242,26 @@ TEST(BeatLayerTimelineTest, SampleAddsTheCurveTimesAmplitudeOnTheStyleJointsOnly
     }
   }
   EXPECT_GT(largest, 0.5) << "the layer moved";
+}
+
+// Under a run of beats the idle layer is crossfaded out as under a gesture: neck_roll, which the idle layer moves
+// and anger's style does not, is home in the middle of the run and breathes without beats.
+TEST(BeatLayerTimelineTest, TheIdleLayerFadesUnderARunOfBeats) {
+  ScheduleParams params;
+  params.beat_events = EveryMs(400, 400, 3200, 0.8);
+  const Timeline on = Gestureless(params);
+  params.beats = false;
+  const Timeline off = Gestureless(params);
+  const BeatLayer& layer = on.beat_layer();
+  ASSERT_FALSE(layer.empty());
+  const size_t roll = static_cast<size_t>(std::find(on.joint_names().begin(), on.joint_names().end(), "neck_roll") -
+                                          on.joint_names().begin());
+  ASSERT_LT(roll, on.joint_names().size());
+  const double middle_ms = 0.5 * (layer.beats().front().commanded_ms + layer.beats().back().commanded_ms);
+  EXPECT_DOUBLE_EQ(layer.Envelope(middle_ms, on.params().blend_ms), 1.0);
+  EXPECT_EQ(on.Sample(middle_ms / 1000.0).positions[roll], 0.0);
+  EXPECT_NE(off.Sample(middle_ms / 1000.0).positions[roll], 0.0);
+  EXPECT_EQ(layer.Envelope(layer.beats().front().commanded_ms - 2000.0, on.params().blend_ms), 0.0);
 }
 
 TEST(BeatLayerTimelineTest, NoLayerWhenOffWithoutEventsOrWithoutAStyle) {
