@@ -43,22 +43,31 @@ static void CompareBeats(const report::TimingReport& actual, const report::Timin
   const std::vector<report::BeatRecord> none;
   const auto& gs = golden.beats ? *golden.beats : none;
   const auto& as = actual.beats ? *actual.beats : none;
-  std::vector<bool> used(as.size(), false);
+  // Both lists are in time order: one pass, each golden beat taking the first unmatched beat within the tolerance
+  // (linear, for the beats of a long utterance).
   std::vector<TimingFinding> found;
+  auto appeared = [&](const report::BeatRecord& a) {
+    found.push_back({.kind = TimingFinding::Kind::kBeatAppeared,
+                     .word_index = a.word_index,
+                     .clip = a.joint,
+                     .actual_ms = a.time_ms,
+                     .tolerance_ms = out.tolerance_ms});
+  };
+  auto within = [&](double a_ms, double g_ms) {
+    return std::abs(std::round((a_ms - g_ms) * 10.0) / 10.0) <= out.tolerance_ms + 1e-9;
+  };
+  size_t next = 0;
   for (const report::BeatRecord& g : gs) {
-    size_t match = as.size();
-    for (size_t i = 0; i < as.size() && match == as.size(); ++i)
-      if (!used[i] && std::abs(std::round((as[i].time_ms - g.time_ms) * 10.0) / 10.0) <= out.tolerance_ms + 1e-9)
-        match = i;
+    while (next < as.size() && as[next].time_ms < g.time_ms && !within(as[next].time_ms, g.time_ms))
+      appeared(as[next++]);
     TimingFinding f{
         .word_index = g.word_index, .clip = g.joint, .golden_ms = g.time_ms, .tolerance_ms = out.tolerance_ms};
-    if (match == as.size()) {
+    if (next == as.size() || !within(as[next].time_ms, g.time_ms)) {
       f.kind = TimingFinding::Kind::kBeatVanished;
       found.push_back(f);
       continue;
     }
-    used[match] = true;
-    const report::BeatRecord& a = as[match];
+    const report::BeatRecord& a = as[next++];
     f.actual_ms = a.time_ms;
     f.moved_ms = a.time_ms - g.time_ms;
     const double limit = params.beat_amplitude_tolerance * std::abs(g.amplitude) + 1e-4;
@@ -69,13 +78,7 @@ static void CompareBeats(const report::TimingReport& actual, const report::Timin
       found.push_back(f);
     }
   }
-  for (size_t i = 0; i < as.size(); ++i)
-    if (!used[i])
-      found.push_back({.kind = TimingFinding::Kind::kBeatAppeared,
-                       .word_index = as[i].word_index,
-                       .clip = as[i].joint,
-                       .actual_ms = as[i].time_ms,
-                       .tolerance_ms = out.tolerance_ms});
+  while (next < as.size()) appeared(as[next++]);
   std::stable_sort(found.begin(), found.end(), [](const TimingFinding& a, const TimingFinding& b) {
     return std::max(a.golden_ms, a.actual_ms) < std::max(b.golden_ms, b.actual_ms);
   });

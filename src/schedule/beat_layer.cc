@@ -34,15 +34,25 @@ std::vector<Window> GestureWindows(const std::vector<ScheduledGesture>& gestures
   return out;
 }
 
-bool Overlaps(const std::vector<Window>& windows, double from_ms, double to_ms) {
-  return std::any_of(windows.begin(), windows.end(),
-                     [&](const Window& w) { return from_ms < w.to_ms && to_ms > w.from_ms; });
-}
+// The windows sorted by start, with the latest end among each prefix: "does any window overlap [a, b)?" in
+// O(log n), so that the layer's cost stays linear in the events and gestures of a long utterance.
+class WindowSet {
+ public:
+  explicit WindowSet(std::vector<Window> windows) : windows_(std::move(windows)) {
+    double latest = -1e300;
+    for (const Window& w : windows_) latest_end_.push_back(latest = std::max(latest, w.to_ms));
+  }
+  bool Overlaps(double from_ms, double to_ms) const {
+    const auto starts_before = std::lower_bound(windows_.begin(), windows_.end(), to_ms,
+                                                [](const Window& w, double t) { return w.from_ms < t; });
+    const size_t n = static_cast<size_t>(starts_before - windows_.begin());
+    return n > 0 && latest_end_[n - 1] > from_ms;
+  }
 
-bool WindowBetween(const std::vector<Window>& windows, double a_ms, double b_ms) {
-  return std::any_of(windows.begin(), windows.end(),
-                     [&](const Window& w) { return w.from_ms < b_ms && w.to_ms > a_ms; });
-}
+ private:
+  std::vector<Window> windows_;
+  std::vector<double> latest_end_;
+};
 
 constexpr double kSpeedStepMs = 2.0;  // the control step of the simulation
 
@@ -116,7 +126,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     layer.joint_names_.push_back(b.joint);
   }
   if (layer.joints_.empty()) return layer;
-  const std::vector<Window> windows = GestureWindows(gestures);
+  const WindowSet windows(GestureWindows(gestures));
 
   // Eligible events, strongest first (ties: the earlier one).
   std::vector<const BeatEvent*> order;
@@ -124,7 +134,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     if (!(e.strength >= style.min_strength)) continue;
     const double from = e.time_ms - params.lag_ms - style.settle_ms, to = e.time_ms + style.settle_ms;
     if (from < 0.0 || to > audio_end_ms) continue;
-    if (Overlaps(windows, from, to)) {
+    if (windows.Overlaps(from, to)) {
       ++layer.suppressed_;
       continue;
     }
@@ -150,7 +160,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     for (size_t i = 0; i < picked.size(); ++i) {
       const double t = picked[i]->time_ms - params.lag_ms;
       const bool new_run = i == 0 || picked[i]->time_ms - picked[i - 1]->time_ms > style.max_gap_ms ||
-                           WindowBetween(windows, picked[i - 1]->time_ms, picked[i]->time_ms);
+                           windows.Overlaps(picked[i - 1]->time_ms, picked[i]->time_ms);
       instants.push_back({.time_ms = t, .strength = picked[i]->strength, .new_run = new_run});
     }
     layer.curve_ = animation::BuildBeatCurve(style, instants);

@@ -169,8 +169,11 @@ std::string TimelineToBml(const Timeline& tl) {
   for (size_t i = 0; i < beats.size(); ++i) {
     const ScheduledBeat& b = beats[i];
     int word = b.word_index;
-    if (word < 0)
-      for (size_t w = 0; w < tl.words().size() && tl.words()[w].start_ms <= b.time_ms; ++w) word = static_cast<int>(w);
+    if (word < 0)  // the last word that starts before the beat
+      word = static_cast<int>(std::upper_bound(tl.words().begin(), tl.words().end(), b.time_ms,
+                                               [](double t, const WordTiming& w) { return t < w.start_ms; }) -
+                              tl.words().begin()) -
+             1;
     if (word < 0) continue;  // before the first word: nothing to refer to
     const double onset = tl.words()[static_cast<size_t>(word)].start_ms;
     const double from = i > 0 ? std::max(beats[i - 1].time_ms, b.time_ms - 500.0) : b.time_ms - 300.0;

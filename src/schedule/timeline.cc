@@ -410,13 +410,23 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
   Timeline timeline = repeats ? build(&kept_previous) : first;
   if (params.beats && !params.beat_events.empty())
     if (const animation::BeatStyle* style = library.BeatStyleFor(emotion)) {
-      std::vector<const ScheduledGesture*> gestures;
-      for (const ScheduledGesture& g : timeline.gestures_) gestures.push_back(&g);
-      BeatLayerParams beat_params{
-          .lag_ms = params.beat_lag_ms,
-          .robot = &timeline.robot_,
-          .gesture_targets = [&](double t_ms, std::vector<double>& q) { AddGestures(gestures, t_ms, q); },
-          .velocity_fraction = params.velocity_fraction};
+      // Only the gestures that can be active at t (sorted by start; none lasts longer than `longest_ms`), so the
+      // check of a long utterance stays linear in its length.
+      const std::vector<ScheduledGesture>& all = timeline.gestures_;
+      double longest_ms = 0.0;
+      for (const ScheduledGesture& g : all) longest_ms = std::max(longest_ms, g.end_ms - g.start_ms);
+      std::vector<const ScheduledGesture*> active;
+      auto gesture_targets = [&](double t_ms, std::vector<double>& q) {
+        active.clear();
+        auto it = std::upper_bound(all.begin(), all.end(), t_ms,
+                                   [](double t, const ScheduledGesture& g) { return t < g.start_ms; });
+        while (it != all.begin() && (it - 1)->start_ms >= t_ms - longest_ms) active.push_back(&*--it);
+        AddGestures(active, t_ms, q);
+      };
+      BeatLayerParams beat_params{.lag_ms = params.beat_lag_ms,
+                                  .robot = &timeline.robot_,
+                                  .gesture_targets = gesture_targets,
+                                  .velocity_fraction = params.velocity_fraction};
       timeline.beat_layer_ = BuildBeatLayer(*style, params.beat_events, timeline.gestures_, timeline.audio_end_ms_,
                                             timeline.joint_names_, beat_params);
     }

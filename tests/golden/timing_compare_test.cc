@@ -122,5 +122,51 @@ TEST(TimingCompareTest, MatchesByWordIndexAndWord) {
   EXPECT_EQ(cmp.findings[1].word_index, 4);
 }
 
+// Beats: {time_ms, amplitude} on neck_pitch, as timing.json lists them.
+nlohmann::json WithBeats(const std::vector<std::pair<double, double>>& beats) {
+  auto doc = ThreeGestures();
+  doc["beats"] = nlohmann::json::array();
+  for (const auto& [t, a] : beats)
+    doc["beats"].push_back(
+        {{"time_ms", t}, {"amplitude", a}, {"joint", "neck_pitch"}, {"source", "onset"}, {"word_index", 2}});
+  return doc;
+}
+
+std::vector<std::string> Described(const TimingComparison& cmp) {
+  std::vector<std::string> out;
+  for (const TimingFinding& f : cmp.findings) out.push_back(f.Describe());
+  return out;
+}
+
+TEST(TimingCompareTest, BeatsWithinTheToleranceMatch) {
+  const auto golden = WithBeats({{400, 0.09}, {700, -0.05}, {1000, 0.08}});
+  const auto actual = WithBeats({{420, 0.095}, {690, -0.052}, {1030, 0.08}});  // moved < 33.3 ms, amplitudes < 10%
+  EXPECT_TRUE(CompareTimings(Parse(actual), Parse(golden)).ok());
+}
+
+TEST(TimingCompareTest, BeatsThatMovedAppearedVanishedOrChangedAmplitudeAreNamed) {
+  const auto golden = WithBeats({{400, 0.09}, {700, -0.05}, {1000, 0.08}});
+  const auto actual = WithBeats({{400, 0.09}, {760, -0.05}, {1000, 0.06}, {1500, 0.07}});
+  const TimingComparison cmp = CompareTimings(Parse(actual), Parse(golden));
+  EXPECT_EQ(Described(cmp), (std::vector<std::string>{
+                                "beat at 700.0 ms (neck_pitch): vanished",
+                                "beat at 760.0 ms (neck_pitch): appeared",
+                                "beat at 1000.0 ms (neck_pitch): amplitude neck_pitch 0.08 -> neck_pitch 0.06 "
+                                "(tolerance 0.0081)",
+                                "beat at 1500.0 ms (neck_pitch): appeared",
+                            }));
+  EXPECT_EQ(cmp.findings[2].kind, TimingFinding::Kind::kBeatAmplitude);
+}
+
+TEST(TimingCompareTest, ABeatLayerAgainstAGoldenWithoutOneIsAFinding) {
+  const TimingComparison cmp = CompareTimings(Parse(WithBeats({{400, 0.09}})), Parse(ThreeGestures()));
+  ASSERT_EQ(cmp.findings.size(), 1u);
+  EXPECT_EQ(cmp.findings[0].kind, TimingFinding::Kind::kBeatAppeared);
+  // and the other way round: the golden's beats are gone
+  const TimingComparison gone = CompareTimings(Parse(ThreeGestures()), Parse(WithBeats({{400, 0.09}})));
+  ASSERT_EQ(gone.findings.size(), 1u);
+  EXPECT_EQ(gone.findings[0].kind, TimingFinding::Kind::kBeatVanished);
+}
+
 }  // namespace
 }  // namespace gesture::golden
