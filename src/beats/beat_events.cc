@@ -59,7 +59,9 @@ int WordAt(const std::vector<WordTiming>& words, double time_ms) {
 std::vector<BeatEvent> DetectBeatEvents(const BeatSpeech& speech, const BeatDetectParams& p) {
   CheckParams(p);
   std::vector<BeatEvent> events;
-  const bool has_audio = !speech.mono.empty() && speech.sample_rate > 0;
+  // A silent track (imported timings without a recording get one) has no onsets: skip its spectrogram.
+  const bool has_audio = speech.sample_rate > 0 &&
+                         std::any_of(speech.mono.begin(), speech.mono.end(), [](float x) { return x != 0.0f; });
   if (has_audio) {
     const sync::OnsetEnvelope env = sync::OnsetStrength(speech.mono, speech.sample_rate, p.onsets);
     const std::vector<int> frames = sync::PickOnsetFrames(env, p.onsets);
