@@ -93,8 +93,8 @@ struct PreparedInputs {
 struct StageSeconds {
   double speech = 0.0;       // PreparedInputs::speech_seconds
   double predict = 0.0;      // PreparedInputs::predict_seconds
-  double setup = 0.0;        // mapping, scene, GL context and ffmpeg start
-  double calibrate = 0.0;    // the actuator lag calibration (check::CalibrateStrokeLag)
+  double setup = 0.0;        // mapping, scene, beat events, GL context and ffmpeg start
+  double calibrate = 0.0;    // the actuator lag calibration (check::CalibrateStrokeLag, check::MeasureBeatLag)
   double schedule = 0.0;     // the timeline, its verification playbacks and the timeline exports
   double simulate = 0.0;     // motion source + physics steps of the main playback
   double render = 0.0;       // drawing the frames (render::Renderer::Times::draw_s)
