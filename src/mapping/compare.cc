@@ -16,6 +16,27 @@ namespace {
 
 nlohmann::json OptionalMs(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+// The beat layer's figures of one side (docs/mapping-prototyping.md, "A/B"): what a change to a beat style moves.
+bool HasBeats(const report::TimingSummary& s) { return s.sync && s.sync->beats; }
+
+nlohmann::json BeatFigures(const report::TimingSummary& s) {
+  if (!HasBeats(s)) return nullptr;
+  const report::SyncSummary& y = *s.sync;
+  return {{"beats", *y.beats},
+          {"beats_per_second", y.beats_per_second ? nlohmann::json(*y.beats_per_second) : nlohmann::json(nullptr)},
+          {"beat_align", OptionalMs(y.beat_align)},
+          {"beat_align_control", OptionalMs(y.beat_align_control)}};
+}
+
+std::string BeatLine(const report::TimingSummary& s) {
+  if (!HasBeats(s)) return "no beat layer";
+  const report::SyncSummary& y = *s.sync;
+  std::string out = std::to_string(*y.beats) + " beats (" + FormatFixed(y.beats_per_second.value_or(0.0), 2) + "/s)";
+  if (y.beat_align && y.beat_align_control)
+    out += ", BeatAlign " + FormatFixed(*y.beat_align, 3) + " (chance " + FormatFixed(*y.beat_align_control, 3) + ")";
+  return out;
+}
+
 std::string FormatMs(const std::optional<double>& v, bool sign = false) {
   if (!v) return "-";
   return sign ? FormatSignedFixed(*v, 1) : FormatFixed(*v, 1);
@@ -82,10 +103,12 @@ ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::st
                     {"band_b", c.band_b},
                     {"changed", c.changed}});
   }
-  const nlohmann::json doc = {{"format", "gesture-compare/1"},   {"text", prepared.speech.text},
-                              {"mapping_a", result.mapping_a},   {"mapping_b", result.mapping_b},
-                              {"pass_a", result.summary_a.pass}, {"pass_b", result.summary_b.pass},
-                              {"changed", result.changed},       {"gestures", rows}};
+  nlohmann::json doc = {{"format", "gesture-compare/1"},   {"text", prepared.speech.text},
+                        {"mapping_a", result.mapping_a},   {"mapping_b", result.mapping_b},
+                        {"pass_a", result.summary_a.pass}, {"pass_b", result.summary_b.pass},
+                        {"changed", result.changed},       {"gestures", rows}};
+  if (HasBeats(result.summary_a) || HasBeats(result.summary_b))
+    doc["beats"] = {{"a", BeatFigures(result.summary_a)}, {"b", BeatFigures(result.summary_b)}};
   WriteFileAtomic(output_dir + "/changes.json", doc.dump(2) + "\n");
   WriteFileAtomic(output_dir + "/changes.md", ChangesToMarkdown(result));
   if (job_a.video) {
@@ -114,6 +137,8 @@ std::string ChangesToMarkdown(const ComparisonResult& r) {
   md.append("\n").append(std::to_string(r.changed)).append(" of ").append(std::to_string(r.changes.size()));
   md.append(" gestures changed; A ").append(r.summary_a.pass ? "passes" : "FAILS");
   md.append(", B ").append(r.summary_b.pass ? "passes" : "FAILS").append(" the lenient band.\n");
+  if (HasBeats(r.summary_a) || HasBeats(r.summary_b))
+    md += "\nBeat layer: A " + BeatLine(r.summary_a) + "; B " + BeatLine(r.summary_b) + ".\n";
   return md;
 }
 

@@ -92,5 +92,28 @@ TEST(CompareTest, ADifferentMappingIsReportedPerGestureWithASideBySideVideo) {
   EXPECT_TRUE(fs::exists(dir + "/ab/B/timing.json"));
 }
 
+// B without the "beats" section: the beat figures of both sides say what the beat layer did.
+TEST(CompareTest, TheBeatLayerOfEachSideIsReported) {
+  const std::string dir = testing::TempDir("mapping");
+  fs::copy(DataPath("animations"), dir + "/animations", fs::copy_options::recursive);
+  nlohmann::json index = nlohmann::json::parse(ReadFile(dir + "/animations/library.json"));
+  index.erase("beats");
+  WriteFileAtomic(dir + "/animations/library.json", index.dump(2));
+  pipeline::RenderJob job = SmallJob();
+  job.video = false;
+  job.text = "I think we should talk about the budget before the meeting starts tomorrow morning.";
+  job.emotion = Emotion::kAnger;
+  const ComparisonResult r = CompareMappings(job, dir + "/animations/library.json", dir + "/ab");
+  ASSERT_TRUE(r.summary_a.sync && r.summary_a.sync->beats);
+  EXPECT_GT(*r.summary_a.sync->beats, 0);
+  EXPECT_EQ(*r.summary_b.sync->beats, 0);
+  const nlohmann::json doc = nlohmann::json::parse(ReadFile(dir + "/ab/changes.json"));
+  EXPECT_EQ(doc["beats"]["a"]["beats"], *r.summary_a.sync->beats);
+  EXPECT_EQ(doc["beats"]["b"]["beats"], 0);
+  const std::string md = ReadFile(dir + "/ab/changes.md");
+  EXPECT_NE(md.find("Beat layer: A " + std::to_string(*r.summary_a.sync->beats) + " beats ("), std::string::npos) << md;
+  EXPECT_NE(md.find("; B 0 beats (0.00/s)"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace gesture::mapping
