@@ -91,19 +91,26 @@ double BeatWeight(const BeatStyle& style, int index_in_run, double strength) {
 }
 
 BeatCurve BuildBeatCurve(const BeatStyle& style, const std::vector<BeatInstant>& beats) {
-  std::vector<BeatKey> keys;
+  BeatCurve curve;
+  std::vector<BeatKey>& keys = curve.keys_;
+  auto end_run = [&](const BeatInstant& last) {
+    keys.push_back({last.time_ms + style.settle_ms, 0.0});
+    curve.runs_.back().to_ms = keys.back().time_ms;
+  };
   int in_run = 0;
   for (size_t i = 0; i < beats.size(); ++i) {
     const bool starts_run = i == 0 || beats[i].new_run || beats[i].time_ms - beats[i - 1].time_ms > style.max_gap_ms;
     if (starts_run) {
-      if (i > 0) keys.push_back({beats[i - 1].time_ms + style.settle_ms, 0.0});
+      if (i > 0) end_run(beats[i - 1]);
       keys.push_back({beats[i].time_ms - style.settle_ms, 0.0});
+      curve.runs_.push_back({keys.back().time_ms, keys.back().time_ms});
       in_run = 0;
     }
+    curve.beat_keys_.push_back(keys.size());
     keys.push_back({beats[i].time_ms, BeatWeight(style, in_run++, beats[i].strength)});
   }
-  if (!beats.empty()) keys.push_back({beats.back().time_ms + style.settle_ms, 0.0});
-  return BeatCurve(std::move(keys));
+  if (!beats.empty()) end_run(beats.back());
+  return curve;
 }
 
 }  // namespace gesture::animation

@@ -59,13 +59,24 @@ struct BeatInstant {
 // The layer's weight over time: keys in time order, quintic in between, 0 outside.
 class BeatCurve {
  public:
+  struct Run {
+    double from_ms = 0.0;  // its first key (home)
+    double to_ms = 0.0;    // its last key (home)
+  };
   BeatCurve() = default;
+  // A curve through given keys, with no beats or runs recorded (BuildBeatCurve records them).
   explicit BeatCurve(std::vector<BeatKey> keys) : keys_(std::move(keys)) {}
   double WeightAt(double time_ms) const;
   const std::vector<BeatKey>& keys() const { return keys_; }
+  // keys()[beat_keys()[i]] is the key of beats[i] passed to BuildBeatCurve.
+  const std::vector<size_t>& beat_keys() const { return beat_keys_; }
+  const std::vector<Run>& runs() const { return runs_; }  // in time order
 
  private:
+  friend BeatCurve BuildBeatCurve(const BeatStyle& style, const std::vector<BeatInstant>& beats);
   std::vector<BeatKey> keys_;
+  std::vector<size_t> beat_keys_;
+  std::vector<Run> runs_;
 };
 
 // The weight of the beat at `index` of a run (0 = its first): min_scale..1 by strength, alternate ones x rebound.

@@ -74,10 +74,8 @@ const std::vector<std::string> kKnownOutputs = {
 // step.
 report::SyncSummary MeasureSync(const MonoAudio& audio, const SampledPositions& motion, bool progress) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<float>& mono = audio.samples;
-  const int sample_rate = audio.sample_rate;
   const sync::SyncScores scores =
-      sync::ComputeSyncScores(mono, sample_rate, motion.names, motion.time_s, motion.position);
+      sync::ComputeSyncScores(audio.samples, audio.sample_rate, motion.names, motion.time_s, motion.position);
   report::SyncSummary out{.beat_consistency = scores.beat_consistency,
                           .beat_align = scores.beat_align,
                           .beat_consistency_control = scores.beat_consistency_control,
@@ -369,11 +367,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
     out.report.beats.emplace();
     for (const schedule::ScheduledBeat& b : layer.beats())
       out.report.beats->push_back({.time_ms = b.time_ms,
-                                   .amplitude = b.weight * layer.amplitudes()[layer.primary()],
-                                   .joint = layer.joint_names()[layer.primary()],
+                                   .amplitude = layer.PrimaryValue(b),
+                                   .joint = layer.primary_joint(),
                                    .source = b.source,
                                    .word_index = b.word_index});
-    const size_t beats = timeline.beat_layer().beats().size();
+    const size_t beats = layer.beats().size();
     out.report.summary.sync->beats = static_cast<int>(beats);
     out.report.summary.sync->beats_per_second =
         timeline.duration_s() > 0.0 ? static_cast<double>(beats) / timeline.duration_s() : 0.0;

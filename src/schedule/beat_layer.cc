@@ -100,9 +100,10 @@ double BeatLayer::Envelope(double t_ms, double blend_ms) const {
     return x * x * (3.0 - 2.0 * x);
   };
   double e = 0.0;
-  for (const auto& [from, to] : runs_) {
-    if (from > t_ms) break;
-    if (t_ms < to) e = std::max(e, std::min(smooth((t_ms - from) / blend_ms), smooth((to - t_ms) / blend_ms)));
+  for (const animation::BeatCurve::Run& run : curve_.runs()) {
+    if (run.from_ms > t_ms) break;
+    if (t_ms < run.to_ms)
+      e = std::max(e, std::min(smooth((t_ms - run.from_ms) / blend_ms), smooth((run.to_ms - t_ms) / blend_ms)));
   }
   return e;
 }
@@ -173,20 +174,10 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     picked.erase(nearest);
     ++layer.too_fast_;
   }
-  // Runs: settle_ms before a run's first beat to settle_ms after its last (BuildBeatCurve's home keys).
   for (size_t i = 0; i < picked.size(); ++i) {
-    const double t = picked[i]->time_ms - params.lag_ms;
-    if (i == 0 || instants[i].new_run) layer.runs_.push_back({t - style.settle_ms, t + style.settle_ms});
-    layer.runs_.back().second = t + style.settle_ms;
-  }
-  // The keys in the same order as the beats, skipping the home keys of run starts and ends.
-  size_t beat = 0;
-  for (const animation::BeatKey& k : layer.curve_.keys()) {
-    if (beat < picked.size() && k.time_ms == picked[beat]->time_ms - params.lag_ms) {
-      const BeatEvent& e = *picked[beat];
-      layer.beats_.push_back({e.time_ms, k.time_ms, e.strength, k.weight, e.source, e.word_index});
-      ++beat;
-    }
+    const BeatEvent& e = *picked[i];
+    const animation::BeatKey& k = layer.curve_.keys()[layer.curve_.beat_keys()[i]];
+    layer.beats_.push_back({e.time_ms, k.time_ms, e.strength, k.weight, e.source, e.word_index});
   }
   return layer;
 }

@@ -51,8 +51,11 @@ class BeatLayer {
   const std::vector<int>& joints() const { return joints_; }
   const std::vector<double>& amplitudes() const { return amplitudes_; }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
-  // The joint that moves most (largest |amplitude|; the first such): what a beat's "joint" and "amplitude" name.
+  // The joint that moves most (largest |amplitude|; the first such): what a beat's "joint" and "amplitude" name
+  // (timeline.json, timing.json).
   size_t primary() const;
+  const std::string& primary_joint() const { return joint_names_[primary()]; }
+  double PrimaryValue(const ScheduledBeat& beat) const { return beat.weight * amplitudes_[primary()]; }
   double lag_ms() const { return lag_ms_; }
   bool empty() const { return beats_.empty(); }
   // 0..1: how much the layer holds the robot at t_ms, rising over blend_ms from each run's first key and falling
@@ -66,7 +69,6 @@ class BeatLayer {
                                   const std::vector<ScheduledGesture>&, double, const std::vector<std::string>&,
                                   const BeatLayerParams&);
   std::vector<ScheduledBeat> beats_;
-  std::vector<std::pair<double, double>> runs_;  // each run's first and last key (commanded ms)
   int suppressed_ = 0;
   int too_fast_ = 0;
   animation::BeatCurve curve_;

@@ -125,8 +125,8 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
       joints[layer.joint_names()[k]] = Micro(b.weight * layer.amplitudes()[k]);
     beats.push_back({{"time_ms", Ms(b.time_ms)},
                      {"commanded_ms", Ms(b.commanded_ms)},
-                     {"amplitude", Micro(b.weight * layer.amplitudes()[layer.primary()])},
-                     {"joint", layer.joint_names()[layer.primary()]},
+                     {"amplitude", Micro(layer.PrimaryValue(b))},
+                     {"joint", layer.primary_joint()},
                      {"joints", std::move(joints)},
                      {"strength", Ms(b.strength)},
                      {"source", b.source},
