@@ -86,7 +86,7 @@ std::string FormatSummary(const report::TimingReport& report) {
       if (!chance) return Printf("%.3f", *v);
       // The lift of the figures as printed (timing.json holds them to 0.001), so the three add up.
       auto round3 = [](double x) { return std::round(x * 1000.0) / 1000.0; };
-      return Printf("%.3f, chance %.3f, lift %+.3f", round3(*v), round3(*chance), round3(*v) - round3(*chance));
+      return Printf("%.3f, chance %.3f, lift %+.3f", round3(*v), round3(*chance), report::LiftOverChance(*v, *chance));
     };
     out += Printf(
         "sync: beat consistency (BEAT/EMAGE BC) %s, BeatAlign (AIST++) %s; %d audio onsets, %d joint beats "

@@ -279,6 +279,12 @@ static std::vector<BeatRecord> ReadBeats(const JsonReader& r, const json& doc) {
   return out;
 }
 
+double LiftOverChance(double score, double chance) {
+  auto round3 = [](double x) { return std::round(x * 1000.0) / 1000.0; };
+  const double lift = round3(round3(score) - round3(chance));
+  return lift == 0.0 ? 0.0 : lift;  // "+0.000", never "-0.000"
+}
+
 TimingReport TimingReportFromJson(const json& doc, const std::string& file) {
   const JsonReader r(file, kInput);
   if (!doc.is_object()) r.Fail("", "expected a timing.json object with \"gestures\" and \"summary\"");

@@ -73,6 +73,10 @@ struct SyncSummary {
   std::optional<double> beats_per_second;  // their rate over the utterance; nullopt: not recorded
 };
 
+// A synchrony score's lift over its chance level as the files hold both (rounded to 0.001), so that score, chance
+// and lift as printed add up; never -0. `gesture check` and the review page print it.
+double LiftOverChance(double score, double chance);
+
 struct TimingSummary {
   int gestures = 0;
   int tight = 0;

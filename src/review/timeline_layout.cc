@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/format.h"
+#include "report/timing_report.h"
 
 namespace gesture::review {
 
@@ -86,10 +87,8 @@ double MaxAbsBeatAmplitude(const std::vector<report::TimelineBeat>& beats) {
 
 std::string ScoreWithChance(double score, double chance) {
   const auto round3 = [](double x) { return std::round(x * 1000.0) / 1000.0; };
-  double lift = round3(round3(score) - round3(chance));
-  if (lift == 0.0) lift = 0.0;  // "+0.000", never "-0.000"
   return FormatFixed(round3(score), 3) + " (chance " + FormatFixed(round3(chance), 3) + ", lift " +
-         FormatSignedFixed(lift, 3) + ")";
+         FormatSignedFixed(report::LiftOverChance(score, chance), 3) + ")";
 }
 
 std::string FormatAxisSeconds(double ms, double step_ms) {
