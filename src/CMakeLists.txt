@@ -7,10 +7,10 @@
 set(GESTURE_MODULES
   core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics beats train
   bench
-  sim render check pipeline regress mapping batch
+  sim render check pipeline regress mapping batch studio
   cli)
 # The modules that need MuJoCo/OSMesa, built only with GESTURE_WITH_GL; no other module may depend on one of them.
-set(GESTURE_GL_MODULES sim render check pipeline regress mapping batch)
+set(GESTURE_GL_MODULES sim render check pipeline regress mapping batch studio)
 
 foreach(module IN LISTS GESTURE_MODULES)
   if(module IN_LIST GESTURE_GL_MODULES AND NOT GESTURE_WITH_GL)

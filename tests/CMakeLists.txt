@@ -29,7 +29,7 @@ foreach(module core report image review golden text tensor gemm bert predictor s
   endif()
 endforeach()
 if(GESTURE_WITH_GL)
-  foreach(module sim render check pipeline regress mapping batch assets cli)
+  foreach(module sim render check pipeline regress mapping batch studio assets cli)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST GESTURE_SKIP_MODULES)
       add_subdirectory(${module})
     endif()

@@ -472,4 +472,40 @@ json ClipToJson(const Clip& clip) {
   return doc;
 }
 
+namespace {
+
+// Pretty JSON that keeps small objects and arrays (keys, colours) on one line, so clips stay readable.
+void WriteCompact(const json& v, int indent, std::string& out) {
+  const std::string flat = v.dump();
+  if (flat.size() + static_cast<size_t>(indent) <= 110 || !(v.is_object() || v.is_array())) {
+    out += flat;
+    return;
+  }
+  const std::string pad(static_cast<size_t>(indent) + 2, ' ');
+  out += v.is_object() ? "{\n" : "[\n";
+  bool first = true;
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    if (!first) out += ",\n";
+    first = false;
+    out += pad;
+    if (v.is_object()) out.append(json(it.key()).dump()).append(": ");
+    WriteCompact(*it, indent + 2, out);
+  }
+  out.append("\n").append(static_cast<size_t>(indent), ' ').append(v.is_object() ? "}" : "]");
+}
+
+}  // namespace
+
+std::string CompactJsonText(const json& document) {
+  std::string out;
+  WriteCompact(document, 0, out);
+  return out + "\n";
+}
+
+std::string ClipFileText(const Clip& clip) {
+  json doc = ClipToJson(clip);
+  doc["$schema"] = "clip.schema.json";
+  return CompactJsonText(doc);
+}
+
 }  // namespace gesture::animation

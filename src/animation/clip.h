@@ -160,6 +160,13 @@ Clip LoadClip(const std::string& path);
 // The clip as a JSON document in the format ParseClip reads (used by the library generator; round-trips).
 nlohmann::json ClipToJson(const Clip& clip);
 
+// The clip file as the shipped clips are written (animations/*.json): ClipToJson with "$schema", small objects and
+// arrays on one line. Loading a shipped clip and writing it back gives the same bytes (tested), so an edit saved
+// from `gesture studio` changes only the lines it touches.
+std::string ClipFileText(const Clip& clip);
+// That layout for any document (the library index uses it too).
+std::string CompactJsonText(const nlohmann::json& document);
+
 // Fills Track::tangents from the keys (the rule documented at Interpolation).
 void ComputeTangents(Track& track);
 

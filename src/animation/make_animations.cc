@@ -229,32 +229,6 @@ double ScaleHeadroom(const Clip& clip, const RobotLimits& robot, double cap) {
   return std::floor(lo * 100.0) / 100.0;
 }
 
-// Pretty JSON that keeps small objects and arrays (keys, colours) on one line, so clips stay readable.
-void Write(const json& v, int indent, std::string& out) {
-  const std::string flat = v.dump();
-  if (flat.size() + static_cast<size_t>(indent) <= 110 || !(v.is_object() || v.is_array())) {
-    out += flat;
-    return;
-  }
-  const std::string pad(static_cast<size_t>(indent) + 2, ' ');
-  out += v.is_object() ? "{\n" : "[\n";
-  bool first = true;
-  for (auto it = v.begin(); it != v.end(); ++it) {
-    if (!first) out += ",\n";
-    first = false;
-    out += pad;
-    if (v.is_object()) out.append(json(it.key()).dump()).append(": ");
-    Write(*it, indent + 2, out);
-  }
-  out.append("\n").append(static_cast<size_t>(indent), ' ').append(v.is_object() ? "}" : "]");
-}
-
-std::string Pretty(const json& v) {
-  std::string out;
-  Write(v, 0, out);
-  return out + "\n";
-}
-
 Rgb Mix(const Rgb& a, const Rgb& b, double s) {
   return {a.r + (b.r - a.r) * s, a.g + (b.g - a.g) * s, a.b + (b.b - a.b) * s};
 }
@@ -354,9 +328,7 @@ int main(int argc, char** argv) {
         std::cerr << issue.what() << "\n";
         ++failures;
       }
-      json doc = ClipToJson(clip);
-      doc["$schema"] = "clip.schema.json";
-      gesture::WriteFileAtomic(out + "/" + clip.name() + ".json", Pretty(doc));
+      gesture::WriteFileAtomic(out + "/" + clip.name() + ".json", ClipFileText(clip));
     };
     write(MakeIdle());
     json index = {{"$schema", "library.schema.json"},
@@ -382,7 +354,7 @@ int main(int argc, char** argv) {
     }
     index["beats"] = BeatStyles();
     // keep the index in the designs' order (nlohmann sorts object keys; that is fine and deterministic)
-    gesture::WriteFileAtomic(out + "/library.json", Pretty(index));
+    gesture::WriteFileAtomic(out + "/library.json", CompactJsonText(index));
     if (failures) {
       std::cerr << failures << " validation issue(s)\n";
       return 1;

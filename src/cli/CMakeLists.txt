@@ -24,6 +24,6 @@ if(GESTURE_WITH_GL)
 endif()
 # Each library only where it was built (GL modules need GESTURE_WITH_GL; any can be in GESTURE_SKIP_MODULES).
 foreach(library image report review golden text tensor gemm bert predictor speech animation schedule sync_metrics bench sim
-                render check pipeline regress mapping batch_data batch train_data train)
+                render check pipeline regress mapping batch_data batch studio train_data train)
   target_link_libraries(gesture PRIVATE $<TARGET_NAME_IF_EXISTS:gesture_${library}>)
 endforeach()
