@@ -75,8 +75,9 @@ void Guarded(httplib::Response& res, F&& handler) {
     handler();
   } catch (const Error& e) {
     SendError(res, e);
-  } catch (const json::exception& e) {
-    SendError(res, 400, "studio.request", std::string("bad request: ") + e.what());
+  } catch (const json::exception&) {
+    // Only a field of an unexpected type gets here; nlohmann's own text would name none of ours.
+    SendError(res, 400, "studio.request", "a field of the request has the wrong type (docs/studio.md, \"API\")");
   } catch (const std::exception& e) {
     SendError(res, 500, "studio.internal", e.what());
   }
@@ -147,10 +148,12 @@ void PutClip(const RouteContext& c, const httplib::Request& req, httplib::Respon
   for (const auto& [key, value] : body.items())
     if (key != "name" && key != "clip" && key != "mapping" && key != "stroke_follows_peak")
       throw Error("studio.request", "unknown field (known: name, clip, mapping, stroke_follows_peak)", {.field = key});
-  const std::string mapping = body.value("mapping", std::string());
-  const animation::Library library = c.load_mapping(mapping);
-  const bool follow = body.contains("stroke_follows_peak") && body["stroke_follows_peak"].is_boolean() &&
-                      body["stroke_follows_peak"].get<bool>();
+  if (body.contains("mapping") && !body["mapping"].is_string())
+    throw Error("studio.request", "expected the mapping's path as a string", {.field = "mapping"});
+  if (body.contains("stroke_follows_peak") && !body["stroke_follows_peak"].is_boolean())
+    throw Error("studio.request", "expected true or false", {.field = "stroke_follows_peak"});
+  const animation::Library library = c.load_mapping(body.value("mapping", std::string()));
+  const bool follow = body.value("stroke_follows_peak", false);
   const std::string name = body["name"];
   const SavedClip saved = SaveEditedClip(library, name, body["clip"], {.stroke_follows_peak = follow}, c.paths);
   c.hub.Publish("clip_saved", {{"name", name}, {"file", saved.file}});

@@ -7,3 +7,9 @@ gesture_add_test(studio render_request LIBS gesture_studio)
 gesture_add_test(studio render_queue LIBS gesture_studio)
 gesture_add_test(studio clip_editor LIBS gesture_studio)
 gesture_add_test(studio studio_server LIBS gesture_studio PkgConfig::CPP_HTTPLIB)
+# The page in headless Chromium through Playwright (label browser, ~20 s; needs chromium and playwright-core, both
+# installed by setup.sh).
+add_test(NAME studio.browser
+         COMMAND node "${CMAKE_CURRENT_SOURCE_DIR}/studio_browser_test.cjs" "$<TARGET_FILE:gesture>" "${GESTURE_SOURCE_ROOT}")
+set_tests_properties(studio.browser PROPERTIES LABELS browser TIMEOUT 180
+                     ENVIRONMENT "NODE_PATH=${GESTURE_SOURCE_ROOT}/models/cache/npm-playwright/node_modules")

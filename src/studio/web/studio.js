@@ -130,7 +130,8 @@ async function showRender(record) {
   }
   $('timeline').src = record.files.includes('timeline.png') ? `${base}timeline.png?r=${record.id}` : '';
   const rows = timing.gestures.map((g) => `<tr data-word-index="${g.word_index}"><td class="text">${esc(g.word)}</td>` +
-    `<td class="text">${esc(g.clip)}</td><td>${ms(g.word_onset_ms)}</td><td>${ms(g.planned_stroke_ms)}</td>` +
+    `<td class="text">${esc(g.clip)}</td><td>${ms(g.word_onset_ms)}</td><td class="start">${ms(g.start_ms)}</td>` +
+    `<td>${ms(g.planned_stroke_ms)}</td>` +
     `<td>${ms(g.sim_stroke_ms)}</td><td>${ms(g.frame_stroke_ms)}</td><td class="delta">${ms(g.delta_ms)}</td>` +
     `<td class="band-${esc(g.band)}">${esc(g.band)}</td></tr>`);
   $('offsets').tBodies[0].innerHTML = rows.join('');
