@@ -2,9 +2,13 @@
 
 namespace gesture::studio {
 
+std::string ClientJson(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 std::string StudioEvent::ToSse() const {
   // The JSON is dumped on one line, so it needs no SSE line continuation.
-  return "id: " + std::to_string(seq) + "\nevent: " + type + "\ndata: " + data.dump() + "\n\n";
+  return "id: " + std::to_string(seq) + "\nevent: " + type + "\ndata: " + ClientJson(data) + "\n\n";
 }
 
 void EventHub::Publish(std::string type, nlohmann::json data) {

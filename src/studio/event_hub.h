@@ -18,6 +18,10 @@
 
 namespace gesture::studio {
 
+// JSON on one line for a client: invalid UTF-8 that came in with a request (and so into an error message) is
+// replaced by U+FFFD instead of failing the answer.
+std::string ClientJson(const nlohmann::json& value);
+
 struct StudioEvent {
   uint64_t seq = 0;  // 1, 2, ...; the SSE `id:`
   std::string type;  // the SSE `event:` ("render", "files_changed", "clip_saved")

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "studio/clip_editor.h"
 #include "studio/web_assets.h"
 
@@ -24,7 +25,7 @@ void SendError(httplib::Response& res, int status, const std::string& id, const 
   json error = {{"id", "gesture." + id}, {"message", message}};
   if (!field.empty()) error["field"] = field;
   res.status = status;
-  res.set_content(json{{"error", error}}.dump() + "\n", "application/json");
+  res.set_content(ClientJson({{"error", error}}) + "\n", "application/json");
 }
 
 void SendError(httplib::Response& res, const Error& e) {
@@ -39,12 +40,12 @@ void SendError(httplib::Response& res, const Error& e) {
     error["issues"] = issues;
   }
   res.status = HttpStatusFor(e.id());
-  res.set_content(json{{"error", error}}.dump() + "\n", "application/json");
+  res.set_content(ClientJson({{"error", error}}) + "\n", "application/json");
 }
 
 void SendJson(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump() + "\n", "application/json");
+  res.set_content(ClientJson(body) + "\n", "application/json");
 }
 
 std::string ContentTypeOf(const std::string& path) {
@@ -59,14 +60,7 @@ std::string ContentTypeOf(const std::string& path) {
   return "text/plain; charset=utf-8";  // csv, bvh, md: shown, never run
 }
 
-json ParseBody(const httplib::Request& req) {
-  try {
-    return json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    // nlohmann's text names the byte; ours names the id and the field.
-    throw Error("studio.json", "the body is not JSON (at byte " + std::to_string(e.byte) + ")", {.field = "body"});
-  }
-}
+json ParseBody(const httplib::Request& req) { return ParseJsonText(req.body, "request body", "studio.json"); }
 
 // Runs a handler, turning every gesture::Error into its JSON answer.
 template <typename F>

@@ -96,6 +96,10 @@ TEST_F(StudioServerTest, ServesThePageAndAnswersBadRequestsWithTheirIds) {
   httplib::Result not_json = client_->Post("/api/render", "{\"text\": ", "application/json");
   EXPECT_EQ(not_json->status, 400);
   EXPECT_EQ(ErrorIdOf(not_json), "gesture.studio.json");
+  // Invalid UTF-8 (a lone surrogate) is a JSON error too, and the answer stays valid JSON.
+  httplib::Result surrogate = client_->Post("/api/render", "{\"text\": \"\xed\xa0\x80\"}", "application/json");
+  EXPECT_EQ(surrogate->status, 400);
+  EXPECT_EQ(ErrorIdOf(surrogate), "gesture.studio.json");
   httplib::Result unknown = Post({{"text", "Hi."}, {"emotion", "glee"}});
   EXPECT_EQ(unknown->status, 400);
   EXPECT_EQ(json::parse(unknown->body)["error"]["field"], "emotion");
