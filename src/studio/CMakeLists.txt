@@ -20,5 +20,5 @@ add_library(gesture_studio STATIC event_hub.cc file_watch.cc path_policy.cc rend
 target_include_directories(gesture_studio PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 # PkgConfig::CPP_HTTPLIB brings the defines Debian's libcpp-httplib.so was built with (its classes' layout
 # depends on them).
-target_link_libraries(gesture_studio PUBLIC gesture_pipeline gesture_mapping gesture_animation gesture_report gesture_core
+target_link_libraries(gesture_studio PUBLIC gesture_pipeline gesture_mapping gesture_render gesture_animation gesture_report gesture_core
                       nlohmann_json::nlohmann_json PRIVATE PkgConfig::CPP_HTTPLIB)
