@@ -65,7 +65,8 @@ void RunStudioJob(JobRecord& record) {
       break;
     }
     case JobKind::kGrid: {
-      const mapping::GridResult grid = mapping::RenderGrid(job, {.output_dir = record.folder});
+      const mapping::GridResult grid =
+          mapping::RenderGrid(job, {.emotions = request.grid_emotions, .output_dir = record.folder});
       record.result["grid"] = ReadJson(record.folder + "/grid.json");
       record.result["all_pass"] = grid.all_pass;
       break;

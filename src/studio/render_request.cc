@@ -36,12 +36,12 @@ const char* JobKindName(JobKind kind) {
 RenderRequest ParseRenderRequest(const json& body, const PathPolicy& paths) {
   if (!body.is_object()) Bad("", "expected a JSON object such as {\"text\": \"...\", \"emotion\": \"joy\"}");
   static const std::set<std::string> kFields = {"kind",      "text",    "emotion", "intensity", "model", "mapping",
-                                                "mapping_b", "quality", "size",    "video",     "beats"};
+                                                "mapping_b", "quality", "size",    "video",     "beats", "emotions"};
   for (const auto& [key, value] : body.items())
     if (!kFields.count(key))
       Bad(key,
           "unknown field (known: kind, text, emotion, intensity, model, mapping, "
-          "mapping_b, quality, size, video, beats)");
+          "mapping_b, quality, size, video, beats, emotions)");
   RenderRequest r;
   if (body.contains("kind")) {
     const std::string kind = String(body, "kind");
@@ -98,6 +98,21 @@ RenderRequest ParseRenderRequest(const json& body, const PathPolicy& paths) {
     if (!body.at(flag).is_boolean()) Bad(flag, "expected true or false");
     (std::string(flag) == "video" ? r.video : r.beats) = body.at(flag).get<bool>();
   }
+  if (body.contains("emotions")) {
+    const json& list = body.at("emotions");
+    if (r.kind != JobKind::kGrid) Bad("emotions", "only a grid has rows of emotions");
+    if (!list.is_array() || list.empty() || list.size() > kAllEmotions.size())
+      Bad("emotions", "expected a list of 1 to 8 emotion names");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string field = "emotions[" + std::to_string(i) + "]";
+      if (!list[i].is_string()) Bad(field, "expected an emotion name");
+      try {
+        r.grid_emotions.push_back(ParseEmotion(list[i].get<std::string>()));
+      } catch (const Error& e) {
+        Bad(field, e.message());
+      }
+    }
+  }
   if (r.kind != JobKind::kRender && !r.video) Bad("video", "a comparison or a grid always renders video");
   return r;
 }
@@ -114,6 +129,10 @@ json RenderRequestToJson(const RenderRequest& r) {
             {"video", r.video},
             {"beats", r.beats}};
   if (r.kind == JobKind::kCompare) j["mapping_b"] = r.mapping_b;
+  if (!r.grid_emotions.empty()) {
+    j["emotions"] = json::array();
+    for (const Emotion e : r.grid_emotions) j["emotions"].push_back(std::string(EmotionName(e)));
+  }
   return j;
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/emotion.h"
 #include "pipeline/render_job.h"
@@ -26,12 +27,13 @@ struct RenderRequest {
   JobKind kind = JobKind::kRender;  // "render" | "compare" (A/B against mapping_b) | "grid" (emotion x bin)
   std::string text;                 // with gesture marks (docs/markup.md)
   Emotion emotion = Emotion::kNeutral;
-  std::optional<double> intensity;  // in [0, 1]: every placed word's intensity (picks the bin)
-  std::string model;                // "" the default, "baseline", or a model folder (a path inside the roots)
-  std::string mapping;              // "" the shipped animations/library.json; else a resolved path
-  std::string mapping_b;            // compare only: side B
-  std::string quality = "draft";    // draft | review | final
-  int width = 320, height = 240;    // "size": "WIDTHxHEIGHT", even, 16..1920 x 16..1080
+  std::optional<double> intensity;     // in [0, 1]: every placed word's intensity (picks the bin)
+  std::string model;                   // "" the default, "baseline", or a model folder (a path inside the roots)
+  std::string mapping;                 // "" the shipped animations/library.json; else a resolved path
+  std::string mapping_b;               // compare only: side B
+  std::vector<Emotion> grid_emotions;  // grid only: its rows; empty = all 8
+  std::string quality = "draft";       // draft | review | final
+  int width = 320, height = 240;       // "size": "WIDTHxHEIGHT", even, 16..1920 x 16..1080
   bool video = true;
   bool beats = true;
 };

@@ -73,6 +73,12 @@ TEST(RenderRequestTest, NamesTheFieldOfEachProblem) {
   EXPECT_EQ(FieldOf({{"text", "Hi."}, {"kind", "compare"}}, paths), "studio.request mapping_b");
   EXPECT_EQ(FieldOf({{"text", "Hi."}, {"kind", "grid"}, {"video", false}}, paths), "studio.request video");
   EXPECT_EQ(FieldOf({{"text", "Hi."}, {"colour", "red"}}, paths), "studio.request colour");
+  EXPECT_EQ(FieldOf({{"text", "Hi."}, {"emotions", {"joy"}}}, paths), "studio.request emotions");
+  EXPECT_EQ(FieldOf({{"text", "Hi."}, {"kind", "grid"}, {"emotions", {"joy", "glee"}}}, paths),
+            "studio.request emotions[1]");
+  EXPECT_EQ(
+      ParseRenderRequest({{"text", "Hi."}, {"kind", "grid"}, {"emotions", {"joy", "anger"}}}, paths).grid_emotions,
+      (std::vector<Emotion>{Emotion::kJoy, Emotion::kAnger}));
   EXPECT_EQ(FieldOf({{"text", "Hi."}, {"mapping", "/etc/passwd"}}, paths), "studio.path mapping");
   EXPECT_EQ(FieldOf({{"text", "Hi."}, {"model", "../../etc"}}, paths), "studio.path model");
 }

@@ -80,8 +80,10 @@ async function waitRendered(page, afterId) {
     // 1. Type a sentence and render; wait for the video.
     await page.fill('#text', text);
     await page.selectOption('#emotion', 'joy');
+    const clicked = Date.now();
     await page.click('#render');
     const first = await waitRendered(page, 0);
+    const renderSeconds = (Date.now() - clicked) / 1000;
     await page.waitForFunction(() => document.getElementById('video').readyState >= 1, null, { timeout: 30000 });
     const duration = await page.$eval('#video', (v) => v.duration);
     if (!(duration > 1.5 && duration < 10)) fail(`video duration ${duration} s`);
@@ -102,6 +104,7 @@ async function waitRendered(page, afterId) {
     await page.fill('#keys input[data-key="3"][data-field="time_s"]', '0.65');
     await page.dispatchEvent('#keys input[data-key="3"][data-field="time_s"]', 'change');
     await page.dispatchEvent('#keys input[data-key="2"][data-field="time_s"]', 'change');
+    const saveClicked = Date.now();
     await page.click('#save-clip');
     await page.waitForFunction(() => document.getElementById('clip-message').dataset.saved === 'joy_high', null,
       { timeout: 15000 });
@@ -111,6 +114,7 @@ async function waitRendered(page, afterId) {
     // 4. The save re-renders by itself; the page follows.
     await page.click('nav button[data-tab="render-tab"]');
     const second = await waitRendered(page, first.id);
+    const editSeconds = (Date.now() - saveClicked) / 1000;
     if (!second.text.includes('file change')) fail('the page shows a render not caused by the save: ' + second.text);
     const after = await offsets(page);
     const tinyAfter = after.find((r) => r.word === 'tiny');
@@ -122,7 +126,8 @@ async function waitRendered(page, afterId) {
     if (process.env.STUDIO_SCREENSHOT) await page.screenshot({ path: process.env.STUDIO_SCREENSHOT });
     console.log(`studio browser test passed in ${((Date.now() - started) / 1000).toFixed(1)} s: render ${first.id} ` +
       `then ${second.id} (${second.text}); "tiny" starts ${moved.toFixed(1)} ms earlier, delta ` +
-      `${tinyBefore.delta} -> ${tinyAfter.delta} ms`);
+      `${tinyBefore.delta} -> ${tinyAfter.delta} ms; Render click to offsets shown ${renderSeconds.toFixed(2)} s, ` +
+      `Save click to the re-render shown ${editSeconds.toFixed(2)} s`);
   } finally {
     if (browser) await browser.close();
     studio.child.kill('SIGINT');

@@ -7,6 +7,7 @@
 #include <httplib.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -20,6 +21,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The test's sentence: the forced clip puts joy_high on "tiny", mid-sentence.
+std::string ReadFileOrEmpty(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 const char* kText = "The huge wave crashed on the <mark name=\"gesture:force clip=joy_high\"/>tiny boat.";
 
 class StudioServerTest : public ::testing::Test {
@@ -141,6 +147,43 @@ TEST_F(StudioServerTest, RendersAndServesTheRendersFilesOnly) {
   // Outside the render folder through a link planted in it.
   fs::create_symlink("/etc/passwd", dir_ + "/renders/" + std::to_string(id) + "/passwd.json");
   EXPECT_EQ(ErrorIdOf(client_->Get(base + "passwd.json")), "gesture.studio.path");
+}
+
+TEST_F(StudioServerTest, ComparesTwoMappingsAndRendersAGridRow) {
+  StudioParams params;
+  params.roots = {testing::TempDir("studio") + "/mapping_b"};  // Start() empties the folder, the server makes it
+  Start(params);
+  // Side B: the same mapping with joy's high bin down to its first variant.
+  fs::copy(dir_ + "/animations", dir_ + "/mapping_b", fs::copy_options::recursive);
+  const std::string b = dir_ + "/mapping_b/library.json";
+  json index = json::parse(ReadFileOrEmpty(b));
+  index["name"] = "haru-b";
+  index["clips"]["joy"]["high"] = json::array({index["clips"]["joy"]["high"][0]});
+  testing::WriteBytes(b, index.dump(2));
+  testing::WriteBytes(dir_ + "/elsewhere.json", index.dump(2));
+  const json request = {
+      {"kind", "compare"}, {"text", "The huge wave crashed."}, {"emotion", "joy"}, {"size", "160x120"}};
+  json outside = request;
+  outside["mapping_b"] = dir_ + "/elsewhere.json";
+  EXPECT_EQ(ErrorIdOf(Post(outside)), "gesture.studio.path");
+  json inside = request;
+  inside["mapping_b"] = b;
+  httplib::Result compare = Post(inside);
+  ASSERT_EQ(compare->status, 202) << compare->body;
+  const json done = WaitDone(json::parse(compare->body)["id"]);
+  ASSERT_EQ(done["status"], "done") << done.dump();
+  EXPECT_EQ(done["changes"]["mapping_b"], "haru-b");
+  EXPECT_FALSE(done["timing_b"]["gestures"].empty());
+  EXPECT_NE(std::find(done["files"].begin(), done["files"].end(), "side_by_side.mp4"), done["files"].end());
+
+  httplib::Result grid =
+      Post({{"kind", "grid"}, {"text", "The huge wave crashed."}, {"emotions", {"anger"}}, {"size", "160x120"}});
+  ASSERT_EQ(grid->status, 202) << grid->body;
+  const json cells = WaitDone(json::parse(grid->body)["id"]);
+  ASSERT_EQ(cells["status"], "done") << cells.dump();
+  ASSERT_EQ(cells["grid"]["cells"].size(), 3u);  // one row: anger x low, mid, high
+  EXPECT_EQ(cells["grid"]["cells"][0]["emotion"], "anger");
+  EXPECT_EQ(client_->Get("/api/render/" + std::to_string(cells["id"].get<int>()) + "/contact_sheet.png")->status, 200);
 }
 
 TEST_F(StudioServerTest, AFullQueueAnswers503) {

@@ -56,6 +56,11 @@ function formRequest(kind) {
   if ($('model').value.trim()) req.model = $('model').value.trim();
   if ($('mapping').value.trim()) req.mapping = $('mapping').value.trim();
   if (kind === 'compare') req.mapping_b = $('mapping-b').value.trim();
+  if (kind === 'grid') {
+    const rows = $('grid-emotions').value.split(',').map((x) => x.trim()).filter((x) => x);
+    if (rows.length) req.emotions = rows;
+  }
+  if (kind !== 'render') req.video = true;
   return req;
 }
 
