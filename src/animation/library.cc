@@ -95,6 +95,7 @@ struct LibraryBuilder {
     const fs::path path = fs::path(index_path).parent_path() / relative;
     const std::string key = path.lexically_normal().string();
     if (auto it = by_path.find(key); it != by_path.end()) return it->second;
+    lib.files_.push_back(key);
     ClipPtr clip;
     try {
       clip = std::make_shared<const Clip>(LoadClip(key));
@@ -225,6 +226,7 @@ struct LibraryBuilder {
 
   void Build(const std::string& text) {
     lib.source_ = index_path;
+    lib.files_ = {index_path};
     lib.robot_ = robot;
     json doc;
     try {

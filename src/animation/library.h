@@ -59,6 +59,9 @@ class Library {
   const RobotLimits& robot() const { return robot_; }
   // Every distinct clip, idle first, then in index order.
   const std::vector<ClipPtr>& all_clips() const { return all_clips_; }
+  // The files it was read from: the index, then each clip file the index names, in reading order (the URDF of its
+  // limits is robot().source). What to watch for changes.
+  const std::vector<std::string>& files() const { return files_; }
 
  private:
   friend struct LibraryBuilder;
@@ -70,6 +73,7 @@ class Library {
   std::vector<std::optional<BeatStyle>> beat_styles_;  // [emotion]; empty without a "beats" section
   RobotLimits robot_;
   std::vector<ClipPtr> all_clips_;
+  std::vector<std::string> files_;
 };
 
 // Loads and validates the index and all its clips; throws the first problem (library.* or clip.* ids).

@@ -77,6 +77,16 @@ std::string SyncPattern(const Clip& c) {
 // Variant b of every bin is another motion than variant a, but the same gesture: emotion, bin, stroke joint,
 // sync-point order and stroke-joint peak (equal: a gesture blended after the other variant still peaks at its own
 // stroke).
+TEST_F(ShippedLibraryTest, FilesAreTheIndexThenEachClipFileOnce) {
+  const std::vector<std::string>& files = library_->files();
+  ASSERT_EQ(files.size(), library_->all_clips().size() + 1);
+  EXPECT_EQ(files.front(), kShippedIndex);
+  // every clip's file, in the order all_clips() lists them (idle first)
+  for (size_t i = 0; i < library_->all_clips().size(); ++i)
+    EXPECT_EQ(files[i + 1], library_->all_clips()[i]->source()) << i;
+  EXPECT_EQ(std::set<std::string>(files.begin(), files.end()).size(), files.size());
+}
+
 TEST_F(ShippedLibraryTest, VariantsDifferButKeepTheCharacter) {
   const RobotLimits robot = LoadRobotLimits(kFixture);
   for (Emotion e : kAllEmotions)
