@@ -27,10 +27,8 @@ std::vector<animation::ClipPtr> JobClips(const animation::Library& library, Emot
   return out;
 }
 
-std::map<std::string, double> CalibrateJobClips(const sim::SimModel& model, const animation::Library& library,
-                                                Emotion emotion, const std::vector<text::WordOverride>& overrides,
-                                                const LagCalibrationParams& params) {
-  const std::vector<animation::ClipPtr> clips = JobClips(library, emotion, overrides);
+std::vector<double> MeasureClipLags(const sim::SimModel& model, const std::vector<animation::ClipPtr>& clips,
+                                    const LagCalibrationParams& params) {
   std::vector<double> lag(clips.size(), 0.0);
   std::vector<std::exception_ptr> error(clips.size());
   std::atomic<size_t> next{0};
@@ -49,11 +47,19 @@ std::map<std::string, double> CalibrateJobClips(const sim::SimModel& model, cons
   for (size_t t = 0; t < helpers; ++t) threads.emplace_back(work);
   work();  // this thread takes its share
   for (std::thread& t : threads) t.join();
-  std::map<std::string, double> out;
-  for (size_t i = 0; i < clips.size(); ++i) {
-    if (error[i]) std::rethrow_exception(error[i]);
-    out[clips[i]->name()] = lag[i];
+  for (const std::exception_ptr& e : error) {
+    if (e) std::rethrow_exception(e);
   }
+  return lag;
+}
+
+std::map<std::string, double> CalibrateJobClips(const sim::SimModel& model, const animation::Library& library,
+                                                Emotion emotion, const std::vector<text::WordOverride>& overrides,
+                                                const LagCalibrationParams& params) {
+  const std::vector<animation::ClipPtr> clips = JobClips(library, emotion, overrides);
+  const std::vector<double> lag = MeasureClipLags(model, clips, params);
+  std::map<std::string, double> out;
+  for (size_t i = 0; i < clips.size(); ++i) out[clips[i]->name()] = lag[i];
   return out;
 }
 

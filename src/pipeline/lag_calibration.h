@@ -28,7 +28,12 @@ struct LagCalibrationParams {
   int threads = 2;  // simulations at once (each clip on one thread; the results do not depend on it)
 };
 
-// Throws what check::MeasureClipStrokeLag throws (the first, in clip order).
+// Each clip's lag (ms, in clip order), measured alone on up to params.threads threads. Throws what
+// check::MeasureClipStrokeLag throws (the first, in clip order).
+std::vector<double> MeasureClipLags(const sim::SimModel& model, const std::vector<animation::ClipPtr>& clips,
+                                    const LagCalibrationParams& params = {});
+
+// JobClips measured by MeasureClipLags, by clip name. Throws what MeasureClipLags throws.
 std::map<std::string, double> CalibrateJobClips(const sim::SimModel& model, const animation::Library& library,
                                                 Emotion emotion, const std::vector<text::WordOverride>& overrides,
                                                 const LagCalibrationParams& params = {});
