@@ -26,12 +26,12 @@
 #include "interchange/bvh.h"
 #include "interchange/joint_trajectory_json.h"
 #include "pipeline/lag_calibration.h"
+#include "pipeline/render_resources.h"
 #include "pipeline/speech_beats.h"
 #include "pipeline/staging.h"
 #include "pipeline/trajectory_streams.h"
 #include "pipeline/verified_timeline.h"
 #include "predictor/prediction_json.h"
-#include "predictor/predictor.h"
 #include "render/playback.h"
 #include "review/review.h"
 #include "schedule/export.h"
@@ -185,14 +185,14 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
   }
   lap.Lap();
 
-  auto predictor = predictor::LoadPredictor(job.model);
+  const std::shared_ptr<SharedPredictor> predictor = JobPredictor(job);
   prepared.predictions = predictor->Predict(prepared.speech.text, job.emotion, prepared.speech.words);
   prepared.predictor_name = predictor->name();
   prepared.predictor_meaningful = predictor->meaningful();
   if (!marked.overrides.empty()) {
     prepared.overrides = marked.overrides;
     prepared.predictions =
-        schedule::ApplyOverrides(std::move(prepared.predictions), prepared.overrides, job.emotion, LoadJobLibrary(job));
+        schedule::ApplyOverrides(std::move(prepared.predictions), prepared.overrides, job.emotion, *JobLibrary(job));
     if (job.progress) {
       std::string line;
       for (const text::WordOverride& o : prepared.overrides) {
@@ -246,9 +246,11 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   stages.output += lap.Lap();
 
   const std::string urdf = JobUrdfPath(job);
-  const animation::Library library = LoadJobLibrary(job);
+  const std::shared_ptr<const animation::Library> shared_library = JobLibrary(job);
+  const animation::Library& library = *shared_library;
   out.library_name = library.name();
-  const sim::SimModel model = sim::SimModel::Load(JobRobotPath(job));
+  const std::shared_ptr<const sim::SimModel> shared_model = JobModel(job);
+  const sim::SimModel& model = *shared_model;
   schedule::ScheduleParams schedule_params;
   schedule_params.lead_ms = job.lead_ms;
   schedule_params.coarticulate = job.coarticulate;
@@ -280,9 +282,9 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   stages.setup += lap.Lap();
   // The lags of the clips this emotion and these marks can play (the timeline is that of the whole library's).
   if (job.lag_compensation) {
-    schedule_params.stroke_lag_ms = CalibrateJobClips(model, library, job.emotion, prepared.overrides);
+    schedule_params.stroke_lag_ms = JobClipLags(job, shared_model, library, prepared.overrides);
     if (const animation::BeatStyle* style = library.BeatStyleFor(job.emotion); style && job.beats)
-      schedule_params.beat_lag_ms = check::MeasureBeatLag(model, *style);
+      schedule_params.beat_lag_ms = JobBeatLag(job, shared_model, *style);
   }
   stages.calibrate += lap.Lap();
   const VerifiedTimeline verified =

@@ -17,13 +17,16 @@
 //   RenderPrepared(job, prepared)   -> RenderOutputs    schedule, simulate, render, encode, measure; writes the
 //                                                         output folder
 // Callers that render one utterance several ways (a mapping grid, an A/B comparison) prepare once, optionally
-// edit the predictions, and render each variant. Callers that render many (batch) prepare all first.
+// edit the predictions, and render each variant. Callers that render many (batch) prepare all first. Callers that
+// render more than once share a RenderResources (RenderJob::resources), which loads the scene, library and
+// predictor and calibrates each clip once.
 //
 // One outcome per run: every output is written into a staging folder inside the output folder and moved into
 // place only when the whole job succeeded, so a failed run leaves the folder's previous contents as they were.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,8 @@
 #include "text/markup.h"
 
 namespace gesture::pipeline {
+
+class RenderResources;  // pipeline/render_resources.h
 
 struct RenderJob {
   // What is said: a text to synthesize, or imported word timings (TextGrid/JSON) with an optional recording.
@@ -68,6 +73,10 @@ struct RenderJob {
   bool keep_stroke_frames = true;
 
   std::string output_dir;
+
+  // The scene, library, predictor and lags shared with other renders (pipeline/render_resources.h); null: this
+  // render loads and measures them itself. The outputs are the same either way.
+  std::shared_ptr<RenderResources> resources;
 };
 
 // Stage 1 result: what was said and what the predictor made of it. Editable before RenderPrepared.
