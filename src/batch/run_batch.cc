@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "pipeline/render_job.h"
+#include "pipeline/render_resources.h"
 #include "predictor/threads.h"
 #include "render/renderer.h"
 
@@ -138,6 +139,10 @@ bool ReadAll(int fd, void* data, size_t size) {
   while (ReadAll(commands, &k, sizeof k) && k >= 0 && static_cast<size_t>(k) < pending.size()) {
     const std::string line = ItemResultToJson(RenderOne(pending[static_cast<size_t>(k)])).dump() + "\n";
     if (!WriteAll(results, line.data(), line.size())) break;
+  }
+  if (!pending.empty() && pending.front().job.progress && pending.front().job.resources) {
+    std::fprintf(stderr, "[batch] render process %d: %s\n", static_cast<int>(::getpid()),
+                 pipeline::DescribeResourcesStats(pending.front().job.resources->stats()).c_str());
   }
   std::fflush(stderr);
   // _exit: the parent's atexit handlers and static destructors (libgomp's pool among them) are not ours to run.
@@ -321,7 +326,9 @@ BatchReport RunBatch(const BatchParams& params) {
   // with a single thread (checked: 2 threads in the parent at fork time before this, 1 after).
   predictor::SetComputeThreads(1);
 
-  // 1. resume, 2. prepare (speech + predictions), all before any GL context exists.
+  // 1. resume, 2. prepare (speech + predictions), all before any GL context exists. One predictor and library for
+  // every item; the render processes inherit them and share a scene and the clips' lags among their own items.
+  const auto resources = std::make_shared<pipeline::RenderResources>();
   const auto prepare_start = Clock::now();
   std::vector<Pending> pending;
   for (const BatchItem* item : mine) {
@@ -337,6 +344,7 @@ BatchReport RunBatch(const BatchParams& params) {
     p.item = item;
     try {
       p.job = ItemJob(*item, params.output_dir, params.verbose);
+      p.job.resources = resources;
       p.prepared = pipeline::PrepareSpeechAndPrediction(p.job);
     } catch (const std::exception& e) {
       record(ErrorResult(*item, std::string("prepare: ") + e.what(), SecondsSince(start)));
@@ -357,6 +365,8 @@ BatchReport RunBatch(const BatchParams& params) {
   } else {
     RenderInWorkers(pending, jobs, record);
   }
+  if (params.verbose)
+    std::fprintf(stderr, "[batch] %s\n", pipeline::DescribeResourcesStats(resources->stats()).c_str());
 
   for (const BatchItem* item : mine) {
     const size_t k = static_cast<size_t>(item->index);

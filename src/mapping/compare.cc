@@ -10,6 +10,7 @@
 #include "core/file_util.h"
 #include "core/format.h"
 #include "mapping/tile_video.h"
+#include "pipeline/render_resources.h"
 
 namespace gesture::mapping {
 namespace {
@@ -46,9 +47,12 @@ std::string FormatMs(const std::optional<double>& v, bool sign = false) {
 
 ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::string& mapping_b,
                                  const std::string& output_dir) {
-  // One speech and one prediction for both sides: the comparison isolates the mapping.
-  const pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(job_a);
-  pipeline::RenderJob a = job_a, b = job_a;
+  // One speech and one prediction for both sides: the comparison isolates the mapping. One scene and predictor,
+  // and the lags of the clips both mappings hold, for both.
+  pipeline::RenderJob shared = job_a;
+  if (!shared.resources) shared.resources = std::make_shared<pipeline::RenderResources>();
+  const pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(shared);
+  pipeline::RenderJob a = shared, b = shared;
   a.output_dir = output_dir + "/A";
   b.output_dir = output_dir + "/B";
   b.mapping = mapping_b;
@@ -56,6 +60,7 @@ ComparisonResult CompareMappings(const pipeline::RenderJob& job_a, const std::st
   const pipeline::RenderOutputs out_a = pipeline::RenderPrepared(a, prepared);
   std::fprintf(stderr, "[compare] B: %s\n", b.mapping.c_str());
   const pipeline::RenderOutputs out_b = pipeline::RenderPrepared(b, prepared);
+  std::fprintf(stderr, "[compare] %s\n", pipeline::DescribeResourcesStats(shared.resources->stats()).c_str());
 
   ComparisonResult result;
   result.mapping_a = out_a.library_name;

@@ -10,7 +10,7 @@
 #include "core/file_util.h"
 #include "image/draw.h"
 #include "mapping/tile_video.h"
-#include "predictor/predictor.h"
+#include "pipeline/render_resources.h"
 
 namespace gesture::mapping {
 namespace {
@@ -83,10 +83,13 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
   // Stage 1 for every emotion before anything renders (speech forks a child; no GL may exist yet).
   pipeline::RenderJob job = base;
   job.emotion = emotions.front();
+  // Every cell renders on the same scene, library and predictor, and plays clips other cells calibrated.
+  if (!job.resources) job.resources = std::make_shared<pipeline::RenderResources>();
   pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(job);
   const size_t word_count = prepared.predictions.size();
   GridResult result;
-  const animation::Library library = pipeline::LoadJobLibrary(base);
+  const std::shared_ptr<const animation::Library> shared_library = pipeline::JobLibrary(job);
+  const animation::Library& library = *shared_library;
   for (const auto& bin : library.bins()) result.bins.push_back(bin.name);
   // A stroke can reach a word from the rest pose when the word starts later than the slowest clip's stroke
   // plus the largest actuator lag we measured (about 420 ms, docs/scheduling.md).
@@ -105,7 +108,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
   } else {
     // The word the predictor is surest about under any of the emotions, among the words late enough that a
     // stroke can reach them from the rest pose (docs/mapping-prototyping.md).
-    auto predictor = predictor::LoadPredictor(base.model);
+    const std::shared_ptr<pipeline::SharedPredictor> predictor = pipeline::JobPredictor(job);
     const auto& words = prepared.speech.words;
     const bool any_late =
         std::any_of(words.begin(), words.end(), [&](const WordTiming& w) { return w.start_ms >= earliest_ms; });
@@ -150,7 +153,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
       cell_inputs.overrides.clear();  // the cell's one gesture replaces the text's marks (docs/markup.md)
       cell_inputs.predictor_name = "grid: one gesture on word " + std::to_string(result.word_index) + " at intensity " +
                                    std::to_string(cell.intensity);
-      pipeline::RenderJob cell_job = base;
+      pipeline::RenderJob cell_job = job;
       cell_job.emotion = emotion;
       cell_job.output_dir = (fs::path(params.output_dir) / cell.folder).string();
       cell_job.progress = false;
@@ -183,7 +186,7 @@ GridResult RenderGrid(const pipeline::RenderJob& base, const GridParams& params)
       result.cells.push_back(std::move(cell));
     }
   }
-  std::fprintf(stderr, "\n");
+  std::fprintf(stderr, "\n[grid] %s\n", pipeline::DescribeResourcesStats(job.resources->stats()).c_str());
 
   const std::string title = "\"" + result.word + "\" (word " + std::to_string(result.word_index) + ") - mapping " +
                             library.name();

@@ -15,6 +15,7 @@
 #include "golden/timing_compare.h"
 #include "image/image.h"
 #include "pipeline/render_job.h"
+#include "pipeline/render_resources.h"
 #include "report/timing_report.h"
 
 namespace gesture::regress {
@@ -233,9 +234,12 @@ RegressResult RunRegression(const RegressParams& params) {
   result.update = params.update;
   std::vector<pipeline::RenderJob> jobs;
   std::vector<std::optional<pipeline::PreparedInputs>> prepared(selected.size());
+  // One scene, library and predictor for every case, and each clip calibrated once.
+  const auto resources = std::make_shared<pipeline::RenderResources>();
   for (size_t i = 0; i < selected.size(); ++i) {
     const SuiteCase& c = *selected[i];
     jobs.push_back(CaseJob(suite, c, params));
+    jobs.back().resources = resources;
     CaseResult cr;
     cr.id = c.id;
     const auto t0 = Clock::now();
@@ -276,6 +280,7 @@ RegressResult RunRegression(const RegressParams& params) {
     for (const std::string& f : cr.findings) Log(params.log, "    FAIL %s: %s\n", c.id.c_str(), f.c_str());
   }
   result.wall_seconds = Seconds(start);
+  Log(params.log, "%s\n", pipeline::DescribeResourcesStats(resources->stats()).c_str());
   int failed_cases = 0;
   for (const CaseResult& c : result.cases) failed_cases += c.pass() ? 0 : 1;
   Log(params.log, "regress: %zu cases, %d gestures, %d findings in %d cases, %.1f s: %s\n", result.cases.size(),
