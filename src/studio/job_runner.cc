@@ -36,9 +36,10 @@ std::vector<std::string> ListFiles(const std::string& folder) {
   return out;
 }
 
-void RunStudioJob(JobRecord& record) {
+void RunStudioJob(JobRecord& record, const std::shared_ptr<pipeline::RenderResources>& resources) {
   const RenderRequest& request = record.request;
   pipeline::RenderJob job = ToRenderJob(request, record.folder);
+  job.resources = resources;
   switch (request.kind) {
     case JobKind::kRender: {
       pipeline::PreparedInputs prepared = pipeline::PrepareSpeechAndPrediction(job);
@@ -75,15 +76,8 @@ void RunStudioJob(JobRecord& record) {
   record.files = ListFiles(record.folder);
 }
 
-std::vector<std::string> WatchedFilesOf(const RenderRequest& request) {
-  pipeline::RenderJob job = ToRenderJob(request, "");
-  const animation::Library library = pipeline::LoadJobLibrary(job);
-  std::vector<std::string> files = {library.source(), pipeline::JobUrdfPath(job)};
-  for (const animation::ClipPtr& clip : library.all_clips())
-    if (!clip->source().empty()) files.push_back(clip->source());
-  std::sort(files.begin(), files.end());
-  files.erase(std::unique(files.begin(), files.end()), files.end());
-  return files;
+std::vector<std::string> WatchedFilesOf(const RenderRequest& request, pipeline::RenderResources& resources) {
+  return resources.WatchedFiles(ToRenderJob(request, ""));
 }
 
 }  // namespace gesture::studio

@@ -7,17 +7,20 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/render_resources.h"
 #include "studio/render_queue.h"
 
 namespace gesture::studio {
 
-void RunStudioJob(JobRecord& record);
+// The scene, library, predictor and lag calibration come from `resources`, loaded once for the studio's renders
+// and reloaded when their files change.
+void RunStudioJob(JobRecord& record, const std::shared_ptr<pipeline::RenderResources>& resources);
 
 // The files under `folder`, relative to it, sorted; hidden ones (".staging-*") left out.
 std::vector<std::string> ListFiles(const std::string& folder);
 
-// The files whose change makes a new render of this request differ: the mapping's index, every clip it lists,
-// its URDF. Throws the library's errors.
-std::vector<std::string> WatchedFilesOf(const RenderRequest& request);
+// The files whose change makes a new render of this request differ (RenderResources::WatchedFiles): the mapping's
+// index and clips, the URDF, the scene and what it includes, the predictor's files.
+std::vector<std::string> WatchedFilesOf(const RenderRequest& request, pipeline::RenderResources& resources);
 
 }  // namespace gesture::studio

@@ -146,10 +146,10 @@ void PutClip(const RouteContext& c, const httplib::Request& req, httplib::Respon
     throw Error("studio.request", "expected the mapping's path as a string", {.field = "mapping"});
   if (body.contains("stroke_follows_peak") && !body["stroke_follows_peak"].is_boolean())
     throw Error("studio.request", "expected true or false", {.field = "stroke_follows_peak"});
-  const animation::Library library = c.load_mapping(body.value("mapping", std::string()));
+  const std::shared_ptr<const animation::Library> library = c.load_mapping(body.value("mapping", std::string()));
   const bool follow = body.value("stroke_follows_peak", false);
   const std::string name = body["name"];
-  const SavedClip saved = SaveEditedClip(library, name, body["clip"], {.stroke_follows_peak = follow}, c.paths);
+  const SavedClip saved = SaveEditedClip(*library, name, body["clip"], {.stroke_follows_peak = follow}, c.paths);
   c.hub.Publish("clip_saved", {{"name", name}, {"file", saved.file}});
   SendJson(res, 200, {{"saved", name}, {"file", saved.file}, {"sync", {{"stroke", saved.clip.sync().stroke}}}});
 }
@@ -274,13 +274,13 @@ void RegisterRoutes(httplib::Server& http, const RouteContext& context) {
   });
   http.Get("/api/events", [&c](const httplib::Request& req, httplib::Response& res) { StreamEvents(c, req, res); });
   http.Get("/api/mapping", [&c](const httplib::Request& req, httplib::Response& res) {
-    Guarded(res, [&] { SendJson(res, 200, MappingForEditor(c.load_mapping(req.get_param_value("mapping")))); });
+    Guarded(res, [&] { SendJson(res, 200, MappingForEditor(*c.load_mapping(req.get_param_value("mapping")))); });
   });
   http.Get("/api/clip", [&c](const httplib::Request& req, httplib::Response& res) {
     Guarded(res, [&] {
       if (!req.has_param("name"))
         throw Error("studio.request", "give the clip's name: /api/clip?name=joy_high", {.field = "name"});
-      SendJson(res, 200, ClipForEditor(c.load_mapping(req.get_param_value("mapping")), req.get_param_value("name")));
+      SendJson(res, 200, ClipForEditor(*c.load_mapping(req.get_param_value("mapping")), req.get_param_value("name")));
     });
   });
   http.Put("/api/clip",

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,7 +29,7 @@ struct RouteContext {
   std::atomic<int>& event_streams;
   const std::string& default_mapping;
   const std::string& default_model;
-  std::function<animation::Library(const std::string& mapping)> load_mapping;  // "" = the default mapping
+  std::function<std::shared_ptr<const animation::Library>(const std::string& mapping)> load_mapping;  // "" = default
   std::function<nlohmann::json()> status;
 };
 

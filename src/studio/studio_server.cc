@@ -1,7 +1,5 @@
 #include "studio/studio_server.h"
 
-#include <httplib.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include "core/file_util.h"
 #include "core/paths.h"
 #include "pipeline/render_job.h"
+#include "pipeline/render_resources.h"
 #include "studio/clip_editor.h"
 #include "studio/event_hub.h"
 #include "studio/file_watch.h"
@@ -22,6 +21,10 @@
 #include "studio/path_policy.h"
 #include "studio/render_queue.h"
 #include "studio/studio_http.h"
+
+// Last: httplib.h includes <resolv.h>, whose `_res` macro breaks Eigen's headers (a parameter of that name) when
+// they come after it.
+#include <httplib.h>
 
 namespace gesture::studio {
 
@@ -73,7 +76,7 @@ struct StudioServer::Impl {
   }
 
   void Run(JobRecord& record) {
-    RunStudioJob(record);
+    RunStudioJob(record, resources);
     if (params.log_requests) {
       std::fprintf(stderr, "[studio] %s %d done: %s\n", JobKindName(record.request.kind), record.id,
                    record.trigger.c_str());
@@ -92,7 +95,7 @@ struct StudioServer::Impl {
       // The last finished render is the one a file change renders again.
       std::vector<std::string> files;
       try {
-        files = WatchedFilesOf(record.request);
+        files = WatchedFilesOf(record.request, *resources);
       } catch (const Error&) {
         return;  // the render just loaded this mapping; a failure here means it changed since, and will show
       }
@@ -119,10 +122,11 @@ struct StudioServer::Impl {
     if (!id) hub.Publish("queue_full", {{"trigger", "file change"}});
   }
 
-  animation::Library LoadMapping(const std::string& requested) const {
+  std::shared_ptr<const animation::Library> LoadMapping(const std::string& requested) const {
     pipeline::RenderJob job;
     job.mapping = requested.empty() ? default_mapping : paths.Resolve(requested, "mapping");
-    return pipeline::LoadJobLibrary(job);
+    job.resources = resources;
+    return pipeline::JobLibrary(job);
   }
 
   json Status() const {
@@ -138,10 +142,13 @@ struct StudioServer::Impl {
                DataRelativePath(default_mapping.empty() ? DataPath("animations/library.json") : default_mapping)},
               {"model", default_model}}},
             {"watching", watched},
+            {"resources", pipeline::DescribeResourcesStats(resources->stats())},
             {"limits", {{"text_bytes", kMaxTextBytes}, {"body_bytes", params.max_body_bytes}}}};
   }
 
   StudioParams params;
+  // Loaded once for every render, the clip panel and the file watcher; reloaded when their files change.
+  std::shared_ptr<pipeline::RenderResources> resources = std::make_shared<pipeline::RenderResources>();
   std::string output_dir;
   PathPolicy paths;
   std::string default_mapping, default_model;
