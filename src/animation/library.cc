@@ -45,6 +45,12 @@ const ClipPtr& Library::ChooseVariant(Emotion emotion, const std::string& bin, i
   return clips[static_cast<size_t>(first)];
 }
 
+const ClipRemap* Library::RemapOf(Emotion emotion, const std::string& bin, const std::string& clip) const {
+  for (const ClipRemap& r : remaps_)
+    if (r.emotion == emotion && r.bin == bin && r.clip == clip) return &r;
+  return nullptr;
+}
+
 const BeatStyle* Library::BeatStyleFor(Emotion emotion) const {
   const size_t e = static_cast<size_t>(emotion);
   return e < beat_styles_.size() && beat_styles_[e] ? &*beat_styles_[e] : nullptr;
@@ -82,6 +88,7 @@ struct LibraryBuilder {
   const RobotLimits& robot;
   std::vector<Error>& issues;
   std::vector<Error>& notes;
+  std::vector<Error>& warnings;
   std::string index_path;
   Library lib;
   std::map<std::string, ClipPtr> by_path;  // each file is read once
@@ -177,6 +184,25 @@ struct LibraryBuilder {
       if (!lib.beat_styles_[static_cast<size_t>(emotion)] && !beats.contains(EmotionName(emotion)))
         notes.emplace_back("library.no_beats", "no beat style: this emotion plays no beat layer",
                            Location{.file = index_path, .field = "beats." + std::string(EmotionName(emotion))});
+  }
+
+  // A listing where the clip's metadata names another emotion or bin: accepted (the mapping decides), recorded
+  // and warned about. A part the metadata leaves out names no other slot.
+  void RecordRemap(const Clip& clip, Emotion emotion, const std::string& bin, const std::string& field) {
+    const std::string listed_emotion(EmotionName(emotion));
+    const ClipMetadata& meta = clip.metadata();
+    ClipRemap remap{clip.name(),
+                    meta.emotion.empty() ? listed_emotion : meta.emotion,
+                    meta.intensity_bin.empty() ? bin : meta.intensity_bin,
+                    emotion,
+                    bin,
+                    field};
+    if (remap.authored_emotion == listed_emotion && remap.authored_bin == bin) return;
+    warnings.emplace_back("library.remapped",
+                          "clip '" + clip.name() + "' (authored for " + remap.authored_emotion + "/" +
+                              remap.authored_bin + ") is listed under " + listed_emotion + "/" + bin,
+                          Location{.file = index_path, .field = field});
+    lib.remaps_.push_back(std::move(remap));
   }
 
   std::optional<BeatStyle> ReadBeatStyle(const json& s, const std::string& field) {
@@ -293,11 +319,6 @@ struct LibraryBuilder {
           if (b->is_array()) f.append("[").append(std::to_string(i)).append("]");
           ClipPtr clip = ReadClip(files[i], f);
           if (!clip) continue;
-          const auto& meta = clip->metadata();
-          if (meta.emotion != EmotionName(emotion) || meta.intensity_bin != b.key())
-            Add("library.metadata_mismatch", f,
-                "clip '" + clip->name() + "' says emotion '" + meta.emotion + "', bin '" + meta.intensity_bin +
-                    "' but is listed under " + std::string(EmotionName(emotion)) + "/" + b.key());
           // Variants of one bin: each clip once, and all with the same sync-point order as the first.
           if (std::any_of(slot.begin(), slot.end(), [&](const ClipPtr& c) { return c->name() == clip->name(); })) {
             Add("library.duplicate_variant", f,
@@ -310,6 +331,7 @@ struct LibraryBuilder {
                 "variant '" + clip->name() + "' has sync points " + SyncOrder(clip->sync()) + " but '" +
                     slot.front()->name() + "' has " + SyncOrder(slot.front()->sync()) +
                     " (variants of one bin keep the same sync-point order)");
+          RecordRemap(*clip, emotion, b.key(), f);
           slot.push_back(clip);
         }
       }
@@ -334,7 +356,7 @@ struct LibraryBuilder {
 static LibraryReport CollectText(const std::string& text, const std::string& index_path, const RobotLimits& robot,
                                  Library* out) {
   LibraryReport report;
-  LibraryBuilder builder{robot, report.issues, report.notes, index_path, {}, {}, {}};
+  LibraryBuilder builder{robot, report.issues, report.notes, report.warnings, index_path, {}, {}, {}};
   builder.Build(text);
   report.clip_count = builder.by_path.size();
   for (const auto& [path, clip] : builder.by_path) report.clip_files.push_back(path);

@@ -34,6 +34,17 @@ struct IntensityBin {
 
 using ClipPtr = std::shared_ptr<const Clip>;
 
+// A clip the index lists under another emotion or bin than its metadata names (docs/animation-format.md,
+// "Remapping"): the mapping decides where a clip plays; the metadata records what it was authored for.
+struct ClipRemap {
+  std::string clip;                     // clip name
+  std::string authored_emotion;         // the clip's metadata.emotion (the listed emotion when it names none)
+  std::string authored_bin;             // the clip's metadata.intensity_bin (the listed bin when it names none)
+  Emotion emotion = Emotion::kNeutral;  // where the index lists it
+  std::string bin;
+  std::string field;  // "clips.joy.mid[0]" ("clips.joy.mid" for a single file name)
+};
+
 class Library {
  public:
   const std::string& source() const { return source_; }  // index path
@@ -59,6 +70,10 @@ class Library {
   const RobotLimits& robot() const { return robot_; }
   // Every distinct clip, idle first, then in index order.
   const std::vector<ClipPtr>& all_clips() const { return all_clips_; }
+  // Every listing of a clip under another emotion or bin than its metadata names, in index order.
+  const std::vector<ClipRemap>& remaps() const { return remaps_; }
+  // The remap of `clip` listed under (emotion, bin); nullptr when it is not listed there or plays as authored.
+  const ClipRemap* RemapOf(Emotion emotion, const std::string& bin, const std::string& clip) const;
 
  private:
   friend struct LibraryBuilder;
@@ -70,6 +85,7 @@ class Library {
   std::vector<std::optional<BeatStyle>> beat_styles_;  // [emotion]; empty without a "beats" section
   RobotLimits robot_;
   std::vector<ClipPtr> all_clips_;
+  std::vector<ClipRemap> remaps_;
 };
 
 // Loads and validates the index and all its clips; throws the first problem (library.* or clip.* ids).
@@ -95,6 +111,9 @@ struct LibraryReport {
   // only one clip (every gesture of that bin looks the same); "library.no_beats" for each emotion a "beats" section
   // leaves out (it plays no beat layer).
   std::vector<Error> notes;
+  // Accepted, but worth a look: "library.remapped" for each clip listed under another emotion or bin than its
+  // metadata names (one per listing; Library::remaps()).
+  std::vector<Error> warnings;
 };
 // Same checks as LoadLibrary, but collects every problem instead of stopping at the first (gesture lint).
 LibraryReport LintLibrary(const std::string& index_path, const RobotLimits& robot);

@@ -48,6 +48,12 @@ size_t LintResult::IssueCount() const {
   return n;
 }
 
+size_t LintResult::WarningCount() const {
+  size_t n = 0;
+  for (const LintSection& s : sections) n += s.warnings.size();
+  return n;
+}
+
 std::string LintParams::RobotsDir() const { return robots_dir.empty() ? DataPath("robots") : robots_dir; }
 
 std::string LintParams::RobotUrdf() const {
@@ -109,7 +115,7 @@ LintResult LintAnimations(const LintParams& params) {
     out.sections.push_back({"library " + index,
                             std::to_string(report.clip_count) + " clips, " + std::to_string(report.entry_count) +
                                 " (emotion, bin) entries, " + std::to_string(report.variant_count) + " variants",
-                            report.issues, report.notes});
+                            report.issues, report.notes, report.warnings});
     // clips the index uses are not linted twice
     for (const auto& path : report.clip_files) used.insert(fs::path(path).lexically_normal().string());
   }

@@ -19,11 +19,14 @@ struct LintSection {
   std::string summary;        // "9 movable joints"
   std::vector<Error> issues;  // problems: lint fails
   std::vector<Error> notes;   // remarks that are not problems (lint still passes)
+  // Accepted choices worth a second look, e.g. a clip remapped to another emotion or bin (lint still passes)
+  std::vector<Error> warnings;
 };
 
 struct LintResult {
   std::vector<LintSection> sections;
   size_t IssueCount() const;
+  size_t WarningCount() const;
 };
 
 struct LintParams {

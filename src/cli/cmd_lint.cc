@@ -1,7 +1,8 @@
 // gesture lint: validates the robot description and every animation library (index + clips) against the robot's
-// URDF limits; prints a summary and exits non-zero with the list of issues when anything is wrong. The checks are
-// animation::LintRobots and LintAnimations (src/animation/lint.h) and, when sim is built (GESTURE_HAVE_SIM),
-// sim::LintScenes (src/sim/scene_lint.h); this file runs them in order and prints their sections.
+// URDF limits; prints a summary and exits non-zero with the list of issues when anything is wrong (warnings and
+// notes are printed and pass). The checks are animation::LintRobots and LintAnimations (src/animation/lint.h)
+// and, when sim is built (GESTURE_HAVE_SIM), sim::LintScenes (src/sim/scene_lint.h); this file runs them in
+// order and prints their sections.
 #include <functional>
 #include <iostream>
 
@@ -30,20 +31,24 @@ void PrintSection(const animation::LintSection& section) {
   std::cout << (section.issues.empty() ? "ok    " : "FAIL  ") << section.what;
   if (!section.summary.empty()) std::cout << ": " << section.summary;
   if (!section.issues.empty()) std::cout << " (" << section.issues.size() << " issues)";
+  if (!section.warnings.empty()) std::cout << " (" << section.warnings.size() << " warnings)";
   std::cout << "\n";
   for (const auto& issue : section.issues) std::cout << "  " << issue.what() << "\n";
+  for (const auto& warning : section.warnings) std::cout << "  warning: " << warning.what() << "\n";
   for (const auto& note : section.notes) std::cout << "  note: " << note.what() << "\n";
 }
 
 void RunLint(const animation::LintParams& params) {
-  size_t issue_count = 0;
+  size_t issue_count = 0, warning_count = 0;
   for (const LintCheck& check : kLintChecks) {
     const animation::LintResult result = check(params);  // printed before the next check runs
     for (const auto& section : result.sections) PrintSection(section);
     issue_count += result.IssueCount();
+    warning_count += result.WarningCount();
   }
   if (issue_count > 0) throw Error("lint.failed", std::to_string(issue_count) + " issue(s); see the list above");
-  std::cout << "lint: no issues\n";
+  std::cout << "lint: no issues"
+            << (warning_count > 0 ? ", " + std::to_string(warning_count) + " warning(s) above" : std::string()) << "\n";
 }
 
 void AddLintOptions(CLI::App& command, animation::LintParams& params) {

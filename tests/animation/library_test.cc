@@ -288,11 +288,57 @@ TEST_F(BrokenLibraryTest, BinsMustTileZeroToOne) {
             "[gesture.library.bins] " + Index() + ": bins[1].min: bins must tile [0, 1] in order; expected min 0.40");
 }
 
-TEST_F(BrokenLibraryTest, MetadataMustMatchTheEntry) {
+// A clip listed under another emotion or bin than its metadata names is a remap: the library loads, records it
+// and lint warns (docs/animation-format.md, "Remapping").
+TEST_F(BrokenLibraryTest, AClipListedUnderAnotherEmotionOrBinIsARemap) {
   index_["clips"]["anger"]["high"] = "joy_high.json";
-  EXPECT_EQ(FirstError(), "[gesture.library.metadata_mismatch] " + Index() +
-                              ": clips.anger.high: clip 'joy_high' says emotion 'joy', bin 'high' but is listed "
-                              "under anger/high");
+  index_["clips"]["joy"]["mid"] = json::array({"joy_high.json"});
+  const LibraryReport report = Lint();
+  EXPECT_TRUE(report.issues.empty()) << report.issues.front().what();
+  ASSERT_EQ(report.warnings.size(), 2u);
+  EXPECT_EQ(report.warnings[0].id(), "library.remapped");
+  EXPECT_EQ(report.warnings[0].where().file, Index());
+  EXPECT_EQ(report.warnings[0].where().field, "clips.anger.high");
+  EXPECT_EQ(std::string(report.warnings[1].what()),
+            "[gesture.library.remapped] " + Index() +
+                ": clips.joy.mid[0]: clip 'joy_high' (authored for joy/high) is listed under joy/mid");
+  ASSERT_EQ(report.notes.size(), 2u) << "both bins now have one clip";
+  EXPECT_EQ(report.notes[0].where().field, "clips.joy.mid");  // in emotion order
+
+  const Library lib = LoadLibrary(Index(), LoadRobotLimits(kFixture));
+  ASSERT_EQ(lib.remaps().size(), 2u);
+  const ClipRemap& r = lib.remaps()[1];
+  EXPECT_EQ(r.clip, "joy_high");
+  EXPECT_EQ(r.authored_emotion, "joy");
+  EXPECT_EQ(r.authored_bin, "high");
+  EXPECT_EQ(r.emotion, Emotion::kJoy);
+  EXPECT_EQ(r.bin, "mid");
+  EXPECT_EQ(r.field, "clips.joy.mid[0]");
+  EXPECT_EQ(lib.remaps()[0].emotion, Emotion::kAnger);
+  EXPECT_EQ(lib.remaps()[0].bin, "high");
+  EXPECT_EQ(lib.RemapOf(Emotion::kJoy, "mid", "joy_high"), &r);
+  EXPECT_EQ(lib.RemapOf(Emotion::kJoy, "high", "joy_high"), nullptr) << "listed where it was authored for";
+  EXPECT_EQ(lib.RemapOf(Emotion::kJoy, "mid", "joy_mid"), nullptr) << "not listed there";
+  // The slot decides what plays: joy/mid plays the high clip.
+  EXPECT_EQ(lib.ChooseVariant(Emotion::kJoy, "mid", 3, "")->name(), "joy_high");
+  EXPECT_EQ(lib.ClipsFor(Emotion::kAnger, "high").front()->name(), "joy_high");
+}
+
+// A metadata field the clip leaves out names no other slot; the one it gives still counts.
+TEST_F(BrokenLibraryTest, AMetadataFieldLeftOutIsNoRemap) {
+  json clip = json::parse(ReadFile((dir_ / "joy_high.json").string()));
+  clip["name"] = "plain_high";
+  clip["metadata"].erase("emotion");
+  WriteFileAtomic((dir_ / "plain_high.json").string(), clip.dump(2));
+  index_["clips"]["anger"]["high"] = json::array({"plain_high.json", "anger_high_b.json"});
+  LibraryReport report = Lint();
+  EXPECT_TRUE(report.issues.empty()) << report.issues.front().what();
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings.front().what();
+  index_["clips"]["anger"]["high"] = json::array({"anger_high.json", "anger_high_b.json"});
+  index_["clips"]["anger"]["mid"] = json::array({"plain_high.json"});
+  report = Lint();
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].message(), "clip 'plain_high' (authored for anger/high) is listed under anger/mid");
 }
 
 TEST_F(BrokenLibraryTest, ClipErrorsNameTheClipFileAndLintCollectsThemAll) {

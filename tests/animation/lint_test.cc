@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "core/file_util.h"
 #include "support/error_id.h"
@@ -66,6 +67,28 @@ TEST(LintTest, MappingChecksOnlyThatIndex) {
   params.animations_dir = dir;
   params.mapping = dir + "/library.json";
   EXPECT_EQ(LintAnimations(params).sections.size(), 1u) << "the loose clip is not looked at";
+}
+
+// A remapped clip is a warning of the library's section: lint passes.
+TEST(LintTest, ARemappedClipIsAWarningNotAnIssue) {
+  const std::string dir = CopyOfAnimations();
+  nlohmann::json index = nlohmann::json::parse(ReadFile(dir + "/library.json"));
+  index["clips"]["joy"]["mid"] = {"joy_high.json", "joy_mid_b.json"};
+  WriteFileAtomic(dir + "/library.json", index.dump(2));
+  LintParams params = Shipped();
+  params.mapping = dir + "/library.json";
+  const LintResult result = LintAnimations(params);
+  ASSERT_EQ(result.sections.size(), 1u);
+  EXPECT_EQ(result.IssueCount(), 0u) << result.sections[0].issues.front().what();
+  EXPECT_EQ(result.WarningCount(), 1u);
+  ASSERT_EQ(result.sections[0].warnings.size(), 1u);
+  const Error& w = result.sections[0].warnings[0];
+  EXPECT_EQ(w.id(), "library.remapped");
+  EXPECT_EQ(w.where().file, dir + "/library.json");
+  EXPECT_EQ(w.where().field, "clips.joy.mid[0]");
+  EXPECT_EQ(w.message(), "clip 'joy_high' (authored for joy/high) is listed under joy/mid");
+  EXPECT_TRUE(result.sections[0].notes.empty());
+  EXPECT_EQ(LintAnimations(Shipped()).WarningCount(), 0u) << "the shipped library plays every clip as authored";
 }
 
 TEST(LintTest, AFolderWithoutIndexIsAnIssue) {
