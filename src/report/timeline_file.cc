@@ -26,6 +26,14 @@ TimelineBeatLayer ReadBeatLayer(const JsonReader& r, const json& doc) {
   return out;
 }
 
+TimelineAuthoredFor ReadAuthoredFor(const JsonReader& r, const json& g, const std::string& path) {
+  const std::string at = JsonField(path, "authored_for");
+  const json& a = r.Object(g, "authored_for", path);
+  TimelineAuthoredFor out{r.String(a, "emotion", at), r.String(a, "bin", at)};
+  if (out.emotion.empty() || out.bin.empty()) r.Fail(at, "expected a non-empty emotion and bin");
+  return out;
+}
+
 TimelineBeat ReadBeat(const JsonReader& r, const json& b, const std::string& path) {
   TimelineBeat out;
   out.time_ms = r.Number(b, "time_ms", path);
@@ -88,6 +96,7 @@ TimelineFile TimelineFileFromJson(const json& doc, const std::string& file) {
     t.start_ms = r.Number(g, "start_ms", path);
     t.planned_stroke_ms = r.Number(g, "planned_stroke_ms", path);
     t.end_ms = r.Number(g, "end_ms", path);
+    if (r.Find(g, "authored_for")) t.authored_for = ReadAuthoredFor(r, g, path);
     out.gestures.push_back(std::move(t));
   }
 

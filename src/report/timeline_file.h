@@ -21,6 +21,12 @@ struct TimelineWord {
   double end_ms = 0.0;
 };
 
+// What a remapped clip was authored for (its metadata's emotion and bin), when the mapping plays it elsewhere.
+struct TimelineAuthoredFor {
+  std::string emotion;
+  std::string bin;
+};
+
 struct TimelineGesture {
   std::string word;
   int word_index = 0;
@@ -32,6 +38,8 @@ struct TimelineGesture {
   double start_ms = 0.0;
   double planned_stroke_ms = 0.0;
   double end_ms = 0.0;
+  // nullopt: the clip plays in the emotion and bin it was authored for (the file has no "authored_for")
+  std::optional<TimelineAuthoredFor> authored_for;
 };
 
 struct TimelineDropped {
@@ -78,10 +86,11 @@ struct TimelineFile {
 // Error "report.input" naming `file` and the field (e.g. "gestures[1].start_ms") when a required field is missing
 // or has the wrong type; with the line for JSON syntax errors. Required: emotion, audio_end_ms, words[] (index,
 // text, start_ms, end_ms), gestures[] (word, word_index, word_onset_ms, clip, start_ms, planned_stroke_ms,
-// end_ms); optional: library, dropped[], a gesture's bin, intensity and adjustment, beat_layer (an object or null)
-// and beats[]. When present, beat_layer needs a finite lag_ms and a suppressed count >= 0; each beat a time_ms
-// >= 0, a finite commanded_ms and amplitude, a non-empty joint, joints (an object of finite numbers that names
-// joint), a strength in [0, 1], a source "onset", "stress" or "word" and a word_index >= -1.
+// end_ms); optional: library, dropped[], a gesture's bin, intensity, adjustment and authored_for (an object of
+// non-empty strings emotion and bin), beat_layer (an object or null) and beats[]. When present, beat_layer needs
+// a finite lag_ms and a suppressed count >= 0; each beat a time_ms >= 0, a finite commanded_ms and amplitude, a
+// non-empty joint, joints (an object of finite numbers that names joint), a strength in [0, 1], a source "onset",
+// "stress" or "word" and a word_index >= -1.
 TimelineFile TimelineFileFromJson(const nlohmann::json& doc, const std::string& file);
 TimelineFile ParseTimelineFile(const std::string& text, const std::string& file);
 // Error "report.read" when `path` is a folder or cannot be read; then ParseTimelineFile's errors.

@@ -104,6 +104,9 @@ nlohmann::ordered_json TimelineToJson(const Timeline& tl) {
                           {"stroke", Ms(g.SyncMs(s.stroke))},
                           {"relax", Ms(g.SyncMs(s.relax))},
                           {"end", Ms(g.SyncMs(s.end))}}}});
+    // Only for a remapped clip, so that every other gesture entry reads as before.
+    if (g.remap)
+      gestures.back()["authored_for"] = {{"emotion", g.remap->authored_emotion}, {"bin", g.remap->authored_bin}};
   }
   doc["gestures"] = gestures;
   ordered_json dropped = ordered_json::array();

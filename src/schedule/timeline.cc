@@ -201,6 +201,7 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
       g.bin = r.bin;
       g.clip = clip->name();
       g.clip_ptr = clip;
+      if (const animation::ClipRemap* remap = library.RemapOf(emotion, r.bin, g.clip)) g.remap = *remap;
       // The bin the gesture plays (a mark may name another than the intensity's); the scale follows the intensity
       // inside it.
       const auto bin_it = std::find_if(library.bins().begin(), library.bins().end(),

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,9 @@ struct ScheduledGesture {
   double intensity = 0.0;
   std::string bin;   // intensity bin name
   std::string clip;  // clip name
+  // Set when the library lists the clip under this emotion and bin although its metadata names another slot
+  // (animation::Library::RemapOf; timeline.json's "authored_for").
+  std::optional<animation::ClipRemap> remap;
   // Joint values of the clip are multiplied by this (animation::AmplitudeScale: follows the intensity inside its
   // bin; 1 for a clip without "amplitude").
   double amplitude = 1.0;

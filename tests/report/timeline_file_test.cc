@@ -108,6 +108,27 @@ TEST(TimelineFileTest, OptionalFieldsMayBeAbsent) {
   EXPECT_DOUBLE_EQ(t.gestures[0].intensity, 0.0);
 }
 
+// A remapped clip's gesture says what the clip was authored for; every other gesture has no such key.
+TEST(TimelineFileTest, ReadsWhatARemappedClipWasAuthoredFor) {
+  json doc = Timeline();
+  EXPECT_FALSE(TimelineFileFromJson(doc, "timeline.json").gestures[0].authored_for.has_value());
+  doc["gestures"][0]["bin"] = "mid";
+  doc["gestures"][0]["authored_for"] = {{"emotion", "joy"}, {"bin", "high"}};
+  const TimelineFile t = TimelineFileFromJson(doc, "timeline.json");
+  ASSERT_TRUE(t.gestures[0].authored_for.has_value());
+  EXPECT_EQ(t.gestures[0].authored_for->emotion, "joy");
+  EXPECT_EQ(t.gestures[0].authored_for->bin, "high");
+  doc["gestures"][0]["authored_for"] = {{"emotion", "joy"}};
+  EXPECT_EQ(ErrorOf(doc),
+            "[gesture.report.input] r/timeline.json: gestures[0].authored_for.bin: required field is missing");
+  doc["gestures"][0]["authored_for"] = {{"emotion", ""}, {"bin", "high"}};
+  EXPECT_EQ(ErrorOf(doc),
+            "[gesture.report.input] r/timeline.json: gestures[0].authored_for: expected a non-empty emotion and bin");
+  doc["gestures"][0]["authored_for"] = "joy/high";
+  EXPECT_EQ(ErrorOf(doc),
+            "[gesture.report.input] r/timeline.json: gestures[0].authored_for: expected an object, got string");
+}
+
 TEST(TimelineFileTest, ErrorsNameFileAndField) {
   json doc = Timeline();
   doc["gestures"][0].erase("start_ms");

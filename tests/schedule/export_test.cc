@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "core/file_util.h"
 #include "test_library.h"
@@ -81,6 +85,52 @@ TEST(ExportTest, JsonFieldsAreTheDocumentedOnes) {
   EXPECT_EQ(doc["words"].size(), 8u);
   EXPECT_EQ(doc["words"][4]["gesture"], "joy_high");
   EXPECT_TRUE(doc["words"][0]["gesture"].is_null());
+}
+
+// The shipped library with joy's mid bin playing joy_high, written to a temp folder with the shipped clips' paths.
+animation::Library JoyMidPlaysJoyHigh() {
+  namespace fs = std::filesystem;
+  const std::string clips = std::string(GESTURE_SOURCE_ROOT) + "/animations/";
+  nlohmann::json index = nlohmann::json::parse(ReadFile(clips + "library.json"));
+  index["idle"] = clips + index["idle"].get<std::string>();
+  for (auto& [emotion, bins] : index["clips"].items())
+    for (auto& [bin, files] : bins.items())
+      for (auto& file : files) file = clips + file.get<std::string>();
+  index["clips"]["joy"]["mid"] = {clips + "joy_high.json"};
+  const fs::path dir = fs::temp_directory_path() / ("gesture_export_remap_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  WriteFileAtomic((dir / "library.json").string(), index.dump(2));
+  return animation::LoadLibrary((dir / "library.json").string(),
+                                animation::LoadRobotLimits(std::string(GESTURE_TEST_DATA) + "/animation/robot.urdf"));
+}
+
+// A gesture that plays a remapped clip says what the clip was authored for; the others, as before, do not.
+TEST(ExportTest, OnlyARemappedClipsGestureSaysWhatItWasAuthoredFor) {
+  const animation::Library library = JoyMidPlaysJoyHigh();
+  const std::vector<W> words = {
+      {"a", 1000, 1200, true, 0.55}, {"b", 3000, 3200, true, 0.9}, {"c", 5000, 5200, true, 0.55}, {"d", 7000, 7200}};
+  ScheduleParams params{.audio_end_ms = 9000};
+  text::WordOverride mark;  // a clip= mark's clip of another emotion: not a remap of the mapping
+  mark.word_index = 3;
+  mark.word = "d";
+  mark.action = text::GestureAction::kForce;
+  mark.clip = "anger_high";
+  params.overrides = {mark};
+  const Timeline tl = BuildTimeline(Predictions(words), Timings(words), Emotion::kJoy, library, params);
+  ASSERT_EQ(tl.gestures().size(), 4u);
+  const nlohmann::ordered_json doc = TimelineToJson(tl);
+  const auto& g = doc["gestures"];
+  EXPECT_EQ(g[0]["clip"], "joy_high");
+  EXPECT_EQ(g[0]["bin"], "mid");
+  EXPECT_EQ(g[0]["authored_for"], (nlohmann::ordered_json{{"emotion", "joy"}, {"bin", "high"}}));
+  EXPECT_EQ(g[1]["bin"], "high");
+  EXPECT_FALSE(g[1].contains("authored_for")) << g[1].dump();
+  EXPECT_EQ(g[2]["authored_for"]["bin"], "high");
+  EXPECT_EQ(g[3]["clip"], "anger_high");
+  EXPECT_FALSE(g[3].contains("authored_for")) << g[3].dump();
+  // The key is the entry's last, after the ones every gesture has.
+  EXPECT_EQ(g[0].items().begin().key(), "word");
+  EXPECT_EQ(std::prev(g[0].end()).key(), "authored_for");
 }
 
 TEST(ExportTest, VttTimestamps) {
