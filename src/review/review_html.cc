@@ -253,6 +253,12 @@ constexpr const char* kScript = R"JS(
 })();
 )JS";
 
+// " (authored for joy/high)" for a gesture whose clip the mapping remapped to this emotion or bin, else "".
+std::string AuthoredFor(const ReviewGesture& g) {
+  if (!g.authored_for) return "";
+  return " (authored for " + EscapeHtml(g.authored_for->emotion) + "/" + EscapeHtml(g.authored_for->bin) + ")";
+}
+
 void AppendSvg(std::string& h, const ReviewData& data, const TimelineLayout& l) {
   auto x = [&](double ms) { return Num(l.XOf(ms)); };
   h += "<svg id=\"timeline-svg\" viewBox=\"0 " + std::to_string(l.labels_top - 4) + " " + std::to_string(l.width) +
@@ -303,8 +309,8 @@ void AppendSvg(std::string& h, const ReviewData& data, const TimelineLayout& l) 
     const double w0 = l.XOf(g.word_onset_ms + data.bands.tight_min_ms);
     const double w1 = l.XOf(g.word_onset_ms + data.bands.tight_max_ms);
     h += "<g class=\"gesture band-" + EscapeHtml(band) + "\" data-index=\"" + std::to_string(i) + "\"><title>" +
-         EscapeHtml(g.clip) + " on '" + EscapeHtml(g.word) + "': onset " + FormatMs(g.word_onset_ms) + ", planned " +
-         FormatMs(g.planned_stroke_ms) + ", sim " + FormatMs(g.sim_stroke_ms) + ", frame " +
+         EscapeHtml(g.clip) + AuthoredFor(g) + " on '" + EscapeHtml(g.word) + "': onset " + FormatMs(g.word_onset_ms) +
+         ", planned " + FormatMs(g.planned_stroke_ms) + ", sim " + FormatMs(g.sim_stroke_ms) + ", frame " +
          FormatMs(g.frame_stroke_ms) + ", delta " + FormatMs(g.delta_ms) + " ms (" + EscapeHtml(band) + ")</title>";
     h += "<rect class=\"tight-window\" x=\"" + Num(w0) + "\" y=\"" + std::to_string(lane_top + 2) + "\" width=\"" +
          Num(std::max(1.0, w1 - w0)) + "\" height=\"" + std::to_string(l.lane_height - 4) + "\"/>";
@@ -465,6 +471,7 @@ std::string ReviewHtml(const ReviewData& data, const HtmlParams& params) {
     const std::string band = g.band.empty() ? "none" : g.band;
     std::string clip = EscapeHtml(g.clip);
     if (!g.bin.empty()) clip += " <small>(" + EscapeHtml(g.bin) + ", " + Num(g.intensity, 2) + ")</small>";
+    if (g.authored_for) clip += " <small class=\"remapped\">remapped:" + AuthoredFor(g) + "</small>";
     h += "<tr class=\"gesture band-" + EscapeHtml(band) + "\" id=\"g" + std::to_string(i) + "\" data-word-index=\"" +
          std::to_string(g.word_index) + "\" data-stroke-ms=\"" + Num(g.ReviewStrokeMs()) + "\" tabindex=\"0\">";
     h += "<td class=\"text word\">" + EscapeHtml(g.word) + "</td><td>" + FormatMs(g.word_onset_ms) + "</td><td>" +

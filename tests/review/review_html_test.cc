@@ -128,6 +128,21 @@ TEST(ReviewHtmlTest, WithoutAVideoSaysSo) {
   EXPECT_EQ(Count(html, "<tr class=\"gesture "), 3u);
 }
 
+// A gesture whose clip the mapping remapped (timeline.json's authored_for) says so in its row and its tooltip;
+// the other gestures read as before.
+TEST(ReviewHtmlTest, ARemappedClipIsNotedForItsGesture) {
+  RenderJson in = SmallRender();
+  in.timeline["gestures"][1]["bin"] = "mid";
+  in.timeline["gestures"][1]["authored_for"] = {{"emotion", "joy"}, {"bin", "high"}};
+  const std::string html = ReviewHtml(ReviewDataFromJson(in, {.mapping = "joy-mid-high", .video = "video.mp4"}));
+  EXPECT_NE(html.find("<td class=\"text\">joy_high <small>(mid, 0.90)</small> <small class=\"remapped\">remapped: "
+                      "(authored for joy/high)</small></td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<title>joy_high (authored for joy/high) on '&lt;huge&gt;': onset"), std::string::npos);
+  EXPECT_EQ(Count(html, "authored for"), 2u) << "only the remapped gesture";
+  EXPECT_EQ(ReviewHtml(Data()).find("authored for"), std::string::npos);
+}
+
 TEST(ReviewHtmlTest, SameInputsSameBytes) {
   const std::string a = ReviewHtml(Data());
   const std::string b = ReviewHtml(ReviewDataFromJson(SmallRender(), {.mapping = "haru-basic", .video = "video.mp4"}));
