@@ -248,6 +248,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   const std::string urdf = JobUrdfPath(job);
   const animation::Library library = LoadJobLibrary(job);
   out.library_name = library.name();
+  out.remaps = library.remaps();
   const sim::SimModel model = sim::SimModel::Load(JobRobotPath(job));
   schedule::ScheduleParams schedule_params;
   schedule_params.lead_ms = job.lead_ms;

@@ -112,6 +112,8 @@ struct RenderOutputs {
   std::string output_dir;
   report::TimingReport report;  // also written as timing.json
   std::string library_name;     // the mapping that was used
+  // Its clips listed under another emotion or bin than their metadata names (animation::Library::remaps()).
+  std::vector<animation::ClipRemap> remaps;
   int frames = 0;               // rendered frames (0 with video = false)
   double render_seconds = 0.0;  // rendering + encoding
   double wall_seconds = 0.0;    // the whole of RenderPrepared

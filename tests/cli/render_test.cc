@@ -148,6 +148,76 @@ TEST(RenderCommandTest, ImportedTimingsWithoutAudioGetASilentTrack) {
   fs::remove_all(dir.parent_path());
 }
 
+// The shipped mapping with joy's mid bin playing the joy_high clip, written into `dir` with the shipped clips'
+// paths (a designer's first prototype: a remap).
+std::string JoyMidPlaysJoyHigh(const fs::path& dir) {
+  const std::string clips = std::string(GESTURE_SOURCE_ROOT) + "/animations/";
+  nlohmann::json index = ReadJson(clips + "library.json");
+  index["name"] = "joy-mid-high";
+  index["idle"] = clips + index["idle"].get<std::string>();
+  for (auto& [emotion, bins] : index["clips"].items())
+    for (auto& [bin, files] : bins.items())
+      for (auto& file : files) file = clips + file.get<std::string>();
+  index["clips"]["joy"]["mid"] = {clips + "joy_high.json"};
+  fs::create_directories(dir);
+  WriteFileAtomic((dir / "library.json").string(), index.dump(2));
+  return (dir / "library.json").string();
+}
+
+// A remap is a mapping like any other: lint warns and passes, and render --compare plays it and says where: in
+// changes.md / changes.json, in B's timeline.json (only on the remapped gestures) and B's review page.
+TEST(RenderCommandTest, CompareWithARemappedClipSaysWhereItPlayed) {
+  const fs::path dir = OutDir("remap");
+  const std::string mapping = JoyMidPlaysJoyHigh(dir / "mapping");
+  const ProcessResult lint = testing::Gesture({"lint", "--mapping", mapping});
+  ASSERT_EQ(lint.exit_code, 0) << lint.output;
+  EXPECT_NE(lint.output.find("  warning: [gesture.library.remapped] " + mapping +
+                             ": clips.joy.mid[0]: clip 'joy_high' (authored for joy/high) is listed under joy/mid\n"),
+            std::string::npos)
+      << lint.output;
+  EXPECT_NE(lint.output.find("lint: no issues, 1 warning(s) above"), std::string::npos) << lint.output;
+
+  // "crashed" and "boat" are mid-intensity words for the baseline under joy.
+  const ProcessResult run =
+      Gesture({"render", "--text", "The huge wave crashed on the tiny boat.", "--emotion", "joy", "--compare", mapping,
+               "-o", (dir / "ab").string(), "--quality", "draft", "--size", "160x120", "--no-video"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string md = ReadFile((dir / "ab" / "changes.md").string());
+  EXPECT_NE(md.find("\nRemapped clips (listed under another emotion or bin than their metadata names):\n\n- B: "
+                    "joy_high (authored for joy/high) as joy/mid (clips.joy.mid[0]): played on \""),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("- A: "), std::string::npos) << "the shipped mapping remaps nothing\n" << md;
+  const nlohmann::json changes = ReadJson(dir / "ab" / "changes.json");
+  ASSERT_EQ(changes["remaps"]["b"].size(), 1u) << changes.dump(2);
+  EXPECT_EQ(changes["remaps"]["b"][0]["field"], "clips.joy.mid[0]");
+  EXPECT_TRUE(changes["remaps"]["a"].empty());
+
+  const nlohmann::json a = ReadJson(dir / "ab" / "A" / "timeline.json");
+  for (const auto& g : a["gestures"]) EXPECT_FALSE(g.contains("authored_for")) << g.dump();
+  const nlohmann::json b = ReadJson(dir / "ab" / "B" / "timeline.json");
+  std::vector<int> remapped;
+  for (const auto& g : b["gestures"]) {
+    const bool mid = g["bin"] == "mid";
+    EXPECT_EQ(g.contains("authored_for"), mid) << g.dump();
+    if (!mid) continue;
+    EXPECT_EQ(g["clip"], "joy_high");
+    EXPECT_EQ(g["authored_for"], (nlohmann::json{{"emotion", "joy"}, {"bin", "high"}}));
+    remapped.push_back(g["word_index"].get<int>());
+  }
+  ASSERT_FALSE(remapped.empty()) << "no mid-intensity gesture was kept: " << b.dump(2);
+  EXPECT_EQ(changes["remaps"]["b"][0]["word_indices"].get<std::vector<int>>(), remapped);
+
+  const std::string page = ReadFile((dir / "ab" / "B" / "review.html").string());
+  size_t notes = 0;
+  for (size_t at = page.find("remapped: (authored for joy/high)"); at != std::string::npos;
+       at = page.find("remapped: (authored for joy/high)", at + 1))
+    ++notes;
+  EXPECT_EQ(notes, remapped.size()) << "one note in the offsets table per remapped gesture";
+  EXPECT_EQ(ReadFile((dir / "ab" / "A" / "review.html").string()).find("authored for"), std::string::npos);
+  fs::remove_all(dir.parent_path());
+}
+
 TEST(RenderCommandTest, BadInputGetsAClearErrorAndNoOutput) {
   const fs::path dir = OutDir("bad");
   ProcessResult run = Gesture({"render", "--text", "hello", "--emotion", "love", "-o", dir.string()});

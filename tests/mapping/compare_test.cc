@@ -115,5 +115,33 @@ TEST(CompareTest, TheBeatLayerOfEachSideIsReported) {
   EXPECT_NE(md.find("; B 0 beats (0.00/s)"), std::string::npos) << md;
 }
 
+// Each side's remaps under the render's emotion: where they played, or that they did not.
+TEST(CompareTest, ChangesListTheRemappedClipsOfEitherSide) {
+  ComparisonResult r;
+  r.mapping_a = "haru-basic";
+  r.mapping_b = "joy-mid-high";
+  GestureChange boat;
+  boat.word_index = 7;
+  boat.word = "boat";
+  boat.clip_b = "joy_high";
+  r.changes = {boat};
+  animation::ClipRemap remap{"joy_high", "joy", "high", Emotion::kJoy, "mid", "clips.joy.mid[0]"};
+  r.remaps_b = {{remap, {7}}};
+  std::string md = ChangesToMarkdown(r);
+  EXPECT_NE(
+      md.find("\nRemapped clips (listed under another emotion or bin than their metadata names):\n\n"
+              "- B: joy_high (authored for joy/high) as joy/mid (clips.joy.mid[0]): played on \"boat\" (word 7)\n"),
+      std::string::npos)
+      << md;
+  r.remaps_a = {{remap, {}}};
+  md = ChangesToMarkdown(r);
+  EXPECT_NE(md.find("- A: joy_high (authored for joy/high) as joy/mid (clips.joy.mid[0]): not played\n- B: "),
+            std::string::npos)
+      << md;
+  r.remaps_a.clear();
+  r.remaps_b.clear();
+  EXPECT_EQ(ChangesToMarkdown(r).find("Remapped"), std::string::npos) << "no remap, no list";
+}
+
 }  // namespace
 }  // namespace gesture::mapping
