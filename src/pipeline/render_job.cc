@@ -249,6 +249,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   const std::shared_ptr<const animation::Library> shared_library = JobLibrary(job);
   const animation::Library& library = *shared_library;
   out.library_name = library.name();
+  out.remaps = library.remaps();
   const std::shared_ptr<const sim::SimModel> shared_model = JobModel(job);
   const sim::SimModel& model = *shared_model;
   schedule::ScheduleParams schedule_params;
