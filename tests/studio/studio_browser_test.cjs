@@ -64,6 +64,7 @@ async function waitRendered(page, afterId) {
   return status;
 }
 
+let step = 'starting';
 (async () => {
   const studio = startStudio();
   let browser;
@@ -77,7 +78,7 @@ async function waitRendered(page, afterId) {
     await page.goto(url);
     await page.waitForSelector('#connection.live', { timeout: 15000 });
 
-    // 1. Type a sentence and render; wait for the video.
+    step = '1: render and wait for the video';
     await page.fill('#text', text);
     await page.selectOption('#emotion', 'joy');
     const clicked = Date.now();
@@ -88,13 +89,13 @@ async function waitRendered(page, afterId) {
     const duration = await page.$eval('#video', (v) => v.duration);
     if (!(duration > 1.5 && duration < 10)) fail(`video duration ${duration} s`);
 
-    // 2. The offsets table.
+    step = '2: the offsets table';
     const before = await offsets(page);
     const tinyBefore = before.find((r) => r.word === 'tiny');
     if (!tinyBefore || tinyBefore.clip !== 'joy_high' || tinyBefore.band !== 'tight')
       fail('offsets table without a tight joy_high gesture on "tiny": ' + JSON.stringify(before));
 
-    // 3. Edit two keys of the clip and save.
+    step = '3: edit two keys and save';
     await page.click('nav button[data-tab="clip-tab"]');
     await page.waitForSelector('#clip-name option[value="joy_high"]', { state: 'attached', timeout: 15000 });
     await page.selectOption('#clip-name', 'joy_high');
@@ -111,7 +112,7 @@ async function waitRendered(page, afterId) {
     const saved = JSON.parse(fs.readFileSync(path.join(work, 'animations', 'joy_high.json'), 'utf8'));
     if (saved.sync.stroke !== 0.45) fail('saved stroke sync ' + saved.sync.stroke + ', expected 0.45');
 
-    // 4. The save re-renders by itself; the page follows.
+    step = '4: follow the re-render';
     await page.click('nav button[data-tab="render-tab"]');
     const second = await waitRendered(page, first.id);
     const editSeconds = (Date.now() - saveClicked) / 1000;
@@ -128,12 +129,15 @@ async function waitRendered(page, afterId) {
       `then ${second.id} (${second.text}); "tiny" starts ${moved.toFixed(1)} ms earlier, delta ` +
       `${tinyBefore.delta} -> ${tinyAfter.delta} ms; Render click to offsets shown ${renderSeconds.toFixed(2)} s, ` +
       `Save click to the re-render shown ${editSeconds.toFixed(2)} s`);
+  } catch (e) {
+    e.message += '\nstudio log:\n' + studio.log().split('\n').slice(-25).join('\n');
+    throw e;
   } finally {
     if (browser) await browser.close();
     studio.child.kill('SIGINT');
     fs.rmSync(work, { recursive: true, force: true });
   }
 })().catch((e) => {
-  console.error('FAIL: ' + e.message);
+  console.error(`FAIL at step ${step}: ${e.message}`);
   process.exit(1);
 });

@@ -216,7 +216,11 @@ async function loadClip() {
   const name = $('clip-name').value;
   if (!name) return;
   const mapping = $('mapping').value.trim();
-  state.clip = await api('GET', `/api/clip?name=${encodeURIComponent(name)}&mapping=${encodeURIComponent(mapping)}`);
+  const request = (loadClip.requests = (loadClip.requests || 0) + 1);
+  const clip = await api('GET', `/api/clip?name=${encodeURIComponent(name)}&mapping=${encodeURIComponent(mapping)}`);
+  // A slower answer for a clip selected before must not replace the one selected since.
+  if (request !== loadClip.requests) return;
+  state.clip = clip;
   state.edited = JSON.parse(JSON.stringify(state.clip.document));
   const track = $('track');
   const previous = track.value;
