@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <atomic>
 #include <string>
 
 #include "core/error.h"
@@ -9,7 +10,9 @@
 namespace gesture {
 namespace {
 
-volatile sig_atomic_t g_signal = 0;
+// Set by the handler or by RequestInterrupt on another thread; lock-free, so the handler may touch it.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 void OnSignal(int signo) {
   if (g_signal != 0) {
@@ -32,12 +35,17 @@ void InstallInterruptHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-int InterruptSignal() { return static_cast<int>(g_signal); }
+int InterruptSignal() { return g_signal.load(); }
 
 void ThrowIfInterrupted() {
-  if (g_signal == 0) return;
-  throw Error("run.interrupted", std::string("interrupted by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") +
+  const int signo = g_signal.load();
+  if (signo == 0) return;
+  throw Error("run.interrupted", std::string("interrupted by ") + (signo == SIGINT ? "SIGINT" : "SIGTERM") +
                                      "; outputs of this run were discarded");
 }
+
+void RequestInterrupt(int signo) { g_signal.store(signo); }
+
+void ClearInterrupt() { g_signal.store(0); }
 
 }  // namespace gesture

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "core/error.h"
 
@@ -73,6 +74,23 @@ TEST(InterruptDeathTest, ASecondSignalEndsTheProcessAtOnce) {
         _exit(0);
       },
       ::testing::KilledBySignal(SIGINT), "");
+}
+
+// A host with its own signal handling (the Python module) requests the stop from another thread, and clears it
+// after the job unwound; no handler is installed.
+TEST(InterruptTest, ARequestFromAnotherThreadIsThrownUntilCleared) {
+  std::thread([] { RequestInterrupt(SIGINT); }).join();
+  EXPECT_EQ(InterruptSignal(), SIGINT);
+  try {
+    ThrowIfInterrupted();
+    ADD_FAILURE() << "nothing thrown";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "run.interrupted");
+    EXPECT_EQ(e.message(), "interrupted by SIGINT; outputs of this run were discarded");
+  }
+  ClearInterrupt();
+  EXPECT_EQ(InterruptSignal(), 0);
+  EXPECT_NO_THROW(ThrowIfInterrupted());
 }
 
 }  // namespace
