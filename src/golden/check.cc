@@ -109,6 +109,52 @@ std::string FormatVideo(const report::TimingReport& report) {
                       v.matched_onsets, v.speech_onsets, v.pass ? "PASS" : "FAIL");
 }
 
+std::vector<CheckFinding> CheckFindings(const CheckResult& r) {
+  std::vector<CheckFinding> findings;
+  auto about = [&](int i, const char* kind, std::string message) {
+    const report::PlannedStroke& p = r.report.gestures[i].planned;
+    findings.push_back({.kind = kind,
+                        .gesture = i,
+                        .word = p.word,
+                        .word_index = p.word_index,
+                        .clip = p.clip,
+                        .message = std::move(message)});
+  };
+  const std::string band(report::RequiredBandName(r.params.band));
+  for (int i : r.outside_band) {
+    const report::MeasuredStroke& g = r.report.gestures[i];
+    about(i, "outside_band",
+          Printf("'%s' (word %d, clip %s): delta %+.1f ms is %s, outside the %s band (%s)", g.planned.word.c_str(),
+                 g.planned.word_index, g.planned.clip.c_str(), g.delta_ms,
+                 std::string(report::BandName(g.band)).c_str(), band.c_str(),
+                 BandRule(r.report, r.params.band).c_str()));
+  }
+  for (int i : r.disagreeing) {
+    const report::MeasuredStroke& g = r.report.gestures[i];
+    about(i, "disagreement",
+          Printf("'%s' (word %d, clip %s): the frames put the stroke at %.1f ms, the simulation at %.1f ms: "
+                 "%.1f ms apart, more than %.1f ms",
+                 g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), *g.frame_stroke_ms,
+                 g.sim_stroke_ms, std::abs(*g.frame_stroke_ms - g.sim_stroke_ms), r.max_disagreement_ms));
+  }
+  if (r.video_failed()) {
+    for (const std::string& failure : r.report.video->failures)
+      findings.push_back({.kind = "video", .message = "video: " + failure});
+  }
+  if (r.comparison) {
+    for (const TimingFinding& f : r.comparison->findings) {
+      // The video's own failures are listed above.
+      if (f.kind == TimingFinding::Kind::kVideoFailed) continue;
+      findings.push_back({.kind = TimingFindingKindName(f.kind),
+                          .word = f.word,
+                          .word_index = f.word_index,
+                          .clip = f.clip,
+                          .message = f.Describe()});
+    }
+  }
+  return findings;
+}
+
 std::string FormatCheck(const CheckResult& r) {
   std::string out = "timing " + r.timing_path + "\n";
   out += FormatGestureTable(r.report);
@@ -130,30 +176,7 @@ std::string FormatCheck(const CheckResult& r) {
                   r.comparison->matched, r.comparison->findings.size(), r.comparison->tolerance_ms,
                   r.comparison->ok() ? "PASS" : "FAIL");
   }
-  for (int i : r.outside_band) {
-    const report::MeasuredStroke& g = r.report.gestures[i];
-    out += Printf("FAIL '%s' (word %d, clip %s): delta %+.1f ms is %s, outside the %s band (%s)\n",
-                  g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), g.delta_ms,
-                  std::string(report::BandName(g.band)).c_str(), band.c_str(),
-                  BandRule(r.report, r.params.band).c_str());
-  }
-  for (int i : r.disagreeing) {
-    const report::MeasuredStroke& g = r.report.gestures[i];
-    out += Printf(
-        "FAIL '%s' (word %d, clip %s): the frames put the stroke at %.1f ms, the simulation at %.1f ms: "
-        "%.1f ms apart, more than %.1f ms\n",
-        g.planned.word.c_str(), g.planned.word_index, g.planned.clip.c_str(), *g.frame_stroke_ms, g.sim_stroke_ms,
-        std::abs(*g.frame_stroke_ms - g.sim_stroke_ms), r.max_disagreement_ms);
-  }
-  if (r.video_failed()) {
-    for (const std::string& failure : r.report.video->failures) out += "FAIL video: " + failure + "\n";
-  }
-  if (r.comparison) {
-    for (const TimingFinding& f : r.comparison->findings) {
-      // The video's own failures are listed above.
-      if (f.kind != TimingFinding::Kind::kVideoFailed) out += "FAIL " + f.Describe() + "\n";
-    }
-  }
+  for (const CheckFinding& finding : CheckFindings(r)) out += "FAIL " + finding.message + "\n";
   if (r.pass()) return out + "result: PASS\n";
   std::string why;
   if (!r.outside_band.empty()) why = Printf("%zu outside the %s band", r.outside_band.size(), band.c_str());

@@ -41,6 +41,22 @@ struct CheckResult {
   }
 };
 
+// One reason a check failed: the line `gesture check` prints after "FAIL ", with what it is about as data.
+struct CheckFinding {
+  // "outside_band", "disagreement" (frame and simulated strokes too far apart), "video" (one of the delivered
+  // video's failures), or a golden finding's TimingFindingKindName ("moved", "appeared", ...).
+  std::string kind;
+  int gesture = -1;     // index into report.gestures for outside_band and disagreement; -1 otherwise
+  std::string word;     // "" for video findings and beats
+  int word_index = -1;  // -1 for video findings
+  std::string clip;     // the clip (a beat's joint); "" for video findings
+  std::string message;  // the line after "FAIL "
+};
+
+// Every finding of a check, in the order `gesture check` prints them: outside the band, witness disagreements,
+// video failures, golden findings. Empty when result.pass().
+std::vector<CheckFinding> CheckFindings(const CheckResult& result);
+
 // The input is `input/timing.json` when `input` is a folder. Throws the errors of report::ReadTimingReport
 // ("report.read", "report.input"), for the input and the golden, and "golden.params" for a bad tolerance or
 // disagreement limit (field tolerance_ms / max_disagreement_ms).

@@ -36,6 +36,21 @@ std::string TimingFinding::Describe() const {
   return who;
 }
 
+const char* TimingFindingKindName(TimingFinding::Kind kind) {
+  using Kind = TimingFinding::Kind;
+  switch (kind) {
+    case Kind::kMoved: return "moved";
+    case Kind::kAppeared: return "appeared";
+    case Kind::kVanished: return "vanished";
+    case Kind::kClipChanged: return "clip_changed";
+    case Kind::kVideoFailed: return "video_failed";
+    case Kind::kBeatAppeared: return "beat_appeared";
+    case Kind::kBeatVanished: return "beat_vanished";
+    case Kind::kBeatAmplitude: return "beat_amplitude";
+  }
+  return "moved";
+}
+
 // The beat layers (TimingReport::beats): a golden without beats accepts none; one with beats wants each within
 // the tolerance in time and amplitude.
 static void CompareBeats(const report::TimingReport& actual, const report::TimingReport& golden,

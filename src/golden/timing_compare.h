@@ -57,6 +57,10 @@ struct TimingFinding {
   std::string Describe() const;
 };
 
+// "moved", "appeared", "vanished", "clip_changed", "video_failed", "beat_appeared", "beat_vanished",
+// "beat_amplitude".
+const char* TimingFindingKindName(TimingFinding::Kind kind);
+
 struct TimingComparison {
   double tolerance_ms = 0.0;            // the tolerance used
   int matched = 0;                      // gestures found in both

@@ -152,6 +152,41 @@ TEST(CheckTest, SyncScoresShowTheirLiftOverChance) {
 
 // The delivered video's check: one line when it passed, and a failed one fails the check (exit 1) like a missed
 // stroke, each of its failures on a FAIL line.
+// The findings as data: what each is about and the line the report prints after "FAIL ", in its order.
+TEST(CheckTest, FindingsAreThePrintedFailLines) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  EXPECT_TRUE(CheckFindings(RunCheck({.input = WriteReport(dir, "ok.json", ThreeGestures())})).empty());
+  auto doc = ThreeGestures();
+  doc["gestures"][1]["frame_stroke_ms"] = 740.0;  // 40 ms from the simulation's 700.0
+  doc["gestures"][1]["frame_delta_ms"] = -260.0;
+  doc["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms against the golden
+  doc["gestures"][2]["delta_ms"] = -40.0;
+  doc["gestures"][2]["frame_stroke_ms"] = nullptr;
+  doc["gestures"][2]["frame_delta_ms"] = nullptr;
+  const CheckResult r = RunCheck({.input = WriteReport(dir, "t.json", doc),
+                                  .band = report::RequiredBand::kTight,
+                                  .golden = WriteReport(dir, "golden.json", ThreeGestures())});
+  const std::vector<CheckFinding> findings = CheckFindings(r);
+  ASSERT_EQ(findings.size(), 3u);
+  EXPECT_EQ(findings[0].kind, "outside_band");
+  EXPECT_EQ(findings[0].gesture, 1);
+  EXPECT_EQ(findings[0].word, "wave");
+  EXPECT_EQ(findings[0].word_index, 2);
+  EXPECT_EQ(findings[0].clip, "joy_mid");
+  EXPECT_EQ(findings[1].kind, "disagreement");
+  EXPECT_EQ(findings[1].gesture, 1);
+  EXPECT_EQ(findings[2].kind, "moved");
+  EXPECT_EQ(findings[2].gesture, -1);
+  EXPECT_EQ(findings[2].word_index, doc["gestures"][2]["word_index"].get<int>());
+  const std::string text = FormatCheck(r);
+  for (const CheckFinding& f : findings) {
+    EXPECT_NE(text.find("\nFAIL " + f.message + "\n"), std::string::npos) << f.message << "\n" << text;
+  }
+  EXPECT_NE(text.find(findings[0].message + "\nFAIL " + findings[1].message + "\nFAIL " + findings[2].message),
+            std::string::npos)
+      << text;
+}
+
 TEST(CheckTest, TheVideoCheckIsPrintedAndAFailureFails) {
   const std::string dir = gesture::testing::TempDir("golden_check");
   auto doc = ThreeGestures();
