@@ -385,9 +385,9 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   out.files.push_back("trajectory.csv");  // written by `streams` as the simulation ran
   stages.output += lap.Lap();
   // The same motion at the video rate for other tools: BVH (Blender, GENEA) and ROS 2 JointTrajectory JSON.
-  const interchange::JointMotion motion = streams.TakeVideoMotion();
-  write("trajectory.bvh", interchange::MotionToBvh(animation::LoadRobotKinematics(urdf), motion));
-  write("trajectory.json", interchange::MotionToJointTrajectory(motion).dump(1) + "\n");
+  out.motion = streams.TakeVideoMotion();
+  write("trajectory.bvh", interchange::MotionToBvh(animation::LoadRobotKinematics(urdf), out.motion));
+  write("trajectory.json", interchange::MotionToJointTrajectory(out.motion).dump(1) + "\n");
   // The review page and still are built from the files just written (docs/review-page.md).
   const review::ReviewFiles review_files = review::WriteReview(staging.path(), {.mapping = library.name()});
   out.files.insert(out.files.end(), review_files.names.begin(), review_files.names.end());

@@ -33,6 +33,7 @@
 #include "core/emotion.h"
 #include "core/types.h"
 #include "image/image.h"
+#include "interchange/joint_motion.h"
 #include "render/renderer.h"
 #include "speech/synthesizer.h"
 #include "speech/timings.h"
@@ -119,6 +120,8 @@ struct RenderOutputs {
   double audio_seconds = 0.0;   // the speech's duration
   StageSeconds stages;
   std::vector<std::string> files;  // file names written into output_dir, in writing order
+  // The joints' motion at the video rate (fps), as trajectory.bvh and trajectory.json hold it.
+  interchange::JointMotion motion;
   // One low-resolution frame per gesture (report.gestures order), taken at its measured stroke (the frame
   // stroke when frames were measured, else the simulated one); empty with video = false.
   std::vector<image::Image> stroke_frames;
