@@ -8,6 +8,7 @@ option(GESTURE_WITH_GL "Build the MuJoCo/OSMesa modules (sim, render, check)" ON
 option(GESTURE_WITH_TORCH "Build the libtorch trainer (src/train)" OFF)
 option(GESTURE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GESTURE_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+option(GESTURE_WITH_PYTHON "Build the Python module gesture (src/python) where pybind11 and Python's headers are found" ON)
 # Modules to leave out (e.g. "speech;predictor"), for working on one part while another is mid-change.
 set(GESTURE_SKIP_MODULES "" CACHE STRING "Semicolon-separated src/ modules not to build")
 
@@ -63,6 +64,29 @@ endif()
 if(GESTURE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+endif()
+
+# The Python module (docs/python.md): built where Python's headers (python3-dev) and pybind11 (pybind11-dev) are
+# found, like the torch trainer an optional layer on top, but on by default. Debian's interpreter unless told
+# otherwise (-DPython3_EXECUTABLE=...): setup.sh installs numpy and pytest for it, and a python3 earlier on PATH
+# (pyenv, conda) would have neither. The module links the static gesture_* libraries into a shared object, so
+# every object is then compiled position-independent.
+set(GESTURE_PYTHON_MODULE OFF)
+if(GESTURE_WITH_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the gesture module is built for")
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(GESTURE_PYTHON_MODULE ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "Python module: on (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "Python module: off (needs python3-dev and pybind11-dev; ./setup.sh installs them)")
+  endif()
 endif()
 
 # Eigen numerics (the predictor engine, the BERT encoder): OpenMP threads for Eigen's products where available,

@@ -8,12 +8,16 @@ set(GESTURE_MODULES
   core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics beats train
   bench
   sim render check pipeline regress mapping batch
-  cli)
+  cli python)
 # The modules that need MuJoCo/OSMesa, built only with GESTURE_WITH_GL; no other module may depend on one of them.
 set(GESTURE_GL_MODULES sim render check pipeline regress mapping batch)
 
 foreach(module IN LISTS GESTURE_MODULES)
   if(module IN_LIST GESTURE_GL_MODULES AND NOT GESTURE_WITH_GL)
+    continue()
+  endif()
+  # The Python module only where its build tools were found (CMakeLists.txt, GESTURE_PYTHON_MODULE).
+  if(module STREQUAL "python" AND NOT GESTURE_PYTHON_MODULE)
     continue()
   endif()
   if(NOT module IN_LIST GESTURE_SKIP_MODULES)

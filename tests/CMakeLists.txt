@@ -35,3 +35,7 @@ if(GESTURE_WITH_GL)
     endif()
   endforeach()
 endif()
+# The Python module's pytest suite (tests/python), where the module is built.
+if(GESTURE_PYTHON_MODULE AND NOT "python" IN_LIST GESTURE_SKIP_MODULES)
+  add_subdirectory(python)
+endif()
