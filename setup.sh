@@ -30,6 +30,8 @@ PACKAGES=(
   libpng-dev libstb-dev                         # PNG snapshots and contact sheets
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
   chromium                                      # headless browser test of review.html (ctest label browser); ~105 s to install
+  python3-dev pybind11-dev                      # the Python module gesture (docs/python.md)
+  python3-numpy python3-pytest                  # its numpy arrays and its pytest suite (ctest label python)
 )
 # Only for `asan` and `fuzz` (docs/reliability.md): clang 14 with its sanitizer/libFuzzer runtimes and OpenMP.
 SANITIZER_PACKAGES=(clang libclang-rt-14-dev libomp-dev)
