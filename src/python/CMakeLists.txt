@@ -14,11 +14,12 @@ target_compile_definitions(gesture_python PRIVATE GESTURE_VERSION="${PROJECT_VER
 if(GESTURE_WITH_GL)
   target_compile_definitions(gesture_python PRIVATE GESTURE_HAVE_RENDER)
 endif()
-target_link_libraries(gesture_python PRIVATE pybind11::module gesture_core gesture_report gesture_golden
-                      gesture_text gesture_predictor gesture_speech gesture_animation gesture_schedule
-                      nlohmann_json::nlohmann_json)
+# PUBLIC: what python_util.h includes (the layering check reads a header's includes as its target's interface).
+target_link_libraries(gesture_python PUBLIC gesture_core nlohmann_json::nlohmann_json)
+target_link_libraries(gesture_python PRIVATE pybind11::module gesture_report gesture_golden gesture_text
+                      gesture_predictor gesture_speech gesture_animation gesture_schedule)
 # The render bindings only where the GL modules were built.
-foreach(library interchange pipeline)
+foreach(library interchange render pipeline)
   target_link_libraries(gesture_python PRIVATE $<TARGET_NAME_IF_EXISTS:gesture_${library}>)
 endforeach()
 # Named gesture.<python's extension suffix>; only the module's init function is exported, and the static

@@ -167,7 +167,8 @@ TEST(CheckTest, FindingsAreThePrintedFailLines) {
                                   .band = report::RequiredBand::kTight,
                                   .golden = WriteReport(dir, "golden.json", ThreeGestures())});
   const std::vector<CheckFinding> findings = CheckFindings(r);
-  ASSERT_EQ(findings.size(), 3u);
+  // wave: lenient, its witnesses apart, its frame stroke moved against the golden; the third: its sim stroke moved
+  ASSERT_EQ(findings.size(), 4u);
   EXPECT_EQ(findings[0].kind, "outside_band");
   EXPECT_EQ(findings[0].gesture, 1);
   EXPECT_EQ(findings[0].word, "wave");
@@ -177,14 +178,15 @@ TEST(CheckTest, FindingsAreThePrintedFailLines) {
   EXPECT_EQ(findings[1].gesture, 1);
   EXPECT_EQ(findings[2].kind, "moved");
   EXPECT_EQ(findings[2].gesture, -1);
-  EXPECT_EQ(findings[2].word_index, doc["gestures"][2]["word_index"].get<int>());
+  EXPECT_EQ(findings[2].word, "wave");
+  EXPECT_NE(findings[2].message.find("frame_stroke_ms moved +35.0 ms"), std::string::npos) << findings[2].message;
+  EXPECT_EQ(findings[3].kind, "moved");
+  EXPECT_EQ(findings[3].word_index, doc["gestures"][2]["word_index"].get<int>());
+  EXPECT_NE(findings[3].message.find("sim_stroke_ms moved +40.0 ms"), std::string::npos) << findings[3].message;
   const std::string text = FormatCheck(r);
-  for (const CheckFinding& f : findings) {
-    EXPECT_NE(text.find("\nFAIL " + f.message + "\n"), std::string::npos) << f.message << "\n" << text;
-  }
-  EXPECT_NE(text.find(findings[0].message + "\nFAIL " + findings[1].message + "\nFAIL " + findings[2].message),
-            std::string::npos)
-      << text;
+  std::string lines;
+  for (const CheckFinding& f : findings) lines += "FAIL " + f.message + "\n";
+  EXPECT_NE(text.find("\n" + lines), std::string::npos) << text;
 }
 
 TEST(CheckTest, TheVideoCheckIsPrintedAndAFailureFails) {
