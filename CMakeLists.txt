@@ -72,7 +72,10 @@ endif()
 # (pyenv, conda) would have neither. The module links the static gesture_* libraries into a shared object, so
 # every object is then compiled position-independent.
 set(GESTURE_PYTHON_MODULE OFF)
-if(GESTURE_WITH_PYTHON)
+if(GESTURE_WITH_PYTHON AND (GESTURE_SANITIZE OR GESTURE_FUZZ))
+  # A module built with ASan cannot be loaded into an interpreter that was not started with its runtime.
+  message(STATUS "Python module: off (sanitizer builds)")
+elseif(GESTURE_WITH_PYTHON)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the gesture module is built for")
   endif()
