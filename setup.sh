@@ -31,6 +31,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
   chromium                                      # headless browser tests of review.html and the studio (ctest label browser); ~105 s to install
   libcpp-httplib-dev                            # the HTTP server of `gesture studio`
+  python3-dev pybind11-dev                      # the Python module gesture (docs/python.md)
+  python3-numpy python3-pytest                  # its numpy arrays and its pytest suite (ctest label python)
 )
 # Only for `asan` and `fuzz` (docs/reliability.md): clang 14 with its sanitizer/libFuzzer runtimes and OpenMP.
 SANITIZER_PACKAGES=(clang libclang-rt-14-dev libomp-dev)

@@ -152,6 +152,43 @@ TEST(CheckTest, SyncScoresShowTheirLiftOverChance) {
 
 // The delivered video's check: one line when it passed, and a failed one fails the check (exit 1) like a missed
 // stroke, each of its failures on a FAIL line.
+// The findings as data: what each is about and the line the report prints after "FAIL ", in its order.
+TEST(CheckTest, FindingsAreThePrintedFailLines) {
+  const std::string dir = gesture::testing::TempDir("golden_check");
+  EXPECT_TRUE(CheckFindings(RunCheck({.input = WriteReport(dir, "ok.json", ThreeGestures())})).empty());
+  auto doc = ThreeGestures();
+  doc["gestures"][1]["frame_stroke_ms"] = 740.0;  // 40 ms from the simulation's 700.0
+  doc["gestures"][1]["frame_delta_ms"] = -260.0;
+  doc["gestures"][2]["sim_stroke_ms"] = 1960.0;  // +40 ms against the golden
+  doc["gestures"][2]["delta_ms"] = -40.0;
+  doc["gestures"][2]["frame_stroke_ms"] = nullptr;
+  doc["gestures"][2]["frame_delta_ms"] = nullptr;
+  const CheckResult r = RunCheck({.input = WriteReport(dir, "t.json", doc),
+                                  .band = report::RequiredBand::kTight,
+                                  .golden = WriteReport(dir, "golden.json", ThreeGestures())});
+  const std::vector<CheckFinding> findings = CheckFindings(r);
+  // wave: lenient, its witnesses apart, its frame stroke moved against the golden; the third: its sim stroke moved
+  ASSERT_EQ(findings.size(), 4u);
+  EXPECT_EQ(findings[0].kind, "outside_band");
+  EXPECT_EQ(findings[0].gesture, 1);
+  EXPECT_EQ(findings[0].word, "wave");
+  EXPECT_EQ(findings[0].word_index, 2);
+  EXPECT_EQ(findings[0].clip, "joy_mid");
+  EXPECT_EQ(findings[1].kind, "disagreement");
+  EXPECT_EQ(findings[1].gesture, 1);
+  EXPECT_EQ(findings[2].kind, "moved");
+  EXPECT_EQ(findings[2].gesture, -1);
+  EXPECT_EQ(findings[2].word, "wave");
+  EXPECT_NE(findings[2].message.find("frame_stroke_ms moved +35.0 ms"), std::string::npos) << findings[2].message;
+  EXPECT_EQ(findings[3].kind, "moved");
+  EXPECT_EQ(findings[3].word_index, doc["gestures"][2]["word_index"].get<int>());
+  EXPECT_NE(findings[3].message.find("sim_stroke_ms moved +40.0 ms"), std::string::npos) << findings[3].message;
+  const std::string text = FormatCheck(r);
+  std::string lines;
+  for (const CheckFinding& f : findings) lines += "FAIL " + f.message + "\n";
+  EXPECT_NE(text.find("\n" + lines), std::string::npos) << text;
+}
+
 TEST(CheckTest, TheVideoCheckIsPrintedAndAFailureFails) {
   const std::string dir = gesture::testing::TempDir("golden_check");
   auto doc = ThreeGestures();
