@@ -12,6 +12,7 @@
 #include "core/json_util.h"
 #include "core/paths.h"
 #include "pipeline/render_job.h"
+#include "pipeline/render_resources.h"
 #include "python/python_util.h"
 #include "render/renderer.h"
 #include "report/timing_report.h"
@@ -129,7 +130,15 @@ pipeline::RenderJob ToJob(RenderArgs args) {
   return job;
 }
 
+// One scene, library, predictor and lag calibration for every render of the interpreter (a sweep over emotions
+// in a notebook loads them once); reloaded when their files change, outputs as without it (RenderResources).
+const std::shared_ptr<pipeline::RenderResources>& SharedResources() {
+  static const auto resources = std::make_shared<pipeline::RenderResources>();
+  return resources;
+}
+
 Render RunRender(pipeline::RenderJob job, bool owns_folder) {
+  job.resources = SharedResources();
   JobResult result;
   try {
     result = RunWithoutGil([&] {

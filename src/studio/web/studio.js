@@ -142,6 +142,12 @@ async function showRender(record) {
   $('offsets').tBodies[0].innerHTML = rows.join('');
   $('offsets').dataset.renderId = record.id;
   const timeline = await api('GET', `${base}timeline.json`).catch(() => ({ dropped: [] }));
+  // Gestures whose clip the mapping lists under another emotion or bin than it was authored for.
+  for (const g of timeline.gestures || []) {
+    if (!g.authored_for) continue;
+    const cell = $('offsets').querySelector(`tr[data-word-index="${g.word_index}"] td:nth-child(2)`);
+    if (cell) cell.textContent += ` (authored for ${g.authored_for.emotion}/${g.authored_for.bin})`;
+  }
   $('dropped').tBodies[0].innerHTML = (timeline.dropped || []).map((d) =>
     `<tr><td class="text">${esc(d.word)}</td><td class="text">${esc(d.clip)}</td>` +
     `<td class="text">${esc(d.reason)}</td></tr>`).join('') || '<tr><td class="text" colspan="3">none</td></tr>';
@@ -202,8 +208,11 @@ async function loadMapping() {
     const mapping = await api('GET', '/api/mapping?mapping=' + encodeURIComponent($('mapping').value.trim()));
     const select = $('clip-name');
     const current = select.value;
+    // A clip listed in a slot its metadata does not name is a remap (lint warns; it plays where it is listed).
+    const remapped = (c) => c.authored_for && c.slots.some((slot) => slot !== c.authored_for);
     select.innerHTML = mapping.clips.map((c) => `<option value="${esc(c.name)}">${esc(c.name)}` +
-      `${c.slots.length ? ' (' + esc(c.slots.join(', ')) + ')' : ''}</option>`).join('');
+      `${c.slots.length ? ' (' + esc(c.slots.join(', ')) + ')' : ''}` +
+      `${remapped(c) ? ' – authored for ' + esc(c.authored_for) : ''}</option>`).join('');
     if (current) select.value = current;
     if (!select.value && mapping.clips.length) select.value = mapping.clips[0].name;
     await loadClip();
