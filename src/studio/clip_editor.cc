@@ -60,8 +60,7 @@ json MappingForEditor(const animation::Library& library) {
           {"slots", slots},         {"idle", library.idle() ? library.idle()->name() : ""}, {"clips", clips}};
 }
 
-json ClipForEditor(const animation::Library& library, const std::string& name, double sample_hz) {
-  const animation::Clip& clip = *RequireClip(library, name);
+json ClipCurves(const animation::Clip& clip, const animation::RobotLimits& robot, double sample_hz) {
   const int samples = std::max(2, static_cast<int>(std::ceil(clip.duration_s() * sample_hz)) + 1);
   json times = json::array();
   for (int i = 0; i < samples; ++i) times.push_back(clip.duration_s() * i / (samples - 1));
@@ -73,7 +72,7 @@ json ClipForEditor(const animation::Library& library, const std::string& name, d
     json curve = json::array();
     for (const json& t : times) curve.push_back(track.ValueAt(t.get<double>()));
     json t = {{"joint", track.joint}, {"keys", keys}, {"curve", curve}};
-    if (const animation::JointLimit* limit = library.robot().Find(track.joint); limit && std::isfinite(limit->lower)) {
+    if (const animation::JointLimit* limit = robot.Find(track.joint); limit && std::isfinite(limit->lower)) {
       t["lower"] = limit->lower;
       t["upper"] = limit->upper;
     }
@@ -81,13 +80,19 @@ json ClipForEditor(const animation::Library& library, const std::string& name, d
   }
   const animation::SyncPoints& s = clip.sync();
   return {{"name", clip.name()},
-          {"file", DataRelativePath(clip.source())},
           {"duration_s", clip.duration_s()},
           {"stroke_joint", clip.stroke_joint()},
           {"sync", {{"start", s.start}, {"ready", s.ready}, {"stroke", s.stroke}, {"relax", s.relax}, {"end", s.end}}},
-          {"document", json::parse(ReadFile(clip.source()))},
           {"tracks", tracks},
           {"sample_times", times}};
+}
+
+json ClipForEditor(const animation::Library& library, const std::string& name, double sample_hz) {
+  const animation::Clip& clip = *RequireClip(library, name);
+  json out = ClipCurves(clip, library.robot(), sample_hz);
+  out["file"] = DataRelativePath(clip.source());
+  out["document"] = json::parse(ReadFile(clip.source()));
+  return out;
 }
 
 ClipRejected::ClipRejected(const std::string& clip, std::vector<Error> issues)
@@ -96,28 +101,34 @@ ClipRejected::ClipRejected(const std::string& clip, std::vector<Error> issues)
                                        (issues.empty() ? "" : " (first: " + issues.front().message() + ")")),
       issues_(std::move(issues)) {}
 
-SavedClip SaveEditedClip(const animation::Library& library, const std::string& name, const json& document,
-                         const ClipSaveParams& params, const PathPolicy& paths) {
+EditedClip CheckEditedClip(const animation::Library& library, const std::string& name, const json& document,
+                           const ClipSaveParams& params) {
   const animation::Clip& original = *RequireClip(library, name);
-  const std::string file = paths.Resolve(original.source(), "file");
   json edited = document;
   if (!edited.is_object()) throw Error("studio.request", "expected the clip file as a JSON object", {.field = "clip"});
   if (!edited.contains("name") || edited["name"] != name)
     throw Error("studio.clip", "the edited clip must keep its name '" + name + "' (the mapping lists it by name)",
                 {.field = "clip.name"});
-  animation::Clip clip = animation::ParseClip(edited, file);
+  animation::Clip clip = animation::ParseClip(edited, original.source());
   if (params.stroke_follows_peak) {
     const int stroke_track = clip.TrackIndex(clip.stroke_joint());
     if (stroke_track >= 0) {
       const double peak = std::round(animation::PeakDisplacementTime(clip.tracks()[stroke_track]) * 1000.0) / 1000.0;
       edited["sync"]["stroke"] = peak;
-      clip = animation::ParseClip(edited, file);  // checks the sync points' order again
+      clip = animation::ParseClip(edited, original.source());  // checks the sync points' order again
     }
   }
   std::vector<Error> issues = animation::ValidateClip(clip, library.robot());
-  if (!issues.empty()) throw ClipRejected(name, std::move(issues));
-  WriteFileAtomic(file, animation::ClipFileText(clip));
-  return {.file = file, .clip = std::move(clip)};
+  return {.clip = std::move(clip), .issues = std::move(issues)};
+}
+
+SavedClip SaveEditedClip(const animation::Library& library, const std::string& name, const json& document,
+                         const ClipSaveParams& params, const PathPolicy& paths) {
+  const std::string file = paths.Resolve(RequireClip(library, name)->source(), "file");
+  EditedClip edit = CheckEditedClip(library, name, document, params);
+  if (!edit.issues.empty()) throw ClipRejected(name, std::move(edit.issues));
+  WriteFileAtomic(file, animation::ClipFileText(edit.clip));
+  return {.file = file, .clip = std::move(edit.clip)};
 }
 
 }  // namespace gesture::studio

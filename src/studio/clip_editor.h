@@ -21,9 +21,13 @@ namespace gesture::studio {
 //  "clips": [{"name", "file", "slots": ["joy/mid", ...], "authored_for": "joy/mid"}]}
 nlohmann::json MappingForEditor(const animation::Library& library);
 
-// {"name", "file", "duration_s", "stroke_joint", "sync": {...}, "document": <the clip file's JSON>,
-//  "tracks": [{"joint", "lower", "upper", "keys": [[t, v], ...], "curve": [v at each sample_times]}],
-//  "sample_times": [...]}. Throws Error "studio.clip" (404) for a name the mapping does not list.
+// {"name", "duration_s", "stroke_joint", "sync": {...}, "tracks": [{"joint", "lower", "upper",
+//  "keys": [[t, v, interpolation], ...], "curve": [v at each sample_times]}], "sample_times": [...]}: the clip as the
+// player samples it (Track::ValueAt), with the robot's limits of each joint.
+nlohmann::json ClipCurves(const animation::Clip& clip, const animation::RobotLimits& robot, double sample_hz = 100.0);
+
+// ClipCurves of a clip of the mapping, with "file" and "document" (the clip file's JSON). Throws Error
+// "studio.clip" (404) for a name the mapping does not list.
 nlohmann::json ClipForEditor(const animation::Library& library, const std::string& name, double sample_hz = 100.0);
 
 struct ClipSaveParams {
@@ -42,14 +46,25 @@ class ClipRejected : public Error {
   std::vector<Error> issues_;
 };
 
+// An edited clip, parsed (and its stroke sync moved to the peak when asked), with what lint's rules say of it.
+struct EditedClip {
+  animation::Clip clip;
+  std::vector<Error> issues;  // animation::ValidateClip against the mapping's URDF; empty: it may be saved
+};
+
+// Checks an edit without writing anything (the page's live preview). Throws Error "studio.clip" (unknown clip, a
+// different "name"), "studio.request" (not an object) and the clip.* parse errors.
+EditedClip CheckEditedClip(const animation::Library& library, const std::string& name, const nlohmann::json& document,
+                           const ClipSaveParams& params);
+
 struct SavedClip {
   std::string file;  // the clip file written (canonical path)
   animation::Clip clip;
 };
 
-// `document` is the edited clip file (JSON). Throws Error "studio.clip" (unknown clip; a different "name"),
-// "studio.path" (the clip file outside the roots), the clip.* parse errors (as Error, 400) and ClipRejected
-// (422). Nothing is written unless every check passes.
+// `document` is the edited clip file (JSON). Throws what CheckEditedClip throws, Error "studio.path" (the clip
+// file outside the roots) and ClipRejected (422) when lint's rules refuse it. Nothing is written unless every
+// check passes.
 SavedClip SaveEditedClip(const animation::Library& library, const std::string& name, const nlohmann::json& document,
                          const ClipSaveParams& params, const PathPolicy& paths);
 

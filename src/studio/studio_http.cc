@@ -28,17 +28,19 @@ void SendError(httplib::Response& res, int status, const std::string& id, const 
   res.set_content(ClientJson({{"error", error}}) + "\n", "application/json");
 }
 
+json IssuesJson(const std::vector<Error>& issues) {
+  json out = json::array();
+  for (const Error& issue : issues)
+    out.push_back({{"id", "gesture." + issue.id()}, {"field", issue.where().field}, {"message", issue.message()}});
+  return out;
+}
+
 void SendError(httplib::Response& res, const Error& e) {
   json error = {{"id", "gesture." + e.id()}, {"message", e.message()}};
   if (!e.where().field.empty()) error["field"] = e.where().field;
   if (!e.where().file.empty()) error["file"] = e.where().file;
   if (e.where().line > 0) error["line"] = e.where().line;
-  if (const auto* rejected = dynamic_cast<const ClipRejected*>(&e)) {
-    json issues = json::array();
-    for (const Error& issue : rejected->issues())
-      issues.push_back({{"id", "gesture." + issue.id()}, {"field", issue.where().field}, {"message", issue.message()}});
-    error["issues"] = issues;
-  }
+  if (const auto* rejected = dynamic_cast<const ClipRejected*>(&e)) error["issues"] = IssuesJson(rejected->issues());
   res.status = HttpStatusFor(e.id());
   res.set_content(ClientJson({{"error", error}}) + "\n", "application/json");
 }
@@ -135,7 +137,15 @@ void PostRender(const RouteContext& c, const httplib::Request& req, httplib::Res
   SendJson(res, 202, {{"id", *id}, {"status_url", "/api/render/" + std::to_string(*id)}});
 }
 
-void PutClip(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {
+// The body of PUT /api/clip and POST /api/clip/preview: {name, clip, mapping?, stroke_follows_peak?}.
+struct ClipEdit {
+  std::shared_ptr<const animation::Library> library;
+  std::string name;
+  json clip;
+  ClipSaveParams params;
+};
+
+ClipEdit ParseClipEdit(const RouteContext& c, const httplib::Request& req) {
   const json body = ParseBody(req);
   if (!body.is_object() || !body.contains("name") || !body["name"].is_string() || !body.contains("clip"))
     throw Error("studio.request", "expected {\"name\": CLIP, \"clip\": {...}, \"mapping\"?: PATH}", {.field = "name"});
@@ -146,12 +156,27 @@ void PutClip(const RouteContext& c, const httplib::Request& req, httplib::Respon
     throw Error("studio.request", "expected the mapping's path as a string", {.field = "mapping"});
   if (body.contains("stroke_follows_peak") && !body["stroke_follows_peak"].is_boolean())
     throw Error("studio.request", "expected true or false", {.field = "stroke_follows_peak"});
-  const std::shared_ptr<const animation::Library> library = c.load_mapping(body.value("mapping", std::string()));
-  const bool follow = body.value("stroke_follows_peak", false);
-  const std::string name = body["name"];
-  const SavedClip saved = SaveEditedClip(*library, name, body["clip"], {.stroke_follows_peak = follow}, c.paths);
-  c.hub.Publish("clip_saved", {{"name", name}, {"file", saved.file}});
-  SendJson(res, 200, {{"saved", name}, {"file", saved.file}, {"sync", {{"stroke", saved.clip.sync().stroke}}}});
+  return {.library = c.load_mapping(body.value("mapping", std::string())),
+          .name = body["name"],
+          .clip = body["clip"],
+          .params = {.stroke_follows_peak = body.value("stroke_follows_peak", false)}};
+}
+
+void PutClip(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {
+  const ClipEdit edit = ParseClipEdit(c, req);
+  const SavedClip saved = SaveEditedClip(*edit.library, edit.name, edit.clip, edit.params, c.paths);
+  c.hub.Publish("clip_saved", {{"name", edit.name}, {"file", saved.file}});
+  SendJson(res, 200, {{"saved", edit.name}, {"file", saved.file}, {"sync", {{"stroke", saved.clip.sync().stroke}}}});
+}
+
+// What a save would check, without writing: the edited clip's curves as the player samples them and lint's issues.
+void PreviewClip(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {
+  const ClipEdit edit = ParseClipEdit(c, req);
+  const EditedClip checked = CheckEditedClip(*edit.library, edit.name, edit.clip, edit.params);
+  json out = ClipCurves(checked.clip, edit.library->robot());
+  out["issues"] = IssuesJson(checked.issues);
+  out["valid"] = checked.issues.empty();
+  SendJson(res, 200, out);
 }
 
 void StreamEvents(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {
@@ -285,9 +310,12 @@ void RegisterRoutes(httplib::Server& http, const RouteContext& context) {
   });
   http.Put("/api/clip",
            [&c](const httplib::Request& req, httplib::Response& res) { Guarded(res, [&] { PutClip(c, req, res); }); });
+  http.Post("/api/clip/preview", [&c](const httplib::Request& req, httplib::Response& res) {
+    Guarded(res, [&] { PreviewClip(c, req, res); });
+  });
   const auto not_allowed = [](const httplib::Request& req, httplib::Response& res) {
     SendError(res, 405, "studio.method",
-              req.method + " is not used by the studio (GET, POST /api/render, PUT /api/clip)");
+              req.method + " is not used by the studio (GET, POST /api/render and /api/clip/preview, PUT /api/clip)");
   };
   http.Delete(".*", not_allowed);
   http.Patch(".*", not_allowed);

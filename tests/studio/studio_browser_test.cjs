@@ -3,7 +3,8 @@
 // free port of 127.0.0.1 with a copy of the shipped mapping, then:
 //   1. types a sentence, renders, and waits until the video has loaded;
 //   2. reads the offsets table (the forced joy_high gesture on "tiny" lands in the tight band);
-//   3. opens the clip panel, moves joy_high's stroke keys 50 ms later, saves;
+//   3. opens the clip panel; an edit beyond a joint limit is flagged by the live lint check; moves joy_high's
+//      stroke keys 50 ms later, waits for the check to pass, saves;
 //   4. waits for the page to show the re-render the save caused, and checks that its timing changed as the
 //      sync points say it must: the clip starts about 50 ms earlier, the stroke stays in the tight band.
 // Usage: node studio_browser_test.cjs GESTURE_BINARY SOURCE_ROOT   (env STUDIO_SCREENSHOT=FILE keeps a screenshot)
@@ -101,10 +102,20 @@ let step = 'starting';
     await page.selectOption('#clip-name', 'joy_high');
     await page.waitForFunction(() => window.studio.clip && window.studio.clip.name === 'joy_high');
     await page.selectOption('#track', { label: 'neck_pitch' });
+    // An edit beyond the joint's limit: the live check says lint would refuse it (nothing is written).
+    const original = await page.inputValue('#keys input[data-key="2"][data-field="value"]');
+    await page.fill('#keys input[data-key="2"][data-field="value"]', '3');
+    await page.dispatchEvent('#keys input[data-key="2"][data-field="value"]', 'change');
+    await page.waitForFunction(() => document.getElementById('clip-message').textContent.includes('lint would refuse'),
+      null, { timeout: 15000 });
+    await page.fill('#keys input[data-key="2"][data-field="value"]', original);
+    await page.dispatchEvent('#keys input[data-key="2"][data-field="value"]', 'change');
     await page.fill('#keys input[data-key="2"][data-field="time_s"]', '0.45');
     await page.fill('#keys input[data-key="3"][data-field="time_s"]', '0.65');
     await page.dispatchEvent('#keys input[data-key="3"][data-field="time_s"]', 'change');
     await page.dispatchEvent('#keys input[data-key="2"][data-field="time_s"]', 'change');
+    await page.waitForFunction(() => document.getElementById('clip-message').textContent.includes('lint: no problems'),
+      null, { timeout: 15000 });
     const saveClicked = Date.now();
     await page.click('#save-clip');
     await page.waitForFunction(() => document.getElementById('clip-message').dataset.saved === 'joy_high', null,

@@ -224,6 +224,17 @@ TEST_F(StudioServerTest, ASavedClipRendersTheLastSentenceAgainAndTheEventStreamS
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // connected before the save
 
   json clip = json::parse(client_->Get("/api/clip?name=joy_high")->body)["document"];
+  // A preview checks an edit without writing it: beyond the limit, lint's issues; the file stays as it was.
+  json too_far = clip;
+  too_far["tracks"][0]["keys"][2]["value"] = 3.0;
+  httplib::Result preview =
+      client_->Post("/api/clip/preview", json{{"name", "joy_high"}, {"clip", too_far}}.dump(), "application/json");
+  ASSERT_EQ(preview->status, 200) << preview->body;
+  const json checked = json::parse(preview->body);
+  EXPECT_FALSE(checked["valid"]);
+  EXPECT_EQ(checked["issues"][0]["id"], "gesture.clip.position_limit");
+  EXPECT_DOUBLE_EQ(checked["tracks"][0]["keys"][2][1].get<double>(), 3.0);
+  EXPECT_EQ(json::parse(client_->Get("/api/clip?name=joy_high")->body)["document"], clip);
   clip["tracks"][0]["keys"][2]["time_s"] = 0.45;  // the neck's stroke 50 ms later in the clip
   clip["tracks"][0]["keys"][3]["time_s"] = 0.65;
   httplib::Result saved = client_->Put("/api/clip",

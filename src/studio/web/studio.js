@@ -265,6 +265,8 @@ function draw() {
   const span = hi - lo; lo -= span * 0.1; hi += span * 0.1;
   const x = (t) => pad + (W - 2 * pad) * t / clip.duration_s;
   const y = (v) => H - pad - (H - 2 * pad) * (v - lo) / (hi - lo);
+  state.view = { x, y, t: (px) => (px - pad) / (W - 2 * pad) * clip.duration_s,
+                 v: (py) => lo + (H - pad - py) / (H - 2 * pad) * (hi - lo) };
   ctx.strokeStyle = '#d0d5dd'; ctx.beginPath(); ctx.moveTo(pad, y(0)); ctx.lineTo(W - pad, y(0)); ctx.stroke();
   ctx.font = '11px system-ui';
   for (const [name, t] of Object.entries(clip.sync)) {
@@ -299,6 +301,8 @@ function draw() {
 }
 
 async function saveClip() {
+  clearTimeout(schedulePreview.timer);              // the save checks the same, and a late preview must not
+  preview.requests = (preview.requests || 0) + 1;  // overwrite its message
   $('clip-message').textContent = 'saving…';
   try {
     const answer = await api('PUT', '/api/clip', {
@@ -338,7 +342,68 @@ $('keys').addEventListener('change', (e) => {
   if (!Number.isFinite(value)) { input.value = ''; return; }
   state.edited.tracks[Number($('track').value)].keys[Number(input.dataset.key)][input.dataset.field] = value;
   draw();
+  schedulePreview();
 });
+$('follow-peak').addEventListener('change', schedulePreview);
+
+// Dragging a key of the selected joint on the curves (time and value; times stay between the neighbours).
+const curves = $('curves');
+function canvasPoint(e) {
+  const r = curves.getBoundingClientRect();
+  return { px: (e.clientX - r.left) * curves.width / r.width, py: (e.clientY - r.top) * curves.height / r.height };
+}
+curves.addEventListener('mousedown', (e) => {
+  if (!state.view || !state.edited) return;
+  const { px, py } = canvasPoint(e);
+  const keys = state.edited.tracks[Number($('track').value)].keys;
+  let best = -1, bestDist = 10;
+  keys.forEach((k, j) => {
+    const d = Math.hypot(state.view.x(k.time_s) - px, state.view.y(k.value) - py);
+    if (d < bestDist) { best = j; bestDist = d; }
+  });
+  if (best >= 0) state.drag = { key: best };
+});
+window.addEventListener('mousemove', (e) => {
+  if (!state.drag) return;
+  const { px, py } = canvasPoint(e);
+  const keys = state.edited.tracks[Number($('track').value)].keys;
+  const j = state.drag.key;
+  const k = keys[j];
+  if (j > 0 && j < keys.length - 1) {
+    const t = Math.round(state.view.t(px) * 1000) / 1000;
+    k.time_s = Math.min(keys[j + 1].time_s - 0.001, Math.max(keys[j - 1].time_s + 0.001, t));
+  }
+  k.value = Math.round(state.view.v(py) * 10000) / 10000;
+  fillKeys();
+  draw();
+  schedulePreview();
+});
+window.addEventListener('mouseup', () => { state.drag = null; });
+
+// What lint would say of the edit, and its curves as the player samples them, before anything is written.
+function schedulePreview() {
+  clearTimeout(schedulePreview.timer);
+  schedulePreview.timer = setTimeout(preview, 150);
+}
+async function preview() {
+  if (!state.clip) return;
+  const request = (preview.requests = (preview.requests || 0) + 1);
+  try {
+    const answer = await api('POST', '/api/clip/preview', {
+      name: state.clip.name, mapping: $('mapping').value.trim(), clip: state.edited,
+      stroke_follows_peak: $('follow-peak').checked,
+    });
+    if (request !== preview.requests) return;
+    Object.assign(state.clip, { tracks: answer.tracks, sync: answer.sync, sample_times: answer.sample_times });
+    draw();
+    $('clip-message').innerHTML = answer.valid ? '<span class="pass">lint: no problems</span> – Save writes it' :
+      '<span class="fail">lint would refuse this:</span><ul>' +
+      answer.issues.map((i) => `<li>${esc(i.field)}: ${esc(i.message)}</li>`).join('') + '</ul>';
+    delete $('clip-message').dataset.saved;
+  } catch (e) {
+    if (request === preview.requests) $('clip-message').innerHTML = `<span class="error">${esc(e.message)}</span>`;
+  }
+}
 $('save-clip').addEventListener('click', saveClip);
 $('revert-clip').addEventListener('click', loadClip);
 $('mapping').addEventListener('change', () => { state.clip = null; if ($('clip-tab').classList.contains('active')) loadMapping(); });
