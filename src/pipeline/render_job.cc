@@ -268,16 +268,12 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   // The pixel witness's calibration (check/pixel_pose.h) renders there too: the rest pose and the stroke pose of
   // every clip the schedule can choose, each with its joints probed.
   const int thumbnail_factor = ThumbnailFactor(job);
-  std::shared_ptr<const check::PixelWitness> pixel_witness;
-  std::future<std::unique_ptr<render::Renderer>> renderer_ready;
+  // With job.resources the renderer may be a pooled one (warmed up before) and the witness a cached one.
+  std::future<WarmRenderer> renderer_ready;
   if (job.video) {
-    const std::vector<animation::ClipPtr> clips = JobClips(library, job.emotion, prepared.overrides);
-    renderer_ready = std::async(std::launch::async, [&model, &job, &pixel_witness, clips, thumbnail_factor] {
-      auto renderer = std::make_unique<render::Renderer>(model, job.render);
-      pixel_witness = std::make_shared<const check::PixelWitness>(check::CalibratePixelWitness(
-          model, clips, [&](sim::SimState& state) { return renderer->RenderLabels(state, thumbnail_factor); }));
-      renderer->WarmUpAndRelease();
-      return renderer;
+    renderer_ready = std::async(std::launch::async, [&shared_model, &job, thumbnail_factor,
+                                                     clips = JobClips(library, job.emotion, prepared.overrides)] {
+      return JobRenderer(job, shared_model, clips, thumbnail_factor);
     });
   }
   stages.setup += lap.Lap();
@@ -323,13 +319,15 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   }
   playback.progress = job.progress;
   playback.encoding = render::EncodingOf(job.render.quality);
-  std::unique_ptr<render::Renderer> renderer;
+  // Ends on this thread, the one that renders with it (RendererLease).
+  WarmRenderer renderer;
   if (renderer_ready.valid()) {
     stages.schedule += lap.Lap();
     renderer = renderer_ready.get();
-    playback.renderer = renderer.get();
+    playback.renderer = renderer.renderer.get();
     stages.setup += lap.Lap();
   }
+  const std::shared_ptr<const check::PixelWitness>& pixel_witness = renderer.pixel_witness;
   // Nothing that grows with the clip is kept (docs/rendering.md, "Memory"): the strokes are measured as the
   // playback runs, and the trajectory is written and resampled step by step.
   playback.record_trajectory = false;

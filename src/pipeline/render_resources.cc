@@ -55,6 +55,9 @@ std::string BeatKey(const animation::BeatStyle& style, const check::BeatLagParam
 std::string DefaultIndexPath() { return DataPath("animations/library.json"); }
 std::string DefaultUrdfPath() { return RobotUrdfPath(DataPath("robots/haru")); }
 
+// Pixel witnesses kept per scene: a studio session edits clips, each edit a new witness.
+constexpr size_t kMaxWitnesses = 8;
+
 bool IsBaselineSpec(const std::string& resolved) { return resolved == "baseline" || resolved == "lexical"; }
 
 // The files a resolved predictor spec reads that say whether it changed (not the word vectors a config names:
@@ -80,11 +83,13 @@ std::vector<WordPrediction> SharedPredictor::Predict(std::string_view text, Emot
 }
 
 int RenderResourcesStats::hits() const {
-  return models.hits + libraries.hits + predictors.hits + clip_lags.hits + beat_lags.hits;
+  return models.hits + libraries.hits + predictors.hits + clip_lags.hits + beat_lags.hits + renderers.hits +
+         pixel_witnesses.hits;
 }
 
 int RenderResourcesStats::misses() const {
-  return models.misses + libraries.misses + predictors.misses + clip_lags.misses + beat_lags.misses;
+  return models.misses + libraries.misses + predictors.misses + clip_lags.misses + beat_lags.misses + renderers.misses +
+         pixel_witnesses.misses;
 }
 
 std::string DescribeResourcesStats(const RenderResourcesStats& s) {
@@ -96,7 +101,8 @@ std::string DescribeResourcesStats(const RenderResourcesStats& s) {
   return "resources: " + std::to_string(s.hits()) + " hits, " + std::to_string(s.misses()) +
          " misses (hits/misses: " + counts("scenes", s.models) + ", " + counts("libraries", s.libraries) + ", " +
          counts("predictors", s.predictors) + ", " + counts("clip lags", s.clip_lags) + ", " +
-         counts("beat lags", s.beat_lags) + seconds + ")";
+         counts("beat lags", s.beat_lags) + ", " + counts("renderers", s.renderers) + ", " +
+         counts("pixel witnesses", s.pixel_witnesses) + seconds + ")";
 }
 
 struct RenderResources::State {
@@ -106,6 +112,9 @@ struct RenderResources::State {
     std::string fingerprint;                  // of `files`, taken before loading
     std::map<std::string, double> clip_lags;  // CalibrationKey + the clip's JSON -> ms
     std::map<std::string, double> beat_lags;  // BeatKey -> ms
+    // WitnessKey -> witness; at most kMaxWitnesses, the oldest dropped first (`witness_order`).
+    std::map<std::string, std::shared_ptr<const check::PixelWitness>> pixel_witnesses;
+    std::vector<std::string> witness_order;
   };
   struct Library {
     std::shared_ptr<const animation::Library> value;
@@ -124,6 +133,7 @@ struct RenderResources::State {
   std::map<std::string, Library> libraries;     // by index path + "\n" + URDF path
   std::map<std::string, Predictor> predictors;  // by resolved spec
   RenderResourcesStats stats;
+  std::shared_ptr<RendererPool> renderers = std::make_shared<RendererPool>();
 
   // The entry for `key`, loaded by `load` unless a fresh one is cached; `counts` gets the hit or the miss.
   template <typename Entry, typename Load>
@@ -165,13 +175,16 @@ RenderResources::RenderResources() : state_(std::make_unique<State>()) {}
 RenderResources::~RenderResources() = default;
 
 std::shared_ptr<const sim::SimModel> RenderResources::Model(const std::string& scene_path) {
-  return state_->Get(state_->scenes, scene_path, &RenderResourcesStats::models, [&] {
-    State::Scene scene;
-    scene.files = sim::SceneFiles(scene_path);
-    scene.fingerprint = Fingerprint(scene.files);
-    scene.value = std::make_shared<const sim::SimModel>(sim::SimModel::Load(scene_path));
-    return scene;
-  });
+  std::shared_ptr<const sim::SimModel> model =
+      state_->Get(state_->scenes, scene_path, &RenderResourcesStats::models, [&] {
+        State::Scene scene;
+        scene.files = sim::SceneFiles(scene_path);
+        scene.fingerprint = Fingerprint(scene.files);
+        scene.value = std::make_shared<const sim::SimModel>(sim::SimModel::Load(scene_path));
+        return scene;
+      });
+  state_->renderers->SetCurrent(model);  // a reloaded scene's pooled renderers are dropped
+  return model;
 }
 
 std::shared_ptr<const animation::Library> RenderResources::LibraryFor(const animation::LibrarySource& source) {
@@ -261,6 +274,59 @@ double RenderResources::BeatLag(const std::shared_ptr<const sim::SimModel>& mode
   return lag;
 }
 
+RendererLease RenderResources::AcquireRenderer(const std::shared_ptr<const sim::SimModel>& model,
+                                               const render::RenderParams& params) {
+  bool handed_out = false;
+  {
+    std::lock_guard lock(state_->mutex);
+    handed_out = state_->SceneOf(model) != nullptr;
+  }
+  const Clock::time_point start = Clock::now();
+  RendererLease lease = handed_out ? state_->renderers->Acquire(model, params)
+                                   : RendererLease(std::make_unique<render::Renderer>(*model, params));
+  std::lock_guard lock(state_->mutex);
+  if (lease.fresh()) {
+    ++state_->stats.renderers.misses;
+    state_->stats.load_seconds += SecondsSince(start);
+  } else {
+    ++state_->stats.renderers.hits;
+  }
+  return lease;
+}
+
+std::shared_ptr<const check::PixelWitness> RenderResources::PixelWitnessFor(
+    const std::shared_ptr<const sim::SimModel>& model, const std::vector<animation::ClipPtr>& clips,
+    render::Renderer& renderer, int thumbnail_factor) {
+  std::string key = RenderParamsKey(renderer.params()) + "factor " + std::to_string(thumbnail_factor);
+  for (const animation::ClipPtr& clip : clips) {
+    key += '\n';
+    key += animation::ClipToJson(*clip).dump();
+  }
+  {
+    std::lock_guard lock(state_->mutex);
+    if (const State::Scene* scene = state_->SceneOf(model)) {
+      if (auto it = scene->pixel_witnesses.find(key); it != scene->pixel_witnesses.end()) {
+        ++state_->stats.pixel_witnesses.hits;
+        return it->second;
+      }
+    }
+  }
+  const Clock::time_point start = Clock::now();
+  auto witness = std::make_shared<const check::PixelWitness>(check::CalibratePixelWitness(
+      *model, clips, [&](sim::SimState& state) { return renderer.RenderLabels(state, thumbnail_factor); }));
+  std::lock_guard lock(state_->mutex);
+  state_->stats.calibrate_seconds += SecondsSince(start);
+  ++state_->stats.pixel_witnesses.misses;
+  if (State::Scene* scene = state_->SceneOf(model); scene && scene->pixel_witnesses.emplace(key, witness).second) {
+    scene->witness_order.push_back(key);
+    if (scene->witness_order.size() > kMaxWitnesses) {
+      scene->pixel_witnesses.erase(scene->witness_order.front());
+      scene->witness_order.erase(scene->witness_order.begin());
+    }
+  }
+  return witness;
+}
+
 std::vector<std::string> RenderResources::WatchedFiles(const RenderJob& job) {
   std::vector<std::string> files;
   std::set<std::string> seen;
@@ -325,6 +391,27 @@ double JobBeatLag(const RenderJob& job, const std::shared_ptr<const sim::SimMode
                   const animation::BeatStyle& style) {
   if (job.resources) return job.resources->BeatLag(model, style);
   return check::MeasureBeatLag(*model, style);
+}
+
+WarmRenderer JobRenderer(const RenderJob& job, const std::shared_ptr<const sim::SimModel>& model,
+                         const std::vector<animation::ClipPtr>& clips, int thumbnail_factor) {
+  WarmRenderer out;
+  if (!job.resources) {
+    auto renderer = std::make_unique<render::Renderer>(*model, job.render);
+    out.pixel_witness = std::make_shared<const check::PixelWitness>(check::CalibratePixelWitness(
+        *model, clips, [&](sim::SimState& state) { return renderer->RenderLabels(state, thumbnail_factor); }));
+    renderer->WarmUpAndRelease();
+    out.renderer = RendererLease(std::move(renderer));
+    return out;
+  }
+  out.renderer = job.resources->AcquireRenderer(model, job.render);
+  out.pixel_witness = job.resources->PixelWitnessFor(model, clips, *out.renderer, thumbnail_factor);
+  if (out.renderer.fresh()) {
+    out.renderer->WarmUpAndRelease();
+  } else {
+    out.renderer->Release();  // the witness's label renders made it current here
+  }
+  return out;
 }
 
 }  // namespace gesture::pipeline

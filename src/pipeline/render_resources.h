@@ -10,6 +10,9 @@
 //   resources->stats();          // hits and misses, for a progress line
 //   resources->WatchedFiles(job);
 //
+// With video, a render also takes a warmed renderer from a pool (RendererPool: per scene and render parameters, at
+// most 2 idle of each) and the pixel witness calibrated for its clips (kept by their content, like the lags).
+//
 // Each object is handed out shared and immutable, and reloaded only when one of its files changed (modification
 // time or size, checked on every request): a scene when it or a file it includes changed (sim::SceneFiles), a
 // library when its index, a clip file it read or the URDF changed, a predictor when its directory's config.json or
@@ -35,9 +38,12 @@
 
 #include "animation/library.h"
 #include "check/calibrate.h"
+#include "check/pixel_pose.h"
 #include "pipeline/lag_calibration.h"
 #include "pipeline/render_job.h"
+#include "pipeline/renderer_pool.h"
 #include "predictor/predictor.h"
+#include "render/renderer.h"
 #include "sim/sim.h"
 
 namespace gesture::pipeline {
@@ -65,8 +71,10 @@ struct RenderResourcesStats {
   Counts models, libraries, predictors;
   Counts clip_lags;  // one per clip a render looked up
   Counts beat_lags;
-  double load_seconds = 0.0;       // loading scenes, libraries and predictors
-  double calibrate_seconds = 0.0;  // measuring lags
+  Counts renderers;                // a pooled renderer handed out, or one made
+  Counts pixel_witnesses;          // a cached witness, or one calibrated
+  double load_seconds = 0.0;       // loading scenes, libraries and predictors, making renderers
+  double calibrate_seconds = 0.0;  // measuring lags, calibrating pixel witnesses
   int hits() const;
   int misses() const;
 };
@@ -97,6 +105,17 @@ class RenderResources {
   double BeatLag(const std::shared_ptr<const sim::SimModel>& model, const animation::BeatStyle& style,
                  const check::BeatLagParams& params = {});
 
+  // A renderer for `params` on `model` (one this object handed out; another gets a renderer of no pool): a pooled
+  // one when one is idle (reset, its context released; RendererPool), else a new one (lease.fresh(): not warmed up
+  // yet). When the lease ends the renderer goes back to the pool. Throws what render::Renderer's constructor throws.
+  RendererLease AcquireRenderer(const std::shared_ptr<const sim::SimModel>& model, const render::RenderParams& params);
+  // check::CalibratePixelWitness of `clips` on `model` through `renderer`'s label renders at `thumbnail_factor`,
+  // kept by the render parameters, the factor and the clips' content (their ClipToJson), for each loaded scene:
+  // an edited clip is calibrated again. Throws what CalibratePixelWitness throws.
+  std::shared_ptr<const check::PixelWitness> PixelWitnessFor(const std::shared_ptr<const sim::SimModel>& model,
+                                                             const std::vector<animation::ClipPtr>& clips,
+                                                             render::Renderer& renderer, int thumbnail_factor);
+
   // The files whose change changes a render of `job`, each once: its imported timings and audio, the library's
   // index and clip files (those the index names, when it does not load), the URDF, the scene and the files it reads,
   // the predictor's files (models/default.json for the default, a directory's config.json and model.safetensors,
@@ -121,5 +140,15 @@ std::map<std::string, double> JobClipLags(const RenderJob& job, const std::share
                                           const std::vector<text::WordOverride>& overrides);
 double JobBeatLag(const RenderJob& job, const std::shared_ptr<const sim::SimModel>& model,
                   const animation::BeatStyle& style);
+
+// A renderer for job.render, warmed up, with the pixel witness of `clips` (label renders at `thumbnail_factor`),
+// its context released from the calling thread so that another renders with it: through job.resources when it is
+// set (a pooled renderer, warmed up only when new, and a cached witness), else made and calibrated for this call.
+struct WarmRenderer {
+  RendererLease renderer;
+  std::shared_ptr<const check::PixelWitness> pixel_witness;
+};
+WarmRenderer JobRenderer(const RenderJob& job, const std::shared_ptr<const sim::SimModel>& model,
+                         const std::vector<animation::ClipPtr>& clips, int thumbnail_factor);
 
 }  // namespace gesture::pipeline

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 
 #include "core/error.h"
 #include "sim/mujoco_error.h"
@@ -95,6 +96,7 @@ struct Renderer::Impl {
   bool static_background = false;
   bool background_dirty = true;
   bool skybox = true;
+  mjtByte initial_flags[mjNRNDFLAG] = {};  // scene.flags as made (Draw and DrawLabels change them)
   std::vector<unsigned char> background;
   std::vector<float> background_depth;
   std::vector<float> depth;
@@ -224,6 +226,7 @@ Renderer::Renderer(const sim::SimModel& model, RenderParams params)
   r.scene.flags[mjRND_REFLECTION] = look.reflection ? 1 : 0;
   r.scene.flags[mjRND_SKYBOX] = look.skybox ? 1 : 0;
   r.skybox = look.skybox;
+  std::copy(std::begin(r.scene.flags), std::end(r.scene.flags), std::begin(r.initial_flags));
 
   if (params_.camera == "free") {
     r.camera.type = mjCAMERA_FREE;
@@ -289,6 +292,14 @@ void Renderer::WarmUpAndRelease() {
   r.Read(viewport);
   mj_deleteData(data);
   r.gl.Release();
+}
+
+void Renderer::Release() { impl_->gl.Release(); }
+
+void Renderer::Reset() {
+  ClearGeomColors();
+  std::copy(std::begin(impl_->initial_flags), std::end(impl_->initial_flags), std::begin(impl_->scene.flags));
+  times_ = {};
 }
 
 image::Image Renderer::Render(sim::SimState& state) {

@@ -91,8 +91,14 @@ class Renderer {
   // not counted in times(). Then releases the GL context from this thread: a renderer made and warmed on one
   // thread (while the job does other work) renders on another (Render makes its context current).
   void WarmUpAndRelease();
+  // No GL context current on this thread, so that another thread may render with this renderer next.
+  void Release();
+  // Back to the state of a renderer just made, for a later render (a pool of renderers): no geom colour
+  // overrides, the scene's render flags of the look, times() zero. The static background is kept (redrawn when a
+  // cleared override was on a static geom); the shaders stay compiled.
+  void Reset();
 
-  // Where Render's time went, summed over the frames rendered so far (steady clock, this thread).
+  // Where Render's time went, summed over the frames rendered since made or Reset (steady clock, this thread).
   struct Times {
     double draw_s = 0.0;      // mjv_updateScene, the colour overrides, mjr_render and glFinish (llvmpipe's
                               // rasterizer threads work during it)

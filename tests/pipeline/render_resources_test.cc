@@ -12,6 +12,9 @@
 
 #include "core/file_util.h"
 #include "core/paths.h"
+#include "image/image.h"
+#include "render/renderer.h"
+#include "sim/sim.h"
 #include "support/temp_dir.h"
 
 namespace gesture::pipeline {
@@ -185,17 +188,136 @@ TEST(RenderResourcesTest, OutputsAreByteIdenticalWithAndWithoutResources) {
   }
 }
 
-TEST(RenderResourcesTest, VideoIsByteIdenticalWithResources) {
+// Three video renders through one RenderResources: the second and third reuse the first's renderer (after other
+// eye colours and poses), the third also the first's pixel witness (the same emotion's clips); each video is that of
+// a fresh render.
+TEST(RenderResourcesTest, VideoIsByteIdenticalThroughAReusedRenderer) {
   const std::string dir = testing::TempDir("resources");
-  RunRenderJob(SmallJob(dir + "/fresh", true));
-  RenderJob job = SmallJob(dir + "/shared", true);
-  job.resources = std::make_shared<RenderResources>();
-  job.resources->ClipLags(job.resources->Model(JobRobotPath(job)),
-                          JobClips(*JobLibrary(job), job.emotion, {}));  // the render's lags are all hits
-  RunRenderJob(job);
-  EXPECT_EQ(job.resources->stats().clip_lags.hits, job.resources->stats().clip_lags.misses);
-  for (const char* file : {"/video.mp4", "/timing.json", "/timeline.json", "/trajectory.csv", "/contact_sheet.png"})
-    ExpectSameFile(dir + "/fresh" + file, dir + "/shared" + file);
+  std::vector<RenderJob> jobs = {SmallJob(dir + "/joy", true), SmallJob(dir + "/anger", true),
+                                 SmallJob(dir + "/joy_again", true)};
+  jobs[1].emotion = Emotion::kAnger;
+  jobs[1].text = "No, stop that right now.";
+  jobs[2].text = "What a lovely day.";
+  for (RenderJob job : jobs) {
+    job.output_dir += "_fresh";
+    RunRenderJob(job);
+  }
+  auto resources = std::make_shared<RenderResources>();
+  for (RenderJob& job : jobs) {
+    job.resources = resources;
+    RunRenderJob(job);
+  }
+  const RenderResourcesStats stats = resources->stats();
+  EXPECT_EQ(stats.renderers.misses, 1);
+  EXPECT_EQ(stats.renderers.hits, 2);
+  EXPECT_EQ(stats.pixel_witnesses.misses, 2);
+  EXPECT_EQ(stats.pixel_witnesses.hits, 1);
+  EXPECT_NE(DescribeResourcesStats(stats).find("renderers 2/1, pixel witnesses 1/2"), std::string::npos)
+      << DescribeResourcesStats(stats);
+  for (const RenderJob& job : jobs) {
+    for (const char* file : {"/video.mp4", "/contact_sheet.png", "/timing.json", "/timeline.json", "/trajectory.csv"})
+      ExpectSameFile(job.output_dir + "_fresh" + file, job.output_dir + file);
+  }
+}
+
+// A renderer returned on one thread renders on another as a fresh one does (its eye colours cleared), and is
+// destroyed with the RenderResources on a third.
+TEST(RenderResourcesTest, APooledRendererMovesBetweenThreads) {
+  const render::RenderParams params{.width = 160, .height = 120, .quality = render::Quality::kDraft};
+  image::Image fresh, reused, coloured;
+  {
+    RenderResources resources;
+    const auto model = resources.Model(kScene);
+    std::thread([&] {
+      RendererLease lease = resources.AcquireRenderer(model, params);
+      EXPECT_TRUE(lease.fresh());
+      lease->WarmUpAndRelease();
+      sim::SimState state(*model);
+      state.ResetToKeyframe("home");
+      lease->SetGeomColor("left_eye_screen", {1.0f, 0.0f, 0.0f, 1.0f});
+      coloured = lease->Render(state);
+    }).join();
+    std::thread([&] {
+      RendererLease lease = resources.AcquireRenderer(model, params);
+      EXPECT_FALSE(lease.fresh());
+      EXPECT_EQ(lease->times().frames, 0);
+      sim::SimState state(*model);
+      state.ResetToKeyframe("home");
+      reused = lease->Render(state);
+    }).join();
+    render::Renderer renderer(*model, params);
+    sim::SimState state(*model);
+    state.ResetToKeyframe("home");
+    fresh = renderer.Render(state);
+    EXPECT_EQ(resources.stats().renderers.misses, 1);
+    EXPECT_EQ(resources.stats().renderers.hits, 1);
+  }
+  ASSERT_EQ(reused.width, fresh.width);
+  EXPECT_TRUE(reused.rgb == fresh.rgb);
+  EXPECT_FALSE(coloured.rgb == fresh.rgb);  // the override shows, so the reset is seen
+}
+
+// Two renders at once each get a renderer; both go back to the pool, which keeps two of a kind.
+TEST(RenderResourcesTest, TwoThreadsRenderingAtOnceGetTheirOwnRenderers) {
+  const std::string dir = testing::TempDir("resources");
+  auto resources = std::make_shared<RenderResources>();
+  RenderJob joy = SmallJob(dir + "/joy", true);
+  RenderJob anger = SmallJob(dir + "/anger", true);
+  anger.emotion = Emotion::kAnger;
+  joy.resources = anger.resources = resources;
+  const PreparedInputs joy_inputs = PrepareSpeechAndPrediction(joy);
+  const PreparedInputs anger_inputs = PrepareSpeechAndPrediction(anger);
+  std::thread other([&] { RenderPrepared(anger, anger_inputs); });
+  RenderPrepared(joy, joy_inputs);
+  other.join();
+  EXPECT_EQ(resources->stats().renderers.misses, 2);
+  EXPECT_EQ(resources->stats().renderers.hits, 0);
+  const auto model = resources->Model(JobRobotPath(joy));
+  {
+    RendererLease first = resources->AcquireRenderer(model, joy.render);
+    RendererLease second = resources->AcquireRenderer(model, joy.render);
+    RendererLease third = resources->AcquireRenderer(model, joy.render);
+    EXPECT_NE(first.get(), second.get());
+    EXPECT_FALSE(first.fresh());
+    EXPECT_FALSE(second.fresh());
+    EXPECT_TRUE(third.fresh());
+  }
+  EXPECT_EQ(resources->stats().renderers.hits, 2);
+  EXPECT_EQ(resources->stats().renderers.misses, 3);
+  RunRenderJob(SmallJob(dir + "/joy_fresh", true));
+  for (const char* file : {"/video.mp4", "/contact_sheet.png", "/timing.json"})
+    ExpectSameFile(dir + "/joy_fresh" + file, dir + "/joy" + file);
+}
+
+// A reloaded scene's renderers are not handed out again: neither the idle ones nor one in use at the reload.
+TEST(RenderResourcesTest, ASceneReloadDropsItsPooledRenderers) {
+  const std::string dir = testing::TempDir("resources");
+  fs::copy(std::string(GESTURE_SOURCE_ROOT) + "/robots/haru", dir + "/haru", fs::copy_options::recursive);
+  const std::string scene = dir + "/haru/scene.xml";
+  const render::RenderParams params{.width = 160, .height = 120, .quality = render::Quality::kDraft};
+  RenderResources resources;
+  const auto before = resources.Model(scene);
+  { RendererLease idle = resources.AcquireRenderer(before, params); }
+  RendererLease in_use = resources.AcquireRenderer(before, params);
+  RendererLease second = resources.AcquireRenderer(before, params);
+  EXPECT_EQ(resources.stats().renderers.hits, 1);
+  EXPECT_EQ(resources.stats().renderers.misses, 2);
+  second = RendererLease();  // back to the pool
+  const std::string robot = dir + "/haru/haru.xml";
+  fs::last_write_time(robot, fs::last_write_time(robot) + std::chrono::seconds(2));
+  const auto after = resources.Model(scene);
+  ASSERT_NE(after, before);
+  in_use = RendererLease();  // its scene was reloaded meanwhile: destroyed, not kept
+  RendererLease a = resources.AcquireRenderer(after, params);
+  RendererLease b = resources.AcquireRenderer(after, params);
+  EXPECT_TRUE(a.fresh());
+  EXPECT_TRUE(b.fresh());
+  // The old model is no longer one this object hands out: its renderers are of no pool.
+  { RendererLease old = resources.AcquireRenderer(before, params); }
+  RendererLease old_again = resources.AcquireRenderer(before, params);
+  EXPECT_TRUE(old_again.fresh());
+  EXPECT_EQ(resources.stats().renderers.hits, 1);
+  EXPECT_EQ(resources.stats().renderers.misses, 6);
 }
 
 TEST(RenderResourcesTest, TwoThreadsShareOneObject) {
