@@ -1,5 +1,6 @@
 #include "studio/studio_server.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -142,6 +143,7 @@ struct StudioServer::Impl {
                DataRelativePath(default_mapping.empty() ? DataPath("animations/library.json") : default_mapping)},
               {"model", default_model}}},
             {"watching", watched},
+            {"event_streams", {{"open", event_streams.load()}, {"limit", params.max_event_streams}}},
             {"resources", pipeline::DescribeResourcesStats(resources->stats())},
             {"limits", {{"text_bytes", kMaxTextBytes}, {"body_bytes", params.max_body_bytes}}}};
   }
@@ -176,6 +178,9 @@ StudioServer::StudioServer(StudioParams params) : impl_(std::make_unique<Impl>(s
                    .load_mapping = [&s](const std::string& m) { return s.LoadMapping(m); },
                    .status = [&s] { return s.Status(); }});
   RegisterRoutes(s.http, *s.routes);
+  // Each open event stream holds a connection thread; these many more answer the API while every stream is open.
+  const size_t threads = static_cast<size_t>(std::max(1, s.params.max_event_streams)) + 8;
+  s.http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
 }
 
 StudioServer::~StudioServer() {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -184,6 +185,38 @@ TEST_F(StudioServerTest, ComparesTwoMappingsAndRendersAGridRow) {
   ASSERT_EQ(cells["grid"]["cells"].size(), 3u);  // one row: anger x low, mid, high
   EXPECT_EQ(cells["grid"]["cells"][0]["emotion"], "anger");
   EXPECT_EQ(client_->Get("/api/render/" + std::to_string(cells["id"].get<int>()) + "/contact_sheet.png")->status, 200);
+}
+
+TEST_F(StudioServerTest, TheAPIStillAnswersWhileEveryEventStreamIsOpen) {
+  Start();  // 8 streams at most, as many as httplib's default thread pool has threads
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> streams;
+  for (int i = 0; i < 8; ++i) {
+    streams.emplace_back([&] {
+      httplib::Client events("127.0.0.1", port_);
+      events.set_read_timeout(15, 0);
+      events.Get("/api/events", [&](const char*, size_t) { return !stop.load(); });
+    });
+  }
+  client_->set_read_timeout(5, 0);
+  for (int i = 0; i < 200; ++i) {  // until all 8 are connected (at most 10 s)
+    httplib::Result status = client_->Get("/api/status");
+    ASSERT_TRUE(status) << "no answer while the streams are open";
+    if (json::parse(status->body)["event_streams"]["open"] == 8) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  httplib::Result ninth = client_->Get("/api/events");  // one more stream: refused at once
+  ASSERT_TRUE(ninth);
+  EXPECT_EQ(ninth->status, 503);
+  EXPECT_EQ(ErrorIdOf(ninth), "gesture.studio.busy");
+  for (int i = 0; i < 5; ++i) {
+    httplib::Result status = client_->Get("/api/status");
+    ASSERT_TRUE(status) << "no answer while the streams are open";
+    EXPECT_EQ(status->status, 200);
+  }
+  stop = true;
+  server_->Stop();  // ends the streams (their clients see the connection close)
+  for (std::thread& t : streams) t.join();
 }
 
 TEST_F(StudioServerTest, AFullQueueAnswers503) {
