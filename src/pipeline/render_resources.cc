@@ -2,32 +2,29 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <set>
 
 #include "animation/clip.h"
 #include "core/error.h"
+#include "core/file_stamp.h"
 #include "core/paths.h"
 #include "sim/scene_files.h"
 
 namespace gesture::pipeline {
 namespace {
 
-namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Each file's modification time (ns) and size; "-" for one that is missing. A change of either is a change.
+// Each file's modification time (ns) and size (core/file_stamp.h); "-" for one that is missing. A change of either
+// is a change.
 std::string Fingerprint(const std::vector<std::string>& files) {
   std::string out;
   for (const std::string& file : files) {
-    std::error_code time_error, size_error;
-    const fs::file_time_type time = fs::last_write_time(file, time_error);
-    const std::uintmax_t size = fs::file_size(file, size_error);
+    const FileStamp stamp = StampOf(file);
     out += file + '\t';
-    out += time_error || size_error ? std::string("-")
-                                    : std::to_string(time.time_since_epoch().count()) + ' ' + std::to_string(size);
+    out += stamp.exists ? std::to_string(stamp.mtime_ns) + ' ' + std::to_string(stamp.size) : std::string("-");
     out += '\n';
   }
   return out;

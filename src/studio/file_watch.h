@@ -16,16 +16,9 @@
 #include <thread>
 #include <vector>
 
-namespace gesture::studio {
+#include "core/file_stamp.h"
 
-// A file's identity for change detection; `exists` false for a missing file.
-struct FileStamp {
-  bool exists = false;
-  uintmax_t size = 0;
-  int64_t mtime_ns = 0;
-  bool operator==(const FileStamp&) const = default;
-};
-FileStamp StampOf(const std::string& path);
+namespace gesture::studio {
 
 struct FileWatchParams {
   int poll_ms = 250;

@@ -70,4 +70,14 @@ std::string JoinSafeRelative(const std::string& folder, const std::string& relat
   return folder + "/" + relative;
 }
 
+std::string ResolveInsideFolder(const std::string& folder, const std::string& relative) {
+  const std::string joined = JoinSafeRelative(folder, relative);
+  std::error_code ec;
+  const std::string canonical_folder = fs::weakly_canonical(folder, ec).string();
+  const std::string canonical = ec ? std::string() : fs::weakly_canonical(joined, ec).string();
+  if (ec || canonical == canonical_folder || !IsInside(canonical, canonical_folder))
+    throw Error("studio.path", "'" + relative + "' leads outside its folder", {.field = "path"});
+  return canonical;
+}
+
 }  // namespace gesture::studio

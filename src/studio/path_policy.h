@@ -31,4 +31,8 @@ class PathPolicy {
 // no part starting with '.', no backslash or NUL. Throws Error "studio.path" (field "path") otherwise.
 std::string JoinSafeRelative(const std::string& folder, const std::string& relative);
 
+// JoinSafeRelative, then made canonical: a link inside `folder` that leads out of it is refused too. Throws Error
+// "studio.path" (field "path"); the file need not exist.
+std::string ResolveInsideFolder(const std::string& folder, const std::string& relative);
+
 }  // namespace gesture::studio

@@ -104,19 +104,15 @@ std::optional<JobRecord> FindJob(const RouteContext& c, const httplib::Request& 
 void ServeRenderFile(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {
   const std::optional<JobRecord> record = FindJob(c, req, res);
   if (!record) return;
-  const std::string path = JoinSafeRelative(record->folder, req.matches[2]);
+  const std::string canonical = ResolveInsideFolder(record->folder, req.matches[2]);
   std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(path, ec);
-  const std::string folder = fs::weakly_canonical(record->folder, ec).string();
-  if (ec || canonical.string().rfind(folder + "/", 0) != 0)
-    throw Error("studio.path", "outside the render's folder", {.field = "path"});
   if (!fs::is_regular_file(canonical, ec)) {
     SendError(res, 404, "studio.not_found",
               "render " + std::to_string(record->id) + " has no file '" + std::string(req.matches[2]) + "'", "path");
     return;
   }
   res.set_header("Cache-Control", "no-store");
-  res.set_content(ReadFile(canonical.string()), ContentTypeOf(canonical.string()));
+  res.set_content(ReadFile(canonical), ContentTypeOf(canonical));
 }
 
 void PostRender(const RouteContext& c, const httplib::Request& req, httplib::Response& res) {

@@ -44,6 +44,15 @@ TEST(PathPolicyTest, ASymbolicLinkOutOfARootIsOutside) {
   EXPECT_EQ(testing::ErrorId([&] { paths.Resolve(dir + "/out2/a.json", "mapping"); }), "studio.path");
 }
 
+TEST(PathPolicyTest, ResolveInsideFolderRefusesALinkOutOfTheFolder) {
+  const std::string dir = testing::TempDir("studio");
+  fs::create_directories(dir + "/render/A");
+  fs::create_symlink("/etc/passwd", dir + "/render/passwd.json");
+  EXPECT_EQ(ResolveInsideFolder(dir + "/render", "A/video.mp4"), fs::canonical(dir).string() + "/render/A/video.mp4");
+  EXPECT_EQ(testing::ErrorId([&] { ResolveInsideFolder(dir + "/render", "passwd.json"); }), "studio.path");
+  EXPECT_EQ(testing::ErrorId([&] { ResolveInsideFolder(dir + "/render", "../x"); }), "studio.path");
+}
+
 TEST(PathPolicyTest, JoinSafeRelativeRefusesTraversalAndHiddenFiles) {
   EXPECT_EQ(JoinSafeRelative("/r/7", "A/video.mp4"), "/r/7/A/video.mp4");
   for (const std::string bad : {"../x", "a/../../x", "./a", ".staging-12/timing.json", "a//b", "", "a\\b", "/etc"})

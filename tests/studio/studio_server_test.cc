@@ -8,10 +8,10 @@
 
 #include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "core/file_util.h"
 #include "core/paths.h"
 #include "support/temp_dir.h"
 
@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The test's sentence: the forced clip puts joy_high on "tiny", mid-sentence.
-std::string ReadFileOrEmpty(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 const char* kText = "The huge wave crashed on the <mark name=\"gesture:force clip=joy_high\"/>tiny boat.";
 
 class StudioServerTest : public ::testing::Test {
@@ -157,7 +152,7 @@ TEST_F(StudioServerTest, ComparesTwoMappingsAndRendersAGridRow) {
   // Side B: the same mapping with joy's high bin down to its first variant.
   fs::copy(dir_ + "/animations", dir_ + "/mapping_b", fs::copy_options::recursive);
   const std::string b = dir_ + "/mapping_b/library.json";
-  json index = json::parse(ReadFileOrEmpty(b));
+  json index = json::parse(ReadFile(b));
   index["name"] = "haru-b";
   index["clips"]["joy"]["high"] = json::array({index["clips"]["joy"]["high"][0]});
   testing::WriteBytes(b, index.dump(2));
