@@ -99,6 +99,11 @@ struct LibraryBuilder {
   }
 
   ClipPtr ReadClip(const std::string& relative, const std::string& field) {
+    // A JSON string may hold "\u0000"; the operating system would read the path only up to it, another file.
+    if (relative.find('\0') != std::string::npos) {
+      Add("library.value", field, "the clip path contains a NUL byte (\\u0000); a path must not");
+      return nullptr;
+    }
     const fs::path path = fs::path(index_path).parent_path() / relative;
     const std::string key = path.lexically_normal().string();
     if (auto it = by_path.find(key); it != by_path.end()) return it->second;

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "tensor/safetensors.h"
 
 namespace gesture::bert {
@@ -25,8 +26,8 @@ std::string Required(const std::string& directory, const char* name) {
 
 nlohmann::json OptionalJson(const std::string& path, const char* id) {
   if (!std::filesystem::exists(path)) return nullptr;
-  nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw Error(id, "not a JSON object", {.file = path});
+  nlohmann::json j = ParseJsonText(ReadFile(path), path, id);
+  if (!j.is_object()) throw Error(id, "not a JSON object", {.file = path});
   return j;
 }
 

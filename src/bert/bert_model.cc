@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::bert {
 namespace {
@@ -132,8 +133,7 @@ BertConfig ParseBertConfig(const json& j, const std::string& file) {
 }
 
 BertConfig LoadBertConfig(const std::string& path) {
-  const json j = json::parse(ReadFile(path), nullptr, false);
-  if (j.is_discarded()) Fail(path, "", "not valid JSON");
+  const json j = ParseJsonText(ReadFile(path), path, "bert.config");
   return ParseBertConfig(j, path);
 }
 

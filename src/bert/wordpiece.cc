@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::bert {
 namespace {
@@ -219,9 +220,8 @@ WordPieceTokenizer WordPieceTokenizer::FromFolder(const std::string& directory) 
   TokenizerOptions o;
   const std::string config_path = directory + "/tokenizer_config.json";
   if (std::filesystem::exists(config_path)) {
-    const nlohmann::json j = nlohmann::json::parse(ReadFile(config_path), nullptr, false);
-    if (j.is_discarded() || !j.is_object())
-      throw Error("bert.tokenizer_config", "not a JSON object", {.file = config_path});
+    const nlohmann::json j = ParseJsonText(ReadFile(config_path), config_path, "bert.tokenizer_config");
+    if (!j.is_object()) throw Error("bert.tokenizer_config", "not a JSON object", {.file = config_path});
     auto flag = [&](const char* key, bool& out) {
       auto it = j.find(key);
       if (it == j.end() || it->is_null()) return false;

@@ -107,9 +107,9 @@ class Decoder {
     }
     Decoded out;
     ParseFrameList(ReadFile(scratch_.File("frames.txt")), video_path, out);
-    out.stroke_rgb = ReadFile(scratch_.File("strokes.rgb"));
+    out.stroke_rgb = ReadFile(scratch_.File("strokes.rgb"), kMaxDataFileBytes);
     if (audio_rate_ > 0) {
-      const std::string pcm = ReadFile(scratch_.File("audio.pcm"));
+      const std::string pcm = ReadFile(scratch_.File("audio.pcm"), kMaxDataFileBytes);
       out.audio.resize(pcm.size() / 2);
       for (size_t i = 0; i < out.audio.size(); ++i) {
         const auto lo = static_cast<uint8_t>(pcm[2 * i]), hi = static_cast<uint8_t>(pcm[2 * i + 1]);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
+#include <vector>
 
 #include "core/format.h"
 
@@ -34,11 +36,99 @@ std::string Reason(const std::string& what) {
   return s;
 }
 
+// One open object or array while scanning for duplicate keys.
+struct OpenContainer {
+  bool is_object = false;
+  bool expecting_key = false;
+  std::string key;                               // the member being read (objects)
+  size_t index = 0;                              // the element being read (arrays)
+  std::unordered_map<std::string, size_t> keys;  // key -> offset of its first appearance
+};
+
+// A key as a message shows it: at most about 60 bytes, cut at a character boundary.
+std::string ShownKey(const std::string& key) {
+  if (key.size() <= 64) return key;
+  size_t cut = 60;
+  while (cut > 0 && (static_cast<unsigned char>(key[cut]) & 0xC0) == 0x80) --cut;
+  return key.substr(0, cut) + "...";
+}
+
+std::string FieldPathOf(const std::vector<OpenContainer>& open) {
+  std::string path;
+  for (const OpenContainer& c : open) path = c.is_object ? JsonField(path, c.key) : JsonField(path, c.index);
+  return path;
+}
+
+// `text` is valid JSON (nlohmann parsed it): one linear pass over its tokens finds the first key that appears
+// twice in one object, which nlohmann would otherwise resolve silently by keeping the last.
+void RefuseDuplicateKeys(const std::string& text, const std::string& file, const std::string& id) {
+  std::vector<OpenContainer> open;
+  size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // nlohmann skips a UTF-8 byte order mark
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '{' || c == '[') {
+      OpenContainer container;
+      container.is_object = c == '{';
+      container.expecting_key = container.is_object;
+      open.push_back(std::move(container));
+      ++i;
+    } else if (c == '}' || c == ']') {
+      open.pop_back();
+      ++i;
+    } else if (c == ',') {
+      if (!open.empty()) {
+        if (open.back().is_object) open.back().expecting_key = true;
+        else ++open.back().index;
+      }
+      ++i;
+    } else if (c == '"') {
+      const size_t start = i++;
+      bool escaped = false;
+      while (i < text.size() && text[i] != '"') {
+        if (text[i] == '\\') {
+          escaped = true;
+          ++i;
+        }
+        ++i;
+      }
+      ++i;  // the closing quote
+      if (!open.empty() && open.back().is_object && open.back().expecting_key) {
+        OpenContainer& object = open.back();
+        const std::string raw = text.substr(start, i - start);
+        // keys spelled with escapes ("\u0061" is "a") compare by what they decode to
+        std::string key = escaped ? nlohmann::json::parse(raw).get<std::string>() : raw.substr(1, raw.size() - 2);
+        object.expecting_key = false;
+        const auto [first, inserted] = object.keys.emplace(key, start);
+        object.key = key;
+        if (!inserted) {
+          const auto [line, column] = LineColumn(text, start);
+          const auto [first_line, first_column] = LineColumn(text, first->second);
+          // one-line texts (a JSON Lines record) give only the column: the caller places the line
+          const std::string first_at = text.find('\n') == std::string::npos
+                                           ? "column " + std::to_string(first_column)
+                                           : "line " + std::to_string(first_line) + ", column " +
+                                                 std::to_string(first_column);
+          throw Error(id,
+                      "duplicate key \"" + ShownKey(key) + "\" (first at " + first_at +
+                          "): a key may appear only once in an object",
+                      {.file = file, .line = line, .column = column, .field = FieldPathOf(open)});
+        }
+      }
+    } else {
+      ++i;
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file, const std::string& id) {
   try {
-    return nlohmann::json::parse(text);
+    nlohmann::json doc = nlohmann::json::parse(text);
+    RefuseDuplicateKeys(text, file, id);
+    return doc;
+  } catch (const Error&) {
+    throw;
   } catch (const nlohmann::json::parse_error& e) {
     const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
     throw Error(id, "invalid JSON: " + Reason(e.what()), {.file = file, .line = line, .column = column});
@@ -57,6 +147,17 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file, c
     throw Error(id, "invalid JSON: " + Reason(what), {.file = file});
   } catch (const nlohmann::json::exception& e) {
     throw Error(id, "invalid JSON: " + Reason(e.what()), {.file = file});
+  }
+}
+
+nlohmann::json ParseJsonLine(const std::string& line_text, const std::string& file, int line_number,
+                             const std::string& id) {
+  try {
+    return ParseJsonText(line_text, file, id);
+  } catch (const Error& e) {
+    Location where = e.where();
+    where.line = line_number;
+    throw Error(e.id(), e.message(), where);
   }
 }
 

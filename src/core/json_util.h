@@ -14,9 +14,16 @@
 
 namespace gesture {
 
-// Parses `text`; syntax errors and numbers outside the range of a double (1e999) become Error `id` with the
-// file, the line and column and what was wrong. `file` names the source in errors.
+// Parses `text`; syntax errors, numbers outside the range of a double (1e999) and a key that appears twice in one
+// object become Error `id` with the file, the line and column and what was wrong. `file` names the source in
+// errors. Duplicate keys are refused rather than resolved (nlohmann keeps the last one): a file that says two
+// things about one field is a mistake its author wants to hear about.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file, const std::string& id);
+
+// One line of a JSON Lines file (a batch manifest, a sentence-embedding file): ParseJsonText on `line_text`, with
+// errors placed at `line_number` of `file` (the column is the column within that line).
+nlohmann::json ParseJsonLine(const std::string& line_text, const std::string& file, int line_number,
+                             const std::string& id);
 
 // Field path helpers for messages: JsonField("words", 3) = "words[3]", JsonField("a", "b") = "a.b".
 std::string JsonField(const std::string& path, size_t index);

@@ -160,7 +160,7 @@ PreparedInputs PrepareSpeechAndPrediction(const RenderJob& job) {
     if (!job.audio_path.empty()) {
       const speech::WavInfo info = speech::ReadWavInfo(job.audio_path);
       prepared.speech.duration_ms = std::max(prepared.speech.duration_ms, info.duration_ms());
-      prepared.wav_bytes = ReadFile(job.audio_path);
+      prepared.wav_bytes = ReadFile(job.audio_path, kMaxDataFileBytes);
       prepared.speech_source = "timings " + job.timings_path + ", audio " + job.audio_path;
     } else {
       prepared.wav_bytes = speech::EncodeWav(speech::MakeSilence(prepared.speech.duration_ms, 22050), 22050);

@@ -122,9 +122,9 @@ WavAudio DecodeWav(const std::string& bytes, const std::string& file) {
   return audio;
 }
 
-WavAudio ReadWav(const std::string& path) { return DecodeWav(ReadFile(path), path); }
+WavAudio ReadWav(const std::string& path) { return DecodeWav(ReadFile(path, kMaxDataFileBytes), path); }
 
-WavInfo ReadWavInfo(const std::string& path) { return ParseHeader(ReadFile(path), path).info; }
+WavInfo ReadWavInfo(const std::string& path) { return ParseHeader(ReadFile(path, kMaxDataFileBytes), path).info; }
 
 std::vector<int16_t> MakeSilence(double duration_ms, int sample_rate) {
   if (!(duration_ms >= 0.0) || sample_rate <= 0) {

@@ -8,6 +8,7 @@
 #include "animation/validate.h"
 #include "core/emotion.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "core/paths.h"
 
 namespace gesture::studio {
@@ -91,7 +92,7 @@ json ClipForEditor(const animation::Library& library, const std::string& name, d
   const animation::Clip& clip = *RequireClip(library, name);
   json out = ClipCurves(clip, library.robot(), sample_hz);
   out["file"] = DataRelativePath(clip.source());
-  out["document"] = json::parse(ReadFile(clip.source()));
+  out["document"] = ParseJsonText(ReadFile(clip.source()), clip.source(), "clip.parse");
   return out;
 }
 

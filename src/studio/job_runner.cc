@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "mapping/compare.h"
 #include "mapping/grid.h"
 #include "pipeline/render_job.h"
@@ -16,7 +17,7 @@ using nlohmann::json;
 
 namespace {
 
-json ReadJson(const std::string& path) { return json::parse(ReadFile(path)); }
+json ReadJson(const std::string& path) { return ParseJsonText(ReadFile(path), path, "report.input"); }
 
 }  // namespace
 

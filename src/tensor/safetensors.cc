@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::tensor {
 namespace {
@@ -78,7 +79,9 @@ std::string ShapeString(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-SafetensorsFile ReadSafetensors(const std::string& path) { return ParseSafetensors(ReadFile(path), path); }
+SafetensorsFile ReadSafetensors(const std::string& path) {
+  return ParseSafetensors(ReadFile(path, kMaxDataFileBytes), path);
+}
 
 SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 8)
@@ -90,10 +93,10 @@ SafetensorsFile ParseSafetensors(const std::string& bytes, const std::string& pa
                 "header size " + std::to_string(header_size) + " runs past the end of the " +
                     std::to_string(bytes.size()) + "-byte file",
                 {.file = path});
-  const nlohmann::json header = nlohmann::json::parse(
-      bytes.begin() + 8, bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_size), nullptr, false);
-  if (header.is_discarded() || !header.is_object())
-    throw Error("safetensors.header", "header is not a JSON object", {.file = path});
+  const nlohmann::json header =
+      ParseJsonText(std::string(bytes.begin() + 8, bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_size)), path,
+                    "safetensors.header");
+  if (!header.is_object()) throw Error("safetensors.header", "header is not a JSON object", {.file = path});
   const uint64_t data_begin = 8 + header_size;
   const uint64_t data_size = bytes.size() - data_begin;
   SafetensorsFile file;

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "core/random.h"
 #include "text/words.h"
 
@@ -81,9 +82,9 @@ PrecomputedSentenceEncoder::PrecomputedSentenceEncoder(const std::string& path) 
     const std::string_view line(data.data() + pos, eol - pos);
     pos = eol + 1;
     if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("text") || !j["text"].is_string() ||
-        !j.contains("embedding") || !j["embedding"].is_array() || j["embedding"].empty())
+    nlohmann::json j = ParseJsonLine(std::string(line), path, line_no, "embeddings.sentence_file");
+    if (!j.is_object() || !j.contains("text") || !j["text"].is_string() || !j.contains("embedding") ||
+        !j["embedding"].is_array() || j["embedding"].empty())
       throw Error("embeddings.sentence_file", "expected {\"text\": string, \"embedding\": [numbers]} on each line",
                   {.file = path, .line = line_no});
     std::vector<float> v;

@@ -112,7 +112,7 @@ WordVectors LoadWordVectors(const std::string& path, WordVectorFormat format) {
 }
 
 WordVectors LoadWord2VecBinary(const std::string& path) {
-  const std::string data = ReadFile(path);
+  const std::string data = ReadFile(path, kMaxDataFileBytes);
   size_t pos = data.find('\n');
   if (pos == std::string::npos)
     throw Error("embeddings.parse", "missing 'count dim' header line", {.file = path, .line = 1});
@@ -152,7 +152,7 @@ WordVectors LoadWord2VecBinary(const std::string& path) {
 }
 
 WordVectors LoadTextVectors(const std::string& path) {
-  const std::string data = ReadFile(path);
+  const std::string data = ReadFile(path, kMaxDataFileBytes);
   std::vector<std::string> words;
   std::vector<float> values;
   int dim = -1;

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 #include "predictor/lexical_baseline.h"
 
 namespace gesture::train {
@@ -90,8 +91,8 @@ nlohmann::json PredictionsTemplate(const std::vector<Sentence>& test) {
 }
 
 EvalResult EvaluatePredictionsFile(const std::string& path, const std::vector<Sentence>& test, std::string name) {
-  const auto json = nlohmann::json::parse(ReadFile(path), nullptr, false);
-  if (json.is_discarded() || !json.is_object() || !json.contains("sentences") || !json["sentences"].is_array())
+  const auto json = ParseJsonText(ReadFile(path), path, "eval.predictions");
+  if (!json.is_object() || !json.contains("sentences") || !json["sentences"].is_array())
     throw Error("eval.predictions", "expected a JSON object with a \"sentences\" array", {.file = path});
   // key: recording + '\n' + text; entries without a recording match any recording by text
   std::multimap<std::string, std::vector<double>> by_recording, by_text;

@@ -19,6 +19,54 @@ TEST(JsonUtilTest, SyntaxErrorsNameFileLineAndColumn) {
 }
 
 // nlohmann throws out_of_range.406 (not a parse_error) for 1e999: it must come out as our error with its line.
+TEST(JsonUtilTest, DuplicateKeysAreRefusedWithBothPlaces) {
+  const std::string text = "{\n  \"words\": [\n    {\"text\": \"a\", \"start\": 0.1, \"start\": 0.2}\n  ]\n}\n";
+  try {
+    ParseJsonText(text, "take.json", "timings.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "timings.json");
+    EXPECT_EQ(e.where().file, "take.json");
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.where().column, 33);
+    EXPECT_EQ(e.where().field, "words[0].start");
+    EXPECT_EQ(e.message(),
+              "duplicate key \"start\" (first at line 3, column 19): a key may appear only once in an object");
+  }
+}
+
+TEST(JsonUtilTest, DuplicateKeysSpelledWithEscapesAreStillDuplicates) {
+  EXPECT_THROW(ParseJsonText(R"({"a": 1, "\u0061": 2})", "f.json", "x"), Error);
+  EXPECT_THROW(ParseJsonText(R"({"o": {"k": 1}, "p": [{"k": 1, "k": 2}]})", "f.json", "x"), Error);
+}
+
+TEST(JsonUtilTest, SameKeyInDifferentObjectsIsFine) {
+  const auto doc = ParseJsonText(R"([{"k": 1}, {"k": 2, "o": {"k": 3}}, "k", {"\"k": 4, "k": 5}])", "f.json", "x");
+  EXPECT_EQ(doc[1]["o"]["k"], 3);
+  EXPECT_EQ(doc[3]["k"], 5);
+  // a string value equal to a key is not a key
+  EXPECT_NO_THROW(ParseJsonText(R"({"k": "k", "j": "k"})", "f.json", "x"));
+  EXPECT_NO_THROW(ParseJsonText("\xEF\xBB\xBF{\"k\": 1}", "f.json", "x"));
+}
+
+TEST(JsonUtilTest, JsonLinesErrorsAreOnTheFileLine) {
+  try {
+    ParseJsonLine(R"({"id": "a", "id": "b"})", "items.jsonl", 7, "batch.manifest");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().line, 7);
+    EXPECT_EQ(e.where().column, 13);
+    EXPECT_EQ(e.message(), "duplicate key \"id\" (first at column 2): a key may appear only once in an object");
+  }
+  try {
+    ParseJsonLine("{nope", "items.jsonl", 4, "batch.manifest");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().line, 4);
+    EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+  }
+}
+
 TEST(JsonUtilTest, NumberOverflowIsAnErrorWithTheLine) {
   EXPECT_EQ(ErrorWhat([] { ParseJsonText("{\n \"start_ms\": 1e999}", "t.json", "timings.json"); }),
             "[gesture.timings.json] t.json:2:14: number 1e999 is out of range (it does not fit a double)");
