@@ -4,6 +4,7 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 
 add_library(gesture_speech STATIC
   espeak_synthesizer.cc
+  limits.cc
   mfa_json.cc
   stress_alignment.cc
   textgrid.cc

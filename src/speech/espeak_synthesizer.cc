@@ -15,6 +15,8 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/utf8.h"
+#include "speech/limits.h"
 #include "text/words.h"
 
 namespace gesture::speech {
@@ -222,8 +224,9 @@ void CheckRange(const char* field, int value, int lo, int hi) {
 }
 
 void CheckUtf8(const std::string& text) {
-  if (const long bad = FirstInvalidUtf8(text); bad >= 0) {
-    throw Error("speech.text", "text is not valid UTF-8 (at byte " + std::to_string(bad) + ")", {.field = "text"});
+  if (const long bad = FirstInvalidUtf8Byte(text); bad >= 0) {
+    throw Error("speech.text", "text is not UTF-8: " + InvalidUtf8Message(text, static_cast<size_t>(bad)),
+                {.field = "text"});
   }
 }
 
@@ -326,6 +329,7 @@ RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
 
 Utterance EspeakSynthesizer::Synthesize(const std::string& text) const {
   CheckUtf8(text);
+  CheckTextLimits(text, "speech.text", {.field = "text"});
   if (text::SplitWords(text).empty()) {
     throw Error("speech.text", "text has no words to speak", {.field = "text"});
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/utf8.h"
 
 namespace gesture::speech {
 namespace {
@@ -48,35 +49,58 @@ ImportedTimings ParseMfaJson(const nlohmann::json& root, const std::string& file
   }
   ImportedTimings out;
   out.file = file;
+  out.words_field = field;
   const nlohmann::json& entries = tier["entries"];
   for (size_t i = 0; i < entries.size(); ++i) {
     const nlohmann::json& e = entries[i];
     const std::string where = field + "[" + std::to_string(i) + "]";
     if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_string()) {
-      throw Error("timings.mfa", "expected [start_s, end_s, \"label\"], got " + e.dump(),
+      throw Error("timings.mfa",
+                  "expected [start_s, end_s, \"label\"], got " +
+                      e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                   {.file = file, .field = where});
     }
     const double start = e[0].get<double>(), end = e[1].get<double>();
     if (!std::isfinite(start) || !std::isfinite(end) || start < 0.0 || end < start || end > kMaxTimingSeconds) {
-      throw Error("timings.mfa", "times must be finite seconds with 0 <= start <= end <= 86400, got " + e.dump(),
+      throw Error("timings.mfa",
+                  "times must be finite seconds with 0 <= start <= end <= 86400, got " +
+                      e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                   {.file = file, .field = where});
     }
-    const std::string label = e[2].get<std::string>();
+    const std::string& label = e[2].get_ref<const std::string&>();
+    if (const long bad = FirstInvalidUtf8Byte(label); bad >= 0)  // a document built in memory; parsed text is checked
+      throw Error("timings.mfa", "label: " + InvalidUtf8Message(label, static_cast<size_t>(bad)),
+                  {.file = file, .field = where});
     if (IsSilence(label)) continue;
     if (!out.words.empty() && start * 1000.0 + 1e-9 < out.words.back().start_ms) {
       throw Error("timings.mfa", "entries must be in time order", {.file = file, .field = where});
     }
-    out.words.push_back({.word = label, .start_ms = start * 1000.0, .end_ms = end * 1000.0, .line = 0});
+    out.words.push_back({.word = label, .start_ms = start * 1000.0, .end_ms = end * 1000.0, .line = 0, .field = where});
   }
   if (root.contains("end")) {
     const nlohmann::json& e = root["end"];
     if (!e.is_number() || !std::isfinite(e.get<double>()) || e.get<double>() < 0.0 ||
         e.get<double>() > kMaxTimingSeconds)
-      throw Error("timings.mfa", "expected the recording's end in seconds within [0, 86400], got " + e.dump(),
+      throw Error("timings.mfa",
+                  "expected the recording's end in seconds within [0, 86400], got " +
+                      e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                   {.file = file, .field = "end"});
     out.duration_ms = e.get<double>() * 1000.0;
     out.duration_field = "end";
   }
+  if (root.contains("start")) {
+    const nlohmann::json& s = root["start"];
+    if (!s.is_number() || !std::isfinite(s.get<double>()) || s.get<double>() < 0.0 ||
+        s.get<double>() > kMaxTimingSeconds)
+      throw Error("timings.mfa", "expected the recording's start in seconds within [0, 86400], got " + s.dump(),
+                  {.file = file, .field = "start"});
+    if (!out.duration_field.empty() && s.get<double>() * 1000.0 > out.duration_ms) {
+      throw Error("timings.mfa",
+                  "the recording starts (" + s.dump() + " s) after it ends (" + root["end"].dump() + " s)",
+                  {.file = file, .field = "start"});
+    }
+  }
+  CheckImportedTimings(out);
   return out;
 }
 

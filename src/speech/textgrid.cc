@@ -7,7 +7,8 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/format.h"
-#include "speech/word_alignment.h"
+#include "core/utf8.h"
+#include "speech/limits.h"
 #include "text/words.h"
 
 namespace gesture::speech {
@@ -64,6 +65,8 @@ struct Token {
   std::string text;  // string contents (unescaped), flag name, or the number as written
   double number = 0.0;
   int line = 0;
+  long invalid_utf8 = -1;  // strings: offset in the decoded text of the first invalid UTF-8 byte inside, or -1
+  int invalid_line = 0;    // and its line
 };
 
 const char* KindName(TokenKind kind) {
@@ -124,6 +127,7 @@ class Tokenizer {
   Token ReadString() {
     Token t{.kind = TokenKind::kString, .line = line_};
     ++i_;
+    const size_t begin = i_;
     for (;;) {
       if (i_ >= s_.size()) Fail(t.line, "unterminated string (a '\"' opened here is never closed)");
       const char c = s_[i_++];
@@ -132,6 +136,12 @@ class Tokenizer {
           t.text += '"';
           ++i_;
           continue;
+        }
+        const long bad = FirstInvalidUtf8Byte(std::string_view(s_).substr(begin, i_ - 1 - begin));
+        if (bad >= 0) {
+          t.invalid_utf8 = static_cast<long>(begin) + bad;
+          t.invalid_line = t.line + static_cast<int>(std::count(s_.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                                s_.begin() + t.invalid_utf8, '\n'));
         }
         return t;
       }
@@ -171,6 +181,8 @@ struct Tier {
   std::string tier_class;
   std::string name;
   int line = 0;
+  int index = 0;  // 1-based, as in item[index]
+  double xmax = 0.0;
   std::vector<Interval> intervals;  // points have xmin == xmax
 };
 
@@ -180,16 +192,29 @@ struct Grid {
   std::vector<Tier> tiers;
 };
 
+// `line` 0: counted here (once, so the cost stays linear).
+[[noreturn]] void ThrowInvalidUtf8(const std::string& text, size_t at, size_t first_byte, const std::string& file,
+                                   int line = 0, const std::string& field = "") {
+  throw Error("textgrid.encoding",
+              InvalidUtf8Message(text, at, first_byte) +
+                  "; a TextGrid must be UTF-8 or UTF-16 text (save it from Praat, or convert it with iconv)",
+              {.file = file, .line = line > 0 ? line : LineOfOffset(text, at), .field = field});
+}
+
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& file) : tokens_(text, file), file_(file) {}
+  // `first_byte`: where `text` starts in the file (after a byte-order mark), for the byte named in UTF-8 errors.
+  Parser(const std::string& text, const std::string& file, size_t first_byte, long first_invalid)
+      : tokens_(text, file), text_(text), file_(file), first_byte_(first_byte), first_invalid_(first_invalid) {}
 
   Grid Parse() {
     const Token type = Expect(TokenKind::kString, "the file type (\"ooTextFile\")");
+    CheckUtf8(type, "File type");
     if (type.text != "ooTextFile" && type.text != "ooTextFile short") {
       tokens_.Fail(type.line, "file type is \"" + type.text + "\"; expected \"ooTextFile\" (a Praat text file)");
     }
     const Token object = Expect(TokenKind::kString, "the object class (\"TextGrid\")");
+    CheckUtf8(object, "Object class");
     if (object.text != "TextGrid") {
       tokens_.Fail(object.line, "object class is \"" + object.text + "\"; expected \"TextGrid\"");
     }
@@ -208,17 +233,21 @@ class Parser {
   Tier ParseTier(int index) {
     const std::string where = "tier " + std::to_string(index);
     Tier tier;
+    tier.index = index;
+    const std::string tier_field = "item[" + std::to_string(index) + "].";
     const Token cls = Expect(TokenKind::kString, "the class of " + where + " (\"IntervalTier\" or \"TextTier\")");
+    CheckUtf8(cls, tier_field + "class");
     tier.tier_class = cls.text;
     tier.line = cls.line;
     if (cls.text != "IntervalTier" && cls.text != "TextTier") {
       tokens_.Fail(cls.line, where + " has class \"" + cls.text + "\"; expected \"IntervalTier\" or \"TextTier\"");
     }
-    tier.name = Expect(TokenKind::kString, "the name of " + where).text;
+    const Token name = Expect(TokenKind::kString, "the name of " + where);
+    CheckUtf8(name, tier_field + "name");
+    tier.name = name.text;
     const std::string named = where + " (\"" + tier.name + "\")";
-    const std::string tier_field = "item[" + std::to_string(index) + "].";
     Time("xmin of " + named, tier_field + "xmin");
-    Time("xmax of " + named, tier_field + "xmax");
+    tier.xmax = Time("xmax of " + named, tier_field + "xmax");
     const int count =
         Count("number of " + std::string(cls.text == "IntervalTier" ? "intervals" : "points") + " of " + named);
     for (int i = 0; i < count; ++i) {
@@ -233,7 +262,9 @@ class Parser {
       interval.xmin = first.number;
       interval.line = first.line;
       interval.xmax = cls.text == "IntervalTier" ? Time("xmax of " + item, item_field + "xmax") : interval.xmin;
-      interval.text = Expect(TokenKind::kString, "the text of " + item).text;
+      const Token label = Expect(TokenKind::kString, "the text of " + item);
+      CheckUtf8(label, item_field + (cls.text == "IntervalTier" ? "text" : "mark"));
+      interval.text = label.text;
       if (interval.xmax < interval.xmin) {
         throw Error("textgrid.interval",
                     item + " ends (" + std::to_string(interval.xmax) + " s) before it starts (" +
@@ -249,6 +280,14 @@ class Parser {
       tier.intervals.push_back(std::move(interval));
     }
     return tier;
+  }
+
+  // Only the file's first invalid byte is reported, with the field when it lies in this string.
+  void CheckUtf8(const Token& t, const std::string& field) const {
+    if (t.invalid_utf8 < 0) return;
+    if (t.invalid_utf8 != first_invalid_)
+      ThrowInvalidUtf8(text_, static_cast<size_t>(first_invalid_), first_byte_, file_);
+    ThrowInvalidUtf8(text_, static_cast<size_t>(t.invalid_utf8), first_byte_, file_, t.invalid_line, field);
   }
 
   Token Expect(TokenKind kind, const std::string& what) {
@@ -286,7 +325,10 @@ class Parser {
   }
 
   Tokenizer tokens_;
+  const std::string& text_;
   std::string file_;
+  size_t first_byte_ = 0;
+  long first_invalid_ = -1;  // offset of the text's first invalid UTF-8 byte, or -1
 };
 
 std::string Lower(std::string s) {
@@ -310,28 +352,47 @@ bool IsSilence(const std::string& text) {
   return text::SplitWords(text).empty();
 }
 
-Grid ParseGrid(const std::string& bytes, const std::string& file) {
-  const std::string text = DecodeTextGridBytes(bytes, file);
-  return Parser(text, file).Parse();
-}
+// The file's text as UTF-8, with where it starts in the file (after a byte-order mark) for byte offsets.
+struct DecodedText {
+  std::string text;
+  size_t first_byte = 0;
+};
 
-}  // namespace
-
-std::string DecodeTextGridBytes(const std::string& b, const std::string& file) {
+DecodedText Decode(const std::string& b, const std::string& file) {
   auto at = [&](size_t i) { return i < b.size() ? static_cast<unsigned char>(b[i]) : 0x100u; };
   if (b.compare(0, 12, "ooBinaryFile") == 0) {
     throw Error("textgrid.encoding", "binary TextGrid files are not supported; save it from Praat as a text file",
                 {.file = file, .line = 1});
   }
-  if (at(0) == 0xFF && at(1) == 0xFE) return DecodeUtf16(b, 2, false, file);
-  if (at(0) == 0xFE && at(1) == 0xFF) return DecodeUtf16(b, 2, true, file);
-  if (at(0) == 0 && at(1) != 0 && at(1) < 0x80) return DecodeUtf16(b, 0, true, file);  // no BOM, ASCII header
-  if (at(1) == 0 && at(0) != 0 && at(0) < 0x80) return DecodeUtf16(b, 0, false, file);
-  std::string utf8 = (at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) ? b.substr(3) : b;
-  if (FirstInvalidUtf8(utf8) < 0) return utf8;
-  std::string latin1;  // Praat's older default for non-ASCII text
-  for (unsigned char c : utf8) AppendUtf8(latin1, c);
-  return latin1;
+  if (at(0) == 0xFF && at(1) == 0xFE) return {DecodeUtf16(b, 2, false, file), 0};
+  if (at(0) == 0xFE && at(1) == 0xFF) return {DecodeUtf16(b, 2, true, file), 0};
+  if (at(0) == 0 && at(1) != 0 && at(1) < 0x80) return {DecodeUtf16(b, 0, true, file), 0};  // no BOM, ASCII header
+  if (at(1) == 0 && at(0) != 0 && at(0) < 0x80) return {DecodeUtf16(b, 0, false, file), 0};
+  if (at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) return {b.substr(3), 3};
+  return {b, 0};
+}
+
+Grid ParseGrid(const std::string& bytes, const std::string& file) {
+  const DecodedText decoded = Decode(bytes, file);
+  const long bad = FirstInvalidUtf8Byte(decoded.text);
+  if (bad < 0) return Parser(decoded.text, file, decoded.first_byte, -1).Parse();
+  // The parser names the field when it reaches the bad byte in a string; an error before it (or none: the byte is
+  // in a comment) still reports the encoding, so no message quotes the invalid bytes.
+  try {
+    Parser(decoded.text, file, decoded.first_byte, bad).Parse();
+  } catch (const Error& e) {
+    if (e.id() == "textgrid.encoding") throw;
+  }
+  ThrowInvalidUtf8(decoded.text, static_cast<size_t>(bad), decoded.first_byte, file);
+}
+
+}  // namespace
+
+std::string DecodeTextGridBytes(const std::string& b, const std::string& file) {
+  DecodedText decoded = Decode(b, file);
+  if (const long bad = FirstInvalidUtf8Byte(decoded.text); bad >= 0)
+    ThrowInvalidUtf8(decoded.text, static_cast<size_t>(bad), decoded.first_byte, file);
+  return std::move(decoded.text);
 }
 
 bool LooksLikeTextGrid(const std::string& bytes) {
@@ -353,6 +414,7 @@ std::vector<std::string> TextGridTierNames(const std::string& bytes, const std::
 }
 
 ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file, const TextGridParams& params) {
+  CheckTimingsFileSize(bytes.size(), file);
   const Grid grid = ParseGrid(bytes, file);
   const Tier* chosen = nullptr;
   for (const Tier& t : grid.tiers) {
@@ -376,11 +438,20 @@ ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file,
   out.file = file;
   out.duration_ms = grid.xmax * 1000.0;
   out.duration_field = "xmax";
-  for (const Interval& iv : chosen->intervals) {
-    const std::string word = Trim(iv.text);
+  const std::string tier_field = "item[" + std::to_string(chosen->index) + "]";
+  out.words_field = tier_field + ".intervals";
+  for (size_t i = 0; i < chosen->intervals.size(); ++i) {
+    const Interval& iv = chosen->intervals[i];
+    std::string word = Trim(iv.text);
     if (IsSilence(word)) continue;
-    out.words.push_back({.word = word, .start_ms = iv.xmin * 1000.0, .end_ms = iv.xmax * 1000.0, .line = iv.line});
+    out.words.push_back({.word = std::move(word),
+                         .start_ms = iv.xmin * 1000.0,
+                         .end_ms = iv.xmax * 1000.0,
+                         .line = iv.line,
+                         .field = out.words_field + "[" + std::to_string(i + 1) + "]"});
   }
+  CheckImportedTimings(out);
+  if (chosen->xmax < grid.xmax) CheckWordsEndBy(out, chosen->xmax * 1000.0, tier_field + ".xmax");
   return out;
 }
 

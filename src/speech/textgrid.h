@@ -1,6 +1,7 @@
 // Praat TextGrid reading: the word tier of a text TextGrid, long ("xmin = 0") or short (values only) form,
-// encoded as UTF-8 (with or without BOM), UTF-16 LE/BE (BOM, or detected from the zero bytes of the ASCII
-// header) or, when it is not valid UTF-8, Latin-1.
+// encoded as UTF-8 (with or without BOM) or UTF-16 LE/BE (BOM, or detected from the zero bytes of the ASCII
+// header). Text that is not strictly valid UTF-8 (Latin-1 included) is refused: "textgrid.encoding", naming the
+// byte, the line and, inside a string, the field.
 //
 // Usage:
 //   ImportedTimings t = gesture::speech::ReadTextGrid("tests/data/beat2/2_scott_0_1_1.TextGrid");
@@ -9,7 +10,8 @@
 // IntervalTier. Silences are dropped: intervals whose text is empty or blank, has no word characters, or is a
 // silence marker (sil, sp, spn, <sil>, <sp>, <p:>, <eps>). Errors ("textgrid.syntax", "textgrid.interval",
 // "textgrid.time" (a time outside [0, kMaxTimingSeconds]), "textgrid.tier", "textgrid.encoding") name the file
-// and line.
+// and line; then CheckImportedTimings (timings.h) refuses no words, overlaps, words past the grid's or the word
+// tier's xmax, and input over the limits (limits.h).
 #pragma once
 
 #include <string>
@@ -23,7 +25,8 @@ struct TextGridParams {
   std::string tier_name = "words";
 };
 
-// Decodes the bytes of a TextGrid file to UTF-8 (see above). `file` names the source in errors.
+// Decodes the bytes of a TextGrid file to UTF-8 (see above; invalid UTF-8 is refused). `file` names the source in
+// errors.
 std::string DecodeTextGridBytes(const std::string& bytes, const std::string& file);
 
 // True when the decoded text starts with Praat's `File type = "ooTextFile"` header (either form).

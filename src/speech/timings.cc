@@ -42,7 +42,76 @@ std::vector<Piece> SplitImported(const std::vector<TimedWord>& words) {
   return pieces;
 }
 
+std::string Ms(double ms) { return FormatNumber(ms, 10) + " ms"; }
+
+Location WordLocation(const ImportedTimings& t, const TimedWord& w) {
+  return {.file = t.file, .line = w.line, .field = w.field};
+}
+
 }  // namespace
+
+void CheckTimingsFileSize(size_t bytes, const std::string& file) {
+  if (bytes > kMaxTimingsFileBytes) {
+    throw Error("timings.limit",
+                "the file is " + std::to_string(bytes) + " bytes; timings files of at most " +
+                    std::to_string(kMaxTimingsFileBytes) + " bytes (64 MiB) are read",
+                {.file = file});
+  }
+}
+
+void CheckWordsEndBy(const ImportedTimings& t, double end_ms, const std::string& end_field) {
+  for (const TimedWord& w : t.words) {
+    if (w.end_ms > end_ms + kTimingToleranceMs) {
+      throw Error("timings.duration",
+                  "word '" + WordForMessage(w.word) + "' ends at " + Ms(w.end_ms) + ", after the recording's end (" +
+                      end_field + " = " + Ms(end_ms) + "); every word must end within the recording (tolerance " +
+                      Ms(kTimingToleranceMs) + ")",
+                  WordLocation(t, w));
+    }
+  }
+}
+
+void CheckWordCount(size_t count, const std::string& file, const std::string& field) {
+  if (count > kMaxWords) {
+    throw Error("timings.limit",
+                "the file has " + std::to_string(count) + " words; at most " + std::to_string(kMaxWords) +
+                    " words are read from one timings file (split the recording into several)",
+                {.file = file, .field = field});
+  }
+}
+
+void CheckImportedTimings(const ImportedTimings& t) {
+  CheckWordCount(t.words.size(), t.file, t.words_field);
+  size_t spoken = 0;
+  for (size_t i = 0; i < t.words.size(); ++i) {
+    const TimedWord& w = t.words[i];
+    if (w.word.size() > kMaxWordBytes) {
+      throw Error("timings.limit",
+                  "word '" + WordForMessage(w.word) + "' is " + std::to_string(w.word.size()) +
+                      " bytes long; at most " + std::to_string(kMaxWordBytes) + " bytes per word are read",
+                  WordLocation(t, w));
+    }
+    if (i > 0 && w.start_ms + kTimingToleranceMs < t.words[i - 1].end_ms) {
+      const TimedWord& previous = t.words[i - 1];
+      throw Error("timings.overlap",
+                  "word '" + WordForMessage(w.word) + "' starts at " + Ms(w.start_ms) + ", before the previous word '" +
+                      WordForMessage(previous.word) + "'" +
+                      (previous.field.empty() ? std::string() : " (" + previous.field + ")") + " ends at " +
+                      Ms(previous.end_ms) + "; words must not overlap (tolerance " + Ms(kTimingToleranceMs) + ")",
+                  WordLocation(t, w));
+    }
+    if (!text::SplitWords(w.word).empty()) ++spoken;
+  }
+  if (!t.duration_field.empty()) CheckWordsEndBy(t, t.duration_ms, t.duration_field);
+  if (spoken == 0) {
+    throw Error("timings.no_words",
+                "the file has no words " +
+                    std::string(t.words.empty() ? "(none, or only silences and empty labels)"
+                                                : "(its labels have no letters or digits)") +
+                    "; there is nothing to time gestures to",
+                {.file = t.file, .field = t.words_field});
+  }
+}
 
 std::string ComparableWord(const std::string& word) {
   std::string out;
@@ -55,6 +124,7 @@ std::string ComparableWord(const std::string& word) {
 ImportedTimings ReadTimingsFile(const std::string& path) { return ParseTimingsFile(ReadFile(path), path); }
 
 ImportedTimings ParseTimingsFile(const std::string& bytes, const std::string& path) {
+  CheckTimingsFileSize(bytes.size(), path);
   if (LooksLikeTextGrid(bytes)) return ParseTextGrid(bytes, path);
   const size_t first = bytes.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
   if (first != std::string::npos && (bytes[first] == '{' || bytes[first] == '[')) return ParseTimingsJson(bytes, path);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "speech/limits.h"
 
 namespace gesture::speech {
 
@@ -28,7 +29,8 @@ struct TimedWord {
   std::string word;
   double start_ms = 0.0;
   double end_ms = 0.0;
-  int line = 0;  // 1-based line in the file where the word is given (0 = unknown), for error messages
+  int line = 0;       // 1-based line in the file where the word is given (0 = unknown), for error messages
+  std::string field;  // where in the file ("item[1].intervals[3]", "words[2]", "tiers.words.entries[4]")
 };
 
 struct ImportedTimings {
@@ -37,7 +39,23 @@ struct ImportedTimings {
   std::vector<TimedWord> words;  // silences already dropped, in file order
   double duration_ms = 0.0;      // the recording's length when the file says (TextGrid xmax, JSON duration_ms)
   std::string duration_field;    // where the file says it ("xmax", "duration_ms", "end"), for errors
+  std::string words_field;       // where the words are ("item[1].intervals", "words", "tiers.words.entries")
 };
+
+// The checks every reader applies to the words it read, so that all formats refuse the same input (Errors):
+//  - "timings.limit": more than kMaxWords words, or a word longer than kMaxWordBytes bytes;
+//  - "timings.overlap": a word starting more than kTimingToleranceMs before the previous word ends;
+//  - "timings.duration": a word ending more than kTimingToleranceMs after the file's declared end (when the file
+//    declares one: duration_field is set);
+//  - "timings.no_words": no word with word characters (only silences, empty or punctuation labels).
+// Each names the file, the word's line and field, the words and the times.
+void CheckImportedTimings(const ImportedTimings& timings);
+// The end check alone, against another declared end (a TextGrid tier's xmax) named `end_field`.
+void CheckWordsEndBy(const ImportedTimings& timings, double end_ms, const std::string& end_field);
+// Error "timings.limit" for more than kMaxWords words (`field`: where the words are), before they are read.
+void CheckWordCount(size_t count, const std::string& file, const std::string& field);
+// Error "timings.limit" for a file of more than kMaxTimingsFileBytes bytes.
+void CheckTimingsFileSize(size_t bytes, const std::string& file);
 
 // Reads a TextGrid (by content: starts with Praat's "File type" header, any supported encoding) or JSON timings
 // (anything else). Throws Error "timings.format" for neither.

@@ -9,6 +9,7 @@
 #include "core/file_util.h"
 #include "core/format.h"
 #include "core/json_util.h"
+#include "core/utf8.h"
 #include "speech/mfa_json.h"
 
 namespace gesture::speech {
@@ -75,20 +76,82 @@ std::vector<size_t> WordElementOffsets(const std::string& s) {
   return offsets;
 }
 
+// 1-based line of each (ascending) offset, in one pass over the text.
+std::vector<int> LinesOfOffsets(const std::string& s, const std::vector<size_t>& offsets) {
+  std::vector<int> lines;
+  lines.reserve(offsets.size());
+  int line = 1;
+  size_t at = 0;
+  for (const size_t offset : offsets) {
+    for (; at < offset && at < s.size(); ++at) line += s[at] == '\n' ? 1 : 0;
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// The JSON path ("words[3].word", "tiers.words.entries[2][2]") of the value holding byte `at`, from a scan of the
+// raw text (used before parsing, when the text is not valid UTF-8 and the parser cannot say).
+std::string JsonPathAt(const std::string& s, size_t at) {
+  struct Frame {
+    bool array = false;
+    size_t index = 0;
+    std::string key;
+    bool expect_key = true;
+  };
+  std::vector<Frame> stack;
+  bool in_string = false, escape = false, reading_key = false;
+  std::string current;
+  for (size_t i = 0; i < at && i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_string) {
+      if (escape) {
+        escape = false;
+      } else if (c == '\\') {
+        escape = true;
+      } else if (c == '"') {
+        in_string = false;
+        if (reading_key) stack.back().key = current;
+      } else if (reading_key) {
+        current += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      reading_key = !stack.empty() && !stack.back().array && stack.back().expect_key;
+      current.clear();
+    } else if (c == '{' || c == '[') {
+      stack.push_back({.array = c == '['});
+    } else if ((c == '}' || c == ']') && !stack.empty()) {
+      stack.pop_back();
+    } else if (c == ':' && !stack.empty()) {
+      stack.back().expect_key = false;
+    } else if (c == ',' && !stack.empty()) {
+      if (stack.back().array) ++stack.back().index;
+      stack.back().expect_key = true;
+    }
+  }
+  std::string path;
+  for (const Frame& f : stack) {
+    if (f.array) path = JsonField(path, f.index);
+    else if (!f.expect_key) path = JsonField(path, f.key);
+    else break;  // the byte is in a key: the path is the object's
+  }
+  return path;
+}
+
 class WordReader {
  public:
   WordReader(const std::string& file, const std::string& bytes)
-      : file_(file), offsets_(WordElementOffsets(bytes)), bytes_(bytes) {}
+      : file_(file), lines_(LinesOfOffsets(bytes, WordElementOffsets(bytes))) {}
 
   [[noreturn]] void Fail(size_t index, const std::string& field, const std::string& message) const {
-    const int line = index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0;
     throw Error("timings.json", message,
-                {.file = file_,
-                 .line = line,
-                 .field = "words[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field)});
+                {.file = file_, .line = Line(index), .field = Field(index) + (field.empty() ? "" : "." + field)});
   }
 
-  int Line(size_t index) const { return index < offsets_.size() ? LineOfOffset(bytes_, offsets_[index]) : 0; }
+  int Line(size_t index) const { return index < lines_.size() ? lines_[index] : 0; }
+  static std::string Field(size_t index) { return "words[" + std::to_string(index) + "]"; }
 
   // Case-insensitive key lookup.
   const json* Find(const json& object, const char* key) const {
@@ -134,6 +197,7 @@ class WordReader {
       Fail(index, "", "expected an object {\"word\", \"start_ms\", \"end_ms\"}, found " + std::string(w.type_name()));
     TimedWord out;
     out.line = Line(index);
+    out.field = Field(index);
     const json* word = Find(w, "word");
     if (word == nullptr) word = Find(w, "text");
     if (word == nullptr) Fail(index, "word", "missing \"word\" (the word as written)");
@@ -182,8 +246,7 @@ class WordReader {
 
  private:
   std::string file_;
-  std::vector<size_t> offsets_;
-  const std::string& bytes_;
+  std::vector<int> lines_;  // of each word element
 };
 
 }  // namespace
@@ -217,6 +280,17 @@ void WriteTimingsJson(const std::string& path, const TimingsDocument& doc) {
 }
 
 ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& file) {
+  CheckTimingsFileSize(bytes.size(), file);
+  if (const long bad = FirstInvalidUtf8Byte(bytes); bad >= 0) {
+    const auto at = static_cast<size_t>(bad);
+    const size_t line_start = bytes.rfind('\n', at == 0 ? 0 : at - 1);
+    const size_t column = line_start == std::string::npos || at == 0 ? at + 1 : at - line_start;
+    throw Error("timings.json", InvalidUtf8Message(bytes, at) + "; a JSON file must be UTF-8 text",
+                {.file = file,
+                 .line = LineOfOffset(bytes, at),
+                 .column = static_cast<int>(column),
+                 .field = JsonPathAt(bytes, at)});
+  }
   const json root = ParseJsonText(bytes, file, "timings.json");
   if (IsMfaJson(root)) return ParseMfaJson(root, file);
   ImportedTimings out;
@@ -252,6 +326,8 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
     throw Error("timings.json", "expected an array of words (top level, or under \"words\")",
                 {.file = file, .line = 1, .field = "words"});
   }
+  out.words_field = "words";
+  CheckWordCount(words->size(), file, out.words_field);
   for (size_t i = 0; i < words->size(); ++i) {
     TimedWord w = reader.Read(i, (*words)[i]);
     if (!out.words.empty() && w.start_ms + 1e-9 < out.words.back().start_ms) {
@@ -261,6 +337,7 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
     }
     out.words.push_back(std::move(w));
   }
+  CheckImportedTimings(out);
   return out;
 }
 

@@ -10,14 +10,6 @@ namespace {
 
 bool IsContinuation(unsigned char c) { return (c & 0xC0) == 0x80; }
 
-int SequenceLength(unsigned char lead) {
-  if (lead < 0x80) return 1;
-  if ((lead >> 5) == 0x6) return 2;
-  if ((lead >> 4) == 0xE) return 3;
-  if ((lead >> 3) == 0x1E) return 4;
-  return 0;
-}
-
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
 
 // Which word an event at byte offset `at` belongs to (rule 1 of the header).
@@ -104,20 +96,6 @@ int CodePointCount(std::string_view s) {
 }
 
 }  // namespace
-
-long FirstInvalidUtf8(std::string_view text) {
-  size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char lead = static_cast<unsigned char>(text[i]);
-    const int len = SequenceLength(lead);
-    if (len == 0 || i + static_cast<size_t>(len) > text.size()) return static_cast<long>(i);
-    for (int k = 1; k < len; ++k) {
-      if (!IsContinuation(static_cast<unsigned char>(text[i + static_cast<size_t>(k)]))) return static_cast<long>(i);
-    }
-    i += static_cast<size_t>(len);
-  }
-  return -1;
-}
 
 std::vector<size_t> CodePointByteOffsets(std::string_view utf8) {
   std::vector<size_t> offsets;

@@ -59,7 +59,4 @@ std::vector<WordTiming> AlignWordEvents(std::string_view text, const std::vector
 // Byte offset of each code point of valid UTF-8 text, plus text.size() at the end (size = code points + 1).
 std::vector<size_t> CodePointByteOffsets(std::string_view utf8);
 
-// Byte offset of the first invalid UTF-8 sequence, or -1 when the text is valid.
-long FirstInvalidUtf8(std::string_view text);
-
 }  // namespace gesture::speech

@@ -1,5 +1,6 @@
 gesture_add_test(speech wav LIBS gesture_speech)
 gesture_add_test(speech word_alignment LIBS gesture_speech)
+gesture_add_test(speech limits LIBS gesture_speech)
 gesture_add_test(speech stress_alignment LIBS gesture_speech)
 gesture_add_test(speech espeak_synthesizer LIBS gesture_speech)
 gesture_add_test(speech textgrid LIBS gesture_speech)

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include <atomic>
 #include <thread>
 
@@ -239,6 +242,36 @@ TEST(EspeakSynthesizerTest, ErrorsAreSpecific) {
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "speech.text");
     EXPECT_NE(e.message().find("byte 4"), std::string::npos);
+  }
+}
+
+// Issue 25: the limits of an utterance are checked before espeak-ng runs (a 200,000-word text ran for minutes).
+TEST(EspeakSynthesizerTest, OverLongTextsAndWordsAreRefusedBeforeSynthesis) {
+  std::string many;
+  for (int i = 0; i < 200000; ++i) many += "word ";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    EspeakSynthesizer().Synthesize(many);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "[gesture.speech.text] text: text has 200000 words; at most 10000 words are accepted in one utterance "
+              "(split it into several)");
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+  try {
+    EspeakSynthesizer().Synthesize("a " + std::string(300, 'b'));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "[gesture.speech.text] text: word 1 ('" + std::string(40, 'b') +
+                                         "...') is 300 bytes long; at most 256 bytes per word are accepted");
+  }
+  try {
+    EspeakSynthesizer().Synthesize("sur \xED\xA0\x80 rogate");  // passed the old check, which allowed surrogates
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "[gesture.speech.text] text: text is not UTF-8: invalid UTF-8 at byte 4 (a UTF-16 surrogate)");
   }
 }
 

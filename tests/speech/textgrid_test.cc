@@ -199,5 +199,133 @@ TEST(TextGridTest, CarriageReturnOnlyLineEndsCountAsLines) {
   EXPECT_EQ(ParseTextGrid(good, "cr.TextGrid").words.at(1).line, 20);
 }
 
+// Issue 25. A long-form TextGrid with one "words" tier: grid and tier xmax, then (xmin, xmax, text) intervals.
+struct Iv {
+  std::string xmin, xmax, text;
+};
+std::string Grid(const std::string& xmax, const std::vector<Iv>& intervals, const std::string& tier_xmax = "") {
+  std::string g = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = " + xmax +
+                  "\ntiers? <exists>\nsize = 1\nitem []:\n    item [1]:\n        class = \"IntervalTier\"\n"
+                  "        name = \"words\"\n        xmin = 0\n        xmax = " +
+                  (tier_xmax.empty() ? xmax : tier_xmax) +
+                  "\n        intervals: size = " + std::to_string(intervals.size()) + "\n";
+  for (size_t i = 0; i < intervals.size(); ++i) {
+    g += "        intervals [" + std::to_string(i + 1) + "]:\n            xmin = " + intervals[i].xmin +
+         "\n            xmax = " + intervals[i].xmax + "\n            text = \"" + intervals[i].text + "\"\n";
+  }
+  return g;
+}
+// Interval 2's text is on line 22, interval 1's xmin on line 16.
+std::string HelloAnd(const std::string& second) { return Grid("1", {{"0", "0.5", "hello"}, {"0.5", "1", second}}); }
+
+// Surrogates, overlongs, code points past U+10FFFF and truncated sequences (a Latin-1 'é' is one) used to pass (as
+// UTF-8, or re-read as Latin-1) and failed later as `[json.exception.type_error.316]` when words.json was written.
+TEST(TextGridTest, InvalidUtf8InALabelIsRefusedWithByteLineAndField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {{"\xED\xA0\x80", "a UTF-16 surrogate"},
+                                                                  {"\xC0\xAF", "an overlong encoding"},
+                                                                  {"\xE0\x80\xAF", "an overlong encoding"},
+                                                                  {"\xF4\x90\x80\x80", "a code point above U+10FFFF"},
+                                                                  {"\xC3", "a truncated sequence"},
+                                                                  {"\xE9", "a truncated sequence"},
+                                                                  {"\xFF", "byte 0xFF cannot start a sequence"},
+                                                                  {"\xE2\x82", "a truncated sequence"}};
+  for (const auto& [bad, reason] : cases) {
+    const std::string grid = HelloAnd("wo" + bad + "rld");
+    const size_t byte = grid.find("wo" + bad) + 2;
+    EXPECT_EQ(testing::ErrorWhat([&] { ParseTextGrid(grid, "u.TextGrid"); }),
+              "[gesture.textgrid.encoding] u.TextGrid:22: item[1].intervals[2].text: invalid UTF-8 at byte " +
+                  std::to_string(byte) + " (" + reason +
+                  "); a TextGrid must be UTF-8 or UTF-16 text (save it from Praat, or convert it with iconv)")
+        << reason;
+  }
+  // The byte is the file's: a byte-order mark counts.
+  const std::string bom = "\xEF\xBB\xBF" + HelloAnd("\xED\xA0\x80");
+  EXPECT_NE(testing::ErrorWhat([&] { ParseTextGrid(bom, "b.TextGrid"); })
+                .find("b.TextGrid:22: item[1].intervals[2].text: invalid UTF-8 at byte " +
+                      std::to_string(bom.find("\xED\xA0\x80"))),
+            std::string::npos);
+  // Outside any string (a comment): refused with its line. Before a syntax error (the tier name's string is followed
+  // by junk): the encoding is what is reported, so no message quotes the bytes.
+  const std::string comment = HelloAnd("world") + "! note \xED\xA0\x80\n";
+  EXPECT_EQ(testing::ErrorWhat([&] { ParseTextGrid(comment, "c.TextGrid"); })
+                .rfind("[gesture.textgrid.encoding] c.TextGrid:23: invalid UTF-8 at byte " +
+                           std::to_string(comment.find("\xED")) + " (a UTF-16 surrogate)",
+                       0),
+            0u);
+  std::string tier_name = HelloAnd("world");
+  tier_name.replace(tier_name.find("\"words\""), 7, "\"w\xC0\x80\" junk \"x\"");
+  EXPECT_EQ(testing::ErrorId([&] { ParseTextGrid(tier_name, "n.TextGrid"); }), "textgrid.encoding");
+  EXPECT_NE(testing::ErrorWhat([&] { ParseTextGrid(tier_name, "n.TextGrid"); }).find(":11: item[1].name: invalid"),
+            std::string::npos);
+  EXPECT_EQ(testing::ErrorId([&] { DecodeTextGridBytes(comment, "c.TextGrid"); }), "textgrid.encoding");
+  // Valid non-ASCII text still reads.
+  EXPECT_EQ(ParseTextGrid(HelloAnd("caf\xC3\xA9 \xF0\x9F\x98\x80"), "ok.TextGrid").words.at(1).word,
+            "caf\xC3\xA9 \xF0\x9F\x98\x80");
+}
+
+TEST(TextGridTest, ATierWithoutWordsIsRefused) {
+  const std::string none =
+      "[gesture.timings.no_words] z.TextGrid: item[1].intervals: the file has no words (none, or only silences "
+      "and empty labels); there is nothing to time gestures to";
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(Grid("1", {}), "z.TextGrid"); }), none);
+  EXPECT_EQ(testing::ErrorWhat([] {
+              ParseTextGrid(Grid("1", {{"0", "0.3", ""}, {"0.3", "0.6", "sil"}, {"0.6", "1", " "}}), "z.TextGrid");
+            }),
+            none);
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(Grid("1", {{"0", "1", "#"}}), "z.TextGrid"); }), none);
+}
+
+// xmax 1 s with words to 7.3 s gave a 1 s render with no gestures.
+TEST(TextGridTest, AWordEndingAfterTheRecordingIsRefused) {
+  EXPECT_EQ(testing::ErrorWhat([] {
+              ParseTextGrid(Grid("1", {{"0", "0.5", "hello"}, {"0.5", "7.3", "world"}}), "end.TextGrid");
+            }),
+            "[gesture.timings.duration] end.TextGrid:20: item[1].intervals[2]: word 'world' ends at 7300 ms, after "
+            "the recording's end (xmax = 1000 ms); every word must end within the recording (tolerance 1 ms)");
+  // The tier's own end counts too.
+  EXPECT_EQ(testing::ErrorWhat([] {
+              ParseTextGrid(Grid("8", {{"0", "0.5", "hello"}, {"0.5", "7.3", "world"}}, "2"), "tier.TextGrid");
+            }),
+            "[gesture.timings.duration] tier.TextGrid:20: item[1].intervals[2]: word 'world' ends at 7300 ms, after "
+            "the recording's end (item[1].xmax = 2000 ms); every word must end within the recording (tolerance 1 ms)");
+  // Within the 1 ms tolerance: read as it is.
+  EXPECT_DOUBLE_EQ(
+      ParseTextGrid(Grid("1", {{"0", "0.5", "hello"}, {"0.5", "1.0009", "world"}}), "ok.TextGrid").words[1].end_ms,
+      1000.9);
+}
+
+TEST(TextGridTest, OverlappingWordsAreRefused) {
+  EXPECT_EQ(testing::ErrorWhat([] {
+              ParseTextGrid(Grid("2", {{"0", "0.5", "hello"}, {"0.4", "1", "world"}}), "o.TextGrid");
+            }),
+            "[gesture.timings.overlap] o.TextGrid:20: item[1].intervals[2]: word 'world' starts at 400 ms, before "
+            "the previous word 'hello' (item[1].intervals[1]) ends at 500 ms; words must not overlap (tolerance 1 "
+            "ms)");
+  // A silence between them does not hide it; 1 ms of rounding is accepted.
+  EXPECT_EQ(
+      testing::ErrorId([] {
+        ParseTextGrid(Grid("2", {{"0", "0.5", "hello"}, {"0.3", "0.3", ""}, {"0.3", "1", "world"}}), "o.TextGrid");
+      }),
+      "timings.overlap");
+  EXPECT_EQ(ParseTextGrid(Grid("2", {{"0", "0.5", "hello"}, {"0.4995", "1", "world"}}), "ok.TextGrid").words.size(),
+            2u);
+}
+
+TEST(TextGridTest, WordCountLabelLengthAndFileSizeAreLimited) {
+  std::vector<Iv> many;
+  for (size_t i = 0; i <= kMaxWords; ++i) many.push_back({std::to_string(i * 0.1), std::to_string((i + 1) * 0.1), "w"});
+  EXPECT_EQ(testing::ErrorWhat([&] { ParseTextGrid(Grid("1001", many), "many.TextGrid"); }),
+            "[gesture.timings.limit] many.TextGrid: item[1].intervals: the file has 10001 words; at most 10000 words "
+            "are read from one timings file (split the recording into several)");
+  many.pop_back();
+  EXPECT_EQ(ParseTextGrid(Grid("1001", many), "ok.TextGrid").words.size(), kMaxWords);
+  EXPECT_EQ(testing::ErrorWhat([] { ParseTextGrid(HelloAnd(std::string(257, 'a')), "long.TextGrid"); }),
+            "[gesture.timings.limit] long.TextGrid:20: item[1].intervals[2]: word '" + std::string(40, 'a') +
+                "...' is 257 bytes long; at most 256 bytes per word are read");
+  EXPECT_EQ(ParseTextGrid(HelloAnd(std::string(256, 'a')), "ok.TextGrid").words.size(), 2u);
+  EXPECT_EQ(testing::ErrorId([] { ParseTextGrid(std::string(kMaxTimingsFileBytes + 1, ' '), "huge.TextGrid"); }),
+            "timings.limit");
+}
+
 }  // namespace
 }  // namespace gesture::speech

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "speech/timings_json.h"
 #include "text/words.h"
 
 namespace gesture::speech {
@@ -116,6 +117,35 @@ TEST(TimingsTest, DurationMayRunAMinutePastTheLastWordAtMost) {
   EXPECT_EQ(testing::ErrorWhat([&] { ResolveTimings(t); }),
             "[gesture.timings.duration] take.json: duration_ms: the file's duration (60401 ms) runs 60001 ms past its "
             "last word (ending at 400 ms); at most 60000 ms of trailing silence are rendered");
+}
+
+// Issue 25: a timings file larger than kMaxTimingsFileBytes is refused before it is parsed.
+TEST(TimingsTest, FilesOverTheSizeLimitAreRefused) {
+  std::string huge(kMaxTimingsFileBytes + 1, ' ');
+  huge[0] = '{';
+  EXPECT_EQ(testing::ErrorWhat([&] { ParseTimingsFile(huge, "huge.json"); }),
+            "[gesture.timings.limit] huge.json: the file is 67108865 bytes; timings files of at most 67108864 bytes "
+            "(64 MiB) are read");
+  EXPECT_EQ(testing::ErrorId([&] { ParseTimingsJson(huge, "huge.json"); }), "timings.limit");
+}
+
+// The checks every reader shares, on words built in memory.
+TEST(TimingsTest, SharedChecksNameTheWordsFieldAndTimes) {
+  ImportedTimings t = Imported({{.word = "hello", .start_ms = 0, .end_ms = 400, .line = 2, .field = "words[0]"},
+                                {.word = "world", .start_ms = 500, .end_ms = 900, .line = 3, .field = "words[1]"}});
+  CheckImportedTimings(t);
+  t.duration_ms = 899;
+  t.duration_field = "duration_ms";
+  CheckImportedTimings(t);  // within the 1 ms tolerance
+  t.duration_ms = 898.5;
+  EXPECT_EQ(testing::ErrorWhat([&] { CheckImportedTimings(t); }),
+            "[gesture.timings.duration] take.json:3: words[1]: word 'world' ends at 900 ms, after the recording's end "
+            "(duration_ms = 898.5 ms); every word must end within the recording (tolerance 1 ms)");
+  t.duration_field.clear();
+  t.words[1].start_ms = 398.5;
+  EXPECT_EQ(testing::ErrorId([&] { CheckImportedTimings(t); }), "timings.overlap");
+  t.words[1].start_ms = 399.5;
+  CheckImportedTimings(t);
 }
 
 }  // namespace

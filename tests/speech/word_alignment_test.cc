@@ -103,11 +103,5 @@ TEST(WordAlignmentTest, EventWordsAreTheOnesTheTimingsUse) {
   EXPECT_EQ(AssignWordEvents("", events), (std::vector<int>(5, -1)));
 }
 
-TEST(WordAlignmentTest, InvalidUtf8IsFound) {
-  EXPECT_EQ(FirstInvalidUtf8("ok café"), -1);
-  EXPECT_EQ(FirstInvalidUtf8("ab\xC3"), 2);
-  EXPECT_EQ(FirstInvalidUtf8("a\xFFz"), 1);
-}
-
 }  // namespace
 }  // namespace gesture::speech

@@ -1,0 +1,35 @@
+#include "speech/limits.h"
+
+#include <gtest/gtest.h>
+
+#include "support/error_id.h"
+
+namespace gesture::speech {
+namespace {
+
+TEST(LimitsTest, TextsOfUpToTheLimitsPass) {
+  std::string text;
+  for (size_t i = 0; i < kMaxWords; ++i) text += "a ";
+  CheckTextLimits(text, "x.text", {});
+  CheckTextLimits(std::string(kMaxWordBytes, 'w'), "x.text", {});
+}
+
+TEST(LimitsTest, MoreWordsOrLongerWordsAreRefusedNamingCountAndLimit) {
+  std::string text;
+  for (size_t i = 0; i <= kMaxWords; ++i) text += "a, ";
+  EXPECT_EQ(testing::ErrorWhat([&] { CheckTextLimits(text, "x.text", {.field = "text"}); }),
+            "[gesture.x.text] text: text has 10001 words; at most 10000 words are accepted in one utterance (split it "
+            "into several)");
+  EXPECT_EQ(testing::ErrorWhat([] { CheckTextLimits("ok " + std::string(257, 'w'), "x.text", {.field = "text"}); }),
+            "[gesture.x.text] text: word 1 ('" + std::string(40, 'w') +
+                "...') is 257 bytes long; at most 256 bytes per word are accepted");
+}
+
+TEST(LimitsTest, LongWordsInMessagesAreCutAtACodePoint) {
+  EXPECT_EQ(WordForMessage("short"), "short");
+  // 39 ASCII bytes then a 2-byte 'é' across the 40-byte cut: the 'é' is left out whole.
+  EXPECT_EQ(WordForMessage(std::string(39, 'a') + "\xC3\xA9" + "zzz"), std::string(39, 'a') + "...");
+}
+
+}  // namespace
+}  // namespace gesture::speech
