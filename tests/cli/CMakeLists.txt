@@ -38,3 +38,7 @@ set_tests_properties(docs_figures_current PROPERTIES LABELS figures TIMEOUT 300)
 gesture_add_test(cli flag_wording LIBS gesture_core)
 target_sources(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/flag_wording.cc")
 target_include_directories(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src")
+# Imported timings (TextGrid, JSON) refused through speak and render (issue 25).
+gesture_add_test(cli timings_input LIBS gesture_core)
+target_compile_definitions(test_cli_timings_input PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_timings_input gesture)
