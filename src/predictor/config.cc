@@ -108,9 +108,17 @@ ModelConfig ParseModelConfig(const json& j, const std::string& file) {
   ReadInt(*arch, "num_latents", p, file, a.num_latents, 1, dim);
   ReadInt(*arch, "latent_dim", p, file, a.latent_dim, 1, dim);
   ReadInt(*arch, "cross_heads", p, file, a.cross_heads, 1, dim);
-  a.cross_head_dim = 0;
-  ReadInt(*arch, "cross_head_dim", p, file, a.cross_head_dim, 0, dim);
-  if (a.cross_head_dim == 0 && a.cross_heads > 0) a.cross_head_dim = a.latent_dim / a.cross_heads;
+  // Absent: one head set spans the latent width (latent_dim / cross_heads); given, it is a width like the others.
+  if (Member(*arch, "cross_head_dim") != nullptr) {
+    ReadInt(*arch, "cross_head_dim", p, file, a.cross_head_dim, 1, dim);
+  } else {
+    a.cross_head_dim = a.latent_dim / a.cross_heads;
+    if (a.cross_head_dim < 1)
+      Fail(file, p + "cross_head_dim",
+           "absent, so latent_dim / cross_heads = " + std::to_string(a.latent_dim) + " / " +
+               std::to_string(a.cross_heads) + ", which leaves no width; give cross_head_dim in [1, " +
+               std::to_string(dim) + "]");
+  }
   ReadInt(*arch, "self_heads", p, file, a.self_heads, 1, dim);
   ReadInt(*arch, "depth", p, file, a.depth, 1, ArchitectureConfig::kMaxLayers);
   ReadInt(*arch, "self_blocks_per_depth", p, file, a.self_blocks_per_depth, 0, ArchitectureConfig::kMaxLayers);

@@ -35,14 +35,25 @@ TEST(ConfigTest, AbsentFieldsKeepTheirDefaults) {
   EXPECT_EQ(c.sentence_embeddings.seed, 0x5EED5E27E7CE5ULL);
 }
 
-// cross_head_dim absent or 0: latent_dim / cross_heads (one head spans the latent width).
+// cross_head_dim absent: latent_dim / cross_heads (one head set spans the latent width).
 TEST(ConfigTest, CrossHeadDimDefaultsToLatentDimOverHeads) {
   auto cross_head_dim = [](const std::string& architecture) {
     return ParseModelConfigText(Config(architecture), "c.json").architecture.cross_head_dim;
   };
   EXPECT_EQ(cross_head_dim(R"({"latent_dim": 64, "cross_heads": 2})"), 32);
-  EXPECT_EQ(cross_head_dim(R"({"latent_dim": 64, "cross_heads": 4, "cross_head_dim": 0})"), 16);
   EXPECT_EQ(cross_head_dim(R"({"latent_dim": 64, "cross_head_dim": 12})"), 12);
+  EXPECT_EQ(cross_head_dim(R"({"latent_dim": 64, "cross_head_dim": 1})"), 1);
+}
+
+// Given, cross_head_dim is a width in [1, 65536] as docs/errors.md says: 0 is no longer "derive it".
+TEST(ConfigTest, CrossHeadDimZeroIsRefused) {
+  EXPECT_EQ(WhatOf(Config(R"({"latent_dim": 64, "cross_heads": 4, "cross_head_dim": 0})")),
+            "[gesture.model.config] c.json: architecture.cross_head_dim: expected an integer in [1, 65536], got 0");
+  EXPECT_EQ(WhatOf(Config(R"({"cross_head_dim": -3})")),
+            "[gesture.model.config] c.json: architecture.cross_head_dim: expected an integer in [1, 65536], got -3");
+  EXPECT_EQ(WhatOf(Config(R"({"latent_dim": 4, "cross_heads": 8})")),
+            "[gesture.model.config] c.json: architecture.cross_head_dim: absent, so latent_dim / cross_heads = 4 / 8, "
+            "which leaves no width; give cross_head_dim in [1, 65536]");
 }
 
 TEST(ConfigTest, DocumentErrors) {
