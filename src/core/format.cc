@@ -1,5 +1,6 @@
 #include "core/format.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace gesture {
@@ -17,12 +18,24 @@ std::string Print(const char* format, int precision, double v) {
   return out;
 }
 
+// Past this magnitude "%f" would write every integer digit (309 of them for 1e308, in an error message about a
+// hostile input); no time, size or score the program writes comes near it (1e15 ms is 31 700 years).
+constexpr double kLargestFixed = 1e15;
+
+bool TooLargeForFixed(double v) { return std::isfinite(v) && std::fabs(v) >= kLargestFixed; }
+
 }  // namespace
 
 std::string FormatNumber(double v, int significant_digits) { return Print("%.*g", significant_digits, v); }
 
-std::string FormatFixed(double v, int decimals) { return Print("%.*f", decimals, v); }
+std::string FormatFixed(double v, int decimals) {
+  if (TooLargeForFixed(v)) return Print("%.*g", 6, v);
+  return Print("%.*f", decimals, v);
+}
 
-std::string FormatSignedFixed(double v, int decimals) { return Print("%+.*f", decimals, v); }
+std::string FormatSignedFixed(double v, int decimals) {
+  if (TooLargeForFixed(v)) return Print("%+.*g", 6, v);
+  return Print("%+.*f", decimals, v);
+}
 
 }  // namespace gesture

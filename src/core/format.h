@@ -22,12 +22,12 @@ namespace gesture {
 // `significant_digits`. FormatNumber(100000) = "100000", FormatNumber(1e6) = "1e+06", FormatNumber(-0.0) = "-0".
 std::string FormatNumber(double v, int significant_digits = 6);
 
-// printf "%.*f": every integer digit, then exactly `decimals` digits after the '.' (no '.' when 0).
-// FormatFixed(2.0, 3) = "2.000", FormatFixed(-0.04, 1) = "-0.0", FormatFixed(1e20, 0) = "100000000000000000000".
+// printf "%.*f" ("2.000", "-0.0"), bounded: from magnitude 1e15 on "%.6g" (1e20 -> "1e+20", 1e308 -> "1e+308"),
+// never hundreds of integer digits. FormatFixed(2.0, 3) = "2.000", FormatFixed(-0.04, 1) = "-0.0".
 std::string FormatFixed(double v, int decimals);
 
 // printf "%+.*f": FormatFixed with a '+' before every value without a minus sign, zero included
-// ("+0.0", "+inf", "+nan"); negative zero stays "-0.0".
+// ("+0.0", "+inf", "+nan"); negative zero stays "-0.0". From magnitude 1e15 on: "%+.6g" ("+1e+300").
 std::string FormatSignedFixed(double v, int decimals);
 
 }  // namespace gesture

@@ -220,7 +220,7 @@ RenderOutputs RenderPrepared(const RenderJob& job, const PreparedInputs& prepare
   LapTimer lap;
   if (job.output_dir.empty()) throw Error("render.params", "no output folder given", {.field = "output_dir"});
   if (!(job.fps >= 1.0 && job.fps <= 240.0)) {
-    throw Error("render.params", "fps must be in [1, 240], got " + std::to_string(job.fps), {.field = "fps"});
+    throw Error("render.params", "fps must be in [1, 240], got " + FormatNumber(job.fps), {.field = "fps"});
   }
   StagingDir staging(job.output_dir);
   const std::string dir = staging.path() + "/";

@@ -9,6 +9,7 @@
 
 #include "core/emotion.h"
 #include "core/file_util.h"
+#include "core/format.h"
 #include "core/json_util.h"
 #include "core/paths.h"
 #include "pipeline/render_job.h"
@@ -119,7 +120,7 @@ pipeline::RenderJob ToJob(RenderArgs args) {
     ThrowParams("size", "width and height must be even and in [16, 9999], got (" + std::to_string(width) + ", " +
                             std::to_string(height) + ")");
   if (!(job.lead_ms >= -160.0 && job.lead_ms <= 0.0))
-    ThrowParams("lead_ms", "the lead must be in [-160, 0] ms, got " + std::to_string(job.lead_ms));
+    ThrowParams("lead_ms", "the lead must be in [-160, 0] ms, got " + FormatNumber(job.lead_ms));
   job.render.width = width;
   job.render.height = height;
   job.render.camera = args.camera;

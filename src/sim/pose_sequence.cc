@@ -29,7 +29,7 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
     }
     const double t = key["time_s"].get<double>();
     if (!std::isfinite(t) || t < 0.0 || t <= last_time) {
-      throw Error("pose.order", "keyframe times must be finite, >= 0 and increasing; got " + std::to_string(t),
+      throw Error("pose.order", "keyframe times must be finite, >= 0 and increasing; got " + FormatNumber(t),
                   {.file = source, .field = field + ".time_s"});
     }
     if (t > kMaxPoseDurationS) {
@@ -57,8 +57,8 @@ PoseSequence PoseSequence::Parse(const std::string& json_text, const std::string
         const double v = value.get<double>();
         if (v < joint.lower || v > joint.upper) {
           throw Error("pose.range",
-                      "value " + std::to_string(v) + " outside the joint range [" + std::to_string(joint.lower) + ", " +
-                          std::to_string(joint.upper) + "]",
+                      "value " + FormatNumber(v) + " outside the joint range [" + FormatNumber(joint.lower) + ", " +
+                          FormatNumber(joint.upper) + "]",
                       {.file = source, .field = vfield});
         }
         current[static_cast<size_t>(index)] = v;

@@ -4,13 +4,14 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::sync {
 namespace {
 
 void CheckRate(double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) {
-    throw Error("sync.params", "expected a frame rate > 0, got " + std::to_string(fps), {.field = "fps"});
+    throw Error("sync.params", "expected a frame rate > 0, got " + FormatNumber(fps), {.field = "fps"});
   }
 }
 

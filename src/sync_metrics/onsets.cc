@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::sync {
 namespace {
@@ -23,7 +24,7 @@ void CheckWindows(const OnsetParams& p) {
                                                     {"wait_s", p.wait_s}};
   for (const auto& [name, value] : windows) {
     if (!(value >= 0.0) || !std::isfinite(value)) {
-      BadParam(name, "expected a window >= 0 s, got " + std::to_string(value));
+      BadParam(name, "expected a window >= 0 s, got " + FormatNumber(value));
     }
   }
   if (!std::isfinite(p.delta)) BadParam("delta", "expected a finite threshold");

@@ -5,13 +5,14 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace gesture::sync {
 namespace {
 
 void CheckSigma(double sigma, const char* field) {
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
-    throw Error("sync.params", "expected sigma > 0 s, got " + std::to_string(sigma), {.field = field});
+    throw Error("sync.params", "expected sigma > 0 s, got " + FormatNumber(sigma), {.field = field});
   }
 }
 
@@ -69,7 +70,7 @@ ChanceScores ChanceSyncScores(int audio_onsets, double duration_s,
                 {.field = "audio_onsets"});
   }
   if (!(duration_s >= 0.0) || !std::isfinite(duration_s)) {
-    throw Error("sync.params", "expected a duration >= 0 s, got " + std::to_string(duration_s),
+    throw Error("sync.params", "expected a duration >= 0 s, got " + FormatNumber(duration_s),
                 {.field = "duration_s"});
   }
   ChanceScores out;

@@ -50,21 +50,28 @@ TEST(FormatTest, FixedIsPrintfF) {
   EXPECT_EQ(FormatFixed(0.125, 2), "0.12");
   EXPECT_EQ(FormatFixed(0.375, 2), "0.38");
   EXPECT_EQ(FormatFixed(1.005, 2), "1.00");  // 1.00499999999999989... in binary
-  EXPECT_EQ(FormatFixed(1e20, 0), "100000000000000000000");
+  EXPECT_EQ(FormatFixed(1e14, 0), "100000000000000");
   EXPECT_EQ(FormatFixed(123456.7891234, 6), "123456.789123");
   EXPECT_EQ(FormatFixed(1.0 / 3.0, 20), "0.33333333333333331483");
 }
 
-// Longer than any fixed buffer the old formatters had (64 bytes): every digit comes through.
-TEST(FormatTest, FixedKeepsEveryDigitOfALargeValue) {
-  const std::string digits =
-      "1000000000000000052504760255204420248704468581108159154915854115511802457988908195786371375080447864043704443"
-      "8328838781769425232353604305756447921847867069828483872009265758037378302337947880900593689532349707999450811"
-      "19038967640880074652742780142494579258788820056842838115669472196386865459400540160";
-  EXPECT_EQ(FormatFixed(1e300, 1), digits + ".0");
-  EXPECT_EQ(FormatFixed(-1e300, 0), "-" + digits);
-  EXPECT_EQ(FormatSignedFixed(1e300, 2), "+" + digits + ".00");
-  EXPECT_EQ(FormatFixed(std::numeric_limits<double>::max(), 0).size(), 309u);
+// A hostile input's 1e308 must not become a 309-digit number in a message or file: from magnitude 1e15 on the
+// fixed formats write "%.6g"; below it they stay printf "%f" digit for digit.
+TEST(FormatTest, FixedIsBoundedForHugeValues) {
+  EXPECT_EQ(FormatFixed(1e300, 1), "1e+300");
+  EXPECT_EQ(FormatFixed(-1e300, 0), "-1e+300");
+  EXPECT_EQ(FormatSignedFixed(1e300, 2), "+1e+300");
+  EXPECT_EQ(FormatSignedFixed(-1e308, 1), "-1e+308");
+  EXPECT_EQ(FormatFixed(1e308, 1), "1e+308");
+  EXPECT_EQ(FormatFixed(1234567890123456789.0, 3), "1.23457e+18");
+  EXPECT_EQ(FormatFixed(1e15, 0), "1e+15");
+  EXPECT_EQ(FormatFixed(999999999999999.0, 0), "999999999999999");  // just below: every digit
+  EXPECT_EQ(FormatFixed(123456789012.345, 1), "123456789012.3");
+  for (const double v : {std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(), 1e200, 5e15}) {
+    EXPECT_LE(FormatFixed(v, 20).size(), 16u) << v;
+    EXPECT_LE(FormatSignedFixed(v, 20).size(), 16u) << v;
+  }
+  EXPECT_EQ(FormatFixed(std::numeric_limits<double>::infinity(), 1), "inf");
 }
 
 TEST(FormatTest, NegativeZeroKeepsItsSign) {
