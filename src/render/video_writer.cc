@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -31,8 +32,42 @@ std::string LogTail(const std::string& log_path) {
   } catch (const Error&) {
     return "(no ffmpeg log)";
   }
+  while (!log.empty() && (log.back() == '\n' || log.back() == '\r' || log.back() == ' ')) log.pop_back();
+  if (log.empty()) return "(ffmpeg wrote no log)";
   if (log.size() > 1500) log = "..." + log.substr(log.size() - 1500);
   return log;
+}
+
+// "exited with status 1", "was killed by signal 9": how the encoder ended, from waitpid's status.
+std::string DescribeExit(int status) {
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "was killed by signal " + std::to_string(WTERMSIG(status));
+  return "ended with wait status " + std::to_string(status);
+}
+
+// The encoder's end once it stopped reading: a closed pipe means it is exiting, so wait for that a little
+// (WNOWAIT: Finish or Abort still reap it). "" when it is still running.
+std::string EncoderEnd(pid_t child) {
+  if (child <= 0) return "";
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    siginfo_t info{};
+    if (waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) != 0) return "";
+    if (info.si_pid == child) {
+      if (info.si_code == CLD_EXITED) return "ffmpeg exited with status " + std::to_string(info.si_status);
+      return "ffmpeg was killed by signal " + std::to_string(info.si_status);
+    }
+    usleep(10000);
+  }
+  return "ffmpeg is still running";
+}
+
+// A log file outside the output folder: when that folder's disk is full, ffmpeg's reason must still be kept.
+std::string CreateLogFile() {
+  std::string path = (std::filesystem::temp_directory_path() / "gesture-ffmpeg-XXXXXX.log").string();
+  const int fd = mkstemps(path.data(), 4);
+  if (fd < 0) throw Error("video.start", std::string("cannot create ffmpeg's log file: ") + std::strerror(errno));
+  close(fd);
+  return path;
 }
 
 }  // namespace
@@ -50,7 +85,7 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   // A dead ffmpeg must surface as a write error, not kill this process.
   signal(SIGPIPE, SIG_IGN);
   temp_path_ = TempPathFor(params_.path);
-  log_path_ = temp_path_ + ".log";
+  log_path_ = CreateLogFile();
 
   std::vector<std::string> argv = {params_.ffmpeg, "-nostdin",
                                    "-hide_banner", "-loglevel",
@@ -70,7 +105,11 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   argv.insert(argv.end(), {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", temp_path_});
 
   int fds[2];
-  if (pipe(fds) != 0) throw Error("video.start", std::string("pipe failed: ") + std::strerror(errno));
+  if (pipe(fds) != 0) {
+    const int err = errno;
+    std::remove(log_path_.c_str());
+    throw Error("video.start", std::string("pipe failed: ") + std::strerror(err));
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
@@ -93,6 +132,7 @@ VideoWriter::VideoWriter(VideoParams params) : params_(std::move(params)) {
   if (spawn_error != 0) {
     close(fds[1]);
     child_ = -1;
+    std::remove(log_path_.c_str());
     throw Error("video.start", std::string("cannot start ffmpeg: ") + std::strerror(spawn_error));
   }
   fcntl(fds[1], F_SETFD, FD_CLOEXEC);
@@ -116,10 +156,8 @@ void VideoWriter::Abort() {
     waitpid(child_, nullptr, 0);
     child_ = -1;
   }
-  if (!temp_path_.empty()) {
-    std::remove(temp_path_.c_str());
-    std::remove(log_path_.c_str());
-  }
+  if (!temp_path_.empty()) std::remove(temp_path_.c_str());
+  if (!log_path_.empty()) std::remove(log_path_.c_str());
 }
 
 void VideoWriter::Write(const image::Image& frame) {
@@ -128,8 +166,16 @@ void VideoWriter::Write(const image::Image& frame) {
   while (left > 0) {
     const ssize_t n = fd_ >= 0 ? ::write(fd_, data, left) : -1;
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw Error("video.write", "ffmpeg stopped accepting frames: " + LogTail(log_path_), {.file = params_.path});
+    if (n <= 0) {
+      // The reason is ffmpeg's (a full disk, a bad output path): how it ended and its last words; the pipe's
+      // errno (EPIPE) names only the symptom.
+      const std::string pipe_error = n < 0 ? std::strerror(errno) : "no progress";
+      const std::string end = EncoderEnd(child_);
+      throw Error("video.write",
+                  "ffmpeg stopped accepting frames (" + (end.empty() ? "" : end + "; ") +
+                      "writing a frame to it: " + pipe_error + "): " + LogTail(log_path_),
+                  {.file = params_.path});
+    }
     data += n;
     left -= static_cast<size_t>(n);
   }
@@ -185,9 +231,10 @@ void VideoWriter::Finish() {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string tail = LogTail(log_path_);
     Abort();
-    throw Error("video.encode", "ffmpeg failed: " + tail, {.file = params_.path});
+    throw Error("video.encode", "ffmpeg failed (it " + DescribeExit(status) + "): " + tail, {.file = params_.path});
   }
   std::remove(log_path_.c_str());
+  log_path_.clear();
   CommitTempFile(temp_path_, params_.path);
   temp_path_.clear();
 }

@@ -142,6 +142,57 @@ TEST(VideoWriterTest, AnEncoderThatDiesFailsTheVideoAndLeavesNothing) {
   fs::remove_all(dir);
 }
 
+// A stand-in for ffmpeg whose output fails as on a full disk: it writes to /dev/full, so cat reports ENOSPC on
+// its stderr and exits 1 while frames are still coming.
+std::string FullDiskEncoder() {
+  const fs::path bin = fs::temp_directory_path() / ("gesture_video_test_bin_" + std::to_string(::getpid()));
+  fs::create_directories(bin);
+  std::ofstream(bin / "gesture_full_disk_encoder") << "#!/bin/sh\nexec cat > /dev/full\n";
+  fs::permissions(bin / "gesture_full_disk_encoder", fs::perms::owner_all);
+  const std::string path = std::getenv("PATH") != nullptr ? std::getenv("PATH") : "";
+  if (path.find(bin.string()) == std::string::npos) setenv("PATH", (bin.string() + ":" + path).c_str(), 1);
+  return "gesture_full_disk_encoder";
+}
+
+// The reason names what failed: the encoder's exit and its last words (here ENOSPC), never an empty tail.
+TEST(VideoWriterTest, AFullDiskNamesTheEncodersExitAndError) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "full.mp4").string();
+  for (int queue : {0, 4}) {
+    std::string what;
+    try {
+      VideoWriter video({.path = path, .width = 64, .height = 64, .queue_frames = queue, .ffmpeg = FullDiskEncoder()});
+      for (int i = 0; i < 2000; ++i) video.AddFrame(Frame(64, 64, 7));
+      video.Finish();
+    } catch (const Error& e) {
+      what = e.what();
+    }
+    EXPECT_NE(what.find("No space left on device"), std::string::npos) << "queue " << queue << ": " << what;
+    EXPECT_NE(what.find("ffmpeg exited with status 1"), std::string::npos) << "queue " << queue << ": " << what;
+    EXPECT_EQ(what.find("frames: \n"), std::string::npos) << what;
+    EXPECT_FALSE(fs::exists(path));
+  }
+  EXPECT_TRUE(fs::is_empty(dir)) << "no partial output may remain";
+  fs::remove_all(dir);
+}
+
+// An encoder that ends without a word: the reason still says how it ended.
+TEST(VideoWriterTest, ASilentEncoderFailureStillNamesItsExit) {
+  const fs::path dir = TempDir();
+  const std::string encoder = FakeEncoder("gesture_failing_encoder", true);
+  std::string what;
+  try {
+    VideoWriter video({.path = (dir / "never.mp4").string(), .width = 64, .height = 64, .ffmpeg = encoder});
+    for (int i = 0; i < 2000; ++i) video.AddFrame(Frame(64, 64, 7));
+    video.Finish();
+  } catch (const Error& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("exited with status 3"), std::string::npos) << what;
+  EXPECT_NE(what.find("(ffmpeg wrote no log)"), std::string::npos) << what;
+  fs::remove_all(dir);
+}
+
 TEST(VideoWriterTest, BadInputIsRejectedAndLeavesNothing) {
   const fs::path dir = TempDir();
   const std::string path = (dir / "bad.mp4").string();
