@@ -12,7 +12,7 @@ set(GESTURE_CLI_SUPPORT)
 if(GESTURE_WITH_GL)
   list(APPEND GESTURE_CLI_SUPPORT render_options.cc)
 endif()
-add_executable(gesture main.cc number_option.cc dataset_options.cc flag_wording.cc output_folder.cc
+add_executable(gesture main.cc number_option.cc dataset_options.cc flag_wording.cc output_folder.cc usage_error.cc
                ${GESTURE_CLI_SUPPORT} ${GESTURE_CLI_COMMANDS})
 target_include_directories(gesture PRIVATE "${PROJECT_SOURCE_DIR}/src")
 # `gesture --version` prints the CMake project version.

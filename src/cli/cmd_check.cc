@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "cli/flag_wording.h"
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "golden/check.h"
 #include "report/bands.h"
@@ -48,9 +49,8 @@ void AddCheckOptions(CLI::App& command, CheckOptions& o) {
       "more than the tolerance, a gesture appeared or vanished or changed clip; exit 2 on unreadable input.\n"
       "Format and exit codes: docs/regression.md.");
   command.add_option("DIR", o.input, "Render folder (its timing.json) or a timing.json file")->required();
-  command.add_option("--band", o.band, "Band every gesture must reach")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"tight", "lenient"}));
+  RequireOneOf(command.add_option("--band", o.band, "Band every gesture must reach")->capture_default_str(),
+               {"tight", "lenient"});
   command.add_option("--golden", o.golden, "Golden timing.json to compare with");
   AddNumber(command, "--tolerance-ms", o.tolerance_ms,
             "How far a time may move from the golden (default: one frame period of the golden)", {0, 10000});

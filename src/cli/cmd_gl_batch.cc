@@ -46,10 +46,12 @@ void PrintTotals(const batch::BatchReport& report, const std::string& where) {
 }
 
 void RunBatchCommand(const BatchOptions& o) {
+  // Not CLI11 required(): `batch merge` has its own -o and folders, and the parent's requirements would apply.
   if (o.manifest.empty() || o.output_dir.empty()) {
-    throw ExitCode{2,
-                   "usage: gesture batch MANIFEST.jsonl -o OUT [--jobs J] [--shard I/N|auto], or gesture batch "
-                   "merge -o MERGED OUT... (see --help)"};
+    throw Error("cli.required",
+                "not given; gesture batch needs a manifest and an output folder: gesture batch MANIFEST.jsonl -o OUT "
+                "(or gesture batch merge -o MERGED OUT...; see gesture batch --help)",
+                {.field = o.manifest.empty() ? "manifest" : "--output"});
   }
   batch::BatchParams params;
   params.manifest_path = o.manifest;

@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "cli/number_option.h"
 #include "cli/render_options.h"
+#include "cli/usage_error.h"
 #include "core/emotion.h"
 #include "mapping/grid.h"
 
@@ -53,11 +54,11 @@ void AddGridOptions(CLI::App& command, GridOptions& o) {
   o.render.size = "320x240";
   o.render.quality = "draft";
   command.add_option("--text", o.job.text, "Utterance (UTF-8)");
-  command.add_option("--timings", o.job.timings_path, "Imported word timings (TextGrid/JSON) instead of synthesis")
-      ->check(CLI::ExistingFile);
-  command.add_option("--audio", o.job.audio_path, "Recording that matches --timings (WAV)")->check(CLI::ExistingFile);
-  command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(command.add_option("--timings", o.job.timings_path,
+                                         "Imported word timings (TextGrid/JSON) instead of synthesis"));
+  RequireExistingFile(command.add_option("--audio", o.job.audio_path, "Recording that matches --timings (WAV)"));
+  RequireExistingFile(
+      command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)"));
   command.add_option("--model", o.job.model, "Predictor that picks the gesture word (default model or 'baseline')");
   command.add_option("--emotions", o.emotions, "Comma-separated rows (default: all 8 emotions)");
   AddNumber(command, "--word", o.params.word_index,

@@ -5,6 +5,7 @@
 #include "cli/number_option.h"
 #include "cli/output_folder.h"
 #include "cli/render_options.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "render/playback.h"
@@ -58,11 +59,10 @@ void AddPlayOptions(CLI::App& command, PlayOptions& o) {
   command.description(
       "Drive the simulated robot with a pose sequence (JSON joint targets over time) and render it to\n"
       "OUT/video.mp4, OUT/contact_sheet.png and OUT/trajectory.csv.");
-  command.add_option("--poses", o.poses, "Pose sequence JSON (docs/pose-sequence-format.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(
+      command.add_option("--poses", o.poses, "Pose sequence JSON (docs/pose-sequence-format.md)")->required());
   command.add_option("-o,--output", o.output_dir, "Output folder")->required();
-  command.add_option("--audio", o.audio, "WAV file to mux into the video")->check(CLI::ExistingFile);
+  RequireExistingFile(command.add_option("--audio", o.audio, "WAV file to mux into the video"));
   AddNumber(command, "--snapshot", o.snapshots,
             "Also write OUT/snapshot_<ms>.png at this time (s, within the sequence); repeatable",
             {0, sim::kMaxPoseDurationS});

@@ -5,6 +5,7 @@
 
 #include "cli/command.h"
 #include "cli/flag_wording.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "core/paths.h"
 #include "regress/regress.h"
@@ -45,9 +46,8 @@ void AddRegressOptions(CLI::App& command, RegressOptions& o) {
       "--update rewrites the goldens and prints what changed. Exit 1 on any regression, 2 on a bad suite.");
   command.add_option("--suite", o.suite,
                      "Suite folder holding suite.json and the goldens (default renders/regression)");
-  command
-      .add_option("--mapping", o.mapping, "Animation library index for every case (default animations/library.json)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(command.add_option("--mapping", o.mapping,
+                                         "Animation library index for every case (default animations/library.json)"));
   command.add_option("-o,--output", o.output_dir, "Output folder of the run: OUT/<case>/, OUT/regress.json")
       ->capture_default_str();
   command.add_option("--case", o.cases, "Only this case id (repeatable)");

@@ -9,6 +9,7 @@
 #include "cli/command.h"
 #include "cli/number_option.h"
 #include "cli/render_options.h"
+#include "cli/usage_error.h"
 #include "core/emotion.h"
 #include "mapping/compare.h"
 #include "pipeline/render_job.h"
@@ -109,21 +110,17 @@ void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
                      "with --timings, checked against the timed words");
   command.add_option("--emotion", o.emotion, "One of " + ValidEmotionList())->required();
   command.add_option("-o,--output", o.job.output_dir, "Output folder (created if missing)")->required();
-  command
-      .add_option("--timings", o.job.timings_path,
-                  "Word timings from your TTS/aligner: Praat TextGrid or JSON "
-                  "(docs/timings-format.md)")
-      ->check(CLI::ExistingFile);
-  command
-      .add_option("--audio", o.job.audio_path,
-                  "The recording that matches --timings (WAV); without it the video "
-                  "gets a silent track of the timings' length")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(command.add_option("--timings", o.job.timings_path,
+                                         "Word timings from your TTS/aligner: Praat TextGrid or JSON "
+                                         "(docs/timings-format.md)"));
+  RequireExistingFile(command.add_option("--audio", o.job.audio_path,
+                                         "The recording that matches --timings (WAV); without it the video "
+                                         "gets a silent track of the timings' length"));
   command.add_option("--model", o.job.model,
                      "Predictor: a model directory or 'baseline' (default: what "
                      "models/default.json names, the lexical baseline)");
-  command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(
+      command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)"));
   command.add_option("--urdf", o.job.urdf, "Robot URDF for clip limits (default: <robot folder>/<name>.urdf)");
   command.add_option("--voice", o.job.speech.voice, "espeak-ng voice")->capture_default_str();
   AddNumber(command, "--rate", o.job.speech.rate_wpm, "Speech rate, words per minute", {80, 450});
@@ -141,12 +138,11 @@ void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
   command.add_flag("--no-beats", o.no_beats,
                    "Play the iconic gestures over the idle layer only, without the beat layer that moves the head "
                    "on the speech's rhythm (docs/scheduling.md, \"Beat layer\")");
-  command
-      .add_option("--compare", o.compare,
-                  "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "
-                  "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "
-                  "per gesture)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(
+      command.add_option("--compare", o.compare,
+                         "A second mapping (library index): render --mapping (A) and this (B) on the same speech and "
+                         "predictions into OUT/A and OUT/B, plus side_by_side.mp4 and changes.json/.md (what changed "
+                         "per gesture)"));
   command.add_option("--stats-json", o.stats_json,
                      "Write the speed figures to FILE: audio and wall seconds, frames, wall/audio and the seconds "
                      "of each stage (docs/rendering.md, \"Stage times\")");

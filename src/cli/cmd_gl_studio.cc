@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/interrupt.h"
 #include "studio/studio_server.h"
 
@@ -50,8 +51,8 @@ void AddStudioOptions(CLI::App& command, StudioOptions& o) {
   command.add_option("--host", o.params.host, "Address to listen on (0.0.0.0 exposes it to the network)")
       ->capture_default_str();
   AddNumber(command, "--port", o.params.port, "Port (0: any free port, printed at start)", {0, 65535});
-  command.add_option("--mapping", o.params.mapping, "The page's default mapping (default animations/library.json)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(command.add_option("--mapping", o.params.mapping,
+                                         "The page's default mapping (default animations/library.json)"));
   command.add_option("--model", o.params.model, "The page's default model: a model folder or 'baseline'");
   command.add_option("-o,--output", o.params.output_dir,
                      "Folder for the renders, one sub-folder each "

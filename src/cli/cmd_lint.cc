@@ -8,6 +8,7 @@
 
 #include "animation/lint.h"
 #include "cli/command.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 
 #ifdef GESTURE_HAVE_SIM
@@ -57,16 +58,15 @@ void AddLintOptions(CLI::App& command, animation::LintParams& params) {
       "warnings, and has an actuator over the URDF range for every joint) and the animation libraries "
       "(index + every clip) against the URDF joint limits; prints a summary, exits 1 listing every issue "
       "when something is wrong.");
-  command.add_option("--robots", params.robots_dir, "Folder of robots (<name>/<name>.urdf); default <root>/robots")
-      ->check(CLI::ExistingDirectory);
-  command
-      .add_option("--urdf", params.urdf, "URDF the animations are checked against (default <robots>/haru/haru.urdf)")
-      ->check(CLI::ExistingFile);
+  RequireExistingFolder(command.add_option("--robots", params.robots_dir,
+                                           "Folder of robots (<name>/<name>.urdf); default <root>/robots"));
+  RequireExistingFile(command.add_option("--urdf", params.urdf,
+                                         "URDF the animations are checked against (default <robots>/haru/haru.urdf)"));
   auto* animations =
       command.add_option("--animations", params.animations_dir,
                          "Folder whose library indexes and clips are checked; default <root>/animations");
   auto* mapping =
-      command.add_option("--mapping", params.mapping, "Check only this library index file")->check(CLI::ExistingFile);
+      RequireExistingFile(command.add_option("--mapping", params.mapping, "Check only this library index file"));
   animations->excludes(mapping);
   mapping->excludes(animations);
 }

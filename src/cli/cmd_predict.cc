@@ -43,7 +43,7 @@ void RunPredict(const PredictOptions& o) {
     std::cout << "wrote untrained model (" << o.preset << ", seed " << o.seed << ") to " << o.init_untrained << "\n";
     return;
   }
-  if (o.text.empty()) throw Error("cli.usage", "--text is required", {.field = "--text"});
+  if (o.text.empty()) throw Error("cli.required", "not given; gesture predict needs a text (or --init-untrained DIR)", {.field = "--text"});
   const gesture::Emotion emotion = gesture::ParseEmotion(o.emotion);
   if (o.baseline && !o.model.empty() && o.model != "baseline")
     throw Error("cli.usage", "--baseline and --model " + o.model + " contradict each other", {.field = "--model"});

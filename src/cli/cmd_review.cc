@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/command.h"
+#include "cli/usage_error.h"
 #include "review/review.h"
 
 namespace gesture::cli {
@@ -17,7 +18,7 @@ void AddReviewOptions(CLI::App& command, ReviewOptions& o) {
   command.description(
       "Write review.html and timeline.png into a render folder from its words.json, prediction.json,\n"
       "timeline.json and timing.json (every `gesture render` already does this). Format: docs/review-page.md.");
-  command.add_option("DIR", o.dir, "Render folder")->required()->check(CLI::ExistingDirectory);
+  RequireExistingFolder(command.add_option("DIR", o.dir, "Render folder")->required());
   command.add_option("--mapping", o.mapping, "Mapping name shown on the page (default: timeline.json's library)");
 }
 

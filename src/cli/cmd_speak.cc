@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "cli/number_option.h"
 #include "cli/output_folder.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "speech/espeak_synthesizer.h"
 #include "speech/timings.h"
@@ -88,11 +89,10 @@ void AddSpeakOptions(CLI::App& command, SpeakOptions& o) {
   gesture::cli::AddNumber(command, "--pitch", o.params.pitch, "base pitch", {0, 100});
   gesture::cli::AddNumber(command, "--pitch-range", o.params.pitch_range, "intonation range (0 = monotone)", {0, 100});
   gesture::cli::AddNumber(command, "--word-gap", o.params.word_gap_ms, "extra pause between words in ms", {0, 1000});
-  command
-      .add_option("--timings", o.timings_file,
-                  "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
-                  "file, detected by content")
-      ->check(CLI::ExistingFile);
+  RequireExistingFile(
+      command.add_option("--timings", o.timings_file,
+                         "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
+                         "file, detected by content"));
 }
 
 const gesture::cli::Registrar kRegistrar(

@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "cli/dataset_options.h"
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "predictor/config.h"
@@ -104,22 +105,21 @@ void AddTrainOptions(CLI::App& command, TrainOptions& o) {
   AddNumber(command, "--batch", p.batch_words, "words per batch (default 64)", {1, 1000000});
   AddNumber(command, "--warmup", p.warmup_steps,
             "linear learning-rate warm-up steps (default 100, at most a tenth of all steps)", {0, 1e9});
-  command
-      .add_option("--schedule", p.schedule,
-                  "learning rate after warm-up: cosine (decay to 5 % at the last step; default) or constant")
-      ->check(CLI::IsMember({"cosine", "constant"}));
+  RequireOneOf(
+      command.add_option("--schedule", p.schedule,
+                         "learning rate after warm-up: cosine (decay to 5 % at the last step; default) or constant"),
+      {"cosine", "constant"});
   AddNumber(command, "--clip", p.gradient_clip, "max global gradient norm (default 1; 0: no clipping)", {0, 1e9});
-  command
-      .add_option("--init", o.init,
-                  "initial weights: attend (default: first cross-attention reads positions "
-                  "spread over the input; docs/training.md) or random (predictor::RandomWeights)")
-      ->check(CLI::IsMember({"attend", "random"}));
+  RequireOneOf(command.add_option("--init", o.init,
+                                  "initial weights: attend (default: first cross-attention reads positions "
+                                  "spread over the input; docs/training.md) or random (predictor::RandomWeights)"),
+               {"attend", "random"});
   AddNumber(command, "--init-word-share", p.init_word_share,
             "with --init attend: share of the first cross-attention's latents that start on word positions (the "
             "rest on sentence positions)",
             {0, 1});
-  command.add_option("--device", p.device, "cpu (default) or cuda (needs a CUDA build of libtorch)")
-      ->check(CLI::IsMember({"cpu", "cuda"}));
+  RequireOneOf(command.add_option("--device", p.device, "cpu (default) or cuda (needs a CUDA build of libtorch)"),
+               {"cpu", "cuda"});
   AddNumber(command, "--weight-decay", p.weight_decay, "AdamW weight decay (default 0.01)", {0, 10});
   command.add_flag("--class-weighting", o.class_weighting,
                    "weigh positive words in the BCE (default off: plain BCE, and the placement threshold is chosen "
@@ -132,12 +132,12 @@ void AddTrainOptions(CLI::App& command, TrainOptions& o) {
             {1, 100000});
   AddNumber(command, "--validation-percent", p.validation_percent,
             "training recordings held out for validation (default 10)", {0, 99});
-  command
-      .add_option("--validation-split", p.validation_split,
-                  "how validation recordings are chosen: stratified (default: the same share of every emotion's "
-                  "recordings) or hash (one hash over all recordings; reproduces models trained with that split, "
-                  "as train_report.json records)")
-      ->check(CLI::IsMember({"stratified", "hash"}));
+  RequireOneOf(command.add_option(
+                   "--validation-split", p.validation_split,
+                   "how validation recordings are chosen: stratified (default: the same share of every emotion's "
+                   "recordings) or hash (one hash over all recordings; reproduces models trained with that split, "
+                   "as train_report.json records)"),
+               {"stratified", "hash"});
   o.dataset.AddTo(command, {.positive_classes = "recorded in train_report.json"});
   AddNumber(command, "--depth", o.depth, "override the config's depth (cross-attention layers)", {1, 1024});
   AddNumber(command, "--self-blocks", o.self_blocks, "override the config's self-attention blocks per layer",
@@ -166,12 +166,12 @@ void AddCorpusOptions(CLI::App& command, CorpusOptions& o) {
             "planted corpus: sentences per recording (default 15; 25 x 48 x 15 = 18,000 = BEAT2's size)", {1, 100000});
   AddNumber(command, "--seed", o.planted.seed, "planted corpus: random seed (default 7)", {0, 9007199254740992.0});
   command.add_flag("--single-format", o.single_format, "planted corpus: long-form UTF-8 TextGrids only");
-  command
-      .add_option("--rule", o.rule,
-                  "planted corpus: gated (default: planted words placed only in high-arousal emotions) or "
-                  "arousal (a third of them placed in every emotion, the rest only in high arousal; intensity "
-                  "scales with arousal; docs/training.md)")
-      ->check(CLI::IsMember({"gated", "arousal"}));
+  RequireOneOf(
+      command.add_option("--rule", o.rule,
+                         "planted corpus: gated (default: planted words placed only in high-arousal emotions) or "
+                         "arousal (a third of them placed in every emotion, the rest only in high arousal; intensity "
+                         "scales with arousal; docs/training.md)"),
+      {"gated", "arousal"});
   AddNumber(command, "--planted-rate", o.planted.planted_rate,
             "planted corpus: share of words drawn from the planted words (default 0.2)", {0, 1});
 }

@@ -3,6 +3,7 @@
 #include <regex>
 
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #include "core/paths.h"
 
@@ -12,12 +13,13 @@ void RenderOptions::AddTo(CLI::App& command) {
   command.add_option("--robot", robot, "Robot scene (MJCF); default robots/haru/scene.xml");
   command.add_option("--camera", camera, "Named camera of the scene (front, three_quarter) or 'free'")
       ->capture_default_str();
-  command
-      .add_option("--quality", quality,
-                  "draft (no shadows/MSAA/reflection, fastest), review (shadows, faster than real time) or "
-                  "final (shadows + 4x MSAA, slowest); docs/rendering.md")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"draft", "review", "final"}));
+  RequireOneOf(
+      command
+          .add_option("--quality", quality,
+                      "draft (no shadows/MSAA/reflection, fastest), review (shadows, faster than real time) or "
+                      "final (shadows + 4x MSAA, slowest); docs/rendering.md")
+          ->capture_default_str(),
+      {"draft", "review", "final"});
   command.add_option("--size", size, "Frame size WIDTHxHEIGHT (even numbers)")->capture_default_str();
   AddNumber(command, "--fps", fps, "Video frame rate", {1, 240});
 }

@@ -38,3 +38,8 @@ set_tests_properties(docs_figures_current PROPERTIES LABELS figures TIMEOUT 300)
 gesture_add_test(cli flag_wording LIBS gesture_core)
 target_sources(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/flag_wording.cc")
 target_include_directories(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src")
+# Usage errors of every class over the real executable (src/cli/usage_error.cc), and unwritable standard output.
+gesture_add_test(cli usage_error LIBS gesture_core CLI11::CLI11)
+target_include_directories(test_cli_usage_error PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_compile_definitions(test_cli_usage_error PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_usage_error gesture)

@@ -91,7 +91,9 @@ TEST(NumberOptionTest, CommandsRefuseTheIssuesNumbers) {
   };
   for (const auto& [args, message] : cases) {
     const ProcessResult run = Gesture(args);
-    EXPECT_EQ(run.exit_code, 1) << args[0] << " " << args[args.size() - 2];
+    // cli.* ids are usage errors (exit 2, docs/errors.md); a module's own id (beat2.*) exits 1
+    const int status = message.rfind("[gesture.cli.", 0) == 0 ? 2 : 1;
+    EXPECT_EQ(run.exit_code, status) << args[0] << " " << args[args.size() - 2];
     EXPECT_EQ(run.output, "error: " + message + "\n");
   }
 }
@@ -103,10 +105,10 @@ TEST(NumberOptionTest, PlaySnapshotMustFallInsideTheSequence) {
   const std::string poses = (dir / "poses.json").string();
   WriteFileAtomic(poses, R"({"keyframes": [{"time_s": 0}, {"time_s": 1}]})");
   ProcessResult run = Gesture({"play", "--poses", poses, "-o", (dir / "out").string(), "--snapshot", "1e9"});
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.output, "error: [gesture.cli.number] --snapshot: expected a number in [0, 600], got '1e9'\n");
   run = Gesture({"play", "--poses", poses, "-o", (dir / "out").string(), "--snapshot", "5"});
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.output,
             "error: [gesture.cli.number] --snapshot: snapshot time 5 s is past the end of the sequence (1 s)\n");
   std::filesystem::remove_all(dir);

@@ -226,13 +226,32 @@ TEST(RenderCommandTest, BadInputGetsAClearErrorAndNoOutput) {
   EXPECT_NE(run.output.find("contempt"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(dir));
   run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--size", "641x480"});
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.exit_code, 2);  // a usage error (docs/errors.md, "Usage errors and exit codes")
   EXPECT_NE(run.output.find("[gesture.cli.size]"), std::string::npos) << run.output;
   run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--lead-ms", "-300"});
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.exit_code, 2);
   // checked where the flag is parsed (src/cli/number_option.h), before any speech is made
   EXPECT_EQ(run.output, "error: [gesture.cli.number] --lead-ms: expected a number in [-160, 0], got '-300'\n");
   EXPECT_FALSE(fs::exists(dir));
+}
+
+// --stats-json to a device that takes no bytes (a full disk): the render fails naming the file and why, instead of
+// exiting 0 with the figures lost, and the device stays a device (no temporary renamed over it).
+TEST(RenderCommandTest, StatsThatCannotBeWrittenFailTheRender) {
+  const fs::path dir = OutDir("stats_full");
+  const ProcessResult run = Gesture({"render", "--text", "Hello there.", "--emotion", "joy", "-o", dir.string(),
+                                     "--no-video", "--stats-json", "/dev/full"});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("error: [gesture.io.write] /dev/full: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("No space left on device"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  // a render's standard output to a full disk fails too
+  const ProcessResult to_full =
+      RunProcess({"/bin/sh", "-c", "exec \"$0\" \"$@\" > /dev/full", GESTURE_BINARY, "render", "--text", "Hello there.",
+                  "--emotion", "joy", "-o", dir.string(), "--no-video", "--model", "baseline"},
+                 /*merge_stderr=*/true);
+  EXPECT_EQ(to_full.exit_code, 1) << to_full.output;
+  EXPECT_NE(to_full.output.find("[gesture.io.write] standard output: "), std::string::npos) << to_full.output;
 }
 
 }  // namespace
