@@ -89,7 +89,7 @@ void AddSpeakOptions(CLI::App& command, SpeakOptions& o) {
   gesture::cli::AddNumber(command, "--pitch", o.params.pitch, "base pitch", {0, 100});
   gesture::cli::AddNumber(command, "--pitch-range", o.params.pitch_range, "intonation range (0 = monotone)", {0, 100});
   gesture::cli::AddNumber(command, "--word-gap", o.params.word_gap_ms, "extra pause between words in ms", {0, 1000});
-  RequireExistingFile(
+  gesture::cli::RequireExistingFile(
       command.add_option("--timings", o.timings_file,
                          "import word timings instead of synthesizing: a Praat TextGrid (word tier) or JSON timings "
                          "file, detected by content"));

@@ -37,10 +37,11 @@ void PrintCommandList(const std::vector<CommandEntry>& commands, std::ostream& o
 // /dev/full) fails the command instead of exiting 0 with the output lost. The streams are flushed here, once, for
 // every command; both are checked (std::cout writes through C stdio).
 std::optional<Error> StdoutWriteError() {
-  std::cout.flush();
   errno = 0;
+  std::cout.flush();  // flushes stdout too: the first failed write sets errno here
+  int err = errno;
   const bool flushed = std::fflush(stdout) == 0;
-  const int err = errno;
+  if (err == 0) err = errno;
   if (flushed && std::ferror(stdout) == 0 && std::cout.good()) return std::nullopt;
   const std::string reason = err != 0 ? std::strerror(err) : "a write failed";
   return Error("io.write", "cannot write the command's output: " + reason, {.file = "standard output"});
