@@ -42,3 +42,8 @@ target_include_directories(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/
 gesture_add_test(cli timings_input LIBS gesture_core)
 target_compile_definitions(test_cli_timings_input PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
 add_dependencies(test_cli_timings_input gesture)
+# Usage errors of every class over the real executable (src/cli/usage_error.cc), and unwritable standard output.
+gesture_add_test(cli usage_error LIBS gesture_core CLI11::CLI11)
+target_include_directories(test_cli_usage_error PRIVATE "${PROJECT_SOURCE_DIR}/src")
+target_compile_definitions(test_cli_usage_error PRIVATE GESTURE_BINARY="$<TARGET_FILE:gesture>")
+add_dependencies(test_cli_usage_error gesture)
