@@ -10,6 +10,7 @@
 #include "core/emotion.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/json_util.h"
 
 namespace gesture::batch {
 namespace {
@@ -159,6 +160,7 @@ nlohmann::json BatchItem::Spec() const {
 }
 
 bool IsSafeId(const std::string& id) {
+  if (id.empty() || id.size() > 100) return false;  // before the regex: its cost must not grow with a huge id
   static const std::regex kId(R"([A-Za-z0-9][A-Za-z0-9._-]{0,99})");
   return std::regex_match(id, kId);
 }
@@ -192,14 +194,20 @@ Manifest ParseManifest(const std::string& text, const std::string& path) {
     const LineContext at{path, line};
     nlohmann::json obj;
     try {
-      obj = nlohmann::json::parse(content);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw Error("batch.manifest", std::string("not valid JSON (one object per line expected): ") + e.what(),
-                  {.file = path, .line = line, .column = static_cast<int>(e.byte)});
+      obj = ParseJsonText(content, path, "batch.manifest");
+    } catch (const Error& e) {
+      // ParseJsonText saw one line: its column is the manifest's, its line is always 1
+      std::string reason = e.message();
+      if (reason.rfind("invalid JSON: ", 0) == 0) reason.erase(0, std::string("invalid JSON: ").size());
+      throw Error("batch.manifest", "not valid JSON (one object per line expected): " + reason,
+                  {.file = path, .line = line, .column = e.where().column});
     }
     if (!obj.is_object()) {
       throw Error("batch.manifest", std::string("expected a JSON object, got ") + obj.type_name(),
                   {.file = path, .line = line});
+    }
+    if (manifest.items.size() >= static_cast<size_t>(kMaxManifestItems)) {
+      at.Fail("", "more than " + std::to_string(kMaxManifestItems) + " items; split the manifest");
     }
     BatchItem item = ParseItem(obj, base, at);
     if (const auto it = line_of_id.find(item.id); it != line_of_id.end()) {

@@ -44,6 +44,10 @@ struct BatchItem {
   nlohmann::json Spec() const;
 };
 
+// The most items a manifest may hold (and a batch.json may list when read back): the main process keeps every
+// item's prepared speech until rendering, so a larger set is several manifests or shards.
+inline constexpr int kMaxManifestItems = 1'000'000;
+
 struct Manifest {
   std::string path;         // as given
   std::string fingerprint;  // "fnv1a64:<16 hex>" of the manifest bytes (shard reports of one manifest match)

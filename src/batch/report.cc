@@ -36,10 +36,17 @@ const nlohmann::json& Need(const nlohmann::json& j, const char* key, nlohmann::j
 
 nlohmann::json ShardToJson(const Shard& s) { return {{"index", s.index}, {"count", s.count}}; }
 
+// An integer field in [0, max]: a number above INT_MAX is refused, not wrapped.
+int NeedCount(const nlohmann::json& j, const char* key, const std::string& file, const std::string& where,
+              int max = kMaxManifestItems) {
+  return JsonInt(Need(j, key, nlohmann::json::value_t::number_integer, file, where), 0, max, "batch.report",
+                 {.file = file, .field = where + key});
+}
+
 Shard ShardFromJson(const nlohmann::json& j, const std::string& file) {
   Shard s;
-  s.index = Need(j, "index", nlohmann::json::value_t::number_integer, file, "shard.").get<int>();
-  s.count = Need(j, "count", nlohmann::json::value_t::number_integer, file, "shard.").get<int>();
+  s.index = NeedCount(j, "index", file, "shard.");
+  s.count = NeedCount(j, "count", file, "shard.");
   if (s.count < 1 || s.index < 0 || s.index >= s.count) Bad(file, "shard", "index must be in [0, count)");
   return s;
 }
@@ -61,7 +68,7 @@ ItemResult ItemResultFromJson(const nlohmann::json& j, const std::string& file) 
   using T = nlohmann::json::value_t;
   ItemResult r;
   const std::string at = "items[" + (j.is_object() && j.contains("id") ? j["id"].dump() : std::string("?")) + "].";
-  r.index = Need(j, "index", T::number_integer, file, at).get<int>();
+  r.index = NeedCount(j, "index", file, at);
   r.id = Need(j, "id", T::string, file, at).get<std::string>();
   r.status = Need(j, "status", T::string, file, at).get<std::string>();
   if (r.status != kPassed && r.status != kFailedTiming && r.status != kError && r.status != kSkippedComplete) {
@@ -70,6 +77,11 @@ ItemResult ItemResultFromJson(const nlohmann::json& j, const std::string& file) 
   r.pass = Need(j, "pass", T::boolean, file, at).get<bool>();
   if (!j.contains("timing")) Bad(file, at + "timing", "missing");
   r.timing = j.at("timing");
+  // totals and progress lines sum its counts: an object of integer counts, or null
+  if (!r.timing.is_null() && !r.timing.is_object()) Bad(file, at + "timing", "expected an object or null");
+  for (const char* count : {"gestures", "tight", "lenient", "miss"}) {
+    if (r.timing.is_object() && r.timing.contains(count)) NeedCount(r.timing, count, file, at + "timing.");
+  }
   r.wall_s = Need(j, "wall_s", T::number_float, file, at).get<double>();
   if (j.contains("error")) r.error = Need(j, "error", T::string, file, at).get<std::string>();
   return r;
@@ -118,17 +130,21 @@ nlohmann::json ReportToJson(const BatchReport& report) {
 
 BatchReport ReportFromJson(const nlohmann::json& j, const std::string& file) {
   using T = nlohmann::json::value_t;
-  if (!j.is_object() || j.value("format", "") != "gesture-batch-report") {
+  if (!j.is_object() || !j.contains("format") || j["format"] != "gesture-batch-report") {
     Bad(file, "format", "not a batch report (expected \"format\": \"gesture-batch-report\")");
   }
-  if (Need(j, "version", T::number_integer, file, "").get<int>() != 1) Bad(file, "version", "expected version 1");
+  if (Need(j, "version", T::number_integer, file, "") != 1) Bad(file, "version", "expected version 1");
   BatchReport report;
   report.manifest = Need(j, "manifest", T::string, file, "").get<std::string>();
   report.manifest_fingerprint = Need(j, "manifest_fingerprint", T::string, file, "").get<std::string>();
-  report.manifest_items = Need(j, "manifest_items", T::number_integer, file, "").get<int>();
+  report.manifest_items = NeedCount(j, "manifest_items", file, "");
   if (!j.contains("shard")) Bad(file, "shard", "missing");
   if (!j["shard"].is_null()) report.shard = ShardFromJson(j["shard"], file);
-  for (const auto& item : Need(j, "items", T::array, file, "")) report.items.push_back(ItemResultFromJson(item, file));
+  const nlohmann::json& items = Need(j, "items", T::array, file, "");
+  if (items.size() > static_cast<size_t>(kMaxManifestItems)) {
+    Bad(file, "items", "more than " + std::to_string(kMaxManifestItems) + " items (a manifest's limit)");
+  }
+  for (const auto& item : items) report.items.push_back(ItemResultFromJson(item, file));
   if (j.contains("merged_from")) {
     for (const auto& s : Need(j, "merged_from", T::array, file, "")) {
       if (!s.is_string()) Bad(file, "merged_from", "expected strings");
@@ -208,10 +224,13 @@ std::optional<ItemResult> CompleteResult(const BatchItem& item, const std::strin
   std::error_code ec;
   if (!fs::is_regular_file(dir / kItemRecord, ec) || !fs::is_regular_file(dir / "timing.json", ec)) return {};
   try {
-    const nlohmann::json record = nlohmann::json::parse(ReadFile((dir / kItemRecord).string()));
-    if (record.value("spec", nlohmann::json()) != item.Spec()) return {};
-    for (const auto& name : record.at("files")) {
-      if (!fs::is_regular_file(dir / name.get<std::string>(), ec)) return {};
+    // written by us, but a kill -9 or a full disk can leave it damaged: then the item is simply not done
+    const std::string record_file = (dir / kItemRecord).string();
+    const nlohmann::json record = ParseJsonText(ReadFile(record_file), record_file, "batch.report");
+    if (!record.is_object() || !record.contains("spec") || record["spec"] != item.Spec()) return {};
+    if (!record.contains("files") || !record["files"].is_array()) return {};
+    for (const auto& name : record["files"]) {
+      if (!name.is_string() || !fs::is_regular_file(dir / name.get<std::string>(), ec)) return {};
     }
     const report::TimingReport timing = report::ReadTimingReport((dir / "timing.json").string());
     ItemResult r;

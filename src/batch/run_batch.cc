@@ -3,10 +3,12 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -17,10 +19,13 @@
 #include <functional>
 #include <optional>
 
+#include "batch/output_folder.h"
 #include "check/measure.h"
 #include "core/emotion.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/interrupt.h"
+#include "core/json_util.h"
 #include "pipeline/render_job.h"
 #include "pipeline/render_resources.h"
 #include "predictor/threads.h"
@@ -75,6 +80,15 @@ ItemResult ErrorResult(const BatchItem& item, const std::string& error, double w
   r.error = error;
   r.wall_s = wall_s;
   return r;
+}
+
+std::string SignalName(int signo) { return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "a signal"; }
+
+// An item the batch did not start because it was told to stop (a render that was running when the signal came
+// reports "render: [gesture.run.interrupted] ..." itself).
+ItemResult NotStartedResult(const BatchItem& item) {
+  return ErrorResult(item, "interrupted: stopped by " + SignalName(InterruptSignal()) + " before this item was rendered",
+                     0.0);
 }
 
 // Stage 2 of one item; every failure becomes an error result.
@@ -136,7 +150,8 @@ bool ReadAll(int fd, void* data, size_t size) {
   // one-thread region without its pool)
   predictor::SetComputeThreads(1);
   int32_t k = -1;
-  while (ReadAll(commands, &k, sizeof k) && k >= 0 && static_cast<size_t>(k) < pending.size()) {
+  while (InterruptSignal() == 0 && ReadAll(commands, &k, sizeof k) && k >= 0 &&
+         static_cast<size_t>(k) < pending.size()) {
     const std::string line = ItemResultToJson(RenderOne(pending[static_cast<size_t>(k)])).dump() + "\n";
     if (!WriteAll(results, line.data(), line.size())) break;
   }
@@ -157,6 +172,49 @@ std::string DescribeWaitStatus(int status) {
   return "ended";
 }
 
+// Signals during the render stage. The main process: the first SIGINT/SIGTERM is recorded (the loop below
+// forwards it to the render processes and waits for them); a second one kills the render processes (SIGKILL)
+// before the main process ends with that signal, so none is left behind. A render process only records signals
+// however many come (a Ctrl-C reaches the whole process group, and the main process forwards it again): its
+// render unwinds at the next check, removing its staging folder; the main process decides when to give up.
+constexpr int kMaxWorkers = 256;
+std::atomic<pid_t> g_worker_pids[kMaxWorkers];
+static_assert(std::atomic<pid_t>::is_always_lock_free);
+
+void OnSignalWhileRendering(int signo) {
+  if (InterruptSignal() != 0) {
+    for (auto& pid : g_worker_pids) {
+      if (const pid_t p = pid.load(); p > 0) ::kill(p, SIGKILL);
+    }
+    ::signal(signo, SIG_DFL);
+    ::raise(signo);
+    return;
+  }
+  RequestInterrupt(signo);
+}
+
+void OnSignalInWorker(int signo) {
+  if (InterruptSignal() == 0) RequestInterrupt(signo);
+}
+
+void SetSignalHandler(void (*handler)(int), struct sigaction* previous_int, struct sigaction* previous_term) {
+  struct sigaction action = {};
+  action.sa_handler = handler;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART, as core/interrupt.cc
+  sigaction(SIGINT, &action, previous_int);
+  sigaction(SIGTERM, &action, previous_term);
+}
+
+// In a render process just forked (signals still blocked): its own handler, and SIGTERM when the main process
+// dies (kill -9 of the main process must not leave render processes rendering for nobody).
+void BecomeWorker(pid_t parent) {
+  SetSignalHandler(&OnSignalInWorker, nullptr, nullptr);
+  for (auto& pid : g_worker_pids) pid.store(0);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::_exit(1);  // the main process died before prctl took effect
+}
+
 struct Worker {
   pid_t pid = -1;
   int commands = -1;   // parent writes
@@ -171,25 +229,42 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
   std::fflush(stdout);
   std::fflush(stderr);
   struct sigaction ignore {
-  }, previous{};
+  }, previous{}, previous_int{}, previous_term{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ignore, &previous);  // a dead worker's command pipe must not kill the parent
+  SetSignalHandler(&OnSignalWhileRendering, &previous_int, &previous_term);
+  sigset_t stop_signals, unblocked;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  const pid_t parent = ::getpid();
 
-  std::vector<Worker> workers(static_cast<size_t>(jobs));
+  std::vector<Worker> workers(static_cast<size_t>(std::min(jobs, kMaxWorkers)));
   std::vector<int> parent_fds;  // every pipe end the parent holds, closed in each child
-  for (Worker& w : workers) {
+  for (size_t i = 0; i < workers.size(); ++i) {
+    Worker& w = workers[i];
     int cmd[2], res[2];
     if (::pipe2(cmd, O_CLOEXEC) != 0 || ::pipe2(res, O_CLOEXEC) != 0) {
       throw Error("batch.worker", std::string("cannot create a pipe: ") + std::strerror(errno));
     }
+    // Blocked across fork, so a signal reaches the child only once it has its own handler, and the parent only
+    // once the child's pid is known to its handler.
+    sigprocmask(SIG_BLOCK, &stop_signals, &unblocked);
     const pid_t pid = ::fork();
-    if (pid < 0) throw Error("batch.worker", std::string("cannot fork a render process: ") + std::strerror(errno));
+    if (pid < 0) {
+      sigprocmask(SIG_SETMASK, &unblocked, nullptr);
+      throw Error("batch.worker", std::string("cannot fork a render process: ") + std::strerror(errno));
+    }
     if (pid == 0) {
+      BecomeWorker(parent);
+      sigprocmask(SIG_SETMASK, &unblocked, nullptr);
       for (const int fd : parent_fds) ::close(fd);
       ::close(cmd[1]);
       ::close(res[0]);
       WorkerMain(pending, cmd[0], res[1]);
     }
+    g_worker_pids[i].store(pid);
+    sigprocmask(SIG_SETMASK, &unblocked, nullptr);
     ::close(cmd[0]);
     ::close(res[1]);
     w.pid = pid;
@@ -215,7 +290,23 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
   };
   for (Worker& w : workers) dispatch(w);
 
+  // The first signal: no more items go out (the queued ones are recorded as not started), idle processes are
+  // told to stop, busy ones get the signal (their render unwinds and reports "interrupted"), and the loop goes on
+  // until every process has ended.
+  bool stopping = false;
+  auto stop = [&] {
+    stopping = true;
+    while (!queue.empty()) {
+      on_result(NotStartedResult(*pending[static_cast<size_t>(queue.front())].item));
+      queue.pop_front();
+    }
+    for (Worker& w : workers) {
+      if (w.alive && w.in_flight >= 0) ::kill(w.pid, InterruptSignal());
+    }
+  };
+
   for (;;) {
+    if (!stopping && InterruptSignal() != 0) stop();
     std::vector<pollfd> fds;
     std::vector<Worker*> of_fd;
     for (Worker& w : workers) {
@@ -224,7 +315,8 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
       of_fd.push_back(&w);
     }
     if (fds.empty()) break;
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
+    // a timeout, so a signal that arrives just before poll is still seen within that time
+    if (::poll(fds.data(), fds.size(), 200) < 0) {
       if (errno == EINTR) continue;
       throw Error("batch.worker", std::string("poll failed: ") + std::strerror(errno));
     }
@@ -240,26 +332,40 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
         while ((newline = w.buffer.find('\n')) != std::string::npos) {
           const std::string line = w.buffer.substr(0, newline);
           w.buffer.erase(0, newline + 1);
+          if (w.in_flight < 0) continue;  // a line nothing was asked for: not ours to record
+          const BatchItem& item = *pending[static_cast<size_t>(w.in_flight)].item;
+          const std::string source = "result pipe of render process " + std::to_string(w.pid);
           ItemResult r;
           try {
-            r = ItemResultFromJson(nlohmann::json::parse(line), "worker pipe");
-          } catch (const std::exception& e) {
-            const BatchItem& item = *pending[static_cast<size_t>(w.in_flight)].item;
+            r = ItemResultFromJson(ParseJsonText(line, source, "batch.worker"), source);
+            if (r.index != item.index || r.id != item.id) {
+              throw Error("batch.worker", "result for item " + std::to_string(r.index) + " '" + r.id + "'",
+                          {.file = source});
+            }
+          } catch (const Error& e) {
             r = ErrorResult(item, std::string("worker: unreadable result: ") + e.what(), 0.0);
           }
           w.in_flight = -1;
           on_result(std::move(r));
-          dispatch(w);
+          dispatch(w);  // stopping: the queue is empty, so this tells the process to end
         }
         continue;
       }
       // EOF (or a read error): the worker ended.
       int status = 0;
-      ::waitpid(w.pid, &status, 0);
+      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+      }
       w.alive = false;
+      for (auto& pid : g_worker_pids) {
+        if (pid.load() == w.pid) pid.store(0);
+      }
       ::close(w.results);
       ::close(w.commands);
-      if (w.in_flight >= 0) {
+      if (w.in_flight >= 0 && InterruptSignal() != 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        // told to stop before it read its next item: that item never started
+        on_result(NotStartedResult(*pending[static_cast<size_t>(w.in_flight)].item));
+        w.in_flight = -1;
+      } else if (w.in_flight >= 0) {
         const Pending& p = pending[static_cast<size_t>(w.in_flight)];
         on_result(ErrorResult(*p.item,
                               "worker: render process " + std::to_string(w.pid) + " " + DescribeWaitStatus(status) +
@@ -279,6 +385,9 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
       }
     }
   }
+  for (auto& pid : g_worker_pids) pid.store(0);
+  sigaction(SIGINT, &previous_int, nullptr);
+  sigaction(SIGTERM, &previous_term, nullptr);
   sigaction(SIGPIPE, &previous, nullptr);
 }
 
@@ -294,6 +403,12 @@ BatchReport RunBatch(const BatchParams& params) {
   std::error_code ec;
   fs::create_directories(params.output_dir, ec);
   if (ec) throw Error("io.write", "cannot create output folder: " + ec.message(), {.file = params.output_dir});
+  // One batch at a time per folder; then whatever killed runs left there (staging folders, temporaries) is
+  // nobody's and goes before anything is read or rendered.
+  const OutputFolderLock lock(params.output_dir);
+  std::vector<std::string> ids;
+  for (const BatchItem& item : manifest.items) ids.push_back(item.id);
+  RemoveLeftovers(params.output_dir, ids);
 
   BatchReport report;
   report.manifest = manifest.path;
@@ -332,6 +447,10 @@ BatchReport RunBatch(const BatchParams& params) {
   const auto prepare_start = Clock::now();
   std::vector<Pending> pending;
   for (const BatchItem* item : mine) {
+    if (InterruptSignal() != 0) {
+      record(NotStartedResult(*item));
+      continue;
+    }
     const std::string dir = (fs::path(params.output_dir) / item->id).string();
     if (params.resume) {
       if (std::optional<ItemResult> complete = CompleteResult(*item, dir)) {
@@ -347,7 +466,8 @@ BatchReport RunBatch(const BatchParams& params) {
       p.job.resources = resources;
       p.prepared = pipeline::PrepareSpeechAndPrediction(p.job);
     } catch (const std::exception& e) {
-      record(ErrorResult(*item, std::string("prepare: ") + e.what(), SecondsSince(start)));
+      record(InterruptSignal() != 0 ? NotStartedResult(*item)
+                                    : ErrorResult(*item, std::string("prepare: ") + e.what(), SecondsSince(start)));
       continue;
     }
     p.prepare_s = SecondsSince(start);
@@ -360,8 +480,8 @@ BatchReport RunBatch(const BatchParams& params) {
   }
 
   // 3. render.
-  if (jobs <= 1) {
-    for (const Pending& p : pending) record(RenderOne(p));
+  if (jobs <= 1 || InterruptSignal() != 0) {
+    for (const Pending& p : pending) record(InterruptSignal() != 0 ? NotStartedResult(*p.item) : RenderOne(p));
   } else {
     RenderInWorkers(pending, jobs, record);
   }

@@ -1,7 +1,9 @@
 // gesture batch: render every item of a JSON Lines manifest into OUT/<id>/ plus OUT/batch.json, in --jobs render
 // processes, optionally one shard of it (Slurm arrays, Kubernetes Indexed Jobs); `gesture batch merge` joins shard
-// reports. Exit status: 0 every item passed, 1 an item failed its timing check or errored, 2 bad manifest/usage.
+// reports. Exit status: 0 every item passed, 1 an item failed its timing check or errored, 2 bad manifest/usage
+// (or another batch running into the same folder), 130/143 stopped by SIGINT/SIGTERM.
 // Format and behaviour: docs/batch.md.
+#include <csignal>
 #include <cstdio>
 
 #include "batch/report.h"
@@ -11,6 +13,7 @@
 #include "cli/flag_wording.h"
 #include "cli/number_option.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace gesture::cli {
 namespace {
@@ -62,12 +65,17 @@ void RunBatchCommand(const BatchOptions& o) {
     params.shard = batch::ResolveShard(o.shard);
     report = batch::RunBatch(params);
   } catch (const Error& e) {
-    if (e.id() == "batch.manifest" || e.id() == "batch.shard" || e.id() == "batch.params" || e.id() == "io.read") {
+    if (e.id() == "batch.manifest" || e.id() == "batch.shard" || e.id() == "batch.params" || e.id() == "io.read" ||
+        e.id() == "batch.locked") {
       throw ExitCode{2, "error: " + FlagWording(e)};
     }
     throw;
   }
   PrintTotals(report, o.output_dir);
+  if (const int signo = InterruptSignal(); signo != 0) {
+    throw ExitCode{128 + signo, std::string("batch: stopped by ") + (signo == SIGINT ? "SIGINT" : "SIGTERM") +
+                                    "; the same command resumes (complete items are kept)"};
+  }
   if (!report.AllPassed()) throw ExitCode{1, "batch: not every item passed; see " + o.output_dir + "/batch.json"};
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "core/error.h"
 #include "support/temp_dir.h"
@@ -163,12 +164,43 @@ TEST(ManifestTest, RejectsLinesThatAreNotJsonObjectsAndEmptyManifests) {
   EXPECT_NE(std::string(e.what()).find("no items"), std::string::npos) << e.what();
 }
 
+// A line that is not JSON names the manifest line and the column on it, in the project's words: no
+// "[json.exception...]" text of the JSON library reaches the user.
+TEST(ManifestTest, InvalidJsonNamesLineAndColumnWithoutLibraryText) {
+  const std::string good = "{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\"}\n";
+  struct Case {
+    std::string line;
+    int column;
+  };
+  for (const Case& c : std::vector<Case>{{"{\"id\": \"b\", \"text\": }", 21},
+                                         {"not json at all", 2},  // nlohmann reads "no" before it knows
+                                         {"   {\"id\": \"b\"", 14},
+                                         {"{\"id\": \"b\"} trailing", 15}}) {
+    const Error e = ErrorOf(good + "# comment\n\n" + c.line + "\n");
+    EXPECT_EQ(e.id(), "batch.manifest");
+    EXPECT_EQ(e.where().file, "m/renders.jsonl");
+    EXPECT_EQ(e.where().line, 4) << c.line;
+    EXPECT_EQ(e.where().column, c.column) << c.line << ": " << e.what();
+    const std::string what = e.what();
+    EXPECT_EQ(what.find("json.exception"), std::string::npos) << what;
+    EXPECT_EQ(what.find("parse error at line"), std::string::npos) << what;
+    EXPECT_NE(what.find("m/renders.jsonl:4:" + std::to_string(c.column) + ": not valid JSON"), std::string::npos)
+        << what;
+  }
+  // A number too large for a double is refused with its place, not nlohmann's out_of_range text.
+  const Error big = ErrorOf(good + "{\"id\": \"b\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"fps\": 1e999}\n");
+  EXPECT_EQ(big.where().line, 2);
+  EXPECT_EQ(std::string(big.what()).find("json.exception"), std::string::npos) << big.what();
+  EXPECT_NE(big.message().find("1e999"), std::string::npos) << big.what();
+}
+
 TEST(ManifestTest, SafeIds) {
   for (const char* id : {"a", "wave_01", "A.b-c", "0"}) EXPECT_TRUE(IsSafeId(id)) << id;
   for (const char* id : {"", ".", "..", ".hidden", "-x", "a/b", "a b", "a\\b", "\xC3\xA9"})
     EXPECT_FALSE(IsSafeId(id)) << id;
   EXPECT_FALSE(IsSafeId(std::string(101, 'a')));
   EXPECT_TRUE(IsSafeId(std::string(100, 'a')));
+  EXPECT_FALSE(IsSafeId(std::string(10'000'000, 'a')));
 }
 
 TEST(ManifestTest, FingerprintIsFnv1a64) {

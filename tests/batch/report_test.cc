@@ -130,6 +130,72 @@ TEST(ReportTest, ResumeNeedsTheRecordItsFilesAndTheSameSettings) {
   EXPECT_FALSE(CompleteResult(item, dir));  // a listed file is missing
 }
 
+// An item record cut short (kill -9 or a full disk while it was written) or otherwise not what the batch
+// writes means "not done": the item renders again, nothing is thrown.
+TEST(ReportTest, ADamagedItemRecordIsNotDone) {
+  const std::string dir = testing::TempDir("batch");
+  BatchItem item;
+  item.id = "wave";
+  item.text = "The wave.";
+  item.emotion = "joy";
+  WriteFileAtomic(dir + "/timing.json", report::fixture::ThreeGestures().dump(2));
+  testing::WriteBytes(dir + "/speech.wav", "RIFF");
+  WriteItemRecord(item, dir, {"speech.wav", "timing.json"});
+  ASSERT_TRUE(CompleteResult(item, dir));
+  const std::string record = ReadFile(dir + "/" + kItemRecord);
+  for (const std::string& damaged :
+       {record.substr(0, record.size() / 2), std::string(), std::string("\0\0\0\0", 4), std::string("[1, 2]"),
+        std::string(R"({"spec": 1, "files": []})"), nlohmann::json({{"spec", item.Spec()}, {"files", {1}}}).dump(),
+        nlohmann::json({{"spec", item.Spec()}, {"files", "speech.wav"}}).dump(),
+        nlohmann::json({{"spec", item.Spec()}}).dump()}) {
+    testing::WriteBytes(dir + "/" + kItemRecord, damaged);
+    EXPECT_FALSE(CompleteResult(item, dir)) << damaged;
+  }
+}
+
+// Every way a batch.json given to merge can be wrong is Error "batch.report" naming the file and the field, never
+// a JSON library message (a "format" of another type, a huge index, a timing that totals cannot sum).
+TEST(ReportTest, ABadReportIsAProjectErrorNamingItsFile) {
+  const std::string dir = testing::TempDir("batch");
+  const nlohmann::json good = ReportToJson(ShardReport(0, 1, 2));
+  auto error_of = [&](const std::string& text) -> Error {
+    testing::WriteBytes(dir + "/batch.json", text);
+    try {
+      ReadReport(dir);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.id(), "batch.report") << e.what();
+      EXPECT_EQ(e.where().file, dir + "/batch.json") << e.what();
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+      return e;
+    }
+    ADD_FAILURE() << "read: " << text;
+    return Error("none", "");
+  };
+  const std::string text = good.dump(2);
+  EXPECT_GT(error_of(text.substr(0, text.size() / 2)).where().line, 1);  // cut short: where it ends
+  nlohmann::json bad = good;
+  bad["format"] = 1;
+  EXPECT_EQ(error_of(bad.dump()).where().field, "format");
+  bad = good;
+  bad["version"] = "1";
+  EXPECT_EQ(error_of(bad.dump()).where().field, "version");
+  bad = good;
+  bad["manifest_items"] = 4294967297u;
+  EXPECT_EQ(error_of(bad.dump()).where().field, "manifest_items");
+  bad = good;
+  bad["items"][1]["index"] = 4294967297u;
+  EXPECT_EQ(error_of(bad.dump()).where().field, "items[\"item1\"].index");
+  bad = good;
+  bad["items"][0]["timing"] = "fast";
+  EXPECT_EQ(error_of(bad.dump()).where().field, "items[\"item0\"].timing");
+  bad = good;
+  bad["items"][0]["timing"]["gestures"] = "2";
+  EXPECT_EQ(error_of(bad.dump()).where().field, "items[\"item0\"].timing.gestures");
+  bad = good;
+  bad["shard"]["count"] = -1;
+  EXPECT_EQ(error_of(bad.dump()).where().field, "shard.count");
+}
+
 TEST(ReportTest, MergeBatchLinksItemFoldersAndWritesTheMergedReport) {
   const std::string root = testing::TempDir("batch");
   for (int s = 0; s < 2; ++s) {

@@ -1,7 +1,8 @@
 #!/bin/bash
 # A real single-node Slurm cluster (munged + slurmctld + slurmd from Debian's slurm-wlm, as root, no systemd and
 # no cgroups: proctrack/linuxproc, task/none) runs docs/slurm/render-array.sbatch on a 6-item manifest as a
-# 3-task array; its dependent merge job must produce the same report as one plain `gesture batch` run.
+# 3-task array; its dependent merge job must produce the same report as one plain `gesture batch` run. Then the
+# same array again with task 1 requeued (`scontrol requeue`) while it renders: the merge must still agree.
 # ctest label `slurm` (not in the default run). Exit 77 (skipped) without slurm-wlm/munge or without root.
 #   tests/batch/slurm_array_test.sh GESTURE_BINARY SOURCE_ROOT
 set -euo pipefail
@@ -124,4 +125,50 @@ PY
 for k in 0 1 2; do
   python3 -c "import json,sys; r=json.load(open('out/shard-$k/batch.json')); assert r['shard']=={'index':$k,'count':3}, r['shard']"
 done
+
+# Requeue: the same array again; once task 1 has begun a render, `scontrol requeue` kills it (SIGTERM: the
+# batch stops its render processes and records the interrupted items) and puts it back in the queue; the task
+# runs again, resumes in its shard folder, and the merge (which waits for the requeued task) equals the plain run.
+requeue_start=$SECONDS
+JOB2=$(sbatch --parsable --requeue --array=0-2 --cpus-per-task=1 --output="$D/work/requeue-%A_%a.log" \
+              --open-mode=append \
+              --export="ALL,MANIFEST=six.jsonl,OUT=out2,GESTURE=$GESTURE" "$ROOT/docs/slurm/render-array.sbatch")
+echo "submitted array job $JOB2 (to requeue task 1)"
+deadline=$((SECONDS + 300))
+until compgen -G "out2/shard-1/*/.staging-*" >/dev/null; do
+  (( SECONDS < deadline )) || { echo "task 1 never began a render"; on_error $LINENO; exit 1; }
+  sleep 0.05
+done
+scontrol requeue "${JOB2}_1"
+echo "requeued ${JOB2}_1 while it rendered"
+deadline=$((SECONDS + 600))
+sleep 2
+while (( $(squeue -h -o %j | grep -c '^gesture-batch' || true) > 0 )); do
+  (( SECONDS < deadline )) || { echo "timed out after the requeue"; on_error $LINENO; exit 1; }
+  sleep 2
+done
+[[ -f out2/merged/batch.json ]] || { echo "no out2/merged/batch.json after the requeue"; on_error $LINENO; exit 1; }
+scontrol show job "${JOB2}_1" 2>/dev/null | grep -o 'Restarts=[0-9]*' || true
+grep -h "stopped by SIGTERM\|\[batch\]" requeue-*.log || true
+python3 - out2/merged/batch.json one/batch.json <<'PY'
+import json, sys
+def comparable(path):
+    r = json.load(open(path))
+    for item in r["items"]:
+        item.pop("wall_s")
+        if item["status"] == "skipped_complete" and item["pass"]:
+            item["status"] = "passed"  # the requeued task found some of its items complete
+    t = r["totals"]
+    t.pop("wall_s")
+    t["passed"] += t.pop("skipped_complete")
+    return {k: r[k] for k in ("items", "totals", "manifest_items", "manifest_fingerprint")}
+merged, one = comparable(sys.argv[1]), comparable(sys.argv[2])
+assert merged == one, (merged, one)
+print("merged report after requeueing task 1 equals the single run:", merged["totals"])
+PY
+for id in wave calm storm rain dark sun; do
+  cmp "out2/merged/$id/timing.json" "one/$id/timing.json"
+  ! compgen -G "out2/shard-*/$id/.staging-*" >/dev/null || { echo "staging left in $id"; exit 1; }
+done
+echo "requeue case: $((SECONDS - requeue_start)) s"
 echo PASS
