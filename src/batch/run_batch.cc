@@ -206,6 +206,29 @@ void SetSignalHandler(void (*handler)(int), struct sigaction* previous_int, stru
   sigaction(SIGTERM, &action, previous_term);
 }
 
+// The main process's signal handling while it has render processes: SIGPIPE ignored (a dead worker's command
+// pipe must not kill it) and OnSignalWhileRendering; restored however RenderInWorkers ends.
+class RenderStageSignals {
+ public:
+  RenderStageSignals() {
+    struct sigaction ignore = {};
+    ignore.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &ignore, &previous_pipe_);
+    SetSignalHandler(&OnSignalWhileRendering, &previous_int_, &previous_term_);
+  }
+  ~RenderStageSignals() {
+    for (auto& pid : g_worker_pids) pid.store(0);
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+    sigaction(SIGPIPE, &previous_pipe_, nullptr);
+  }
+  RenderStageSignals(const RenderStageSignals&) = delete;
+  RenderStageSignals& operator=(const RenderStageSignals&) = delete;
+
+ private:
+  struct sigaction previous_pipe_ = {}, previous_int_ = {}, previous_term_ = {};
+};
+
 // In a render process just forked (signals still blocked): its own handler, and SIGTERM when the main process
 // dies (kill -9 of the main process must not leave render processes rendering for nobody).
 void BecomeWorker(pid_t parent) {
@@ -228,11 +251,7 @@ struct Worker {
 void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::function<void(ItemResult)>& on_result) {
   std::fflush(stdout);
   std::fflush(stderr);
-  struct sigaction ignore {
-  }, previous{}, previous_int{}, previous_term{};
-  ignore.sa_handler = SIG_IGN;
-  sigaction(SIGPIPE, &ignore, &previous);  // a dead worker's command pipe must not kill the parent
-  SetSignalHandler(&OnSignalWhileRendering, &previous_int, &previous_term);
+  const RenderStageSignals signals;
   sigset_t stop_signals, unblocked;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
@@ -385,10 +404,6 @@ void RenderInWorkers(const std::vector<Pending>& pending, int jobs, const std::f
       }
     }
   }
-  for (auto& pid : g_worker_pids) pid.store(0);
-  sigaction(SIGINT, &previous_int, nullptr);
-  sigaction(SIGTERM, &previous_term, nullptr);
-  sigaction(SIGPIPE, &previous, nullptr);
 }
 
 }  // namespace

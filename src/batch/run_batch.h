@@ -13,6 +13,10 @@
 //   3. render: with jobs = 1 in this process; with jobs > 1 in that many worker processes forked now, before any
 //      GL context exists (this process never creates one). Workers take items one at a time from the parent
 //      and send each result back over a pipe; an item's failure is recorded and the rest go on.
+// Before 1, the output folder is locked (batch/output_folder.h) and what killed runs left there is removed.
+// SIGINT/SIGTERM (core/interrupt.h) stop the run at any stage: no item starts after it, running renders unwind
+// (the signal is forwarded to busy render processes, which are waited for), the items not rendered are errors
+// that say so, batch.json is written, and RunBatch returns; the caller exits 128 + InterruptSignal().
 #pragma once
 
 #include <string>
