@@ -14,8 +14,10 @@
 #   OUT           output root; task k writes OUT/shard-k/, the merge OUT/merged/
 #   GESTURE       the gesture executable (default: gesture on PATH)
 #   SUBMIT_MERGE  1 (default): the first task submits the dependent merge job; 0: merge yourself
-# Exit status of a task: gesture batch's (0 every item passed, 1 an item failed or errored, 2 bad manifest), so
-# `sacct -j <job>` shows which shards had failures; the merge runs after all tasks whatever their status.
+# Exit status of a task: gesture batch's (0 every item passed, 1 an item failed or errored, 2 bad manifest, 143
+# stopped by SIGTERM: scancel, time limit, requeue), so `sacct -j <job>` shows which shards had failures; the merge
+# runs after all tasks whatever their status. A task requeued (`scontrol requeue <job>_<task>`) or resubmitted
+# resumes in its shard folder (docs/batch.md, "Failures and recovery").
 #SBATCH --job-name=gesture-batch
 #SBATCH --array=0-3
 #SBATCH --cpus-per-task=2

@@ -14,21 +14,35 @@ namespace {
 
 using namespace gesture::testing;
 
-// One clean run of the fault manifest, made once per test process.
+// One clean run of the fault manifest, shared by the test processes that ctest starts (one per case): kept in a
+// folder named by the binary's size and time and the manifest, so a rebuild makes a new one. Two processes that
+// both find none render it both; the first rename wins and the other uses that.
 struct CleanRun {
   std::string dir, manifest, out;
 };
 const CleanRun& Clean() {
   static const CleanRun clean = [] {
+    const std::string manifest_text = FaultManifest();
+    const auto stamp = fs::last_write_time(GESTURE_BINARY).time_since_epoch().count();
+    const std::string key = std::to_string(fs::file_size(GESTURE_BINARY)) + "_" + std::to_string(stamp) + "_" +
+                            std::to_string(std::hash<std::string>{}(manifest_text));
     CleanRun c;
-    c.dir = (fs::temp_directory_path() / ("gesture_batch_faults_clean_" + std::to_string(::getpid()))).string();
-    fs::remove_all(c.dir);
-    fs::create_directories(c.dir);
+    c.dir = (fs::temp_directory_path() / ("gesture_batch_faults_clean_" + key)).string();
     c.manifest = c.dir + "/faults.jsonl";
     c.out = c.dir + "/clean-out";
-    WriteBytes(c.manifest, FaultManifest());
-    const ProcessResult run = Gesture({"batch", c.manifest, "-o", c.out, "--jobs", "2"});
+    std::error_code ec;
+    if (fs::is_regular_file(c.out + "/batch.json", ec)) return c;
+    const std::string making = c.dir + ".tmp-" + std::to_string(::getpid());
+    fs::remove_all(making);
+    fs::create_directories(making);
+    WriteBytes(making + "/faults.jsonl", manifest_text);
+    // the report names the manifest: render with the path it will have
+    fs::create_directories(c.dir, ec);
+    if (!fs::exists(c.manifest, ec)) WriteBytes(c.manifest, manifest_text);
+    const ProcessResult run = Gesture({"batch", c.manifest, "-o", making + "/clean-out", "--jobs", "2"});
     EXPECT_EQ(run.exit_code, 0) << run.output;
+    fs::rename(making + "/clean-out", c.out, ec);  // fails when another process got there first: use theirs
+    fs::remove_all(making, ec);
     return c;
   }();
   return clean;
