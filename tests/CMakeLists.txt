@@ -39,3 +39,8 @@ endif()
 if(GESTURE_PYTHON_MODULE AND NOT "python" IN_LIST GESTURE_SKIP_MODULES)
   add_subdirectory(python)
 endif()
+# Every fuzz target replayed on its committed corpus (tests/fuzz, ctest -L fuzz_replay); a GESTURE_FUZZ build adds
+# tests/fuzz itself, as libFuzzer programs.
+if(NOT GESTURE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

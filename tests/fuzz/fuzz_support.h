@@ -4,8 +4,12 @@
 // sanitizer report, a timeout, running out of memory) is a finding that libFuzzer reports as a crash.
 #pragma once
 
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/error.h"
@@ -24,5 +28,31 @@ void RejectsCleanly(Fn&& fn) {
   } catch (const gesture::Error&) {
   }
 }
+
+// For readers that take only a path: one scratch folder per process (removed at exit) where each input is written
+// to `name` before the reader opens it.
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::string& name) {
+    dir_ = (std::filesystem::temp_directory_path() / ("gesture-fuzz-" + std::to_string(getpid()))).string();
+    std::filesystem::create_directories(dir_);
+    path_ = dir_ + "/" + name;
+  }
+  ~ScratchFile() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& Write(const uint8_t* data, size_t size) const {
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    return path_;
+  }
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_, path_;
+};
 
 }  // namespace gesture::fuzz
