@@ -44,6 +44,7 @@ ParsedHeader ParseHeader(const std::string& b, const std::string& file) {
   }
   ParsedHeader h;
   bool have_fmt = false;
+  uint32_t sample_rate = 0;  // checked before it becomes an int: a rate past INT_MAX is not "0"
   size_t at = 12;
   while (at + 8 <= b.size()) {
     const std::string id = b.substr(at, 4);
@@ -53,7 +54,7 @@ ParsedHeader ParseHeader(const std::string& b, const std::string& file) {
       if (size < 16 || body + size > b.size()) Fail(file, "truncated 'fmt ' chunk");
       uint16_t format = GetU16(b, body);
       h.info.channels = GetU16(b, body + 2);
-      h.info.sample_rate = static_cast<int>(GetU32(b, body + 4));
+      sample_rate = GetU32(b, body + 4);
       h.info.bits_per_sample = GetU16(b, body + 14);
       if (format == kFormatExtensible && size >= 40)
         format = GetU16(b, body + 24);  // sub-format GUID's first two bytes
@@ -77,7 +78,15 @@ ParsedHeader ParseHeader(const std::string& b, const std::string& file) {
     Fail(file, "unsupported sample size " + std::to_string(h.info.bits_per_sample) + " bits; expected 16-bit PCM");
   }
   if (h.info.channels < 1) Fail(file, "channel count is 0");
-  if (h.info.sample_rate < 1) Fail(file, "sample rate is 0");
+  if (h.info.channels > kMaxWavChannels) {
+    Fail(file, "channel count " + std::to_string(h.info.channels) + " is above " + std::to_string(kMaxWavChannels));
+  }
+  if (sample_rate < 1) Fail(file, "sample rate is 0");
+  if (sample_rate > static_cast<uint32_t>(kMaxWavSampleRate)) {
+    Fail(file, "sample rate " + std::to_string(sample_rate) + " Hz is above " + std::to_string(kMaxWavSampleRate) +
+                   " Hz");
+  }
+  h.info.sample_rate = static_cast<int>(sample_rate);
   h.info.frames = static_cast<int64_t>(h.data_size / (2u * static_cast<size_t>(h.info.channels)));
   return h;
 }
@@ -85,9 +94,15 @@ ParsedHeader ParseHeader(const std::string& b, const std::string& file) {
 }  // namespace
 
 std::string EncodeWav(const std::vector<int16_t>& interleaved, int sample_rate, int channels) {
-  if (sample_rate <= 0 || channels <= 0) {
-    throw Error("wav.params", "sample rate and channel count must be positive (got " + std::to_string(sample_rate) +
-                                  " Hz, " + std::to_string(channels) + " channels)");
+  if (sample_rate <= 0 || channels <= 0 || sample_rate > kMaxWavSampleRate || channels > kMaxWavChannels) {
+    throw Error("wav.params", "sample rate and channel count must be in 1.." + std::to_string(kMaxWavSampleRate) +
+                                  " Hz and 1.." + std::to_string(kMaxWavChannels) + " (got " +
+                                  std::to_string(sample_rate) + " Hz, " + std::to_string(channels) + " channels)");
+  }
+  // the RIFF size field (36 + data bytes) is 32 bits
+  if (interleaved.size() > (0xFFFFFFFFu - 36u) / 2u) {
+    throw Error("wav.params", "audio of " + std::to_string(interleaved.size()) +
+                                  " samples does not fit a WAV file (at most 4 GiB of samples)");
   }
   const uint32_t data_bytes = static_cast<uint32_t>(interleaved.size() * 2);
   std::string out;

@@ -7,9 +7,9 @@
 //   gesture::speech::WriteWav("out/speech.wav", gesture::speech::MakeSilence(2500.0, 22050), 22050);
 //
 // Written files are canonical 44-byte-header PCM16 WAVs (RIFF, "fmt " of 16 bytes, "data"), so the same samples
-// always give the same bytes. The reader accepts PCM16 with any channel count (WAVE_FORMAT_PCM or
-// WAVE_FORMAT_EXTENSIBLE with the PCM sub-format) and skips unknown chunks; anything else is an Error
-// "wav.format" naming the file and what was found.
+// always give the same bytes. The reader accepts PCM16 with 1..kMaxWavChannels channels at 1..kMaxWavSampleRate Hz
+// (WAVE_FORMAT_PCM or WAVE_FORMAT_EXTENSIBLE with the PCM sub-format) and skips unknown chunks; anything else is an
+// Error "wav.format" naming the file and what was found.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +17,11 @@
 #include <vector>
 
 namespace gesture::speech {
+
+// Limits of a WAV file read or written (docs/errors.md "WAV"): the highest rate of audio interfaces (768 kHz) and
+// libsndfile's channel limit; beyond them a header is damaged, and their product keeps the byte rate in 32 bits.
+inline constexpr int kMaxWavSampleRate = 768000;
+inline constexpr int kMaxWavChannels = 1024;
 
 struct WavInfo {
   int sample_rate = 0;

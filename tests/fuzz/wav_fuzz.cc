@@ -1,5 +1,5 @@
-// WAV (speech/wav.h): the bytes of `--audio FILE` decoded as ReadWav does, and re-encoded as the render writes
-// speech.wav.
+// WAV (speech/wav.h): the bytes of `--audio FILE` decoded as ReadWav does, then encoded again by the writer of
+// speech.wav, which must take whatever the reader accepts.
 #include "fuzz_support.h"
 #include "speech/wav.h"
 

@@ -113,6 +113,36 @@ TEST(WavTest, RejectsNonPcmAndNonWav) {
   EXPECT_THROW(DecodeWav("ID3 this is an mp3", "song.mp3"), Error);
 }
 
+// Found by tests/fuzz (wav): a rate of 1179210368 Hz was accepted and overflowed the byte rate when the samples
+// were written again; a rate past INT_MAX read as "sample rate is 0".
+TEST(WavTest, RejectsSampleRatesAndChannelCountsPastTheLimits) {
+  auto with = [](uint32_t rate, uint16_t channels) {
+    std::string b = EncodeWav({1, 2, 3, 4}, 8000);
+    for (int i = 0; i < 4; ++i) b[24 + i] = static_cast<char>((rate >> (8 * i)) & 0xFF);
+    b[22] = static_cast<char>(channels & 0xFF);
+    b[23] = static_cast<char>(channels >> 8);
+    return b;
+  };
+  auto message = [](const std::string& bytes) {
+    try {
+      DecodeWav(bytes, "odd.wav");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.id(), "wav.format");
+      return e.message();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(with(1179210368u, 1)), "sample rate 1179210368 Hz is above 768000 Hz");
+  EXPECT_EQ(message(with(3000000000u, 1)), "sample rate 3000000000 Hz is above 768000 Hz");
+  EXPECT_EQ(message(with(8000, 1025)), "channel count 1025 is above 1024");
+  const WavAudio edge = DecodeWav(with(768000, 2), "edge.wav");
+  EXPECT_EQ(edge.info.sample_rate, 768000);
+  EXPECT_EQ(edge.info.channels, 2);
+  EXPECT_NO_THROW(EncodeWav(edge.samples, kMaxWavSampleRate, kMaxWavChannels));
+  EXPECT_THROW(EncodeWav({1}, kMaxWavSampleRate + 1), Error);
+  EXPECT_THROW(EncodeWav({1}, 8000, kMaxWavChannels + 1), Error);
+}
+
 TEST(WavTest, SilenceHasTheRequestedLength) {
   const auto silence = MakeSilence(1500.0, 22050);
   EXPECT_EQ(silence.size(), 33075u);
