@@ -4,7 +4,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
-add_library(gesture_animation STATIC beat_style.cc clip.cc kinematics.cc robot_limits.cc validate.cc library.cc lint.cc)
+add_library(gesture_animation STATIC beat_style.cc clip.cc kinematics.cc robot_limits.cc urdf_tree.cc validate.cc library.cc lint.cc)
 target_link_libraries(gesture_animation PUBLIC gesture_core nlohmann_json::nlohmann_json PRIVATE PkgConfig::URDFDOM)
 
 # Writes the shipped library (animations/*.json) from code; run by hand after changing a clip design:

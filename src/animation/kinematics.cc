@@ -1,26 +1,17 @@
 #include "animation/kinematics.h"
 
-#include <urdf_parser/urdf_parser.h>
-
 #include <algorithm>
 #include <functional>
 #include <map>
 
+#include "animation/urdf_tree.h"
 #include "core/error.h"
 #include "core/file_util.h"
 
 namespace gesture::animation {
 
 RobotKinematics ParseRobotKinematics(const std::string& urdf_xml, const std::string& source) {
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(urdf_xml);
-  } catch (const std::exception& e) {
-    throw Error("robot.urdf", std::string("cannot parse URDF: ") + e.what(), {.file = source});
-  }
-  if (!model || !model->getRoot()) {
-    throw Error("robot.urdf", "cannot parse URDF (urdfdom rejected it; see its message above)", {.file = source});
-  }
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdfTree(urdf_xml, source);
   RobotKinematics k;
   k.name = model->getName();
   k.source = source;

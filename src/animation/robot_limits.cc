@@ -1,11 +1,11 @@
 #include "animation/robot_limits.h"
 
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "animation/urdf_tree.h"
 #include "core/error.h"
 #include "core/file_util.h"
 
@@ -23,14 +23,7 @@ double RobotLimits::Clamp(size_t joint_index, double value) const {
 }
 
 RobotLimits ParseRobotLimits(const std::string& urdf_xml, const std::string& source) {
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(urdf_xml);
-  } catch (const std::exception& e) {
-    throw Error("robot.urdf", std::string("cannot parse URDF: ") + e.what(), {.file = source});
-  }
-  if (!model)
-    throw Error("robot.urdf", "cannot parse URDF (urdfdom rejected it; see its message above)", {.file = source});
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdfTree(urdf_xml, source);
   RobotLimits robot;
   robot.name = model->getName();
   robot.source = source;

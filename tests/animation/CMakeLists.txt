@@ -3,6 +3,7 @@ gesture_add_test(animation robot_limits LIBS gesture_animation)
 gesture_add_test(animation validate LIBS gesture_animation)
 gesture_add_test(animation library LIBS gesture_animation)
 gesture_add_test(animation kinematics LIBS gesture_animation)
+gesture_add_test(animation urdf_tree LIBS gesture_animation)
 # Runs the library generator and compares its output with the committed animations/ (src/animation/make_animations.cc).
 gesture_add_test(animation make_animations LIBS gesture_core)
 target_compile_definitions(test_animation_make_animations PRIVATE

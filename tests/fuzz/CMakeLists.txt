@@ -105,7 +105,7 @@ gesture_add_fuzzer(beat_style LIBS gesture_animation
 gesture_add_fuzzer(sentence_cache LIBS gesture_text
   SEEDS tests/fuzz/seeds/sentence_cache/*)
 gesture_add_fuzzer(urdf LIBS gesture_interchange gesture_animation
-  SEEDS robots/haru/haru.urdf tests/data/animation/robot.urdf)
+  SEEDS robots/haru/haru.urdf tests/data/animation/robot.urdf tests/fuzz/seeds/urdf/*)
 gesture_add_fuzzer(bvh LIBS gesture_interchange gesture_animation
   SEEDS tests/fuzz/seeds/bvh/*)
 if(GESTURE_WITH_GL)
