@@ -30,11 +30,15 @@ void RejectsCleanly(Fn&& fn) {
 }
 
 // For readers that take only a path: one scratch folder per process (removed at exit) where each input is written
-// to `name` before the reader opens it.
+// to `name` before the reader opens it. In memory (/dev/shm) where there is one: on ext4, a file truncated and
+// written again is flushed to disk on close (auto_da_alloc), which made such a target wait ~5 ms per input.
 class ScratchFile {
  public:
   explicit ScratchFile(const std::string& name) {
-    dir_ = (std::filesystem::temp_directory_path() / ("gesture-fuzz-" + std::to_string(getpid()))).string();
+    std::error_code ec;
+    const std::filesystem::path base =
+        std::filesystem::is_directory("/dev/shm", ec) ? "/dev/shm" : std::filesystem::temp_directory_path();
+    dir_ = (base / ("gesture-fuzz-" + std::to_string(getpid()))).string();
     std::filesystem::create_directories(dir_);
     path_ = dir_ + "/" + name;
   }
