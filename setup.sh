@@ -5,6 +5,7 @@
 #   ./setup.sh build  install missing packages and build only
 #   ./setup.sh asan   install missing packages (+ clang), build build-asan with ASan + UBSan, run the test suite in it
 #   ./setup.sh fuzz   install missing packages (+ clang), build the libFuzzer targets in build-fuzz, fuzz each briefly
+#                     (FUZZ_SECONDS, default 10; or FUZZ_RUNS executions each; FUZZ_MERGE=1 minimises into the corpus)
 # Idempotent: packages already present are not reinstalled, the build is incremental, caches are reused.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -133,12 +134,22 @@ run_asan_tests() {
   sanitizer_env
   ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz|torch" --timeout 1800
 }
+# FUZZ_RUNS=N (a nightly job: 10000000) fuzzes each target for N executions instead of FUZZ_SECONDS, with no time
+# limit, through tests/fuzz/run_fuzzers.sh; FUZZ_MERGE=1 then minimises each corpus into tests/fuzz/corpus/.
 build_and_run_fuzz() {
-  log "building the fuzz targets in $FUZZ_BUILD_DIR and fuzzing each for ${FUZZ_SECONDS:-10} s"
   cmake -S "$ROOT" -B "$FUZZ_BUILD_DIR" "${CLANG_FLAGS[@]}" -DGESTURE_FUZZ=ON -DGESTURE_BUILD_TESTS=OFF \
     -DGESTURE_FUZZ_TEST_SECONDS="${FUZZ_SECONDS:-10}" >/dev/null
   cmake --build "$FUZZ_BUILD_DIR" -j "$JOBS" --target fuzz_all
-  ctest --test-dir "$FUZZ_BUILD_DIR" --output-on-failure -L fuzz
+  local merge=()
+  [ "${FUZZ_MERGE:-0}" = 1 ] && merge=(--merge)
+  if [ -n "${FUZZ_RUNS:-}" ]; then
+    log "fuzzing each target for $FUZZ_RUNS executions (build $FUZZ_BUILD_DIR)"
+    "$ROOT/tests/fuzz/run_fuzzers.sh" --build "$FUZZ_BUILD_DIR" --runs "$FUZZ_RUNS" --seconds 0 "${merge[@]}"
+  else
+    log "fuzzing each target for ${FUZZ_SECONDS:-10} s (build $FUZZ_BUILD_DIR)"
+    ctest --test-dir "$FUZZ_BUILD_DIR" --output-on-failure -L fuzz
+    if ((${#merge[@]})); then "$ROOT/tests/fuzz/run_fuzzers.sh" --build "$FUZZ_BUILD_DIR" --seconds 0 --merge; fi
+  fi
 }
 
 case "${1:-}" in

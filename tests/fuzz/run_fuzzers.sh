@@ -8,8 +8,8 @@
 #               in BUILD/tests/fuzz/seeds/<target>/ are read, never written
 #     --jobs    targets fuzzed at the same time (default 1)
 #     --merge   after fuzzing (or alone, with --seconds 0 and no --runs: only merging), minimise the corpus, the
-#               committed one and the seeds into tests/fuzz/corpus/<target>/ (libFuzzer -merge=1 into a fresh
-#               folder that then replaces it): the inputs the replay test fuzz_replay.<target> runs
+#               committed one and the seeds into tests/fuzz/corpus/<target>/ (libFuzzer -merge=1 by edge coverage
+#               into a fresh folder that then replaces it): the inputs the replay test fuzz_replay.<target> runs
 #     TARGET    the fuzz_* programs of BUILD/tests/fuzz (default: all of them)
 # Runs under `nice -n ${NICE:-10}`. Per target it prints one line: executions, wall time, corpus size and the
 # result; a crash, leak, timeout (> 10 s per input) or memory blow-up (> 1024 MB) leaves its input in
@@ -45,6 +45,8 @@ if ! ((${#targets[@]})); then
 fi
 committed="$here/corpus"
 mkdir -p "$build/fuzz-logs" "$build/fuzz-artifacts"
+# Leaks inside third-party libraries not built with the sanitizers, each listed with its reason.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$here/../sanitizers/lsan.supp:print_suppressions=0}
 
 # Inputs are capped: the real seeds of the binary formats and TextGrid run to 100 KB, and a parser's cost is
 # linear in its input, so longer inputs find nothing new and only slow every execution. JSON and text readers get
@@ -62,7 +64,6 @@ run_one() {
   mkdir -p "$corpus/$t"
   local start end rc
   start=$(date +%s.%N)
-  # shellcheck disable=SC2046
   local limits=()
   ((seconds > 0)) && limits+=(-max_total_time="$seconds")
   [ -n "$runs" ] && limits+=(-runs="$runs")
@@ -77,11 +78,15 @@ run_one() {
     rc=$?
   fi
   if ((merge && rc == 0)); then
-    local fresh="$build/fuzz-merge/$t"
-    rm -rf "$fresh" && mkdir -p "$fresh"
+    local fresh="$build/fuzz-merge/$t" staged="$build/fuzz-merge/$t.in"
+    rm -rf "$fresh" "$staged" && mkdir -p "$fresh" "$staged"
+    # Only inputs of up to 4 KiB are committed (the repository's corpus stays small; the large real seeds are
+    # replayed from their own files), and only edges count (-use_counters=0: one input per new edge, not per hit
+    # count).
+    find "${inputs[@]}" -maxdepth 1 -type f -size -4097c -exec cp -t "$staged" {} + 2>/dev/null
     # shellcheck disable=SC2046
-    nice -n "${NICE:-10}" "$bin" -merge=1 -timeout=10 -rss_limit_mb=1024 $(max_len_of "$t") \
-      -artifact_prefix="$build/fuzz-artifacts/$t-" "$fresh" "${inputs[@]}" >>"$log" 2>&1
+    nice -n "${NICE:-10}" "$bin" -merge=1 -use_counters=0 -timeout=10 -rss_limit_mb=1024 $(max_len_of "$t") \
+      -artifact_prefix="$build/fuzz-artifacts/$t-" "$fresh" "$staged" >>"$log" 2>&1
     rc=$?
     if ((rc == 0)); then
       rm -rf "${committed:?}/$t" && mkdir -p "$committed" && mv "$fresh" "$committed/$t"
