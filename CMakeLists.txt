@@ -41,6 +41,9 @@ endif()
 
 # Absolute paths of the shipped data folders, so binaries and tests find them from any working directory.
 set(GESTURE_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+# The data root compiled into the programs (core DataRoot(); $GESTURE_ROOT overrides it at run time): the source
+# tree, or where an installed copy keeps robots/, animations/ and models/ (`./setup.sh image`: /opt/gesture).
+set(GESTURE_DATA_ROOT "${GESTURE_SOURCE_ROOT}" CACHE PATH "Data root compiled into the programs (robots/, animations/, models/)")
 
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

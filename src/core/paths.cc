@@ -7,7 +7,7 @@ namespace gesture {
 
 std::string DataRoot() {
   if (const char* env = std::getenv("GESTURE_ROOT"); env != nullptr && env[0] != '\0') return env;
-  return GESTURE_SOURCE_ROOT;
+  return GESTURE_DATA_ROOT;
 }
 
 std::string DataPath(const std::string& relative) { return DataRoot() + "/" + relative; }

@@ -5,7 +5,8 @@
 
 namespace gesture {
 
-// The repository root: $GESTURE_ROOT if set, else the source root the binary was built from.
+// The data root: $GESTURE_ROOT if set, else the one compiled in (CMake GESTURE_DATA_ROOT: the source root the
+// binary was built from, or an installed copy such as the container image's /opt/gesture).
 std::string DataRoot();
 
 // DataRoot() + "/" + relative.
