@@ -23,6 +23,8 @@ endfunction()
 
 # The layering of src/ (tests/layering): GL-free, reads the source tree.
 add_subdirectory(layering)
+# The container image built without a registry (tests/container; labels container and slow, not in the default run).
+add_subdirectory(container)
 foreach(module core report image review golden text tensor gemm bert predictor speech animation schedule interchange sync_metrics beats bench train)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST GESTURE_SKIP_MODULES)
     add_subdirectory(${module})
