@@ -7,8 +7,10 @@
 #   kubectl apply -f docs/kubernetes/render-job.yaml
 #   kubectl wait --for=condition=complete --timeout=2h job/gesture-batch
 #
-# The image must contain the gesture executable and its data (robots/, animations/, models/); the manifest and
-# the files it names live on the volume. A pod's exit status is gesture batch's (0 every item passed, 1 an item
+# The image: the repository's Containerfile (docs/image.md): gesture on PATH, its data in /opt/gesture, user
+# gesture (uid 1000). Build it, push it to your registry and put its name in `image:` below:
+#   podman build -f Containerfile -t registry.example.org/gesture:latest . && podman push registry.example.org/gesture:latest
+# The manifest and the files it names live on the volume, which the pod's user must be able to write (fsGroup). A pod's exit status is gesture batch's (0 every item passed, 1 an item
 # failed its timing check or errored, 2 bad manifest); backoffLimitPerIndex retries one index on its own, and a
 # retried index resumes: items whose outputs are complete are skipped.
 apiVersion: batch/v1
@@ -24,9 +26,14 @@ spec:
   template:
     spec:
       restartPolicy: Never
+      securityContext:
+        runAsUser: 1000         # the image's user gesture
+        runAsGroup: 1000
+        runAsNonRoot: true
+        fsGroup: 1000           # so the volume is writable by it
       containers:
         - name: render
-          image: registry.example.org/gesture:latest   # your image with gesture on PATH
+          image: registry.example.org/gesture:latest   # your registry's copy of the Containerfile's image
           command: ["/bin/sh", "-c"]
           args:
             - >-
