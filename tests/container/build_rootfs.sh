@@ -8,7 +8,7 @@
 #   tests/container/build_rootfs.sh SOURCE_ROOT [WORK_DIR]     (WORK_DIR default SOURCE_ROOT/build/container)
 # WORK_DIR/apt-cache keeps the downloaded .debs between runs; WORK_DIR/rootfs is the last image's root filesystem
 # (removed at the start of the next run; KEEP_ROOTFS=0 removes it at the end). JOBS: build jobs (default nproc),
-# run at nice 19. TARBALL=1 also writes WORK_DIR/gesture-rootfs.tar (for `podman import`). Exit 77 (skipped)
+# run at nice 10. TARBALL=1 also writes WORK_DIR/gesture-rootfs.tar (for `podman import`). Exit 77 (skipped)
 # without root, mmdebstrap or unshare.
 set -euo pipefail
 ROOT=$(cd "$1" && pwd)
@@ -17,7 +17,7 @@ for tool in mmdebstrap unshare chroot python3; do
   command -v "$tool" >/dev/null || { echo "SKIP: $tool not found (apt-get install mmdebstrap)"; exit 77; }
 done
 [[ "$(id -u)" == 0 ]] || { echo "SKIP: building a root filesystem with chroot needs root"; exit 77; }
-renice -n 19 $$ >/dev/null
+renice -n 10 $$ >/dev/null
 export JOBS=${JOBS:-$(nproc)}
 start=$SECONDS
 phase() { printf '[container test] %4d s  %s (load %s)\n' $((SECONDS - start)) "$*" "$(cut -d' ' -f1-3 /proc/loadavg)"; }
