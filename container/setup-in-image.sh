@@ -39,7 +39,9 @@ apt-mark manual "${keep[@]}" >/dev/null
 mapfile -t build < <("$SRC/setup.sh" packages build)
 log "removing the build packages: ${build[*]}"
 apt-get purge -y -qq "${build[@]}" >/dev/null
-apt-get autoremove --purge -y -qq >/dev/null
+# Recommends are not kept either: dpkg-dev recommends gcc, which would keep the whole compiler (~250 MB).
+apt-get autoremove --purge -y -qq -o APT::AutoRemove::RecommendsImportant=false \
+  -o APT::AutoRemove::SuggestsImportant=false >/dev/null
 # The program must still start with every library it links.
 if ldd "$PREFIX/bin/gesture" | grep -q "not found"; then
   ldd "$PREFIX/bin/gesture" | grep "not found" >&2

@@ -104,7 +104,7 @@ phase "image built"
 fail() { echo "FAIL: $*"; exit 1; }
 [[ ! -e "$ROOTFS/usr/src/gesture" ]] || fail "the copied sources are still in the image"
 [[ ! -e "$ROOTFS/tmp/gesture-image-build" ]] || fail "the build folder is still in the image"
-for tool in g++ cmake ninja; do
+for tool in gcc g++ make cmake ninja; do
   [[ ! -e "$ROOTFS/usr/bin/$tool" ]] || fail "the toolchain ($tool) is still in the image"
 done
 for path in opt/gesture/robots/haru/scene.xml opt/gesture/animations/library.json opt/gesture/models/default.json \
