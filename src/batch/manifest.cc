@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/json_util.h"
+#include "speech/limits.h"
 
 namespace gesture::batch {
 namespace {
@@ -80,6 +81,8 @@ BatchItem ParseItem(const nlohmann::json& obj, const fs::path& base, const LineC
   if (obj.contains("text")) {
     item.text = GetString(obj, "text", at);
     if (item.text.empty()) at.Fail("text", "empty text");
+    // here, before any item is prepared: a 200,000-word item used to take 4.5 GB before its render refused it
+    speech::CheckTextLimits(item.text, "batch.manifest", {.file = at.file, .line = at.line, .field = "text"});
   }
   if (obj.contains("timings")) item.timings = ExistingFile(base, obj, "timings", at);
   if (obj.contains("audio")) {
@@ -198,9 +201,13 @@ Manifest ParseManifest(const std::string& text, const std::string& path) {
     } catch (const Error& e) {
       // ParseJsonText saw one line: its column is the manifest's, its line is always 1
       std::string reason = e.message();
-      if (reason.rfind("invalid JSON: ", 0) == 0) reason.erase(0, std::string("invalid JSON: ").size());
-      throw Error("batch.manifest", "not valid JSON (one object per line expected): " + reason,
-                  {.file = path, .line = line, .column = e.where().column});
+      // a syntax error; a duplicate key is valid syntax and keeps its own message and field
+      if (reason.rfind("invalid JSON: ", 0) == 0) {
+        reason = "not valid JSON (one object per line expected): " +
+                 reason.substr(std::string("invalid JSON: ").size());
+      }
+      throw Error("batch.manifest", reason,
+                  {.file = path, .line = line, .column = e.where().column, .field = e.where().field});
     }
     if (!obj.is_object()) {
       throw Error("batch.manifest", std::string("expected a JSON object, got ") + obj.type_name(),

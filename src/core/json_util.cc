@@ -73,6 +73,7 @@ void RefuseDuplicateKeys(const std::string& text, const std::string& file, const
       open.push_back(std::move(container));
       ++i;
     } else if (c == '}' || c == ']') {
+      if (open.empty()) return;  // not reached for text nlohmann accepted; a guard, not a check
       open.pop_back();
       ++i;
     } else if (c == ',') {
@@ -123,6 +124,13 @@ void RefuseDuplicateKeys(const std::string& text, const std::string& file, const
 }  // namespace
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file, const std::string& id) {
+  // nlohmann ends the input at a NUL byte, so anything after one was ignored silently; JSON text has none
+  // (a NUL inside a string must be written \u0000)
+  if (const size_t nul = text.find('\0'); nul != std::string::npos) {
+    const auto [line, column] = LineColumn(text, nul);
+    throw Error(id, "invalid JSON: a NUL byte (JSON text holds none; is the file binary, or UTF-16?)",
+                {.file = file, .line = line, .column = column});
+  }
   try {
     nlohmann::json doc = nlohmann::json::parse(text);
     RefuseDuplicateKeys(text, file, id);

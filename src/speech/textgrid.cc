@@ -456,7 +456,7 @@ ImportedTimings ParseTextGrid(const std::string& bytes, const std::string& file,
 }
 
 ImportedTimings ReadTextGrid(const std::string& path, const TextGridParams& params) {
-  return ParseTextGrid(ReadFile(path), path, params);
+  return ParseTextGrid(ReadFile(path, kMaxTimingsFileBytes), path, params);
 }
 
 }  // namespace gesture::speech

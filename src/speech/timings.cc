@@ -121,7 +121,7 @@ std::string ComparableWord(const std::string& word) {
   return out;
 }
 
-ImportedTimings ReadTimingsFile(const std::string& path) { return ParseTimingsFile(ReadFile(path), path); }
+ImportedTimings ReadTimingsFile(const std::string& path) { return ParseTimingsFile(ReadFile(path, kMaxTimingsFileBytes), path); }
 
 ImportedTimings ParseTimingsFile(const std::string& bytes, const std::string& path) {
   CheckTimingsFileSize(bytes.size(), path);

@@ -153,13 +153,26 @@ class WordReader {
   int Line(size_t index) const { return index < lines_.size() ? lines_[index] : 0; }
   static std::string Field(size_t index) { return "words[" + std::to_string(index) + "]"; }
 
-  // Case-insensitive key lookup.
-  const json* Find(const json& object, const char* key) const {
+  static constexpr size_t kDocument = static_cast<size_t>(-1);
+
+  // Case-insensitive key lookup. Two keys that differ only in case ("start" and "Start") would name one field
+  // twice, as a duplicate key does: refused. `index` is the word the object is (kDocument: the top level).
+  const json* Find(const json& object, const char* key, size_t index = kDocument) const {
     const std::string want = Lower(key);
+    const json* found = nullptr;
+    std::string found_key;
     for (auto it = object.begin(); it != object.end(); ++it) {
-      if (Lower(it.key()) == want) return &it.value();
+      if (Lower(it.key()) != want) continue;
+      if (found != nullptr) {
+        const std::string message = "keys \"" + found_key + "\" and \"" + it.key() +
+                                    "\" name the same field (keys are matched ignoring case); give it once";
+        if (index == kDocument) throw Error("timings.json", message, {.file = file_, .field = it.key()});
+        Fail(index, it.key(), message);
+      }
+      found = &it.value();
+      found_key = it.key();
     }
-    return nullptr;
+    return found;
   }
 
   // Seconds from a number or an ISO-8601 duration "PT1.5S" / "PT1M2.5S".
@@ -198,29 +211,29 @@ class WordReader {
     TimedWord out;
     out.line = Line(index);
     out.field = Field(index);
-    const json* word = Find(w, "word");
-    if (word == nullptr) word = Find(w, "text");
+    const json* word = Find(w, "word", index);
+    if (word == nullptr) word = Find(w, "text", index);
     if (word == nullptr) Fail(index, "word", "missing \"word\" (the word as written)");
     if (!word->is_string()) Fail(index, "word", "expected a string, found " + std::string(word->type_name()));
     out.word = word->get<std::string>();
     constexpr double kTicksPerMs = 10000.0;  // Azure: 100 ns ticks
-    if (const json* s = Find(w, "start_ms")) {
-      const json* e = Find(w, "end_ms");
+    if (const json* s = Find(w, "start_ms", index)) {
+      const json* e = Find(w, "end_ms", index);
       if (e == nullptr) Fail(index, "end_ms", "missing \"end_ms\" (given \"start_ms\")");
       out.start_ms = Number(index, "start_ms", *s);
       out.end_ms = Number(index, "end_ms", *e);
-    } else if (const json* s2 = Find(w, "start")) {
-      const json* e = Find(w, "end");
+    } else if (const json* s2 = Find(w, "start", index)) {
+      const json* e = Find(w, "end", index);
       if (e == nullptr) Fail(index, "end", "missing \"end\" (seconds; given \"start\")");
       out.start_ms = 1000.0 * Seconds(index, "start", *s2);
       out.end_ms = 1000.0 * Seconds(index, "end", *e);
-    } else if (const json* t = Find(w, "offsetInTicks")) {
-      const json* d = Find(w, "durationInTicks");
+    } else if (const json* t = Find(w, "offsetInTicks", index)) {
+      const json* d = Find(w, "durationInTicks", index);
       if (d == nullptr) Fail(index, "durationInTicks", "missing \"durationInTicks\" (given \"offsetInTicks\")");
       out.start_ms = Number(index, "offsetInTicks", *t) / kTicksPerMs;
       out.end_ms = out.start_ms + Number(index, "durationInTicks", *d) / kTicksPerMs;
-    } else if (const json* o = Find(w, "offset")) {
-      const json* d = Find(w, "duration");
+    } else if (const json* o = Find(w, "offset", index)) {
+      const json* d = Find(w, "duration", index);
       if (d == nullptr) Fail(index, "duration", "missing \"duration\" (given \"offset\")");
       // Azure writes ticks as numbers and ISO-8601 durations as strings.
       out.start_ms = o->is_string() ? 1000.0 * Seconds(index, "offset", *o) : Number(index, "offset", *o) / kTicksPerMs;
@@ -341,6 +354,8 @@ ImportedTimings ParseTimingsJson(const std::string& bytes, const std::string& fi
   return out;
 }
 
-ImportedTimings ReadTimingsJson(const std::string& path) { return ParseTimingsJson(ReadFile(path), path); }
+ImportedTimings ReadTimingsJson(const std::string& path) {
+  return ParseTimingsJson(ReadFile(path, kMaxTimingsFileBytes), path);
+}
 
 }  // namespace gesture::speech

@@ -89,8 +89,10 @@ PrecomputedSentenceEncoder::PrecomputedSentenceEncoder(const std::string& path) 
                   {.file = path, .line = line_no});
     std::vector<float> v;
     for (const auto& x : j["embedding"]) {
-      if (!x.is_number() || !std::isfinite(x.get<double>()))
-        throw Error("embeddings.sentence_file", "embedding values must be finite numbers",
+      // the values are stored as floats: 1e300 is finite as a double but would become inf
+      if (!x.is_number() || !std::isfinite(x.get<double>()) ||
+          std::fabs(x.get<double>()) > std::numeric_limits<float>::max())
+        throw Error("embeddings.sentence_file", "embedding values must be finite numbers within a float's range",
                     {.file = path, .line = line_no, .field = "embedding"});
       v.push_back(x.get<float>());
     }

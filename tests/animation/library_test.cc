@@ -472,6 +472,28 @@ TEST(LibraryTextTest, LintsTextAndReportsNumberOverflowWithLine) {
   EXPECT_NE(report.issues[0].message().find("1e999"), std::string::npos) << report.issues[0].what();
 }
 
+// A clip path that names a device was read without end (/dev/zero: 4.7 GB in 20 s); one with a NUL byte was cut
+// at the NUL and loaded another file. Both are issues of their field now.
+TEST(LibraryTextTest, DeviceAndNulClipPathsAreIssuesNotReads) {
+  const auto robot = LoadRobotLimits(kFixture);
+  nlohmann::json index = nlohmann::json::parse(ReadFile(kShippedIndex));
+  index["idle"] = "/dev/zero";
+  index["clips"]["joy"]["high"] = {"/dev/urandom", std::string("joy_high.json") + '\0' + ".bak"};
+  const auto report = LintLibraryText(index.dump(), kShippedIndex, robot);
+  std::vector<std::string> messages;
+  for (const Error& e : report.issues) messages.push_back(e.what());
+  bool zero = false, urandom = false, nul = false;
+  for (const Error& e : report.issues) {
+    if (e.id() == "io.read" && e.where().file == "/dev/zero")
+      zero = e.message() == "is a character device, expected a regular file";
+    if (e.id() == "io.read" && e.where().file == "/dev/urandom") urandom = true;
+    if (e.id() == "library.value" && e.message().find("NUL byte") != std::string::npos) nul = true;
+  }
+  EXPECT_TRUE(zero) << ::testing::PrintToString(messages);
+  EXPECT_TRUE(urandom) << ::testing::PrintToString(messages);
+  EXPECT_TRUE(nul) << ::testing::PrintToString(messages);
+}
+
 // ---- the "beats" section (docs/animation-format.md "Beat styles") ---------------------------------------------
 
 TEST_F(ShippedLibraryTest, EveryEmotionHasABeatStyle) {

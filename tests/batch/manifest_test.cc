@@ -145,6 +145,25 @@ TEST(ManifestTest, ErrorsNameFileLineAndField) {
   }
 }
 
+TEST(ManifestTest, AnOverlongTextIsRefusedWhenTheManifestIsRead) {
+  // a 200,000-word item used to be prepared (4.5 GB) before its render refused it
+  std::string words;
+  for (int i = 0; i < 10001; ++i) words += "word ";
+  const Error e = ErrorOf("{\"id\": \"long\", \"text\": \"" + words + "\", \"emotion\": \"joy\"}\n");
+  EXPECT_EQ(e.id(), "batch.manifest");
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.where().field, "text");
+  EXPECT_NE(e.message().find("10001 words"), std::string::npos) << e.message();
+}
+
+TEST(ManifestTest, DuplicateKeysInAnItemAreRefused) {
+  const Error e = ErrorOf("{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"emotion\": \"anger\"}\n");
+  EXPECT_EQ(e.id(), "batch.manifest");
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.where().field, "emotion");
+  EXPECT_NE(e.message().find("duplicate key \"emotion\""), std::string::npos) << e.message();
+}
+
 TEST(ManifestTest, TheUnknownFieldMessageListsEveryKey) {
   const Error e = ErrorOf("{\"id\": \"a\", \"text\": \"Hi.\", \"emotion\": \"joy\", \"beat\": false}\n");
   EXPECT_EQ(e.where().field, "beat");

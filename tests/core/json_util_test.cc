@@ -49,6 +49,19 @@ TEST(JsonUtilTest, SameKeyInDifferentObjectsIsFine) {
   EXPECT_NO_THROW(ParseJsonText("\xEF\xBB\xBF{\"k\": 1}", "f.json", "x"));
 }
 
+TEST(JsonUtilTest, ANulByteIsRefusedNotTheEndOfTheText) {
+  // nlohmann stops at a NUL: "{...}\0 garbage" parsed as the object before it (found by tests/fuzz timeline)
+  const std::string text = std::string("{\"k\": 1}\n") + '\0' + "]]";
+  try {
+    ParseJsonText(text, "t.json", "x");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_EQ(e.where().column, 1);
+    EXPECT_EQ(e.message(), "invalid JSON: a NUL byte (JSON text holds none; is the file binary, or UTF-16?)");
+  }
+}
+
 TEST(JsonUtilTest, JsonLinesErrorsAreOnTheFileLine) {
   try {
     ParseJsonLine(R"({"id": "a", "id": "b"})", "items.jsonl", 7, "batch.manifest");

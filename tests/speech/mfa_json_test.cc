@@ -85,7 +85,7 @@ TEST(MfaJsonTest, InvalidUtf8InALabelIsRefused) {
   const std::string bytes =
       "{\"end\": 2, \"tiers\": {\"words\": {\"entries\": [[0, 0.5, \"ok\"], [0.5, 1, \"\xED\xA0\x80\"]]}}}";
   EXPECT_EQ(testing::ErrorWhat([&] { ParseTimingsJson(bytes, "m.json"); }),
-            "[gesture.timings.json] m.json:1:59: tiers.words.entries[1][2]: invalid UTF-8 at byte 58 (a UTF-16 "
+            "[gesture.timings.json] m.json:1:70: tiers.words.entries[1][2]: invalid UTF-8 at byte 69 (a UTF-16 "
             "surrogate); a JSON file must be UTF-8 text");
   nlohmann::json doc = Mfa(R"([0, 0.5, "ok"], [0.5, 1, "x"])");
   doc["tiers"]["words"]["entries"][1][2] = std::string("b\xC0\x80");  // built in memory, not parsed

@@ -111,6 +111,11 @@ TEST(PrecomputedEncoderTest, MalformedFiles) {
   EXPECT_EQ(error_of("{\"text\": \"a\", \"embedding\": [1, 2]}\n{\"text\": \"A!\", \"embedding\": [1, 3]}\n"),
             (std::pair<std::string, int>{"embeddings.sentence_file", 2}));
   EXPECT_EQ(error_of(""), (std::pair<std::string, int>{"embeddings.sentence_file", 0}));
+  // stored as floats: 1e300 would have become inf (found by reading the fuzz target's findings)
+  EXPECT_EQ(error_of("{\"text\": \"a\", \"embedding\": [1, 2]}\n{\"text\": \"b\", \"embedding\": [1e300, 1]}\n"),
+            (std::pair<std::string, int>{"embeddings.sentence_file", 2}));
+  EXPECT_EQ(error_of("{\"text\": \"a\", \"embedding\": [1, 2], \"text\": \"b\"}\n"),
+            (std::pair<std::string, int>{"embeddings.sentence_file", 1}));
 }
 
 }  // namespace
