@@ -32,6 +32,21 @@ if(GESTURE_SANITIZE OR GESTURE_FUZZ)
   add_compile_options(${_gesture_san})
   add_link_options(${_gesture_san})
 endif()
+# One ASan runtime, shared, for every sanitized program and the Python module: the module's unsanitized python3
+# must preload it (tests/python), and a program linked with clang's default static runtime refuses to start when
+# the shared one is preloaded ("incompatible ASan runtimes"), so the CLI that pytest starts would fail. GCC links
+# the shared libasan by default. The fuzz build (no Python module) keeps clang's default.
+if(GESTURE_SANITIZE AND NOT GESTURE_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    execute_process(COMMAND "${CMAKE_CXX_COMPILER}" -print-file-name=libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so
+                    OUTPUT_VARIABLE GESTURE_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(_gesture_asan_dir "${GESTURE_ASAN_RUNTIME}" DIRECTORY)
+    add_link_options(-shared-libasan "LINKER:-rpath,${_gesture_asan_dir}")
+  else()
+    execute_process(COMMAND "${CMAKE_CXX_COMPILER}" -print-file-name=libasan.so
+                    OUTPUT_VARIABLE GESTURE_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
+endif()
 if(GESTURE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GESTURE_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
@@ -72,9 +87,9 @@ endif()
 # (pyenv, conda) would have neither. The module links the static gesture_* libraries into a shared object, so
 # every object is then compiled position-independent.
 set(GESTURE_PYTHON_MODULE OFF)
-if(GESTURE_WITH_PYTHON AND (GESTURE_SANITIZE OR GESTURE_FUZZ))
-  # A module built with ASan cannot be loaded into an interpreter that was not started with its runtime.
-  message(STATUS "Python module: off (sanitizer builds)")
+if(GESTURE_WITH_PYTHON AND GESTURE_FUZZ)
+  # The fuzz build makes only the libFuzzer targets.
+  message(STATUS "Python module: off (fuzz build)")
 elseif(GESTURE_WITH_PYTHON)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the gesture module is built for")
