@@ -2,6 +2,22 @@
 # GoogleTest executable and registers its cases with ctest (label: the module name, or LABELS' first entry).
 include(GoogleTest)
 
+# Wall-clock bounds of tests that wait for real work scale with GESTURE_TEST_TIME_SCALE (tests/support/time_scale.h,
+# the browser and Python tests): the sanitizer build sets it for every test, measured from its slowdown
+# (docs/reliability.md); the normal build leaves it unset, so its bounds stay as written.
+# gesture_scaled_timeout(<var> <seconds>) gives a ctest TIMEOUT scaled the same way (a whole number).
+if(GESTURE_SANITIZE)
+  set(GESTURE_TEST_TIME_SCALE 4 CACHE STRING "Whole-number factor on the wall-clock bounds of tests (sanitizer build)")
+  set(GESTURE_TEST_ENVIRONMENT ENVIRONMENT "GESTURE_TEST_TIME_SCALE=${GESTURE_TEST_TIME_SCALE}")
+else()
+  set(GESTURE_TEST_TIME_SCALE 1)
+  set(GESTURE_TEST_ENVIRONMENT)
+endif()
+function(gesture_scaled_timeout var seconds)
+  math(EXPR scaled "${seconds} * ${GESTURE_TEST_TIME_SCALE}")
+  set(${var} ${scaled} PARENT_SCOPE)
+endfunction()
+
 function(gesture_add_test module name)
   cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
   set(target test_${module}_${name})
@@ -18,7 +34,7 @@ function(gesture_add_test module name)
   else()
     set(label ${module})
   endif()
-  gtest_discover_tests(${target} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} PROPERTIES LABELS "${label}" ${GESTURE_TEST_ENVIRONMENT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # The layering of src/ (tests/layering): GL-free, reads the source tree.

@@ -33,7 +33,8 @@ add_dependencies(test_cli_number_option gesture)
 # The figures in docs/ are what the build makes today (docs/make_figures.sh --check; ~30 s): label `figures`.
 add_test(NAME docs_figures_current
          COMMAND bash "${PROJECT_SOURCE_DIR}/docs/make_figures.sh" --check --gesture "$<TARGET_FILE:gesture>")
-set_tests_properties(docs_figures_current PROPERTIES LABELS figures TIMEOUT 300)
+gesture_scaled_timeout(_docs_figures_timeout 300)
+set_tests_properties(docs_figures_current PROPERTIES LABELS figures TIMEOUT ${_docs_figures_timeout})
 # Module fields -> flags in the CLI's error messages (src/cli/flag_wording.cc, compiled in).
 gesture_add_test(cli flag_wording LIBS gesture_core)
 target_sources(test_cli_flag_wording PRIVATE "${PROJECT_SOURCE_DIR}/src/cli/flag_wording.cc")

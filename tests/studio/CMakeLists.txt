@@ -11,5 +11,7 @@ gesture_add_test(studio studio_server LIBS gesture_studio PkgConfig::CPP_HTTPLIB
 # installed by setup.sh).
 add_test(NAME studio.browser
          COMMAND node "${CMAKE_CURRENT_SOURCE_DIR}/studio_browser_test.cjs" "$<TARGET_FILE:gesture>" "${GESTURE_SOURCE_ROOT}")
-set_tests_properties(studio.browser PROPERTIES LABELS browser TIMEOUT 180
-                     ENVIRONMENT "NODE_PATH=${GESTURE_SOURCE_ROOT}/models/cache/npm-playwright/node_modules")
+gesture_scaled_timeout(_studio_browser_timeout 180)
+set_tests_properties(studio.browser PROPERTIES LABELS browser TIMEOUT ${_studio_browser_timeout}
+                     ENVIRONMENT "NODE_PATH=${GESTURE_SOURCE_ROOT}/models/cache/npm-playwright/node_modules;\
+GESTURE_TEST_TIME_SCALE=${GESTURE_TEST_TIME_SCALE}")

@@ -23,6 +23,9 @@ try {
 }
 
 const [gesture, root] = process.argv.slice(2);
+// Every wait below in ms, times GESTURE_TEST_TIME_SCALE (>= 1; set by sanitizer builds, tests/support/time_scale.h).
+const timeScale = Math.max(1, Number(process.env.GESTURE_TEST_TIME_SCALE) || 1);
+const ms = (bound) => bound * timeScale;
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'gesture_studio_browser_'));
 fs.cpSync(path.join(root, 'animations'), path.join(work, 'animations'), { recursive: true });
 const text = 'The huge wave crashed on the <mark name="gesture:force clip=joy_high"/>tiny boat.';
@@ -42,7 +45,7 @@ function startStudio() {
       if (m) resolve(m[1]);
     });
     child.on('exit', (code) => reject(new Error(`gesture studio exited with ${code}:\n${log}`)));
-    setTimeout(() => reject(new Error('gesture studio did not start in 20 s:\n' + log)), 20000);
+    setTimeout(() => reject(new Error(`gesture studio did not start in ${ms(20000) / 1000} s:\n` + log)), ms(20000));
   });
   return { child, url, log: () => log };
 }
@@ -59,7 +62,7 @@ async function waitRendered(page, afterId) {
     const s = document.getElementById('status');
     return Number(s.dataset.id) > after && (s.dataset.status === 'done' || s.dataset.status === 'failed') &&
       Number(document.getElementById('offsets').dataset.renderId) === Number(s.dataset.id);
-  }, afterId, { timeout: 60000 });
+  }, afterId, { timeout: ms(60000) });
   const status = await page.$eval('#status', (s) => ({ id: Number(s.dataset.id), status: s.dataset.status, text: s.textContent }));
   if (status.status !== 'done') fail('render failed: ' + (await page.textContent('#render-error')));
   return status;
@@ -77,7 +80,7 @@ let step = 'starting';
     const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
     page.on('pageerror', (e) => { console.error('page error: ' + e.message); process.exitCode = 1; });
     await page.goto(url);
-    await page.waitForSelector('#connection.live', { timeout: 15000 });
+    await page.waitForSelector('#connection.live', { timeout: ms(15000) });
 
     step = '1: render and wait for the video';
     await page.fill('#text', text);
@@ -86,7 +89,7 @@ let step = 'starting';
     await page.click('#render');
     const first = await waitRendered(page, 0);
     const renderSeconds = (Date.now() - clicked) / 1000;
-    await page.waitForFunction(() => document.getElementById('video').readyState >= 1, null, { timeout: 30000 });
+    await page.waitForFunction(() => document.getElementById('video').readyState >= 1, null, { timeout: ms(30000) });
     const duration = await page.$eval('#video', (v) => v.duration);
     if (!(duration > 1.5 && duration < 10)) fail(`video duration ${duration} s`);
 
@@ -98,7 +101,7 @@ let step = 'starting';
 
     step = '3: edit two keys and save';
     await page.click('nav button[data-tab="clip-tab"]');
-    await page.waitForSelector('#clip-name option[value="joy_high"]', { state: 'attached', timeout: 15000 });
+    await page.waitForSelector('#clip-name option[value="joy_high"]', { state: 'attached', timeout: ms(15000) });
     await page.selectOption('#clip-name', 'joy_high');
     await page.waitForFunction(() => window.studio.clip && window.studio.clip.name === 'joy_high');
     await page.selectOption('#track', { label: 'neck_pitch' });
@@ -107,7 +110,7 @@ let step = 'starting';
     await page.fill('#keys input[data-key="2"][data-field="value"]', '3');
     await page.dispatchEvent('#keys input[data-key="2"][data-field="value"]', 'change');
     await page.waitForFunction(() => document.getElementById('clip-message').textContent.includes('lint would refuse'),
-      null, { timeout: 15000 });
+      null, { timeout: ms(15000) });
     await page.fill('#keys input[data-key="2"][data-field="value"]', original);
     await page.dispatchEvent('#keys input[data-key="2"][data-field="value"]', 'change');
     await page.fill('#keys input[data-key="2"][data-field="time_s"]', '0.45');
@@ -115,11 +118,11 @@ let step = 'starting';
     await page.dispatchEvent('#keys input[data-key="3"][data-field="time_s"]', 'change');
     await page.dispatchEvent('#keys input[data-key="2"][data-field="time_s"]', 'change');
     await page.waitForFunction(() => document.getElementById('clip-message').textContent.includes('lint: no problems'),
-      null, { timeout: 15000 });
+      null, { timeout: ms(15000) });
     const saveClicked = Date.now();
     await page.click('#save-clip');
     await page.waitForFunction(() => document.getElementById('clip-message').dataset.saved === 'joy_high', null,
-      { timeout: 15000 });
+      { timeout: ms(15000) });
     const saved = JSON.parse(fs.readFileSync(path.join(work, 'animations', 'joy_high.json'), 'utf8'));
     if (saved.sync.stroke !== 0.45) fail('saved stroke sync ' + saved.sync.stroke + ', expected 0.45');
 
@@ -134,7 +137,7 @@ let step = 'starting';
     // 50 ms from the sync point, less the change of the clip's calibrated actuator lag (measured 11 ms).
     if (!(moved > 25 && moved < 75)) fail(`the clip starts ${moved.toFixed(1)} ms earlier, expected about 50`);
     if (tinyAfter.band !== 'tight') fail('the stroke left the tight band: ' + JSON.stringify(tinyAfter));
-    await page.waitForFunction(() => document.getElementById('video').readyState >= 1, null, { timeout: 30000 });
+    await page.waitForFunction(() => document.getElementById('video').readyState >= 1, null, { timeout: ms(30000) });
     if (process.env.STUDIO_SCREENSHOT) await page.screenshot({ path: process.env.STUDIO_SCREENSHOT });
     console.log(`studio browser test passed in ${((Date.now() - started) / 1000).toFixed(1)} s: render ${first.id} ` +
       `then ${second.id} (${second.text}); "tiny" starts ${moved.toFixed(1)} ms earlier, delta ` +
