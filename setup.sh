@@ -125,7 +125,10 @@ sanitizer_env() {
 build_asan() {
   log "configuring and building the ASan + UBSan suite in $ASAN_BUILD_DIR"
   sanitizer_env
-  cmake -S "$ROOT" -B "$ASAN_BUILD_DIR" "${CLANG_FLAGS[@]}" -DGESTURE_SANITIZE=ON >/dev/null
+  # ccache where installed: the nightly job (.ci/nightly) then recompiles only what changed, even in a fresh folder.
+  local launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  cmake -S "$ROOT" -B "$ASAN_BUILD_DIR" "${CLANG_FLAGS[@]}" "${launcher[@]}" -DGESTURE_SANITIZE=ON >/dev/null
   cmake --build "$ASAN_BUILD_DIR" -j "$JOBS"
 }
 run_asan_tests() {
