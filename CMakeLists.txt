@@ -133,6 +133,13 @@ if(_gesture_arch_flags)
 else()
   message(STATUS "Eigen engines: portable (compiler's default target)")
 endif()
+# Every object agrees on Eigen's alignment, whatever its instruction set: Eigen's inline aligned_malloc/free and
+# the layout of its fixed-size types depend on EIGEN_MAX_ALIGN_BYTES, which Eigen derives from the target (16 for
+# SSE2, 64 for AVX-512). With the engines built -march=native and the rest not, one program held two versions of
+# those inline functions and the linker kept one of each: ASan saw a buffer from Eigen's offset-aligned malloc
+# freed by the plain free (check::PixelPose::Calibrate in the Python module). 64 is what AVX-512 needs and costs
+# nothing elsewhere: it changes where buffers start, not the arithmetic.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=64)
 find_package(OpenMP COMPONENTS CXX)
 function(gesture_eigen_target target)
   if(OpenMP_CXX_FOUND)
