@@ -100,8 +100,9 @@ double BeatLayer::Envelope(double t_ms, double blend_ms) const {
     return x * x * (3.0 - 2.0 * x);
   };
   double e = 0.0;
-  for (const animation::BeatCurve::Run& run : curve_.runs()) {
-    if (run.from_ms > t_ms) break;
+  const SpanIndex::Range candidates = run_spans_.Candidates(t_ms);  // every other run has ended or not begun
+  for (size_t i = candidates.first; i < candidates.last; ++i) {
+    const animation::BeatCurve::Run& run = curve_.runs()[i];
     if (t_ms < run.to_ms)
       e = std::max(e, std::min(smooth((t_ms - run.from_ms) / blend_ms), smooth((run.to_ms - t_ms) / blend_ms)));
   }
@@ -179,6 +180,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
     const animation::BeatKey& k = layer.curve_.keys()[layer.curve_.beat_keys()[i]];
     layer.beats_.push_back({e.time_ms, k.time_ms, e.strength, k.weight, e.source, e.word_index});
   }
+  for (const animation::BeatCurve::Run& run : layer.curve_.runs()) layer.run_spans_.Add(run.from_ms, run.to_ms);
   return layer;
 }
 

@@ -15,6 +15,7 @@
 #include "animation/beat_style.h"
 #include "animation/robot_limits.h"
 #include "core/types.h"
+#include "schedule/span_index.h"
 
 namespace gesture::schedule {
 
@@ -59,7 +60,7 @@ class BeatLayer {
   double lag_ms() const { return lag_ms_; }
   bool empty() const { return beats_.empty(); }
   // 0..1: how much the layer holds the robot at t_ms, rising over blend_ms from each run's first key and falling
-  // over blend_ms to its last; the idle layer is crossfaded out under it as under a gesture.
+  // over blend_ms to its last; the idle layer is crossfaded out under it as under a gesture. O(log n) for n runs.
   double Envelope(double t_ms, double blend_ms) const;
   // Adds the layer's targets at t_ms to q (one entry per timeline joint).
   void AddTo(double t_ms, std::vector<double>& q) const;
@@ -72,6 +73,7 @@ class BeatLayer {
   int suppressed_ = 0;
   int too_fast_ = 0;
   animation::BeatCurve curve_;
+  SpanIndex run_spans_;  // curve_'s runs, for Envelope
   std::vector<int> joints_;
   std::vector<double> amplitudes_;
   std::vector<std::string> joint_names_;

@@ -391,6 +391,7 @@ Timeline BuildTimeline(const std::vector<WordPrediction>& predictions, const std
     std::sort(tl.dropped_.begin(), tl.dropped_.end(),
               [](const auto& a, const auto& b) { return a.word_index < b.word_index; });
     tl.gestures_ = std::move(kept);
+    for (const ScheduledGesture& g : tl.gestures_) tl.gesture_spans_.Add(g.start_ms, g.end_ms);
     return tl;
   };
   Timeline first = build(nullptr);
@@ -446,8 +447,10 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
   // The idle layer is crossfaded with the gestures: it fades out over blend_ms after a gesture starts and back in
   // over its last blend_ms (or its fade), so breathing never shifts a stroke's peak.
   double gesture_envelope = 0.0;
-  for (const ScheduledGesture& g : gestures_) {
-    if (g.start_ms > t_ms) break;  // sorted by start
+  // Every gesture outside `active` weighs 0 at t_ms.
+  const SpanIndex::Range active = gesture_spans_.Candidates(t_ms);
+  for (size_t i = active.first; i < active.last; ++i) {
+    const ScheduledGesture& g = gestures_[i];
     const double w = g.WeightAt(t_ms);
     if (w <= 0.0) continue;
     const double ramp_in = SmoothStep((t_ms - g.entry_ms) / params_.blend_ms);
@@ -471,8 +474,8 @@ void Timeline::Sample(double time_s, TimelineSample& out) const {
   auto lerp = [](const animation::Rgb& a, const animation::Rgb& b, double w) {
     return animation::Rgb{a.r + (b.r - a.r) * w, a.g + (b.g - a.g) * w, a.b + (b.b - a.b) * w};
   };
-  for (const ScheduledGesture& g : gestures_) {
-    if (g.start_ms > t_ms) break;
+  for (size_t i = active.first; i < active.last; ++i) {
+    const ScheduledGesture& g = gestures_[i];
     const double w = g.WeightAt(t_ms);
     if (w <= 0.0) continue;
     const double local_s = (t_ms - g.start_ms) / 1000.0;

@@ -24,6 +24,7 @@
 #include "core/types.h"
 #include "report/bands.h"
 #include "schedule/beat_layer.h"
+#include "schedule/span_index.h"
 #include "text/markup.h"
 
 namespace gesture::schedule {
@@ -144,7 +145,8 @@ class Timeline {
   const std::string& library_source() const { return library_source_; }
   const BeatLayer& beat_layer() const { return beat_layer_; }
 
-  // Joint targets and eye colours at time_s seconds from the start of the audio.
+  // Joint targets and eye colours at time_s seconds from the start of the audio. Weighs only the gestures that
+  // can be active then (SpanIndex): O(log n) for n gestures, not O(n).
   TimelineSample Sample(double time_s) const;
   void Sample(double time_s, TimelineSample& out) const;
 
@@ -152,6 +154,7 @@ class Timeline {
   friend Timeline BuildTimeline(const std::vector<WordPrediction>&, const std::vector<WordTiming>&, Emotion,
                                 const animation::Library&, const ScheduleParams&);
   std::vector<ScheduledGesture> gestures_;
+  SpanIndex gesture_spans_;  // gestures_' [start_ms, end_ms), for Sample
   std::vector<DroppedGesture> dropped_;
   std::vector<WordTiming> words_;
   std::vector<std::string> joint_names_;

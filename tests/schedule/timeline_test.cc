@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -428,6 +429,39 @@ TEST(TimelineTest, KeptNeighboursNeverShareAVariantAfterADrop) {
   ASSERT_EQ(tl.gestures().size(), 2u);
   EXPECT_NE(tl.gestures()[0].clip, tl.gestures()[1].clip);
   EXPECT_EQ(tl.gestures()[0].bin, tl.gestures()[1].bin);
+}
+
+// Each sample of a long utterance weighs the few gestures and beat runs that can be active then (SpanIndex), never
+// every one before it, so that playing it costs time linear in its length (docs/scheduling.md, "Cost of long
+// inputs").
+TEST(TimelineTest, ASampleOfALongUtteranceWeighsOnlyTheGesturesNearIt) {
+  std::vector<W> words;
+  ScheduleParams params;
+  constexpr int kWords = 1200;
+  for (int i = 0; i < kWords; ++i) {
+    const double start = 400.0 * i + 200.0;
+    // Gestures on every third word of the first half, beats alone in the second.
+    words.push_back({"word", start, start + 300.0, i < kWords / 2 && i % 3 == 0, 0.2 + 0.6 * ((i / 3) % 2)});
+    params.beat_events.push_back({start + 150.0, 0.9, "word", i});
+  }
+  params.audio_end_ms = 400.0 * kWords + 1000.0;
+  const Timeline tl = Build(words, Emotion::kJoy, params);
+  ASSERT_GT(tl.gestures().size(), 100u);
+  ASSERT_GT(tl.beat_layer().curve().runs().size(), 10u);
+  size_t samples = 0, with_a_gesture = 0;
+  const size_t before = SpanIndex::CandidatesOnThisThread();
+  for (double t = 0.0; t < tl.duration_s(); t += 0.01) {
+    tl.Sample(t);
+    ++samples;
+  }
+  const size_t weighed = SpanIndex::CandidatesOnThisThread() - before;
+  for (double t = 0.0; t < tl.duration_s(); t += 0.01)
+    with_a_gesture += std::any_of(tl.gestures().begin(), tl.gestures().end(),
+                                  [&](const ScheduledGesture& g) { return g.WeightAt(t * 1000.0) > 0.0; });
+  // Every sample with a gesture active asked the index for it; a scan from the first gesture would weigh
+  // hundreds per sample.
+  EXPECT_GE(weighed, with_a_gesture);
+  EXPECT_LE(weighed, 6 * samples) << weighed << " candidates over " << samples << " samples";
 }
 
 }  // namespace
