@@ -55,10 +55,23 @@ class WindowSet {
 };
 
 constexpr double kSpeedStepMs = 2.0;  // the control step of the simulation
+constexpr size_t kStepsPerMark = 64;  // how often a scan notes where the next one may resume
+
+// What FirstTooFast's last scan saw, so that the scan after a dropped beat resumes just before the curve changed
+// instead of from its first key: the layer costs time linear in the length of the speech, not in its length times
+// the number of beats dropped.
+struct TooFastScan {
+  std::vector<animation::BeatKey> keys;  // the curve it scanned
+  // Its step times after 0, kStepsPerMark, 2 kStepsPerMark, ... steps that passed the check. The steps are
+  // from + 2, + 2, ... (accumulated), so a resumed scan must start from a time the scan itself reached.
+  std::vector<double> marks;
+};
 
 // The first time (ms, commanded) at which the beat curve, added to the gestures' targets, moves a joint faster
-// than its limit allows while the curve itself moves that joint; nullopt when none (or no robot is given).
-std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams& params, size_t joints) {
+// than its limit allows while the curve itself moves that joint; nullopt when none (or no robot is given). Gives
+// what a scan from the curve's first key gives, resuming where `scan` (the previous curve's) shows it may.
+std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams& params, size_t joints,
+                                   TooFastScan& scan) {
   const auto& keys = layer.curve().keys();
   if (!params.robot || keys.empty()) return std::nullopt;
   std::vector<double> q(joints), q_prev(joints), beat(joints), beat_prev(joints);
@@ -69,7 +82,33 @@ std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams
     layer.AddTo(t, beat_only);
     for (size_t j = 0; j < joints; ++j) out[j] += beat_only[j];
   };
-  const double from = keys.front().time_ms, to = keys.back().time_ms;
+  // Keys the two curves share from the first on: with the first shared the steps fall at the same times, and
+  // before the last shared key the curves are equal (BeatCurve::WeightAt reads the keys around t only), so every
+  // step there passed the check as it did in the last scan.
+  size_t shared = 0;
+  if (!scan.keys.empty() && scan.keys.front().time_ms == keys.front().time_ms) {
+    while (shared < keys.size() && shared < scan.keys.size() && keys[shared].time_ms == scan.keys[shared].time_ms &&
+           keys[shared].weight == scan.keys[shared].weight)
+      ++shared;
+  }
+  scan.keys = keys;
+  size_t mark = 0;
+  if (shared > 0 && !scan.marks.empty()) {
+    double equal_before = keys[shared - 1].time_ms;
+    // Both curves hold the last shared key's weight until their next keys when those have it too (home between
+    // two runs: a run that lost its first beat starts later).
+    if (shared < keys.size() && shared < scan.keys.size() && keys[shared].weight == keys[shared - 1].weight &&
+        scan.keys[shared].weight == keys[shared - 1].weight)
+      equal_before = std::min(keys[shared].time_ms, scan.keys[shared].time_ms);
+    const auto after =
+        std::partition_point(scan.marks.begin(), scan.marks.end(), [&](double t) { return t < equal_before; });
+    if (after != scan.marks.begin()) mark = static_cast<size_t>(after - scan.marks.begin()) - 1;
+  } else {
+    scan.marks = {keys.front().time_ms};
+  }
+  scan.marks.resize(mark + 1);
+  const double from = scan.marks[mark], to = keys.back().time_ms;
+  size_t steps = mark * kStepsPerMark;
   targets(from, q_prev, beat_prev);
   for (double t = from + kSpeedStepMs; t <= to + 1e-9; t += kSpeedStepMs) {
     targets(t, q, beat);
@@ -79,6 +118,7 @@ std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams
       const double speed = std::abs(q[k] - q_prev[k]) / (kSpeedStepMs / 1000.0);
       if (speed > params.robot->joints[k].velocity * params.velocity_fraction) return t;
     }
+    if (++steps % kStepsPerMark == 0) scan.marks.push_back(t);
     std::swap(q, q_prev);
     std::swap(beat, beat_prev);
   }
@@ -157,6 +197,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
                    [](const BeatEvent* a, const BeatEvent* b) { return a->time_ms < b->time_ms; });
 
   std::vector<animation::BeatInstant> instants;
+  TooFastScan scan;
   for (;;) {
     instants.clear();
     for (size_t i = 0; i < picked.size(); ++i) {
@@ -166,7 +207,7 @@ BeatLayer BuildBeatLayer(const animation::BeatStyle& style, const std::vector<Be
       instants.push_back({.time_ms = t, .strength = picked[i]->strength, .new_run = new_run});
     }
     layer.curve_ = animation::BuildBeatCurve(style, instants);
-    const std::optional<double> too_fast_ms = FirstTooFast(layer, params, joint_names.size());
+    const std::optional<double> too_fast_ms = FirstTooFast(layer, params, joint_names.size(), scan);
     if (!too_fast_ms) break;
     // Drop the beat nearest to where the limit is exceeded, and build again.
     const auto nearest = std::min_element(picked.begin(), picked.end(), [&](const BeatEvent* a, const BeatEvent* b) {

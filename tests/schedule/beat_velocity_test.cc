@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core/emotion.h"
 #include "schedule/timeline.h"
@@ -87,6 +89,34 @@ TEST(BeatVelocityTest, BeatsOnAFastGestureAreDropped) {
   const BeatLayer unchecked = BuildBeatLayer(style, events, {}, 6000.0, names, {});
   EXPECT_EQ(unchecked.too_fast(), 0);
   EXPECT_GT(unchecked.beats().size(), layer.beats().size());
+}
+
+// After each dropped beat the check resumes just before the curve changed instead of from its first key: over a
+// long fast gesture with many beats dropped, the gesture targets are asked about once per control step of the
+// speech plus a short stretch per drop (a scan from the first key after every drop asks drops x steps).
+TEST(BeatVelocityTest, DroppingManyBeatsChecksEachStepAboutOnce) {
+  const animation::RobotLimits& robot = ShippedLibrary().robot();
+  std::vector<std::string> names;
+  for (const auto& j : robot.joints) names.push_back(j.name);
+  const size_t pitch = static_cast<size_t>(std::find(names.begin(), names.end(), "neck_pitch") - names.begin());
+  const double vmax = robot.joints[pitch].velocity;
+  animation::BeatStyle style{.joints = {{"neck_pitch", 0.05}}, .min_spacing_ms = 300.0, .rebound = -0.5};
+  std::vector<BeatEvent> events;
+  for (int i = 0; i < 300; ++i) events.push_back({500.0 + 310.0 * i, 1.0, "onset", i});
+  const double end_ms = 500.0 + 310.0 * 300 + 2000.0;
+  long asked = 0;
+  auto saw = [&](double t_ms, std::vector<double>& q) {  // up at 90% of the limit for 2 s, down for 2 s
+    ++asked;
+    const double phase = std::fmod(t_ms, 4000.0);
+    q[pitch] += 0.9 * vmax * (phase < 2000.0 ? phase : 4000.0 - phase) / 1000.0;
+  };
+  const BeatLayer layer =
+      BuildBeatLayer(style, events, {}, end_ms, names, {.lag_ms = 40.0, .robot = &robot, .gesture_targets = saw});
+  ASSERT_GT(layer.too_fast(), 50);
+  ASSERT_FALSE(layer.beats().empty());
+  const double steps = end_ms / 2.0;  // 2 ms control steps
+  EXPECT_LT(static_cast<double>(asked), steps + layer.too_fast() * 1000.0)
+      << asked << " gesture target evaluations for " << steps << " steps and " << layer.too_fast() << " drops";
 }
 
 }  // namespace
