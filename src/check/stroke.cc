@@ -21,7 +21,25 @@ bool InWindow(double t, const StrokeWindow& w) { return t >= w.begin_s - 1e-9 &&
 
 }  // namespace
 
+SampleRange WindowSamples(const std::vector<double>& times, const StrokeWindow& window) {
+  // InWindow's bounds, as it computes them.
+  const auto first = std::lower_bound(times.begin(), times.end(), window.begin_s - 1e-9);
+  const auto last = std::upper_bound(first, times.end(), window.end_s + 1e-9);
+  return {static_cast<size_t>(first - times.begin()), static_cast<size_t>(last - times.begin())};
+}
+
+SampleRange StrokeSamples(const std::vector<double>& times, const StrokeWindow& window) {
+  const SampleRange in = WindowSamples(times, window);
+  return {in.begin > 0 && in.begin < in.end ? in.begin - 1 : in.begin, in.end};
+}
+
 double StrokeInstant(const std::vector<double>& times, const std::vector<double>& value, const StrokeWindow& window) {
+  const SampleRange r = StrokeSamples(times, window);
+  return StrokeInstant(std::span(times).subspan(r.begin, r.end - r.begin),
+                       std::span(value).subspan(r.begin, r.end - r.begin), window);
+}
+
+double StrokeInstant(std::span<const double> times, std::span<const double> value, const StrokeWindow& window) {
   size_t best = times.size();
   for (size_t i = 0; i < times.size(); ++i) {
     if (!InWindow(times[i], window)) continue;
@@ -46,23 +64,26 @@ double SimStrokeTime(const sim::Trajectory& trajectory, int joint_column, const 
   if (joint_column < 0 || trajectory.time_s.empty()) throw Error("check.window", "no trajectory for the stroke joint");
   const auto column = static_cast<size_t>(joint_column);
   const double reference = trajectory.position[NearestIndex(trajectory.time_s, window.reference_s)][column];
-  std::vector<double> displacement(trajectory.time_s.size());
+  const SampleRange r = StrokeSamples(trajectory.time_s, window);
+  std::vector<double> displacement(r.end - r.begin);
   for (size_t i = 0; i < displacement.size(); ++i) {
-    const double d = trajectory.position[i][column] - reference;
+    const double d = trajectory.position[r.begin + i][column] - reference;
     displacement[i] = InStrokeDirection(d, window.direction);
   }
-  return StrokeInstant(trajectory.time_s, displacement, window);
+  return StrokeInstant(std::span(trajectory.time_s).subspan(r.begin, displacement.size()), displacement, window);
 }
 
 double FrameStrokeTime(const std::vector<double>& frame_times_s, const std::vector<double>& value,
                        const StrokeWindow& window) {
   if (value.empty() || value.size() != frame_times_s.size()) throw Error("check.window", "no frames to measure");
-  std::vector<double> displacement(value.size(), 0.0);
-  for (size_t i = 0; i < value.size(); ++i) {
-    if (frame_times_s[i] < window.begin_s - 0.1 || frame_times_s[i] > window.end_s + 0.1) continue;
-    displacement[i] = value[i];
+  const SampleRange r = StrokeSamples(frame_times_s, window);
+  std::vector<double> displacement(r.end - r.begin, 0.0);
+  for (size_t i = 0; i < displacement.size(); ++i) {
+    const double t = frame_times_s[r.begin + i];
+    if (t < window.begin_s - 0.1 || t > window.end_s + 0.1) continue;
+    displacement[i] = value[r.begin + i];
   }
-  return StrokeInstant(frame_times_s, displacement, window);
+  return StrokeInstant(std::span(frame_times_s).subspan(r.begin, displacement.size()), displacement, window);
 }
 
 }  // namespace gesture::check

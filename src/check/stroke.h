@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -36,7 +37,21 @@ inline double InStrokeDirection(double displacement, int direction) {
 // The stroke instant of a displacement signal (value[i] at times[i], increasing times, already in the stroke's
 // direction and measured from rest): the arrival rule above. Samples outside the window are only used to
 // interpolate the arrival at the window's start. Throws Error "check.window" when the window holds no samples.
+// Reads only the samples of StrokeSamples(times, window), found by bisection: O(log n + window), so that measuring
+// every gesture of a long utterance stays linear in its length.
 double StrokeInstant(const std::vector<double>& times, const std::vector<double>& value, const StrokeWindow& window);
+// The same on the samples StrokeSamples names (times and value cut to them), for a caller that computes the
+// values of those samples only.
+double StrokeInstant(std::span<const double> times, std::span<const double> value, const StrokeWindow& window);
+
+// [begin, end) of the samples StrokeInstant reads in increasing `times`: those in the window and the one before it.
+struct SampleRange {
+  size_t begin = 0;
+  size_t end = 0;
+};
+SampleRange StrokeSamples(const std::vector<double>& times, const StrokeWindow& window);
+// [begin, end) of the samples inside the window (within 1e-9 s of its ends), in increasing `times`.
+SampleRange WindowSamples(const std::vector<double>& times, const StrokeWindow& window);
 
 // The stroke instant of direction * (q(t) - q(reference)) (|q - q(reference)| for direction 0) of one joint column
 // of the trajectory. Throws Error "check.window" when the window holds no samples.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <span>
 #include <string>
 
 #include "core/error.h"
@@ -42,6 +43,9 @@ StrokeMeter::StrokeMeter(std::vector<report::PlannedStroke> planned, const sim::
   for (size_t i = 0; i < by_begin_.size(); ++i) by_begin_[i] = i;
   std::stable_sort(by_begin_.begin(), by_begin_.end(),
                    [&](size_t a, size_t b) { return sim_[a].window.begin_s < sim_[b].window.begin_s; });
+  for (const size_t g : by_begin_)
+    latest_end_by_begin_.push_back(std::max(
+        latest_end_by_begin_.empty() ? sim_[g].window.end_s : latest_end_by_begin_.back(), sim_[g].window.end_s));
   q_.resize(joints.size());
 }
 
@@ -92,10 +96,11 @@ bool StrokeMeter::WantsLabels(double t) const {
   if (!frame_reference_known_) return true;
   // The window's frames and the one before it (an arrival at the window's start is interpolated from it):
   // 50 ms covers a frame period down to 20 fps.
-  for (const SimWindow& w : sim_) {
-    if (t >= w.window.begin_s - 0.05 - 1e-9 && t <= w.window.end_s + 1e-9) return true;
-  }
-  return false;
+  // Of the windows that begin early enough, the one that ends last decides: O(log n) a frame.
+  const auto begun = std::partition_point(by_begin_.begin(), by_begin_.end(),
+                                          [&](size_t g) { return t >= sim_[g].window.begin_s - 0.05 - 1e-9; });
+  return begun != by_begin_.begin() &&
+         t <= latest_end_by_begin_[static_cast<size_t>(begun - by_begin_.begin()) - 1] + 1e-9;
 }
 
 void StrokeMeter::OnLabels(double t, const image::LabelImage& labels) {
@@ -185,8 +190,8 @@ bool StrokeMeter::HiddenInWindow(size_t g) const {
   // where it was last seen.
   const size_t slot = slot_of_gesture_[g];
   const double least = params_.min_visible_share * slots_[slot].pose->pose_moved_pixels(slots_[slot].joint);
-  for (size_t i = 0; i < frame_times_s_.size(); ++i) {
-    if (Before(frame_times_s_[i], sim_[g].window) || After(frame_times_s_[i], sim_[g].window)) continue;
+  const SampleRange in = WindowSamples(frame_times_s_, sim_[g].window);
+  for (size_t i = in.begin; i < in.end; ++i) {
     if (moved_pixels_[slot][i] < least) return true;
   }
   return false;
@@ -207,9 +212,10 @@ void StrokeMeter::CloseFrameWindow(size_t g) {
              sim_[g].window.top_share * w.best_value * pose.separable_per_unit(joint) < params_.min_arrival_px) {
     w.stroke.reason = report::kFrameReasonBelowResolution;
   } else {
-    std::vector<double> value(frame_times_s_.size());
-    for (size_t i = 0; i < value.size(); ++i) value[i] = FrameValue(g, i);
-    w.stroke.time_s = StrokeInstant(frame_times_s_, value, sim_[g].window);
+    const SampleRange r = StrokeSamples(frame_times_s_, sim_[g].window);
+    std::vector<double> value(r.end - r.begin);
+    for (size_t i = 0; i < value.size(); ++i) value[i] = FrameValue(g, r.begin + i);
+    w.stroke.time_s = StrokeInstant(std::span(frame_times_s_).subspan(r.begin, value.size()), value, sim_[g].window);
   }
   if (params_.keep_stroke_frames && w.found && !recent_.empty()) {
     // The frame nearest the measured stroke (the window's peak frame when there is none) as the pipeline picks

@@ -101,7 +101,8 @@ class StrokeMeter : public render::PlaybackObserver {
 
   std::vector<report::PlannedStroke> planned_;
   StrokeMeterParams params_;
-  std::vector<size_t> by_begin_;  // gestures by window begin
+  std::vector<size_t> by_begin_;             // gestures by window begin
+  std::vector<double> latest_end_by_begin_;  // the latest window end among by_begin_[0..i]
 
   // Simulation.
   std::vector<SimWindow> sim_;
