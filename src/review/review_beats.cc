@@ -1,5 +1,7 @@
 #include "review/review_beats.h"
 
+#include <algorithm>
+
 #include "core/format.h"
 #include "review/review_html.h"
 
@@ -9,9 +11,8 @@ namespace {
 // SVG coordinates to 0.1, as the rest of the timeline.
 std::string Coord(double v) { return FormatMs(v); }
 
-}  // namespace
-
-std::string BeatTitle(const ReviewBeat& b, const std::vector<ReviewWord>& words) {
+// BeatTitle with the beat's word looked up: nullptr when no word has its index.
+std::string BeatTitleOn(const ReviewBeat& b, const ReviewWord* word) {
   std::string t = "beat at " + FormatMs(b.time_ms) + " ms (commanded " + FormatMs(b.commanded_ms) +
                   " ms): " + EscapeHtml(b.joint) + " " + FormatSignedFixed(b.amplitude, 3) + " rad";
   std::string others;
@@ -22,10 +23,16 @@ std::string BeatTitle(const ReviewBeat& b, const std::vector<ReviewWord>& words)
   if (!others.empty()) t += " (" + others + ")";
   t += ", " + EscapeHtml(b.source) + ", strength " + FormatFixed(b.strength, 2) + ", ";
   if (b.word_index < 0) return t + "in a pause";
-  for (const ReviewWord& w : words) {
-    if (w.index == b.word_index) return t + "on &#39;" + EscapeHtml(w.text) + "&#39;";
-  }
+  if (word) return t + "on &#39;" + EscapeHtml(word->text) + "&#39;";
   return t + "on word " + std::to_string(b.word_index);
+}
+
+}  // namespace
+
+std::string BeatTitle(const ReviewBeat& b, const std::vector<ReviewWord>& words) {
+  const auto word =
+      std::find_if(words.begin(), words.end(), [&](const ReviewWord& w) { return w.index == b.word_index; });
+  return BeatTitleOn(b, word != words.end() ? &*word : nullptr);
 }
 
 std::string BeatLaneSvg(const ReviewData& data, const TimelineLayout& l) {
@@ -35,10 +42,12 @@ std::string BeatLaneSvg(const ReviewData& data, const TimelineLayout& l) {
   h += "<line class=\"beat-base\" x1=\"" + std::to_string(l.plot_left) + "\" x2=\"" + std::to_string(l.plot_right) +
        "\" y1=\"" + std::to_string(mid) + "\" y2=\"" + std::to_string(mid) + "\"/>\n";
   const double max_abs = MaxAbsBeatAmplitude(data.beats);
+  const WordByIndex words(data.words);
   for (const ReviewBeat& b : data.beats) {
     const std::string x = Coord(l.XOf(b.time_ms));
     const std::string tip = Coord(mid - l.BeatTick(b.amplitude, max_abs));
-    h += "<g class=\"beat\" data-time-ms=\"" + Coord(b.time_ms) + "\"><title>" + BeatTitle(b, data.words) + "</title>";
+    h += "<g class=\"beat\" data-time-ms=\"" + Coord(b.time_ms) + "\"><title>" +
+         BeatTitleOn(b, words.Find(b.word_index)) + "</title>";
     h += "<rect class=\"beat-hit\" x=\"" + Coord(l.XOf(b.time_ms) - 4) + "\" y=\"" + std::to_string(l.beats_top) +
          "\" width=\"8\" height=\"" + std::to_string(l.beats_height) + "\"/>";
     h += "<line x1=\"" + x + "\" x2=\"" + x + "\" y1=\"" + std::to_string(mid) + "\" y2=\"" + tip + "\"/>";

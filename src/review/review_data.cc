@@ -21,6 +21,28 @@ json ParseFile(const std::string& path, bool required, const std::string& id) {
 
 }  // namespace
 
+std::vector<bool> WordsWithGesture(const ReviewData& data) {
+  std::vector<int> gesture_words;
+  for (const ReviewGesture& g : data.gestures) gesture_words.push_back(g.word_index);
+  std::sort(gesture_words.begin(), gesture_words.end());
+  std::vector<bool> out(data.words.size(), false);
+  for (size_t i = 0; i < data.words.size(); ++i)
+    out[i] = std::binary_search(gesture_words.begin(), gesture_words.end(), data.words[i].index);
+  return out;
+}
+
+WordByIndex::WordByIndex(const std::vector<ReviewWord>& words) {
+  for (const ReviewWord& w : words) sorted_.emplace_back(w.index, &w);
+  // Stable: of words that share an index the first stays first, as a scan of the list finds it.
+  std::stable_sort(sorted_.begin(), sorted_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+const ReviewWord* WordByIndex::Find(int index) const {
+  const auto it =
+      std::lower_bound(sorted_.begin(), sorted_.end(), index, [](const auto& entry, int i) { return entry.first < i; });
+  return it != sorted_.end() && it->first == index ? it->second : nullptr;
+}
+
 int AssignLanes(std::vector<ReviewGesture>& gestures) {
   std::vector<double> lane_end;  // end of the last bar in each lane
   for (ReviewGesture& g : gestures) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "report/timeline_file.h"
@@ -93,5 +94,19 @@ ReviewData LoadRenderFolder(const std::string& dir, const LoadParams& params = {
 // Lane assignment: each gesture takes the lowest lane whose previous bar has ended at its start. Returns the
 // number of lanes (at least 1).
 int AssignLanes(std::vector<ReviewGesture>& gestures);
+
+// Per word of data.words: whether a kept gesture names its index (the word track's shading). O((w + g) log g).
+std::vector<bool> WordsWithGesture(const ReviewData& data);
+
+// The first word of `words` with this index, nullptr when none: a lookup built once, so that naming the word of
+// every beat of a long utterance stays O(log w) a beat.
+class WordByIndex {
+ public:
+  explicit WordByIndex(const std::vector<ReviewWord>& words);
+  const ReviewWord* Find(int index) const;
+
+ private:
+  std::vector<std::pair<int, const ReviewWord*>> sorted_;  // by index, the first word of each index
+};
 
 }  // namespace gesture::review

@@ -269,11 +269,7 @@ void AppendSvg(std::string& h, const ReviewData& data, const TimelineLayout& l) 
   h += "<text class=\"track-name\" x=\"8\" y=\"" + std::to_string(l.gestures_top + l.bar_inset + l.bar_height / 2 + 4) +
        "\">gestures</text>\n";
 
-  std::vector<bool> has_gesture(data.words.size(), false);
-  for (const ReviewGesture& g : data.gestures) {
-    for (size_t i = 0; i < data.words.size(); ++i)
-      has_gesture[i] = has_gesture[i] || data.words[i].index == g.word_index;
-  }
+  const std::vector<bool> has_gesture = WordsWithGesture(data);
   for (size_t i = 0; i < data.words.size(); ++i) {
     const ReviewWord& w = data.words[i];
     const double x0 = l.XOf(w.start_ms);

@@ -23,7 +23,14 @@ int X(const TimelineLayout& l, double ms) { return static_cast<int>(std::lround(
 // The longest prefix of `text` (with ".." when cut) that fits in max_width pixels; "" when nothing fits.
 std::string Fit(const std::string& text, int max_width, int scale) {
   if (image::TextWidth(text, scale) <= max_width) return text;
-  for (size_t n = text.size(); n-- > 1;) {
+  // A prefix is never narrower than a shorter one, and ".." only widens it: none longer than the longest prefix
+  // that fits can fit with "..". Found by bisection, so that a long utterance costs O(n log n), not O(n^2).
+  size_t fits = 0, wider = text.size();  // TextWidth(prefix of `fits`) <= max_width < that of `wider`
+  while (wider - fits > 1) {
+    const size_t mid = fits + (wider - fits) / 2;
+    (image::TextWidth(text.substr(0, mid), scale) <= max_width ? fits : wider) = mid;
+  }
+  for (size_t n = fits + 1; n-- > 1;) {
     const std::string cut = text.substr(0, n) + "..";
     if (image::TextWidth(cut, scale) <= max_width) return cut;
   }
@@ -94,12 +101,7 @@ image::Image DrawTimeline(const ReviewData& data, const TimelineImageParams& par
   Text(img, 8, l.gestures_top + l.bar_inset + (l.bar_height - 7 * s) / 2, "gestures", kMutedText, s);
 
   // word track: boxes, labels staggered in two rows, each cut before the next label of its row
-  std::vector<bool> has_gesture(data.words.size(), false);
-  for (const ReviewGesture& g : data.gestures) {
-    for (size_t i = 0; i < data.words.size(); ++i) {
-      if (data.words[i].index == g.word_index) has_gesture[i] = true;
-    }
-  }
+  const std::vector<bool> has_gesture = WordsWithGesture(data);
   for (size_t i = 0; i < data.words.size(); ++i) {
     const ReviewWord& w = data.words[i];
     const int x0 = X(l, w.start_ms);
