@@ -31,11 +31,22 @@ double UnitInterval(std::mt19937_64& rng) { return static_cast<double>(rng() >> 
 std::optional<double> MeanGaussianMatch(const std::vector<double>& from, const std::vector<double>& to, double sigma) {
   CheckSigma(sigma, "sigma");
   if (from.empty()) return std::nullopt;
+  // The nearest of `to` by bisection over its times in order: |a - b| only grows away from a on either side
+  // (a - b is monotone in b, also rounded), so the neighbours of a hold the smallest distance, and from x to costs
+  // O((n + m) log m) instead of O(n m) (a long utterance has thousands of onsets and beats, and the chance level
+  // draws its onsets 100 times). NaNs, which std::min never picks, are left out.
+  std::vector<double> sorted;
+  sorted.reserve(to.size());
+  for (double b : to)
+    if (!std::isnan(b)) sorted.push_back(b);
+  std::sort(sorted.begin(), sorted.end());
   double sum = 0.0;
   for (double a : from) {
     if (to.empty()) continue;  // exp(-inf) = 0
     double best = INFINITY;
-    for (double b : to) best = std::min(best, std::abs(a - b));
+    const auto above = std::lower_bound(sorted.begin(), sorted.end(), a);
+    if (above != sorted.end()) best = std::min(best, std::abs(a - *above));
+    if (above != sorted.begin()) best = std::min(best, std::abs(a - *(above - 1)));
     sum += std::exp(-best * best / (2.0 * sigma * sigma));
   }
   return sum / static_cast<double>(from.size());

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "core/error.h"
@@ -20,6 +22,28 @@ TEST(ScoresTest, MeanGaussianMatchByHand) {
   EXPECT_DOUBLE_EQ(*MeanGaussianMatch({1.0, 2.0}, {}, 0.3), 0.0);
   EXPECT_FALSE(MeanGaussianMatch({}, {1.0}, 0.3).has_value());
   EXPECT_DOUBLE_EQ(*MeanGaussianMatch({0.7}, {0.7}, 0.3), 1.0);
+}
+
+// The nearest partner is found by bisection over the sorted partners: the very sum a scan of every partner gives,
+// for partners in any order, with repeats and a NaN (which the scan's std::min never picks).
+TEST(ScoresTest, MeanGaussianMatchEqualsTheScanOfEveryPartner) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> time(0.0, 60.0);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<double> from(300), to(200);
+    for (double& t : from) t = time(rng);
+    for (double& t : to) t = time(rng);  // unsorted
+    to[5] = to[6];
+    to[7] = std::nan("");
+    from[0] = to[9];  // a distance of exactly 0
+    double sum = 0.0;
+    for (double a : from) {
+      double best = INFINITY;
+      for (double b : to) best = std::min(best, std::abs(a - b));
+      sum += std::exp(-best * best / (2.0 * 0.3 * 0.3));
+    }
+    EXPECT_EQ(*MeanGaussianMatch(from, to, 0.3), sum / static_cast<double>(from.size())) << round;
+  }
 }
 
 TEST(ScoresTest, BeatConsistencyAveragesOverOnsetsThenJoints) {
