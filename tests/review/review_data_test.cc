@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "review_fixture.h"
@@ -79,6 +81,23 @@ TEST(ReviewDataTest, OverlappingGesturesGetTheirOwnLanes) {
 
   std::vector<ReviewGesture> none;
   EXPECT_EQ(AssignLanes(none), 1);
+}
+
+TEST(ReviewDataTest, WordsWithAGestureAndTheWordOfAnIndex) {
+  ReviewData data;
+  for (int i : {0, 1, 2, 2, 4}) data.words.push_back({.index = i, .text = "w" + std::to_string(data.words.size())});
+  for (int w : {4, 2, 9}) {
+    ReviewGesture g;
+    g.word_index = w;
+    data.gestures.push_back(g);
+  }
+  EXPECT_EQ(WordsWithGesture(data), (std::vector<bool>{false, false, true, true, true}));
+  const WordByIndex words(data.words);
+  ASSERT_NE(words.Find(2), nullptr);
+  EXPECT_EQ(words.Find(2)->text, "w2");  // the first word with that index, as a scan finds it
+  EXPECT_EQ(words.Find(4)->text, "w4");
+  EXPECT_EQ(words.Find(3), nullptr);
+  EXPECT_EQ(words.Find(-1), nullptr);
 }
 
 TEST(ReviewDataTest, WithoutWordsAndPredictionTheTextComesFromTheTimeline) {
