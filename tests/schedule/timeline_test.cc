@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -433,35 +434,50 @@ TEST(TimelineTest, KeptNeighboursNeverShareAVariantAfterADrop) {
 
 // Each sample of a long utterance weighs the few gestures and beat runs that can be active then (SpanIndex), never
 // every one before it, so that playing it costs time linear in its length (docs/scheduling.md, "Cost of long
-// inputs").
+// inputs"). A scan from the first gesture would weigh hundreds per sample here.
 TEST(TimelineTest, ASampleOfALongUtteranceWeighsOnlyTheGesturesNearIt) {
-  std::vector<W> words;
-  ScheduleParams params;
   constexpr int kWords = 1200;
-  for (int i = 0; i < kWords; ++i) {
-    const double start = 400.0 * i + 200.0;
-    // Gestures on every third word of the first half, beats alone in the second.
-    words.push_back({"word", start, start + 300.0, i < kWords / 2 && i % 3 == 0, 0.2 + 0.6 * ((i / 3) % 2)});
-    params.beat_events.push_back({start + 150.0, 0.9, "word", i});
-  }
-  params.audio_end_ms = 400.0 * kWords + 1000.0;
-  const Timeline tl = Build(words, Emotion::kJoy, params);
-  ASSERT_GT(tl.gestures().size(), 100u);
-  ASSERT_GT(tl.beat_layer().curve().runs().size(), 10u);
-  size_t samples = 0, with_a_gesture = 0;
-  const size_t before = SpanIndex::CandidatesOnThisThread();
-  for (double t = 0.0; t < tl.duration_s(); t += 0.01) {
-    tl.Sample(t);
-    ++samples;
-  }
-  const size_t weighed = SpanIndex::CandidatesOnThisThread() - before;
-  for (double t = 0.0; t < tl.duration_s(); t += 0.01)
-    with_a_gesture += std::any_of(tl.gestures().begin(), tl.gestures().end(),
-                                  [&](const ScheduledGesture& g) { return g.WeightAt(t * 1000.0) > 0.0; });
-  // Every sample with a gesture active asked the index for it; a scan from the first gesture would weigh
-  // hundreds per sample.
-  EXPECT_GE(weighed, with_a_gesture);
-  EXPECT_LE(weighed, 6 * samples) << weighed << " candidates over " << samples << " samples";
+  auto long_utterance = [&](bool gestures, bool beats) {
+    std::vector<W> words;
+    ScheduleParams params;
+    for (int i = 0; i < kWords; ++i) {
+      const double start = 400.0 * i + 200.0;
+      words.push_back({"word", start, start + 300.0, gestures && i % 3 == 0, 0.2 + 0.6 * ((i / 3) % 2)});
+      if (beats && i % 8 < 4) params.beat_events.push_back({start + 150.0, 0.9, "word", i});  // runs of 4
+    }
+    params.audio_end_ms = 400.0 * kWords + 1000.0;
+    return Build(words, Emotion::kJoy, params);
+  };
+  // Candidates asked for over one playback every 10 ms, and the samples at which something is active.
+  auto weighed = [](const Timeline& tl, auto&& active) {
+    const size_t before = SpanIndex::CandidatesOnThisThread();
+    size_t samples = 0, with_one = 0;
+    for (double t = 0.0; t < tl.duration_s(); t += 0.01, ++samples) {
+      tl.Sample(t);
+      with_one += active(t * 1000.0) ? 1 : 0;
+    }
+    return std::array<size_t, 3>{SpanIndex::CandidatesOnThisThread() - before, samples, with_one};
+  };
+
+  const Timeline gestures = long_utterance(true, false);
+  ASSERT_GT(gestures.gestures().size(), 300u);
+  const auto [g_weighed, g_samples, g_active] = weighed(gestures, [&](double t_ms) {
+    return std::any_of(gestures.gestures().begin(), gestures.gestures().end(),
+                       [&](const ScheduledGesture& g) { return g.WeightAt(t_ms) > 0.0; });
+  });
+  ASSERT_GT(g_active, g_samples / 2);
+  EXPECT_GE(g_weighed, g_active);  // every sample with a gesture active asked the index
+  EXPECT_LE(g_weighed, 4 * g_samples) << g_weighed << " gestures weighed over " << g_samples << " samples";
+
+  const Timeline beats = long_utterance(false, true);
+  const auto& runs = beats.beat_layer().curve().runs();
+  ASSERT_GT(runs.size(), 100u);
+  const auto [b_weighed, b_samples, b_active] = weighed(beats, [&](double t_ms) {
+    return std::any_of(runs.begin(), runs.end(), [&](const auto& r) { return r.from_ms <= t_ms && t_ms < r.to_ms; });
+  });
+  ASSERT_GT(b_active, 0u);
+  EXPECT_GE(b_weighed, b_active);
+  EXPECT_LE(b_weighed, 4 * b_samples) << b_weighed << " runs weighed over " << b_samples << " samples";
 }
 
 }  // namespace
