@@ -91,12 +91,11 @@ std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams
            keys[shared].weight == scan.keys[shared].weight)
       ++shared;
   }
-  scan.keys = keys;
   size_t mark = 0;
   if (shared > 0 && !scan.marks.empty()) {
     double equal_before = keys[shared - 1].time_ms;
     // Both curves hold the last shared key's weight until their next keys when those have it too (home between
-    // two runs: a run that lost its first beat starts later).
+    // two runs: a run that lost its first beat starts later), so they are equal up to the earlier of the two.
     if (shared < keys.size() && shared < scan.keys.size() && keys[shared].weight == keys[shared - 1].weight &&
         scan.keys[shared].weight == keys[shared - 1].weight)
       equal_before = std::min(keys[shared].time_ms, scan.keys[shared].time_ms);
@@ -107,6 +106,7 @@ std::optional<double> FirstTooFast(const BeatLayer& layer, const BeatLayerParams
     scan.marks = {keys.front().time_ms};
   }
   scan.marks.resize(mark + 1);
+  scan.keys = keys;
   const double from = scan.marks[mark], to = keys.back().time_ms;
   size_t steps = mark * kStepsPerMark;
   targets(from, q_prev, beat_prev);
