@@ -68,7 +68,7 @@ TEST(SpanIndexTest, EmptyAndOutsideTheSpans) {
   SpanIndex index;
   index.Add(100.0, 200.0);
   index.Add(150.0, 250.0);
-  EXPECT_EQ(index.Candidates(50.0).last, 0u);  // before every span: nothing to scan
+  EXPECT_EQ(index.Candidates(50.0).last, 0u);              // before every span: nothing to scan
   const SpanIndex::Range after = index.Candidates(250.0);  // every span has ended (end is exclusive)
   EXPECT_EQ(after.first, after.last);
   const SpanIndex::Range both = index.Candidates(199.0);
