@@ -154,12 +154,15 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
   struct stat existing {};
   const bool exists = ::stat(path.c_str(), &existing) == 0;
   if (exists && S_ISDIR(existing.st_mode)) throw Error("io.write", "is a folder, expected a file path", {.file = path});
-  // A device or pipe (/dev/full, a FIFO), and the special links /dev/stdout and /proc/self/fd/N, cannot be
-  // replaced by a rename: renaming over them would replace the device node or the link itself (as root), and
-  // the reader on the other end would never see the data. Write into them, checking every write and the close.
-  const bool special = path.rfind("/dev/", 0) == 0 || path.rfind("/proc/", 0) == 0;
-  if (exists && (special || !S_ISREG(existing.st_mode))) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  // A device or pipe (/dev/full, a FIFO) cannot be replaced by a rename: renaming over it would replace the device
+  // node itself (as root) and the reader on the other end would never see the data. Nor can the links /dev/stdout
+  // and /proc/self/fd/N when they lead to a regular file (standard output redirected to a file). Write into them,
+  // appending (so what the program wrote to that stream before stays), checking every write and the close.
+  struct stat link {};
+  const bool is_link = exists && ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode);
+  const bool stream_link = is_link && (path.rfind("/dev/", 0) == 0 || path.rfind("/proc/", 0) == 0);
+  if (exists && (!S_ISREG(existing.st_mode) || stream_link)) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
     if (fd < 0) {
       throw Error("io.write", std::string("cannot open for writing: ") + std::strerror(errno), {.file = path});
     }
@@ -169,8 +172,7 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
     return;
   }
   // A link to a regular file: replace the file it names and keep the link.
-  struct stat link {};
-  if (exists && ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+  if (is_link) {
     char resolved[PATH_MAX];
     if (::realpath(path.c_str(), resolved) != nullptr) {
       WriteFileAtomic(resolved, contents);

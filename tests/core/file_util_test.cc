@@ -126,6 +126,16 @@ TEST(FileUtilTest, WritingThroughALinkReplacesTheFileAndKeepsTheLink) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(FileUtilTest, RegularFilesUnderDevAreStillReplacedWhole) {
+  // /dev/shm is a folder of regular files: a shorter rewrite must not keep the old tail (it is not a device)
+  if (!std::filesystem::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+  const std::string path = "/dev/shm/gesture_file_util_test_" + std::to_string(::getpid());
+  WriteFileAtomic(path, "a longer first version");
+  WriteFileAtomic(path, "short");
+  EXPECT_EQ(ReadFile(path), "short");
+  std::filesystem::remove(path);
+}
+
 TEST(FileUtilTest, ByteSizes) {
   EXPECT_EQ(FormatByteSize(1), "1 byte");
   EXPECT_EQ(FormatByteSize(1023), "1023 bytes");
