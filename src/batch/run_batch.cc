@@ -23,6 +23,7 @@
 #include "check/measure.h"
 #include "core/emotion.h"
 #include "core/error.h"
+#include "core/fd_io.h"
 #include "core/file_util.h"
 #include "core/interrupt.h"
 #include "core/json_util.h"
@@ -87,8 +88,8 @@ std::string SignalName(int signo) { return signo == SIGINT ? "SIGINT" : signo ==
 // An item the batch did not start because it was told to stop (a render that was running when the signal came
 // reports "render: [gesture.run.interrupted] ..." itself).
 ItemResult NotStartedResult(const BatchItem& item) {
-  return ErrorResult(item, "interrupted: stopped by " + SignalName(InterruptSignal()) + " before this item was rendered",
-                     0.0);
+  return ErrorResult(
+      item, "interrupted: stopped by " + SignalName(InterruptSignal()) + " before this item was rendered", 0.0);
 }
 
 // Stage 2 of one item; every failure becomes an error result.
@@ -119,17 +120,7 @@ ItemResult RenderOne(const Pending& p) {
   return r;
 }
 
-bool WriteAll(int fd, const void* data, size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, p, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<size_t>(n);
-  }
-  return true;
-}
+bool WriteAll(int fd, const void* data, size_t size) { return WriteAllToFd(fd, data, size) == 0; }
 
 bool ReadAll(int fd, void* data, size_t size) {
   char* p = static_cast<char*>(data);

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/fd_io.h"
 #include "core/format.h"
 
 namespace gesture {
@@ -127,20 +128,6 @@ void CommitTempFile(const std::string& temp_path, const std::string& final_path)
 
 namespace {
 
-// Writes every byte of `contents` to `fd`; the errno of the first failed write, or 0.
-int WriteAll(int fd, const std::string& contents) {
-  size_t done = 0;
-  while (done < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    done += static_cast<size_t>(n);
-  }
-  return 0;
-}
-
 [[noreturn]] void ThrowWriteFailed(int err, const std::string& path) {
   throw Error("io.write", std::string("write failed: ") + std::strerror(err), {.file = path});
 }
@@ -166,7 +153,7 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
     if (fd < 0) {
       throw Error("io.write", std::string("cannot open for writing: ") + std::strerror(errno), {.file = path});
     }
-    int err = WriteAll(fd, contents);
+    int err = WriteAllToFd(fd, contents.data(), contents.size());
     if (::close(fd) != 0 && err == 0) err = errno;
     if (err != 0) ThrowWriteFailed(err, path);
     return;
@@ -182,7 +169,7 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
   const std::string temp = TempPathFor(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) throw Error("io.write", std::string("cannot create file: ") + std::strerror(errno), {.file = path});
-  int err = WriteAll(fd, contents);
+  int err = WriteAllToFd(fd, contents.data(), contents.size());
   // close() reports the errors of writes a network or quota-limited file system delayed
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err != 0) {

@@ -15,6 +15,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/fd_io.h"
 #include "core/utf8.h"
 #include "speech/limits.h"
 #include "text/words.h"
@@ -56,17 +57,9 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
   return 0;  // continue
 }
 
+// In the child: a parent that stopped reading gets no partial stream, the child ends with status 90.
 void WriteAll(int fd, const void* data, size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, p, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::_exit(90);
-    }
-    p += n;
-    size -= static_cast<size_t>(n);
-  }
+  if (WriteAllToFd(fd, data, size) != 0) ::_exit(90);
 }
 
 template <typename T>
