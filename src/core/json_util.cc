@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/format.h"
+#include "core/utf8.h"
 
 namespace gesture {
 namespace {
@@ -44,14 +45,6 @@ struct OpenContainer {
   size_t index = 0;                              // the element being read (arrays)
   std::unordered_map<std::string, size_t> keys;  // key -> offset of its first appearance
 };
-
-// A key as a message shows it: at most about 60 bytes, cut at a character boundary.
-std::string ShownKey(const std::string& key) {
-  if (key.size() <= 64) return key;
-  size_t cut = 60;
-  while (cut > 0 && (static_cast<unsigned char>(key[cut]) & 0xC0) == 0x80) --cut;
-  return key.substr(0, cut) + "...";
-}
 
 std::string FieldPathOf(const std::vector<OpenContainer>& open) {
   std::string path;
@@ -110,7 +103,7 @@ void RefuseDuplicateKeys(const std::string& text, const std::string& file, const
                                            : "line " + std::to_string(first_line) + ", column " +
                                                  std::to_string(first_column);
           throw Error(id,
-                      "duplicate key \"" + ShownKey(key) + "\" (first at " + first_at +
+                      "duplicate key \"" + ShortenForMessage(key, 64) + "\" (first at " + first_at +
                           "): a key may appear only once in an object",
                       {.file = file, .line = line, .column = column, .field = FieldPathOf(open)});
         }

@@ -84,4 +84,11 @@ std::string InvalidUtf8Message(std::string_view text, size_t at, size_t first_by
   return "invalid UTF-8 at byte " + std::to_string(first_byte + at) + " (" + InvalidUtf8Reason(text, at) + ")";
 }
 
+std::string ShortenForMessage(std::string_view text, size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  size_t cut = max_bytes;
+  while (cut > 0 && IsContinuation(static_cast<unsigned char>(text[cut]))) --cut;
+  return std::string(text.substr(0, cut)) + "...";
+}
+
 }  // namespace gesture

@@ -31,4 +31,8 @@ std::string InvalidUtf8Reason(std::string_view text, size_t at);
 // the byte named is the file's.
 std::string InvalidUtf8Message(std::string_view text, size_t at, size_t first_byte = 0);
 
+// `text` as a message quotes it: whole when at most `max_bytes` long, else its first `max_bytes` bytes cut back to
+// a code point boundary, then "..." (a 1 MB word or key must not become a 1 MB message, nor cut a character).
+std::string ShortenForMessage(std::string_view text, size_t max_bytes);
+
 }  // namespace gesture

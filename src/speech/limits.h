@@ -24,9 +24,8 @@ inline constexpr size_t kMaxTimingsFileBytes = size_t{64} << 20;  // 64 MiB
 // Slack for float rounding when comparing times: a word may end this much after the file's end, and start this
 // much before the previous word ends (the file's times are rounded to 1 ms or coarser by most tools).
 inline constexpr double kTimingToleranceMs = 1.0;
-
-// The first `max_bytes` bytes of `word` (cut at a UTF-8 boundary) with "..." when longer: a long word in messages.
-std::string WordForMessage(std::string_view word, size_t max_bytes = 40);
+// Bytes of a word quoted in a message (ShortenForMessage).
+inline constexpr size_t kMessageWordBytes = 40;
 
 // Refuses text (Error `id` at `where`) with more than kMaxWords words or a word longer than kMaxWordBytes bytes.
 void CheckTextLimits(std::string_view text, const std::string& id, const Location& where);

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/format.h"
+#include "core/utf8.h"
 #include "speech/textgrid.h"
 #include "speech/timings_json.h"
 #include "text/words.h"
@@ -63,9 +64,9 @@ void CheckWordsEndBy(const ImportedTimings& t, double end_ms, const std::string&
   for (const TimedWord& w : t.words) {
     if (w.end_ms > end_ms + kTimingToleranceMs) {
       throw Error("timings.duration",
-                  "word '" + WordForMessage(w.word) + "' ends at " + Ms(w.end_ms) + ", after the recording's end (" +
-                      end_field + " = " + Ms(end_ms) + "); every word must end within the recording (tolerance " +
-                      Ms(kTimingToleranceMs) + ")",
+                  "word '" + ShortenForMessage(w.word, kMessageWordBytes) + "' ends at " + Ms(w.end_ms) +
+                      ", after the recording's end (" + end_field + " = " + Ms(end_ms) +
+                      "); every word must end within the recording (tolerance " + Ms(kTimingToleranceMs) + ")",
                   WordLocation(t, w));
     }
   }
@@ -87,15 +88,15 @@ void CheckImportedTimings(const ImportedTimings& t) {
     const TimedWord& w = t.words[i];
     if (w.word.size() > kMaxWordBytes) {
       throw Error("timings.limit",
-                  "word '" + WordForMessage(w.word) + "' is " + std::to_string(w.word.size()) +
+                  "word '" + ShortenForMessage(w.word, kMessageWordBytes) + "' is " + std::to_string(w.word.size()) +
                       " bytes long; at most " + std::to_string(kMaxWordBytes) + " bytes per word are read",
                   WordLocation(t, w));
     }
     if (i > 0 && w.start_ms + kTimingToleranceMs < t.words[i - 1].end_ms) {
       const TimedWord& previous = t.words[i - 1];
       throw Error("timings.overlap",
-                  "word '" + WordForMessage(w.word) + "' starts at " + Ms(w.start_ms) + ", before the previous word '" +
-                      WordForMessage(previous.word) + "'" +
+                  "word '" + ShortenForMessage(w.word, kMessageWordBytes) + "' starts at " + Ms(w.start_ms) +
+                      ", before the previous word '" + ShortenForMessage(previous.word, kMessageWordBytes) + "'" +
                       (previous.field.empty() ? std::string() : " (" + previous.field + ")") + " ends at " +
                       Ms(previous.end_ms) + "; words must not overlap (tolerance " + Ms(kTimingToleranceMs) + ")",
                   WordLocation(t, w));
@@ -121,7 +122,9 @@ std::string ComparableWord(const std::string& word) {
   return out;
 }
 
-ImportedTimings ReadTimingsFile(const std::string& path) { return ParseTimingsFile(ReadFile(path, kMaxTimingsFileBytes), path); }
+ImportedTimings ReadTimingsFile(const std::string& path) {
+  return ParseTimingsFile(ReadFile(path, kMaxTimingsFileBytes), path);
+}
 
 ImportedTimings ParseTimingsFile(const std::string& bytes, const std::string& path) {
   CheckTimingsFileSize(bytes.size(), path);

@@ -47,5 +47,11 @@ TEST(Utf8Test, MessageNamesTheFileByte) {
   EXPECT_EQ(InvalidUtf8Message("ab\xC3", 2, 100), "invalid UTF-8 at byte 102 (a truncated sequence)");
 }
 
+TEST(Utf8Test, LongTextsInMessagesAreCutAtACodePoint) {
+  EXPECT_EQ(ShortenForMessage("short", 40), "short");
+  // 39 ASCII bytes then a 2-byte 'é' across the 40-byte cut: the 'é' is left out whole.
+  EXPECT_EQ(ShortenForMessage(std::string(39, 'a') + "\xC3\xA9" + "zzz", 40), std::string(39, 'a') + "...");
+}
+
 }  // namespace
 }  // namespace gesture

@@ -25,11 +25,5 @@ TEST(LimitsTest, MoreWordsOrLongerWordsAreRefusedNamingCountAndLimit) {
                 "...') is 257 bytes long; at most 256 bytes per word are accepted");
 }
 
-TEST(LimitsTest, LongWordsInMessagesAreCutAtACodePoint) {
-  EXPECT_EQ(WordForMessage("short"), "short");
-  // 39 ASCII bytes then a 2-byte 'é' across the 40-byte cut: the 'é' is left out whole.
-  EXPECT_EQ(WordForMessage(std::string(39, 'a') + "\xC3\xA9" + "zzz"), std::string(39, 'a') + "...");
-}
-
 }  // namespace
 }  // namespace gesture::speech
