@@ -83,15 +83,18 @@ build() {
 
 # The image's build (docs/image.md): the gesture program alone, for any x86-64 machine (GESTURE_PORTABLE: the build
 # machine's -march=native could use instructions a cluster node lacks), with PREFIX compiled in as its data root,
-# then the program and the data folders it reads copied into PREFIX.
+# then the program, its espeak-ng helper (PREFIX/libexec/gesture, compiled in) and the data folders it reads copied
+# into PREFIX.
 build_and_install_image() {
   local prefix=$1
   log "configuring and building the gesture program in $BUILD_DIR (data root $prefix)"
   cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGESTURE_PORTABLE=ON \
-    -DGESTURE_BUILD_TESTS=OFF -DGESTURE_WITH_PYTHON=OFF "-DGESTURE_DATA_ROOT=$prefix" >/dev/null
-  cmake --build "$BUILD_DIR" -j "$JOBS" --target gesture
+    -DGESTURE_BUILD_TESTS=OFF -DGESTURE_WITH_PYTHON=OFF "-DGESTURE_DATA_ROOT=$prefix" \
+    "-DGESTURE_ESPEAK_CHILD_PATH=$prefix/libexec/gesture/gesture-espeak-child" >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS" --target gesture gesture_espeak_child
   log "installing into $prefix"
   install -D -m 755 "$BUILD_DIR/src/cli/gesture" "$prefix/bin/gesture"
+  install -D -m 755 "$BUILD_DIR/src/speech/gesture-espeak-child" "$prefix/libexec/gesture/gesture-espeak-child"
   mkdir -p "$prefix/renders"
   cp -r "$ROOT/robots" "$ROOT/animations" "$prefix/"
   # models/ without the gitignored cache (word vectors, npm folders): only what the repository ships.

@@ -17,9 +17,11 @@ export DEBIAN_FRONTEND=noninteractive
 log() { printf '[image] %s\n' "$*"; }
 
 BUILD_DIR=/tmp/gesture-image-build "$SRC/setup.sh" image "$PREFIX"
+PROGRAMS=("$PREFIX/bin/gesture" "$PREFIX/libexec/gesture/gesture-espeak-child")
 ln -sf "$PREFIX/bin/gesture" /usr/local/bin/gesture
 
-# The packages to keep: runtime ones, and the owner of every shared library the program loads. dpkg records some
+# The packages to keep: runtime ones, and the owner of every shared library the programs load (gesture and its
+# espeak-ng helper). dpkg records some
 # libraries under /lib and others under /usr/lib (bookworm's merged /usr), so both spellings are asked.
 mapfile -t runtime < <("$SRC/setup.sh" packages runtime)
 keep=("${runtime[@]}")
@@ -29,9 +31,9 @@ while read -r lib; do
   for candidate in "$lib" "$real" "${real#/usr}" "/usr${real}"; do
     owner=$(dpkg-query -S "$candidate" 2>/dev/null | head -n1 | cut -d: -f1) && [ -n "$owner" ] && break
   done
-  [ -n "$owner" ] || { echo "no package owns $lib (needed by $PREFIX/bin/gesture)" >&2; exit 1; }
+  [ -n "$owner" ] || { echo "no package owns $lib (needed by ${PROGRAMS[*]})" >&2; exit 1; }
   keep+=("$owner")
-done < <(ldd "$PREFIX/bin/gesture" | awk '$2 == "=>" && $3 ~ /^\// {print $3}')
+done < <(for p in "${PROGRAMS[@]}"; do ldd "$p"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u)
 mapfile -t keep < <(printf '%s\n' "${keep[@]}" | sort -u)
 log "keeping ${#keep[@]} packages: ${keep[*]}"
 apt-mark manual "${keep[@]}" >/dev/null
@@ -42,12 +44,16 @@ apt-get purge -y -qq "${build[@]}" >/dev/null
 # Recommends are not kept either: dpkg-dev recommends gcc, which would keep the whole compiler (~250 MB).
 apt-get autoremove --purge -y -qq -o APT::AutoRemove::RecommendsImportant=false \
   -o APT::AutoRemove::SuggestsImportant=false >/dev/null
-# The program must still start with every library it links.
-if ldd "$PREFIX/bin/gesture" | grep -q "not found"; then
-  ldd "$PREFIX/bin/gesture" | grep "not found" >&2
-  exit 1
-fi
+# The programs must still start with every library they link, and speak.
+for p in "${PROGRAMS[@]}"; do
+  if ldd "$p" | grep -q "not found"; then
+    ldd "$p" | grep "not found" >&2
+    exit 1
+  fi
+done
 "$PREFIX/bin/gesture" --version
+"$PREFIX/bin/gesture" speak --text "The image speaks." -o /tmp/gesture-image-speech >/dev/null
+rm -rf /tmp/gesture-image-speech
 
 useradd --uid "$RUN_UID" --user-group --create-home --shell /bin/bash "$RUN_USER"
 mkdir -p /data

@@ -1,9 +1,10 @@
 #include "speech/espeak_synthesizer.h"
 
-#include <espeak-ng/speak_lib.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,149 +13,84 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "core/error.h"
 #include "core/fd_io.h"
 #include "core/utf8.h"
+#include "speech/espeak_stream.h"
 #include "speech/limits.h"
 #include "text/words.h"
 
 namespace gesture::speech {
 namespace {
 
-// Child -> parent stream: magic, version, status; on success sample rate, word events, phoneme events, the
-// phoneme string, samples; on failure a message. All integers are native-endian (same machine). The parent
-// checks magic and version and that nothing follows the samples.
-constexpr uint32_t kMagic = 0x4B505347;  // "GSPK"
-constexpr uint32_t kStreamVersion = 2;   // 2: phoneme events and the phoneme string
-constexpr size_t kPhonemeNameBytes = 8;  // espeak_EVENT::id.string, not NUL-terminated when full
-enum class ChildStatus : int32_t { kOk = 0, kInitFailed = 1, kUnknownVoice = 2, kSynthFailed = 3 };
+namespace stream = espeak_stream;
 
-struct Collector {
-  std::vector<int16_t> samples;
-  std::vector<SynthWordEvent> events;
-  std::vector<SynthPhonemeEvent> phonemes;
+// Closes a file descriptor when it goes out of scope.
+class OwnedFd {
+ public:
+  explicit OwnedFd(int fd = -1) : fd_(fd) {}
+  OwnedFd(const OwnedFd&) = delete;
+  OwnedFd& operator=(const OwnedFd&) = delete;
+  OwnedFd(OwnedFd&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  ~OwnedFd() { Reset(); }
+  int get() const { return fd_; }
+  void Reset() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_;
 };
 
-int OnSynth(short* wav, int count, espeak_EVENT* events) {
-  Collector* collector = nullptr;
-  for (espeak_EVENT* e = events; e->type != espeakEVENT_LIST_TERMINATED; ++e) {
-    collector = static_cast<Collector*>(e->user_data);
-    if (collector != nullptr && e->type == espeakEVENT_WORD) {
-      collector->events.push_back({.text_position = e->text_position, .length = e->length, .sample = e->sample});
-    }
-    if (collector != nullptr && e->type == espeakEVENT_PHONEME) {
-      collector->phonemes.push_back({.word_event = static_cast<int>(collector->events.size()) - 1,
-                                     .text_position = e->text_position,
-                                     .sample = e->sample,
-                                     .name = std::string(e->id.string, strnlen(e->id.string, kPhonemeNameBytes))});
-    }
+// The text as the helper's standard input: an anonymous in-memory file, so no write of ours can block on (or
+// be broken by) a helper that has not started reading or has died.
+OwnedFd TextAsInput(const std::string& text) {
+  OwnedFd fd(::memfd_create("gesture-espeak-text", MFD_CLOEXEC));
+  if (fd.get() < 0) throw Error("speech.synth", std::string("memfd_create failed: ") + std::strerror(errno));
+  if (const int err = WriteAllToFd(fd.get(), text.data(), text.size()); err != 0) {
+    throw Error("speech.synth", std::string("writing the text for espeak-ng failed: ") + std::strerror(err));
   }
-  if (collector == nullptr) collector = static_cast<Collector*>(events->user_data);
-  if (collector != nullptr && wav != nullptr && count > 0)
-    collector->samples.insert(collector->samples.end(), wav, wav + count);
-  return 0;  // continue
+  if (::lseek(fd.get(), 0, SEEK_SET) != 0) {
+    throw Error("speech.synth", std::string("lseek failed: ") + std::strerror(errno));
+  }
+  return fd;
 }
 
-// In the child: a parent that stopped reading gets no partial stream, the child ends with status 90.
-void WriteAll(int fd, const void* data, size_t size) {
-  if (WriteAllToFd(fd, data, size) != 0) ::_exit(90);
+// Starts the helper with `input` as its standard input and `output` as its standard output; nothing else of ours
+// stays open in it. posix_spawn (clone + exec) is safe from a threaded caller, unlike a fork that goes on running.
+pid_t StartHelper(const SpeechParams& params, int input, int output) {
+  const std::string path = EspeakHelperPath();
+  const std::vector<std::string> args = {path,
+                                         params.voice,
+                                         std::to_string(params.rate_wpm),
+                                         std::to_string(params.pitch),
+                                         std::to_string(params.pitch_range),
+                                         std::to_string(params.volume),
+                                         std::to_string(params.word_gap_ms)};
+  static_assert(stream::kArgumentCount == 6);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, input, STDIN_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, output, STDOUT_FILENO);
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
+  pid_t child = -1;
+  const int err = ::posix_spawn(&child, path.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) {
+    throw Error("speech.synth", "cannot start the espeak-ng helper " + path + ": " + std::strerror(err) +
+                                    " (the build target gesture_espeak_child; $GESTURE_ESPEAK_CHILD names another)");
+  }
+  return child;
 }
 
-template <typename T>
-void WriteValue(int fd, const T& value) {
-  WriteAll(fd, &value, sizeof(value));
-}
-
-void WriteFailure(int fd, ChildStatus status, const std::string& message) {
-  WriteValue(fd, kMagic);
-  WriteValue(fd, kStreamVersion);
-  WriteValue(fd, static_cast<int32_t>(status));
-  WriteValue(fd, static_cast<uint32_t>(message.size()));
-  WriteAll(fd, message.data(), message.size());
-}
-
-// Runs in the forked child; never returns.
-[[noreturn]] void ChildMain(int fd, const std::string& text, const SpeechParams& params) {
-  // Phoneme events (IPA names) leave samples and word events as they are (docs/speech.md, "Stressed syllables").
-  const int rate =
-      espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
-                        espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
-  if (rate <= 0) {
-    WriteFailure(fd, ChildStatus::kInitFailed,
-                 "espeak-ng could not be initialized (is the espeak-ng-data package installed?)");
-    ::_exit(1);
-  }
-  if (espeak_SetVoiceByName(params.voice.c_str()) != EE_OK) {
-    std::string known;
-    const espeak_VOICE** voices = espeak_ListVoices(nullptr);
-    int listed = 0;
-    for (int i = 0; voices != nullptr && voices[i] != nullptr && listed < 12; ++i) {
-      const char* lang = voices[i]->languages != nullptr ? voices[i]->languages + 1 : nullptr;  // skip priority byte
-      if (lang == nullptr || std::strncmp(lang, "en", 2) != 0) continue;
-      known += (known.empty() ? "" : ", ") + std::string(lang);
-      ++listed;
-    }
-    WriteFailure(fd, ChildStatus::kUnknownVoice,
-                 "unknown espeak-ng voice '" + params.voice + "' (English voices: " + known +
-                     "; `espeak-ng --voices` lists all)");
-    ::_exit(1);
-  }
-  espeak_SetParameter(espeakRATE, params.rate_wpm, 0);
-  espeak_SetParameter(espeakPITCH, params.pitch, 0);
-  espeak_SetParameter(espeakRANGE, params.pitch_range, 0);
-  espeak_SetParameter(espeakVOLUME, params.volume, 0);
-  espeak_SetParameter(espeakWORDGAP, (params.word_gap_ms + 5) / 10, 0);
-  espeak_SetSynthCallback(&OnSynth);
-  // The phoneme string with stress marks, written by the synthesis itself for each clause it speaks (not
-  // espeak_TextToPhonemes: called before espeak_Synth it changes the word events, called after it translates
-  // again from a later state).
-  char* trace_buffer = nullptr;
-  size_t trace_size = 0;
-  FILE* trace = ::open_memstream(&trace_buffer, &trace_size);
-  if (trace == nullptr) {
-    WriteFailure(fd, ChildStatus::kSynthFailed, std::string("open_memstream failed: ") + std::strerror(errno));
-    ::_exit(1);
-  }
-  espeak_SetPhonemeTrace(espeakPHONEMES_IPA | (static_cast<unsigned char>(kPhonemeSeparator) << 8), trace);
-  Collector collector;
-  const espeak_ERROR err = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0,
-                                        espeakCHARS_UTF8 | espeakENDPAUSE, nullptr, &collector);
-  if (err != EE_OK || espeak_Synchronize() != EE_OK) {
-    WriteFailure(fd, ChildStatus::kSynthFailed, "espeak_Synth failed with code " + std::to_string(err));
-    ::_exit(1);
-  }
-  std::fclose(trace);
-  const std::string phoneme_string(trace_buffer, trace_size);
-  WriteValue(fd, kMagic);
-  WriteValue(fd, kStreamVersion);
-  WriteValue(fd, static_cast<int32_t>(ChildStatus::kOk));
-  WriteValue(fd, static_cast<int32_t>(rate));
-  WriteValue(fd, static_cast<uint32_t>(collector.events.size()));
-  for (const SynthWordEvent& e : collector.events) {
-    WriteValue(fd, static_cast<int32_t>(e.text_position));
-    WriteValue(fd, static_cast<int32_t>(e.length));
-    WriteValue(fd, static_cast<int64_t>(e.sample));
-  }
-  WriteValue(fd, static_cast<uint32_t>(collector.phonemes.size()));
-  for (const SynthPhonemeEvent& p : collector.phonemes) {
-    WriteValue(fd, static_cast<int32_t>(p.word_event));
-    WriteValue(fd, static_cast<int32_t>(p.text_position));
-    WriteValue(fd, static_cast<int64_t>(p.sample));
-    char name[kPhonemeNameBytes] = {};
-    std::memcpy(name, p.name.data(), std::min(p.name.size(), kPhonemeNameBytes));
-    WriteAll(fd, name, sizeof(name));
-  }
-  WriteValue(fd, static_cast<uint64_t>(phoneme_string.size()));
-  WriteAll(fd, phoneme_string.data(), phoneme_string.size());
-  WriteValue(fd, static_cast<uint64_t>(collector.samples.size()));
-  WriteAll(fd, collector.samples.data(), collector.samples.size() * sizeof(int16_t));
-  ::close(fd);
-  ::_exit(0);  // no atexit handlers or stdio flushing of the parent's state
-}
-
-// Reads the child's whole output; kills it when the deadline passes.
+// Reads the helper's whole output; kills it when the deadline passes.
 std::string ReadChild(int fd, pid_t child, double timeout_s) {
   std::string data;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -165,9 +101,8 @@ std::string ReadChild(int fd, pid_t child, double timeout_s) {
     if (left.count() <= 0) {
       ::kill(child, SIGKILL);
       ::waitpid(child, nullptr, 0);
-      ::close(fd);
-      throw Error("speech.timeout", "espeak-ng synthesis took longer than " + std::to_string(timeout_s) +
-                                        " s; the child process was killed");
+      throw Error("speech.timeout",
+                  "espeak-ng synthesis took longer than " + std::to_string(timeout_s) + " s; the helper was killed");
     }
     pollfd p{.fd = fd, .events = POLLIN, .revents = 0};
     const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
@@ -178,7 +113,6 @@ std::string ReadChild(int fd, pid_t child, double timeout_s) {
     if (n <= 0) break;
     data.append(buffer, static_cast<size_t>(n));
   }
-  ::close(fd);
   return data;
 }
 
@@ -188,7 +122,7 @@ class StreamReader {
   template <typename T>
   T Read() {
     if (at_ + sizeof(T) > data_.size()) {
-      throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
+      throw Error("speech.synth", "espeak-ng helper ended early (truncated output)");
     }
     T value;
     std::memcpy(&value, data_.data() + at_, sizeof(T));
@@ -196,7 +130,7 @@ class StreamReader {
     return value;
   }
   std::string ReadBytes(size_t n) {
-    if (n > data_.size() - at_) throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
+    if (n > data_.size() - at_) throw Error("speech.synth", "espeak-ng helper ended early (truncated output)");
     std::string out = data_.substr(at_, n);
     at_ += n;
     return out;
@@ -225,6 +159,11 @@ void CheckUtf8(const std::string& text) {
 
 }  // namespace
 
+std::string EspeakHelperPath() {
+  if (const char* env = std::getenv("GESTURE_ESPEAK_CHILD"); env != nullptr && env[0] != '\0') return env;
+  return GESTURE_ESPEAK_CHILD_PATH;
+}
+
 void ValidateSpeechParams(const SpeechParams& params) {
   if (params.voice.empty()) throw Error("speech.params", "voice name is empty", {.field = "voice"});
   CheckRange("rate_wpm", params.rate_wpm, 80, 450);
@@ -247,21 +186,17 @@ std::string EspeakSynthesizer::Describe() const {
 
 RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
   CheckUtf8(text);
+  OwnedFd input = TextAsInput(text);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error("speech.synth", std::string("pipe failed: ") + std::strerror(errno));
-  const pid_t child = ::fork();
-  if (child < 0) {
-    const int err = errno;
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw Error("speech.synth", std::string("fork failed: ") + std::strerror(err));
+  OwnedFd output(fds[0]);
+  pid_t child = -1;
+  {
+    OwnedFd write_end(fds[1]);  // ours closes once the helper holds its copy, so its exit ends our reads
+    child = StartHelper(params_, input.get(), write_end.get());
   }
-  if (child == 0) {
-    ::close(fds[0]);
-    ChildMain(fds[1], text, params_);
-  }
-  ::close(fds[1]);
-  const std::string data = ReadChild(fds[0], child, params_.timeout_s);
+  input.Reset();
+  const std::string data = ReadChild(output.get(), child, params_.timeout_s);
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
@@ -270,17 +205,17 @@ RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
   if (data.empty()) {
     const std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
                                                 : "exited with status " + std::to_string(WEXITSTATUS(status));
-    throw Error("speech.synth", "espeak-ng child process " + how + " without output");
+    throw Error("speech.synth", "espeak-ng helper " + how + " without output");
   }
-  if (in.Read<uint32_t>() != kMagic) throw Error("speech.synth", "espeak-ng child process wrote garbage");
-  if (const uint32_t version = in.Read<uint32_t>(); version != kStreamVersion) {
-    throw Error("speech.synth", "espeak-ng child process wrote stream version " + std::to_string(version) +
-                                    ", expected " + std::to_string(kStreamVersion));
+  if (in.Read<uint32_t>() != stream::kMagic) throw Error("speech.synth", "espeak-ng helper wrote garbage");
+  if (const uint32_t version = in.Read<uint32_t>(); version != stream::kVersion) {
+    throw Error("speech.synth", "espeak-ng helper wrote stream version " + std::to_string(version) + ", expected " +
+                                    std::to_string(stream::kVersion));
   }
-  const auto child_status = static_cast<ChildStatus>(in.Read<int32_t>());
-  if (child_status != ChildStatus::kOk) {
+  const auto child_status = static_cast<stream::Status>(in.Read<int32_t>());
+  if (child_status != stream::Status::kOk) {
     const std::string message = in.ReadBytes(in.Read<uint32_t>());
-    if (child_status == ChildStatus::kUnknownVoice) throw Error("speech.voice", message, {.field = "voice"});
+    if (child_status == stream::Status::kUnknownVoice) throw Error("speech.voice", message, {.field = "voice"});
     throw Error("speech.synth", message);
   }
   RawSynthesis raw;
@@ -301,21 +236,21 @@ RawSynthesis EspeakSynthesizer::SynthesizeRaw(const std::string& text) const {
     p.word_event = in.Read<int32_t>();
     p.text_position = in.Read<int32_t>();
     p.sample = in.Read<int64_t>();
-    const std::string name = in.ReadBytes(kPhonemeNameBytes);
-    p.name = name.substr(0, strnlen(name.data(), kPhonemeNameBytes));
+    const std::string name = in.ReadBytes(stream::kPhonemeNameBytes);
+    p.name = name.substr(0, strnlen(name.data(), stream::kPhonemeNameBytes));
     raw.phoneme_events.push_back(std::move(p));
   }
   raw.phoneme_string = in.ReadBytes(in.Read<uint64_t>());
   const auto sample_count = in.Read<uint64_t>();
   if (sample_count > data.size() / sizeof(int16_t)) {
-    throw Error("speech.synth", "espeak-ng child process ended early (truncated output)");
+    throw Error("speech.synth", "espeak-ng helper ended early (truncated output)");
   }
   const std::string bytes = in.ReadBytes(sample_count * sizeof(int16_t));
   raw.samples.resize(sample_count);
   std::memcpy(raw.samples.data(), bytes.data(), bytes.size());
-  if (!in.AtEnd()) throw Error("speech.synth", "espeak-ng child process wrote more than its stream holds");
+  if (!in.AtEnd()) throw Error("speech.synth", "espeak-ng helper wrote more than its stream holds");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw Error("speech.synth", "espeak-ng child process failed after writing its output");
+    throw Error("speech.synth", "espeak-ng helper failed after writing its output");
   }
   return raw;
 }

@@ -6,15 +6,14 @@
 //   gesture::speech::Utterance u = synth.Synthesize("Hello there, it's 42 degrees.");
 //
 // Reproducibility: espeak-ng keeps global state that makes a second synthesis in the same process differ (onsets
-// shift by up to ~50 ms) and it cannot be re-initialized. So each Synthesize() call forks a child process that
-// initializes espeak-ng, synthesizes the one utterance and streams samples, word and phoneme events and the
-// phoneme string (stress marks: Utterance::stressed_syllables, stress_alignment.h) back over a pipe; the
-// calling process never initializes espeak-ng. Every call therefore starts from the same state and gives
-// byte-identical samples and identical timings.
-// Fork caveat: the child of a multi-threaded process may only rely on what fork makes safe (glibc keeps malloc
-// and stdio usable; espeak-ng in synchronous mode starts no threads). Call Synthesize before creating GL contexts
-// or worker threads that hold locks (the CLI synthesizes before it simulates or renders). The child is killed
-// after params.timeout_s.
+// shift by up to ~50 ms) and it cannot be re-initialized. So each Synthesize() call starts the helper program
+// gesture-espeak-child (espeak_child_main.cc, with posix_spawn), which initializes espeak-ng, synthesizes the one
+// utterance and streams samples, word and phoneme events and the phoneme string (stress marks:
+// Utterance::stressed_syllables, stress_alignment.h) back over a pipe (espeak_stream.h); the calling process never
+// loads espeak-ng. Every call therefore starts from the same state and gives byte-identical samples and identical
+// timings. A new program rather than a fork of the caller: a forked child of a threaded process (the studio
+// server, the Python module) may only call async-signal-safe functions, and espeak-ng allocates. So Synthesize
+// may be called from any thread, several at once. The helper is killed after params.timeout_s.
 #pragma once
 
 #include <string>
@@ -34,6 +33,10 @@ struct RawSynthesis {
   std::vector<SynthPhonemeEvent> phoneme_events;
   std::string phoneme_string;  // what espeak-ng spoke, one line per clause, IPA with stress marks (stress_alignment.h)
 };
+
+// The helper program Synthesize starts: $GESTURE_ESPEAK_CHILD when set, else the path compiled in (this build
+// tree's src/speech/gesture-espeak-child, or an installed copy: CMake GESTURE_ESPEAK_CHILD_PATH).
+std::string EspeakHelperPath();
 
 class EspeakSynthesizer : public Synthesizer {
  public:

@@ -2,10 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <chrono>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <thread>
 
 #include "core/error.h"
@@ -204,7 +211,7 @@ TEST(EspeakSynthesizerTest, RateChangesDuration) {
 }
 
 TEST(EspeakSynthesizerTest, SameResultWhileAnotherThreadAllocates) {
-  // The fork happens while a worker thread keeps taking the malloc lock; glibc keeps malloc usable in the child.
+  // The helper is started while a worker thread keeps taking the malloc lock.
   const EspeakSynthesizer synth;
   const std::string text = "Threads should not change a single sample.";
   const Utterance alone = synth.Synthesize(text);
@@ -219,6 +226,110 @@ TEST(EspeakSynthesizerTest, SameResultWhileAnotherThreadAllocates) {
   stop = true;
   worker.join();
   EXPECT_EQ(alone.samples, busy.samples);
+}
+
+// The studio server synthesizes from its request threads: a forked child of a threaded process could hang on a
+// lock another thread held (it did under ASan), a started program cannot.
+TEST(EspeakSynthesizerTest, SeveralThreadsSynthesizeAtOnceAndAgree) {
+  const EspeakSynthesizer synth;
+  const std::string text = "Four voices speak the same words together.";
+  const Utterance alone = synth.Synthesize(text);
+  std::vector<std::optional<Utterance>> results(4);
+  std::vector<std::thread> threads;
+  for (auto& result : results) threads.emplace_back([&synth, &text, &result] { result = synth.Synthesize(text); });
+  for (std::thread& t : threads) t.join();
+  for (const auto& result : results) {
+    ASSERT_TRUE(result.has_value());
+    EXPECT_EQ(result->samples, alone.samples);
+    ASSERT_EQ(result->words.size(), alone.words.size());
+    for (size_t i = 0; i < alone.words.size(); ++i) EXPECT_EQ(result->words[i].start_ms, alone.words[i].start_ms);
+  }
+}
+
+// Sets an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) saved_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (saved_) {
+      setenv(name_, saved_->c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> saved_;
+};
+
+std::string SynthesisError(const std::string& text = "hello there") {
+  try {
+    EspeakSynthesizer({.timeout_s = 2.0}).Synthesize(text);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A stand-in helper: a shell script with `body`, in a fresh folder.
+std::string FakeHelper(const std::string& name, const std::string& body) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("espeak_helper_" + name);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "helper.sh").string();
+  std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
+  std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+  return path;
+}
+
+TEST(EspeakSynthesizerTest, TheHelperIsFoundOrNamed) {
+  EXPECT_TRUE(std::filesystem::exists(EspeakHelperPath())) << EspeakHelperPath();
+  const ScopedEnv missing("GESTURE_ESPEAK_CHILD", "/nonexistent/gesture-espeak-child");
+  EXPECT_EQ(EspeakHelperPath(), "/nonexistent/gesture-espeak-child");
+  EXPECT_EQ(SynthesisError(),
+            "[gesture.speech.synth] cannot start the espeak-ng helper /nonexistent/gesture-espeak-child: No such file "
+            "or directory (the build target gesture_espeak_child; $GESTURE_ESPEAK_CHILD names another)");
+}
+
+TEST(EspeakSynthesizerTest, AHelperThatFailsOrHangsIsReported) {
+  {
+    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("exit", "cat > /dev/null; exit 3"));
+    EXPECT_EQ(SynthesisError(), "[gesture.speech.synth] espeak-ng helper exited with status 3 without output");
+  }
+  {
+    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("garbage", "echo nonsense-that-is-no-stream"));
+    EXPECT_EQ(SynthesisError(), "[gesture.speech.synth] espeak-ng helper wrote garbage");
+  }
+  {
+    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("hang", "exec sleep 30"));
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_NE(SynthesisError().find("[gesture.speech.timeout]"), std::string::npos);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));  // killed, not waited for
+  }
+  {
+    // The real helper, handed a bad argument by a wrapper: its own failure record comes through.
+    const std::string real = EspeakHelperPath();
+    const ScopedEnv env("GESTURE_ESPEAK_CHILD",
+                        FakeHelper("bad_argument", "exec '" + real + "' \"$1\" fast 50 50 100 0"));
+    EXPECT_EQ(SynthesisError(),
+              "[gesture.speech.synth] gesture-espeak-child: rate_wpm: expected an integer, got 'fast'");
+  }
+}
+
+TEST(EspeakSynthesizerTest, TheHelperRunByHandPrintsItsUsage) {
+  const std::string command = "'" + EspeakHelperPath() + "' 2>&1 < /dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[512];
+  while (const size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(output.find("usage: gesture-espeak-child VOICE RATE_WPM"), std::string::npos) << output;
 }
 
 TEST(EspeakSynthesizerTest, ErrorsAreSpecific) {
