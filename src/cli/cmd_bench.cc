@@ -8,6 +8,7 @@
 #include "bench/bench.h"
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/error.h"
 #ifdef GESTURE_HAVE_SIM
 #include "pipeline/bench_pipeline.h"
@@ -103,7 +104,7 @@ void AddBenchOptions(CLI::App& command, BenchOptions& o) {
   gesture::cli::AddNumber(command, "--repeats", o.repeats, "timed calls per predictor figure (median)", {1, 1000});
   command.add_flag("--no-torch", o.no_torch, "skip the libtorch timing in torch builds");
   command.add_option("--text", o.text, "the short sentence of the start-up figures");
-  command.add_option("--emotion", o.emotion, "its emotion");
+  gesture::cli::RequireEmotion(command.add_option("--emotion", o.emotion, "its emotion"));
   command.add_option("--model", o.model, "model of the start-up figures (default: gesture predict's default)");
   std::string footer = "\nFigures (every timing is wall clock; note the load average printed in the header):\n";
   for (const auto& s : gesture::bench::Sections()) footer += "\n" + s.help + "\n";

@@ -60,7 +60,7 @@ void AddGridOptions(CLI::App& command, GridOptions& o) {
   RequireExistingFile(
       command.add_option("--mapping", o.job.mapping, "Animation library index (default animations/library.json)"));
   command.add_option("--model", o.job.model, "Predictor that picks the gesture word (default model or 'baseline')");
-  command.add_option("--emotions", o.emotions, "Comma-separated rows (default: all 8 emotions)");
+  RequireEmotion(command.add_option("--emotions", o.emotions, "Comma-separated rows (default: all 8 emotions)"), true);
   AddNumber(command, "--word", o.params.word_index,
             "Index of the word that gets the gesture (default: the word the predictor places most confidently)",
             {0, 100000});

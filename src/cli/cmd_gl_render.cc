@@ -108,7 +108,7 @@ void AddRenderOptions(CLI::App& command, RenderJobOptions& o) {
   command.add_option("--text", o.job.text,
                      "Utterance (UTF-8), may carry gesture marks (<mark name=\"gesture:force\"/>, docs/markup.md); "
                      "with --timings, checked against the timed words");
-  command.add_option("--emotion", o.emotion, "One of " + ValidEmotionList())->required();
+  RequireEmotion(command.add_option("--emotion", o.emotion, "One of " + ValidEmotionList())->required());
   command.add_option("-o,--output", o.job.output_dir, "Output folder (created if missing)")->required();
   RequireExistingFile(command.add_option("--timings", o.job.timings_path,
                                          "Word timings from your TTS/aligner: Praat TextGrid or JSON "

@@ -8,6 +8,7 @@
 #include "animation/library.h"
 #include "cli/command.h"
 #include "cli/number_option.h"
+#include "cli/usage_error.h"
 #include "core/emotion.h"
 #include "core/error.h"
 #include "predictor/lexical_baseline.h"
@@ -43,7 +44,9 @@ void RunPredict(const PredictOptions& o) {
     std::cout << "wrote untrained model (" << o.preset << ", seed " << o.seed << ") to " << o.init_untrained << "\n";
     return;
   }
-  if (o.text.empty()) throw Error("cli.required", "not given; gesture predict needs a text (or --init-untrained DIR)", {.field = "--text"});
+  if (o.text.empty())
+    throw Error("cli.required", "not given; gesture predict needs a text (or --init-untrained DIR)",
+                {.field = "--text"});
   const gesture::Emotion emotion = gesture::ParseEmotion(o.emotion);
   if (o.baseline && !o.model.empty() && o.model != "baseline")
     throw Error("cli.usage", "--baseline and --model " + o.model + " contradict each other", {.field = "--model"});
@@ -106,7 +109,8 @@ void AddPredictOptions(CLI::App& command, PredictOptions& o) {
   command.add_option(
       "--mapping", o.mapping,
       "animation library that the text's clip= and bin= marks refer to (default animations/library.json)");
-  command.add_option("--emotion", o.emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)");
+  gesture::cli::RequireEmotion(
+      command.add_option("--emotion", o.emotion, "emotion: " + gesture::ValidEmotionList() + " (default neutral)"));
   command.add_option("--model", o.model,
                      "model directory (config.json + model.safetensors) or 'baseline'; default: the predictor "
                      "models/default.json names (the lexical baseline; models/README.md says why)");

@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <sstream>
+
+#include "core/emotion.h"
 
 namespace gesture::cli {
 namespace {
@@ -275,6 +278,31 @@ CLI::Option* RequireExisting(CLI::Option* option, bool folder) {
 }
 
 }  // namespace
+
+CLI::Option* RequireEmotion(CLI::Option* option, bool list) {
+  const std::string flag = option->get_name();
+  return option->check(CLI::Validator(
+      [flag, list](std::string& value) -> std::string {
+        std::vector<std::string> names;
+        if (list) {
+          std::stringstream entries(value);
+          for (std::string name; std::getline(entries, name, ',');) {
+            if (!name.empty()) names.push_back(name);
+          }
+        } else {
+          names.push_back(value);
+        }
+        for (const std::string& name : names) {
+          try {
+            (void)ParseEmotion(name);
+          } catch (const Error& e) {
+            throw Error("cli.bad_value", e.message(), {.field = flag});
+          }
+        }
+        return {};
+      },
+      list ? "EMOTION,..." : "EMOTION"));
+}
 
 CLI::Option* RequireExistingFile(CLI::Option* option) { return RequireExisting(option, false); }
 

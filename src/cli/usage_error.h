@@ -36,6 +36,11 @@ bool IsUsageError(const Error& error);
 // list as CLI::IsMember would ("TEXT:{tight,lenient}").
 CLI::Option* RequireOneOf(CLI::Option* option, std::vector<std::string> allowed);
 
+// The option's value must name an emotion (core ParseEmotion: any case, "happiness" = joy), or with `list` be a
+// comma-separated list of them (empty entries skipped); otherwise Error cli.bad_value with ParseEmotion's message,
+// before the command starts its work.
+CLI::Option* RequireEmotion(CLI::Option* option, bool list = false);
+
 // The option's values must name an existing file (a folder is refused) / an existing folder; otherwise Error
 // cli.missing_file naming the flag and the path.
 CLI::Option* RequireExistingFile(CLI::Option* option);

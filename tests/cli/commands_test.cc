@@ -154,7 +154,7 @@ TEST(CommandsTest, PredictUsesTheShippedTrainedModel) {
   EXPECT_GT(p(4), p(2)) << "mountain vs the";
   EXPECT_GT(p(1), p(2)) << "climbed vs the";
   const ProcessResult bad = Gesture({"predict", "--text", "x", "--emotion", "love"});
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("happiness = joy"), std::string::npos) << bad.output;
 }
 

@@ -142,6 +142,21 @@ TEST(UsageErrorTest, EnumeratedValuesListTheAllowedOnes) {
                     "'maybe'"});
 }
 
+// An unknown emotion is a bad flag value like any other: exit 2, before the command loads anything.
+TEST(UsageErrorTest, AnUnknownEmotionIsABadValue) {
+  const std::string expected =
+      "unknown emotion 'love'; expected one of neutral, joy, sadness, anger, fear, surprise, "
+      "disgust, contempt (happiness = joy)";
+  ExpectUsageError(
+      {{"predict", "--text", "hi", "--emotion", "love"}, "error: [gesture.cli.bad_value] --emotion: " + expected});
+  ExpectUsageError({{"render", "--text", "hi", "--emotion", "love", "-o", testing::TempDir("cli_emotion") + "/out"},
+                    "error: [gesture.cli.bad_value] --emotion: " + expected});
+  ExpectUsageError(
+      {{"grid", "--text", "hi", "--emotions", "joy,,love", "-o", testing::TempDir("cli_emotion") + "/grid"},
+       "error: [gesture.cli.bad_value] --emotions: " + expected});
+  ExpectUsageError({{"bench", "--emotion", "love"}, "error: [gesture.cli.bad_value] --emotion: " + expected});
+}
+
 TEST(UsageErrorTest, MissingFilesAndFolders) {
   const std::string dir = testing::TempDir("cli_usage");
   ExpectUsageError({{"speak", "--timings", dir + "/none.TextGrid", "-o", dir + "/out"},

@@ -47,8 +47,9 @@ TEST(CmdPredictTest, TableByDefault) {
 
 TEST(CmdPredictTest, UnknownEmotionListsTheValidOnes) {
   const Result r = RunGesture("predict --baseline --text hello --emotion boredom");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("[gesture.emotion.unknown]"), std::string::npos) << r.output;
+  EXPECT_EQ(r.status, 2);  // a usage error (docs/errors.md)
+  EXPECT_NE(r.output.find("[gesture.cli.bad_value] --emotion: unknown emotion 'boredom'"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("contempt"), std::string::npos) << r.output;
 }
 
