@@ -221,8 +221,9 @@ TEST(RenderCommandTest, CompareWithARemappedClipSaysWhereItPlayed) {
 TEST(RenderCommandTest, BadInputGetsAClearErrorAndNoOutput) {
   const fs::path dir = OutDir("bad");
   ProcessResult run = Gesture({"render", "--text", "hello", "--emotion", "love", "-o", dir.string()});
-  EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.output.find("[gesture.emotion.unknown]"), std::string::npos) << run.output;
+  EXPECT_EQ(run.exit_code, 2);  // a usage error, found before anything is made
+  EXPECT_NE(run.output.find("[gesture.cli.bad_value] --emotion: unknown emotion 'love'"), std::string::npos)
+      << run.output;
   EXPECT_NE(run.output.find("contempt"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(dir));
   run = Gesture({"render", "--text", "hello", "--emotion", "joy", "-o", dir.string(), "--size", "641x480"});
