@@ -176,7 +176,8 @@ run_asan_tests() {
   ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE "slow|benchmark|slurm|fuzz|torch" --timeout 1800
 }
 # FUZZ_RUNS=N (a nightly job: 10000000) fuzzes each target for N executions instead of FUZZ_SECONDS, with no time
-# limit, through tests/fuzz/run_fuzzers.sh; FUZZ_MERGE=1 then minimises each corpus into tests/fuzz/corpus/.
+# limit and inputs of up to FUZZ_MAX_LEN (4096) bytes, through tests/fuzz/run_fuzzers.sh; FUZZ_MERGE=1 then
+# minimises each corpus into tests/fuzz/corpus/.
 build_and_run_fuzz() {
   cmake -S "$ROOT" -B "$FUZZ_BUILD_DIR" "${CLANG_FLAGS[@]}" -DGESTURE_FUZZ=ON -DGESTURE_BUILD_TESTS=OFF \
     -DGESTURE_FUZZ_TEST_SECONDS="${FUZZ_SECONDS:-10}" >/dev/null
@@ -185,7 +186,8 @@ build_and_run_fuzz() {
   [ "${FUZZ_MERGE:-0}" = 1 ] && merge=(--merge)
   if [ -n "${FUZZ_RUNS:-}" ]; then
     log "fuzzing each target for $FUZZ_RUNS executions (build $FUZZ_BUILD_DIR)"
-    "$ROOT/tests/fuzz/run_fuzzers.sh" --build "$FUZZ_BUILD_DIR" --runs "$FUZZ_RUNS" --seconds 0 "${merge[@]}"
+    "$ROOT/tests/fuzz/run_fuzzers.sh" --build "$FUZZ_BUILD_DIR" --runs "$FUZZ_RUNS" --seconds 0 \
+      --max-len "${FUZZ_MAX_LEN:-4096}" "${merge[@]}"
   else
     log "fuzzing each target for ${FUZZ_SECONDS:-10} s (build $FUZZ_BUILD_DIR)"
     ctest --test-dir "$FUZZ_BUILD_DIR" --output-on-failure -L fuzz

@@ -59,6 +59,7 @@ useradd --uid "$RUN_UID" --user-group --create-home --shell /bin/bash "$RUN_USER
 mkdir -p /data
 chown "$RUN_USER:$RUN_USER" /data
 
-rm -rf /tmp/gesture-image-build /var/lib/apt/lists/*
+# apt's package caches (/var/cache/apt/*.bin, 80 MB) are rebuilt on demand: removed even where the .debs are kept.
+rm -rf /tmp/gesture-image-build /var/lib/apt/lists/* /var/cache/apt/*.bin
 [ "${KEEP_APT_ARCHIVES:-0}" = 1 ] || apt-get clean
 log "done: $(du -sh "$PREFIX" | cut -f1) in $PREFIX"

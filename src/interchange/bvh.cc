@@ -261,8 +261,14 @@ BvhDocument ParseBvh(const std::string& text, const std::string& source) {
   expect("Time:");
   doc.frame_time_s = number();
   if (!(doc.frame_time_s > 0.0)) throw fail("Frame Time: must be positive");
-  // Sized by what the file holds, not by what it claims.
+  // Sized by what the file holds, not by what it claims: every frame holds at least one value, so a count above
+  // the values present is refused before any size is computed from it (1e38 frames overflowed the conversion;
+  // with no channels declared, any count of empty frames matched zero values).
   const size_t values = tokens.size() - pos;
+  if (frames > static_cast<double>(values) || (frames > 0 && doc.channel_count == 0)) {
+    throw fail("Frames: " + FormatNumber(frames) + " frames, but MOTION holds " + std::to_string(values) +
+               " values for " + std::to_string(doc.channel_count) + " channels");
+  }
   if (values != static_cast<size_t>(frames) * static_cast<size_t>(doc.channel_count)) {
     std::string what = "MOTION holds ";
     what.append(std::to_string(values)).append(" values; ").append(std::to_string(static_cast<long>(frames)));

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Fuzzes the libFuzzer targets of a GESTURE_FUZZ=ON build (docs/reliability.md), one after another.
-#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N] [--runs N] [--corpus DIR] [--jobs J] [--merge] [TARGET...]
+#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N] [--runs N] [--max-len N] [--corpus DIR] [--jobs J] [--merge]
+#                             [TARGET...]
 #     --build   the fuzz build folder (default: build-fuzz next to this repository's CMakeLists.txt)
 #     --seconds wall time per target (default 600; with --runs, the most it may take: 0 = no limit)
 #     --runs    stop each target after N executions (libFuzzer -runs; a nightly job: --runs 10000000 --seconds 0)
+#     --max-len the longest input in bytes for every target (default: 4096 for wav, 16384 for the others); the
+#               10 M campaigns use 4096, the longest input the committed corpus keeps
 #     --corpus  where each target's growing corpus is kept, DIR/<target>/ (default: BUILD/fuzz-corpus); the seeds
 #               in BUILD/tests/fuzz/seeds/<target>/ are read, never written
 #     --jobs    targets fuzzed at the same time (default 1)
@@ -21,6 +24,7 @@ seconds=600
 corpus=""
 jobs=1
 runs=""
+max_len=""
 merge=0
 targets=()
 while (($#)); do
@@ -31,7 +35,8 @@ while (($#)); do
     --jobs) jobs=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --merge) merge=1; shift ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --max-len) max_len=$2; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
@@ -52,6 +57,7 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$here/../sanitizers/lsan.supp:p
 # linear in its input, so longer inputs find nothing new and only slow every execution. JSON and text readers get
 # 16 KiB (a clip, a request body, a manifest of a few hundred lines), WAV 4 KiB (the header and chunk walk).
 max_len_of() {
+  [ -n "$max_len" ] && { echo "-max_len=$max_len"; return; }
   case "$1" in
     wav) echo "-max_len=4096" ;;
     *) echo "-max_len=16384" ;;
@@ -109,7 +115,14 @@ for t in "${targets[@]}"; do
   if ((jobs > 1)); then
     run_one "$t" &
     pids+=($!)
-    if ((${#pids[@]} >= jobs)); then wait "${pids[0]}" || status=1; pids=("${pids[@]:1}"); fi
+    if ((${#pids[@]} >= jobs)); then
+      # the next target starts as soon as any running one ends (bash 5.1: wait -n -p)
+      finished=""
+      wait -n -p finished "${pids[@]}" || status=1
+      left=()
+      for p in "${pids[@]}"; do [ "$p" != "$finished" ] && left+=("$p"); done
+      pids=("${left[@]}")
+    fi
   else
     run_one "$t" || status=1
   fi

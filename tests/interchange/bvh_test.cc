@@ -129,5 +129,35 @@ TEST(BvhTest, ParserNamesTheLineOfAProblemAndCountsValuesFromTheFile) {
   }
 }
 
+// Found by the fuzz target (2026-12-24): a frame count beyond what a size_t holds was converted before it was
+// compared (UBSan: 8.97778e+38 is outside the range of unsigned long); and a hierarchy without channels matched any
+// count of empty frames (a billion of them would be allocated). Both are refused naming the count.
+TEST(BvhTest, AFrameCountTheValuesCannotHoldIsRefusedBeforeItIsUsed) {
+  const auto kinematics = animation::ParseRobotKinematics(kUrdf, "toy.urdf");
+  const std::string text = MotionToBvh(kinematics, ToyMotion());
+  const size_t at = text.find("Frames: 12");
+  ASSERT_NE(at, std::string::npos);
+  std::string huge = text;
+  huge.replace(at, 10, "Frames: 897777777777777777777777777777777777713");
+  try {
+    ParseBvh(huge, "huge.bvh");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "bvh.parse");
+    EXPECT_NE(std::string(e.what()).find("Frames: 8.97778e+38 frames, but MOTION holds "), std::string::npos)
+        << e.what();
+  }
+  const std::string no_channels =
+      "HIERARCHY\nROOT base\n{\n  OFFSET 0 0 0\n  CHANNELS 0\n}\nMOTION\nFrames: 1000000000\nFrame Time: 0.04\n";
+  try {
+    ParseBvh(no_channels, "empty.bvh");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Frames: 1e+09 frames, but MOTION holds 0 values for 0 channels"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gesture::interchange
