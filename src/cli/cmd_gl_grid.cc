@@ -1,7 +1,6 @@
 // gesture grid: every emotion x intensity bin of a mapping for one sentence, as one labelled contact sheet and
 // one tiled video (mapping/grid.h).
 #include <cstdio>
-#include <sstream>
 
 #include "cli/command.h"
 #include "cli/number_option.h"
@@ -26,10 +25,7 @@ void RunGrid(const GridOptions& o) {
   o.render.ApplyTo(job);
   job.video = !o.no_video;
   mapping::GridParams params = o.params;
-  std::stringstream list(o.emotions);
-  for (std::string name; std::getline(list, name, ',');) {
-    if (!name.empty()) params.emotions.push_back(ParseEmotion(name));
-  }
+  params.emotions = ParseEmotionList(o.emotions);
   const mapping::GridResult grid = mapping::RenderGrid(job, params);
   std::printf("grid of '%s' (word %d) over %zu emotions x %zu bins, %.1f s\n", grid.word.c_str(), grid.word_index,
               grid.cells.size() / std::max<size_t>(1, grid.bins.size()), grid.bins.size(), grid.wall_seconds);

@@ -279,25 +279,27 @@ CLI::Option* RequireExisting(CLI::Option* option, bool folder) {
 
 }  // namespace
 
+std::vector<Emotion> ParseEmotionList(const std::string& list) {
+  std::vector<Emotion> emotions;
+  std::stringstream entries(list);
+  for (std::string name; std::getline(entries, name, ',');) {
+    if (!name.empty()) emotions.push_back(ParseEmotion(name));
+  }
+  return emotions;
+}
+
 CLI::Option* RequireEmotion(CLI::Option* option, bool list) {
   const std::string flag = option->get_name();
   return option->check(CLI::Validator(
       [flag, list](std::string& value) -> std::string {
-        std::vector<std::string> names;
-        if (list) {
-          std::stringstream entries(value);
-          for (std::string name; std::getline(entries, name, ',');) {
-            if (!name.empty()) names.push_back(name);
+        try {
+          if (list) {
+            (void)ParseEmotionList(value);
+          } else {
+            (void)ParseEmotion(value);
           }
-        } else {
-          names.push_back(value);
-        }
-        for (const std::string& name : names) {
-          try {
-            (void)ParseEmotion(name);
-          } catch (const Error& e) {
-            throw Error("cli.bad_value", e.message(), {.field = flag});
-          }
+        } catch (const Error& e) {
+          throw Error("cli.bad_value", e.message(), {.field = flag});
         }
         return {};
       },

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/emotion.h"
 #include "core/error.h"
 
 namespace gesture::cli {
@@ -40,6 +41,10 @@ CLI::Option* RequireOneOf(CLI::Option* option, std::vector<std::string> allowed)
 // comma-separated list of them (empty entries skipped); otherwise Error cli.bad_value with ParseEmotion's message,
 // before the command starts its work.
 CLI::Option* RequireEmotion(CLI::Option* option, bool list = false);
+
+// The emotions of a comma-separated list such as --emotions takes (empty entries skipped); Error emotion.unknown
+// for a name ParseEmotion refuses.
+std::vector<Emotion> ParseEmotionList(const std::string& list);
 
 // The option's values must name an existing file (a folder is refused) / an existing folder; otherwise Error
 // cli.missing_file naming the flag and the path.

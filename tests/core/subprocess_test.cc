@@ -4,8 +4,9 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <optional>
 #include <string>
+
+#include "support/scoped_env.h"
 
 namespace gesture {
 namespace {
@@ -88,28 +89,10 @@ TEST(StartedProcessTest, AnUnfinishedProgramIsStoppedAndAMissingOneFails) {
   EXPECT_EQ(StartedProcess({}).Finish().exit_code, -1);
 }
 
-// Restores PATH when the test ends, whatever it set.
-class PathGuard {
- public:
-  PathGuard() {
-    if (const char* p = std::getenv("PATH")) saved_ = p;
-  }
-  ~PathGuard() {
-    if (saved_) {
-      setenv("PATH", saved_->c_str(), 1);
-    } else {
-      unsetenv("PATH");
-    }
-  }
-
- private:
-  std::optional<std::string> saved_;
-};
-
 TEST(SubprocessTest, ProgramExistsSearchesPath) {
   EXPECT_TRUE(ProgramExists("sh"));
   EXPECT_FALSE(ProgramExists("gesture-no-such-program-7f3a"));
-  const PathGuard guard;
+  const testing::ScopedEnv path("PATH");
   setenv("PATH", "/nonexistent-dir::/bin", 1);  // missing and empty entries are skipped
   EXPECT_TRUE(ProgramExists("sh"));
   setenv("PATH", "/nonexistent-dir", 1);

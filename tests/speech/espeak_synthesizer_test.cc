@@ -11,12 +11,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <thread>
 
 #include "core/error.h"
 #include "speech/wav.h"
+#include "support/scoped_env.h"
+#include "support/temp_dir.h"
 #include "text/words.h"
 
 namespace gesture::speech {
@@ -246,26 +247,6 @@ TEST(EspeakSynthesizerTest, SeveralThreadsSynthesizeAtOnceAndAgree) {
   }
 }
 
-// Sets an environment variable for one scope.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) saved_ = old;
-    setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (saved_) {
-      setenv(name_, saved_->c_str(), 1);
-    } else {
-      unsetenv(name_);
-    }
-  }
-
- private:
-  const char* name_;
-  std::optional<std::string> saved_;
-};
-
 std::string SynthesisError(const std::string& text = "hello there") {
   try {
     EspeakSynthesizer({.timeout_s = 2.0}).Synthesize(text);
@@ -277,17 +258,15 @@ std::string SynthesisError(const std::string& text = "hello there") {
 
 // A stand-in helper: a shell script with `body`, in a fresh folder.
 std::string FakeHelper(const std::string& name, const std::string& body) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("espeak_helper_" + name);
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "helper.sh").string();
-  std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
+  const std::string path = testing::TempDir("espeak_helper_" + name) + "/helper.sh";
+  testing::WriteBytes(path, "#!/bin/sh\n" + body + "\n");
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
   return path;
 }
 
 TEST(EspeakSynthesizerTest, TheHelperIsFoundOrNamed) {
   EXPECT_TRUE(std::filesystem::exists(EspeakHelperPath())) << EspeakHelperPath();
-  const ScopedEnv missing("GESTURE_ESPEAK_CHILD", "/nonexistent/gesture-espeak-child");
+  const testing::ScopedEnv missing("GESTURE_ESPEAK_CHILD", "/nonexistent/gesture-espeak-child");
   EXPECT_EQ(EspeakHelperPath(), "/nonexistent/gesture-espeak-child");
   EXPECT_EQ(SynthesisError(),
             "[gesture.speech.synth] cannot start the espeak-ng helper /nonexistent/gesture-espeak-child: No such file "
@@ -296,15 +275,15 @@ TEST(EspeakSynthesizerTest, TheHelperIsFoundOrNamed) {
 
 TEST(EspeakSynthesizerTest, AHelperThatFailsOrHangsIsReported) {
   {
-    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("exit", "cat > /dev/null; exit 3"));
+    const testing::ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("exit", "cat > /dev/null; exit 3"));
     EXPECT_EQ(SynthesisError(), "[gesture.speech.synth] espeak-ng helper exited with status 3 without output");
   }
   {
-    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("garbage", "echo nonsense-that-is-no-stream"));
+    const testing::ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("garbage", "echo nonsense-that-is-no-stream"));
     EXPECT_EQ(SynthesisError(), "[gesture.speech.synth] espeak-ng helper wrote garbage");
   }
   {
-    const ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("hang", "exec sleep 30"));
+    const testing::ScopedEnv env("GESTURE_ESPEAK_CHILD", FakeHelper("hang", "exec sleep 30"));
     const auto start = std::chrono::steady_clock::now();
     EXPECT_NE(SynthesisError().find("[gesture.speech.timeout]"), std::string::npos);
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));  // killed, not waited for
@@ -312,8 +291,8 @@ TEST(EspeakSynthesizerTest, AHelperThatFailsOrHangsIsReported) {
   {
     // The real helper, handed a bad argument by a wrapper: its own failure record comes through.
     const std::string real = EspeakHelperPath();
-    const ScopedEnv env("GESTURE_ESPEAK_CHILD",
-                        FakeHelper("bad_argument", "exec '" + real + "' \"$1\" fast 50 50 100 0"));
+    const testing::ScopedEnv env("GESTURE_ESPEAK_CHILD",
+                                 FakeHelper("bad_argument", "exec '" + real + "' \"$1\" fast 50 50 100 0"));
     EXPECT_EQ(SynthesisError(),
               "[gesture.speech.synth] gesture-espeak-child: rate_wpm: expected an integer, got 'fast'");
   }
